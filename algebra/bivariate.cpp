@@ -1,0 +1,170 @@
+#include "algebra/bivariate.hpp"
+
+#include <algorithm>
+
+namespace cuspidal {
+
+IntPoly2 IntPoly2::constant(const mpz_class& v) {
+  IntPoly2 p(0, 0);
+  p.at(0, 0) = v;
+  return p;
+}
+
+bool IntPoly2::is_zero() const {
+  for (const auto& x : c_)
+    if (x != 0) return false;
+  return true;
+}
+
+mpz_class IntPoly2::get(int i, int j) const {
+  if (i < 0 || j < 0 || i > deg1_ || j > deg2_) return 0;
+  return at(i, j);
+}
+
+IntPoly2 IntPoly2::operator+(const IntPoly2& o) const {
+  IntPoly2 r(std::max(deg1_, o.deg1_), std::max(deg2_, o.deg2_));
+  for (int i = 0; i <= deg1_; ++i)
+    for (int j = 0; j <= deg2_; ++j) r.at(i, j) = at(i, j);
+  for (int i = 0; i <= o.deg1_; ++i)
+    for (int j = 0; j <= o.deg2_; ++j) r.at(i, j) += o.at(i, j);
+  return r;
+}
+
+IntPoly2 IntPoly2::operator-() const {
+  IntPoly2 r = *this;
+  for (auto& x : r.c_) x = -x;
+  return r;
+}
+
+IntPoly2 IntPoly2::operator-(const IntPoly2& o) const { return *this + (-o); }
+
+IntPoly2 IntPoly2::operator*(const IntPoly2& o) const {
+  if (deg1_ < 0 || o.deg1_ < 0) return IntPoly2();
+  IntPoly2 r(deg1_ + o.deg1_, deg2_ + o.deg2_);
+  for (int i = 0; i <= deg1_; ++i)
+    for (int j = 0; j <= deg2_; ++j) {
+      const mpz_class& x = at(i, j);
+      if (x == 0) continue;
+      for (int k = 0; k <= o.deg1_; ++k)
+        for (int l = 0; l <= o.deg2_; ++l) {
+          const mpz_class& y = o.at(k, l);
+          if (y != 0) mpz_addmul(r.at(i + k, j + l).get_mpz_t(), x.get_mpz_t(), y.get_mpz_t());
+        }
+    }
+  return r;
+}
+
+IntPoly2 IntPoly2::operator*(const mpz_class& s) const {
+  IntPoly2 r = *this;
+  for (auto& x : r.c_) x *= s;
+  return r;
+}
+
+bool IntPoly2::operator==(const IntPoly2& o) const {
+  const int d1 = std::max(deg1_, o.deg1_), d2 = std::max(deg2_, o.deg2_);
+  for (int i = 0; i <= d1; ++i)
+    for (int j = 0; j <= d2; ++j)
+      if (get(i, j) != o.get(i, j)) return false;
+  return true;
+}
+
+void IntPoly2::trim() {
+  int n1 = -1, n2 = -1;
+  for (int i = 0; i <= deg1_; ++i)
+    for (int j = 0; j <= deg2_; ++j)
+      if (at(i, j) != 0) { n1 = std::max(n1, i); n2 = std::max(n2, j); }
+  if (n1 == deg1_ && n2 == deg2_) return;
+  IntPoly2 r(n1, n2);
+  for (int i = 0; i <= n1; ++i)
+    for (int j = 0; j <= n2; ++j) r.at(i, j) = at(i, j);
+  *this = std::move(r);
+}
+
+bool IntPoly2::divide_by_one_plus_square(int var, IntPoly2* quotient) const {
+  // Synthetic division along the chosen variable, column by column.
+  const int n = var == 1 ? deg1_ : deg2_;
+  if (n < 2) return is_zero() ? (*quotient = IntPoly2(), true) : false;
+  IntPoly2 q = var == 1 ? IntPoly2(n - 2, deg2_) : IntPoly2(deg1_, n - 2);
+  const int other = var == 1 ? deg2_ : deg1_;
+  for (int o = 0; o <= other; ++o) {
+    auto P = [&](int k) -> const mpz_class& { return var == 1 ? at(k, o) : at(o, k); };
+    auto Q = [&](int k) -> mpz_class& { return var == 1 ? q.at(k, o) : q.at(o, k); };
+    for (int k = n - 2; k >= 0; --k) Q(k) = P(k + 2) - (k + 2 <= n - 2 ? Q(k + 2) : mpz_class(0));
+    if (P(1) != (n - 2 >= 1 ? Q(1) : mpz_class(0))) return false;
+    if (P(0) != Q(0)) return false;
+  }
+  *quotient = std::move(q);
+  return true;
+}
+
+IntPoly2 IntPoly2::times_one_plus_square_power(int var, int power) const {
+  IntPoly2 r = *this;
+  for (int k = 0; k < power; ++k) {
+    IntPoly2 s = r.times_variable(var).times_variable(var);
+    r = r + s;
+  }
+  return r;
+}
+
+IntPoly2 IntPoly2::derivative(int var) const {
+  const int n = var == 1 ? deg1_ : deg2_;
+  if (n <= 0) return IntPoly2::constant(0);
+  IntPoly2 r = var == 1 ? IntPoly2(n - 1, deg2_) : IntPoly2(deg1_, n - 1);
+  for (int i = 0; i <= r.deg1_; ++i)
+    for (int j = 0; j <= r.deg2_; ++j)
+      r.at(i, j) = var == 1 ? at(i + 1, j) * (i + 1) : at(i, j + 1) * (j + 1);
+  return r;
+}
+
+IntPoly2 IntPoly2::times_variable(int var) const {
+  if (deg1_ < 0) return *this;
+  IntPoly2 r = var == 1 ? IntPoly2(deg1_ + 1, deg2_) : IntPoly2(deg1_, deg2_ + 1);
+  for (int i = 0; i <= deg1_; ++i)
+    for (int j = 0; j <= deg2_; ++j) (var == 1 ? r.at(i + 1, j) : r.at(i, j + 1)) = at(i, j);
+  return r;
+}
+
+mpz_class IntPoly2::content() const {
+  mpz_class g = 0;
+  for (const auto& x : c_) mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), x.get_mpz_t());
+  return g;
+}
+
+void IntPoly2::divide_exact(const mpz_class& d) {
+  for (auto& x : c_) mpz_divexact(x.get_mpz_t(), x.get_mpz_t(), d.get_mpz_t());
+}
+
+size_t IntPoly2::max_bits() const {
+  size_t b = 0;
+  for (const auto& x : c_) b = std::max(b, mpz_sizeinbase(x.get_mpz_t(), 2));
+  return b;
+}
+
+ZwPoly2 add(const ZwPoly2& x, const ZwPoly2& y) { return {x.a + y.a, x.b + y.b}; }
+ZwPoly2 sub(const ZwPoly2& x, const ZwPoly2& y) { return {x.a - y.a, x.b - y.b}; }
+
+ZwPoly2 mul(const ZwPoly2& x, const ZwPoly2& y, const mpz_class& D) {
+  const bool xr = x.rational(), yr = y.rational();
+  if (xr && yr) return {x.a * y.a, IntPoly2::constant(0)};
+  if (xr) return {x.a * y.a, x.a * y.b};
+  if (yr) return {x.a * y.a, x.b * y.a};
+  // Karatsuba: three products instead of four.
+  IntPoly2 aa = x.a * y.a, bb = x.b * y.b;
+  IntPoly2 cross = (x.a + x.b) * (y.a + y.b) - aa - bb;
+  return {aa + bb * D, cross};
+}
+
+ZwPoly2 scale(const ZwPoly2& x, const mpz_class& s) { return {x.a * s, x.b * s}; }
+
+mpz_class make_primitive(ZwPoly2* x) {
+  mpz_class g = x->a.content();
+  const mpz_class gb = x->b.content();
+  mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), gb.get_mpz_t());
+  if (g > 1) {
+    x->a.divide_exact(g);
+    x->b.divide_exact(g);
+  }
+  return g;
+}
+
+}  // namespace cuspidal

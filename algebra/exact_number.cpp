@@ -1,0 +1,101 @@
+#include "algebra/exact_number.hpp"
+
+#include <cctype>
+
+namespace cuspidal {
+namespace {
+
+bool all_digits(const std::string& s) {
+  if (s.empty()) return false;
+  for (char c : s)
+    if (!std::isdigit(static_cast<unsigned char>(c))) return false;
+  return true;
+}
+
+// Optional sign then digits.
+bool is_integer_literal(const std::string& s) {
+  size_t i = (!s.empty() && (s[0] == '+' || s[0] == '-')) ? 1 : 0;
+  return all_digits(s.substr(i));
+}
+
+std::string trim(const std::string& s) {
+  size_t b = 0, e = s.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+  return s.substr(b, e - b);
+}
+
+}  // namespace
+
+mpq_class parse_exact_number(const std::string& raw, const std::string& field) {
+  const std::string text = trim(raw);
+  if (text.empty()) throw InputError(field, "empty value, expected a number such as 15.91 or 1591/100");
+  const size_t slash = text.find('/');
+  if (slash != std::string::npos) {
+    const std::string num = trim(text.substr(0, slash)), den = trim(text.substr(slash + 1));
+    if (!is_integer_literal(num) || !all_digits(den))
+      throw InputError(field, "'" + text + "' is not a fraction p/q of integers");
+    mpz_class q(den, 10);
+    if (q == 0) throw InputError(field, "'" + text + "' has a zero denominator");
+    mpq_class r(mpz_class(num[0] == '+' ? num.substr(1) : num, 10), q);
+    r.canonicalize();
+    return r;
+  }
+  size_t i = 0;
+  bool negative = false;
+  if (text[i] == '+' || text[i] == '-') negative = text[i++] == '-';
+  std::string int_part, frac_part;
+  while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) int_part += text[i++];
+  if (i < text.size() && text[i] == '.') {
+    ++i;
+    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) frac_part += text[i++];
+  }
+  if (int_part.empty() && frac_part.empty())
+    throw InputError(field, "'" + text + "' is not a number (expected e.g. 15.91, 3/2 or 1e-3)");
+  long exponent = 0;
+  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+    ++i;
+    std::string exp_text;
+    if (i < text.size() && (text[i] == '+' || text[i] == '-')) exp_text += text[i++];
+    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) exp_text += text[i++];
+    if (!is_integer_literal(exp_text)) throw InputError(field, "'" + text + "' has a malformed exponent");
+    const std::string digits = exp_text.substr(exp_text[0] == '+' || exp_text[0] == '-' ? 1 : 0);
+    if (digits.size() > 6 || std::stol(exp_text) > kMaxDecimalExponent ||
+        std::stol(exp_text) < -kMaxDecimalExponent)
+      throw InputError(field, "'" + text + "' has an exponent beyond +-" + std::to_string(kMaxDecimalExponent));
+    exponent = std::stol(exp_text);
+  }
+  if (i != text.size()) throw InputError(field, "'" + text + "' is not a number (unexpected characters)");
+  mpz_class mantissa(int_part + frac_part, 10);
+  exponent -= static_cast<long>(frac_part.size());
+  mpz_class ten_power;
+  mpz_ui_pow_ui(ten_power.get_mpz_t(), 10, static_cast<unsigned long>(exponent < 0 ? -exponent : exponent));
+  mpq_class r = exponent < 0 ? mpq_class(mantissa, ten_power) : mpq_class(mantissa * ten_power);
+  r.canonicalize();
+  return negative ? mpq_class(-r) : r;
+}
+
+std::string exact_string(const mpq_class& x) {
+  if (x.get_den() == 1) return x.get_num().get_str();
+  return x.get_num().get_str() + "/" + x.get_den().get_str();
+}
+
+std::string exact_decimal_or_fraction(const mpq_class& x) {
+  mpz_class den = x.get_den();
+  int twos = 0, fives = 0;
+  while (mpz_divisible_ui_p(den.get_mpz_t(), 2)) { den /= 2; ++twos; }
+  while (mpz_divisible_ui_p(den.get_mpz_t(), 5)) { den /= 5; ++fives; }
+  if (den != 1) return exact_string(x);
+  const int digits = std::max(twos, fives);
+  if (digits == 0) return x.get_num().get_str();
+  mpz_class scale;
+  mpz_ui_pow_ui(scale.get_mpz_t(), 10, digits);
+  mpz_class scaled = x.get_num() * scale / x.get_den();  // exact
+  const bool negative = scaled < 0;
+  std::string s = (negative ? mpz_class(-scaled) : scaled).get_str();
+  if (static_cast<int>(s.size()) <= digits) s = std::string(digits - s.size() + 1, '0') + s;
+  s.insert(s.size() - digits, ".");
+  return (negative ? "-" : "") + s;
+}
+
+}  // namespace cuspidal

@@ -1,0 +1,33 @@
+// Exact rationals from the user's strings: "15.91" is 1591/100, never a double.
+#pragma once
+#include <gmpxx.h>
+#include <stdexcept>
+#include <string>
+
+namespace cuspidal {
+
+// Bad input from the user: names the field (a flag, a JSON key, a column) and the problem.
+// The command line turns it into a message on stderr and exit status 2.
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string field, const std::string& problem)
+      : std::runtime_error(field + ": " + problem), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+// Parses a decimal ("-1.25", "3", ".5", "2.5e-3") or a fraction ("p/q", integers) exactly.
+// Exponents beyond +-kMaxDecimalExponent are refused: they are typing errors, not geometry.
+mpq_class parse_exact_number(const std::string& text, const std::string& field);
+
+constexpr int kMaxDecimalExponent = 1000;
+
+// Canonical exact string: "p/q" in lowest terms, or "p" for an integer.
+std::string exact_string(const mpq_class& x);
+
+// Shortest exact decimal when the denominator is 2^a 5^b, else "p/q".
+std::string exact_decimal_or_fraction(const mpq_class& x);
+
+}  // namespace cuspidal

@@ -1,0 +1,75 @@
+#include "algebra/zw_poly.hpp"
+
+#include <flint/fmpz.h>
+
+namespace cuspidal {
+
+mpz_class ZPoly::coeff(long i) const {
+  fmpz_t c;
+  fmpz_init(c);
+  fmpz_poly_get_coeff_fmpz(c, p_, i);
+  mpz_class r;
+  fmpz_get_mpz(r.get_mpz_t(), c);
+  fmpz_clear(c);
+  return r;
+}
+
+void ZPoly::set_coeff(long i, const mpz_class& v) {
+  fmpz_t c;
+  fmpz_init(c);
+  fmpz_set_mpz(c, v.get_mpz_t());
+  fmpz_poly_set_coeff_fmpz(p_, i, c);
+  fmpz_clear(c);
+}
+
+ZPoly ZPoly::operator+(const ZPoly& o) const { ZPoly r; fmpz_poly_add(r.p_, p_, o.p_); return r; }
+ZPoly ZPoly::operator-(const ZPoly& o) const { ZPoly r; fmpz_poly_sub(r.p_, p_, o.p_); return r; }
+ZPoly ZPoly::operator*(const ZPoly& o) const { ZPoly r; fmpz_poly_mul(r.p_, p_, o.p_); return r; }
+ZPoly ZPoly::derivative() const { ZPoly r; fmpz_poly_derivative(r.p_, p_); return r; }
+
+bool ZPoly::divisible_by(const ZPoly& d, ZPoly* quotient) const {
+  ZPoly q;
+  if (d.is_zero()) return false;
+  if (!fmpz_poly_divides(q.p_, p_, d.p_)) return false;
+  if (quotient) *quotient = std::move(q);
+  return true;
+}
+
+ZPoly ZPoly::primitive_part() const {
+  ZPoly r;
+  fmpz_poly_primitive_part(r.p_, p_);
+  return r;
+}
+
+std::string ZPoly::to_string(const char* var) const {
+  char* s = fmpz_poly_get_str_pretty(p_, var);
+  std::string r(s);
+  flint_free(s);
+  return r;
+}
+
+ZPoly norm(const ZwPoly& P, const mpz_class& D) {
+  ZPoly aa = P.a * P.a, bb = P.b * P.b;
+  fmpz_t d;
+  fmpz_init(d);
+  fmpz_set_mpz(d, D.get_mpz_t());
+  fmpz_poly_scalar_mul_fmpz(bb.get(), bb.get(), d);
+  fmpz_clear(d);
+  return aa - bb;
+}
+
+ZwPoly coefficient_in_t(const ZwPoly2& f, int j) {
+  ZwPoly r;
+  for (int i = 0; i <= f.a.deg1(); ++i) r.a.set_coeff(i, f.a.get(i, j));
+  for (int i = 0; i <= f.b.deg1(); ++i) r.b.set_coeff(i, f.b.get(i, j));
+  return r;
+}
+
+ZwPoly coefficient_in_t1(const ZwPoly2& f, int i) {
+  ZwPoly r;
+  for (int j = 0; j <= f.a.deg2(); ++j) r.a.set_coeff(j, f.a.get(i, j));
+  for (int j = 0; j <= f.b.deg2(); ++j) r.b.set_coeff(j, f.b.get(i, j));
+  return r;
+}
+
+}  // namespace cuspidal

@@ -1,0 +1,35 @@
+#include <iostream>
+
+#include "apps/cli.hpp"
+#include "apps/cusp_report.hpp"
+
+namespace cuspidal {
+
+mpq_class parse_L1(const std::string& text, const std::string& field) {
+  const mpq_class L1 = parse_exact_number(text, field);
+  if (L1 <= 0) throw InputError(field, "leg length must be positive, got " + text);
+  return L1;
+}
+
+int run_cusps(const std::vector<std::string>& argv) {
+  Args args(argv, {"geometry", "L1", "digits", "route"}, {"json", "explain"});
+  const Geometry g = resolve_geometry(args.get("geometry"));
+  const std::string L1_text = args.get("L1");
+  const mpq_class L1 = parse_L1(L1_text, "--L1");
+  CuspOptions opt;
+  opt.digits = args.get_int("digits", 15, 1, 1000);
+  opt.route = args.get_or("route", "auto");
+  if (opt.route != "auto" && opt.route != "paper" && opt.route != "whitney")
+    throw InputError("--route", "expected auto, paper or whitney, got '" + opt.route + "'");
+  const CuspReport r = compute_cusps(g, L1, L1_text, opt);
+  if (args.flag("json")) {
+    json::Writer w;
+    write_cusp_report_json(w, r, g);
+    std::cout << w.str() << "\n";
+  } else {
+    print_cusp_table(std::cout, r, args.flag("explain"));
+  }
+  return kExitOk;
+}
+
+}  // namespace cuspidal

@@ -1,0 +1,35 @@
+#include "apps/commands.hpp"
+
+#include <iostream>
+#include <new>
+
+#include "apps/cli.hpp"
+
+namespace cuspidal {
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> list = {
+      {"cusps", "certified cusp points of one slice L1 = const", run_cusps},
+  };
+  return list;
+}
+
+int run_guarded(const Command& c, const std::vector<std::string>& args) {
+  try {
+    return c.run(args);
+  } catch (const InputError& e) {
+    std::cerr << "cuspidal " << c.name << ": bad input: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const json::ParseError& e) {
+    std::cerr << "cuspidal " << c.name << ": bad input: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "cuspidal " << c.name << ": out of memory\n";
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    std::cerr << "cuspidal " << c.name << ": internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}
+
+}  // namespace cuspidal

@@ -1,0 +1,395 @@
+#include "apps/cusp_engine.hpp"
+
+#include <flint/fmpq.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <sstream>
+
+#include "elimination/factors.hpp"
+#include "elimination/resultant.hpp"
+#include "kinematics/slice_equations.hpp"
+#include "roots/configuration.hpp"
+#include "roots/fiber.hpp"
+
+namespace cuspidal {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+constexpr slong kMaxPrec = 1 << 15;
+
+// The equations of one route, as the back-substitution needs them.
+struct RouteEquations {
+  std::string name;
+  SlicePolynomial curve;      // the singular curve (Eq. 6, or det dF)
+  SlicePolynomial condition;  // the cusp condition (Eq. 11, or grad g . k)
+  ZwPoly2 curve2, condition2;
+  std::vector<Locus> loci;
+};
+
+Locus locus_from(const std::string& name, const std::string& reason, const ZwPoly2& f1, const ZwPoly2& f2,
+                 const ScaledSlice& s) {
+  Locus l;
+  l.name = name;
+  l.reason = reason;
+  l.poly = resultant_in_t(f1, f2, s.D0, s.rational_field);
+  l.norm = s.rational_field ? l.poly.a : norm(l.poly, s.D0);
+  return l;
+}
+
+RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys) {
+  RouteEquations r;
+  r.name = "paper-eq6-eq11";
+  PaperEquations e = paper_equations(s, sys);
+  r.curve2 = e.eq6;
+  r.condition2 = e.eq11;
+  r.loci.push_back(half_angle_locus());
+  // u = row 1 of adj(J) = (k1 k2, -k2 k5, k3 k5) vanishes iff (k2, k5), (k2, k3) or (k1, k5) vanish;
+  // v = column 1 = (k1 k2, k3 k4, -k1 k4) iff (k1, k3), (k1, k4) or (k2, k4). Either makes
+  // Eq. 11 hold identically. Each k_i = 0 is a collinearity (algebra-facts: k1 (A2,B2,B3), ...).
+  struct Pair { int a, b; const char* name; const char* reason; };
+  const Pair pairs[] = {
+      {1, 4, "row1:k2=k5=0", "k2 = k5 = 0: legs 2 and 3 both pass through B1; row 1 of adj(J) vanishes, Eq. 11 holds identically"},
+      {1, 2, "row1:k2=k3=0", "k2 = k3 = 0: A3, B3, B1, B2 aligned or L3 = 0; row 1 of adj(J) vanishes, Eq. 11 holds identically"},
+      {0, 4, "row1:k1=k5=0", "k1 = k5 = 0: A2, B2, B3, B1 aligned or L2 = 0; row 1 of adj(J) vanishes, Eq. 11 holds identically"},
+      {0, 2, "col1:k1=k3=0", "k1 = k3 = 0: legs 2 and 3 both along the line B2B3; column 1 of adj(J) vanishes, Eq. 11 holds identically"},
+      {0, 3, "col1:k1=k4=0", "k1 = k4 = 0: legs 1 and 2 both pass through B3; column 1 of adj(J) vanishes, Eq. 11 holds identically"},
+      {1, 3, "col1:k2=k4=0", "k2 = k4 = 0: legs 1 and 3 both along the line B1B3; column 1 of adj(J) vanishes, Eq. 11 holds identically"},
+  };
+  for (const auto& p : pairs) r.loci.push_back(locus_from(p.name, p.reason, e.k[p.a], e.k[p.b], s));
+  r.curve = SlicePolynomial::from(r.curve2);
+  r.condition = SlicePolynomial::from(r.condition2);
+  return r;
+}
+
+RouteEquations whitney_route(const ScaledSlice& s) {
+  RouteEquations r;
+  r.name = "whitney-pose-map";
+  WhitneyEquations w = whitney_equations(s);
+  r.curve2 = w.g;
+  r.condition2 = w.h2;
+  r.loci.push_back(half_angle_locus());
+  r.loci.push_back(locus_from(
+      "grad-L2=0",
+      "dL2^2/dtheta1 = dL2^2/dalpha = 0 (L2 stationary, e.g. L2 = 0): the kernel vector taken from the first row "
+      "of dF vanishes, so grad g . k = 0 holds identically",
+      w.dL2_dtheta1, w.dL2_dalpha, s));
+  r.curve = SlicePolynomial::from(r.curve2);
+  r.condition = SlicePolynomial::from(r.condition2);
+  return r;
+}
+
+Arb real_part(const Acb& z) {
+  Arb r;
+  arb_set(r.get(), acb_realref(z.get()));
+  return r;
+}
+
+Arb two_atan(const Arb& t, slong prec) {
+  Arb a;
+  arb_atan(a.get(), t.get(), prec);
+  arb_mul_2exp_si(a.get(), a.get(), 1);
+  return a;
+}
+
+bool enough_digits(const Arb& x, int digits) {
+  // Near zero, relative accuracy is meaningless: accept an absolute radius below 10^-(digits+2).
+  if (arb_contains_zero(x.get())) {
+    mag_t m;
+    mag_init(m);
+    arb_get_mag(m, x.get());
+    const double bound = mag_get_d(m);
+    mag_clear(m);
+    return bound < std::pow(10.0, -(digits + 2));
+  }
+  return accurate_digits(x) >= digits + 2;
+}
+
+std::string format_value(const Arb& x, int digits) {
+  if (arb_contains_zero(x.get())) return "0";
+  return decimal_string(x, digits);
+}
+
+// Exact check that [lo, hi] isolates a simple root of f: a sign change at rational endpoints.
+bool exact_sign_change(const ZPoly& f, const mpq_class& lo, const mpq_class& hi) {
+  fmpq_t a, b;
+  fmpz_t fa, fb;
+  fmpq_init(a); fmpq_init(b); fmpz_init(fa); fmpz_init(fb);
+  fmpq_set_mpq(a, lo.get_mpq_t());
+  fmpq_set_mpq(b, hi.get_mpq_t());
+  fmpq_t va, vb;
+  fmpq_init(va); fmpq_init(vb);
+  fmpz_poly_evaluate_fmpq(va, f.get(), a);
+  fmpz_poly_evaluate_fmpq(vb, f.get(), b);
+  const bool ok = fmpq_sgn(va) * fmpq_sgn(vb) < 0;
+  fmpq_clear(a); fmpq_clear(b); fmpq_clear(va); fmpq_clear(vb); fmpz_clear(fa); fmpz_clear(fb);
+  return ok;
+}
+
+struct FiberVerdict {
+  enum Kind { kCusp, kNoRealCusp, kUndecided } kind = kUndecided;
+  Arb theta1, alpha, L2, L3;
+  std::string why;
+};
+
+// Back-substitution over one real root t1* of a factor: the unique common root t* of the
+// curve and the condition, certified (all other fiber roots have a certified nonzero
+// condition), real, then theta1, alpha, L2, L3 to the requested digits.
+FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, ResultantFactor* factor,
+                             size_t root_index, int digits) {
+  FiberVerdict v;
+  slong prec = std::max<slong>(128, slong(digits * 3.33) + 64);
+  for (; prec <= kMaxPrec; prec *= 2) {
+    if (!refine_factor_roots(factor, prec)) { v.why = "root refinement lost track of the root"; return v; }
+    const Arb t1 = real_part(factor->roots[root_index].value);
+    const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
+    Fiber fiber = solve_fiber(eq.curve, t1, w, prec);
+    if (!fiber.ok) { v.why = fiber.why; continue; }
+    std::vector<size_t> zero;
+    for (size_t i = 0; i < fiber.roots.size(); ++i) {
+      Acb h = evaluate_on_fiber(eq.condition, t1, w, fiber, fiber.roots[i].t, prec);
+      if (acb_contains_zero(h.get())) zero.push_back(i);
+    }
+    if (zero.size() != 1) {
+      v.why = zero.empty() ? "no common root found on the fiber at this precision"
+                           : "several fiber roots may satisfy the cusp condition";
+      continue;
+    }
+    const FiberRoot& root = fiber.roots[zero[0]];
+    if (!root.real) {
+      v.kind = FiberVerdict::kNoRealCusp;
+      v.why = "the common root in t is not real";
+      return v;
+    }
+    v.theta1 = two_atan(t1, prec);
+    v.alpha = alpha_of(fiber, root.t, prec);
+    Configuration c = configuration_at(s, v.theta1, v.alpha, w, prec);
+    v.L2 = leg_length(s, c, 2, prec);
+    v.L3 = leg_length(s, c, 3, prec);
+    if (enough_digits(v.theta1, digits) && enough_digits(v.alpha, digits) && enough_digits(v.L2, digits) &&
+        enough_digits(v.L3, digits)) {
+      v.kind = FiberVerdict::kCusp;
+      return v;
+    }
+    v.why = "not enough digits yet";
+  }
+  v.kind = FiberVerdict::kUndecided;
+  return v;
+}
+
+// Over a real root of a removed factor: every real fiber point where the condition may vanish
+// must be shown not to be a cusp by another choice of u and v (a row and column of adj(J)
+// that do not vanish there), or, on Whitney's route, by the kernel from the other row of dF.
+std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys,
+                                   const SlicePolynomial* whitney_h3, ResultantFactor* factor, size_t root_index,
+                                   bool* certified) {
+  std::vector<std::string> out;
+  for (slong prec = 256; prec <= 4096; prec *= 2) {
+    if (!refine_factor_roots(factor, prec)) break;
+    const Arb t1 = real_part(factor->roots[root_index].value);
+    const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
+    Fiber fiber = solve_fiber(eq.curve, t1, w, prec);
+    if (!fiber.ok) continue;
+    bool all_decided = true;
+    out.clear();
+    for (const auto& root : fiber.roots) {
+      if (!root.real) continue;
+      Acb h = evaluate_on_fiber(eq.condition, t1, w, fiber, root.t, prec);
+      if (!acb_contains_zero(h.get())) continue;  // not a common root
+      const Arb theta1 = two_atan(t1, prec), alpha = alpha_of(fiber, root.t, prec);
+      bool refuted = false;
+      std::string how;
+      if (whitney_h3) {
+        Acb h3 = evaluate_on_fiber(*whitney_h3, t1, w, fiber, root.t, prec);
+        if (!acb_contains_zero(h3.get())) { refuted = true; how = "grad g . k with k from the second row of dF is nonzero"; }
+      } else {
+        Configuration c = configuration_at(s, theta1, alpha, w, prec);
+        for (int i = 0; i < 3 && !refuted; ++i)
+          for (int j = 0; j < 3 && !refuted; ++j) {
+            Arb val = eq11_value(sys, c, i, j, prec);
+            if (certain_sign(val) != 0) {
+              refuted = true;
+              how = "Eq. 11 with u = row " + std::to_string(i + 1) + ", v = column " + std::to_string(j + 1) +
+                    " of adj(J) is nonzero";
+            }
+          }
+        if (!refuted) {
+          const Arb L2 = leg_length(s, c, 2, prec), L3 = leg_length(s, c, 3, prec);
+          if (arb_contains_zero(L2.get()) || arb_contains_zero(L3.get())) {
+            // Every adjugate entry vanishes with L2 = 0 or L3 = 0; those points are not cusps
+            // (the constraint equations are not differentiable there, paper Sec. IV).
+            refuted = true;
+            how = "the point has L2 = 0 or L3 = 0 (within a certified enclosure) and lies on the L = 0 locus";
+          }
+        }
+      }
+      std::ostringstream msg;
+      msg << "fiber point theta1 = " << decimal_string(theta1, 10) << ", alpha = " << decimal_string(alpha, 10)
+          << ": " << (refuted ? "not a cusp (" + how + ")" : "undecided");
+      out.push_back(msg.str());
+      if (!refuted) all_decided = false;
+    }
+    if (all_decided) return out;
+  }
+  *certified = false;
+  return out;
+}
+
+void fill_geometry(CuspReport* rep, const Geometry& g, const mpq_class& L1, const std::string& L1_text,
+                   const ScaledSlice& s) {
+  for (const auto& t : g.input().text) rep->geometry_text.push_back(t);
+  rep->L1_text = L1_text;
+  rep->D = exact_string(g.q_squared());
+  rep->D_squarefree = s.D0.get_str();
+  rep->rational_field = s.rational_field;
+  rep->flat_platform = s.flat;
+}
+
+}  // namespace
+
+CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::string& L1_text,
+                         const CuspOptions& options) {
+  const auto t_start = Clock::now();
+  CuspReport rep;
+  const ScaledSlice s = ScaledSlice::make(g, L1);
+  fill_geometry(&rep, g, L1, L1_text, s);
+  const ConstraintSystem sys = derive_constraints(s);
+
+  std::string route = options.route;
+  if (route == "auto") {
+    route = s.flat ? "whitney" : "paper";
+    rep.route_reason = s.flat ? "flat platform (q = 0): dGamma/dtheta is singular everywhere and Eq. 11 carries no "
+                                "information; Whitney's condition on the pose map is used"
+                              : "the paper's Eqs. 6 and 11";
+  }
+  if (route == "paper" && s.flat) {
+    route = "whitney";
+    rep.route_reason = "flat platform: the paper's route is void, switched to Whitney's condition";
+  }
+
+  auto t0 = Clock::now();
+  RouteEquations eq = route == "paper" ? paper_route(s, sys) : whitney_route(s);
+  rep.timings_ms.build = ms_since(t0);
+
+  t0 = Clock::now();
+  ResultantStats stats;
+  ZwPoly R = resultant_in_t(eq.curve2, eq.condition2, s.D0, s.rational_field, &stats);
+  if (R.is_zero() && route == "paper") {
+    rep.notes.push_back("Res_t(Eq. 6, Eq. 11) is identically zero (the two share a component): switched to Whitney's route");
+    rep.route_reason = "the paper's resultant vanished identically";
+    route = "whitney";
+    eq = whitney_route(s);
+    R = resultant_in_t(eq.curve2, eq.condition2, s.D0, s.rational_field, &stats);
+  }
+  rep.timings_ms.resultant = ms_since(t0);
+  rep.route = eq.name;
+  rep.resultant_primes = stats.primes;
+  rep.resultant_degree_bound = long(eq.curve2.deg2()) * eq.condition2.deg1() + long(eq.condition2.deg2()) * eq.curve2.deg1();
+  if (R.is_zero()) {
+    rep.certified = false;
+    rep.uncertified_reasons.push_back(
+        "the singular curve and the cusp condition share a component (resultant identically zero on both routes), "
+        "e.g. a base similar to the platform; the cusp set of this slice is not a finite set of points here");
+    rep.timings_ms.total = ms_since(t_start);
+    return rep;
+  }
+  rep.resultant_degree = R.degree();
+
+  t0 = Clock::now();
+  std::vector<ResultantFactor> factors;
+  std::string why;
+  if (!split_resultant(R, s.D0, s.rational_field, eq.loci, &factors, &why)) {
+    rep.certified = false;
+    rep.uncertified_reasons.push_back(why);
+  }
+  rep.timings_ms.factor = ms_since(t0);
+
+  if (R.degree() < rep.resultant_degree_bound) {
+    // A degree drop is a root at t1 = infinity: theta1 = pi, the half-angle's blind spot.
+    rep.certified = false;
+    rep.uncertified_reasons.push_back("R(t1) drops degree (" + std::to_string(R.degree()) + " < " +
+                                      std::to_string(rep.resultant_degree_bound) +
+                                      "): the fiber theta1 = pi may carry a cusp and was not examined");
+  }
+
+  // Isolation happened in split_resultant (certified enclosures of every root); here the
+  // exact isolating intervals are checked by sign changes at their rational endpoints.
+  t0 = Clock::now();
+  std::unique_ptr<SlicePolynomial> h3;
+  if (eq.name == "whitney-pose-map") h3.reset(new SlicePolynomial(SlicePolynomial::from(whitney_equations(s).h3)));
+  for (auto& F : factors) {
+    if (F.removed()) continue;
+    rep.q_degree += F.degree_over_K * F.multiplicity;
+  }
+  rep.timings_ms.isolate = ms_since(t0);
+
+  t0 = Clock::now();
+  for (auto& F : factors) {
+    if (F.removed()) {
+      RemovedFactorReport r;
+      r.degree = F.degree_over_K;
+      r.multiplicity = F.multiplicity;
+      r.real_roots = F.real_platform_roots();
+      for (size_t k = 0; k < F.loci.size(); ++k) {
+        const Locus& L = eq.loci[F.loci[k]];
+        r.reason += (k ? "; " : "") + L.reason;
+        r.locus += (k ? "," : "") + L.name;
+      }
+      r.check = F.check;
+      for (size_t i = 0; i < F.roots.size(); ++i) {
+        if (!(F.roots[i].real && F.roots[i].this_platform)) continue;
+        bool ok = true;
+        auto lines = reexamine(eq, s, sys, h3.get(), &F, i, &ok);
+        r.reexamined.insert(r.reexamined.end(), lines.begin(), lines.end());
+        if (!ok) {
+          rep.certified = false;
+          rep.uncertified_reasons.push_back("a real root of a removed factor (" + r.locus +
+                                            ") carries a fiber point that could not be shown not to be a cusp");
+        }
+      }
+      rep.removed.push_back(std::move(r));
+      continue;
+    }
+    for (size_t i = 0; i < F.roots.size(); ++i) {
+      if (!(F.roots[i].real && F.roots[i].this_platform)) continue;
+      FiberVerdict v = back_substitute(eq, s, &F, i, options.digits);
+      if (v.kind == FiberVerdict::kNoRealCusp) {
+        rep.notes.push_back("a real root of Q has a non-real common root in t: no cusp there");
+        continue;
+      }
+      if (v.kind == FiberVerdict::kUndecided) {
+        rep.certified = false;
+        rep.uncertified_reasons.push_back("back-substitution undecided at a real root of Q: " + v.why);
+        continue;
+      }
+      CuspPointReport c;
+      c.theta1 = format_value(v.theta1, options.digits);
+      c.alpha = format_value(v.alpha, options.digits);
+      c.L2 = format_value(v.L2, options.digits);
+      c.L3 = format_value(v.L3, options.digits);
+      c.theta1_value = arf_get_d(arb_midref(v.theta1.get()), ARF_RND_NEAR);
+      c.multiplicity = F.multiplicity;
+      mpq_class lo, hi;
+      ball_endpoints(real_part(F.roots[i].value), &lo, &hi);
+      if (!exact_sign_change(F.f, lo, hi)) {
+        rep.certified = false;
+        rep.uncertified_reasons.push_back("an isolating interval failed its exact sign-change check");
+      }
+      c.t1_lo = exact_string(lo);
+      c.t1_hi = exact_string(hi);
+      rep.cusps.push_back(std::move(c));
+    }
+  }
+  std::sort(rep.cusps.begin(), rep.cusps.end(),
+            [](const CuspPointReport& a, const CuspPointReport& b) { return a.theta1_value < b.theta1_value; });
+  rep.timings_ms.backsubstitute = ms_since(t0);
+  rep.timings_ms.total = ms_since(t_start);
+  return rep;
+}
+
+}  // namespace cuspidal

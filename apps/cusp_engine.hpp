@@ -1,0 +1,60 @@
+// The certified cusp points of one joint-space slice L1 = const, end to end:
+// equations -> resultant in t -> split R = prod P_i^a_i Q with checked reasons ->
+// certified real roots of Q (this platform's, not the mirror's) -> back-substitution.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "kinematics/geometry.hpp"
+
+namespace cuspidal {
+
+struct CuspOptions {
+  int digits = 15;
+  // "auto" (the paper's Eqs. 6 and 11 unless the platform is flat), "paper" or "whitney".
+  std::string route = "auto";
+};
+
+struct RemovedFactorReport {
+  long degree = 0;        // over K
+  long multiplicity = 0;  // in R
+  int real_roots = 0;     // this platform's real roots
+  std::string reason;
+  std::string check;      // how the engine verified the reason
+  std::string locus;      // locus key(s)
+  std::vector<std::string> reexamined;  // what the fibers over its real roots showed
+};
+
+struct CuspPointReport {
+  std::string theta1, alpha, L2, L3;     // decimal, N significant digits
+  std::string t1_lo, t1_hi;              // exact isolating interval of t1 = tan(theta1/2)
+  long multiplicity = 1;                 // of the root's factor in R (1: transversal, ordinary cusp)
+  double theta1_value = 0;               // for sorting only
+};
+
+struct CuspReport {
+  std::vector<std::string> geometry_text;  // the six inputs as given
+  std::string L1_text;
+  std::string D;            // q^2 as "p/q"
+  std::string D_squarefree; // the integer under the root of the field's generator (scaled units)
+  bool rational_field = true;
+  bool flat_platform = false;
+  std::string route;
+  std::string route_reason;
+  long resultant_degree = -1;
+  long resultant_degree_bound = -1;
+  long q_degree = 0;
+  int resultant_primes = 0;
+  std::vector<RemovedFactorReport> removed;
+  std::vector<CuspPointReport> cusps;
+  bool certified = true;
+  std::vector<std::string> uncertified_reasons;
+  std::vector<std::string> notes;  // --explain log
+  struct Timings { double build = 0, resultant = 0, factor = 0, isolate = 0, backsubstitute = 0, total = 0; } timings_ms;
+  int count() const { return int(cusps.size()); }
+};
+
+CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::string& L1_text,
+                         const CuspOptions& options);
+
+}  // namespace cuspidal

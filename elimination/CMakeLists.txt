@@ -1,0 +1,2 @@
+add_library(cuspidal_elimination resultant.cpp factors.cpp)
+target_link_libraries(cuspidal_elimination PUBLIC cuspidal_kinematics cuspidal_roots)

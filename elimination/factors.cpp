@@ -1,0 +1,140 @@
+#include "elimination/factors.hpp"
+
+#include <flint/fmpz_poly_factor.h>
+
+namespace cuspidal {
+
+int ResultantFactor::real_platform_roots() const {
+  int n = 0;
+  for (const auto& r : roots) n += r.real && r.this_platform;
+  return n;
+}
+
+Locus half_angle_locus() {
+  Locus l;
+  l.name = "half-angle";
+  l.reason = "half-angle artefact: 1 + t1^2 vanishes only at t1 = +-i, no real configuration";
+  l.poly.a.set_coeff(0, 1);
+  l.poly.a.set_coeff(2, 1);
+  l.norm = l.poly.a * l.poly.a;
+  return l;
+}
+
+namespace {
+
+std::vector<FactorRoot> complex_roots(const ZPoly& f, slong target_prec) {
+  const long n = f.degree();
+  std::vector<FactorRoot> out(n);
+  acb_ptr roots = _acb_vec_init(n);
+  arb_fmpz_poly_complex_roots(roots, f.get(), 0, target_prec);
+  for (long i = 0; i < n; ++i) {
+    acb_set(out[i].value.get(), roots + i);
+    out[i].real = arb_is_zero(acb_imagref(roots + i));
+  }
+  _acb_vec_clear(roots, n);
+  return out;
+}
+
+ZwPoly conjugate(const ZwPoly& P) {
+  ZwPoly c = P;
+  fmpz_poly_neg(c.b.get(), c.b.get());
+  return c;
+}
+
+// Decides, for a root r of f with f | N(P) and f not dividing P, whether P(r) = 0:
+// exactly one of P(r), conj(P)(r) vanishes, so a certified nonzero value decides.
+// Returns +1 (P(r) = 0), -1 (conj(P)(r) = 0), 0 (undecided at this precision).
+int which_conjugate(const ZwPoly& P, const Acb& r, const mpz_class& D, slong prec) {
+  const Arb w = sqrt_ball(D, prec);
+  Acb v = evaluate(conjugate(P), r, w, prec);
+  if (!acb_contains_zero(v.get())) return +1;
+  v = evaluate(P, r, w, prec);
+  if (!acb_contains_zero(v.get())) return -1;
+  return 0;
+}
+
+bool divides_exactly(const ZPoly& f, const ZwPoly& P) {
+  return (P.a.is_zero() || P.a.divisible_by(f)) && (P.b.is_zero() || P.b.divisible_by(f));
+}
+
+}  // namespace
+
+bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const std::vector<Locus>& loci,
+                     std::vector<ResultantFactor>* factors, std::string* why, const FactorOptions& opt) {
+  factors->clear();
+  const ZPoly N = rational ? R.a : norm(R, D);
+  fmpz_poly_factor_t fac;
+  fmpz_poly_factor_init(fac);
+  fmpz_poly_factor(fac, N.get());
+  for (slong i = 0; i < fac->num; ++i) {
+    ResultantFactor F;
+    fmpz_poly_set(F.f.get(), fac->p + i);
+    F.exponent_in_norm = fac->exp[i];
+    F.divides_R = rational || divides_exactly(F.f, R);
+    F.degree_over_K = F.divides_R ? F.f.degree() : F.f.degree() / 2;
+    F.multiplicity = (F.divides_R && !rational) ? F.exponent_in_norm / 2 : F.exponent_in_norm;
+    F.roots = complex_roots(F.f, opt.root_prec);
+    for (auto& r : F.roots) {
+      if (F.divides_R) { r.this_platform = true; continue; }
+      int side = 0;
+      for (slong prec = 2 * opt.root_prec; prec <= 65536 && side == 0; prec *= 2) {
+        side = which_conjugate(R, r.value, D, prec);
+        if (side == 0) {
+          // Tighter roots, then retry.
+          auto tighter = complex_roots(F.f, prec);
+          for (auto& t : tighter)
+            if (acb_overlaps(t.value.get(), r.value.get())) { acb_set(r.value.get(), t.value.get()); break; }
+        }
+      }
+      if (side == 0) {
+        *why = "could not decide whether a root of a factor of degree " + std::to_string(F.f.degree()) +
+               " belongs to this platform or to the mirror platform";
+        fmpz_poly_factor_clear(fac);
+        return false;
+      }
+      r.this_platform = side > 0;
+    }
+    // Loci: f | L exactly when f divides R; otherwise f | N(L) and L(r) = 0 at a platform root.
+    for (size_t j = 0; j < loci.size(); ++j) {
+      const Locus& L = loci[j];
+      if (F.divides_R) {
+        if (divides_exactly(F.f, L.poly)) F.loci.push_back(int(j));
+        continue;
+      }
+      if (!L.norm.divisible_by(F.f)) continue;
+      const FactorRoot* platform_root = nullptr;
+      for (const auto& r : F.roots)
+        if (r.this_platform) { platform_root = &r; break; }
+      if (!platform_root) continue;
+      int side = 0;
+      for (slong prec = 2 * opt.root_prec; prec <= 65536 && side == 0; prec *= 2)
+        side = which_conjugate(L.poly, platform_root->value, D, prec);
+      if (side > 0) F.loci.push_back(int(j));
+    }
+    if (F.removed()) {
+      F.check = F.divides_R ? "exact division: the factor divides the locus polynomial"
+                            : "the factor divides the locus's norm, and the locus vanishes at this platform's roots "
+                              "(certified nonzero conjugate)";
+    }
+    factors->push_back(std::move(F));
+  }
+  fmpz_poly_factor_clear(fac);
+  return true;
+}
+
+bool refine_factor_roots(ResultantFactor* factor, slong target_prec) {
+  auto fresh = complex_roots(factor->f, target_prec);
+  for (auto& old : factor->roots) {
+    bool found = false;
+    for (auto& t : fresh)
+      if (acb_overlaps(t.value.get(), old.value.get())) {
+        acb_set(old.value.get(), t.value.get());
+        found = true;
+        break;
+      }
+    if (!found) return false;
+  }
+  return true;
+}
+
+}  // namespace cuspidal

@@ -1,0 +1,61 @@
+// The split R = prod P_i^a_i * Q of a resultant R in K[t1], K = Q(w), done over Q on the norm
+// N(R) = R conj(R) (FLINT's factoring), then brought back to K:
+//  - an irreducible factor f of N(R) either divides R itself (f is irreducible over K, and its
+//    multiplicity in R is half its exponent in N(R)), or f = g conj(g) with g | R irreducible
+//    over K of degree deg f / 2 (multiplicity = exponent); which roots of f are roots of R
+//    (this platform) and which of conj(R) (the mirror platform) is decided by certified
+//    evaluation of conj(R) at the roots;
+//  - a factor is removed only when the engine proves that it divides a locus: a polynomial
+//    whose roots are known not to be cusps of the equation pair (a named reason).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "algebra/zw_poly.hpp"
+#include "roots/arb_util.hpp"
+
+namespace cuspidal {
+
+struct Locus {
+  std::string name;    // short key, e.g. "row1-k2-k5"
+  std::string reason;  // why its roots carry no cusp
+  ZwPoly poly;         // in K[t1]
+  ZPoly norm;          // N(poly) in Z[t1]
+};
+
+struct FactorRoot {
+  Acb value;             // certified enclosure (real ones have exactly zero imaginary part)
+  bool real = false;
+  bool this_platform = false;  // a root of R (not only of the mirror's conj(R))
+};
+
+struct ResultantFactor {
+  ZPoly f;                      // irreducible over Q, divides N(R)
+  long exponent_in_norm = 0;
+  bool divides_R = false;       // f | R in K[t1] (else f = g conj(g), g | R)
+  long degree_over_K = 0;
+  long multiplicity = 0;        // of its K-factor in R
+  std::vector<FactorRoot> roots;
+  std::vector<int> loci;        // indices of the loci it is proved to divide
+  std::string check;            // how the reason was checked
+  bool removed() const { return !loci.empty(); }
+  int real_platform_roots() const;
+};
+
+struct FactorOptions {
+  slong root_prec = 128;  // target precision of the root enclosures
+};
+
+// Factors R (with field D; rational = K is Q) and classifies each factor against the loci.
+// Returns false with *why set when a decision could not be certified.
+bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const std::vector<Locus>& loci,
+                     std::vector<ResultantFactor>* factors, std::string* why, const FactorOptions& opt = {});
+
+// Recomputes the enclosures of f's roots at a higher target precision, keeping the order
+// and the platform decision (roots are matched by overlap).
+bool refine_factor_roots(ResultantFactor* factor, slong target_prec);
+
+// The locus of the half-angle artefact: 1 + t1^2.
+Locus half_angle_locus();
+
+}  // namespace cuspidal

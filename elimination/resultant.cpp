@@ -1,0 +1,186 @@
+#include "elimination/resultant.hpp"
+
+#include <flint/fmpz_poly.h>
+#include <flint/nmod_poly.h>
+#include <flint/nmod_vec.h>
+#include <flint/ulong_extras.h>
+
+#include <stdexcept>
+#include <vector>
+
+namespace cuspidal {
+namespace {
+
+// |f_j(z)| <= sum |a| + |b| ceil(sqrt D) for |z| = 1, per t-coefficient f_j.
+std::vector<mpz_class> one_norms_in_t(const ZwPoly2& f, const mpz_class& sqrtD_ceil) {
+  const int dt = f.deg2();
+  std::vector<mpz_class> n(dt + 1);
+  for (int j = 0; j <= dt; ++j) {
+    mpz_class s = 0;
+    for (int i = 0; i <= f.deg1(); ++i) s += abs(f.a.get(i, j)) + abs(f.b.get(i, j)) * sqrtD_ceil;
+    n[j] = s;
+  }
+  return n;
+}
+
+mpz_class sum_of_squares(const std::vector<mpz_class>& v) {
+  mpz_class s = 0;
+  for (const auto& x : v) s += x * x;
+  return s;
+}
+
+// Image of a Z[w] bivariate polynomial mod p with w -> root: coefficient polys in t1 per t-degree.
+std::vector<nmod_poly_struct> image(const ZwPoly2& f, ulong p, ulong root) {
+  const int dt = f.deg2(), d1 = f.deg1();
+  std::vector<nmod_poly_struct> out(dt + 1);
+  nmod_t mod;
+  nmod_init(&mod, p);
+  for (int j = 0; j <= dt; ++j) {
+    nmod_poly_init(&out[j], p);
+    for (int i = 0; i <= d1; ++i) {
+      ulong a = mpz_fdiv_ui(f.a.get(i, j).get_mpz_t(), p);
+      ulong b = mpz_fdiv_ui(f.b.get(i, j).get_mpz_t(), p);
+      ulong v = nmod_add(a, nmod_mul(b, root, mod), mod);
+      if (v) nmod_poly_set_coeff_ui(&out[j], i, v);
+    }
+  }
+  return out;
+}
+
+void clear_image(std::vector<nmod_poly_struct>& v) {
+  for (auto& x : v) nmod_poly_clear(&x);
+}
+
+// Values of Res_t at the points, or false if a leading coefficient vanishes at one of them.
+bool resultant_values(const std::vector<nmod_poly_struct>& f, const std::vector<nmod_poly_struct>& g,
+                      const std::vector<ulong>& xs, ulong p, std::vector<ulong>* values) {
+  const int m = int(f.size()) - 1, n = int(g.size()) - 1;
+  nmod_poly_t fu, gu;
+  nmod_poly_init(fu, p);
+  nmod_poly_init(gu, p);
+  values->resize(xs.size());
+  bool ok = true;
+  for (size_t k = 0; k < xs.size() && ok; ++k) {
+    nmod_poly_zero(fu);
+    nmod_poly_zero(gu);
+    for (int j = 0; j <= m; ++j) nmod_poly_set_coeff_ui(fu, j, nmod_poly_evaluate_nmod(&f[j], xs[k]));
+    for (int j = 0; j <= n; ++j) nmod_poly_set_coeff_ui(gu, j, nmod_poly_evaluate_nmod(&g[j], xs[k]));
+    if (nmod_poly_degree(fu) != m || nmod_poly_degree(gu) != n) {
+      ok = false;
+      break;
+    }
+    (*values)[k] = (m == 0 && n == 0) ? 1 : nmod_poly_resultant(fu, gu);
+  }
+  nmod_poly_clear(fu);
+  nmod_poly_clear(gu);
+  return ok;
+}
+
+}  // namespace
+
+long resultant_bound_bits(const ZwPoly2& f, const ZwPoly2& g, const mpz_class& D) {
+  mpz_class r;
+  mpz_sqrt(r.get_mpz_t(), D.get_mpz_t());
+  r += 1;
+  const mpz_class sf = sum_of_squares(one_norms_in_t(f, r)), sg = sum_of_squares(one_norms_in_t(g, r));
+  const int m = f.deg2(), n = g.deg2();
+  mpz_class b2;  // bound^2 = sf^n sg^m
+  mpz_class x, y;
+  mpz_pow_ui(x.get_mpz_t(), sf.get_mpz_t(), n);
+  mpz_pow_ui(y.get_mpz_t(), sg.get_mpz_t(), m);
+  b2 = x * y;
+  return long(mpz_sizeinbase(b2.get_mpz_t(), 2) / 2 + 2);
+}
+
+ZwPoly resultant_in_t(const ZwPoly2& f, const ZwPoly2& g, const mpz_class& D, bool rational,
+                      ResultantStats* stats) {
+  const int m = f.deg2(), n = g.deg2();
+  if (m < 0 || n < 0) throw std::logic_error("resultant_in_t: zero polynomial");
+  const long N = long(m) * g.deg1() + long(n) * f.deg1();  // degree bound in t1
+  const long bound_bits = resultant_bound_bits(f, g, rational ? mpz_class(1) : D) + 1;  // sign
+
+  fmpz_poly_t Ra, Rb;
+  fmpz_poly_init(Ra);
+  fmpz_poly_init(Rb);
+  fmpz_t modulus;
+  fmpz_init_set_ui(modulus, 1);
+  nmod_poly_t ia, ib;
+  std::vector<ulong> xs, vplus, vminus;
+  int primes = 0;
+  ulong p = (UWORD(1) << 62);
+  while (fmpz_bits(modulus) <= bound_bits) {
+    p = n_nextprime(p, 1);
+    ulong root = 0;
+    if (!rational) {
+      const ulong Dp = mpz_fdiv_ui(D.get_mpz_t(), p);
+      if (Dp == 0) continue;
+      root = n_sqrtmod(Dp, p);
+      if (root == 0) continue;  // D is not a square mod p
+    }
+    auto fp = image(f, p, root), gp = image(g, p, root);
+    std::vector<nmod_poly_struct> fm, gm;
+    if (!rational) {
+      fm = image(f, p, p - root);
+      gm = image(g, p, p - root);
+    }
+    // Points 1, 2, ... skipping those where a leading coefficient vanishes.
+    bool prime_ok = true;
+    xs.clear();
+    for (ulong x = 1; long(xs.size()) <= N; ++x) {
+      if (x > ulong(40 * (N + 10))) { prime_ok = false; break; }
+      bool good = nmod_poly_evaluate_nmod(&fp[m], x) != 0 && nmod_poly_evaluate_nmod(&gp[n], x) != 0;
+      if (good && !rational)
+        good = nmod_poly_evaluate_nmod(&fm[m], x) != 0 && nmod_poly_evaluate_nmod(&gm[n], x) != 0;
+      if (good) xs.push_back(x);
+    }
+    if (prime_ok) prime_ok = resultant_values(fp, gp, xs, p, &vplus);
+    if (prime_ok && !rational) prime_ok = resultant_values(fm, gm, xs, p, &vminus);
+    if (prime_ok) {
+      nmod_poly_init(ia, p);
+      nmod_poly_init(ib, p);
+      if (rational) {
+        nmod_poly_interpolate_nmod_vec_fast(ia, xs.data(), vplus.data(), long(xs.size()));
+      } else {
+        nmod_t mod;
+        nmod_init(&mod, p);
+        std::vector<ulong> va(xs.size()), vb(xs.size());
+        const ulong half = n_invmod(2, p), inv2root = n_invmod(nmod_mul(2, root, mod), p);
+        for (size_t k = 0; k < xs.size(); ++k) {
+          va[k] = nmod_mul(nmod_add(vplus[k], vminus[k], mod), half, mod);
+          vb[k] = nmod_mul(nmod_sub(vplus[k], vminus[k], mod), inv2root, mod);
+        }
+        nmod_poly_interpolate_nmod_vec_fast(ia, xs.data(), va.data(), long(xs.size()));
+        nmod_poly_interpolate_nmod_vec_fast(ib, xs.data(), vb.data(), long(xs.size()));
+      }
+      if (primes == 0) {
+        fmpz_poly_set_nmod_poly(Ra, ia);  // symmetric residues
+        if (!rational) fmpz_poly_set_nmod_poly(Rb, ib);
+      } else {
+        fmpz_poly_CRT_ui(Ra, Ra, modulus, ia, 1);
+        if (!rational) fmpz_poly_CRT_ui(Rb, Rb, modulus, ib, 1);
+      }
+      fmpz_mul_ui(modulus, modulus, p);
+      ++primes;
+      nmod_poly_clear(ia);
+      nmod_poly_clear(ib);
+    }
+    clear_image(fp);
+    clear_image(gp);
+    clear_image(fm);
+    clear_image(gm);
+  }
+  ZwPoly R;
+  fmpz_poly_set(R.a.get(), Ra);
+  fmpz_poly_set(R.b.get(), Rb);
+  fmpz_poly_clear(Ra);
+  fmpz_poly_clear(Rb);
+  fmpz_clear(modulus);
+  if (stats) {
+    stats->primes = primes;
+    stats->points = int(N + 1);
+    stats->bound_bits = bound_bits;
+  }
+  return R;
+}
+
+}  // namespace cuspidal

@@ -1,0 +1,29 @@
+// Res_t(f, g) for f, g in Z[w][t1, t] (w^2 = D), by evaluation/interpolation modulo word-size
+// primes and Chinese remaindering up to a proven bound.
+//
+// For each prime p with D a square mod p (w -> +-sqrt(D) mod p gives the two embeddings of
+// Z[w] into F_p), the resultant of both images is interpolated from values at points where
+// neither leading coefficient in t vanishes (so no degree drop changes the Sylvester
+// resultant); (R+ + R-)/2 and (R+ - R-)/(2 sqrt D) are the a and b parts mod p.
+// The number of primes comes from Hadamard's bound on the Sylvester determinant at |t1| = 1,
+// computed exactly in integers, so the result is exact, not "stable with high probability".
+#pragma once
+#include "algebra/zw_poly.hpp"
+
+namespace cuspidal {
+
+struct ResultantStats {
+  int primes = 0;
+  int points = 0;
+  long bound_bits = 0;
+};
+
+// Formal degrees in t are the actual degrees of f and g in t (both must be >= 1 unless one is
+// constant). rational = true means w does not occur (b parts zero).
+ZwPoly resultant_in_t(const ZwPoly2& f, const ZwPoly2& g, const mpz_class& D, bool rational,
+                      ResultantStats* stats = nullptr);
+
+// Hadamard bound (bits) for the coefficients of Res_t(f, g) in either real embedding.
+long resultant_bound_bits(const ZwPoly2& f, const ZwPoly2& g, const mpz_class& D);
+
+}  // namespace cuspidal

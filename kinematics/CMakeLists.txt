@@ -1,0 +1,2 @@
+add_library(cuspidal_kinematics geometry.cpp scaled_slice.cpp constraints.cpp slice_equations.cpp)
+target_link_libraries(cuspidal_kinematics PUBLIC cuspidal_algebra)

@@ -1,0 +1,113 @@
+#include "kinematics/slice_equations.hpp"
+
+namespace cuspidal {
+namespace {
+
+using F = HalfAngleForm;
+
+}  // namespace
+
+SliceForms::SliceForms(const ScaledSlice& s) : algebra(s.rational_field ? mpz_class(1) : s.D0) {
+  const HalfAngleAlgebra& A = algebra;
+  const F c1 = F::cos_theta1(), s1 = F::sin_theta1(), ca = F::cos_alpha(), sa = F::sin_alpha();
+  // q = s w, or the rational s itself when K = Q.
+  const F q = s.rational_field ? F::constant(s.s) : F::constant(0, s.s);
+  const F X1 = A.scale(c1, s.L1), Y1 = A.scale(s1, s.L1);
+  const F X2 = A.sub(A.add(X1, A.scale(ca, s.d1)), F::constant(s.a2));
+  const F Y2 = A.add(Y1, A.scale(sa, s.d1));
+  // B3 - B1 = (p cos a - q sin a, p sin a + q cos a).
+  const F X3 = A.sub(A.sub(A.add(X1, A.scale(ca, s.p)), A.mul(q, sa)), F::constant(s.a3x));
+  const F Y3 = A.sub(A.add(A.add(Y1, A.scale(sa, s.p)), A.mul(q, ca)), F::constant(s.a3y));
+  legs = {X1, Y1, X2, Y2, X3, Y3};
+}
+
+HalfAngleForm SliceForms::evaluate(const LegPolynomial& p) const {
+  const HalfAngleAlgebra& A = algebra;
+  F r = p.evaluate<F>(
+      legs, [](const mpz_class& c) { return F::constant(c); },
+      [&](const F& x, const F& y) { return A.add(x, y); }, [&](const F& x, const F& y) { return A.mul(x, y); });
+  A.reduce(&r);
+  return r;
+}
+
+ZwPoly2 finish(const HalfAngleAlgebra& algebra, HalfAngleForm f) {
+  algebra.reduce(&f);
+  // A nonzero numerator may still carry (1 + t^2) beyond the nominal denominator: it has
+  // no real zeros, so strip it too.
+  for (int var = 1; var <= 2; ++var)
+    for (;;) {
+      IntPoly2 qa, qb;
+      if (f.num.is_zero() || !f.num.a.divide_by_one_plus_square(var, &qa) ||
+          !f.num.b.divide_by_one_plus_square(var, &qb))
+        break;
+      f.num = {std::move(qa), std::move(qb)};
+    }
+  f.num.trim();
+  make_primitive(&f.num);
+  return f.num;
+}
+
+ZwPoly2 eq11_form(const SliceForms& forms, const ConstraintSystem& c, int row, int col) {
+  const HalfAngleAlgebra& A = forms.algebra;
+  std::array<F, 3> u, v;
+  for (int i = 0; i < 3; ++i) {
+    u[i] = forms.evaluate(c.adjugate[row][i]);
+    v[i] = forms.evaluate(c.adjugate[i][col]);
+  }
+  // v^T (sum_k u_k H_k) v = sum_k u_k (v^T H_k v); H_k symmetric.
+  std::array<std::array<F, 3>, 3> vv;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) vv[i][j] = A.mul(v[i], v[j]);
+  F total = F::constant(0);
+  for (int k = 0; k < 3; ++k) {
+    F quad = F::constant(0);
+    for (int i = 0; i < 3; ++i)
+      for (int j = i; j < 3; ++j) {
+        if (c.hessian[k][i][j].is_zero()) continue;
+        F h = forms.evaluate(c.hessian[k][i][j]);
+        F term = A.mul(vv[i][j], h);
+        quad = A.add(quad, i == j ? term : A.scale(term, 2));
+      }
+    A.reduce(&quad);
+    total = A.add(total, A.mul(u[k], quad));
+  }
+  return finish(A, total);
+}
+
+PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c) {
+  SliceForms forms(s);
+  const HalfAngleAlgebra& A = forms.algebra;
+  PaperEquations e;
+  e.eq6 = finish(A, forms.evaluate(c.eq6_times_L1L2L3));
+  e.eq11 = eq11_form(forms, c, 0, 0);
+  for (int i = 0; i < 6; ++i) e.k[i] = finish(A, forms.evaluate(c.k[i]));
+  return e;
+}
+
+WhitneyEquations whitney_equations(const ScaledSlice& s) {
+  SliceForms forms(s);
+  const HalfAngleAlgebra& A = forms.algebra;
+  const auto& L = forms.legs;
+  F l2 = A.add(A.mul(L[2], L[2]), A.mul(L[3], L[3]));
+  F l3 = A.add(A.mul(L[4], L[4]), A.mul(L[5], L[5]));
+  A.reduce(&l2);
+  A.reduce(&l3);
+  const F l2_1 = A.twice_derivative(l2, 1), l2_a = A.twice_derivative(l2, 2);
+  const F l3_1 = A.twice_derivative(l3, 1), l3_a = A.twice_derivative(l3, 2);
+  F g = A.sub(A.mul(l2_1, l3_a), A.mul(l2_a, l3_1));
+  A.reduce(&g);
+  const F g_1 = A.twice_derivative(g, 1), g_a = A.twice_derivative(g, 2);
+  const F h2 = A.sub(A.mul(g_1, l2_a), A.mul(g_a, l2_1));
+  const F h3 = A.sub(A.mul(g_1, l3_a), A.mul(g_a, l3_1));
+  WhitneyEquations w;
+  w.g = finish(A, g);
+  w.h2 = finish(A, h2);
+  w.h3 = finish(A, h3);
+  w.dL2_dtheta1 = finish(A, l2_1);
+  w.dL2_dalpha = finish(A, l2_a);
+  w.dL3_dtheta1 = finish(A, l3_1);
+  w.dL3_dalpha = finish(A, l3_a);
+  return w;
+}
+
+}  // namespace cuspidal

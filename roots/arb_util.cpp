@@ -1,0 +1,91 @@
+#include "roots/arb_util.hpp"
+
+#include <flint/fmpq.h>
+#include <flint/fmpz.h>
+
+#include <cmath>
+
+namespace cuspidal {
+
+Arb sqrt_ball(const mpz_class& D, slong prec) {
+  Arb w;
+  fmpz_t d;
+  fmpz_init(d);
+  fmpz_set_mpz(d, D.get_mpz_t());
+  arb_sqrt_fmpz(w.get(), d, prec);
+  fmpz_clear(d);
+  return w;
+}
+
+Arb evaluate(const ZPoly& P, const Arb& x, slong prec) {
+  Arb r;
+  arb_fmpz_poly_evaluate_arb(r.get(), P.get(), x.get(), prec);
+  return r;
+}
+
+Acb evaluate(const ZPoly& P, const Acb& x, slong prec) {
+  Acb r;
+  arb_fmpz_poly_evaluate_acb(r.get(), P.get(), x.get(), prec);
+  return r;
+}
+
+Arb evaluate(const ZwPoly& P, const Arb& x, const Arb& w, slong prec) {
+  Arb a = evaluate(P.a, x, prec);
+  if (P.b.is_zero()) return a;
+  Arb b = evaluate(P.b, x, prec);
+  arb_addmul(a.get(), b.get(), w.get(), prec);
+  return a;
+}
+
+Acb evaluate(const ZwPoly& P, const Acb& x, const Arb& w, slong prec) {
+  Acb a = evaluate(P.a, x, prec);
+  if (P.b.is_zero()) return a;
+  Acb b = evaluate(P.b, x, prec);
+  acb_mul_arb(b.get(), b.get(), w.get(), prec);
+  acb_add(a.get(), a.get(), b.get(), prec);
+  return a;
+}
+
+int certain_sign(const Arb& x) {
+  if (arb_is_positive(x.get())) return 1;
+  if (arb_is_negative(x.get())) return -1;
+  return 0;
+}
+
+std::string decimal_string(const Arb& x, int digits) {
+  char* s = arb_get_str(x.get(), digits, ARB_STR_NO_RADIUS);
+  std::string r(s);
+  flint_free(s);
+  // Arb writes "1.234e+5"/"1.234e-5"; make the exponent plain ("e5", "e-5").
+  const size_t e = r.find('e');
+  if (e != std::string::npos) {
+    std::string mant = r.substr(0, e), ex = r.substr(e + 1);
+    if (!ex.empty() && ex[0] == '+') ex = ex.substr(1);
+    r = mant + "e" + ex;
+  }
+  return r;
+}
+
+double accurate_digits(const Arb& x) {
+  const slong bits = arb_rel_accuracy_bits(x.get());
+  return double(bits) * std::log10(2.0);
+}
+
+void ball_endpoints(const Arb& x, mpq_class* lo, mpq_class* hi) {
+  arf_t l, h;
+  arf_init(l);
+  arf_init(h);
+  arb_get_lbound_arf(l, x.get(), ARF_PREC_EXACT);
+  arb_get_ubound_arf(h, x.get(), ARF_PREC_EXACT);
+  fmpq_t q;
+  fmpq_init(q);
+  arf_get_fmpq(q, l);
+  fmpq_get_mpq(lo->get_mpq_t(), q);
+  arf_get_fmpq(q, h);
+  fmpq_get_mpq(hi->get_mpq_t(), q);
+  fmpq_clear(q);
+  arf_clear(l);
+  arf_clear(h);
+}
+
+}  // namespace cuspidal

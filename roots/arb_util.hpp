@@ -1,0 +1,64 @@
+// Thin owners for Arb balls and the evaluations the pipeline needs. A ball predicate is true
+// only when certainly true (Arb's convention); "false" means false or undecided.
+#pragma once
+#include <acb.h>
+#include <acb_poly.h>
+#include <arb.h>
+#include <arb_fmpz_poly.h>
+
+#include <string>
+#include <vector>
+
+#include "algebra/zw_poly.hpp"
+
+namespace cuspidal {
+
+class Arb {
+ public:
+  Arb() { arb_init(x_); }
+  Arb(const Arb& o) { arb_init(x_); arb_set(x_, o.x_); }
+  Arb& operator=(const Arb& o) { arb_set(x_, o.x_); return *this; }
+  ~Arb() { arb_clear(x_); }
+  arb_ptr get() { return x_; }
+  arb_srcptr get() const { return x_; }
+
+ private:
+  arb_t x_;
+};
+
+class Acb {
+ public:
+  Acb() { acb_init(x_); }
+  Acb(const Acb& o) { acb_init(x_); acb_set(x_, o.x_); }
+  Acb& operator=(const Acb& o) { acb_set(x_, o.x_); return *this; }
+  ~Acb() { acb_clear(x_); }
+  acb_ptr get() { return x_; }
+  acb_srcptr get() const { return x_; }
+
+ private:
+  acb_t x_;
+};
+
+// sqrt(D) as a ball (D = 1 means the rational field: w is never used then).
+Arb sqrt_ball(const mpz_class& D, slong prec);
+
+// P(x) = a(x) + w b(x) at a real or complex ball.
+Arb evaluate(const ZwPoly& P, const Arb& x, const Arb& w, slong prec);
+Acb evaluate(const ZwPoly& P, const Acb& x, const Arb& w, slong prec);
+Arb evaluate(const ZPoly& P, const Arb& x, slong prec);
+Acb evaluate(const ZPoly& P, const Acb& x, slong prec);
+
+// Sign of a ball: +1, -1, or 0 when the ball contains zero (undecided).
+int certain_sign(const Arb& x);
+
+// Decimal with `digits` significant digits of the midpoint (callers make sure the radius is
+// below a unit of the last digit, so the string is faithfully rounded).
+std::string decimal_string(const Arb& x, int digits);
+
+// Relative accuracy in decimal digits (the number of digits that the radius guarantees).
+double accurate_digits(const Arb& x);
+
+// The exact rational endpoints of a real ball [mid - rad, mid + rad].
+void ball_endpoints(const Arb& x, mpq_class* lo, mpq_class* hi);
+
+}  // namespace cuspidal

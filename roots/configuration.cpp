@@ -1,0 +1,91 @@
+#include "roots/configuration.hpp"
+
+#include <flint/fmpz.h>
+
+namespace cuspidal {
+namespace {
+
+Arb from_mpz(const mpz_class& v, slong prec) {
+  Arb r;
+  fmpz_t f;
+  fmpz_init(f);
+  fmpz_set_mpz(f, v.get_mpz_t());
+  arb_set_round_fmpz(r.get(), f, prec);
+  fmpz_clear(f);
+  return r;
+}
+
+}  // namespace
+
+Configuration configuration_at(const ScaledSlice& s, const Arb& theta1, const Arb& alpha, const Arb& w,
+                               slong prec) {
+  Arb c1, s1, ca, sa;
+  arb_sin_cos(s1.get(), c1.get(), theta1.get(), prec);
+  arb_sin_cos(sa.get(), ca.get(), alpha.get(), prec);
+  Arb q = from_mpz(s.s, prec);
+  if (!s.rational_field) arb_mul(q.get(), q.get(), w.get(), prec);
+  const Arb L1 = from_mpz(s.L1, prec), d1 = from_mpz(s.d1, prec), p = from_mpz(s.p, prec);
+  Configuration c;
+  auto& X = c.legs;
+  arb_mul(X[0].get(), L1.get(), c1.get(), prec);
+  arb_mul(X[1].get(), L1.get(), s1.get(), prec);
+  Arb tmp;
+  // X2 = X1 + d1 ca - a2, Y2 = Y1 + d1 sa.
+  arb_mul(tmp.get(), d1.get(), ca.get(), prec);
+  arb_add(X[2].get(), X[0].get(), tmp.get(), prec);
+  arb_sub(X[2].get(), X[2].get(), from_mpz(s.a2, prec).get(), prec);
+  arb_mul(tmp.get(), d1.get(), sa.get(), prec);
+  arb_add(X[3].get(), X[1].get(), tmp.get(), prec);
+  // X3 = X1 + p ca - q sa - a3x, Y3 = Y1 + p sa + q ca - a3y.
+  arb_mul(tmp.get(), p.get(), ca.get(), prec);
+  arb_add(X[4].get(), X[0].get(), tmp.get(), prec);
+  arb_mul(tmp.get(), q.get(), sa.get(), prec);
+  arb_sub(X[4].get(), X[4].get(), tmp.get(), prec);
+  arb_sub(X[4].get(), X[4].get(), from_mpz(s.a3x, prec).get(), prec);
+  arb_mul(tmp.get(), p.get(), sa.get(), prec);
+  arb_add(X[5].get(), X[1].get(), tmp.get(), prec);
+  arb_mul(tmp.get(), q.get(), ca.get(), prec);
+  arb_add(X[5].get(), X[5].get(), tmp.get(), prec);
+  arb_sub(X[5].get(), X[5].get(), from_mpz(s.a3y, prec).get(), prec);
+  return c;
+}
+
+Arb evaluate(const LegPolynomial& poly, const Configuration& c, slong prec) {
+  return poly.evaluate<Arb>(
+      c.legs, [&](const mpz_class& v) { return from_mpz(v, prec); },
+      [&](const Arb& x, const Arb& y) { Arb r; arb_add(r.get(), x.get(), y.get(), prec); return r; },
+      [&](const Arb& x, const Arb& y) { Arb r; arb_mul(r.get(), x.get(), y.get(), prec); return r; });
+}
+
+Arb eq11_value(const ConstraintSystem& sys, const Configuration& c, int row, int col, slong prec) {
+  std::array<Arb, 3> u, v;
+  for (int i = 0; i < 3; ++i) {
+    u[i] = evaluate(sys.adjugate[row][i], c, prec);
+    v[i] = evaluate(sys.adjugate[i][col], c, prec);
+  }
+  Arb total, term;
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        if (sys.hessian[k][i][j].is_zero()) continue;
+        Arb h = evaluate(sys.hessian[k][i][j], c, prec);
+        arb_mul(term.get(), u[k].get(), v[i].get(), prec);
+        arb_mul(term.get(), term.get(), v[j].get(), prec);
+        arb_addmul(total.get(), term.get(), h.get(), prec);
+      }
+  return total;
+}
+
+Arb leg_length(const ScaledSlice& s, const Configuration& c, int leg, slong prec) {
+  const Arb& X = c.legs[2 * (leg - 1)];
+  const Arb& Y = c.legs[2 * (leg - 1) + 1];
+  Arb r, t;
+  arb_mul(r.get(), X.get(), X.get(), prec);
+  arb_mul(t.get(), Y.get(), Y.get(), prec);
+  arb_add(r.get(), r.get(), t.get(), prec);
+  arb_sqrt(r.get(), r.get(), prec);
+  arb_div(r.get(), r.get(), from_mpz(s.lambda, prec).get(), prec);
+  return r;
+}
+
+}  // namespace cuspidal

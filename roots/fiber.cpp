@@ -1,0 +1,96 @@
+#include "roots/fiber.hpp"
+
+namespace cuspidal {
+
+SlicePolynomial SlicePolynomial::from(const ZwPoly2& f) {
+  SlicePolynomial s;
+  for (int j = 0; j <= f.deg2(); ++j) s.coeff_in_t.push_back(coefficient_in_t(f, j));
+  return s;
+}
+
+std::vector<Acb> fiber_coefficients(const SlicePolynomial& P, const Arb& t1, const Arb& w, bool rotated,
+                                    slong prec) {
+  const int m = P.degree_in_t();
+  std::vector<Acb> c(m + 1);
+  for (int j = 0; j <= m; ++j) {
+    Arb v = evaluate(P.coeff_in_t[j], t1, w, prec);
+    // t = -1/t': t'^m P(-1/t') has coefficient (-1)^j c_j at t'^(m-j).
+    const int k = rotated ? m - j : j;
+    acb_set_arb(c[k].get(), v.get());
+    if (rotated && (j % 2)) acb_neg(c[k].get(), c[k].get());
+  }
+  return c;
+}
+
+namespace {
+
+bool boxes_overlap(const Acb& a, const Acb& b) { return acb_overlaps(a.get(), b.get()); }
+
+}  // namespace
+
+Fiber solve_fiber(const SlicePolynomial& G, const Arb& t1, const Arb& w, slong prec) {
+  Fiber fiber;
+  const int m = G.degree_in_t();
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const bool rotated = attempt == 1;
+    std::vector<Acb> c = fiber_coefficients(G, t1, w, rotated, prec);
+    if (acb_contains_zero(c[m].get())) continue;
+    acb_poly_t poly;
+    acb_poly_init(poly);
+    for (int k = 0; k <= m; ++k) acb_poly_set_coeff_acb(poly, k, c[k].get());
+    acb_ptr roots = _acb_vec_init(m);
+    const slong isolated = acb_poly_find_roots(roots, poly, nullptr, 0, prec);
+    acb_poly_clear(poly);
+    if (isolated != m) {
+      _acb_vec_clear(roots, m);
+      fiber.why = "the roots in t of the fiber could not be isolated (a multiple root, or too little precision)";
+      return fiber;
+    }
+    fiber.rotated = rotated;
+    fiber.roots.resize(m);
+    for (int i = 0; i < m; ++i) acb_set(fiber.roots[i].t.get(), roots + i);
+    _acb_vec_clear(roots, m);
+    // Real: the conjugate box meets no other root's box, so the conjugate root is this root.
+    for (int i = 0; i < m; ++i) {
+      Acb conj;
+      acb_conj(conj.get(), fiber.roots[i].t.get());
+      bool alone = arb_contains_zero(acb_imagref(fiber.roots[i].t.get()));
+      for (int j = 0; j < m && alone; ++j)
+        if (j != i && boxes_overlap(conj, fiber.roots[j].t)) alone = false;
+      fiber.roots[i].real = alone;
+      if (alone) arb_zero(acb_imagref(fiber.roots[i].t.get()));
+    }
+    fiber.ok = true;
+    return fiber;
+  }
+  fiber.why = "both alpha = 0 and alpha = pi may lie on the fiber (leading and constant coefficients undecided)";
+  return fiber;
+}
+
+Acb evaluate_on_fiber(const SlicePolynomial& P, const Arb& t1, const Arb& w, const Fiber& fiber,
+                      const Acb& root, slong prec) {
+  std::vector<Acb> c = fiber_coefficients(P, t1, w, fiber.rotated, prec);
+  acb_poly_t poly;
+  acb_poly_init(poly);
+  for (size_t k = 0; k < c.size(); ++k) acb_poly_set_coeff_acb(poly, slong(k), c[k].get());
+  Acb v;
+  acb_poly_evaluate(v.get(), poly, root.get(), prec);
+  acb_poly_clear(poly);
+  return v;
+}
+
+Arb alpha_of(const Fiber& fiber, const Acb& root, slong prec) {
+  Arb a;
+  arb_atan(a.get(), acb_realref(root.get()), prec);
+  arb_mul_2exp_si(a.get(), a.get(), 1);
+  if (fiber.rotated) {
+    // alpha = 2 atan(t') + pi, brought back into (-pi, pi].
+    Arb pi;
+    arb_const_pi(pi.get(), prec);
+    if (arb_is_positive(a.get())) arb_sub(a.get(), a.get(), pi.get(), prec);
+    else arb_add(a.get(), a.get(), pi.get(), prec);
+  }
+  return a;
+}
+
+}  // namespace cuspidal

@@ -1,0 +1,47 @@
+// The fiber of a slice polynomial over a real t1 (a certified ball): the roots in t of
+// G(t1, t), certified isolated, with realness decided. When the leading coefficient in t
+// cannot be shown nonzero, the fiber is taken in the rotated variable t' = -1/t
+// (alpha = alpha' + pi), so that alpha = pi (t = infinity, the half-angle's blind spot) is an
+// ordinary root t' = 0 instead of a degree drop.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "algebra/zw_poly.hpp"
+#include "roots/arb_util.hpp"
+
+namespace cuspidal {
+
+// G(t1, t) as its coefficients in t (polynomials in t1), and the same for H.
+struct SlicePolynomial {
+  std::vector<ZwPoly> coeff_in_t;  // G = sum_j coeff_in_t[j](t1) t^j
+  static SlicePolynomial from(const ZwPoly2& f);
+  int degree_in_t() const { return int(coeff_in_t.size()) - 1; }
+};
+
+struct FiberRoot {
+  Acb t;       // the root (of t, or of t' = -1/t when the fiber is rotated)
+  bool real = false;
+};
+
+struct Fiber {
+  bool ok = false;
+  std::string why;      // when !ok
+  bool rotated = false; // roots are t' = -1/t, alpha = 2 atan(t') + pi
+  std::vector<FiberRoot> roots;
+};
+
+// Coefficients in t (or t') of P at the ball t1.
+std::vector<Acb> fiber_coefficients(const SlicePolynomial& P, const Arb& t1, const Arb& w, bool rotated,
+                                    slong prec);
+
+Fiber solve_fiber(const SlicePolynomial& G, const Arb& t1, const Arb& w, slong prec);
+
+// P(t1, t) at a root of the fiber (in the fiber's variable).
+Acb evaluate_on_fiber(const SlicePolynomial& P, const Arb& t1, const Arb& w, const Fiber& fiber,
+                      const Acb& root, slong prec);
+
+// alpha in (-pi, pi] from a real fiber root.
+Arb alpha_of(const Fiber& fiber, const Acb& root, slong prec);
+
+}  // namespace cuspidal

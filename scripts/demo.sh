@@ -1,0 +1,6 @@
+#!/usr/bin/env bash
+# The main job on the paper's manipulator: the certified cusps of zein2006 at L1 = 14.98.
+set -euo pipefail
+root_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bash "$root_dir/scripts/setup.sh"
+"$root_dir/build/bin/cuspidal" cusps --geometry zein2006 --L1 14.98 --explain "$@"

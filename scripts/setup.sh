@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages cuspidal needs (when root and something is missing),
+# then configures and builds into build/. Sourced by demo.sh and test.sh.
+set -euo pipefail
+root_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+packages=(build-essential cmake pkg-config libgmp-dev libmpfr-dev libboost-dev
+          libcgal-dev libflint-dev libflint-arb-dev catch2 libcairo2-dev python3)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  if [ "$(id -u)" -eq 0 ]; then
+    echo "setup: installing ${missing[*]}" >&2
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  else
+    echo "setup: missing packages: ${missing[*]} (run as root or install them)" >&2
+    exit 1
+  fi
+fi
+jobs="$(nproc 2>/dev/null || echo 2)"
+cmake -S "$root_dir" -B "$root_dir/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$root_dir/build" -j "$jobs"
