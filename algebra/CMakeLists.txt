@@ -1,2 +1,3 @@
-add_library(cuspidal_algebra exact_number.cpp bivariate.cpp half_angle.cpp leg_polynomial.cpp zw_poly.cpp)
+file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(cuspidal_algebra ${SOURCES})
 target_link_libraries(cuspidal_algebra PUBLIC cuspidal_deps)

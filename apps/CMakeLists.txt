@@ -15,9 +15,17 @@ file(WRITE ${PRESETS_HPP}.tmp "${content}")
 configure_file(${PRESETS_HPP}.tmp ${PRESETS_HPP} COPYONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PRESET_FILES})
 
-add_library(cuspidal_engine cusp_engine.cpp json.cpp cli.cpp cusp_report.cpp cmd_cusps.cpp commands.cpp)
+# One file per sub-command (cmd_*.cpp) plus the shared engine and output code.
+file(GLOB COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib_*.cpp)
+add_library(cuspidal_engine cusp_engine.cpp json.cpp cli.cpp cusp_report.cpp commands.cpp
+            ${COMMAND_SOURCES} ${SUPPORT_SOURCES})
 target_include_directories(cuspidal_engine PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(cuspidal_engine PUBLIC cuspidal_roots cuspidal_elimination)
+if(CAIRO_FOUND)
+  target_link_libraries(cuspidal_engine PUBLIC PkgConfig::CAIRO)
+  target_compile_definitions(cuspidal_engine PUBLIC CUSPIDAL_HAVE_CAIRO=1)
+endif()
 
 add_executable(cuspidal main.cpp)
 target_link_libraries(cuspidal cuspidal_engine)

@@ -44,6 +44,7 @@ Geometry resolve_geometry(const std::string& spec);
 // Writes the geometry inputs as a JSON object.
 void write_geometry(json::Writer& w, const Geometry& g);
 
-int run_cusps(const std::vector<std::string>& args);
+// L1 (or any leg length): exact, positive.
+mpq_class parse_leg_length(const std::string& text, const std::string& field);
 
 }  // namespace cuspidal

@@ -1,11 +1,12 @@
 #include <iostream>
 
 #include "apps/cli.hpp"
+#include "apps/commands.hpp"
 #include "apps/cusp_report.hpp"
 
 namespace cuspidal {
 
-mpq_class parse_L1(const std::string& text, const std::string& field) {
+mpq_class parse_leg_length(const std::string& text, const std::string& field) {
   const mpq_class L1 = parse_exact_number(text, field);
   if (L1 <= 0) throw InputError(field, "leg length must be positive, got " + text);
   return L1;
@@ -15,7 +16,7 @@ int run_cusps(const std::vector<std::string>& argv) {
   Args args(argv, {"geometry", "L1", "digits", "route"}, {"json", "explain"});
   const Geometry g = resolve_geometry(args.get("geometry"));
   const std::string L1_text = args.get("L1");
-  const mpq_class L1 = parse_L1(L1_text, "--L1");
+  const mpq_class L1 = parse_leg_length(L1_text, "--L1");
   CuspOptions opt;
   opt.digits = args.get_int("digits", 15, 1, 1000);
   opt.route = args.get_or("route", "auto");

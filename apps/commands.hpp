@@ -15,4 +15,13 @@ struct Command {
 const std::vector<Command>& commands();
 int run_guarded(const Command& c, const std::vector<std::string>& args);
 
+// One per file apps/cmd_<name>.cpp.
+int run_cusps(const std::vector<std::string>& args);
+int run_dk(const std::vector<std::string>& args);
+int run_curves(const std::vector<std::string>& args);
+int run_sweep(const std::vector<std::string>& args);
+int run_batch(const std::vector<std::string>& args);
+int run_merge(const std::vector<std::string>& args);
+int run_generate(const std::vector<std::string>& args);
+
 }  // namespace cuspidal

@@ -1,2 +1,3 @@
-add_library(cuspidal_roots arb_util.cpp fiber.cpp configuration.cpp)
+file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(cuspidal_roots ${SOURCES})
 target_link_libraries(cuspidal_roots PUBLIC cuspidal_kinematics)

@@ -1,1 +1,18 @@
+find_package(Catch2 REQUIRED)
+include(Catch)
 
+# Unit and property tests: every tests/test_*.cpp goes into one Catch2 executable; each
+# TEST_CASE becomes its own ctest entry (so ctest -j runs them in parallel).
+file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/independent/*.cpp)
+add_executable(cuspidal_tests catch_main.cpp ${TEST_SOURCES})
+target_link_libraries(cuspidal_tests cuspidal_engine Catch2::Catch2)
+target_include_directories(cuspidal_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+catch_discover_tests(cuspidal_tests PROPERTIES ENVIRONMENT "CUSPIDAL_BIN=$<TARGET_FILE:cuspidal>")
+
+# Command-line contract tests: every tests/cli/*.sh runs against the built binary.
+file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(t ${CLI_TESTS})
+  get_filename_component(name ${t} NAME_WE)
+  add_test(NAME cli_${name} COMMAND bash ${t} $<TARGET_FILE:cuspidal> ${CMAKE_SOURCE_DIR})
+endforeach()

@@ -1,0 +1,13 @@
+// Placeholder until the sub-command lands: says so and exits 1 (never a silent success).
+#include <iostream>
+
+#include "apps/commands.hpp"
+
+namespace cuspidal {
+
+int run_sweep(const std::vector<std::string>&) {
+  std::cerr << "cuspidal sweep: not implemented yet\n";
+  return 1;
+}
+
+}  // namespace cuspidal

@@ -1,0 +1,37 @@
+// Certified direct kinematics of a 3-RPR at a joint point (L1, L2, L3): the real assembly
+// modes (poses) from an exact univariate in t1 = tan(theta1/2), with isolating intervals.
+// (Interface fixed here; implementation in roots/direct_kinematics.cpp.)
+#pragma once
+#include <string>
+#include <vector>
+
+#include "kinematics/geometry.hpp"
+#include "roots/arb_util.hpp"
+
+namespace cuspidal {
+
+struct DkPose {
+  Arb theta1, alpha;             // radians, alpha in (-pi, pi]
+  Arb B[3][2];                   // platform vertices B1, B2, B3 (x, y), user units
+  std::string t1_lo, t1_hi;      // exact isolating interval of t1 ("infinity" for theta1 = pi)
+  int multiplicity = 1;          // 2 on a fold (double solution), 3 at a cusp
+};
+
+struct DkResult {
+  int count = 0;                 // distinct real assembly modes
+  bool on_singular_curve = false;  // some pose is a multiple solution
+  bool certified = true;
+  std::vector<std::string> notes;  // degenerate cases named (degree drop, a leg of length 0, ...)
+  std::vector<DkPose> poses;       // sorted by theta1
+};
+
+DkResult direct_kinematics(const Geometry& g, const mpq_class& L1, const mpq_class& L2, const mpq_class& L3,
+                           int digits = 15);
+
+// For a joint point known only as balls (a cusp's L2, L3): the number of direct-kinematics
+// solutions, counted with multiplicity, within `radius` of the pose (theta1, alpha); -1 when
+// it cannot be certified. A cusp has 3 there for small radius.
+int dk_solutions_near(const Geometry& g, const mpq_class& L1, const Arb& L2, const Arb& L3, const Arb& theta1,
+                      const Arb& radius, slong prec);
+
+}  // namespace cuspidal
