@@ -3,12 +3,14 @@
 #include <flint/fmpq.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <functional>
 #include <memory>
 #include <sstream>
 
+#include "elimination/exact_fiber.hpp"
 #include "elimination/factors.hpp"
 #include "elimination/resultant.hpp"
 #include "kinematics/slice_equations.hpp"
@@ -30,6 +32,8 @@ struct RouteEquations {
   SlicePolynomial condition;  // the cusp condition (Eq. 11, or grad g . k)
   ZwPoly2 curve2, condition2;
   std::vector<Locus> loci;
+  ZwPoly2 whitney_h3;                    // Whitney: the condition with the kernel from row 2
+  std::array<ZwPoly2, 2> whitney_row1;   // Whitney: dL2^2/dtheta1, dL2^2/dalpha
 };
 
 Locus locus_from(const std::string& name, const std::string& reason, const ZwPoly2& f1, const ZwPoly2& f2,
@@ -79,6 +83,8 @@ RouteEquations whitney_route(const ScaledSlice& s) {
       "dL2^2/dtheta1 = dL2^2/dalpha = 0 (L2 stationary, e.g. L2 = 0): the kernel vector taken from the first row "
       "of dF vanishes, so grad g . k = 0 holds identically",
       w.dL2_dtheta1, w.dL2_dalpha, s));
+  r.whitney_h3 = w.h3;
+  r.whitney_row1 = {w.dL2_dtheta1, w.dL2_dalpha};
   r.curve = SlicePolynomial::from(r.curve2);
   r.condition = SlicePolynomial::from(r.condition2);
   return r;
@@ -182,59 +188,183 @@ FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, Res
   return v;
 }
 
+// A point of the slice where the curve and the condition may both vanish: t1 finite (a ball)
+// or infinite (theta1 = pi); t finite, in the rotated variable t' = -1/t, or infinite (alpha = pi).
+struct PointRef {
+  bool t1_infinite = false;
+  Arb t1;
+  bool rotated = false;
+  bool t_infinite = false;
+  Acb t;
+};
+
+// A bivariate polynomial at the point, up to a nonzero factor (so only its zero-ness counts).
+Acb evaluate_at(const ZwPoly2& P, const PointRef& pt, const Arb& w, slong prec) {
+  const int n = P.deg2();
+  std::vector<Acb> c(n + 1);
+  if (pt.t1_infinite) {
+    const ZwPoly top = homogeneous_fiber(P, 1, 0);
+    Acb one;
+    acb_one(one.get());
+    for (int j = 0; j <= n; ++j) {
+      ZwPoly cj;
+      cj.a.set_coeff(0, top.a.coeff(j));
+      cj.b.set_coeff(0, top.b.coeff(j));
+      c[j] = evaluate(cj, one, w, prec);
+    }
+  } else {
+    for (int j = 0; j <= n; ++j) {
+      Arb v = evaluate(coefficient_in_t(P, j), pt.t1, w, prec);
+      acb_set_arb(c[j].get(), v.get());
+    }
+  }
+  if (pt.t_infinite) return c[n];
+  acb_poly_t poly;
+  acb_poly_init(poly);
+  for (int j = 0; j <= n; ++j) {
+    const int k = pt.rotated ? n - j : j;
+    Acb v = c[j];
+    if (pt.rotated && (j % 2)) acb_neg(v.get(), v.get());
+    acb_poly_set_coeff_acb(poly, k, v.get());
+  }
+  Acb r;
+  acb_poly_evaluate(r.get(), poly, pt.t.get(), prec);
+  acb_poly_clear(poly);
+  return r;
+}
+
+void angles_of(const PointRef& pt, slong prec, Arb* theta1, Arb* alpha) {
+  Arb pi;
+  arb_const_pi(pi.get(), prec);
+  if (pt.t1_infinite) arb_set(theta1->get(), pi.get());
+  else *theta1 = two_atan(pt.t1, prec);
+  if (pt.t_infinite) {
+    arb_set(alpha->get(), pi.get());
+  } else {
+    *alpha = two_atan(real_part(pt.t), prec);
+    if (pt.rotated) {
+      if (arb_is_positive(alpha->get())) arb_sub(alpha->get(), alpha->get(), pi.get(), prec);
+      else arb_add(alpha->get(), alpha->get(), pi.get(), prec);
+    }
+  }
+}
+
+// Shows that a point where the route's condition vanishes is not a cusp, by a condition that
+// does not degenerate there: Eq. 11 with another row u and column v of adj(J) (paper route),
+// or the kernel taken from the other row of dF (Whitney), or L2 = 0 / L3 = 0 (not a cusp: the
+// legs are not differentiable there, paper Sec. IV). Empty when it cannot be shown.
+std::string refute_cusp(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys,
+                        const PointRef& pt, slong prec) {
+  const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
+  Arb theta1, alpha;
+  angles_of(pt, prec, &theta1, &alpha);
+  Configuration c = configuration_at(s, theta1, alpha, w, prec);
+  if (eq.name == "whitney-pose-map") {
+    if (!acb_contains_zero(evaluate_at(eq.whitney_h3, pt, w, prec).get()))
+      return "grad g . k with k from the second row of dF is nonzero";
+  } else {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        if (certain_sign(eq11_value(sys, c, i, j, prec)) != 0)
+          return "Eq. 11 with u = row " + std::to_string(i + 1) + ", v = column " + std::to_string(j + 1) +
+                 " of adj(J) is nonzero";
+  }
+  const Arb L2 = leg_length(s, c, 2, prec), L3 = leg_length(s, c, 3, prec);
+  if (arb_contains_zero(L2.get()) || arb_contains_zero(L3.get()))
+    return "L2 = 0 or L3 = 0 there (certified enclosure; the point lies on an exact L = 0 / stationary-leg locus)";
+  return "";
+}
+
+// At an exact common root of the curve and the condition: it is a genuine cusp when the
+// vectors the condition was built from do not vanish there (u = row 1 and v = column 1 of
+// adj(J); or the first row of dF).
+bool confirm_cusp(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys, const PointRef& pt,
+                  slong prec) {
+  const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
+  if (eq.name == "whitney-pose-map")
+    return !acb_contains_zero(evaluate_at(eq.whitney_row1[0], pt, w, prec).get()) ||
+           !acb_contains_zero(evaluate_at(eq.whitney_row1[1], pt, w, prec).get());
+  Arb theta1, alpha;
+  angles_of(pt, prec, &theta1, &alpha);
+  Configuration c = configuration_at(s, theta1, alpha, w, prec);
+  bool row = false, col = false;
+  for (int i = 0; i < 3; ++i) {
+    row = row || certain_sign(evaluate(sys.adjugate[0][i], c, prec)) != 0;
+    col = col || certain_sign(evaluate(sys.adjugate[i][0], c, prec)) != 0;
+  }
+  return row && col;
+}
+
+std::string describe(const PointRef& pt, slong prec) {
+  Arb theta1, alpha;
+  angles_of(pt, prec, &theta1, &alpha);
+  return "theta1 = " + decimal_string(theta1, 10) + ", alpha = " + decimal_string(alpha, 10);
+}
+
+// The exact fiber over a rational t1 = n/d (d = 0: theta1 = pi): its common real points.
+bool exact_fiber_points(const RouteEquations& eq, const ScaledSlice& s, const mpz_class& n, const mpz_class& d,
+                        slong prec, std::vector<PointRef>* points, std::string* why) {
+  const ZwPoly g = homogeneous_fiber(eq.curve2, n, d), h = homogeneous_fiber(eq.condition2, n, d);
+  std::vector<ExactCommonRoot> roots;
+  if (!exact_common_roots(g, eq.curve2.deg2(), h, eq.condition2.deg2(), s.D0, s.rational_field, prec, &roots, why))
+    return false;
+  points->clear();
+  for (const auto& r : roots) {
+    if (!r.real) continue;
+    PointRef pt;
+    pt.t1_infinite = d == 0;
+    if (d != 0) {
+      fmpq_t q;
+      fmpq_init(q);
+      fmpz_set_mpz(fmpq_numref(q), n.get_mpz_t());
+      fmpz_set_mpz(fmpq_denref(q), d.get_mpz_t());
+      fmpq_canonicalise(q);
+      arb_set_fmpq(pt.t1.get(), q, prec);
+      fmpq_clear(q);
+    }
+    pt.t_infinite = r.at_infinity;
+    if (!r.at_infinity) acb_set(pt.t.get(), r.t.get());
+    points->push_back(pt);
+  }
+  return true;
+}
+
 // Over a real root of a removed factor: every real fiber point where the condition may vanish
-// must be shown not to be a cusp by another choice of u and v (a row and column of adj(J)
-// that do not vanish there), or, on Whitney's route, by the kernel from the other row of dF.
+// must be shown not to be a cusp. Rational roots get the exact fiber; algebraic ones the
+// certified numerical fiber.
 std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys,
-                                   const SlicePolynomial* whitney_h3, ResultantFactor* factor, size_t root_index,
-                                   bool* certified) {
+                                   ResultantFactor* factor, size_t root_index, bool* certified) {
   std::vector<std::string> out;
   for (slong prec = 256; prec <= 4096; prec *= 2) {
-    if (!refine_factor_roots(factor, prec)) break;
-    const Arb t1 = real_part(factor->roots[root_index].value);
-    const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
-    Fiber fiber = solve_fiber(eq.curve, t1, w, prec);
-    if (!fiber.ok) continue;
-    bool all_decided = true;
-    out.clear();
-    for (const auto& root : fiber.roots) {
-      if (!root.real) continue;
-      Acb h = evaluate_on_fiber(eq.condition, t1, w, fiber, root.t, prec);
-      if (!acb_contains_zero(h.get())) continue;  // not a common root
-      const Arb theta1 = two_atan(t1, prec), alpha = alpha_of(fiber, root.t, prec);
-      bool refuted = false;
-      std::string how;
-      if (whitney_h3) {
-        Acb h3 = evaluate_on_fiber(*whitney_h3, t1, w, fiber, root.t, prec);
-        if (!acb_contains_zero(h3.get())) { refuted = true; how = "grad g . k with k from the second row of dF is nonzero"; }
-      } else {
-        Configuration c = configuration_at(s, theta1, alpha, w, prec);
-        for (int i = 0; i < 3 && !refuted; ++i)
-          for (int j = 0; j < 3 && !refuted; ++j) {
-            Arb val = eq11_value(sys, c, i, j, prec);
-            if (certain_sign(val) != 0) {
-              refuted = true;
-              how = "Eq. 11 with u = row " + std::to_string(i + 1) + ", v = column " + std::to_string(j + 1) +
-                    " of adj(J) is nonzero";
-            }
-          }
-        if (!refuted) {
-          const Arb L2 = leg_length(s, c, 2, prec), L3 = leg_length(s, c, 3, prec);
-          if (arb_contains_zero(L2.get()) || arb_contains_zero(L3.get())) {
-            // Every adjugate entry vanishes with L2 = 0 or L3 = 0; those points are not cusps
-            // (the constraint equations are not differentiable there, paper Sec. IV).
-            refuted = true;
-            how = "the point has L2 = 0 or L3 = 0 (within a certified enclosure) and lies on the L = 0 locus";
-          }
-        }
+    std::vector<PointRef> points;
+    if (factor->f.degree() == 1) {
+      std::string why;
+      // f = f1 t1 + f0: t1 = -f0 / f1.
+      if (!exact_fiber_points(eq, s, -factor->f.coeff(0), factor->f.coeff(1), prec, &points, &why)) continue;
+    } else {
+      if (!refine_factor_roots(factor, prec)) break;
+      const Arb t1 = real_part(factor->roots[root_index].value);
+      const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
+      Fiber fiber = solve_fiber(eq.curve, t1, w, prec);
+      if (!fiber.ok) continue;
+      for (const auto& root : fiber.roots) {
+        if (!root.real) continue;
+        PointRef pt;
+        pt.t1 = t1;
+        pt.rotated = fiber.rotated;
+        pt.t = root.t;
+        if (!acb_contains_zero(evaluate_at(eq.condition2, pt, w, prec).get())) continue;  // not common
+        points.push_back(pt);
       }
-      std::ostringstream msg;
-      msg << "fiber point theta1 = " << decimal_string(theta1, 10) << ", alpha = " << decimal_string(alpha, 10)
-          << ": " << (refuted ? "not a cusp (" + how + ")" : "undecided");
-      out.push_back(msg.str());
-      if (!refuted) all_decided = false;
     }
-    if (all_decided) return out;
+    bool all_refuted = true;
+    out.clear();
+    for (const auto& pt : points) {
+      const std::string how = refute_cusp(eq, s, sys, pt, prec);
+      out.push_back("fiber point " + describe(pt, prec) + ": " + (how.empty() ? "undecided" : "not a cusp (" + how + ")"));
+      if (how.empty()) all_refuted = false;
+    }
+    if (all_refuted) return out;
   }
   *certified = false;
   return out;
@@ -309,19 +439,45 @@ CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::stri
   }
   rep.timings_ms.factor = ms_since(t0);
 
+  std::vector<PointRef> cusps_at_pi;
   if (R.degree() < rep.resultant_degree_bound) {
     // A degree drop is a root at t1 = infinity: theta1 = pi, the half-angle's blind spot.
-    rep.certified = false;
-    rep.uncertified_reasons.push_back("R(t1) drops degree (" + std::to_string(R.degree()) + " < " +
-                                      std::to_string(rep.resultant_degree_bound) +
-                                      "): the fiber theta1 = pi may carry a cusp and was not examined");
+    // Its fiber is exact: examine every common real point there.
+    std::vector<PointRef> points;
+    std::string why;
+    const std::string drop = "R(t1) drops degree (" + std::to_string(R.degree()) + " < " +
+                             std::to_string(rep.resultant_degree_bound) + "): the fiber theta1 = pi was examined";
+    if (!exact_fiber_points(eq, s, 1, 0, 256, &points, &why)) {
+      rep.certified = false;
+      rep.uncertified_reasons.push_back(drop + " but " + why);
+    } else {
+      RemovedFactorReport r;
+      r.degree = rep.resultant_degree_bound - R.degree();
+      r.multiplicity = 1;
+      r.reason = "theta1 = pi (t1 = infinity): " + std::to_string(points.size()) + " common real point(s) on the exact fiber";
+      r.locus = "theta1=pi";
+      r.check = "exact fiber at t1 = infinity (leading coefficients in t1), common roots decided exactly";
+      for (const auto& pt : points) {
+        const std::string how = refute_cusp(eq, s, sys, pt, 256);
+        if (!how.empty()) {
+          r.reexamined.push_back("fiber point " + describe(pt, 256) + ": not a cusp (" + how + ")");
+        } else if (confirm_cusp(eq, s, sys, pt, 256)) {
+          r.reexamined.push_back("fiber point " + describe(pt, 256) + ": a cusp (kept)");
+          cusps_at_pi.push_back(pt);
+        } else {
+          r.reexamined.push_back("fiber point " + describe(pt, 256) + ": undecided");
+          rep.certified = false;
+          rep.uncertified_reasons.push_back("a point of the theta1 = pi fiber could not be classified");
+        }
+      }
+      rep.notes.push_back(drop);
+      rep.removed.push_back(std::move(r));
+    }
   }
 
   // Isolation happened in split_resultant (certified enclosures of every root); here the
   // exact isolating intervals are checked by sign changes at their rational endpoints.
   t0 = Clock::now();
-  std::unique_ptr<SlicePolynomial> h3;
-  if (eq.name == "whitney-pose-map") h3.reset(new SlicePolynomial(SlicePolynomial::from(whitney_equations(s).h3)));
   for (auto& F : factors) {
     if (F.removed()) continue;
     rep.q_degree += F.degree_over_K * F.multiplicity;
@@ -344,7 +500,7 @@ CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::stri
       for (size_t i = 0; i < F.roots.size(); ++i) {
         if (!(F.roots[i].real && F.roots[i].this_platform)) continue;
         bool ok = true;
-        auto lines = reexamine(eq, s, sys, h3.get(), &F, i, &ok);
+        auto lines = reexamine(eq, s, sys, &F, i, &ok);
         r.reexamined.insert(r.reexamined.end(), lines.begin(), lines.end());
         if (!ok) {
           rep.certified = false;
@@ -383,6 +539,29 @@ CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::stri
       c.t1_lo = exact_string(lo);
       c.t1_hi = exact_string(hi);
       rep.cusps.push_back(std::move(c));
+    }
+  }
+  for (const auto& pt : cusps_at_pi) {
+    // theta1 = pi exactly; alpha and the lengths to the requested digits.
+    for (slong prec = 256; prec <= kMaxPrec; prec *= 2) {
+      Arb theta1, alpha;
+      PointRef p = pt;
+      angles_of(p, prec, &theta1, &alpha);
+      const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
+      Configuration c = configuration_at(s, theta1, alpha, w, prec);
+      const Arb L2 = leg_length(s, c, 2, prec), L3 = leg_length(s, c, 3, prec);
+      if (!(enough_digits(alpha, options.digits) && enough_digits(L2, options.digits) &&
+            enough_digits(L3, options.digits)) && prec < kMaxPrec)
+        continue;
+      CuspPointReport cp;
+      cp.theta1 = format_value(theta1, options.digits);
+      cp.alpha = format_value(alpha, options.digits);
+      cp.L2 = format_value(L2, options.digits);
+      cp.L3 = format_value(L3, options.digits);
+      cp.theta1_value = 3.141592653589793;
+      cp.t1_lo = cp.t1_hi = "infinity";
+      rep.cusps.push_back(cp);
+      break;
     }
   }
   std::sort(rep.cusps.begin(), rep.cusps.end(),

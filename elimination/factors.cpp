@@ -74,6 +74,7 @@ bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const s
     F.degree_over_K = F.divides_R ? F.f.degree() : F.f.degree() / 2;
     F.multiplicity = (F.divides_R && !rational) ? F.exponent_in_norm / 2 : F.exponent_in_norm;
     F.roots = complex_roots(F.f, opt.root_prec);
+    F.root_prec = opt.root_prec;
     for (auto& r : F.roots) {
       if (F.divides_R) { r.this_platform = true; continue; }
       int side = 0;
@@ -123,6 +124,8 @@ bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const s
 }
 
 bool refine_factor_roots(ResultantFactor* factor, slong target_prec) {
+  if (factor->root_prec >= target_prec) return true;
+  factor->root_prec = target_prec;
   auto fresh = complex_roots(factor->f, target_prec);
   for (auto& old : factor->roots) {
     bool found = false;

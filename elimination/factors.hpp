@@ -36,6 +36,7 @@ struct ResultantFactor {
   long degree_over_K = 0;
   long multiplicity = 0;        // of its K-factor in R
   std::vector<FactorRoot> roots;
+  slong root_prec = 0;          // target precision the enclosures were computed at
   std::vector<int> loci;        // indices of the loci it is proved to divide
   std::string check;            // how the reason was checked
   bool removed() const { return !loci.empty(); }
@@ -51,8 +52,8 @@ struct FactorOptions {
 bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const std::vector<Locus>& loci,
                      std::vector<ResultantFactor>* factors, std::string* why, const FactorOptions& opt = {});
 
-// Recomputes the enclosures of f's roots at a higher target precision, keeping the order
-// and the platform decision (roots are matched by overlap).
+// Recomputes the enclosures of f's roots at a higher target precision (no-op when they are
+// already that precise), keeping the order and the platform decision (matched by overlap).
 bool refine_factor_roots(ResultantFactor* factor, slong target_prec);
 
 // The locus of the half-angle artefact: 1 + t1^2.
