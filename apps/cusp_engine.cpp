@@ -34,6 +34,13 @@ struct RouteEquations {
   std::vector<Locus> loci;
   ZwPoly2 whitney_h3;                    // Whitney: the condition with the kernel from row 2
   std::array<ZwPoly2, 2> whitney_row1;   // Whitney: dL2^2/dtheta1, dL2^2/dalpha
+  // The paper route falls back on Whitney's conditions at points where every row and column
+  // of adj(J) vanishes; they are built only when such a point turns up.
+  mutable std::unique_ptr<WhitneyEquations> whitney;
+  const WhitneyEquations& whitney_of(const ScaledSlice& s) const {
+    if (!whitney) whitney.reset(new WhitneyEquations(whitney_equations(s)));
+    return *whitney;
+  }
 };
 
 Locus locus_from(const std::string& name, const std::string& reason, const ZwPoly2& f1, const ZwPoly2& f2,
@@ -268,6 +275,18 @@ std::string refute_cusp(const RouteEquations& eq, const ScaledSlice& s, const Co
         if (certain_sign(eq11_value(sys, c, i, j, prec)) != 0)
           return "Eq. 11 with u = row " + std::to_string(i + 1) + ", v = column " + std::to_string(j + 1) +
                  " of adj(J) is nonzero";
+    // adj(J) vanishes entirely (corank 2): Whitney's condition with a nonvanishing row of dF.
+    const WhitneyEquations& W = eq.whitney_of(s);
+    const bool row1 = !acb_contains_zero(evaluate_at(W.dL2_dtheta1, pt, w, prec).get()) ||
+                      !acb_contains_zero(evaluate_at(W.dL2_dalpha, pt, w, prec).get());
+    const bool row2 = !acb_contains_zero(evaluate_at(W.dL3_dtheta1, pt, w, prec).get()) ||
+                      !acb_contains_zero(evaluate_at(W.dL3_dalpha, pt, w, prec).get());
+    if (!acb_contains_zero(evaluate_at(W.g, pt, w, prec).get()))
+      return "the pose map is regular there (det dF != 0)";
+    if (row1 && !acb_contains_zero(evaluate_at(W.h2, pt, w, prec).get()))
+      return "Whitney: grad(det dF) . k != 0 with k from the first row of dF";
+    if (row2 && !acb_contains_zero(evaluate_at(W.h3, pt, w, prec).get()))
+      return "Whitney: grad(det dF) . k != 0 with k from the second row of dF";
   }
   const Arb L2 = leg_length(s, c, 2, prec), L3 = leg_length(s, c, 3, prec);
   if (arb_contains_zero(L2.get()) || arb_contains_zero(L3.get()))

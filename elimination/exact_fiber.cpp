@@ -35,12 +35,14 @@ bool divides(const ZPoly& f, const ZwPoly& P) {
 bool exact_common_roots(const ZwPoly& g, int m, const ZwPoly& h, int n, const mpz_class& D, bool rational,
                         slong prec, std::vector<ExactCommonRoot>* out, std::string* why) {
   out->clear();
-  if (g.is_zero() || h.is_zero()) {
-    *why = "a fiber polynomial vanishes identically (the whole line t1 = const lies on the curve)";
+  if (g.is_zero()) {
+    *why = "the curve's fiber polynomial vanishes identically (the whole line t1 = const lies on the curve)";
     return false;
   }
+  // h = 0 on the whole fiber (e.g. a factor k_i vanishing along it): every point of g counts.
+  const bool h_vanishes = h.is_zero();
   // alpha = pi is a common root iff both drop below their formal degree.
-  if (g.degree() < m && h.degree() < n) {
+  if (g.degree() < m && (h_vanishes || h.degree() < n)) {
     ExactCommonRoot r;
     r.real = true;
     r.at_infinity = true;
@@ -53,8 +55,8 @@ bool exact_common_roots(const ZwPoly& g, int m, const ZwPoly& h, int n, const mp
   if (!split_resultant(g, D, rational, {}, &factors, why, opt)) return false;
   const ZPoly Nh = rational ? h.a : norm(h, D);
   for (auto& F : factors) {
-    if (!Nh.divisible_by(F.f)) continue;  // h is nonzero at every root of F.f
-    const bool whole = divides(F.f, h);
+    if (!h_vanishes && !Nh.divisible_by(F.f)) continue;  // h is nonzero at every root of F.f
+    const bool whole = h_vanishes || divides(F.f, h);
     for (auto& root : F.roots) {
       if (!root.this_platform) continue;
       bool common = whole;

@@ -75,25 +75,24 @@ bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const s
     F.multiplicity = (F.divides_R && !rational) ? F.exponent_in_norm / 2 : F.exponent_in_norm;
     F.roots = complex_roots(F.f, opt.root_prec);
     F.root_prec = opt.root_prec;
-    for (auto& r : F.roots) {
-      if (F.divides_R) { r.this_platform = true; continue; }
-      int side = 0;
-      for (slong prec = 2 * opt.root_prec; prec <= 65536 && side == 0; prec *= 2) {
-        side = which_conjugate(R, r.value, D, prec);
-        if (side == 0) {
-          // Tighter roots, then retry.
-          auto tighter = complex_roots(F.f, prec);
-          for (auto& t : tighter)
-            if (acb_overlaps(t.value.get(), r.value.get())) { acb_set(r.value.get(), t.value.get()); break; }
-        }
-      }
-      if (side == 0) {
+    // This platform's roots: all of them when f | R; otherwise decided root by root, raising
+    // the precision of the whole factor's enclosures only while some root is undecided.
+    std::vector<int> side(F.roots.size(), F.divides_R ? 1 : 0);
+    for (slong prec = 2 * opt.root_prec; prec <= 65536; prec *= 2) {
+      bool undecided = false;
+      for (size_t k = 0; k < F.roots.size(); ++k)
+        if (side[k] == 0 && (side[k] = which_conjugate(R, F.roots[k].value, D, prec)) == 0) undecided = true;
+      if (!undecided) break;
+      refine_factor_roots(&F, prec);
+    }
+    for (size_t k = 0; k < F.roots.size(); ++k) {
+      if (side[k] == 0) {
         *why = "could not decide whether a root of a factor of degree " + std::to_string(F.f.degree()) +
                " belongs to this platform or to the mirror platform";
         fmpz_poly_factor_clear(fac);
         return false;
       }
-      r.this_platform = side > 0;
+      F.roots[k].this_platform = side[k] > 0;
     }
     // Loci: f | L exactly when f divides R; otherwise f | N(L) and L(r) = 0 at a platform root.
     for (size_t j = 0; j < loci.size(); ++j) {
