@@ -92,8 +92,12 @@ long resultant_bound_bits(const ZwPoly2& f, const ZwPoly2& g, const mpz_class& D
   return long(mpz_sizeinbase(b2.get_mpz_t(), 2) / 2 + 2);
 }
 
-ZwPoly resultant_in_t(const ZwPoly2& f, const ZwPoly2& g, const mpz_class& D, bool rational,
+ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const mpz_class& D, bool rational,
                       ResultantStats* stats) {
+  // Exact degrees: a nominal leading coefficient that is zero would never be found nonzero.
+  ZwPoly2 f = f_in, g = g_in;
+  f.trim();
+  g.trim();
   const int m = f.deg2(), n = g.deg2();
   if (m < 0 || n < 0) throw std::logic_error("resultant_in_t: zero polynomial");
   const long N = long(m) * g.deg1() + long(n) * f.deg1();  // degree bound in t1
