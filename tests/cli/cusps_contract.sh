@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# The command contract of `cuspidal cusps` (issue 2), checked from outside: JSON keys, the
+# paper's slice, and exit status 2 with a message for every kind of bad input.
+set -u
+bin="$1"; src="$2"
+fail=0
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+
+out=$("$bin" cusps --geometry zein2006 --L1 14.98 --json) || { echo "FAIL: zein2006 run exited $?"; exit 1; }
+printf '%s' "$out" | python3 -c '
+import json, sys
+o = json.load(sys.stdin)
+for k in ["geometry", "L1", "field", "resultant_degree", "q_degree", "removed_factors", "route", "count",
+          "certified", "cusps", "timings_ms"]:
+    assert k in o, "missing key " + k
+assert set(o["geometry"]) == {"a2", "a3x", "a3y", "d1", "d2", "d3"}
+assert o["geometry"]["a2"] == "15.91" and o["L1"] == "14.98"
+assert set(o["field"]) >= {"D", "rational"} and o["field"]["rational"] is False
+assert o["q_degree"] == 24 and o["count"] == 6 and o["certified"] is True
+for f in o["removed_factors"]:
+    assert set(f) >= {"degree", "multiplicity", "real_roots", "reason"}
+prev = -10
+for c in o["cusps"]:
+    assert set(c) >= {"theta1", "alpha", "L2", "L3", "t1_interval"}
+    th = float(c["theta1"]); assert th >= prev; prev = th
+    import math; assert -math.pi < float(c["alpha"]) <= math.pi
+    lo, hi = c["t1_interval"]
+    from fractions import Fraction as F
+    assert F(lo) <= F(hi)
+    assert len(c["L2"].replace("-", "").replace(".", "").lstrip("0")) >= 15
+assert set(o["timings_ms"]) >= {"build", "resultant", "factor", "isolate", "backsubstitute", "total"}
+' || { echo "FAIL: JSON contract"; fail=1; }
+
+# --digits: N significant digits.
+"$bin" cusps --geometry zein2006 --L1 14.98 --json --digits 30 | python3 -c '
+import json, sys
+o = json.load(sys.stdin)
+assert all(len(c["L3"].replace(".", "").lstrip("0")) >= 30 for c in o["cusps"])' || { echo "FAIL: --digits 30"; fail=1; }
+
+# Same slice from six numbers and from a JSON file.
+printf '{"a2": "15.91", "a3x": 0, "a3y": 10, "d1": 17.04, "d2": "16.54", "d3": "20.84"}' > "$tmp/g.json"
+c1=$("$bin" cusps --geometry 15.91,0,10,17.04,16.54,20.84 --L1 1498/100 --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["count"])')
+c2=$("$bin" cusps --geometry "$tmp/g.json" --L1 14.98 --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["count"])')
+[ "$c1" = 6 ] && [ "$c2" = 6 ] || { echo "FAIL: six numbers / JSON file gave $c1 / $c2"; fail=1; }
+
+# The readable table.
+"$bin" cusps --geometry zein2006b --L1 5 --explain | grep -q "certified" || { echo "FAIL: table"; fail=1; }
+
+# Bad input: exit status 2 and a message on stderr naming the problem.
+printf '{"a2": "15.91", "a3x": 0, "a3y": 10, "d1": 17.04, "d2": "16.54"}' > "$tmp/missing.json"
+printf '{"a2": "15.91", "a3x": ' > "$tmp/broken.json"
+expect_bad() {
+  local what="$1"; shift
+  err=$("$bin" "$@" 2>&1 >/dev/null); code=$?
+  if [ $code -ne 2 ] || [ -z "$err" ]; then echo "FAIL ($what): exit $code, message '$err'"; fail=1; fi
+}
+expect_bad "empty L1" cusps --geometry zein2006 --L1 ""
+expect_bad "abc" cusps --geometry zein2006 --L1 abc
+expect_bad "huge exponent" cusps --geometry zein2006 --L1 1e999999
+expect_bad "1/0" cusps --geometry zein2006 --L1 1/0
+expect_bad "L1 = 0" cusps --geometry zein2006 --L1 0
+expect_bad "L1 < 0" cusps --geometry zein2006 --L1 -3
+expect_bad "zero side" cusps --geometry 15.91,0,10,0,16.54,20.84 --L1 5
+expect_bad "negative side" cusps --geometry 15.91,0,10,17.04,-16.54,20.84 --L1 5
+expect_bad "zero base" cusps --geometry 0,0,10,17.04,16.54,20.84 --L1 5
+expect_bad "triangle inequality" cusps --geometry 15.91,0,10,1,1,3 --L1 5
+expect_bad "collinear base" cusps --geometry 15.91,4,0,17.04,16.54,20.84 --L1 5
+expect_bad "five numbers" cusps --geometry 15.91,0,10,17.04,16.54 --L1 5
+expect_bad "bad number in geometry" cusps --geometry 15.91,x,10,17.04,16.54,20.84 --L1 5
+expect_bad "unknown preset" cusps --geometry nosuchpreset --L1 5
+expect_bad "missing JSON key" cusps --geometry "$tmp/missing.json" --L1 5
+expect_bad "broken JSON" cusps --geometry "$tmp/broken.json" --L1 5
+expect_bad "missing --L1" cusps --geometry zein2006
+expect_bad "unknown flag" cusps --geometry zein2006 --L1 5 --frobnicate
+expect_bad "bad digits" cusps --geometry zein2006 --L1 5 --digits many
+expect_bad "unknown command" frobnicate
+err=$("$bin" cusps --geometry zein2006 --L1 abc 2>&1 >/dev/null)
+printf '%s' "$err" | grep -q "L1" || { echo "FAIL: message does not name L1: $err"; fail=1; }
+err=$("$bin" cusps --geometry "$tmp/missing.json" --L1 5 2>&1 >/dev/null)
+printf '%s' "$err" | grep -q "d3" || { echo "FAIL: message does not name d3: $err"; fail=1; }
+exit $fail

@@ -1,0 +1,137 @@
+// The cusp engine end to end: the paper's slice, the flat platform, the paper's other slices,
+// and cross-checks between the paper's route (Eqs. 6, 11) and Whitney's route on the pose map
+// (a different cusp condition, different equations, different spurious factors).
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "apps/cusp_engine.hpp"
+#include "test_seed.hpp"
+
+using namespace cuspidal;
+
+namespace {
+
+Geometry geometry(std::array<std::string, 6> v) {
+  GeometryInput in;
+  in.text = v;
+  return Geometry::from_strings(in);
+}
+
+const std::array<std::string, 6> kZein2006 = {"15.91", "0", "10", "17.04", "16.54", "20.84"};
+const std::array<std::string, 6> kZein2006b = {"3", "1.1", "2.7", "1.3", "0.9", "0.4"};
+
+CuspReport run(const Geometry& g, const std::string& L1, const std::string& route = "auto", int digits = 15) {
+  CuspOptions o;
+  o.route = route;
+  o.digits = digits;
+  return compute_cusps(g, parse_exact_number(L1, "L1"), L1, o);
+}
+
+// Same significant digits up to the last one (both are faithful roundings of one number).
+bool same_number(const std::string& a, const std::string& b, double rel = 1e-13) {
+  const double x = std::stod(a), y = std::stod(b);
+  return std::abs(x - y) <= rel * std::max(1.0, std::abs(x));
+}
+
+}  // namespace
+
+TEST_CASE("zein2006 at L1 = 14.98: Q of degree 24, six certified cusps, both routes agree", "[cusps]") {
+  const Geometry g = geometry(kZein2006);
+  const CuspReport paper = run(g, "14.98", "paper");
+  CHECK(paper.route == "paper-eq6-eq11");
+  CHECK(paper.resultant_degree == 96);
+  CHECK(paper.q_degree == 24);
+  CHECK(paper.certified);
+  REQUIRE(paper.count() == 6);
+  // Every removed factor carries a reason the engine checked.
+  for (const auto& f : paper.removed) {
+    CHECK_FALSE(f.reason.empty());
+    CHECK_FALSE(f.check.empty());
+  }
+  const CuspReport whitney = run(g, "14.98", "whitney");
+  CHECK(whitney.route == "whitney-pose-map");
+  CHECK(whitney.certified);
+  REQUIRE(whitney.count() == 6);
+  for (int i = 0; i < 6; ++i) {
+    INFO("cusp " << i);
+    CHECK(same_number(paper.cusps[i].theta1, whitney.cusps[i].theta1));
+    CHECK(same_number(paper.cusps[i].alpha, whitney.cusps[i].alpha));
+    CHECK(same_number(paper.cusps[i].L2, whitney.cusps[i].L2));
+    CHECK(same_number(paper.cusps[i].L3, whitney.cusps[i].L3));
+  }
+  // The sixth cusp, missed by the earlier work: small legs, near theta1 = -1.2065.
+  CHECK(same_number(paper.cusps[0].L2, "0.845282018280357", 1e-9));
+}
+
+TEST_CASE("more digits refine, never contradict", "[cusps]") {
+  const Geometry g = geometry(kZein2006);
+  const CuspReport r15 = run(g, "14.98", "paper", 15), r40 = run(g, "14.98", "paper", 40);
+  REQUIRE(r15.count() == r40.count());
+  for (int i = 0; i < r15.count(); ++i) {
+    // The 40-digit value rounded to 15 digits is within one unit of the 15-digit string.
+    CHECK(same_number(r15.cusps[i].theta1, r40.cusps[i].theta1, 2e-14));
+    CHECK(r40.cusps[i].L3.size() >= 40);
+  }
+}
+
+TEST_CASE("the flat platform zein2006b is certified by Whitney's route at L1 = 5 and 20", "[cusps]") {
+  const Geometry g = geometry(kZein2006b);
+  REQUIRE(g.flat_platform());
+  for (const char* L1 : {"5", "20"}) {
+    const CuspReport r = run(g, L1);
+    INFO("L1 = " << L1);
+    CHECK(r.route == "whitney-pose-map");
+    CHECK(r.flat_platform);
+    CHECK(r.rational_field);
+    CHECK(r.certified);
+    CHECK(r.count() == 4);
+    // The degree drop (theta1 = pi) was examined, not skipped.
+    CHECK(r.resultant_degree < r.resultant_degree_bound);
+  }
+}
+
+TEST_CASE("the paper's slices of zein2006 (Sec. V)", "[cusps][paper]") {
+  const Geometry g = geometry(kZein2006);
+  // Paper: 0 at 0.05, 2 at 2, 4 at 2.8, 6 from 6 to 26, 8 near 27, 6 at 29, 4 at 31.
+  const std::vector<std::pair<const char*, int>> slices = {{"0.05", 0}, {"2", 2}, {"2.8", 4}, {"6", 6}, {"10", 6},
+                                                           {"20", 6},   {"26", 6}, {"27", 8}, {"29", 6}, {"31", 4}};
+  for (const auto& [L1, count] : slices) {
+    const CuspReport r = run(g, L1);
+    INFO("L1 = " << L1);
+    CHECK(r.certified);
+    CHECK(r.count() == count);
+  }
+}
+
+TEST_CASE("random geometries: the paper's route and Whitney's route give the same cusps", "[cusps][property]") {
+  const unsigned long seed = cuspidal_test::seed(31);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> coord(100, 2500), side(800, 2500);
+  int compared = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    int d1, d2, d3;
+    do {
+      d1 = side(rng); d2 = side(rng); d3 = side(rng);
+    } while (!(d1 < d2 + d3 && d2 < d1 + d3 && d3 < d1 + d2));
+    auto dec = [](int v) {
+      const int a = std::abs(v);
+      return std::string(v < 0 ? "-" : "") + std::to_string(a / 100) + "." + (a % 100 < 10 ? "0" : "") +
+             std::to_string(a % 100);
+    };
+    const std::array<std::string, 6> v = {dec(coord(rng)), dec(coord(rng) - 1300), dec(coord(rng)), dec(d1), dec(d2), dec(d3)};
+    const std::string L1 = dec(coord(rng));
+    const Geometry g = geometry(v);
+    const CuspReport a = run(g, L1, "paper"), b = run(g, L1, "whitney");
+    INFO("seed " << seed << " geometry " << v[0] << "," << v[1] << "," << v[2] << "," << v[3] << "," << v[4] << ","
+                 << v[5] << " L1 " << L1);
+    if (!(a.certified && b.certified)) continue;
+    ++compared;
+    REQUIRE(a.count() == b.count());
+    for (int i = 0; i < a.count(); ++i) {
+      CHECK(same_number(a.cusps[i].theta1, b.cusps[i].theta1));
+      CHECK(same_number(a.cusps[i].alpha, b.cusps[i].alpha));
+    }
+  }
+  CHECK(compared >= 10);
+}
