@@ -427,13 +427,13 @@ CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::stri
 
   t0 = Clock::now();
   ResultantStats stats;
-  ZwPoly R = resultant_in_t(eq.curve2, eq.condition2, s.D0, s.rational_field, &stats);
+  ZwPoly R = resultant_in_t(eq.curve2, eq.condition2, s.D0, s.rational_field, &stats, options.threads);
   if (R.is_zero() && route == "paper") {
     rep.notes.push_back("Res_t(Eq. 6, Eq. 11) is identically zero (the two share a component): switched to Whitney's route");
     rep.route_reason = "the paper's resultant vanished identically";
     route = "whitney";
     eq = whitney_route(s);
-    R = resultant_in_t(eq.curve2, eq.condition2, s.D0, s.rational_field, &stats);
+    R = resultant_in_t(eq.curve2, eq.condition2, s.D0, s.rational_field, &stats, options.threads);
   }
   rep.timings_ms.resultant = ms_since(t0);
   rep.route = eq.name;
@@ -449,14 +449,17 @@ CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::stri
   }
   rep.resultant_degree = R.degree();
 
-  t0 = Clock::now();
   std::vector<ResultantFactor> factors;
   std::string why;
-  if (!split_resultant(R, s.D0, s.rational_field, eq.loci, &factors, &why)) {
+  FactorStats fstats;
+  if (!split_resultant(R, s.D0, s.rational_field, eq.loci, &factors, &why, FactorOptions{}, &fstats)) {
     rep.certified = false;
     rep.uncertified_reasons.push_back(why);
   }
-  rep.timings_ms.factor = ms_since(t0);
+  // "factor": factoring the norm and proving each removed factor's reason; "isolate": the
+  // certified root enclosures with their platform-versus-mirror decisions.
+  rep.timings_ms.factor = fstats.factor_ms + fstats.loci_ms;
+  rep.timings_ms.isolate = fstats.isolate_ms;
 
   std::vector<PointRef> cusps_at_pi;
   if (R.degree() < rep.resultant_degree_bound) {
@@ -494,14 +497,10 @@ CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::stri
     }
   }
 
-  // Isolation happened in split_resultant (certified enclosures of every root); here the
-  // exact isolating intervals are checked by sign changes at their rational endpoints.
-  t0 = Clock::now();
   for (auto& F : factors) {
     if (F.removed()) continue;
     rep.q_degree += F.degree_over_K * F.multiplicity;
   }
-  rep.timings_ms.isolate = ms_since(t0);
 
   t0 = Clock::now();
   for (auto& F : factors) {

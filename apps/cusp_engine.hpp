@@ -13,6 +13,9 @@ struct CuspOptions {
   int digits = 15;
   // "auto" (the paper's Eqs. 6 and 11 unless the platform is flat), "paper" or "whitney".
   std::string route = "auto";
+  // Threads inside one slice (the resultant's primes). Batch and sweep keep 1 and run slices
+  // in parallel instead.
+  int threads = 1;
 };
 
 struct RemovedFactorReport {

@@ -11,13 +11,15 @@ int main(int argc, char** argv) {
   const int runs = argc > 1 ? std::atoi(argv[1]) : 21;
   const std::string spec = argc > 2 ? argv[2] : "zein2006";
   const std::string L1_text = argc > 3 ? argv[3] : "14.98";
+  CuspOptions options;
+  options.threads = argc > 4 ? std::atoi(argv[4]) : 2;
   const Geometry g = resolve_geometry(spec);
   const mpq_class L1 = parse_exact_number(L1_text, "L1");
   std::vector<double> build, res, fac, iso, back, total;
   int count = -1;
   bool certified = false;
-  cuspidal_bench::measure("cusps " + spec + " L1=" + L1_text + " (certified, 15 digits)", runs, [&] {
-    CuspReport r = compute_cusps(g, L1, L1_text, CuspOptions{});
+  cuspidal_bench::measure("cusps " + spec + " L1=" + L1_text + " threads=" + std::to_string(options.threads), runs, [&] {
+    CuspReport r = compute_cusps(g, L1, L1_text, options);
     build.push_back(r.timings_ms.build);
     res.push_back(r.timings_ms.resultant);
     fac.push_back(r.timings_ms.factor);

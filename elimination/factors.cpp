@@ -2,6 +2,8 @@
 
 #include <flint/fmpz_poly_factor.h>
 
+#include <chrono>
+
 namespace cuspidal {
 
 int ResultantFactor::real_platform_roots() const {
@@ -60,13 +62,21 @@ bool divides_exactly(const ZPoly& f, const ZwPoly& P) {
 }  // namespace
 
 bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const std::vector<Locus>& loci,
-                     std::vector<ResultantFactor>* factors, std::string* why, const FactorOptions& opt) {
+                     std::vector<ResultantFactor>* factors, std::string* why, const FactorOptions& opt,
+                     FactorStats* stats) {
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
+  FactorStats local;
+  FactorStats& st = stats ? *stats : local;
   factors->clear();
+  auto t0 = Clock::now();
   const ZPoly N = rational ? R.a : norm(R, D);
   fmpz_poly_factor_t fac;
   fmpz_poly_factor_init(fac);
   fmpz_poly_factor(fac, N.get());
+  st.factor_ms += since(t0);
   for (slong i = 0; i < fac->num; ++i) {
+    t0 = Clock::now();
     ResultantFactor F;
     fmpz_poly_set(F.f.get(), fac->p + i);
     F.exponent_in_norm = fac->exp[i];
@@ -94,6 +104,8 @@ bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const s
       }
       F.roots[k].this_platform = side[k] > 0;
     }
+    st.isolate_ms += since(t0);
+    t0 = Clock::now();
     // Loci: f | L exactly when f divides R; otherwise f | N(L) and L(r) = 0 at a platform root.
     for (size_t j = 0; j < loci.size(); ++j) {
       const Locus& L = loci[j];
@@ -116,6 +128,7 @@ bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const s
                             : "the factor divides the locus's norm, and the locus vanishes at this platform's roots "
                               "(certified nonzero conjugate)";
     }
+    st.loci_ms += since(t0);
     factors->push_back(std::move(F));
   }
   fmpz_poly_factor_clear(fac);

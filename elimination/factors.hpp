@@ -47,10 +47,17 @@ struct FactorOptions {
   slong root_prec = 128;  // target precision of the root enclosures
 };
 
+struct FactorStats {
+  double factor_ms = 0;   // factoring the norm over Q
+  double isolate_ms = 0;  // root enclosures and the platform-versus-mirror decisions
+  double loci_ms = 0;     // proving the reasons of the removed factors
+};
+
 // Factors R (with field D; rational = K is Q) and classifies each factor against the loci.
 // Returns false with *why set when a decision could not be certified.
 bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const std::vector<Locus>& loci,
-                     std::vector<ResultantFactor>* factors, std::string* why, const FactorOptions& opt = {});
+                     std::vector<ResultantFactor>* factors, std::string* why, const FactorOptions& opt = {},
+                     FactorStats* stats = nullptr);
 
 // Recomputes the enclosures of f's roots at a higher target precision (no-op when they are
 // already that precise), keeping the order and the platform decision (matched by overlap).

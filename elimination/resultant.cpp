@@ -6,6 +6,7 @@
 #include <flint/ulong_extras.h>
 
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 namespace cuspidal {
@@ -92,8 +93,78 @@ long resultant_bound_bits(const ZwPoly2& f, const ZwPoly2& g, const mpz_class& D
   return long(mpz_sizeinbase(b2.get_mpz_t(), 2) / 2 + 2);
 }
 
+namespace {
+
+// The images of Res_t(f, g) (a and b parts) modulo one prime, or false for an unlucky prime.
+struct PrimeImage {
+  ulong p = 0, root = 0;
+  bool ok = false;
+  std::vector<ulong> a, b;  // coefficient vectors
+};
+
+void image_of_resultant(const ZwPoly2& f, const ZwPoly2& g, long N, bool rational, PrimeImage* out) {
+  const ulong p = out->p, root = out->root;
+  const int m = f.deg2(), n = g.deg2();
+  auto fp = image(f, p, root), gp = image(g, p, root);
+  std::vector<nmod_poly_struct> fm, gm;
+  if (!rational) {
+    fm = image(f, p, p - root);
+    gm = image(g, p, p - root);
+  }
+  // Points 1, 2, ... skipping those where a leading coefficient vanishes.
+  bool ok = true;
+  std::vector<ulong> xs, vplus, vminus;
+  for (ulong x = 1; long(xs.size()) <= N; ++x) {
+    if (x > ulong(40 * (N + 10))) { ok = false; break; }
+    bool good = nmod_poly_evaluate_nmod(&fp[m], x) != 0 && nmod_poly_evaluate_nmod(&gp[n], x) != 0;
+    if (good && !rational) good = nmod_poly_evaluate_nmod(&fm[m], x) != 0 && nmod_poly_evaluate_nmod(&gm[n], x) != 0;
+    if (good) xs.push_back(x);
+  }
+  if (ok) ok = resultant_values(fp, gp, xs, p, &vplus);
+  if (ok && !rational) ok = resultant_values(fm, gm, xs, p, &vminus);
+  if (ok) {
+    nmod_poly_t ia, ib;
+    nmod_poly_init(ia, p);
+    nmod_poly_init(ib, p);
+    if (rational) {
+      nmod_poly_interpolate_nmod_vec_fast(ia, xs.data(), vplus.data(), long(xs.size()));
+    } else {
+      nmod_t mod;
+      nmod_init(&mod, p);
+      std::vector<ulong> va(xs.size()), vb(xs.size());
+      const ulong half = n_invmod(2, p), inv2root = n_invmod(nmod_mul(2, root, mod), p);
+      for (size_t k = 0; k < xs.size(); ++k) {
+        va[k] = nmod_mul(nmod_add(vplus[k], vminus[k], mod), half, mod);
+        vb[k] = nmod_mul(nmod_sub(vplus[k], vminus[k], mod), inv2root, mod);
+      }
+      nmod_poly_interpolate_nmod_vec_fast(ia, xs.data(), va.data(), long(xs.size()));
+      nmod_poly_interpolate_nmod_vec_fast(ib, xs.data(), vb.data(), long(xs.size()));
+    }
+    out->a.assign(ia->coeffs, ia->coeffs + ia->length);
+    out->b.assign(ib->coeffs, ib->coeffs + ib->length);
+    nmod_poly_clear(ia);
+    nmod_poly_clear(ib);
+  }
+  out->ok = ok;
+  clear_image(fp);
+  clear_image(gp);
+  clear_image(fm);
+  clear_image(gm);
+}
+
+void crt_accumulate(fmpz_poly_t acc, const fmpz_t modulus, const std::vector<ulong>& image, ulong p, bool first) {
+  nmod_poly_t x;
+  nmod_poly_init(x, p);
+  for (size_t k = 0; k < image.size(); ++k) nmod_poly_set_coeff_ui(x, slong(k), image[k]);
+  if (first) fmpz_poly_set_nmod_poly(acc, x);  // symmetric residues
+  else fmpz_poly_CRT_ui(acc, acc, modulus, x, 1);
+  nmod_poly_clear(x);
+}
+
+}  // namespace
+
 ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const mpz_class& D, bool rational,
-                      ResultantStats* stats) {
+                      ResultantStats* stats, int threads) {
   // Exact degrees: a nominal leading coefficient that is zero would never be found nonzero.
   ZwPoly2 f = f_in, g = g_in;
   f.trim();
@@ -108,70 +179,45 @@ ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const mpz_class&
   fmpz_poly_init(Rb);
   fmpz_t modulus;
   fmpz_init_set_ui(modulus, 1);
-  nmod_poly_t ia, ib;
-  std::vector<ulong> xs, vplus, vminus;
   int primes = 0;
   ulong p = (UWORD(1) << 62);
+  threads = std::max(1, threads);
   while (fmpz_bits(modulus) <= bound_bits) {
-    p = n_nextprime(p, 1);
-    ulong root = 0;
-    if (!rational) {
-      const ulong Dp = mpz_fdiv_ui(D.get_mpz_t(), p);
-      if (Dp == 0) continue;
-      root = n_sqrtmod(Dp, p);
-      if (root == 0) continue;  // D is not a square mod p
-    }
-    auto fp = image(f, p, root), gp = image(g, p, root);
-    std::vector<nmod_poly_struct> fm, gm;
-    if (!rational) {
-      fm = image(f, p, p - root);
-      gm = image(g, p, p - root);
-    }
-    // Points 1, 2, ... skipping those where a leading coefficient vanishes.
-    bool prime_ok = true;
-    xs.clear();
-    for (ulong x = 1; long(xs.size()) <= N; ++x) {
-      if (x > ulong(40 * (N + 10))) { prime_ok = false; break; }
-      bool good = nmod_poly_evaluate_nmod(&fp[m], x) != 0 && nmod_poly_evaluate_nmod(&gp[n], x) != 0;
-      if (good && !rational)
-        good = nmod_poly_evaluate_nmod(&fm[m], x) != 0 && nmod_poly_evaluate_nmod(&gm[n], x) != 0;
-      if (good) xs.push_back(x);
-    }
-    if (prime_ok) prime_ok = resultant_values(fp, gp, xs, p, &vplus);
-    if (prime_ok && !rational) prime_ok = resultant_values(fm, gm, xs, p, &vminus);
-    if (prime_ok) {
-      nmod_poly_init(ia, p);
-      nmod_poly_init(ib, p);
-      if (rational) {
-        nmod_poly_interpolate_nmod_vec_fast(ia, xs.data(), vplus.data(), long(xs.size()));
-      } else {
-        nmod_t mod;
-        nmod_init(&mod, p);
-        std::vector<ulong> va(xs.size()), vb(xs.size());
-        const ulong half = n_invmod(2, p), inv2root = n_invmod(nmod_mul(2, root, mod), p);
-        for (size_t k = 0; k < xs.size(); ++k) {
-          va[k] = nmod_mul(nmod_add(vplus[k], vminus[k], mod), half, mod);
-          vb[k] = nmod_mul(nmod_sub(vplus[k], vminus[k], mod), inv2root, mod);
-        }
-        nmod_poly_interpolate_nmod_vec_fast(ia, xs.data(), va.data(), long(xs.size()));
-        nmod_poly_interpolate_nmod_vec_fast(ib, xs.data(), vb.data(), long(xs.size()));
+    // The primes still needed (each adds 62 bits), computed in parallel, combined in order.
+    const long missing = (bound_bits - long(fmpz_bits(modulus))) / 62 + 1;
+    std::vector<PrimeImage> batch;
+    while (long(batch.size()) < missing) {
+      p = n_nextprime(p, 1);
+      ulong root = 0;
+      if (!rational) {
+        const ulong Dp = mpz_fdiv_ui(D.get_mpz_t(), p);
+        if (Dp == 0) continue;
+        root = n_sqrtmod(Dp, p);
+        if (root == 0) continue;  // D is not a square mod p
       }
-      if (primes == 0) {
-        fmpz_poly_set_nmod_poly(Ra, ia);  // symmetric residues
-        if (!rational) fmpz_poly_set_nmod_poly(Rb, ib);
-      } else {
-        fmpz_poly_CRT_ui(Ra, Ra, modulus, ia, 1);
-        if (!rational) fmpz_poly_CRT_ui(Rb, Rb, modulus, ib, 1);
-      }
-      fmpz_mul_ui(modulus, modulus, p);
+      PrimeImage im;
+      im.p = p;
+      im.root = root;
+      batch.push_back(std::move(im));
+    }
+    if (threads == 1 || batch.size() == 1) {
+      for (auto& im : batch) image_of_resultant(f, g, N, rational, &im);
+    } else {
+      std::vector<std::thread> pool;
+      const size_t T = std::min<size_t>(size_t(threads), batch.size());
+      for (size_t t = 0; t < T; ++t)
+        pool.emplace_back([&, t] {
+          for (size_t k = t; k < batch.size(); k += T) image_of_resultant(f, g, N, rational, &batch[k]);
+        });
+      for (auto& th : pool) th.join();
+    }
+    for (const auto& im : batch) {
+      if (!im.ok) continue;
+      crt_accumulate(Ra, modulus, im.a, im.p, primes == 0);
+      if (!rational) crt_accumulate(Rb, modulus, im.b, im.p, primes == 0);
+      fmpz_mul_ui(modulus, modulus, im.p);
       ++primes;
-      nmod_poly_clear(ia);
-      nmod_poly_clear(ib);
     }
-    clear_image(fp);
-    clear_image(gp);
-    clear_image(fm);
-    clear_image(gm);
   }
   ZwPoly R;
   fmpz_poly_set(R.a.get(), Ra);
