@@ -8,6 +8,12 @@ file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp
 add_executable(cuspidal_tests catch_main.cpp ${TEST_SOURCES})
 target_link_libraries(cuspidal_tests cuspidal_engine Catch2::Catch2)
 target_include_directories(cuspidal_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# CGAL (header-only here) is the independent implementation the resultant is checked against.
+find_package(CGAL QUIET)
+if(CGAL_FOUND)
+  target_link_libraries(cuspidal_tests CGAL::CGAL)
+  target_compile_definitions(cuspidal_tests PRIVATE CUSPIDAL_HAVE_CGAL=1)
+endif()
 catch_discover_tests(cuspidal_tests PROPERTIES ENVIRONMENT "CUSPIDAL_BIN=$<TARGET_FILE:cuspidal>")
 
 # Command-line contract tests: every tests/cli/*.sh runs against the built binary.
