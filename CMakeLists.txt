@@ -30,6 +30,9 @@ target_include_directories(cuspidal_deps INTERFACE ${GMP_INCLUDE_DIR} ${FLINT_IN
 target_link_libraries(cuspidal_deps INTERFACE ${ARB_LIBRARY} ${FLINT_LIBRARY} ${MPFR_LIBRARY}
                       ${GMPXX_LIBRARY} ${GMP_LIBRARY} Threads::Threads)
 
+# Before any find_package(CGAL): CGAL's configuration turns BUILD_TESTING off otherwise.
+include(CTest)
+
 add_subdirectory(algebra)
 add_subdirectory(kinematics)
 add_subdirectory(elimination)
@@ -37,7 +40,6 @@ add_subdirectory(roots)
 add_subdirectory(apps)
 add_subdirectory(bench)
 
-include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
