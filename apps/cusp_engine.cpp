@@ -12,6 +12,8 @@
 
 #include "elimination/exact_fiber.hpp"
 #include "elimination/factors.hpp"
+#include "elimination/quotient.hpp"
+#include "roots/k_roots.hpp"
 #include "elimination/resultant.hpp"
 #include "kinematics/slice_equations.hpp"
 #include "roots/configuration.hpp"
@@ -153,13 +155,15 @@ struct FiberVerdict {
 // Back-substitution over one real root t1* of a factor: the unique common root t* of the
 // curve and the condition, certified (all other fiber roots have a certified nonzero
 // condition), real, then theta1, alpha, L2, L3 to the requested digits.
-FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, ResultantFactor* factor,
-                             size_t root_index, int digits) {
+// A real root of Q as a ball at a requested precision (false if refinement fails).
+using RootAt = std::function<bool(slong prec, Arb* t1)>;
+
+FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, const RootAt& root_at, int digits) {
   FiberVerdict v;
   slong prec = std::max<slong>(128, slong(digits * 3.33) + 64);
   for (; prec <= kMaxPrec; prec *= 2) {
-    if (!refine_factor_roots(factor, prec)) { v.why = "root refinement lost track of the root"; return v; }
-    const Arb t1 = real_part(factor->roots[root_index].value);
+    Arb t1;
+    if (!root_at(prec, &t1)) { v.why = "root refinement lost track of the root"; return v; }
     const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
     Fiber fiber = solve_fiber(eq.curve, t1, w, prec);
     if (!fiber.ok) { v.why = fiber.why; continue; }
@@ -452,7 +456,9 @@ CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::stri
   std::vector<ResultantFactor> factors;
   std::string why;
   FactorStats fstats;
-  if (!split_resultant(R, s.D0, s.rational_field, eq.loci, &factors, &why, FactorOptions{}, &fstats)) {
+  FactorOptions fopt;
+  fopt.lazy_kept_roots = true;  // Q is isolated over K below
+  if (!split_resultant(R, s.D0, s.rational_field, eq.loci, &factors, &why, fopt, &fstats)) {
     rep.certified = false;
     rep.uncertified_reasons.push_back(why);
   }
@@ -503,6 +509,7 @@ CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::stri
   }
 
   t0 = Clock::now();
+  std::vector<ResultantFactor*> kept;
   for (auto& F : factors) {
     if (F.removed()) {
       RemovedFactorReport r;
@@ -529,34 +536,92 @@ CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::stri
       rep.removed.push_back(std::move(r));
       continue;
     }
-    for (size_t i = 0; i < F.roots.size(); ++i) {
-      if (!(F.roots[i].real && F.roots[i].this_platform)) continue;
-      FiberVerdict v = back_substitute(eq, s, &F, i, options.digits);
-      if (v.kind == FiberVerdict::kNoRealCusp) {
-        rep.notes.push_back("a real root of Q has a non-real common root in t: no cusp there");
-        continue;
-      }
-      if (v.kind == FiberVerdict::kUndecided) {
-        rep.certified = false;
-        rep.uncertified_reasons.push_back("back-substitution undecided at a real root of Q: " + v.why);
-        continue;
-      }
-      CuspPointReport c;
-      c.theta1 = format_value(v.theta1, options.digits);
-      c.alpha = format_value(v.alpha, options.digits);
-      c.L2 = format_value(v.L2, options.digits);
-      c.L3 = format_value(v.L3, options.digits);
-      c.theta1_value = arf_get_d(arb_midref(v.theta1.get()), ARF_RND_NEAR);
-      c.multiplicity = F.multiplicity;
+    kept.push_back(&F);
+  }
+  // Q over K: its real roots are this platform's by construction, and it has half the
+  // degree of its norm. If Q cannot be isolated (not square-free), fall back on the roots of
+  // the irreducible factors of the norm with their platform decisions.
+  auto add_cusp = [&](const FiberVerdict& v, long multiplicity, const mpq_class& lo, const mpq_class& hi,
+                      bool interval_checked) {
+    CuspPointReport c;
+    c.theta1 = format_value(v.theta1, options.digits);
+    c.alpha = format_value(v.alpha, options.digits);
+    c.L2 = format_value(v.L2, options.digits);
+    c.L3 = format_value(v.L3, options.digits);
+    c.theta1_value = arf_get_d(arb_midref(v.theta1.get()), ARF_RND_NEAR);
+    c.multiplicity = multiplicity;
+    if (!interval_checked) {
+      rep.certified = false;
+      rep.uncertified_reasons.push_back("an isolating interval failed its exact sign-change check");
+    }
+    c.t1_lo = exact_string(lo);
+    c.t1_hi = exact_string(hi);
+    rep.cusps.push_back(std::move(c));
+  };
+  auto handle = [&](const FiberVerdict& v) {
+    if (v.kind == FiberVerdict::kNoRealCusp) {
+      rep.notes.push_back("a real root of Q has a non-real common root in t: no cusp there");
+      return false;
+    }
+    if (v.kind == FiberVerdict::kUndecided) {
+      rep.certified = false;
+      rep.uncertified_reasons.push_back("back-substitution undecided at a real root of Q: " + v.why);
+      return false;
+    }
+    return true;
+  };
+  ZwPoly Q;
+  std::string qwhy;
+  std::unique_ptr<KRoots> qroots;
+  const auto t_isolate = Clock::now();
+  std::vector<const ZwPoly*> locus_polys;
+  for (const auto& L : eq.loci) locus_polys.push_back(&L.poly);
+  if (quotient_by_removed(R, factors, s.D0, s.rational_field, &Q, &qwhy, locus_polys)) {
+    qroots.reset(new KRoots(Q, s.D0, s.rational_field));
+    if (!qroots->isolate(128)) qroots.reset();
+  }
+  const double isolate_ms = ms_since(t_isolate);
+  rep.timings_ms.isolate += isolate_ms;
+  if (!qroots) {
+    rep.notes.push_back("Q over K not formed (" + qwhy + "); roots taken from the norm's factors");
+  }
+  if (qroots) {
+    rep.notes.push_back("real roots isolated on Q over K (degree " + std::to_string(Q.degree()) + ")");
+    for (size_t i = 0; i < qroots->roots().size(); ++i) {
+      if (!qroots->real()[i]) continue;
+      RootAt at = [&, i](slong prec, Arb* t1) {
+        if (!qroots->refine(prec)) return false;
+        *t1 = real_part(qroots->roots()[i]);
+        return true;
+      };
+      FiberVerdict v = back_substitute(eq, s, at, options.digits);
+      if (!handle(v)) continue;
       mpq_class lo, hi;
-      ball_endpoints(real_part(F.roots[i].value), &lo, &hi);
-      if (!exact_sign_change(F.f, lo, hi)) {
+      ball_endpoints(real_part(qroots->roots()[i]), &lo, &hi);
+      const int slo = sign_at(Q, lo, s.D0), shi = sign_at(Q, hi, s.D0);
+      add_cusp(v, 1, lo, hi, slo * shi < 0);
+    }
+  } else {
+    for (ResultantFactor* F : kept) {
+      std::string why;
+      if (!ensure_platform_roots(F, R, s.D0, 128, &why)) {
         rep.certified = false;
-        rep.uncertified_reasons.push_back("an isolating interval failed its exact sign-change check");
+        rep.uncertified_reasons.push_back(why);
+        continue;
       }
-      c.t1_lo = exact_string(lo);
-      c.t1_hi = exact_string(hi);
-      rep.cusps.push_back(std::move(c));
+      for (size_t i = 0; i < F->roots.size(); ++i) {
+        if (!(F->roots[i].real && F->roots[i].this_platform)) continue;
+        RootAt at = [F, i](slong prec, Arb* t1) {
+          if (!refine_factor_roots(F, prec)) return false;
+          *t1 = real_part(F->roots[i].value);
+          return true;
+        };
+        FiberVerdict v = back_substitute(eq, s, at, options.digits);
+        if (!handle(v)) continue;
+        mpq_class lo, hi;
+        ball_endpoints(real_part(F->roots[i].value), &lo, &hi);
+        add_cusp(v, F->multiplicity, lo, hi, exact_sign_change(F->f, lo, hi));
+      }
     }
   }
   for (const auto& pt : cusps_at_pi) {
@@ -584,7 +649,7 @@ CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::stri
   }
   std::sort(rep.cusps.begin(), rep.cusps.end(),
             [](const CuspPointReport& a, const CuspPointReport& b) { return a.theta1_value < b.theta1_value; });
-  rep.timings_ms.backsubstitute = ms_since(t0);
+  rep.timings_ms.backsubstitute = ms_since(t0) - isolate_ms;
   rep.timings_ms.total = ms_since(t_start);
   return rep;
 }

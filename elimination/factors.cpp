@@ -61,6 +61,32 @@ bool divides_exactly(const ZPoly& f, const ZwPoly& P) {
 
 }  // namespace
 
+bool ensure_platform_roots(ResultantFactor* F, const ZwPoly& R, const mpz_class& D, slong root_prec,
+                           std::string* why) {
+  if (F->root_prec > 0) return true;
+  F->roots = complex_roots(F->f, root_prec);
+  F->root_prec = root_prec;
+  // This platform's roots: all of them when f | R; otherwise decided root by root, raising
+  // the precision of the whole factor's enclosures only while some root is undecided.
+  std::vector<int> side(F->roots.size(), F->divides_R ? 1 : 0);
+  for (slong prec = 2 * root_prec; prec <= 65536; prec *= 2) {
+    bool undecided = false;
+    for (size_t k = 0; k < F->roots.size(); ++k)
+      if (side[k] == 0 && (side[k] = which_conjugate(R, F->roots[k].value, D, prec)) == 0) undecided = true;
+    if (!undecided) break;
+    refine_factor_roots(F, prec);
+  }
+  for (size_t k = 0; k < F->roots.size(); ++k) {
+    if (side[k] == 0) {
+      *why = "could not decide whether a root of a factor of degree " + std::to_string(F->f.degree()) +
+             " belongs to this platform or to the mirror platform";
+      return false;
+    }
+    F->roots[k].this_platform = side[k] > 0;
+  }
+  return true;
+}
+
 bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const std::vector<Locus>& loci,
                      std::vector<ResultantFactor>* factors, std::string* why, const FactorOptions& opt,
                      FactorStats* stats) {
@@ -75,45 +101,24 @@ bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const s
   fmpz_poly_factor_init(fac);
   fmpz_poly_factor(fac, N.get());
   st.factor_ms += since(t0);
-  for (slong i = 0; i < fac->num; ++i) {
-    t0 = Clock::now();
+  bool ok = true;
+  for (slong i = 0; i < fac->num && ok; ++i) {
     ResultantFactor F;
     fmpz_poly_set(F.f.get(), fac->p + i);
     F.exponent_in_norm = fac->exp[i];
     F.divides_R = rational || divides_exactly(F.f, R);
     F.degree_over_K = F.divides_R ? F.f.degree() : F.f.degree() / 2;
     F.multiplicity = (F.divides_R && !rational) ? F.exponent_in_norm / 2 : F.exponent_in_norm;
-    F.roots = complex_roots(F.f, opt.root_prec);
-    F.root_prec = opt.root_prec;
-    // This platform's roots: all of them when f | R; otherwise decided root by root, raising
-    // the precision of the whole factor's enclosures only while some root is undecided.
-    std::vector<int> side(F.roots.size(), F.divides_R ? 1 : 0);
-    for (slong prec = 2 * opt.root_prec; prec <= 65536; prec *= 2) {
-      bool undecided = false;
-      for (size_t k = 0; k < F.roots.size(); ++k)
-        if (side[k] == 0 && (side[k] = which_conjugate(R, F.roots[k].value, D, prec)) == 0) undecided = true;
-      if (!undecided) break;
-      refine_factor_roots(&F, prec);
-    }
-    for (size_t k = 0; k < F.roots.size(); ++k) {
-      if (side[k] == 0) {
-        *why = "could not decide whether a root of a factor of degree " + std::to_string(F.f.degree()) +
-               " belongs to this platform or to the mirror platform";
-        fmpz_poly_factor_clear(fac);
-        return false;
-      }
-      F.roots[k].this_platform = side[k] > 0;
-    }
-    st.isolate_ms += since(t0);
     t0 = Clock::now();
     // Loci: f | L exactly when f divides R; otherwise f | N(L) and L(r) = 0 at a platform root.
-    for (size_t j = 0; j < loci.size(); ++j) {
+    for (size_t j = 0; j < loci.size() && ok; ++j) {
       const Locus& L = loci[j];
       if (F.divides_R) {
         if (divides_exactly(F.f, L.poly)) F.loci.push_back(int(j));
         continue;
       }
       if (!L.norm.divisible_by(F.f)) continue;
+      if (!(ok = ensure_platform_roots(&F, R, D, opt.root_prec, why))) break;
       const FactorRoot* platform_root = nullptr;
       for (const auto& r : F.roots)
         if (r.this_platform) { platform_root = &r; break; }
@@ -123,19 +128,28 @@ bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const s
         side = which_conjugate(L.poly, platform_root->value, D, prec);
       if (side > 0) F.loci.push_back(int(j));
     }
+    st.loci_ms += since(t0);
+    if (!ok) break;
     if (F.removed()) {
       F.check = F.divides_R ? "exact division: the factor divides the locus polynomial"
                             : "the factor divides the locus's norm, and the locus vanishes at this platform's roots "
                               "(certified nonzero conjugate)";
     }
-    st.loci_ms += since(t0);
+    // Removed factors' real roots are re-examined; kept ones are isolated here unless the
+    // caller isolates Q over K itself.
+    if (F.removed() || !opt.lazy_kept_roots) {
+      t0 = Clock::now();
+      ok = ensure_platform_roots(&F, R, D, opt.root_prec, why);
+      st.isolate_ms += since(t0);
+    }
     factors->push_back(std::move(F));
   }
   fmpz_poly_factor_clear(fac);
-  return true;
+  return ok;
 }
 
 bool refine_factor_roots(ResultantFactor* factor, slong target_prec) {
+  if (factor->root_prec == 0) return false;  // never isolated: see ensure_platform_roots
   if (factor->root_prec >= target_prec) return true;
   factor->root_prec = target_prec;
   auto fresh = complex_roots(factor->f, target_prec);

@@ -44,7 +44,8 @@ struct ResultantFactor {
 };
 
 struct FactorOptions {
-  slong root_prec = 128;  // target precision of the root enclosures
+  slong root_prec = 128;         // target precision of the root enclosures
+  bool lazy_kept_roots = false;  // leave the roots of kept factors to ensure_platform_roots
 };
 
 struct FactorStats {
@@ -58,6 +59,10 @@ struct FactorStats {
 bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const std::vector<Locus>& loci,
                      std::vector<ResultantFactor>* factors, std::string* why, const FactorOptions& opt = {},
                      FactorStats* stats = nullptr);
+
+// Isolates the roots of a factor and decides which are this platform's (no-op when done).
+bool ensure_platform_roots(ResultantFactor* factor, const ZwPoly& R, const mpz_class& D, slong root_prec,
+                           std::string* why);
 
 // Recomputes the enclosures of f's roots at a higher target precision (no-op when they are
 // already that precise), keeping the order and the platform decision (matched by overlap).
