@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 
+#include "elimination/common_component.hpp"
 #include "elimination/exact_fiber.hpp"
 #include "elimination/factors.hpp"
 #include "elimination/quotient.hpp"
@@ -432,6 +433,29 @@ CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::stri
   t0 = Clock::now();
   ResultantStats stats;
   ZwPoly R = resultant_in_t(eq.curve2, eq.condition2, s.D0, s.rational_field, &stats, options.threads);
+  if (R.is_zero() && route == "paper" && !s.flat) {
+    // The curve and the condition share a component C (e.g. a base similar to the platform:
+    // the family "platform parallel to the base" is singular). Divide it out of both and look
+    // for the isolated cusps on the rest; C itself is reported, and no claim is made about it.
+    ZwPoly2 C, G1, H1;
+    if (common_component(eq.curve2, eq.condition2, &C, &G1, &H1) && G1.deg2() > 0 && H1.deg2() > 0) {
+      rep.certified = false;
+      rep.uncertified_reasons.push_back(
+          "the singular curve has a component of bidegree (" + std::to_string(C.deg1()) + ", " +
+          std::to_string(C.deg2()) + ") in (t1, t) on which Eq. 11 holds identically (a degenerate design, e.g. a "
+          "base similar to the platform); its points are not isolated cusps and no claim is made about them. "
+          "The cusps listed are the isolated ones on the rest of the curve");
+      rep.notes.push_back("common component of Eq. 6 and Eq. 11 divided out (bivariate gcd over Z)");
+      eq.curve2 = G1;
+      eq.condition2 = H1;
+      eq.curve = SlicePolynomial::from(G1);
+      eq.condition = SlicePolynomial::from(H1);
+      eq.loci.push_back(locus_from("common-component",
+                                   "the point lies on the common component as well (a crossing of two components)",
+                                   G1, C, s));
+      R = resultant_in_t(eq.curve2, eq.condition2, s.D0, s.rational_field, &stats, options.threads);
+    }
+  }
   if (R.is_zero() && route == "paper") {
     rep.notes.push_back("Res_t(Eq. 6, Eq. 11) is identically zero (the two share a component): switched to Whitney's route");
     rep.route_reason = "the paper's resultant vanished identically";
@@ -582,9 +606,9 @@ CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::stri
   }
   const double isolate_ms = ms_since(t_isolate);
   rep.timings_ms.isolate += isolate_ms;
-  if (!qroots) {
-    rep.notes.push_back("Q over K not formed (" + qwhy + "); roots taken from the norm's factors");
-  }
+  if (!qroots)
+    rep.notes.push_back(qwhy.empty() ? "Q over K has multiple roots (not square-free); roots taken from the norm's factors"
+                                     : "Q over K not formed (" + qwhy + "); roots taken from the norm's factors");
   if (qroots) {
     rep.notes.push_back("real roots isolated on Q over K (degree " + std::to_string(Q.degree()) + ")");
     for (size_t i = 0; i < qroots->roots().size(); ++i) {

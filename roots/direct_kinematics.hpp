@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "kinematics/geometry.hpp"
+#include "algebra/zw_poly.hpp"
 #include "roots/arb_util.hpp"
 
 namespace cuspidal {
@@ -18,7 +19,7 @@ struct DkPose {
 };
 
 struct DkResult {
-  int count = 0;                 // distinct real assembly modes
+  int count = 0;                 // distinct real assembly modes (-1: not a finite set, a self-motion)
   bool on_singular_curve = false;  // some pose is a multiple solution
   bool certified = true;
   std::vector<std::string> notes;  // degenerate cases named (degree drop, a leg of length 0, ...)
@@ -33,5 +34,27 @@ DkResult direct_kinematics(const Geometry& g, const mpq_class& L1, const mpq_cla
 // it cannot be certified. A cusp has 3 there for small radius.
 int dk_solutions_near(const Geometry& g, const mpq_class& L1, const Arb& L2, const Arb& L3, const Arb& theta1,
                       const Arb& radius, slong prec);
+
+// --- Additions (the signatures above are fixed) ---------------------------------------------
+
+// The same with the squared lengths of legs 2 and 3, which are all the equations use: lets a
+// caller pose exact joint points whose L2, L3 are irrational (e.g. a constructed singular
+// configuration with rational coordinates). L2_squared, L3_squared >= 0.
+DkResult direct_kinematics_squared(const Geometry& g, const mpq_class& L1, const mpq_class& L2_squared,
+                                   const mpq_class& L3_squared, int digits = 15);
+
+// The exact DK polynomial f(t1) = a(t1) + w b(t1), w = sqrt(D) (b = 0 when the field is Q),
+// in the integer units of the scaling `lambda` (lengths_scaled = lambda * lengths), with the
+// (1 + t1^2) artefact removed. nominal_degree (6 for a generic design) minus degree() is the
+// multiplicity of the root t1 = infinity (theta1 = pi). Identically zero for a self-motion.
+struct DkPolynomial {
+  ZwPoly f;
+  mpz_class D = 1;          // w^2 (1: rational field, w unused)
+  mpz_class lambda = 1;
+  int nominal_degree = 6;
+  int artefact_power = 1;   // how many (1 + t1^2) factors were removed
+};
+DkPolynomial dk_polynomial(const Geometry& g, const mpq_class& L1, const mpq_class& L2_squared,
+                           const mpq_class& L3_squared);
 
 }  // namespace cuspidal

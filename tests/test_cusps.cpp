@@ -6,6 +6,7 @@
 #include <random>
 
 #include "apps/cusp_engine.hpp"
+#include "roots/direct_kinematics.hpp"
 #include "test_seed.hpp"
 
 using namespace cuspidal;
@@ -34,6 +35,31 @@ bool same_number(const std::string& a, const std::string& b, double rel = 1e-13)
   return std::abs(x - y) <= rel * std::max(1.0, std::abs(x));
 }
 
+// The independent check of a cusp: at its joint point (L1, L2, L3) three direct-kinematics
+// solutions coalesce (certified count of DK solutions, with multiplicity, in a small disc
+// around the cusp's pose; the DK polynomial is a separate formulation, roots/direct_kinematics).
+// Returns the certified count at the first radius where it is decidable, -1 if none is.
+int dk_solutions_at_cusp(const Geometry& g, const std::string& L1, const CuspPointReport& c) {
+  const slong prec = 256;
+  auto ball = [&](const std::string& text) {
+    Arb x;
+    arb_set_str(x.get(), text.c_str(), prec);
+    // The printed 15 digits are a faithful rounding: within one unit of the 15th digit.
+    Arb err;
+    arb_set_d(err.get(), std::max(1.0, std::abs(std::stod(text))) * 1e-14);
+    arb_add_error(x.get(), err.get());
+    return x;
+  };
+  const Arb L2 = ball(c.L2), L3 = ball(c.L3), theta1 = ball(c.theta1);
+  for (double radius : {1e-4, 3e-4, 1e-3, 3e-3, 1e-2}) {  // smallest decidable disc first
+    Arb r;
+    arb_set_d(r.get(), radius);
+    const int n = dk_solutions_near(g, parse_exact_number(L1, "L1"), L2, L3, theta1, r, prec);
+    if (n >= 0) return n;
+  }
+  return -1;
+}
+
 }  // namespace
 
 TEST_CASE("zein2006 at L1 = 14.98: Q of degree 24, six certified cusps, both routes agree", "[cusps]") {
@@ -60,6 +86,8 @@ TEST_CASE("zein2006 at L1 = 14.98: Q of degree 24, six certified cusps, both rou
     CHECK(same_number(paper.cusps[i].L2, whitney.cusps[i].L2));
     CHECK(same_number(paper.cusps[i].L3, whitney.cusps[i].L3));
   }
+  // Each cusp is a triple direct-kinematics solution (independent formulation).
+  for (const auto& c : paper.cusps) CHECK(dk_solutions_at_cusp(g, "14.98", c) == 3);
   // The sixth cusp, missed by the earlier work: small legs, near theta1 = -1.2065.
   CHECK(same_number(paper.cusps[0].L2, "0.845282018280357", 1e-9));
 }
@@ -88,6 +116,7 @@ TEST_CASE("the flat platform zein2006b is certified by Whitney's route at L1 = 5
     CHECK(r.count() == 4);
     // The degree drop (theta1 = pi) was examined, not skipped.
     CHECK(r.resultant_degree < r.resultant_degree_bound);
+    for (const auto& c : r.cusps) CHECK(dk_solutions_at_cusp(g, L1, c) == 3);
   }
 }
 
@@ -108,7 +137,7 @@ TEST_CASE("random geometries: the paper's route and Whitney's route give the sam
   const unsigned long seed = cuspidal_test::seed(31);
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<int> coord(100, 2500), side(800, 2500);
-  int compared = 0;
+  int compared = 0, dk_checked = 0, dk_certified = 0;
   for (int trial = 0; trial < 12; ++trial) {
     int d1, d2, d3;
     do {
@@ -131,7 +160,16 @@ TEST_CASE("random geometries: the paper's route and Whitney's route give the sam
     for (int i = 0; i < a.count(); ++i) {
       CHECK(same_number(a.cusps[i].theta1, b.cusps[i].theta1));
       CHECK(same_number(a.cusps[i].alpha, b.cusps[i].alpha));
+      // And independently of both: a triple direct-kinematics solution at the joint point.
+      const int n = dk_solutions_at_cusp(g, L1, a.cusps[i]);
+      INFO("cusp theta1 " << a.cusps[i].theta1 << " L2 " << a.cusps[i].L2 << " L3 " << a.cusps[i].L3);
+      if (n >= 0) CHECK(n == 3);
+      ++dk_checked;
+      dk_certified += n == 3;
     }
   }
   CHECK(compared >= 10);
+  // Nearly every cusp is confirmed as a triple DK solution (a disc count can be undecidable
+  // when two cusps' poses are very close; those are reported, never counted as passes).
+  CHECK(dk_certified >= dk_checked * 9 / 10);
 }
