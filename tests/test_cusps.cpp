@@ -173,3 +173,16 @@ TEST_CASE("random geometries: the paper's route and Whitney's route give the sam
   // when two cusps' poses are very close; those are reported, never counted as passes).
   CHECK(dk_certified >= dk_checked * 9 / 10);
 }
+
+TEST_CASE("a base similar to the platform: a shared component is named, never a guess", "[cusps]") {
+  // Base (0,0), (4,0), (0,3) and platform sides (4, 5, 3): congruent, same orientation. The
+  // family "platform parallel to the base" (alpha = 0) is singular and satisfies Eq. 11.
+  const Geometry g = geometry({"4", "0", "3", "4", "5", "3"});
+  for (const char* L1 : {"1", "5", "14.98"}) {
+    const CuspReport r = run(g, L1);
+    INFO("L1 = " << L1);
+    CHECK_FALSE(r.certified);
+    REQUIRE_FALSE(r.uncertified_reasons.empty());
+    CHECK(r.uncertified_reasons[0].find("component") != std::string::npos);
+  }
+}
