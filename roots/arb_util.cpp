@@ -7,6 +7,26 @@
 
 namespace cuspidal {
 
+Arb ball(const mpz_class& v, slong prec) {
+  Arb r;
+  fmpz_t f;
+  fmpz_init(f);
+  fmpz_set_mpz(f, v.get_mpz_t());
+  arb_set_round_fmpz(r.get(), f, prec);
+  fmpz_clear(f);
+  return r;
+}
+
+Arb ball(const mpq_class& v, slong prec) {
+  Arb r;
+  fmpq_t q;
+  fmpq_init(q);
+  fmpq_set_mpq(q, v.get_mpq_t());
+  arb_set_fmpq(r.get(), q, prec);
+  fmpq_clear(q);
+  return r;
+}
+
 Arb sqrt_ball(const mpz_class& D, slong prec) {
   Arb w;
   fmpz_t d;

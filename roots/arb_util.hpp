@@ -39,6 +39,10 @@ class Acb {
   acb_t x_;
 };
 
+// An integer or a rational as a ball (exact when it fits the precision).
+Arb ball(const mpz_class& v, slong prec);
+Arb ball(const mpq_class& v, slong prec);
+
 // sqrt(D) as a ball (D = 1 means the rational field: w is never used then).
 Arb sqrt_ball(const mpz_class& D, slong prec);
 

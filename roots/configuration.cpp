@@ -3,28 +3,15 @@
 #include <flint/fmpz.h>
 
 namespace cuspidal {
-namespace {
-
-Arb from_mpz(const mpz_class& v, slong prec) {
-  Arb r;
-  fmpz_t f;
-  fmpz_init(f);
-  fmpz_set_mpz(f, v.get_mpz_t());
-  arb_set_round_fmpz(r.get(), f, prec);
-  fmpz_clear(f);
-  return r;
-}
-
-}  // namespace
 
 Configuration configuration_at(const ScaledSlice& s, const Arb& theta1, const Arb& alpha, const Arb& w,
                                slong prec) {
   Arb c1, s1, ca, sa;
   arb_sin_cos(s1.get(), c1.get(), theta1.get(), prec);
   arb_sin_cos(sa.get(), ca.get(), alpha.get(), prec);
-  Arb q = from_mpz(s.s, prec);
+  Arb q = ball(s.s, prec);
   if (!s.rational_field) arb_mul(q.get(), q.get(), w.get(), prec);
-  const Arb L1 = from_mpz(s.L1, prec), d1 = from_mpz(s.d1, prec), p = from_mpz(s.p, prec);
+  const Arb L1 = ball(s.L1, prec), d1 = ball(s.d1, prec), p = ball(s.p, prec);
   Configuration c;
   auto& X = c.legs;
   arb_mul(X[0].get(), L1.get(), c1.get(), prec);
@@ -33,7 +20,7 @@ Configuration configuration_at(const ScaledSlice& s, const Arb& theta1, const Ar
   // X2 = X1 + d1 ca - a2, Y2 = Y1 + d1 sa.
   arb_mul(tmp.get(), d1.get(), ca.get(), prec);
   arb_add(X[2].get(), X[0].get(), tmp.get(), prec);
-  arb_sub(X[2].get(), X[2].get(), from_mpz(s.a2, prec).get(), prec);
+  arb_sub(X[2].get(), X[2].get(), ball(s.a2, prec).get(), prec);
   arb_mul(tmp.get(), d1.get(), sa.get(), prec);
   arb_add(X[3].get(), X[1].get(), tmp.get(), prec);
   // X3 = X1 + p ca - q sa - a3x, Y3 = Y1 + p sa + q ca - a3y.
@@ -41,18 +28,18 @@ Configuration configuration_at(const ScaledSlice& s, const Arb& theta1, const Ar
   arb_add(X[4].get(), X[0].get(), tmp.get(), prec);
   arb_mul(tmp.get(), q.get(), sa.get(), prec);
   arb_sub(X[4].get(), X[4].get(), tmp.get(), prec);
-  arb_sub(X[4].get(), X[4].get(), from_mpz(s.a3x, prec).get(), prec);
+  arb_sub(X[4].get(), X[4].get(), ball(s.a3x, prec).get(), prec);
   arb_mul(tmp.get(), p.get(), sa.get(), prec);
   arb_add(X[5].get(), X[1].get(), tmp.get(), prec);
   arb_mul(tmp.get(), q.get(), ca.get(), prec);
   arb_add(X[5].get(), X[5].get(), tmp.get(), prec);
-  arb_sub(X[5].get(), X[5].get(), from_mpz(s.a3y, prec).get(), prec);
+  arb_sub(X[5].get(), X[5].get(), ball(s.a3y, prec).get(), prec);
   return c;
 }
 
 Arb evaluate(const LegPolynomial& poly, const Configuration& c, slong prec) {
   return poly.evaluate<Arb>(
-      c.legs, [&](const mpz_class& v) { return from_mpz(v, prec); },
+      c.legs, [&](const mpz_class& v) { return ball(v, prec); },
       [&](const Arb& x, const Arb& y) { Arb r; arb_add(r.get(), x.get(), y.get(), prec); return r; },
       [&](const Arb& x, const Arb& y) { Arb r; arb_mul(r.get(), x.get(), y.get(), prec); return r; });
 }
@@ -84,7 +71,7 @@ Arb leg_length(const ScaledSlice& s, const Configuration& c, int leg, slong prec
   arb_mul(t.get(), Y.get(), Y.get(), prec);
   arb_add(r.get(), r.get(), t.get(), prec);
   arb_sqrt(r.get(), r.get(), prec);
-  arb_div(r.get(), r.get(), from_mpz(s.lambda, prec).get(), prec);
+  arb_div(r.get(), r.get(), ball(s.lambda, prec).get(), prec);
   return r;
 }
 
