@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# cuspidal curves: the files asked for are written (SVG, PNG under 300 KB with the requested
+# size, CSV with one row per vertex, JSON with branches, joints, cusps and regions), --space
+# selects the figures, and bad input exits 2 naming the field.
+# Usage: curves_contract.sh BIN SRC_DIR
+set -euo pipefail
+BIN=$1
+SRC=$2
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+png_size() {  # prints "W H" from the IHDR chunk
+  od -An -tu1 -j16 -N8 "$1" | awk '{printf "%d %d\n", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8}'
+}
+
+# 1. Everything, both spaces, with a zoom inset.
+"$BIN" curves --geometry zein2006 --L1 14.98 --out "$T/all" --format svg,png,csv,json --size 700x600 \
+  --inset 0.55,1.25,3.55,4.05 > "$T/all.out" || fail "curves exited $?"
+for f in pose.svg pose.png joint.svg joint.png joint-zoom.svg joint-zoom.png curves.csv curves.json; do
+  [ -s "$T/all/$f" ] || fail "missing or empty $f"
+done
+for f in pose.png joint.png joint-zoom.png; do
+  [ "$(head -c 8 "$T/all/$f" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || fail "$f is not a PNG"
+  [ "$(png_size "$T/all/$f")" = "700 600" ] || fail "$f has size $(png_size "$T/all/$f"), expected 700 600"
+  [ "$(stat -c %s "$T/all/$f")" -lt 307200 ] || fail "$f is 300 KB or more"
+done
+for f in pose.svg joint.svg joint-zoom.svg; do
+  head -c 200 "$T/all/$f" | grep -q '<svg' || fail "$f has no <svg> root"
+  grep -q 'width="700' "$T/all/$f" || fail "$f: width is not 700"
+  [ "$(stat -c %s "$T/all/$f")" -lt 307200 ] || fail "$f is 300 KB or more"
+  if command -v python3 > /dev/null; then
+    python3 -c "import sys, xml.etree.ElementTree as E; E.parse(sys.argv[1])" "$T/all/$f" || fail "$f does not parse as XML"
+  fi
+done
+[ "$(head -n1 "$T/all/curves.csv")" = "branch,vertex,theta1,alpha,L2,L3" ] || fail "CSV header"
+[ "$(wc -l < "$T/all/curves.csv")" -gt 1000 ] || fail "CSV has too few vertices"
+awk -F, 'NR > 1 && NF != 6 { exit 1 }' "$T/all/curves.csv" || fail "CSV rows must have 6 fields"
+grep -q '6 cusps' "$T/all.out" || fail "summary should report 6 cusps: $(cat "$T/all.out")"
+if command -v python3 > /dev/null; then
+  python3 - "$T/all/curves.json" <<'PY' || fail "JSON content"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["L1"] == "14.98" and d["equation"] == "eq6" and d["certified"] is True
+assert len(d["cusps"]) == 6 and d["cusps_certified"] is True
+kinds = [j["kind"] for j in d["joints"]]
+assert kinds.count("fold") == 2, kinds
+modes = {r["assembly_modes"] for r in d["regions"]}
+assert {2, 4, 6} <= modes, modes
+n = sum(len(b["vertices"]) for b in d["branches"])
+assert n > 1000
+for b in d["branches"]:
+    assert b["start_joint"] >= 0 and b["end_joint"] >= 0
+    assert all(len(v) == 4 for v in b["vertices"])
+PY
+fi
+
+# 2. --space joint: no pose figure; --format png only.
+"$BIN" curves --geometry zein2006b --L1 5 --out "$T/joint" --space joint --format png --quiet || fail "joint-only run"
+[ -s "$T/joint/joint.png" ] || fail "joint.png missing"
+[ ! -e "$T/joint/pose.png" ] || fail "pose.png written with --space joint"
+[ ! -e "$T/joint/joint.svg" ] || fail "svg written with --format png"
+[ ! -e "$T/joint/curves.csv" ] || fail "csv written with --format png"
+
+# 3. --space pose, csv only, a geometry given as six numbers, --name prefix.
+"$BIN" curves --geometry 15.91,0,10,17.04,16.54,20.84 --L1=14.98 --out "$T/pose" --space pose --format csv,svg \
+  --name fig2- --quiet || fail "pose-only run"
+[ -s "$T/pose/fig2-pose.svg" ] && [ -s "$T/pose/fig2-curves.csv" ] || fail "prefixed files missing"
+[ ! -e "$T/pose/fig2-joint.svg" ] || fail "joint figure written with --space pose"
+
+# 4. Bad input: exit 2, the field named on stderr, nothing written.
+expect2() {
+  local field=$1; shift
+  set +e
+  "$BIN" curves "$@" > "$T/out.txt" 2> "$T/err.txt"
+  local rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || fail "expected exit 2 for: $* (got $rc)"
+  grep -q -- "$field" "$T/err.txt" || fail "stderr should name $field for: $*: $(cat "$T/err.txt")"
+}
+expect2 --geometry --geometry nosuchpreset --L1 14.98 --out "$T/bad"
+expect2 d3 --geometry 15.91,0,10,1,1,20.84 --L1 14.98 --out "$T/bad"
+expect2 --L1 --geometry zein2006 --L1 0 --out "$T/bad"
+expect2 --L1 --geometry zein2006 --L1 -2 --out "$T/bad"
+expect2 --L1 --geometry zein2006 --L1 abc --out "$T/bad"
+expect2 --out --geometry zein2006 --L1 14.98
+expect2 --space --geometry zein2006 --L1 14.98 --out "$T/bad" --space config
+expect2 --format --geometry zein2006 --L1 14.98 --out "$T/bad" --format svg,gif
+expect2 --format --geometry zein2006 --L1 14.98 --out "$T/bad" --format ''
+expect2 --size --geometry zein2006 --L1 14.98 --out "$T/bad" --size big
+expect2 --inset --geometry zein2006 --L1 14.98 --out "$T/bad" --inset 1,2,3
+expect2 --frobnicate --geometry zein2006 --L1 14.98 --out "$T/bad" --frobnicate 1
+[ ! -e "$T/bad" ] || fail "bad input must not create the output directory"
+echo "curves contract: ok"
