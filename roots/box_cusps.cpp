@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <sstream>
 
 namespace cuspidal {
@@ -84,10 +85,10 @@ bool strictly_inside(const arb_t K, const arb_t X) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Truncated bivariate Taylor jets: c(i, j) is the coefficient of dtheta^i dalpha^j, i + j <= 3.
+// Truncated bivariate Taylor jets: c(i, j) is the coefficient of dtheta^i dalpha^j, i + j <= 4.
 // A jet "at a box" holds balls that contain the true Taylor coefficients at every point of it.
-constexpr int kMaxOrder = 3;
-constexpr int kCoeffs = 10;
+constexpr int kMaxOrder = 4;
+constexpr int kCoeffs = 15;
 inline int idx(int i, int j) { int k = i + j; return k * (k + 1) / 2 + j; }
 
 struct Jet {
@@ -142,76 +143,127 @@ void jet_mul_sub(Jet& out, const Jet& x, const Jet& y, const Jet& z, const Jet& 
 // (expanding |B_i - A_i|^2 with B1 = L1 e(theta1), B2 = B1 + d1 e(alpha), B3 = B1 + R(alpha)(p, q)).
 struct Term {  // C cos(m theta + n alpha) + S sin(m theta + n alpha)
   Ball C, S;
-  int m, n;
+};
+constexpr int kM[3] = {1, 0, 1}, kN[3] = {0, 1, -1};  // phi = theta1, alpha, theta1 - alpha
+
+// The coefficients of f2 and f3 for L1 in a ball (or their derivatives in L1).
+struct Coefs {
+  Ball K2, K3;
+  Term f2[3], f3[3];
 };
 
 struct Values {
-  Jet g;         // order 2
-  Jet h[2];      // order 1: h[0] = grad g . (b, -a), h[1] = grad g . (d, -c)
+  Jet g;         // order 3
+  Jet h[2];      // order 2: h[0] = grad g . (b, -a), h[1] = grad g . (d, -c)
   Ball f2, f3;   // values
   Ball a, b, c, d;
 };
 
 class PoseMap {
  public:
-  PoseMap(const Geometry& geo, const mpq_class& L_lo, const mpq_class& L_hi, slong prec) : prec_(prec) {
-    Ball L, lo, hi, t, a2, a3x, a3y, d1, d3, p, q, q2;
+  PoseMap(const Geometry& geo, const mpq_class& L_lo, const mpq_class& L_hi, slong prec)
+      : prec_(prec), interval_(L_lo != L_hi) {
+    Ball L, lo, hi, Lm;
     set_mpq(lo.p(), L_lo, prec);
     set_mpq(hi.p(), L_hi, prec);
     arb_union(L.p(), lo.p(), hi.p(), prec);
+    set_mpq(Lm.p(), mpq_class((L_lo + L_hi) / 2), prec);
+    arb_sub(dL_.p(), L.p(), Lm.p(), prec);
+    make(iv_, geo, L, false);
+    make(mid_, geo, Lm, false);
+    make(dcoef_, geo, L, true);
+  }
+  bool interval() const { return interval_; }
+
+  // All quantities at the box (theta in T, alpha in A), for every L1 of the interval
+  // (a naive interval evaluation in L1).
+  void evaluate(Values& v, const arb_t T, const arb_t A) { eval(v, nullptr, iv_, T, A); }
+
+  // The same at a point (or small box) with the L1 dependence in mean-value form:
+  // c(y, L) in c(y, Lm) + dc/dL(y, [L]) (L - Lm) for every Taylor coefficient c.
+  void evaluate_tight(Values& v, const arb_t T, const arb_t A) {
+    if (!interval_) return eval(v, nullptr, iv_, T, A);
+    eval(v, nullptr, mid_, T, A);
+    eval(scratch_, &dv_, iv_, T, A);
+    auto fix = [&](Jet& x, const Jet& dx) {
+      for (int k = 0; k <= x.ord; ++k)
+        for (int j = 0; j <= k; ++j) arb_addmul(x.at(k - j, j), dx.at(k - j, j), dL_.p(), prec_);
+    };
+    fix(v.g, dv_.g);
+    fix(v.h[0], dv_.h[0]);
+    fix(v.h[1], dv_.h[1]);
+    arb_addmul(v.f2.p(), dv_.f2.p(), dL_.p(), prec_);
+    arb_addmul(v.f3.p(), dv_.f3.p(), dL_.p(), prec_);
+    arb_addmul(v.a.p(), dv_.a.p(), dL_.p(), prec_);
+    arb_addmul(v.b.p(), dv_.b.p(), dL_.p(), prec_);
+    arb_addmul(v.c.p(), dv_.c.p(), dL_.p(), prec_);
+    arb_addmul(v.d.p(), dv_.d.p(), dL_.p(), prec_);
+  }
+
+ private:
+  //   f2 = L1^2 + d1^2 + a2^2 - 2 a2 L1 cos(theta1) - 2 a2 d1 cos(alpha) + 2 L1 d1 cos(theta1 - alpha)
+  //   f3 = L1^2 + d3^2 + |A3|^2 - 2 L1 (a3x cos theta1 + a3y sin theta1)
+  //        - 2 (a3x p + a3y q) cos(alpha) + 2 (a3x q - a3y p) sin(alpha)
+  //        + 2 L1 (p cos(theta1 - alpha) + q sin(theta1 - alpha))
+  // (expanding |B_i - A_i|^2 with B1 = L1 e(theta1), B2 = B1 + d1 e(alpha),
+  // B3 = B1 + R(alpha)(p, q)). With derivative = true: the coefficients' derivatives in L1.
+  void make(Coefs& cf, const Geometry& geo, const Ball& L, bool derivative) {
+    const slong prec = prec_;
+    Ball t, a2, a3x, a3y, d1, p, q, q2, one;
     set_mpq(a2.p(), geo.a2(), prec);
     set_mpq(a3x.p(), geo.a3x(), prec);
     set_mpq(a3y.p(), geo.a3y(), prec);
     set_mpq(d1.p(), geo.d1(), prec);
-    set_mpq(d3.p(), geo.d3(), prec);
     set_mpq(p.p(), geo.p(), prec);
     set_mpq(q2.p(), geo.q_squared(), prec);
     if (geo.q_squared() == 0)
       arb_zero(q.p());
     else
       arb_sqrt(q.p(), q2.p(), prec);  // q >= 0: the paper's orientation
-    // f2
-    Ball L2;
-    arb_sqr(L2.p(), L.p(), prec);
-    {
-      mpq_class k = geo.d1() * geo.d1() + geo.a2() * geo.a2();
-      set_mpq(K2_.p(), k, prec);
-      arb_add(K2_.p(), K2_.p(), L2.p(), prec);
-      mpq_class k3 = geo.d3() * geo.d3() + geo.a3x() * geo.a3x() + geo.a3y() * geo.a3y();
-      set_mpq(K3_.p(), k3, prec);
-      arb_add(K3_.p(), K3_.p(), L2.p(), prec);
+    // "l" multiplies the terms linear in L1: L1 itself, or 1 for the derivative.
+    Ball l;
+    if (derivative) arb_one(l.p()); else arb_set(l.p(), L.p());
+    if (derivative) {
+      arb_mul_2exp_si(cf.K2.p(), L.p(), 1);
+      arb_set(cf.K3.p(), cf.K2.p());
+    } else {
+      Ball L2;
+      arb_sqr(L2.p(), L.p(), prec);
+      set_mpq(cf.K2.p(), geo.d1() * geo.d1() + geo.a2() * geo.a2(), prec);
+      arb_add(cf.K2.p(), cf.K2.p(), L2.p(), prec);
+      set_mpq(cf.K3.p(), geo.d3() * geo.d3() + geo.a3x() * geo.a3x() + geo.a3y() * geo.a3y(), prec);
+      arb_add(cf.K3.p(), cf.K3.p(), L2.p(), prec);
     }
-    f2_.resize(3);
-    f3_.resize(3);
-    for (int i = 0; i < 3; ++i) {
-      static const int M[3] = {1, 0, 1}, N[3] = {0, 1, -1};
-      f2_[i].m = f3_[i].m = M[i];
-      f2_[i].n = f3_[i].n = N[i];
+    // theta1 terms (linear in L1)
+    arb_mul(t.p(), a2.p(), l.p(), prec); arb_mul_si(cf.f2[0].C.p(), t.p(), -2, prec);
+    arb_zero(cf.f2[0].S.p());
+    arb_mul(t.p(), a3x.p(), l.p(), prec); arb_mul_si(cf.f3[0].C.p(), t.p(), -2, prec);
+    arb_mul(t.p(), a3y.p(), l.p(), prec); arb_mul_si(cf.f3[0].S.p(), t.p(), -2, prec);
+    // alpha terms (independent of L1)
+    if (derivative) {
+      arb_zero(cf.f2[1].C.p());
+      arb_zero(cf.f3[1].C.p());
+      arb_zero(cf.f3[1].S.p());
+    } else {
+      arb_mul(t.p(), a2.p(), d1.p(), prec); arb_mul_si(cf.f2[1].C.p(), t.p(), -2, prec);
+      arb_mul(t.p(), a3x.p(), p.p(), prec);
+      arb_addmul(t.p(), a3y.p(), q.p(), prec);
+      arb_mul_si(cf.f3[1].C.p(), t.p(), -2, prec);
+      arb_mul(t.p(), a3x.p(), q.p(), prec);
+      arb_submul(t.p(), a3y.p(), p.p(), prec);
+      arb_mul_si(cf.f3[1].S.p(), t.p(), 2, prec);
     }
-    // theta1 terms
-    arb_mul(f2_[0].C.p(), a2.p(), L.p(), prec); arb_mul_si(f2_[0].C.p(), f2_[0].C.p(), -2, prec);
-    arb_zero(f2_[0].S.p());
-    arb_mul(f3_[0].C.p(), a3x.p(), L.p(), prec); arb_mul_si(f3_[0].C.p(), f3_[0].C.p(), -2, prec);
-    arb_mul(f3_[0].S.p(), a3y.p(), L.p(), prec); arb_mul_si(f3_[0].S.p(), f3_[0].S.p(), -2, prec);
-    // alpha terms
-    arb_mul(f2_[1].C.p(), a2.p(), d1.p(), prec); arb_mul_si(f2_[1].C.p(), f2_[1].C.p(), -2, prec);
-    arb_zero(f2_[1].S.p());
-    arb_mul(t.p(), a3x.p(), p.p(), prec);
-    arb_addmul(t.p(), a3y.p(), q.p(), prec);
-    arb_mul_si(f3_[1].C.p(), t.p(), -2, prec);
-    arb_mul(t.p(), a3x.p(), q.p(), prec);
-    arb_submul(t.p(), a3y.p(), p.p(), prec);
-    arb_mul_si(f3_[1].S.p(), t.p(), 2, prec);
-    // theta1 - alpha terms
-    arb_mul(f2_[2].C.p(), L.p(), d1.p(), prec); arb_mul_si(f2_[2].C.p(), f2_[2].C.p(), 2, prec);
-    arb_zero(f2_[2].S.p());
-    arb_mul(f3_[2].C.p(), L.p(), p.p(), prec); arb_mul_si(f3_[2].C.p(), f3_[2].C.p(), 2, prec);
-    arb_mul(f3_[2].S.p(), L.p(), q.p(), prec); arb_mul_si(f3_[2].S.p(), f3_[2].S.p(), 2, prec);
+    arb_zero(cf.f2[1].S.p());
+    // theta1 - alpha terms (linear in L1)
+    arb_mul(t.p(), l.p(), d1.p(), prec); arb_mul_si(cf.f2[2].C.p(), t.p(), 2, prec);
+    arb_zero(cf.f2[2].S.p());
+    arb_mul(t.p(), l.p(), p.p(), prec); arb_mul_si(cf.f3[2].C.p(), t.p(), 2, prec);
+    arb_mul(t.p(), l.p(), q.p(), prec); arb_mul_si(cf.f3[2].S.p(), t.p(), 2, prec);
   }
 
-  // All quantities at the box (theta in T, alpha in A). With T, A exact points it is the value
-  // at the point (up to the width of L1).
-  void evaluate(Values& v, const arb_t T, const arb_t A) {
+  // Evaluates with the coefficients cf; with dv != nullptr also the L1-derivatives of every
+  // quantity (product rule through the same formulas, the f-jets' derivatives from dcoef_).
+  void eval(Values& v, Values* dv, const Coefs& cf, const arb_t T, const arb_t A) {
     const slong prec = prec_;
     arb_t phi[3], s[3], c[3];
     for (int i = 0; i < 3; ++i) { arb_init(phi[i]); arb_init(s[i]); arb_init(c[i]); }
@@ -219,35 +271,70 @@ class PoseMap {
     arb_set(phi[1], A);
     arb_sub(phi[2], T, A, prec);
     for (int i = 0; i < 3; ++i) arb_sin_cos(s[i], c[i], phi[i], prec);
-    build(F2_, K2_, f2_, s, c);
-    build(F3_, K3_, f3_, s, c);
+    build(F2_, cf.K2, cf.f2, s, c);
+    build(F3_, cf.K3, cf.f3, s, c);
+    if (dv) {
+      build(F2L_, dcoef_.K2, dcoef_.f2, s, c);
+      build(F3L_, dcoef_.K3, dcoef_.f3, s, c);
+    }
     for (int i = 0; i < 3; ++i) { arb_clear(phi[i]); arb_clear(s[i]); arb_clear(c[i]); }
 
     jet_dtheta(a_, F2_);
     jet_dalpha(b_, F2_);
     jet_dtheta(c_, F3_);
     jet_dalpha(d_, F3_);
-    jet_mul_sub(v.g, a_, d_, b_, c_, 2, prec);  // g = a d - b c
+    jet_mul_sub(v.g, a_, d_, b_, c_, 3, prec);  // g = a d - b c
     jet_dtheta(gt_, v.g);
     jet_dalpha(ga_, v.g);
-    jet_mul_sub(v.h[0], gt_, b_, ga_, a_, 1, prec);  // grad g . (b, -a)
-    jet_mul_sub(v.h[1], gt_, d_, ga_, c_, 1, prec);  // grad g . (d, -c)
+    jet_mul_sub(v.h[0], gt_, b_, ga_, a_, 2, prec);  // grad g . (b, -a)
+    jet_mul_sub(v.h[1], gt_, d_, ga_, c_, 2, prec);  // grad g . (d, -c)
     arb_set(v.f2.p(), F2_.at(0, 0));
     arb_set(v.f3.p(), F3_.at(0, 0));
     arb_set(v.a.p(), a_.at(0, 0));
     arb_set(v.b.p(), b_.at(0, 0));
     arb_set(v.c.p(), c_.at(0, 0));
     arb_set(v.d.p(), d_.at(0, 0));
+    if (!dv) return;
+    jet_dtheta(aL_, F2L_);
+    jet_dalpha(bL_, F2L_);
+    jet_dtheta(cL_, F3L_);
+    jet_dalpha(dL_j_, F3L_);
+    // g_L = a_L d + a d_L - b_L c - b c_L
+    jet_mul_sub(t1_, aL_, d_, bL_, c_, 3, prec);
+    jet_mul_sub(t2_, a_, dL_j_, b_, cL_, 3, prec);
+    jet_add(dv->g, t1_, t2_, prec);
+    jet_dtheta(gtL_, dv->g);
+    jet_dalpha(gaL_, dv->g);
+    // h1_L = gt_L b + gt b_L - ga_L a - ga a_L ; h2_L likewise with (d, c)
+    jet_mul_sub(t1_, gtL_, b_, gaL_, a_, 2, prec);
+    jet_mul_sub(t2_, gt_, bL_, ga_, aL_, 2, prec);
+    jet_add(dv->h[0], t1_, t2_, prec);
+    jet_mul_sub(t1_, gtL_, d_, gaL_, c_, 2, prec);
+    jet_mul_sub(t2_, gt_, dL_j_, ga_, cL_, 2, prec);
+    jet_add(dv->h[1], t1_, t2_, prec);
+    arb_set(dv->f2.p(), F2L_.at(0, 0));
+    arb_set(dv->f3.p(), F3L_.at(0, 0));
+    arb_set(dv->a.p(), aL_.at(0, 0));
+    arb_set(dv->b.p(), bL_.at(0, 0));
+    arb_set(dv->c.p(), cL_.at(0, 0));
+    arb_set(dv->d.p(), dL_j_.at(0, 0));
   }
 
- private:
-  void build(Jet& F, const Ball& K, const std::vector<Term>& terms, arb_t* s, arb_t* c) {
+  static void jet_add(Jet& out, const Jet& x, const Jet& y, slong prec) {
+    out.zero(std::min(x.ord, y.ord));
+    for (int k = 0; k <= out.ord; ++k)
+      for (int j = 0; j <= k; ++j) arb_add(out.at(k - j, j), x.at(k - j, j), y.at(k - j, j), prec);
+  }
+
+  void build(Jet& F, const Ball& K, const Term* terms, arb_t* s, arb_t* c) {
     const slong prec = prec_;
+    static const int fact[5] = {1, 1, 2, 6, 24};
     F.zero(kMaxOrder);
     arb_set(F.at(0, 0), K.p());
-    Ball D[4], t;
+    Ball D[5], t;
     for (int e = 0; e < 3; ++e) {
       const Term& tm = terms[e];
+      const int m = kM[e], n = kN[e];
       // D_k = k-th derivative of C cos + S sin at phi.
       arb_mul(D[0].p(), tm.C.p(), c[e], prec);
       arb_addmul(D[0].p(), tm.S.p(), s[e], prec);
@@ -255,13 +342,13 @@ class PoseMap {
       arb_submul(D[1].p(), tm.C.p(), s[e], prec);
       arb_neg(D[2].p(), D[0].p());
       arb_neg(D[3].p(), D[1].p());
+      arb_set(D[4].p(), D[0].p());
       for (int k = 0; k <= kMaxOrder; ++k)
         for (int j = 0; j <= k; ++j) {
           int i = k - j;
-          if ((tm.m == 0 && i > 0) || (tm.n == 0 && j > 0)) continue;
-          int sign = ((tm.m < 0 && (i & 1)) ? -1 : 1) * ((tm.n < 0 && (j & 1)) ? -1 : 1);
+          if ((m == 0 && i > 0) || (n == 0 && j > 0)) continue;
+          int sign = ((m < 0 && (i & 1)) ? -1 : 1) * ((n < 0 && (j & 1)) ? -1 : 1);
           // Taylor coefficient: m^i n^j D_{i+j} / (i! j!).
-          static const int fact[4] = {1, 1, 2, 6};
           arb_div_si(t.p(), D[k].p(), fact[i] * fact[j], prec);
           if (sign < 0) arb_neg(t.p(), t.p());
           arb_add(F.at(i, j), F.at(i, j), t.p(), prec);
@@ -270,10 +357,45 @@ class PoseMap {
   }
 
   slong prec_;
-  Ball K2_, K3_;
-  std::vector<Term> f2_, f3_;
+  bool interval_;
+  Ball dL_;  // L - Lm
+  Coefs iv_, mid_, dcoef_;
+  Values scratch_, dv_;
   Jet F2_, F3_, a_, b_, c_, d_, gt_, ga_;
+  Jet F2L_, F3L_, aL_, bL_, cL_, dL_j_, gtL_, gaL_, t1_, t2_;
 };
+
+// The gradient of the function with point jet `p` (at y) and box jet `b` (on X) over the box,
+// naive (from b) intersected with grad(y) + Hessian(X) (X - y).
+void centred_gradient(Ball out[2], const Jet& p, const Jet& b, const arb_t d0, const arb_t d1, slong prec) {
+  Ball t, h;
+  // d/dtheta: c10; its derivatives: 2 c20 (theta), c11 (alpha)
+  arb_set(t.p(), p.at(1, 0));
+  arb_mul_2exp_si(h.p(), b.at(2, 0), 1);
+  arb_addmul(t.p(), h.p(), d0, prec);
+  arb_addmul(t.p(), b.at(1, 1), d1, prec);
+  if (!arb_intersection(out[0].p(), t.p(), b.at(1, 0), prec)) arb_set(out[0].p(), b.at(1, 0));
+  // d/dalpha: c01; its derivatives: c11 (theta), 2 c02 (alpha)
+  arb_set(t.p(), p.at(0, 1));
+  arb_addmul(t.p(), b.at(1, 1), d0, prec);
+  arb_mul_2exp_si(h.p(), b.at(0, 2), 1);
+  arb_addmul(t.p(), h.p(), d1, prec);
+  if (!arb_intersection(out[1].p(), t.p(), b.at(0, 1), prec)) arb_set(out[1].p(), b.at(0, 1));
+}
+
+// Range of the function over the box by its second-order Taylor form around y.
+void taylor2(arb_t out, const Jet& p, const Jet& b, const arb_t d0, const arb_t d1, slong prec) {
+  Ball u;
+  arb_set(out, p.at(0, 0));
+  arb_addmul(out, p.at(1, 0), d0, prec);
+  arb_addmul(out, p.at(0, 1), d1, prec);
+  arb_sqr(u.p(), d0, prec);
+  arb_addmul(out, b.at(2, 0), u.p(), prec);
+  arb_mul(u.p(), d0, d1, prec);
+  arb_addmul(out, b.at(1, 1), u.p(), prec);
+  arb_sqr(u.p(), d1, prec);
+  arb_addmul(out, b.at(0, 2), u.p(), prec);
+}
 
 // ---------------------------------------------------------------------------------------------
 struct Box {
@@ -307,6 +429,18 @@ class Solver {
   bool record(const arb_t X0, const arb_t X1, int row, std::string* reason);
   // Is the ball box B (shifted by 2 pi k) inside a known uniqueness region?
   bool inside_known(const arb_t B0, const arb_t B1);
+  // vp_ at the midpoint and vb_ on the box (kept while the box does not change).
+  void eval_box(const arb_t X0, const arb_t X1) {
+    if (cache_valid_ && arb_equal(cache_[0].p(), X0) && arb_equal(cache_[1].p(), X1)) return;
+    Ball y0, y1;
+    arb_get_mid_arb(y0.p(), X0);
+    arb_get_mid_arb(y1.p(), X1);
+    map_.evaluate_tight(vp_, y0.p(), y1.p());
+    map_.evaluate_tight(vb_, X0, X1);
+    arb_set(cache_[0].p(), X0);
+    arb_set(cache_[1].p(), X1);
+    cache_valid_ = true;
+  }
   void fail(const std::string& why) {
     if (why_.empty()) why_ = why;
   }
@@ -322,10 +456,13 @@ class Solver {
   PoseMap map_;
   Ball twopi_;
   Values vp_, vb_;  // scratch: point and box evaluations
+  Ball cache_[2];   // the box vp_, vb_ belong to
+  bool cache_valid_ = false;
   std::vector<Solution> sols_;
   std::string why_;
   bool ambiguous_ = false;
   long kraw_ok_ = 0;
+  double last_spread_ = 0;  // radius of C G(y, [L1]) in the last Krawczyk call
 };
 
 Solver::Kraw Solver::krawczyk(const arb_t X0, const arb_t X1, int row, Ball K[2]) {
@@ -333,7 +470,7 @@ Solver::Kraw Solver::krawczyk(const arb_t X0, const arb_t X1, int row, Ball K[2]
   Ball y0, y1;
   arb_get_mid_arb(y0.p(), X0);
   arb_get_mid_arb(y1.p(), X1);
-  map_.evaluate(vp_, y0.p(), y1.p());
+  eval_box(X0, X1);
   const Jet& hp = vp_.h[row - 1];
   double j11 = mid_d(vp_.g.at(1, 0)), j12 = mid_d(vp_.g.at(0, 1));
   double j21 = mid_d(hp.at(1, 0)), j22 = mid_d(hp.at(0, 1));
@@ -341,24 +478,31 @@ Solver::Kraw Solver::krawczyk(const arb_t X0, const arb_t X1, int row, Ball K[2]
   if (!std::isfinite(det) || det == 0) return Kraw::Fail;
   double C[2][2] = {{j22 / det, -j12 / det}, {-j21 / det, j11 / det}};
   if (!std::isfinite(C[0][0] + C[0][1] + C[1][0] + C[1][1])) return Kraw::Fail;
-  Ball G[2];
+  Ball G[2], CG;
   arb_set(G[0].p(), vp_.g.at(0, 0));
   arb_set(G[1].p(), hp.at(0, 0));
-  map_.evaluate(vb_, X0, X1);
   const Jet& hb = vb_.h[row - 1];
-  arb_srcptr J[2][2] = {{vb_.g.at(1, 0), vb_.g.at(0, 1)}, {hb.at(1, 0), hb.at(0, 1)}};
-  Ball dx[2], t, m, Cij;
+  Ball dx[2], m, Cij;
   arb_sub(dx[0].p(), X0, y0.p(), prec);
   arb_sub(dx[1].p(), X1, y1.p(), prec);
+  // Interval Jacobian of (g, h) on the box: naive, intersected with the centred form
+  // grad(y) + Hessian(X) (X - y).
+  Ball Jb[2][2];
+  centred_gradient(Jb[0], vp_.g, vb_.g, dx[0].p(), dx[1].p(), prec);
+  centred_gradient(Jb[1], hp, hb, dx[0].p(), dx[1].p(), prec);
+  arb_srcptr J[2][2] = {{Jb[0][0].p(), Jb[0][1].p()}, {Jb[1][0].p(), Jb[1][1].p()}};
   const arb_srcptr y[2] = {y0.p(), y1.p()};
   const arb_srcptr X[2] = {X0, X1};
   bool empty = false;
+  last_spread_ = 0;
   for (int i = 0; i < 2; ++i) {
-    arb_set(K[i].p(), y[i]);
+    arb_zero(CG.p());
     for (int j = 0; j < 2; ++j) {
       arb_set_d(Cij.p(), C[i][j]);
-      arb_submul(K[i].p(), Cij.p(), G[j].p(), prec);
+      arb_addmul(CG.p(), Cij.p(), G[j].p(), prec);
     }
+    last_spread_ = std::max(last_spread_, mag_get_d(arb_radref(CG.p())));
+    arb_sub(K[i].p(), y[i], CG.p(), prec);
     for (int j = 0; j < 2; ++j) {
       // m = delta_ij - sum_k C_ik J_kj
       arb_set_si(m.p(), i == j ? 1 : 0);
@@ -397,7 +541,7 @@ bool Solver::record(const arb_t X0, const arb_t X1, int row, std::string* reason
   arb_set(S.T[1].p(), X1);
   // Tighten: T <- K(T) ∩ T (every zero in T stays in K(T)).
   Ball K[2];
-  for (int it = 0; it < 12; ++it) {
+  for (int it = 0; it < 100; ++it) {
     double w_before = mag_get_d(arb_radref(S.T[0].p())) + mag_get_d(arb_radref(S.T[1].p()));
     Kraw k = krawczyk(S.T[0].p(), S.T[1].p(), row, K);
     if (k == Kraw::Empty) {  // cannot happen after a success on a superset; be safe
@@ -410,10 +554,11 @@ bool Solver::record(const arb_t X0, const arb_t X1, int row, std::string* reason
         return false;
       }
     double w_after = mag_get_d(arb_radref(S.T[0].p())) + mag_get_d(arb_radref(S.T[1].p()));
-    if (w_after > 0.5 * w_before) break;
+    if (w_after > 0.9 * w_before) break;  // converged (quadratically, once small)
   }
   // The zero is a cusp: kernel row nonzero, L2 > 0, L3 > 0 on T (for every L1).
-  map_.evaluate(vb_, S.T[0].p(), S.T[1].p());
+  cache_valid_ = false;
+  map_.evaluate_tight(vb_, S.T[0].p(), S.T[1].p());
   const bool row_ok = row == 1 ? !(arb_contains_zero(vb_.a.p()) && arb_contains_zero(vb_.b.p()))
                                : !(arb_contains_zero(vb_.c.p()) && arb_contains_zero(vb_.d.p()));
   if (!row_ok) {
@@ -493,15 +638,15 @@ BoxCuspResult Solver::run() {
   for (int i = 0; i <= N; ++i) e[i] = -P + (2 * P) * i / N;
   e[0] = -P;
   e[N] = P;
-  std::vector<Box> stack;
+  std::deque<Box> queue;  // breadth first: large boxes (and their proofs) come first
   for (int i = N - 1; i >= 0; --i)
-    for (int j = N - 1; j >= 0; --j) stack.push_back(Box{e[i], e[i + 1], e[j], e[j + 1], 0});
+    for (int j = N - 1; j >= 0; --j) queue.push_back(Box{e[i], e[i + 1], e[j], e[j + 1], 0});
 
-  Ball X0, X1, y0, y1, dx0, dx1, t, u, v;
+  Ball X0, X1, y0, y1, dx0, dx1, t;
   bool budget_hit = false;
-  while (!stack.empty()) {
-    Box bx = stack.back();
-    stack.pop_back();
+  while (!queue.empty()) {
+    Box bx = queue.front();
+    queue.pop_front();
     ++res.boxes;
     res.max_depth = std::max(res.max_depth, bx.depth);
     if (res.boxes > opt_.max_boxes) {
@@ -526,26 +671,15 @@ BoxCuspResult Solver::run() {
     arb_get_mid_arb(y1.p(), X1.p());
     arb_sub(dx0.p(), X0.p(), y0.p(), prec);
     arb_sub(dx1.p(), X1.p(), y1.p(), prec);
-    map_.evaluate(vp_, y0.p(), y1.p());
-    map_.evaluate(vb_, X0.p(), X1.p());
+    eval_box(X0.p(), X1.p());
     bool excluded = !arb_contains_zero(vb_.g.at(0, 0));
-    if (!excluded) {  // second-order Taylor form of g
-      arb_set(t.p(), vp_.g.at(0, 0));
-      arb_addmul(t.p(), vp_.g.at(1, 0), dx0.p(), prec);
-      arb_addmul(t.p(), vp_.g.at(0, 1), dx1.p(), prec);
-      arb_sqr(u.p(), dx0.p(), prec);
-      arb_addmul(t.p(), vb_.g.at(2, 0), u.p(), prec);
-      arb_mul(u.p(), dx0.p(), dx1.p(), prec);
-      arb_addmul(t.p(), vb_.g.at(1, 1), u.p(), prec);
-      arb_sqr(u.p(), dx1.p(), prec);
-      arb_addmul(t.p(), vb_.g.at(0, 2), u.p(), prec);
+    if (!excluded) {
+      taylor2(t.p(), vp_.g, vb_.g, dx0.p(), dx1.p(), prec);
       excluded = !arb_contains_zero(t.p());
     }
     for (int r = 0; r < 2 && !excluded; ++r) {
       if (!arb_contains_zero(vb_.h[r].at(0, 0))) { excluded = true; break; }
-      arb_set(t.p(), vp_.h[r].at(0, 0));  // mean-value form
-      arb_addmul(t.p(), vb_.h[r].at(1, 0), dx0.p(), prec);
-      arb_addmul(t.p(), vb_.h[r].at(0, 1), dx1.p(), prec);
+      taylor2(t.p(), vp_.h[r], vb_.h[r], dx0.p(), dx1.p(), prec);
       if (!arb_contains_zero(t.p())) excluded = true;
     }
     if (excluded) {
@@ -556,6 +690,10 @@ BoxCuspResult Solver::run() {
     const double wt = bx.t_hi - bx.t_lo, wa = bx.a_hi - bx.a_lo;
     bool resolved = false;
     std::string reason;
+    // How far a zero of (g, h_r) can move across the L1 interval, as seen by the Krawczyk calls
+    // on the box (the smaller over both rows: the box is hopeless only if it is for both).
+    double spread = 0;
+    bool spread_set = false;
     if (std::max(wt, wa) <= opt_.krawczyk_width) {
       // Row order: a row certainly nonzero on the box first.
       const bool r1 = !(arb_contains_zero(vb_.a.p()) && arb_contains_zero(vb_.b.p()));
@@ -573,6 +711,10 @@ BoxCuspResult Solver::run() {
         }
         for (int ri = 0; ri < 2 && !resolved; ++ri) {
           Kraw k = krawczyk(Z0.p(), Z1.p(), rows[ri], K);
+          if (inflate == 0) {
+            spread = spread_set ? std::min(spread, last_spread_) : last_spread_;
+            spread_set = true;
+          }
           if (k == Kraw::Empty) {  // no zero in Z, which contains the box
             ++res.excluded;
             resolved = true;
@@ -585,22 +727,33 @@ BoxCuspResult Solver::run() {
       }
     }
     if (resolved) continue;
+    if (map_.interval() && spread > std::max(wt, wa) && std::max(wt, wa) < opt_.krawczyk_width / 16) {
+      // The image C G(y, [L1]) alone is wider than the box: neither this box nor its parts can
+      // pass Krawczyk for the whole L1 interval (the zero moves by more than the box).
+      ++res.unresolved;
+      res.interval_too_wide = true;
+      fail("the L1 interval is too wide: a solution of the cusp equations moves by more than the box " +
+           box_text(bx) + " across it");
+      if (!opt_.keep_going) break;
+      continue;
+    }
     if (std::max(wt, wa) < opt_.min_width) {
       ++res.unresolved;
       fail("undecided box at the minimum width: " + box_text(bx) + (reason.empty() ? "" : " (" + reason + ")"));
+      if (!opt_.keep_going) break;
       continue;
     }
     if (wt >= wa) {
       double m = 0.5 * (bx.t_lo + bx.t_hi);
-      stack.push_back(Box{m, bx.t_hi, bx.a_lo, bx.a_hi, bx.depth + 1});
-      stack.push_back(Box{bx.t_lo, m, bx.a_lo, bx.a_hi, bx.depth + 1});
+      queue.push_back(Box{m, bx.t_hi, bx.a_lo, bx.a_hi, bx.depth + 1});
+      queue.push_back(Box{bx.t_lo, m, bx.a_lo, bx.a_hi, bx.depth + 1});
     } else {
       double m = 0.5 * (bx.a_lo + bx.a_hi);
-      stack.push_back(Box{bx.t_lo, bx.t_hi, m, bx.a_hi, bx.depth + 1});
-      stack.push_back(Box{bx.t_lo, bx.t_hi, bx.a_lo, m, bx.depth + 1});
+      queue.push_back(Box{bx.t_lo, bx.t_hi, m, bx.a_hi, bx.depth + 1});
+      queue.push_back(Box{bx.t_lo, bx.t_hi, bx.a_lo, m, bx.depth + 1});
     }
   }
-  if (budget_hit) res.unresolved += long(stack.size());
+  res.unresolved += long(queue.size());  // left when a budget ran out or on an early stop
 
   // Report: tight boxes shifted so that their midpoints lie in [-pi, pi].
   for (const Solution& S : sols_) {

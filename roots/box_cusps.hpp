@@ -25,6 +25,8 @@ struct BoxCuspOptions {
   int initial_grid = 16;           // the torus starts as grid x grid boxes
   double min_width = 1e-9;         // a box narrower than this that is still undecided -> incomplete
   double krawczyk_width = 0.4;     // Krawczyk is tried on boxes at most this wide
+  bool keep_going = false;         // false: stop at the first box that cannot be decided (the
+                                   // answer is incomplete anyway); true: examine every box
 };
 
 // A certified box containing exactly one cusp (for every L1 of the interval). The box is the
@@ -49,6 +51,8 @@ struct BoxCuspResult {
   long krawczyk_proofs = 0;    // successful Krawczyk tests (before merging duplicates)
   long unresolved = 0;         // boxes left undecided (complete = false when > 0)
   int max_depth = 0;           // deepest bisection level reached
+  bool interval_too_wide = false;  // some box failed only because a zero moves too far across
+                                   // the L1 interval: splitting the interval may help
   double elapsed_ms = 0;
 };
 
