@@ -156,7 +156,8 @@ struct Options {
   int threads = 1;
   double timeout_s = 0;  // 0: no limit
   bool resume = false;
-  bool retry_timeouts = false;
+  bool retry_timeouts = false;  // --resume: compute the timeouts in the output again
+  bool retry_errors = false;    // --resume: compute the errors in the output again
   Shard shard;
   CuspOptions cusp;
   FsyncPolicy fsync = FsyncPolicy::Periodic;
@@ -169,7 +170,7 @@ struct Stats {
   long records = 0;          // records (non-blank lines) of this shard
   long bad_records = 0;
   long slices = 0;           // slices of this shard's good records
-  long already_done = 0;     // keys found in the output on --resume
+  long already_done = 0;     // slices found in the output on --resume
   long computed = 0;         // slices run by this invocation
   long dropped_torn_bytes = 0, dropped_invalid_lines = 0, dropped_duplicate_lines = 0;
   long stale_lines = 0;      // lines in the output that match no key of this run

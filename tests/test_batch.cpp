@@ -1,0 +1,297 @@
+// Issue 5: the pieces of `cuspidal batch`, `merge` and `generate` (apps/lib_batch.hpp).
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "apps/lib_batch.hpp"
+#include "test_seed.hpp"
+
+using namespace cuspidal;
+using namespace cuspidal::batch;
+
+namespace {
+
+const std::string kZein = R"("a2":"15.91","a3x":"0","a3y":"10","d1":"17.04","d2":"16.54","d3":"20.84")";
+
+std::string temp_dir() {
+  char tmpl[] = "/tmp/cuspidal_batch_test_XXXXXX";
+  const char* d = mkdtemp(tmpl);
+  REQUIRE(d != nullptr);
+  return d;
+}
+
+std::vector<std::string> read_lines(const std::string& path) {
+  std::ifstream f(path);
+  std::vector<std::string> out;
+  std::string l;
+  while (std::getline(f, l)) out.push_back(l);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("UTF-8 validation", "[batch]") {
+  size_t at = 0;
+  CHECK(valid_utf8("plain ascii"));
+  CHECK(valid_utf8("\xC3\xA9t\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80"));
+  CHECK_FALSE(valid_utf8("ab\xFF", &at));
+  CHECK(at == 2);
+  CHECK_FALSE(valid_utf8("\xC3", &at));                // truncated
+  CHECK_FALSE(valid_utf8("\xC0\xAF"));                  // overlong
+  CHECK_FALSE(valid_utf8("\xED\xA0\x80"));              // surrogate
+  CHECK_FALSE(valid_utf8("\xF4\x90\x80\x80"));          // > U+10FFFF
+  CHECK_FALSE(valid_utf8("x\xE2\x82y", &at));
+  CHECK(at == 1);
+}
+
+TEST_CASE("CSV line splitting", "[batch]") {
+  CHECK(split_csv_line("a,b,c") == std::vector<std::string>{"a", "b", "c"});
+  CHECK(split_csv_line(" a , b ,") == std::vector<std::string>{"a", "b", ""});
+  CHECK(split_csv_line(R"("x, y","say ""hi""",3)") == std::vector<std::string>{"x, y", R"(say "hi")", "3"});
+  CHECK_THROWS_AS(split_csv_line(R"("open,2)"), InputError);
+  CHECK_THROWS_AS(split_csv_line(R"(a"b,2)"), InputError);
+}
+
+TEST_CASE("a JSON Lines record is read exactly", "[batch]") {
+  const Record r = record_from_json_line(R"({"id":"z","a2":15.91,"a3x":0,"a3y":"10","d1":"17.04","d2":"16.54",)"
+                                         R"("d3":"20.84","L1":[14.98,"3/2",{"from":"1","to":"2","slices":3}],"note":"x"})",
+                                         4);
+  REQUIRE(r.ok());
+  CHECK(r.line == 4);
+  CHECK(r.id_json == "\"z\"");
+  CHECK(r.geometry->a2() == mpq_class(1591, 100));
+  REQUIRE(r.slices.size() == 4);  // 14.98, 3/2, 1, 2 (the range's 1.5 equals 3/2: dropped)
+  CHECK(r.slices[0].L1_text == "14.98");
+  CHECK(r.slices[0].L1 == mpq_class(749, 50));
+  CHECK(r.slices[1].L1_text == "3/2");
+  CHECK(r.slices[2].L1_text == "1");
+  CHECK(r.slices[3].L1_text == "2");
+  const Record n = record_from_json_line("{\"id\":17," + kZein + ",\"L1\":\"5\"}", 1);
+  REQUIRE(n.ok());
+  CHECK(n.id_json == "17");
+  const Record p = record_from_json_line(R"({"id":"p","geometry":"zein2006","L1":"14.98"})", 1);
+  REQUIRE(p.ok());
+  CHECK(p.geometry->d3() == mpq_class(521, 25));
+}
+
+TEST_CASE("bad records carry the reason, the field and the id when readable", "[batch]") {
+  struct Case {
+    std::string line, id, word;
+  };
+  const std::vector<Case> cases = {
+      {R"({"id":"a","a2":"1x","a3x":"0","a3y":"10","d1":"17.04","d2":"16.54","d3":"20.84","L1":"1"})", "\"a\"", "a2"},
+      {R"({"id":"b","a2":"15.91","a3x":"0","a3y":"10","d1":"17.04","d2":"16.54","L1":"1"})", "\"b\"", "d3"},
+      {R"({"id":"c","a2":"15.91","a3x":"0","a3y":"10","d1":"1","d2":"1","d3":"20.84","L1":"1"})", "\"c\"", "triangle"},
+      {R"({"id":"d","a2":"15.91","a3x":"0","a3y":"0","d1":"17.04","d2":"16.54","d3":"20.84","L1":"1"})", "\"d\"", "collinear"},
+      {"{\"id\":\"e\"," + kZein + ",\"L1\":\"0\"}", "\"e\"", "positive"},
+      {"{\"id\":\"f\"," + kZein + ",\"L1\":{\"from\":\"1\",\"to\":\"2\",\"step\":\"1\"}}", "\"f\"", "step"},
+      {"{\"id\":\"g\"," + kZein + ",\"L1\":{\"from\":\"1\",\"to\":\"2\",\"slices\":\"9999999\"}}", "\"g\"", "slices"},
+      {"{\"id\":\"h\"," + kZein + ",\"L1\":true}", "\"h\"", "L1"},
+      {"{\"id\":01," + kZein + ",\"L1\":\"1\"}", "", "id"},
+      {"{\"id\":\"\\ud800\"," + kZein + ",\"L1\":\"1\"}", "", "UTF-8"},
+      {"{" + kZein + ",\"L1\":\"1\"}", "", "id"},
+      {"\xff\xfe", "", "UTF-8"},
+      {"{\"id\":\"x\"", "", "JSON"},
+      {"42", "", "object"},
+      {"{\"id\":\"i\",\"geometry\":\"nonesuch\",\"L1\":\"1\"}", "\"i\"", "preset"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.line);
+    const Record r = record_from_json_line(c.line, 9);
+    CHECK_FALSE(r.ok());
+    CHECK(r.line == 9);
+    CHECK(r.id_json == c.id);
+    CHECK(r.error.find(c.word) != std::string::npos);
+    CHECK(r.slices.empty());
+    CHECK(valid_utf8(error_line(r.line, r.id_json, nullptr, r.error)));
+  }
+}
+
+TEST_CASE("input files: JSON Lines and CSV, blank lines ignored, line numbers kept", "[batch]") {
+  const std::string jsonl = "\xEF\xBB\xBF{\"id\":1," + kZein + ",\"L1\":\"1\"}\r\n\n  \ngarbage\n{\"id\":2," + kZein +
+                            ",\"L1\":\"2\"}";
+  const Input a = parse_input(jsonl, Format::Auto, "x.txt");
+  CHECK(a.format == Format::JsonLines);
+  REQUIRE(a.records.size() == 3);
+  CHECK(a.blank_lines == 2);
+  CHECK(a.records[0].ok());
+  CHECK(a.records[0].line == 1);
+  CHECK_FALSE(a.records[1].ok());
+  CHECK(a.records[1].line == 4);
+  CHECK(a.records[2].ok());
+  CHECK(a.records[2].line == 5);
+
+  const std::string csv =
+      "L1,id,a2,a3x,a3y,d1,d2,d3,comment\n14.98;15,z,15.91,0,10,17.04,16.54,20.84,paper\n1..2:3,r,15.91,0,10,17.04,16.54,"
+      "20.84,\n1,short\n";
+  const Input c = parse_input(csv, Format::Auto, "in.csv");
+  CHECK(c.format == Format::Csv);
+  REQUIRE(c.records.size() == 3);
+  CHECK(c.records[0].line == 2);
+  CHECK(c.records[0].id_json == "\"z\"");
+  REQUIRE(c.records[0].slices.size() == 2);
+  REQUIRE(c.records[1].slices.size() == 3);
+  CHECK(c.records[1].slices[1].L1_text == "1.5");
+  CHECK_FALSE(c.records[2].ok());
+  CHECK_THROWS_AS(parse_input("id,a2\n1,2\n", Format::Csv), InputError);
+}
+
+TEST_CASE("output lines round-trip through their keys", "[batch]") {
+  const Record r = record_from_json_line("{\"id\":\"k\"," + kZein + ",\"L1\":[\"1\",\"2.50\"]}", 12);
+  REQUIRE(r.ok());
+  CuspReport rep;
+  rep.certified = false;
+  rep.uncertified_reasons = {"because"};
+  const std::string res = result_line(r, r.slices[1], rep, 12.5);
+  CHECK(res.find('\n') == std::string::npos);
+  auto o = parse_output_line(res);
+  REQUIRE(o);
+  CHECK(o->kind == Kind::Result);
+  CHECK(o->key == slice_key(r, r.slices[1]));
+  CHECK(o->key.L1 == "2.50");
+  CHECK(o->count == 0);
+  CHECK_FALSE(o->certified);
+  auto t = parse_output_line(timeout_line(r, r.slices[0], 2, 2001));
+  REQUIRE(t);
+  CHECK(t->kind == Kind::Timeout);
+  CHECK(t->key == slice_key(r, r.slices[0]));
+  auto e = parse_output_line(error_line(3, "", nullptr, "bad"));
+  REQUIRE(e);
+  CHECK(e->kind == Kind::Error);
+  CHECK(e->key == Key{3, "", false, ""});
+  CHECK_FALSE(parse_output_line(""));
+  CHECK_FALSE(parse_output_line(res.substr(0, res.size() - 1)));
+  CHECK_FALSE(parse_output_line("{\"line\":1}"));
+  CHECK_FALSE(parse_output_line("{\"line\":0,\"error\":\"x\"}"));
+
+  CHECK(merge_order(Key{1, "", true, "10"}, Key{2, "", true, "1"}));
+  CHECK(merge_order(Key{2, "", false, ""}, Key{2, "", true, "1"}));
+  CHECK(merge_order(Key{2, "", true, "9.5"}, Key{2, "", true, "10"}));  // by value, not text
+  CHECK_FALSE(merge_order(Key{2, "", true, "10"}, Key{2, "", true, "9.5"}));
+}
+
+TEST_CASE("scan of an existing output: torn tail, invalid and duplicate lines", "[batch]") {
+  const std::string a = error_line(1, "\"a\"", nullptr, "x"), b = error_line(2, "\"b\"", nullptr, "y");
+  {
+    std::istringstream in(a + "\n" + b + "\n");
+    const ExistingOutput ex = scan_output(in);
+    CHECK(ex.lines.size() == 2);
+    CHECK(ex.clean());
+    CHECK_FALSE(ex.torn_tail());
+  }
+  {
+    std::istringstream in(a + "\n" + b.substr(0, 7));
+    const ExistingOutput ex = scan_output(in);
+    CHECK(ex.lines.size() == 1);
+    CHECK(ex.torn_tail());
+    CHECK(ex.complete_bytes == a.size() + 1);
+    CHECK(ex.clean());
+  }
+  {
+    std::istringstream in(a + "\n" + std::string(5, '\0') + "\n" + a + "\n" + b);  // b: complete JSON, no newline
+    const ExistingOutput ex = scan_output(in);
+    CHECK(ex.lines.size() == 1);
+    CHECK(ex.invalid_lines == 1);
+    CHECK(ex.duplicate_lines == 1);
+    CHECK(ex.torn_tail());
+  }
+}
+
+TEST_CASE("shards partition the lines", "[batch]") {
+  const Shard s = parse_shard("3/4");
+  CHECK(s.k == 3);
+  CHECK(s.n == 4);
+  for (const char* bad : {"0/4", "5/4", "4", "a/b", "1/0", "-1/4", "1/4/2", ""}) CHECK_THROWS_AS(parse_shard(bad), InputError);
+  for (long line = 1; line <= 50; ++line) {
+    int owners = 0;
+    for (long k = 1; k <= 4; ++k) owners += Shard{k, 4}.contains(line);
+    CHECK(owners == 1);
+  }
+}
+
+TEST_CASE("generate: deterministic, valid, paper-sized geometries", "[batch]") {
+  const auto a = generate_geometries(300, 42), b = generate_geometries(300, 42), c = generate_geometries(300, 43);
+  REQUIRE(a.size() == 300);
+  bool differs = false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    CHECK(a[i].text == b[i].text);
+    CHECK(a[i].L1 == b[i].L1);
+    differs = differs || a[i].text != c[i].text;
+    GeometryInput in;
+    in.text = a[i].text;
+    const Geometry g = Geometry::from_strings(in);  // throws if invalid
+    CHECK_FALSE(g.flat_platform());
+    CHECK(g.a3y() != 0);
+    CHECK(g.d1() < g.d2() + g.d3());
+    CHECK(g.d2() < g.d1() + g.d3());
+    CHECK(g.d3() < g.d1() + g.d2());
+    CHECK(g.a2() >= 10);
+    CHECK(g.a2() <= 20);
+    for (const auto& t : a[i].text) {
+      INFO(t);
+      const size_t dot = t.find('.');
+      REQUIRE(dot != std::string::npos);
+      CHECK(t.size() - dot == 3);  // exactly two decimals
+    }
+    const Record r = record_from_json_line(generated_json_line(a[i]), long(i) + 1);
+    CHECK(r.ok());
+  }
+  CHECK(differs);
+  // The same on every platform (own splitmix64, no std:: distributions):
+  const auto g1 = generate_geometries(1, 1);
+  CHECK(generated_json_line(g1[0]) ==
+        R"({"id":"gen-1-1","a2":"12.40","a3x":"13.19","a3y":"11.38","d1":"23.43","d2":"20.21","d3":"10.32","L1":"19.71"})");
+}
+
+TEST_CASE("a small batch end to end: errors, results, resume after a torn line", "[batch]") {
+  const std::string dir = temp_dir();
+  const std::string in = dir + "/in.jsonl", out = dir + "/out.jsonl";
+  {
+    std::ofstream f(in);
+    f << "{\"id\":\"z\"," << kZein << ",\"L1\":[\"14.98\",\"15\"]}\n";
+    f << "{\"id\":\"bad\",\"a2\":\"x\"}\n";
+  }
+  Options opt;
+  opt.input = in;
+  opt.output = out;
+  opt.threads = 2;
+  opt.summary = false;
+  Stats s = run(opt);
+  CHECK(s.records == 2);
+  CHECK(s.bad_records == 1);
+  CHECK(s.slices == 2);
+  CHECK(s.computed == 2);
+  CHECK(s.out_results == 2);
+  CHECK(s.out_errors == 1);
+  CHECK(s.histogram[6] == 2);
+  auto lines = read_lines(out);
+  REQUIRE(lines.size() == 3);
+  // Tear the last line, resume: the same three records again.
+  const std::string last = lines.back();
+  {
+    std::ofstream f(out, std::ios::trunc);
+    for (size_t i = 0; i + 1 < lines.size(); ++i) f << lines[i] << "\n";
+    f << last.substr(0, last.size() / 2);
+  }
+  opt.resume = true;
+  s = run(opt);
+  CHECK(s.dropped_torn_bytes == long(last.size() / 2));
+  CHECK(s.computed + s.already_done == 2);
+  CHECK(s.out_results + s.out_errors == 3);
+  auto again = read_lines(out);
+  CHECK(again.size() == 3);
+  std::set<Key> keys;
+  for (const auto& l : again) {
+    auto o = parse_output_line(l);
+    REQUIRE(o);
+    keys.insert(o->key);
+  }
+  CHECK(keys.size() == 3);
+  std::remove(in.c_str());
+  std::remove(out.c_str());
+  rmdir(dir.c_str());
+}
