@@ -275,9 +275,10 @@ std::string refute_cusp(const RouteEquations& eq, const ScaledSlice& s, const Co
     if (!acb_contains_zero(evaluate_at(eq.whitney_h3, pt, w, prec).get()))
       return "grad g . k with k from the second row of dF is nonzero";
   } else {
+    const Eq11AtConfiguration e11(sys, c, prec);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        if (certain_sign(eq11_value(sys, c, i, j, prec)) != 0)
+        if (certain_sign(e11.value(i, j)) != 0)
           return "Eq. 11 with u = row " + std::to_string(i + 1) + ", v = column " + std::to_string(j + 1) +
                  " of adj(J) is nonzero";
     // adj(J) vanishes entirely (corank 2): Whitney's condition with a nonvanishing row of dF.
@@ -373,11 +374,11 @@ std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& 
       if (!fiber.ok) continue;
       for (const auto& root : fiber.roots) {
         if (!root.real) continue;
-        PointRef pt;
+        if (!acb_contains_zero(evaluate_on_fiber(eq.condition, t1, w, fiber, root.t, prec).get())) continue;
+        PointRef pt;  // a common root of the curve and the condition (or undecided)
         pt.t1 = t1;
         pt.rotated = fiber.rotated;
         pt.t = root.t;
-        if (!acb_contains_zero(evaluate_at(eq.condition2, pt, w, prec).get())) continue;  // not common
         points.push_back(pt);
       }
     }

@@ -96,16 +96,53 @@ bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const s
   FactorStats& st = stats ? *stats : local;
   factors->clear();
   auto t0 = Clock::now();
-  const ZPoly N = rational ? R.a : norm(R, D);
-  fmpz_poly_factor_t fac;
-  fmpz_poly_factor_init(fac);
-  fmpz_poly_factor(fac, N.get());
+  // The irreducible factors of N(R): first those of the loci (small polynomials, factored
+  // cheaply) divided out as often as they go, then the factorisation of what is left.
+  std::vector<std::pair<ZPoly, long>> pieces;
+  ZPoly rest = rational ? R.a : norm(R, D);
+  {
+    std::vector<ZPoly> candidates;
+    for (const Locus& L : loci) {
+      if (L.norm.degree() <= 0) continue;
+      fmpz_poly_factor_t lf;
+      fmpz_poly_factor_init(lf);
+      fmpz_poly_factor(lf, L.norm.get());
+      for (slong i = 0; i < lf->num; ++i) {
+        ZPoly c;
+        fmpz_poly_set(c.get(), lf->p + i);
+        bool seen = false;
+        for (const auto& d : candidates) seen = seen || d == c;
+        if (!seen) candidates.push_back(std::move(c));
+      }
+      fmpz_poly_factor_clear(lf);
+    }
+    for (const auto& c : candidates) {
+      long e = 0;
+      ZPoly q;
+      while (rest.degree() >= c.degree() && rest.divisible_by(c, &q)) {
+        rest = std::move(q);
+        ++e;
+      }
+      if (e > 0) pieces.emplace_back(c, e);
+    }
+  }
+  if (rest.degree() > 0) {
+    fmpz_poly_factor_t fac;
+    fmpz_poly_factor_init(fac);
+    fmpz_poly_factor(fac, rest.get());
+    for (slong i = 0; i < fac->num; ++i) {
+      ZPoly c;
+      fmpz_poly_set(c.get(), fac->p + i);
+      pieces.emplace_back(std::move(c), fac->exp[i]);
+    }
+    fmpz_poly_factor_clear(fac);
+  }
   st.factor_ms += since(t0);
   bool ok = true;
-  for (slong i = 0; i < fac->num && ok; ++i) {
+  for (size_t i = 0; i < pieces.size() && ok; ++i) {
     ResultantFactor F;
-    fmpz_poly_set(F.f.get(), fac->p + i);
-    F.exponent_in_norm = fac->exp[i];
+    F.f = pieces[i].first;
+    F.exponent_in_norm = pieces[i].second;
     F.divides_R = rational || divides_exactly(F.f, R);
     F.degree_over_K = F.divides_R ? F.f.degree() : F.f.degree() / 2;
     F.multiplicity = (F.divides_R && !rational) ? F.exponent_in_norm / 2 : F.exponent_in_norm;
@@ -144,7 +181,6 @@ bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const s
     }
     factors->push_back(std::move(F));
   }
-  fmpz_poly_factor_clear(fac);
   return ok;
 }
 

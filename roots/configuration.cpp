@@ -44,21 +44,28 @@ Arb evaluate(const LegPolynomial& poly, const Configuration& c, slong prec) {
       [&](const Arb& x, const Arb& y) { Arb r; arb_mul(r.get(), x.get(), y.get(), prec); return r; });
 }
 
-Arb eq11_value(const ConstraintSystem& sys, const Configuration& c, int row, int col, slong prec) {
-  std::array<Arb, 3> u, v;
-  for (int i = 0; i < 3; ++i) {
-    u[i] = evaluate(sys.adjugate[row][i], c, prec);
-    v[i] = evaluate(sys.adjugate[i][col], c, prec);
-  }
+Eq11AtConfiguration::Eq11AtConfiguration(const ConstraintSystem& sys, const Configuration& c, slong prec)
+    : prec_(prec) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      adj_[i][j] = evaluate(sys.adjugate[i][j], c, prec);
+      for (int k = 0; k < 3; ++k) {
+        hessian_zero_[k][i][j] = sys.hessian[k][i][j].is_zero();
+        if (!hessian_zero_[k][i][j]) hessian_[k][i][j] = evaluate(sys.hessian[k][i][j], c, prec);
+      }
+    }
+}
+
+Arb Eq11AtConfiguration::value(int row, int col) const {
   Arb total, term;
   for (int k = 0; k < 3; ++k)
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
-        if (sys.hessian[k][i][j].is_zero()) continue;
-        Arb h = evaluate(sys.hessian[k][i][j], c, prec);
-        arb_mul(term.get(), u[k].get(), v[i].get(), prec);
-        arb_mul(term.get(), term.get(), v[j].get(), prec);
-        arb_addmul(total.get(), term.get(), h.get(), prec);
+        if (hessian_zero_[k][i][j]) continue;
+        // u_k v_i v_j H_k[i][j] with u = adj row `row`, v = adj column `col`.
+        arb_mul(term.get(), adj_[row][k].get(), adj_[i][col].get(), prec_);
+        arb_mul(term.get(), term.get(), adj_[j][col].get(), prec_);
+        arb_addmul(total.get(), term.get(), hessian_[k][i][j].get(), prec_);
       }
   return total;
 }

@@ -18,8 +18,20 @@ Configuration configuration_at(const ScaledSlice& s, const Arb& theta1, const Ar
 
 Arb evaluate(const LegPolynomial& p, const Configuration& c, slong prec);
 
-// u = row `row` and v = column `col` of the adjugate: v^T (sum_k u_k H_k) v.
-Arb eq11_value(const ConstraintSystem& sys, const Configuration& c, int row, int col, slong prec);
+// The adjugate and the Hessians evaluated once at a configuration, so that Eq. 11 with every
+// choice of u = row `row` and v = column `col` of adj(J), v^T (sum_k u_k H_k) v, is cheap.
+class Eq11AtConfiguration {
+ public:
+  Eq11AtConfiguration(const ConstraintSystem& sys, const Configuration& c, slong prec);
+  Arb value(int row, int col) const;
+  const Arb& adjugate(int i, int j) const { return adj_[i][j]; }
+
+ private:
+  slong prec_;
+  std::array<std::array<Arb, 3>, 3> adj_;
+  std::array<std::array<std::array<Arb, 3>, 3>, 3> hessian_;
+  std::array<std::array<std::array<bool, 3>, 3>, 3> hessian_zero_;
+};
 
 // L2 and L3 in the user's units (the scaled values divided by lambda).
 Arb leg_length(const ScaledSlice& s, const Configuration& c, int leg, slong prec);
