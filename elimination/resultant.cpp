@@ -55,26 +55,28 @@ void clear_image(std::vector<nmod_poly_struct>& v) {
 // Values of Res_t at the points, or false if a leading coefficient vanishes at one of them.
 bool resultant_values(const std::vector<nmod_poly_struct>& f, const std::vector<nmod_poly_struct>& g,
                       const std::vector<ulong>& xs, ulong p, std::vector<ulong>* values) {
+  // Raw coefficient arrays and FLINT's underscore resultant: this loop is the hot path.
   const int m = int(f.size()) - 1, n = int(g.size()) - 1;
-  nmod_poly_t fu, gu;
-  nmod_poly_init(fu, p);
-  nmod_poly_init(gu, p);
+  nmod_t mod;
+  nmod_init(&mod, p);
+  std::vector<ulong> fu(m + 1), gu(n + 1);
   values->resize(xs.size());
-  bool ok = true;
-  for (size_t k = 0; k < xs.size() && ok; ++k) {
-    nmod_poly_zero(fu);
-    nmod_poly_zero(gu);
-    for (int j = 0; j <= m; ++j) nmod_poly_set_coeff_ui(fu, j, nmod_poly_evaluate_nmod(&f[j], xs[k]));
-    for (int j = 0; j <= n; ++j) nmod_poly_set_coeff_ui(gu, j, nmod_poly_evaluate_nmod(&g[j], xs[k]));
-    if (nmod_poly_degree(fu) != m || nmod_poly_degree(gu) != n) {
-      ok = false;
-      break;
-    }
-    (*values)[k] = (m == 0 && n == 0) ? 1 : nmod_poly_resultant(fu, gu);
+  // Res(f, g) = (-1)^(m n) Res(g, f); FLINT wants the longer polynomial first.
+  const bool swap = m < n;
+  const bool negate = swap && (long(m) * n) % 2 == 1;
+  for (size_t k = 0; k < xs.size(); ++k) {
+    for (int j = 0; j <= m; ++j) fu[j] = _nmod_poly_evaluate_nmod(f[j].coeffs, f[j].length, xs[k], mod);
+    for (int j = 0; j <= n; ++j) gu[j] = _nmod_poly_evaluate_nmod(g[j].coeffs, g[j].length, xs[k], mod);
+    if (fu[m] == 0 || gu[n] == 0) return false;
+    ulong r;
+    if (m == 0 && n == 0) r = 1;
+    else if (m == 0) r = nmod_pow_ui(fu[0], ulong(n), mod);
+    else if (n == 0) r = nmod_pow_ui(gu[0], ulong(m), mod);
+    else if (swap) r = _nmod_poly_resultant(gu.data(), n + 1, fu.data(), m + 1, mod);
+    else r = _nmod_poly_resultant(fu.data(), m + 1, gu.data(), n + 1, mod);
+    (*values)[k] = negate ? nmod_neg(r, mod) : r;
   }
-  nmod_poly_clear(fu);
-  nmod_poly_clear(gu);
-  return ok;
+  return true;
 }
 
 }  // namespace
