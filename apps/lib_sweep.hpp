@@ -77,9 +77,14 @@ struct SweepOptions {
   int max_perturbations = 4;   // attempts to step around a slice the engine cannot certify
   int max_mid_retries = 4;     // other bisection points tried when a midpoint stays uncertified
   bool certify_intervals = true;
-  double certify_budget_ms = 120000;  // total wall time for interval proofs (then: sampled)
+  double certify_budget_ms = 30000;   // total wall time for interval proofs (then: sampled)
   int max_piece_depth = 40;    // subdivisions of a run of constant count
   int max_rounds = 6;          // prove / discover hidden transitions / locate rounds
+  // A slice the engine cannot certify is first given to the prover as the one-slice interval
+  // [L1, L1] (e.g. the flat zein2006b, where the engine's half-angle degree drop is structural),
+  // and only then stepped around.
+  bool box_fallback = true;
+  double box_fallback_ms = 20000;  // per slice
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT): finish in-flight work, return
   std::function<void(const SweepProgress&)> progress;  // called from worker threads, serialised
 };
@@ -93,6 +98,8 @@ struct SamplePoint {
   bool certified = false;
   std::vector<std::string> reasons;            // engine's reasons at `at` when not certified
   std::vector<std::string> requested_reasons;  // engine's reasons at `requested` when perturbed
+  std::string certified_by;  // "engine", "box-krawczyk" (engine uncertified, box proof), "" (none)
+  int engine_count = -1;     // the engine's (uncertified) count when the box solver decided
   std::string origin;   // "slice", "bisection", "refinement"
 };
 
@@ -163,6 +170,11 @@ void write_sweep_text(std::string* out, const SweepResult& r, const SweepOutputI
 // with *why when the format is not available.
 bool plot_sweep(const SweepResult& r, const std::string& title, const std::string& path, std::string* why);
 std::string sweep_svg(const SweepResult& r, const std::string& title);
+
+// A grid of slice figures (joint space, like the paper's Fig. 4), one per L1, made by the curves
+// code; SVG or PNG by extension (apps/lib_sweep_grid.cpp). False with *why when it cannot.
+bool sweep_grid_figure(const Geometry& g, const std::string& geometry_spec, const std::vector<mpq_class>& L1,
+                       const std::string& path, std::string* why);
 
 // Exact string of an L1 value: terminating decimal when possible, else p/q.
 std::string sweep_number(const mpq_class& x);
