@@ -377,15 +377,7 @@ Arb ball_of(const Zw& z, const Arb& w, slong prec) {
   return r;
 }
 
-Arb ball_of(const mpq_class& q, slong prec) {
-  Arb r;
-  fmpq_t f;
-  fmpq_init(f);
-  fmpq_set_mpq(f, q.get_mpq_t());
-  arb_set_fmpq(r.get(), f, prec);
-  fmpq_clear(f);
-  return r;
-}
+Arb ball_of(const mpq_class& q, slong prec) { return ball(q, prec); }  // roots/arb_util
 
 Arb ball_of(const mpz_class& z) {
   Arb r;
