@@ -1,0 +1,43 @@
+// The two routes of the cusp engine, as the pipeline needs them: the singular curve, the cusp
+// condition, and the loci whose points are not cusps of that pair (each with its reason).
+//  - paper: L1 L2 L3 Eq. 6 and Eq. 11 (u = row 1, v = column 1 of the derived adj(J));
+//  - whitney: det dF and grad(det dF) . k of the pose map F = (L2^2, L3^2).
+#pragma once
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "elimination/factors.hpp"
+#include "kinematics/slice_equations.hpp"
+#include "roots/fiber.hpp"
+
+namespace cuspidal {
+namespace engine {
+
+// The equations of one route, as the back-substitution needs them.
+struct RouteEquations {
+  std::string name;
+  SlicePolynomial curve;      // the singular curve (Eq. 6, or det dF)
+  SlicePolynomial condition;  // the cusp condition (Eq. 11, or grad g . k)
+  ZwPoly2 curve2, condition2;
+  std::vector<Locus> loci;
+  ZwPoly2 whitney_h3;                    // Whitney: the condition with the kernel from row 2
+  std::array<ZwPoly2, 2> whitney_row1;   // Whitney: dL2^2/dtheta1, dL2^2/dalpha
+  // The paper route falls back on Whitney's conditions at points where every row and column
+  // of adj(J) vanishes; they are built only when such a point turns up.
+  mutable std::unique_ptr<WhitneyEquations> whitney;
+  const WhitneyEquations& whitney_of(const ScaledSlice& s) const {
+    if (!whitney) whitney.reset(new WhitneyEquations(whitney_equations(s)));
+    return *whitney;
+  }
+};
+
+// Res_t(f1, f2) as a locus (its norm too).
+Locus locus_from(const std::string& name, const std::string& reason, const ZwPoly2& f1, const ZwPoly2& f2,
+                 const ScaledSlice& s);
+RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys);
+RouteEquations whitney_route(const ScaledSlice& s);
+
+}  // namespace engine
+}  // namespace cuspidal
