@@ -186,3 +186,28 @@ TEST_CASE("a base similar to the platform: a shared component is named, never a 
     CHECK(r.uncertified_reasons[0].find("component") != std::string::npos);
   }
 }
+
+TEST_CASE("the half-angle blind spot: cusps crossing theta1 = pi and alpha = pi are kept", "[cusps]") {
+  // Between L1 = 14 and 16 a cusp of zein2006 crosses theta1 = +-pi (t1 -> infinity), between
+  // 22 and 24 one crosses alpha = +-pi (t -> infinity; the fiber is taken in t' = -1/t). The
+  // brackets below were located with the engine; the count must stay 6 and certified on both
+  // sides, with the cusp next to the seam a genuine triple DK solution.
+  const Geometry g = geometry(kZein2006);
+  struct Side { const char* L1; bool theta; };
+  const Side sides[] = {{"14.127485007", true}, {"14.127485009", true}, {"23.59663493", false}, {"23.596634932", false}};
+  for (const auto& side : sides) {
+    const CuspReport r = run(g, side.L1);
+    INFO("L1 = " << side.L1);
+    CHECK(r.certified);
+    REQUIRE(r.count() == 6);
+    const CuspPointReport* near = nullptr;
+    double best = 0;
+    for (const auto& c : r.cusps) {
+      const double v = std::abs(std::stod(side.theta ? c.theta1 : c.alpha));
+      if (v > best) { best = v; near = &c; }
+    }
+    REQUIRE(near);
+    CHECK(best > 3.14159);  // within 1e-5 of the seam
+    CHECK(dk_solutions_at_cusp(g, side.L1, *near) == 3);
+  }
+}
