@@ -211,3 +211,22 @@ TEST_CASE("the half-angle blind spot: cusps crossing theta1 = pi and alpha = pi 
     CHECK(dk_solutions_at_cusp(g, side.L1, *near) == 3);
   }
 }
+
+TEST_CASE("scale invariance: all lengths times 10^5 or 10^-5 give the same angles", "[cusps]") {
+  // The engine rescales every slice to integers itself; a user's scaling must change nothing
+  // but the lengths' units (a different integer problem, same mathematics).
+  const CuspReport base = run(geometry(kZein2006), "14.98");
+  REQUIRE(base.count() == 6);
+  const std::array<std::string, 6> big = {"1591000", "0", "1000000", "1704000", "1654000", "2084000"};
+  const std::array<std::string, 6> small = {"0.0001591", "0", "0.0001", "0.0001704", "0.0001654", "0.0002084"};
+  const CuspReport b = run(geometry(big), "1498000"), s = run(geometry(small), "0.0001498");
+  REQUIRE(b.count() == 6);
+  REQUIRE(s.count() == 6);
+  for (int i = 0; i < 6; ++i) {
+    CHECK(same_number(base.cusps[i].theta1, b.cusps[i].theta1));
+    CHECK(same_number(base.cusps[i].alpha, s.cusps[i].alpha));
+    // Lengths scale: the ratios are 10^5 and 10^-5 to the printed precision.
+    CHECK(std::abs(std::stod(b.cusps[i].L2) / std::stod(base.cusps[i].L2) / 1e5 - 1) < 1e-13);
+    CHECK(std::abs(std::stod(s.cusps[i].L3) / std::stod(base.cusps[i].L3) / 1e-5 - 1) < 1e-13);
+  }
+}
