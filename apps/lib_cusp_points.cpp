@@ -138,15 +138,8 @@ void angles_of(const PointRef& pt, slong prec, Arb* theta1, Arb* alpha) {
   arb_const_pi(pi.get(), prec);
   if (pt.t1_infinite) arb_set(theta1->get(), pi.get());
   else *theta1 = two_atan(pt.t1, prec);
-  if (pt.t_infinite) {
-    arb_set(alpha->get(), pi.get());
-  } else {
-    *alpha = two_atan(real_part(pt.t), prec);
-    if (pt.rotated) {
-      if (arb_is_positive(alpha->get())) arb_sub(alpha->get(), alpha->get(), pi.get(), prec);
-      else arb_add(alpha->get(), alpha->get(), pi.get(), prec);
-    }
-  }
+  if (pt.t_infinite) arb_set(alpha->get(), pi.get());
+  else *alpha = alpha_of(pt.t, pt.rotated, prec);
 }
 
 // Shows that a point where the route's condition vanishes is not a cusp, by a condition that

@@ -79,11 +79,13 @@ Acb evaluate_on_fiber(const SlicePolynomial& P, const Arb& t1, const Arb& w, con
   return v;
 }
 
-Arb alpha_of(const Fiber& fiber, const Acb& root, slong prec) {
+Arb alpha_of(const Fiber& fiber, const Acb& root, slong prec) { return alpha_of(root, fiber.rotated, prec); }
+
+Arb alpha_of(const Acb& root, bool rotated, slong prec) {
   Arb a;
   arb_atan(a.get(), acb_realref(root.get()), prec);
   arb_mul_2exp_si(a.get(), a.get(), 1);
-  if (fiber.rotated) {
+  if (rotated) {
     // alpha = 2 atan(t') + pi, brought back into (-pi, pi].
     Arb pi;
     arb_const_pi(pi.get(), prec);

@@ -41,7 +41,8 @@ Fiber solve_fiber(const SlicePolynomial& G, const Arb& t1, const Arb& w, slong p
 Acb evaluate_on_fiber(const SlicePolynomial& P, const Arb& t1, const Arb& w, const Fiber& fiber,
                       const Acb& root, slong prec);
 
-// alpha in (-pi, pi] from a real fiber root.
+// alpha in (-pi, pi] from a real fiber root (in t, or in t' = -1/t when rotated).
 Arb alpha_of(const Fiber& fiber, const Acb& root, slong prec);
+Arb alpha_of(const Acb& root, bool rotated, slong prec);
 
 }  // namespace cuspidal
