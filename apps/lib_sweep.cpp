@@ -25,6 +25,7 @@
 
 #include "algebra/exact_number.hpp"
 #include "roots/box_cusps.hpp"
+#include "roots/box_transitions.hpp"
 
 namespace cuspidal {
 namespace {
@@ -519,13 +520,45 @@ SliceCounter engine_counter(const Geometry& g, const CuspOptions& options) {
 
 IntervalProver box_prover(const Geometry& g, const BoxProverOptions& options) {
   return [g, options](const mpq_class& lo, const mpq_class& hi, double budget_ms) {
+    const auto t0 = Clock::now();
+    const double call_ms = std::max(1.0, std::min(budget_ms, options.max_call_ms));
+    long spent_boxes = 0;
+    std::string tx_detail;
+    if (lo < hi) {
+      // First: no cusp event on [lo, hi] (roots/box_transitions), then the count at lo alone.
+      TransitionOptions to;
+      to.max_boxes = options.max_boxes;
+      to.time_budget_ms = call_ms;
+      const TransitionProof t = prove_no_cusp_events(g, lo, hi, to);
+      spent_boxes += t.boxes;
+      if (t.proved) {
+        BoxCuspOptions bo;
+        bo.max_boxes = options.max_boxes;
+        bo.time_budget_ms = std::max(1.0, call_ms - ms_since(t0));
+        const BoxCuspResult b = box_cusps(g, lo, lo, bo);
+        spent_boxes += b.boxes;
+        if (b.complete) {
+          PieceProof p;
+          p.status = PieceProof::kProved;
+          p.count = int(b.cusps.size());
+          p.boxes = spent_boxes;
+          p.ms = ms_since(t0);
+          p.detail = "no cusp events (transition-free proof), " + std::to_string(b.cusps.size()) + " cusps at " +
+                     sweep_number(lo) + ", " + std::to_string(spent_boxes) + " boxes";
+          return p;
+        }
+        tx_detail = "no cusp events, but the slice at lo is incomplete: " + b.why + "; ";
+      } else {
+        tx_detail = "transition proof failed: " + t.why + "; ";
+      }
+    }
     BoxCuspOptions bo;
     bo.max_boxes = options.max_boxes;
-    bo.time_budget_ms = std::max(1.0, std::min(budget_ms, options.max_call_ms));
+    bo.time_budget_ms = std::max(1.0, call_ms - ms_since(t0));
     const BoxCuspResult b = box_cusps(g, lo, hi, bo);
     PieceProof p;
-    p.boxes = b.boxes;
-    p.ms = b.elapsed_ms;
+    p.boxes = spent_boxes + b.boxes;
+    p.ms = ms_since(t0);
     if (b.complete) {
       p.status = PieceProof::kProved;
       p.count = int(b.cusps.size());
@@ -533,8 +566,8 @@ IntervalProver box_prover(const Geometry& g, const BoxProverOptions& options) {
                  " boxes";
     } else {
       p.status = PieceProof::kIncomplete;
-      p.detail = "box solver incomplete: " + b.why;
-      if (b.elapsed_ms >= bo.time_budget_ms) p.detail += " (time budget)";
+      p.detail = tx_detail + "box solver incomplete: " + b.why;
+      if (b.elapsed_ms >= bo.time_budget_ms || ms_since(t0) >= call_ms) p.detail += " (time budget)";
     }
     return p;
   };

@@ -160,7 +160,15 @@ TransitionProof TransitionSolver::run() {
     }
     // 2. Away from L2 = 0 and L3 = 0, with row r of dF certainly nonzero: J_r != 0 on the box
     // means C (= {g = h_r = 0} there) has no turning point in L1 and no singular point in it.
-    const bool legs_ok = arb_is_positive(vb_.f2.p()) && arb_is_positive(vb_.f3.p());
+    // f2, f3 > 0 on the box: naive, or by the mean-value form f(y) + grad f(X) . (X - y).
+    auto positive = [&](const Ball& fb, const Ball& fp, const Ball& ft, const Ball& fa) {
+      if (arb_is_positive(fb.p())) return true;
+      arb_set(t.p(), fp.p());
+      arb_addmul(t.p(), ft.p(), dx0.p(), prec);
+      arb_addmul(t.p(), fa.p(), dx1.p(), prec);
+      return bool(arb_is_positive(t.p()));
+    };
+    const bool legs_ok = positive(vb_.f2, vp_.f2, vb_.a, vb_.b) && positive(vb_.f3, vp_.f3, vb_.c, vb_.d);
     if (!legs_ok) ++res.near_leg_zero;
     if (legs_ok) {
       const bool row_ok[2] = {!(arb_contains_zero(vb_.a.p()) && arb_contains_zero(vb_.b.p())),
@@ -182,6 +190,13 @@ TransitionProof TransitionSolver::run() {
     if (wmax < opt_.min_width || bx.ld >= 60) {
       const double llo = mpq_class(lo_ + w_ * mpq_class(long(bx.lk)) / mpq_class(mpz_class(1) << bx.ld)).get_d();
       const double lhi = llo + std::ldexp(wL, -bx.ld);
+      res.has_event = true;
+      res.event_theta1_lo = bx.t_lo;
+      res.event_theta1_hi = bx.t_hi;
+      res.event_alpha_lo = bx.a_lo;
+      res.event_alpha_hi = bx.a_hi;
+      res.event_L1_lo = std::nextafter(llo, -1e300);
+      res.event_L1_hi = std::nextafter(lhi, 1e300);
       fail(std::string(legs_ok ? "a possible cusp event (g = h = J = 0, or a zero of dF) in "
                                : "a possible zero of (g, h1, h2) near L2 = 0 or L3 = 0 in ") +
            box_text(bx, llo, lhi) + " at the minimum width");

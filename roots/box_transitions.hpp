@@ -20,7 +20,7 @@ struct TransitionOptions {
   double time_budget_ms = 30000;  // wall clock; exceeded -> proved = false
   int initial_grid = 16;          // the torus starts as grid x grid boxes (times the whole interval)
   double min_width = 1e-7;        // an undecided box whose widest (weighted) side is below this -> fail
-  double l1_weight = 1.0;         // an L1 width w counts as the angle width w * l1_weight when
+  double l1_weight = 0.1;         // an L1 width w counts as the angle width w * l1_weight when
                                   // choosing which side to bisect
 };
 
@@ -35,6 +35,11 @@ struct TransitionProof {
   int max_depth = 0;       // deepest bisection level
   double min_l1_width = 0; // narrowest L1 sub-interval used
   double elapsed_ms = 0;
+  // When the proof stopped at an undecided box at the minimum width (a likely cusp event):
+  // that box (outward-rounded doubles). has_event = false otherwise (budget, ...).
+  bool has_event = false;
+  double event_theta1_lo = 0, event_theta1_hi = 0, event_alpha_lo = 0, event_alpha_hi = 0;
+  double event_L1_lo = 0, event_L1_hi = 0;
 };
 
 TransitionProof prove_no_cusp_events(const Geometry& g, const mpq_class& L1_lo, const mpq_class& L1_hi,
