@@ -400,10 +400,36 @@ struct State {
       return leaf(run, lo, hi, false, "sampled", pr.detail + " (subdivision limit reached)");
     if (hi - lo <= opt.rel_tol * lo)
       return leaf(run, lo, hi, false, "sampled", pr.detail + " (piece as narrow as a transition bracket)");
-    // Split at the sample nearest the middle, or at a new refinement point.
+    // Split at the likely event the prover pointed at (evaluated by the engine first: a pair of
+    // cusps may live only there), else at the sample nearest the middle, or a new refinement point.
     mpq_class split;
     bool have = false;
-    {
+    if (pr.has_hint && pr.hint_lo >= lo && pr.hint_hi <= hi) {
+      // The event box usually straddles the birth or death of a pair: probe near both of its
+      // ends and its middle, so that the side inside a short window is seen.
+      const mpq_class w = pr.hint_hi - pr.hint_lo;
+      const mpq_class probes[3] = {shortest_decimal(pr.hint_hi - w / 4, pr.hint_hi),
+                                   shortest_decimal(pr.hint_lo, pr.hint_lo + w / 4),
+                                   shortest_decimal(pr.hint_lo + 3 * w / 8, pr.hint_lo + 5 * w / 8)};
+      for (const mpq_class& h : probes) {
+        if (!(h > lo && h < hi)) continue;
+        SamplePoint p = evaluate(h, lo, hi, "refinement");
+        insert(p);
+        if (p.certified && p.count != count) {
+          std::lock_guard<std::mutex> l(m);
+          discovered = true;
+          notes.push_back("hidden transition: the point " + sweep_number(p.at) + " where the transition proof found a "
+                          "likely event has " + std::to_string(p.count) + " cusps inside a run of " +
+                          std::to_string(count));
+          return;
+        }
+        if (p.certified && !have) {
+          split = p.at;
+          have = true;
+        }
+      }
+    }
+    if (!have) {
       std::lock_guard<std::mutex> l(m);
       const mpq_class mid = (lo + hi) / 2;
       for (auto it = points.upper_bound(lo); it != points.end() && it->first < hi; ++it) {
@@ -524,6 +550,8 @@ IntervalProver box_prover(const Geometry& g, const BoxProverOptions& options) {
     const double call_ms = std::max(1.0, std::min(budget_ms, options.max_call_ms));
     long spent_boxes = 0;
     std::string tx_detail;
+    bool has_hint = false;
+    mpq_class hint_lo, hint_hi;
     if (lo < hi) {
       // First: no cusp event on [lo, hi] (roots/box_transitions), then the count at lo alone.
       TransitionOptions to;
@@ -550,6 +578,12 @@ IntervalProver box_prover(const Geometry& g, const BoxProverOptions& options) {
         tx_detail = "no cusp events, but the slice at lo is incomplete: " + b.why + "; ";
       } else {
         tx_detail = "transition proof failed: " + t.why + "; ";
+        if (t.has_event) {
+          // The event's L1 box (outward-rounded doubles) is a guide, clipped to [lo, hi].
+          hint_lo = std::max(lo, mpq_class(t.event_L1_lo));
+          hint_hi = std::min(hi, mpq_class(t.event_L1_hi));
+          has_hint = hint_lo < hint_hi;
+        }
       }
     }
     BoxCuspOptions bo;
@@ -566,6 +600,9 @@ IntervalProver box_prover(const Geometry& g, const BoxProverOptions& options) {
                  " boxes";
     } else {
       p.status = PieceProof::kIncomplete;
+      p.has_hint = has_hint;
+      p.hint_lo = hint_lo;
+      p.hint_hi = hint_hi;
       p.detail = tx_detail + "box solver incomplete: " + b.why;
       if (b.elapsed_ms >= bo.time_budget_ms || ms_since(t0) >= call_ms) p.detail += " (time budget)";
     }

@@ -39,6 +39,10 @@ struct PieceProof {
   std::string detail;  // why incomplete, or what proved it
   long boxes = 0;
   double ms = 0;
+  // When incomplete because of a likely cusp event: the event box's L1 range, where the sweep
+  // evaluates the engine next (a pair of cusps may live only there).
+  bool has_hint = false;
+  mpq_class hint_lo, hint_hi;
 };
 // budget_ms: the wall time this call may use (the sweep's remaining certification budget).
 using IntervalProver = std::function<PieceProof(const mpq_class& lo, const mpq_class& hi, double budget_ms)>;

@@ -398,3 +398,22 @@ TEST_CASE("zein2006: the box solver proves a stretch of constant count", "[sweep
   CHECK(r.intervals[0].method == "box-krawczyk");
   CHECK(r.transitions.empty());
 }
+
+// A blind spot of sampling: between L1 = 10.9056632 and 10.9056666 zein2006 has 8 cusps (a pair
+// born and dying within 3.4e-6), with 6 on both sides. Two samples 0.2 apart both say 6; the
+// transition-free proof fails on the piece, points at the event, and the engine's count there
+// exposes the hidden window, which bisection then locates.
+TEST_CASE("zein2006: a hidden 8-cusp window narrower than the samples is found", "[sweep][box]") {
+  const Geometry g = geometry(kZein2006);
+  SweepOptions o;
+  o.threads = 2;
+  o.certify_budget_ms = 15000;  // the discovery comes from the first proof attempt
+  const SweepResult r = sweep(request({"10.8", "11"}), engine_counter(g, CuspOptions{}), box_prover(g), o);
+  REQUIRE(r.transitions.size() == 2);
+  CHECK(r.transitions[0].count_below == 6);
+  CHECK(r.transitions[0].count_above == 8);
+  CHECK(r.transitions[1].count_below == 8);
+  CHECK(r.transitions[1].count_above == 6);
+  CHECK(r.transitions[0].hi < mpq_class("109056633/10000000"));
+  CHECK(r.transitions[1].lo > mpq_class("109056665/10000000"));
+}
