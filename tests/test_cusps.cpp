@@ -230,3 +230,20 @@ TEST_CASE("scale invariance: all lengths times 10^5 or 10^-5 give the same angle
     CHECK(std::abs(std::stod(s.cusps[i].L3) / std::stod(base.cusps[i].L3) / 1e-5 - 1) < 1e-13);
   }
 }
+
+TEST_CASE("zein2006: short 8-cusp windows inside the paper's 'always six' range", "[cusps][paper]") {
+  // Found by the transition-free interval proofs (docs/sweep.md); both routes agree, and the
+  // neighbouring slices have 6 as the paper says.
+  const Geometry g = geometry(kZein2006);
+  const std::vector<std::pair<const char*, int>> slices = {
+      {"9.18685", 8}, {"9.18689", 6}, {"9.25774", 8}, {"9.257755", 6},
+      {"10.905663", 6}, {"10.905665", 8}, {"10.905667", 6}, {"20.559", 8}};
+  for (const auto& [L1, count] : slices) {
+    INFO("L1 = " << L1);
+    const CuspReport a = run(g, L1, "paper"), b = run(g, L1, "whitney");
+    CHECK(a.certified);
+    CHECK(b.certified);
+    CHECK(a.count() == count);
+    CHECK(b.count() == count);
+  }
+}
