@@ -237,7 +237,8 @@ TEST_CASE("zein2006: short 8-cusp windows inside the paper's 'always six' range"
   const Geometry g = geometry(kZein2006);
   const std::vector<std::pair<const char*, int>> slices = {
       {"9.18685", 8}, {"9.18689", 6}, {"9.25774", 8}, {"9.257755", 6},
-      {"10.905663", 6}, {"10.905665", 8}, {"10.905667", 6}, {"20.559", 8}};
+      {"10.905663", 6}, {"10.905665", 8}, {"10.905667", 6}, {"14.57922062", 6}, {"14.579220631", 8},
+      {"14.57922064", 6}, {"20.559", 8}};
   for (const auto& [L1, count] : slices) {
     INFO("L1 = " << L1);
     const CuspReport a = run(g, L1, "paper"), b = run(g, L1, "whitney");
