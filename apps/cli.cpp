@@ -116,6 +116,12 @@ Geometry resolve_geometry(const std::string& spec) {
   return Geometry::from_strings(geometry_from_json(v, spec));
 }
 
+mpq_class parse_leg_length(const std::string& text, const std::string& field) {
+  const mpq_class L1 = parse_exact_number(text, field);
+  if (L1 <= 0) throw InputError(field, "leg length must be positive, got " + text);
+  return L1;
+}
+
 void write_geometry(json::Writer& w, const Geometry& g) {
   w.begin_object();
   for (int i = 0; i < 6; ++i) w.key(GeometryInput::kKeys[i]).value(exact_decimal_or_fraction(

@@ -6,12 +6,6 @@
 
 namespace cuspidal {
 
-mpq_class parse_leg_length(const std::string& text, const std::string& field) {
-  const mpq_class L1 = parse_exact_number(text, field);
-  if (L1 <= 0) throw InputError(field, "leg length must be positive, got " + text);
-  return L1;
-}
-
 int run_cusps(const std::vector<std::string>& argv) {
   Args args(argv, {"geometry", "L1", "digits", "route", "threads"}, {"json", "explain"});
   const Geometry g = resolve_geometry(args.get("geometry"));

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "elimination/exact_fiber.hpp"
+#include "elimination/quotient.hpp"
 #include "roots/configuration.hpp"
 
 namespace cuspidal {
@@ -43,18 +44,9 @@ std::string format_value(const Arb& x, int digits) {
 
 // Exact check that [lo, hi] isolates a simple root of f: a sign change at rational endpoints.
 bool exact_sign_change(const ZPoly& f, const mpq_class& lo, const mpq_class& hi) {
-  fmpq_t a, b;
-  fmpz_t fa, fb;
-  fmpq_init(a); fmpq_init(b); fmpz_init(fa); fmpz_init(fb);
-  fmpq_set_mpq(a, lo.get_mpq_t());
-  fmpq_set_mpq(b, hi.get_mpq_t());
-  fmpq_t va, vb;
-  fmpq_init(va); fmpq_init(vb);
-  fmpz_poly_evaluate_fmpq(va, f.get(), a);
-  fmpz_poly_evaluate_fmpq(vb, f.get(), b);
-  const bool ok = fmpq_sgn(va) * fmpq_sgn(vb) < 0;
-  fmpq_clear(a); fmpq_clear(b); fmpq_clear(va); fmpq_clear(vb); fmpz_clear(fa); fmpz_clear(fb);
-  return ok;
+  ZwPoly P;
+  P.a = f;
+  return sign_at(P, lo, mpz_class(1)) * sign_at(P, hi, mpz_class(1)) < 0;
 }
 
 FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, const RootAt& root_at, int digits) {
