@@ -135,8 +135,4 @@ struct RegionOptions {
 std::vector<RegionLabel> label_regions(const Geometry& g, const mpq_class& L1, const SingularCurves& c,
                                        const JointWindow& window, const RegionOptions& options = {});
 
-// Whether the direct kinematics (roots/direct_kinematics.cpp) was linked into this build; when
-// not, region counts are -1 and marked uncertified.
-bool region_counts_available();
-
 }  // namespace cuspidal

@@ -12,8 +12,6 @@
 
 namespace cuspidal {
 
-bool region_counts_available() { return true; }
-
 namespace {
 
 // A decimal with `digits` digits after the point, exact as typed.

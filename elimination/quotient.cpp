@@ -62,29 +62,6 @@ ZwPoly to_zw(const KPoly& k) {
   return z;
 }
 
-KPoly mul(const KPoly& x, const KPoly& y, const mpz_class& D) {
-  KPoly r;
-  QPoly t;
-  fmpq_poly_mul(r.a.get(), x.a.get(), y.a.get());
-  fmpq_poly_mul(t.get(), x.b.get(), y.b.get());
-  fmpz_t d;
-  fmpz_init(d);
-  fmpz_set_mpz(d, D.get_mpz_t());
-  fmpq_poly_scalar_mul_fmpz(t.get(), t.get(), d);
-  fmpz_clear(d);
-  fmpq_poly_add(r.a.get(), r.a.get(), t.get());
-  fmpq_poly_mul(r.b.get(), x.a.get(), y.b.get());
-  fmpq_poly_mul(t.get(), x.b.get(), y.a.get());
-  fmpq_poly_add(r.b.get(), r.b.get(), t.get());
-  return r;
-}
-
-KPoly conjugate(const KPoly& x) {
-  KPoly r = x;
-  fmpq_poly_neg(r.b.get(), r.b.get());
-  return r;
-}
-
 KNum coeff(const KPoly& x, long i) {
   fmpq_t c;
   fmpq_init(c);
@@ -154,14 +131,6 @@ KPoly kgcd(KPoly x, KPoly y, const mpz_class& D) {
     y = r;
   }
   return monic(x, D);
-}
-
-bool divide_by_rational(const KPoly& x, const QPoly& d, KPoly* q) {
-  QPoly r;
-  fmpq_poly_divrem(q->a.get(), r.get(), x.a.get(), d.get());
-  if (!r.is_zero()) return false;
-  fmpq_poly_divrem(q->b.get(), r.get(), x.b.get(), d.get());
-  return r.is_zero();
 }
 
 }  // namespace

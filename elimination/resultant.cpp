@@ -184,7 +184,7 @@ ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const mpz_class&
   int primes = 0;
   ulong p = (UWORD(1) << 62);
   threads = std::max(1, threads);
-  while (fmpz_bits(modulus) <= bound_bits) {
+  while (long(fmpz_bits(modulus)) <= bound_bits) {
     // The primes still needed (each adds 62 bits), computed in parallel, combined in order.
     const long missing = (bound_bits - long(fmpz_bits(modulus))) / 62 + 1;
     std::vector<PrimeImage> batch;

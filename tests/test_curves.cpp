@@ -241,7 +241,6 @@ TEST_CASE("curves: zein2006 L1 = 14.98 has regions with 2, 4 and 6 assembly mode
   req.has_inset = true;
   req.inset = {0.55, 1.25, 3.55, 4.05};
   const CurvesProduct p = make_curves(g, mpq_class(1498, 100), req);
-  REQUIRE(region_counts_available());
   std::set<int> counts;
   for (const auto& r : p.regions) {
     INFO("region sample (" << r.L2_text << ", " << r.L3_text << "): " << r.count << " " << r.note);
