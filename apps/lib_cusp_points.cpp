@@ -52,7 +52,10 @@ bool exact_sign_change(const ZPoly& f, const mpq_class& lo, const mpq_class& hi)
 FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, const RootAt& root_at, int digits) {
   FiberVerdict v;
   slong prec = std::max<slong>(128, slong(digits * 3.33) + 64);
-  for (; prec <= kMaxPrec; prec *= 2) {
+  // Precision buys digits; it does not separate two genuine common roots over one t1 (a
+  // non-generic fiber): past a few thousand bits beyond the digits asked for, stop and say so.
+  const slong max_prec = std::min<slong>(kMaxPrec, std::max<slong>(4096, 4 * prec));
+  for (; prec <= max_prec; prec *= 2) {
     Arb t1;
     if (!root_at(prec, &t1)) { v.why = "root refinement lost track of the root"; return v; }
     const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
