@@ -248,3 +248,19 @@ TEST_CASE("zein2006: short 8-cusp windows inside the paper's 'always six' range"
     CHECK(b.count() == count);
   }
 }
+
+TEST_CASE("zein2006 at L1 = 28.1: ten cusps (the paper saw at most eight)", "[cusps][paper]") {
+  // A window (28.0948945, 28.1074306) found by the sweep's interval proofs (docs/sweep.md).
+  // Both routes, and each cusp a triple direct-kinematics solution.
+  const Geometry g = geometry(kZein2006);
+  const CuspReport a = run(g, "28.1", "paper"), b = run(g, "28.1", "whitney");
+  CHECK(a.certified);
+  CHECK(b.certified);
+  REQUIRE(a.count() == 10);
+  REQUIRE(b.count() == 10);
+  for (int i = 0; i < 10; ++i) {
+    CHECK(same_number(a.cusps[i].theta1, b.cusps[i].theta1));
+    CHECK(dk_solutions_at_cusp(g, "28.1", a.cusps[i]) == 3);
+  }
+  for (const char* L1 : {"28.09", "28.11"}) CHECK(run(g, L1).count() == 8);
+}

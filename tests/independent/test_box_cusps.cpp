@@ -261,3 +261,11 @@ TEST_CASE("box solver: a cusp 1e-3 from the theta1 = +-pi seam of the torus is c
     CHECK(same_cusps(r.cusps, pts, 1e-12));
   }
 }
+
+TEST_CASE("box solver: zein2006 at L1 = 28.1 has 10 cusps (the engine's count there)", "[box]") {
+  // Independent of the elimination engine: the ten cusps of the window (28.0948945, 28.1074306).
+  BoxCuspResult r = box_cusps(zein2006(), q(281, 10), BoxCuspOptions{});
+  INFO(describe(r));
+  REQUIRE(r.complete);
+  CHECK(r.cusps.size() == 10);
+}
