@@ -264,3 +264,14 @@ TEST_CASE("zein2006 at L1 = 28.1: ten cusps (the paper saw at most eight)", "[cu
   }
   for (const char* L1 : {"28.09", "28.11"}) CHECK(run(g, L1).count() == 8);
 }
+
+TEST_CASE("zein2006: a 4-cusp window near L1 = 1.658 between the paper's first events", "[cusps][paper]") {
+  const Geometry g = geometry(kZein2006);
+  for (const auto& [L1, count] : std::vector<std::pair<const char*, int>>{{"1.65", 2}, {"1.658", 4}, {"1.665", 2}}) {
+    INFO("L1 = " << L1);
+    const CuspReport a = run(g, L1, "paper"), b = run(g, L1, "whitney");
+    CHECK(a.certified);
+    CHECK(a.count() == count);
+    CHECK(b.count() == count);
+  }
+}
