@@ -293,16 +293,7 @@ BoxCuspResult Solver::run() {
     arb_sub(dx0.p(), X0.p(), y0.p(), prec);
     arb_sub(dx1.p(), X1.p(), y1.p(), prec);
     eval_box(X0.p(), X1.p());
-    bool excluded = !arb_contains_zero(vb_.g.at(0, 0));
-    if (!excluded) {
-      taylor2(t.p(), vp_.g, vb_.g, dx0.p(), dx1.p(), prec);
-      excluded = !arb_contains_zero(t.p());
-    }
-    for (int r = 0; r < 2 && !excluded; ++r) {
-      if (!arb_contains_zero(vb_.h[r].at(0, 0))) { excluded = true; break; }
-      taylor2(t.p(), vp_.h[r], vb_.h[r], dx0.p(), dx1.p(), prec);
-      if (!arb_contains_zero(t.p())) excluded = true;
-    }
+    const bool excluded = excludes_cusp_system(vp_, vb_, dx0.p(), dx1.p(), prec);
     if (excluded) {
       ++res.excluded;
       continue;

@@ -396,5 +396,20 @@ inline void taylor2(arb_t out, const Jet& p, const Jet& b, const arb_t d0, const
   arb_addmul(out, b.at(0, 2), u.p(), prec);
 }
 
+// True when g, h_1 or h_2 is certainly nonzero on the box (naive, then second-order Taylor
+// form around the midpoint): no zero of the cusp system there. vp at the midpoint, vb on the box.
+inline bool excludes_cusp_system(const Values& vp, const Values& vb, const arb_t d0, const arb_t d1, slong prec) {
+  Ball t;
+  if (!arb_contains_zero(vb.g.at(0, 0))) return true;
+  taylor2(t.p(), vp.g, vb.g, d0, d1, prec);
+  if (!arb_contains_zero(t.p())) return true;
+  for (int r = 0; r < 2; ++r) {
+    if (!arb_contains_zero(vb.h[r].at(0, 0))) return true;
+    taylor2(t.p(), vp.h[r], vb.h[r], d0, d1, prec);
+    if (!arb_contains_zero(t.p())) return true;
+  }
+  return false;
+}
+
 }  // namespace boxjets
 }  // namespace cuspidal

@@ -144,16 +144,7 @@ TransitionProof TransitionSolver::run() {
     map.evaluate_tight(vb_, X0.p(), X1.p());
 
     // 1. No zero of (g, h_1, h_2) on the box (for every L1 of its piece): no point of C.
-    bool excluded = !arb_contains_zero(vb_.g.at(0, 0));
-    if (!excluded) {
-      taylor2(t.p(), vp_.g, vb_.g, dx0.p(), dx1.p(), prec);
-      excluded = !arb_contains_zero(t.p());
-    }
-    for (int r = 0; r < 2 && !excluded; ++r) {
-      if (!arb_contains_zero(vb_.h[r].at(0, 0))) { excluded = true; break; }
-      taylor2(t.p(), vp_.h[r], vb_.h[r], dx0.p(), dx1.p(), prec);
-      if (!arb_contains_zero(t.p())) excluded = true;
-    }
+    bool excluded = excludes_cusp_system(vp_, vb_, dx0.p(), dx1.p(), prec);
     if (excluded) {
       ++res.excluded_gh;
       continue;

@@ -18,20 +18,17 @@
 #include "apps/lib_curves_figures.hpp"
 #include "apps/lib_plot.hpp"
 
+#include "test_geometries.hpp"
+
 using namespace cuspidal;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Geometry geometry(std::array<std::string, 6> v) {
-  GeometryInput in;
-  in.text = v;
-  return Geometry::from_strings(in);
-}
-
-const std::array<std::string, 6> kZein2006 = {"15.91", "0", "10", "17.04", "16.54", "20.84"};
-const std::array<std::string, 6> kZein2006b = {"3", "1.1", "2.7", "1.3", "0.9", "0.4"};
+using cuspidal_test::geometry;
+using cuspidal_test::kZein2006;
+using cuspidal_test::kZein2006b;
 
 const SingularCurves& zein_curves() {
   static const SingularCurves c = trace_singular_curves(geometry(kZein2006), mpq_class(1498, 100));

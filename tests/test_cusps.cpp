@@ -9,18 +9,15 @@
 #include "roots/direct_kinematics.hpp"
 #include "test_seed.hpp"
 
+#include "test_geometries.hpp"
+
 using namespace cuspidal;
 
 namespace {
 
-Geometry geometry(std::array<std::string, 6> v) {
-  GeometryInput in;
-  in.text = v;
-  return Geometry::from_strings(in);
-}
-
-const std::array<std::string, 6> kZein2006 = {"15.91", "0", "10", "17.04", "16.54", "20.84"};
-const std::array<std::string, 6> kZein2006b = {"3", "1.1", "2.7", "1.3", "0.9", "0.4"};
+using cuspidal_test::geometry;
+using cuspidal_test::kZein2006;
+using cuspidal_test::kZein2006b;
 
 CuspReport run(const Geometry& g, const std::string& L1, const std::string& route = "auto", int digits = 15) {
   CuspOptions o;

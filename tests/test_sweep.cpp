@@ -12,17 +12,15 @@
 #include "apps/lib_sweep.hpp"
 #include "roots/box_cusps.hpp"
 
+#include "test_geometries.hpp"
+
 using namespace cuspidal;
 
 namespace {
 
-Geometry geometry(std::array<std::string, 6> v) {
-  GeometryInput in;
-  in.text = v;
-  return Geometry::from_strings(in);
-}
-const std::array<std::string, 6> kZein2006 = {"15.91", "0", "10", "17.04", "16.54", "20.84"};
-const std::array<std::string, 6> kZein2006b = {"3", "1.1", "2.7", "1.3", "0.9", "0.4"};
+using cuspidal_test::geometry;
+using cuspidal_test::kZein2006;
+using cuspidal_test::kZein2006b;
 
 mpq_class Q(const std::string& s) { return parse_exact_number(s, "test"); }
 
