@@ -1,31 +1,10 @@
-# Presets are embedded from data/presets/*.json so the binary needs no data path at run time.
-file(GLOB PRESET_FILES ${CMAKE_SOURCE_DIR}/data/presets/*.json)
-set(PRESETS_HPP ${CMAKE_BINARY_DIR}/generated/presets.hpp)
-set(content "// Generated from data/presets/*.json by apps/CMakeLists.txt.\n#pragma once\nnamespace cuspidal {\nstruct Preset { const char* name; const char* json; };\ninline constexpr Preset kPresets[] = {\n")
-foreach(f ${PRESET_FILES})
-  get_filename_component(name ${f} NAME_WE)
-  file(READ ${f} body)
-  string(REPLACE "\\" "\\\\" body "${body}")
-  string(REPLACE "\"" "\\\"" body "${body}")
-  string(REPLACE "\n" " " body "${body}")
-  string(APPEND content "  {\"${name}\", \"${body}\"},\n")
-endforeach()
-string(APPEND content "};\n}  // namespace cuspidal\n")
-file(WRITE ${PRESETS_HPP}.tmp "${content}")
-configure_file(${PRESETS_HPP}.tmp ${PRESETS_HPP} COPYONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PRESET_FILES})
-
-# One file per sub-command (cmd_*.cpp) plus the shared engine and output code.
-file(GLOB COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib_*.cpp)
-add_library(cuspidal_engine cusp_engine.cpp json.cpp cli.cpp cusp_report.cpp commands.cpp
-            ${COMMAND_SOURCES} ${SUPPORT_SOURCES})
-target_include_directories(cuspidal_engine PUBLIC ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(cuspidal_engine PUBLIC cuspidal_roots cuspidal_elimination)
-if(CAIRO_FOUND)
-  target_link_libraries(cuspidal_engine PUBLIC PkgConfig::CAIRO)
-  target_compile_definitions(cuspidal_engine PUBLIC CUSPIDAL_HAVE_CAIRO=1)
-endif()
-
-add_executable(cuspidal main.cpp)
-target_link_libraries(cuspidal cuspidal_engine)
+# The front end, one CMake target per module; dependencies point one way:
+#   cli -> {sweep, batch, curves} -> engine -> io ; curves, sweep -> plot
+# Nothing below apps/cli knows flags, exit codes, the terminal or signals.
+add_subdirectory(io)
+add_subdirectory(plot)
+add_subdirectory(engine)
+add_subdirectory(curves)
+add_subdirectory(sweep)
+add_subdirectory(batch)
+add_subdirectory(cli)

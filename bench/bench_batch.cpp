@@ -10,7 +10,7 @@
 #include <fstream>
 #include <string>
 
-#include "apps/lib_batch.hpp"
+#include "apps/batch/batch.hpp"
 #include "harness.hpp"
 
 namespace {

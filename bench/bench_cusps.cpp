@@ -2,8 +2,8 @@
 // peak memory under 200 MB, with the time of each step (medians over the runs).
 #include <cstdlib>
 
-#include "apps/cli.hpp"
-#include "apps/cusp_engine.hpp"
+#include "apps/io/geometry_input.hpp"
+#include "apps/engine/cusp_engine.hpp"
 #include "harness.hpp"
 
 int main(int argc, char** argv) {

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <random>
 
-#include "apps/cli.hpp"
+#include "apps/io/geometry_input.hpp"
 #include "harness.hpp"
 #include "roots/direct_kinematics.hpp"
 

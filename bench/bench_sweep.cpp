@@ -12,8 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "apps/cli.hpp"
-#include "apps/lib_sweep.hpp"
+#include "apps/io/geometry_input.hpp"
+#include "apps/sweep/sweep.hpp"
+#include "apps/sweep/sweep_output.hpp"
 #include "harness.hpp"
 
 using namespace cuspidal;

@@ -6,7 +6,7 @@ include(Catch)
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/independent/*.cpp)
 add_executable(cuspidal_tests catch_main.cpp ${TEST_SOURCES})
-target_link_libraries(cuspidal_tests cuspidal_engine Catch2::Catch2)
+target_link_libraries(cuspidal_tests cuspidal_cli Catch2::Catch2)
 target_include_directories(cuspidal_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # CGAL (header-only here) is the independent implementation the resultant is checked against.
 find_package(CGAL QUIET)

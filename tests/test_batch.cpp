@@ -1,4 +1,4 @@
-// Issue 5: the pieces of `cuspidal batch`, `merge` and `generate` (apps/lib_batch.hpp).
+// Issue 5: the pieces of `cuspidal batch`, `merge` and `generate` (apps/batch/batch.hpp).
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -7,7 +7,7 @@
 #include <set>
 #include <sstream>
 
-#include "apps/lib_batch.hpp"
+#include "apps/batch/batch.hpp"
 #include "test_seed.hpp"
 
 using namespace cuspidal;

@@ -13,10 +13,10 @@
 
 #include <unistd.h>
 
-#include "apps/commands.hpp"
-#include "apps/lib_curves.hpp"
-#include "apps/lib_curves_figures.hpp"
-#include "apps/lib_plot.hpp"
+#include "apps/cli/commands.hpp"
+#include "apps/curves/singular_curves.hpp"
+#include "apps/curves/curves_product.hpp"
+#include "apps/plot/plot.hpp"
 
 #include "test_geometries.hpp"
 

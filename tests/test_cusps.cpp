@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "apps/cusp_engine.hpp"
+#include "apps/engine/cusp_engine.hpp"
 #include "roots/direct_kinematics.hpp"
 #include "test_seed.hpp"
 

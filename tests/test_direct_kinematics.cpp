@@ -14,8 +14,8 @@
 #include <cmath>
 #include <random>
 
-#include "apps/cli.hpp"
-#include "apps/cusp_engine.hpp"
+#include "apps/io/geometry_input.hpp"
+#include "apps/engine/cusp_engine.hpp"
 #include "roots/direct_kinematics.hpp"
 #include "test_seed.hpp"
 

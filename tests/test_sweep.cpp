@@ -8,8 +8,9 @@
 #include <mutex>
 #include <thread>
 
-#include "apps/cusp_engine.hpp"
-#include "apps/lib_sweep.hpp"
+#include "apps/engine/cusp_engine.hpp"
+#include "apps/sweep/sweep.hpp"
+#include "apps/sweep/sweep_output.hpp"
 #include "roots/box_cusps.hpp"
 
 #include "test_geometries.hpp"

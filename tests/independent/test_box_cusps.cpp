@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "apps/cusp_engine.hpp"
+#include "apps/engine/cusp_engine.hpp"
 #include "roots/box_cusps.hpp"
 #include "test_seed.hpp"
 

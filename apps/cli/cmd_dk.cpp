@@ -1,0 +1,115 @@
+// cuspidal dk --geometry G --L L1,L2,L3 [--digits N] [--json]
+// The certified direct kinematics at one joint point: every real assembly mode (pose) with
+// guaranteed digits, its exact isolating interval of t1 = tan(theta1/2) and its multiplicity
+// (2 on a fold, 3 at a cusp). See docs/direct-kinematics.md.
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "apps/cli/args.hpp"
+#include "apps/cli/commands.hpp"
+#include "roots/direct_kinematics.hpp"
+
+namespace cuspidal {
+namespace {
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : s) {
+    if (c == ',') {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  parts.push_back(cur);
+  return parts;
+}
+
+// The engine refines every value until it has `digits` significant digits or its absolute
+// error is below 10^-(digits+2) times the design's size; a ball that still holds 0 (or whose
+// leading digit is not certain) is that small and prints as 0.
+std::string coord(const Arb& x, int digits) {
+  if (arb_is_zero(x.get()) || arb_contains_zero(x.get())) return "0";
+  const std::string s = decimal_string(x, digits);
+  return s.empty() || s[0] == '[' ? "0" : s;
+}
+
+}  // namespace
+
+int run_dk(const std::vector<std::string>& argv) {
+  Args args(argv, {"geometry", "L", "digits"}, {"json"});
+  const Geometry g = resolve_geometry(args.get("geometry"));
+  const std::string L_text = args.get("L");
+  const std::vector<std::string> parts = split_commas(L_text);
+  if (parts.size() != 3)
+    throw InputError("--L", "expected three leg lengths L1,L2,L3 (e.g. 14.98,15.38,12), got " +
+                                std::to_string(parts.size()) + " value(s) in '" + L_text + "'");
+  const char* names[3] = {"L1", "L2", "L3"};
+  mpq_class L[3];
+  for (int i = 0; i < 3; ++i) L[i] = parse_leg_length(parts[i], names[i]);
+  const int digits = args.get_int("digits", 15, 1, 1000);
+  const DkResult r = direct_kinematics(g, L[0], L[1], L[2], digits);
+
+  if (args.flag("json")) {
+    json::Writer w;
+    w.begin_object();
+    w.key("geometry");
+    write_geometry(w, g);
+    w.key("L").begin_array();
+    for (int i = 0; i < 3; ++i) w.value(exact_decimal_or_fraction(L[i]));
+    w.end_array();
+    w.key("digits").value(digits);
+    w.key("count").value(r.count);
+    w.key("on_singular_curve").value(r.on_singular_curve);
+    w.key("certified").value(r.certified);
+    w.key("poses").begin_array();
+    for (const auto& p : r.poses) {
+      w.begin_object();
+      w.key("theta1").value(coord(p.theta1, digits));
+      w.key("alpha").value(coord(p.alpha, digits));
+      for (int i = 0; i < 3; ++i) {
+        w.key("B" + std::to_string(i + 1)).begin_array();
+        w.value(coord(p.B[i][0], digits)).value(coord(p.B[i][1], digits));
+        w.end_array();
+      }
+      w.key("t1_interval").begin_array().value(p.t1_lo).value(p.t1_hi).end_array();
+      w.key("multiplicity").value(p.multiplicity);
+      w.end_object();
+    }
+    w.end_array();
+    w.key("notes").begin_array();
+    for (const auto& n : r.notes) w.value(n);
+    w.end_array();
+    w.end_object();
+    std::cout << w.str() << "\n";
+    return kExitOk;
+  }
+
+  const auto& t = g.input().text;
+  std::cout << "geometry  a2=" << t[0] << " a3=(" << t[1] << ", " << t[2] << ") d=(" << t[3] << ", " << t[4] << ", "
+            << t[5] << ")\n";
+  std::cout << "joints    L = (" << parts[0] << ", " << parts[1] << ", " << parts[2] << ")\n";
+  std::cout << "assembly modes: " << r.count << (r.on_singular_curve ? "   (on a singular curve)" : "")
+            << (r.certified ? "   certified" : "   NOT certified") << "\n";
+  const int wid = digits + 7;
+  std::cout << std::left << std::setw(3) << "#" << std::setw(wid) << "theta1" << std::setw(wid) << "alpha"
+            << std::setw(5) << "mult"
+            << "B1 | B2 | B3\n";
+  int k = 0;
+  for (const auto& p : r.poses) {
+    std::ostringstream b;
+    for (int i = 0; i < 3; ++i) {
+      if (i) b << " | ";
+      b << "(" << coord(p.B[i][0], digits) << ", " << coord(p.B[i][1], digits) << ")";
+    }
+    std::cout << std::left << std::setw(3) << ++k << std::setw(wid) << coord(p.theta1, digits) << std::setw(wid)
+              << coord(p.alpha, digits) << std::setw(5) << p.multiplicity << b.str() << "\n";
+  }
+  for (const auto& n : r.notes) std::cout << "note: " << n << "\n";
+  return kExitOk;
+}
+
+}  // namespace cuspidal

@@ -1,0 +1,100 @@
+// cuspidal generate: seeded random valid geometries as JSON Lines (or CSV), for screening
+// runs and tests. The same seed gives the same file on every platform.
+#include <fstream>
+#include <iostream>
+
+#include "apps/cli/args.hpp"
+#include "apps/cli/commands.hpp"
+#include "apps/batch/batch.hpp"
+
+namespace cuspidal {
+
+namespace {
+
+std::uint64_t parse_seed(const std::string& t) {
+  if (t.empty() || t.size() > 20 || t.find_first_not_of("0123456789") != std::string::npos)
+    throw InputError("--seed", "expected an integer 0 .. 2^64-1, got '" + t + "'");
+  const mpz_class z(t, 10);
+  if (z > mpz_class("18446744073709551615", 10)) throw InputError("--seed", "larger than 2^64-1: " + t);
+  std::uint64_t v = 0;
+  for (char c : t) v = v * 10 + std::uint64_t(c - '0');
+  return v;
+}
+
+// --L1: one value, a comma/semicolon list, or from..to:slices; returns raw JSON and the CSV cell.
+std::pair<std::string, std::string> parse_L1_flag(const std::string& t) {
+  json::Value v;
+  std::string cell;
+  std::vector<std::string> items;
+  std::string cur;
+  for (char c : t) {
+    if (c == ',' || c == ';') {
+      items.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  items.push_back(cur);
+  json::Writer w(false);
+  if (items.size() > 1) w.begin_array();
+  for (const auto& it : items) {
+    const size_t dots = it.find("..");
+    if (dots == std::string::npos) {
+      parse_leg_length(it, "--L1");
+      w.value(it);
+    } else {
+      const size_t colon = it.find(':', dots);
+      if (colon == std::string::npos) throw InputError("--L1", "a range is written from..to:slices, got '" + it + "'");
+      json::Value r;
+      r.type = json::Value::Object;
+      json::Value a, b, n;
+      a.type = b.type = n.type = json::Value::String;
+      a.text = it.substr(0, dots);
+      b.text = it.substr(dots + 2, colon - dots - 2);
+      n.text = it.substr(colon + 1);
+      r.object = {{"from", a}, {"to", b}, {"slices", n}};
+      batch::parse_L1_spec(r, "--L1");  // validates
+      w.begin_object().key("from").value(a.text).key("to").value(b.text).key("slices").raw(n.text).end_object();
+    }
+    cell += (cell.empty() ? "" : ";") + it;
+  }
+  if (items.size() > 1) w.end_array();
+  return {w.str(), cell};
+}
+
+}  // namespace
+
+int run_generate(const std::vector<std::string>& argv) {
+  Args args(argv, {"count", "seed", "output", "L1", "format"}, {});
+  const int count = args.get_int("count", -1, 0, 100000000);
+  if (count < 0) throw InputError("--count", "is required");
+  const std::uint64_t seed = parse_seed(args.get("seed"));
+  const std::string format = args.get_or("format", "jsonl");
+  if (format != "jsonl" && format != "csv") throw InputError("--format", "expected jsonl or csv, got '" + format + "'");
+  std::string L1_json, L1_cell;
+  if (args.has("L1")) std::tie(L1_json, L1_cell) = parse_L1_flag(args.get("L1"));
+  std::ofstream file;
+  std::ostream* out = &std::cout;
+  if (args.has("output")) {
+    file.open(args.get("output"), std::ios::binary | std::ios::trunc);
+    if (!file) throw InputError("--output", "cannot write '" + args.get("output") + "'");
+    out = &file;
+  }
+  const auto geoms = batch::generate_geometries(count, seed);
+  if (format == "csv") *out << "id,a2,a3x,a3y,d1,d2,d3,L1\n";
+  for (const auto& g : geoms) {
+    if (format == "csv") {
+      *out << g.id;
+      for (const auto& x : g.text) *out << ',' << x;
+      *out << ',' << (L1_cell.empty() ? g.L1 : L1_cell) << '\n';
+    } else {
+      *out << batch::generated_json_line(g, L1_json) << '\n';
+    }
+  }
+  out->flush();
+  if (!*out) throw std::runtime_error("write failed");
+  return kExitOk;
+}
+
+}  // namespace cuspidal

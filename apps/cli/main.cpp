@@ -1,0 +1,36 @@
+// cuspidal: certified singularity analysis of planar 3-RPR parallel manipulators.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "apps/cli/args.hpp"
+#include "apps/cli/commands.hpp"
+
+namespace {
+
+void usage(std::ostream& out) {
+  out << "usage: cuspidal <command> [flags]\n"
+         "commands:\n";
+  for (const auto& c : cuspidal::commands()) out << "  " << c.name << "  " << c.summary << "\n";
+  out << "presets: zein2006, zein2006b (data/presets)\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(std::cerr);
+    return cuspidal::kExitBadInput;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    usage(std::cout);
+    return cuspidal::kExitOk;
+  }
+  std::vector<std::string> args(argv + 2, argv + argc);
+  for (const auto& c : cuspidal::commands())
+    if (cmd == c.name) return cuspidal::run_guarded(c, args);
+  std::cerr << "cuspidal: unknown command '" << cmd << "'\n";
+  usage(std::cerr);
+  return cuspidal::kExitBadInput;
+}

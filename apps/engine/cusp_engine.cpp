@@ -1,0 +1,345 @@
+#include "apps/engine/cusp_engine.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+
+#include "elimination/cusp_points.hpp"
+#include "elimination/cusp_routes.hpp"
+#include "elimination/common_component.hpp"
+#include "elimination/exact_fiber.hpp"
+#include "elimination/factors.hpp"
+#include "elimination/quotient.hpp"
+#include "elimination/resultant.hpp"
+#include "roots/configuration.hpp"
+#include "roots/k_roots.hpp"
+
+namespace cuspidal {
+namespace {
+
+using namespace engine;
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+void fill_geometry(CuspReport* rep, const Geometry& g, const mpq_class& L1, const std::string& L1_text,
+                   const ScaledSlice& s) {
+  for (const auto& t : g.input().text) rep->geometry_text.push_back(t);
+  rep->L1_text = L1_text;
+  rep->D = exact_string(g.q_squared());
+  rep->D_squarefree = s.D0.get_str();
+  rep->rational_field = s.rational_field;
+  rep->flat_platform = s.flat;
+}
+
+// One run of the pipeline on one slice: the state the steps share, one method per step.
+class SliceRun {
+ public:
+  SliceRun(const Geometry& g, const mpq_class& L1, const std::string& L1_text, const CuspOptions& options)
+      : options_(options), s_(ScaledSlice::make(g, L1)), sys_(derive_constraints(s_)) {
+    fill_geometry(&rep_, g, L1, L1_text, s_);
+  }
+
+  CuspReport run() {
+    const auto t_start = Clock::now();
+    build_route();
+    if (eliminate()) {
+      split();
+      examine_theta1_pi();
+      const auto t0 = Clock::now();
+      report_removed_factors();
+      const double isolate_ms = isolate_and_backsubstitute();
+      report_cusps_at_pi();
+      std::sort(rep_.cusps.begin(), rep_.cusps.end(),
+                [](const CuspPointReport& a, const CuspPointReport& b) { return a.theta1_value < b.theta1_value; });
+      rep_.timings_ms.backsubstitute = ms_since(t0) - isolate_ms;
+    }
+    rep_.timings_ms.total = ms_since(t_start);
+    return std::move(rep_);
+  }
+
+ private:
+  void uncertified(const std::string& why) {
+    rep_.certified = false;
+    rep_.uncertified_reasons.push_back(why);
+  }
+  const Arb w_at(slong prec) const { return sqrt_ball(s_.rational_field ? mpz_class(1) : s_.D0, prec); }
+
+  // The paper's route unless the platform is flat (then Eq. 11 is void) or the user asks.
+  void build_route() {
+    route_ = options_.route;
+    if (route_ == "auto") {
+      route_ = s_.flat ? "whitney" : "paper";
+      rep_.route_reason = s_.flat ? "flat platform (q = 0): dGamma/dtheta is singular everywhere and Eq. 11 carries "
+                                    "no information; Whitney's condition on the pose map is used"
+                                  : "the paper's Eqs. 6 and 11";
+    }
+    if (route_ == "paper" && s_.flat) {
+      route_ = "whitney";
+      rep_.route_reason = "flat platform: the paper's route is void, switched to Whitney's condition";
+    }
+    const auto t0 = Clock::now();
+    eq_ = route_ == "paper" ? paper_route(s_, sys_) : whitney_route(s_);
+    rep_.timings_ms.build = ms_since(t0);
+  }
+
+  // R = Res_t(curve, condition); a shared component is divided out, or the route switched.
+  // False when no finite answer exists (the resultant vanishes on both routes).
+  bool eliminate() {
+    const auto t0 = Clock::now();
+    ResultantStats stats;
+    R_ = resultant_in_t(eq_.curve2, eq_.condition2, s_.D0, s_.rational_field, &stats, options_.threads);
+    if (R_.is_zero() && route_ == "paper") divide_common_component(&stats);
+    if (R_.is_zero() && route_ == "paper") {
+      rep_.notes.push_back(
+          "Res_t(Eq. 6, Eq. 11) is identically zero (the two share a component): switched to Whitney's route");
+      rep_.route_reason = "the paper's resultant vanished identically";
+      route_ = "whitney";
+      eq_ = whitney_route(s_);
+      R_ = resultant_in_t(eq_.curve2, eq_.condition2, s_.D0, s_.rational_field, &stats, options_.threads);
+    }
+    rep_.timings_ms.resultant = ms_since(t0);
+    rep_.route = eq_.name;
+    rep_.resultant_primes = stats.primes;
+    rep_.resultant_degree_bound =
+        long(eq_.curve2.deg2()) * eq_.condition2.deg1() + long(eq_.condition2.deg2()) * eq_.curve2.deg1();
+    if (R_.is_zero()) {
+      uncertified(
+          "the singular curve and the cusp condition share a component (resultant identically zero on both routes), "
+          "e.g. a base similar to the platform; the cusp set of this slice is not a finite set of points here");
+      return false;
+    }
+    rep_.resultant_degree = R_.degree();
+    return true;
+  }
+
+  // The curve and the condition share a component C (e.g. a base similar to the platform: the
+  // family "platform parallel to the base" is singular). Divide it out of both and look for the
+  // isolated cusps on the rest; C itself is reported, and no claim is made about it.
+  void divide_common_component(ResultantStats* stats) {
+    ZwPoly2 C, G1, H1;
+    if (!common_component(eq_.curve2, eq_.condition2, &C, &G1, &H1) || G1.deg2() <= 0 || H1.deg2() <= 0) return;
+    uncertified("the singular curve has a component of bidegree (" + std::to_string(C.deg1()) + ", " +
+                std::to_string(C.deg2()) +
+                ") in (t1, t) on which Eq. 11 holds identically (a degenerate design, e.g. a base similar to the "
+                "platform); its points are not isolated cusps and no claim is made about them. The cusps listed are "
+                "the isolated ones on the rest of the curve");
+    rep_.notes.push_back("common component of Eq. 6 and Eq. 11 divided out (bivariate gcd over Z)");
+    eq_.curve2 = G1;
+    eq_.condition2 = H1;
+    eq_.curve = SlicePolynomial::from(G1);
+    eq_.condition = SlicePolynomial::from(H1);
+    eq_.loci.push_back(locus_from("common-component",
+                                  "the point lies on the common component as well (a crossing of two components)",
+                                  G1, C, s_));
+    R_ = resultant_in_t(eq_.curve2, eq_.condition2, s_.D0, s_.rational_field, stats, options_.threads);
+  }
+
+  // R = prod P_i^a_i Q: factors, loci, reasons.
+  void split() {
+    std::string why;
+    FactorStats fstats;
+    FactorOptions fopt;
+    fopt.lazy_kept_roots = true;  // Q is isolated over K instead
+    if (!split_resultant(R_, s_.D0, s_.rational_field, eq_.loci, &factors_, &why, fopt, &fstats)) uncertified(why);
+    // "factor": factoring the norm and proving each removed factor's reason; "isolate": the
+    // certified root enclosures with their platform-versus-mirror decisions.
+    rep_.timings_ms.factor = fstats.factor_ms + fstats.loci_ms;
+    rep_.timings_ms.isolate = fstats.isolate_ms;
+    for (const auto& F : factors_)
+      if (!F.removed()) rep_.q_degree += F.degree_over_K * F.multiplicity;
+  }
+
+  // A degree drop is a root at t1 = infinity: theta1 = pi, the half-angle's blind spot. Its
+  // fiber is exact: every common real point there is refuted or confirmed.
+  void examine_theta1_pi() {
+    if (R_.degree() >= rep_.resultant_degree_bound) return;
+    std::vector<PointRef> points;
+    std::string why;
+    const std::string drop = "R(t1) drops degree (" + std::to_string(R_.degree()) + " < " +
+                             std::to_string(rep_.resultant_degree_bound) + "): the fiber theta1 = pi was examined";
+    if (!exact_fiber_points(eq_, s_, 1, 0, 256, &points, &why)) {
+      uncertified(drop + " but " + why);
+      return;
+    }
+    RemovedFactorReport r;
+    r.degree = rep_.resultant_degree_bound - R_.degree();
+    r.multiplicity = 1;
+    r.reason = "theta1 = pi (t1 = infinity): " + std::to_string(points.size()) + " common real point(s) on the exact fiber";
+    r.locus = "theta1=pi";
+    r.check = "exact fiber at t1 = infinity (leading coefficients in t1), common roots decided exactly";
+    for (const auto& pt : points) {
+      const std::string how = refute_cusp(eq_, s_, sys_, pt, 256);
+      if (!how.empty()) {
+        r.reexamined.push_back("fiber point " + describe(pt, 256) + ": not a cusp (" + how + ")");
+      } else if (confirm_cusp(eq_, s_, sys_, pt, 256)) {
+        r.reexamined.push_back("fiber point " + describe(pt, 256) + ": a cusp (kept)");
+        cusps_at_pi_.push_back(pt);
+      } else {
+        r.reexamined.push_back("fiber point " + describe(pt, 256) + ": undecided");
+        uncertified("a point of the theta1 = pi fiber could not be classified");
+      }
+    }
+    rep_.notes.push_back(drop);
+    rep_.removed.push_back(std::move(r));
+  }
+
+  // Each removed factor with its reasons, and the fibers over its real roots re-examined so that
+  // no genuine cusp is lost there.
+  void report_removed_factors() {
+    for (auto& F : factors_) {
+      if (!F.removed()) continue;
+      RemovedFactorReport r;
+      r.degree = F.degree_over_K;
+      r.multiplicity = F.multiplicity;
+      r.real_roots = F.real_platform_roots();
+      for (size_t k = 0; k < F.loci.size(); ++k) {
+        const Locus& L = eq_.loci[F.loci[k]];
+        r.reason += (k ? "; " : "") + L.reason;
+        r.locus += (k ? "," : "") + L.name;
+      }
+      r.check = F.check;
+      for (size_t i = 0; i < F.roots.size(); ++i) {
+        if (!(F.roots[i].real && F.roots[i].this_platform)) continue;
+        bool ok = true;
+        auto lines = reexamine(eq_, s_, sys_, &F, i, &ok);
+        r.reexamined.insert(r.reexamined.end(), lines.begin(), lines.end());
+        if (!ok)
+          uncertified("a real root of a removed factor (" + r.locus +
+                      ") carries a fiber point that could not be shown not to be a cusp");
+      }
+      rep_.removed.push_back(std::move(r));
+    }
+  }
+
+  void add_cusp(const FiberVerdict& v, long multiplicity, const mpq_class& lo, const mpq_class& hi,
+                bool interval_checked) {
+    CuspPointReport c;
+    c.theta1 = format_value(v.theta1, options_.digits);
+    c.alpha = format_value(v.alpha, options_.digits);
+    c.L2 = format_value(v.L2, options_.digits);
+    c.L3 = format_value(v.L3, options_.digits);
+    c.theta1_value = arf_get_d(arb_midref(v.theta1.get()), ARF_RND_NEAR);  // for sorting only
+    c.multiplicity = multiplicity;
+    if (!interval_checked) uncertified("an isolating interval failed its exact sign-change check");
+    c.t1_lo = exact_string(lo);
+    c.t1_hi = exact_string(hi);
+    rep_.cusps.push_back(std::move(c));
+  }
+
+  // True when the verdict is a cusp; otherwise records why not.
+  bool accept(const FiberVerdict& v) {
+    if (v.kind == FiberVerdict::kNoRealCusp) {
+      rep_.notes.push_back("a real root of Q has a non-real common root in t: no cusp there");
+      return false;
+    }
+    if (v.kind == FiberVerdict::kUndecided) {
+      uncertified("back-substitution undecided at a real root of Q: " + v.why);
+      return false;
+    }
+    return true;
+  }
+
+  // Q over K: its real roots are this platform's by construction, and it has half the degree
+  // of its norm. If Q cannot be isolated (not square-free), fall back on the roots of the
+  // irreducible factors of the norm with their platform decisions. Returns the isolation time.
+  double isolate_and_backsubstitute() {
+    const auto t_isolate = Clock::now();
+    ZwPoly Q;
+    std::string qwhy;
+    std::unique_ptr<KRoots> qroots;
+    std::vector<const ZwPoly*> locus_polys;
+    for (const auto& L : eq_.loci) locus_polys.push_back(&L.poly);
+    if (quotient_by_removed(R_, factors_, s_.D0, s_.rational_field, &Q, &qwhy, locus_polys)) {
+      qroots.reset(new KRoots(Q, s_.D0, s_.rational_field));
+      if (!qroots->isolate(128)) qroots.reset();
+    }
+    const double isolate_ms = ms_since(t_isolate);
+    rep_.timings_ms.isolate += isolate_ms;
+    if (qroots) {
+      rep_.notes.push_back("real roots isolated on Q over K (degree " + std::to_string(Q.degree()) + ")");
+      for (size_t i = 0; i < qroots->roots().size(); ++i) {
+        if (!qroots->real()[i]) continue;
+        const RootAt at = [&, i](slong prec, Arb* t1) {
+          if (!qroots->refine(prec)) return false;
+          *t1 = real_part(qroots->roots()[i]);
+          return true;
+        };
+        const FiberVerdict v = back_substitute(eq_, s_, at, options_.digits);
+        if (!accept(v)) continue;
+        mpq_class lo, hi;
+        ball_endpoints(real_part(qroots->roots()[i]), &lo, &hi);
+        add_cusp(v, 1, lo, hi, sign_at(Q, lo, s_.D0) * sign_at(Q, hi, s_.D0) < 0);
+      }
+      return isolate_ms;
+    }
+    rep_.notes.push_back(qwhy.empty() ? "Q over K has multiple roots (not square-free); roots taken from the norm's factors"
+                                      : "Q over K not formed (" + qwhy + "); roots taken from the norm's factors");
+    for (auto& F : factors_) {
+      if (F.removed()) continue;
+      std::string why;
+      if (!ensure_platform_roots(&F, R_, s_.D0, 128, &why)) {
+        uncertified(why);
+        continue;
+      }
+      for (size_t i = 0; i < F.roots.size(); ++i) {
+        if (!(F.roots[i].real && F.roots[i].this_platform)) continue;
+        ResultantFactor* Fp = &F;
+        const RootAt at = [Fp, i](slong prec, Arb* t1) {
+          if (!refine_factor_roots(Fp, prec)) return false;
+          *t1 = real_part(Fp->roots[i].value);
+          return true;
+        };
+        const FiberVerdict v = back_substitute(eq_, s_, at, options_.digits);
+        if (!accept(v)) continue;
+        mpq_class lo, hi;
+        ball_endpoints(real_part(F.roots[i].value), &lo, &hi);
+        add_cusp(v, F.multiplicity, lo, hi, exact_sign_change(F.f, lo, hi));
+      }
+    }
+    return isolate_ms;
+  }
+
+  // Cusps on the theta1 = pi fiber: theta1 = pi exactly; alpha and the lengths to the digits.
+  void report_cusps_at_pi() {
+    for (const auto& pt : cusps_at_pi_) {
+      for (slong prec = 256;; prec *= 2) {
+        Arb theta1, alpha;
+        angles_of(pt, prec, &theta1, &alpha);
+        const Configuration c = configuration_at(s_, theta1, alpha, w_at(prec), prec);
+        const Arb L2 = leg_length(s_, c, 2, prec), L3 = leg_length(s_, c, 3, prec);
+        const bool enough = enough_digits(alpha, options_.digits) && enough_digits(L2, options_.digits) &&
+                            enough_digits(L3, options_.digits);
+        if (!enough && prec < kMaxPrec) continue;
+        if (!enough) uncertified("a cusp at theta1 = pi did not reach the requested digits");
+        CuspPointReport cp;
+        cp.theta1 = format_value(theta1, options_.digits);
+        cp.alpha = format_value(alpha, options_.digits);
+        cp.L2 = format_value(L2, options_.digits);
+        cp.L3 = format_value(L3, options_.digits);
+        cp.theta1_value = 3.141592653589793;  // for sorting only
+        cp.t1_lo = cp.t1_hi = "infinity";
+        rep_.cusps.push_back(cp);
+        break;
+      }
+    }
+  }
+
+  const CuspOptions options_;
+  const ScaledSlice s_;
+  const ConstraintSystem sys_;
+  CuspReport rep_;
+  std::string route_;
+  RouteEquations eq_;
+  ZwPoly R_;
+  std::vector<ResultantFactor> factors_;
+  std::vector<PointRef> cusps_at_pi_;
+};
+
+}  // namespace
+
+CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::string& L1_text,
+                         const CuspOptions& options) {
+  return SliceRun(g, L1, L1_text, options).run();
+}
+
+}  // namespace cuspidal

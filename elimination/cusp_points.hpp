@@ -1,0 +1,70 @@
+// Points of a slice where the curve and the condition of a route both vanish: certified
+// back-substitution over a real root of Q, and the classification of fiber points over the
+// roots of removed factors (refuted by a condition that does not degenerate there, or
+// confirmed as cusps), with exact fibers over rational t1 and over theta1 = pi.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "elimination/cusp_routes.hpp"
+#include "roots/arb_util.hpp"
+#include "roots/fiber.hpp"
+
+namespace cuspidal {
+namespace engine {
+
+constexpr slong kMaxPrec = 1 << 15;
+
+struct FiberVerdict {
+  enum Kind { kCusp, kNoRealCusp, kUndecided } kind = kUndecided;
+  Arb theta1, alpha, L2, L3;
+  std::string why;
+};
+
+// A real root of Q as a ball at a requested precision (false if refinement fails).
+using RootAt = std::function<bool(slong prec, Arb* t1)>;
+
+// Back-substitution over one real root t1* of Q: the unique common root t* of the curve and
+// the condition, certified (all other fiber roots have a certified nonzero condition), real,
+// then theta1, alpha, L2, L3 to the requested digits.
+FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, const RootAt& root_at, int digits);
+
+// A point of the slice where the curve and the condition may both vanish: t1 finite (a ball)
+// or infinite (theta1 = pi); t finite, in the rotated variable t' = -1/t, or infinite (alpha = pi).
+struct PointRef {
+  bool t1_infinite = false;
+  Arb t1;
+  bool rotated = false;
+  bool t_infinite = false;
+  Acb t;
+};
+
+// A bivariate polynomial at the point, up to a nonzero factor (only its zero-ness counts).
+Acb evaluate_at(const ZwPoly2& P, const PointRef& pt, const Arb& w, slong prec);
+void angles_of(const PointRef& pt, slong prec, Arb* theta1, Arb* alpha);
+std::string describe(const PointRef& pt, slong prec);
+
+// Why the point is not a cusp, or empty when that cannot be shown (see cusp_points.cpp).
+std::string refute_cusp(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys,
+                        const PointRef& pt, slong prec);
+// At an exact common root: a genuine cusp when the vectors the condition is built from do not vanish.
+bool confirm_cusp(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys, const PointRef& pt,
+                  slong prec);
+// The exact fiber over t1 = n/d (d = 0: theta1 = pi): its common real points.
+bool exact_fiber_points(const RouteEquations& eq, const ScaledSlice& s, const mpz_class& n, const mpz_class& d,
+                        slong prec, std::vector<PointRef>* points, std::string* why);
+// Over a real root of a removed factor: every real fiber point where the condition may vanish,
+// refuted; *certified = false when one cannot be.
+std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys,
+                                   ResultantFactor* factor, size_t root_index, bool* certified);
+
+// Small certified-number helpers shared by the pipeline.
+Arb real_part(const Acb& z);
+Arb two_atan(const Arb& t, slong prec);
+bool enough_digits(const Arb& x, int digits);
+std::string format_value(const Arb& x, int digits);
+bool exact_sign_change(const ZPoly& f, const mpq_class& lo, const mpq_class& hi);
+
+}  // namespace engine
+}  // namespace cuspidal
