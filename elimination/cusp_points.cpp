@@ -147,7 +147,7 @@ std::string refute_cusp(const RouteEquations& eq, const ScaledSlice& s, const Co
   Arb theta1, alpha;
   angles_of(pt, prec, &theta1, &alpha);
   Configuration c = configuration_at(s, theta1, alpha, w, prec);
-  if (eq.name == "whitney-pose-map") {
+  if (eq.route == Route::Whitney) {
     if (!acb_contains_zero(evaluate_at(eq.whitney_h3, pt, w, prec).get()))
       return "grad g . k with k from the second row of dF is nonzero";
   } else {
@@ -182,7 +182,7 @@ std::string refute_cusp(const RouteEquations& eq, const ScaledSlice& s, const Co
 bool confirm_cusp(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys, const PointRef& pt,
                   slong prec) {
   const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
-  if (eq.name == "whitney-pose-map")
+  if (eq.route == Route::Whitney)
     return !acb_contains_zero(evaluate_at(eq.whitney_row1[0], pt, w, prec).get()) ||
            !acb_contains_zero(evaluate_at(eq.whitney_row1[1], pt, w, prec).get());
   Arb theta1, alpha;

@@ -17,7 +17,7 @@ Locus locus_from(const std::string& name, const std::string& reason, const ZwPol
 
 RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys) {
   RouteEquations r;
-  r.name = "paper-eq6-eq11";
+  r.route = Route::Paper;
   PaperEquations e = paper_equations(s, sys);
   r.curve2 = e.eq6;
   r.condition2 = e.eq11;
@@ -42,7 +42,7 @@ RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys) {
 
 RouteEquations whitney_route(const ScaledSlice& s) {
   RouteEquations r;
-  r.name = "whitney-pose-map";
+  r.route = Route::Whitney;
   WhitneyEquations w = whitney_equations(s);
   r.curve2 = w.g;
   r.condition2 = w.h2;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "elimination/factors.hpp"
+#include "elimination/route.hpp"
 #include "kinematics/slice_equations.hpp"
 #include "roots/fiber.hpp"
 
@@ -17,7 +18,7 @@ namespace engine {
 
 // The equations of one route, as the back-substitution needs them.
 struct RouteEquations {
-  std::string name;
+  Route route = Route::Paper;
   SlicePolynomial curve;      // the singular curve (Eq. 6, or det dF)
   SlicePolynomial condition;  // the cusp condition (Eq. 11, or grad g . k)
   ZwPoly2 curve2, condition2;

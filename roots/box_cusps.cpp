@@ -279,6 +279,7 @@ BoxCuspResult Solver::run() {
       double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
       if (ms > opt_.time_budget_ms) {
         budget_hit = true;
+        res.stopped_by_time = true;
         fail("time budget exhausted (" + std::to_string(opt_.time_budget_ms) + " ms)");
         break;
       }

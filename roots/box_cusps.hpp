@@ -54,6 +54,7 @@ struct BoxCuspResult {
   bool interval_too_wide = false;  // some box failed only because a zero moves too far across
                                    // the L1 interval: splitting the interval may help
   double elapsed_ms = 0;
+  bool stopped_by_time = false;  // the wall-clock budget, not the mathematics, ended the search
 };
 
 // Geometry numbers are exact and only rounded into balls. L1 may be an interval [L1_lo, L1_hi]

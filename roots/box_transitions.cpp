@@ -128,6 +128,7 @@ TransitionProof TransitionSolver::run() {
       double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
       if (ms > opt_.time_budget_ms) {
         fail("time budget exhausted (" + std::to_string(opt_.time_budget_ms) + " ms)");
+        res.stopped_by_time = true;
         failed = true;
         break;
       }

@@ -35,6 +35,7 @@ struct TransitionProof {
   int max_depth = 0;       // deepest bisection level
   double min_l1_width = 0; // narrowest L1 sub-interval used
   double elapsed_ms = 0;
+  bool stopped_by_time = false;  // the wall-clock budget, not the mathematics, ended the proof
   // When the proof stopped at an undecided box at the minimum width (a likely cusp event):
   // that box (outward-rounded doubles). has_event = false otherwise (budget, ...).
   bool has_event = false;

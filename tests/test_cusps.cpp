@@ -21,7 +21,7 @@ using cuspidal_test::kZein2006b;
 
 CuspReport run(const Geometry& g, const std::string& L1, const std::string& route = "auto", int digits = 15) {
   CuspOptions o;
-  o.route = route;
+  o.route = parse_route_choice(route).value();
   o.digits = digits;
   return compute_cusps(g, parse_exact_number(L1, "L1"), L1, o);
 }
@@ -62,7 +62,7 @@ int dk_solutions_at_cusp(const Geometry& g, const std::string& L1, const CuspPoi
 TEST_CASE("zein2006 at L1 = 14.98: Q of degree 24, six certified cusps, both routes agree", "[cusps]") {
   const Geometry g = geometry(kZein2006);
   const CuspReport paper = run(g, "14.98", "paper");
-  CHECK(paper.route == "paper-eq6-eq11");
+  CHECK(paper.route == Route::Paper);
   CHECK(paper.resultant_degree == 96);
   CHECK(paper.q_degree == 24);
   CHECK(paper.certified);
@@ -73,7 +73,7 @@ TEST_CASE("zein2006 at L1 = 14.98: Q of degree 24, six certified cusps, both rou
     CHECK_FALSE(f.check.empty());
   }
   const CuspReport whitney = run(g, "14.98", "whitney");
-  CHECK(whitney.route == "whitney-pose-map");
+  CHECK(whitney.route == Route::Whitney);
   CHECK(whitney.certified);
   REQUIRE(whitney.count() == 6);
   for (int i = 0; i < 6; ++i) {
@@ -106,7 +106,7 @@ TEST_CASE("the flat platform zein2006b is certified by Whitney's route at L1 = 5
   for (const char* L1 : {"5", "20"}) {
     const CuspReport r = run(g, L1);
     INFO("L1 = " << L1);
-    CHECK(r.route == "whitney-pose-map");
+    CHECK(r.route == Route::Whitney);
     CHECK(r.flat_platform);
     CHECK(r.rational_field);
     CHECK(r.certified);

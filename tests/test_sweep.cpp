@@ -87,7 +87,6 @@ IntervalProver no_prover() {
 std::string json_without_timings(const SweepResult& r, const Geometry& g) {
   SweepOutputInfo info;
   info.geometry = &g;
-  info.route = "auto";
   info.rel_tol = "1e-10";
   std::string s;
   write_sweep_json(&s, r, info, false);

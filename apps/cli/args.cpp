@@ -52,4 +52,10 @@ int Args::get_int(const std::string& k, int fallback, int lo, int hi) const {
   return n;
 }
 
+RouteChoice route_flag(const Args& args) {
+  const std::string text = args.get_or("route", "auto");
+  if (auto r = parse_route_choice(text)) return *r;
+  throw InputError("--route", "expected auto, paper or whitney, got '" + text + "'");
+}
+
 }  // namespace cuspidal

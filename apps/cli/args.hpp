@@ -9,6 +9,7 @@
 
 #include "algebra/exact_number.hpp"
 #include "apps/io/geometry_input.hpp"
+#include "elimination/route.hpp"
 
 namespace cuspidal {
 
@@ -31,5 +32,8 @@ class Args {
   std::map<std::string, std::string> values_;
   std::set<std::string> flags_;
 };
+
+// --route auto|paper|whitney (default auto).
+RouteChoice route_flag(const Args& args);
 
 }  // namespace cuspidal

@@ -36,9 +36,7 @@ int run_batch(const std::vector<std::string>& argv) {
   else throw InputError("--fsync", "expected always, periodic or never, got '" + fs + "'");
   opt.memory_limit_mb = args.get_int("memory-limit", 0, 1, 100000000);
   opt.cusp.digits = args.get_int("digits", 15, 1, 1000);
-  opt.cusp.route = args.get_or("route", "auto");
-  if (opt.cusp.route != "auto" && opt.cusp.route != "paper" && opt.cusp.route != "whitney")
-    throw InputError("--route", "expected auto, paper or whitney, got '" + opt.cusp.route + "'");
+  opt.cusp.route = route_flag(args);
   opt.resume = args.flag("resume");
   opt.retry_timeouts = args.flag("retry-timeouts");
   opt.retry_errors = args.flag("retry-errors");

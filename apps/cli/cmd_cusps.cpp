@@ -13,10 +13,8 @@ int run_cusps(const std::vector<std::string>& argv) {
   const mpq_class L1 = parse_leg_length(L1_text, "--L1");
   CuspOptions opt;
   opt.digits = args.get_int("digits", 15, 1, 1000);
-  opt.route = args.get_or("route", "auto");
+  opt.route = route_flag(args);
   opt.threads = args.get_int("threads", 2, 1, 64);
-  if (opt.route != "auto" && opt.route != "paper" && opt.route != "whitney")
-    throw InputError("--route", "expected auto, paper or whitney, got '" + opt.route + "'");
   const CuspReport r = compute_cusps(g, L1, L1_text, opt);
   if (args.flag("json")) {
     json::Writer w;

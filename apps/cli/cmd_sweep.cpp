@@ -148,9 +148,7 @@ int run_sweep(const std::vector<std::string>& argv) {
   BoxProverOptions bopt;
   if (args.has("box-max-boxes")) bopt.max_boxes = args.get_int("box-max-boxes", 400000, 1, 1000000000);
   CuspOptions copt;
-  copt.route = args.get_or("route", "auto");
-  if (copt.route != "auto" && copt.route != "paper" && copt.route != "whitney")
-    throw InputError("--route", "expected auto, paper or whitney, got '" + copt.route + "'");
+  copt.route = route_flag(args);
   std::string plot_path = args.get_or("plot", "");
   if (args.has("plot")) {
     const auto lower = [](std::string s) {

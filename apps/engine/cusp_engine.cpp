@@ -66,19 +66,19 @@ class SliceRun {
 
   // The paper's route unless the platform is flat (then Eq. 11 is void) or the user asks.
   void build_route() {
-    route_ = options_.route;
-    if (route_ == "auto") {
-      route_ = s_.flat ? "whitney" : "paper";
+    route_ = options_.route == RouteChoice::Whitney ? Route::Whitney : Route::Paper;
+    if (options_.route == RouteChoice::Auto) {
+      route_ = s_.flat ? Route::Whitney : Route::Paper;
       rep_.route_reason = s_.flat ? "flat platform (q = 0): dGamma/dtheta is singular everywhere and Eq. 11 carries "
                                     "no information; Whitney's condition on the pose map is used"
                                   : "the paper's Eqs. 6 and 11";
     }
-    if (route_ == "paper" && s_.flat) {
-      route_ = "whitney";
+    if (route_ == Route::Paper && s_.flat) {
+      route_ = Route::Whitney;
       rep_.route_reason = "flat platform: the paper's route is void, switched to Whitney's condition";
     }
     const auto t0 = Clock::now();
-    eq_ = route_ == "paper" ? paper_route(s_, sys_) : whitney_route(s_);
+    eq_ = route_ == Route::Paper ? paper_route(s_, sys_) : whitney_route(s_);
     rep_.timings_ms.build = ms_since(t0);
   }
 
@@ -88,17 +88,17 @@ class SliceRun {
     const auto t0 = Clock::now();
     ResultantStats stats;
     R_ = resultant_in_t(eq_.curve2, eq_.condition2, s_.D0, s_.rational_field, &stats, options_.threads);
-    if (R_.is_zero() && route_ == "paper") divide_common_component(&stats);
-    if (R_.is_zero() && route_ == "paper") {
+    if (R_.is_zero() && route_ == Route::Paper) divide_common_component(&stats);
+    if (R_.is_zero() && route_ == Route::Paper) {
       rep_.notes.push_back(
           "Res_t(Eq. 6, Eq. 11) is identically zero (the two share a component): switched to Whitney's route");
       rep_.route_reason = "the paper's resultant vanished identically";
-      route_ = "whitney";
+      route_ = Route::Whitney;
       eq_ = whitney_route(s_);
       R_ = resultant_in_t(eq_.curve2, eq_.condition2, s_.D0, s_.rational_field, &stats, options_.threads);
     }
     rep_.timings_ms.resultant = ms_since(t0);
-    rep_.route = eq_.name;
+    rep_.route = eq_.route;
     rep_.resultant_primes = stats.primes;
     rep_.resultant_degree_bound =
         long(eq_.curve2.deg2()) * eq_.condition2.deg1() + long(eq_.condition2.deg2()) * eq_.curve2.deg1();
@@ -328,7 +328,7 @@ class SliceRun {
   const ScaledSlice s_;
   const ConstraintSystem sys_;
   CuspReport rep_;
-  std::string route_;
+  Route route_ = Route::Paper;
   RouteEquations eq_;
   ZwPoly R_;
   std::vector<ResultantFactor> factors_;

@@ -5,14 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "elimination/route.hpp"
 #include "kinematics/geometry.hpp"
 
 namespace cuspidal {
 
 struct CuspOptions {
   int digits = 15;
-  // "auto" (the paper's Eqs. 6 and 11 unless the platform is flat), "paper" or "whitney".
-  std::string route = "auto";
+  RouteChoice route = RouteChoice::Auto;
   // Threads inside one slice (the resultant's primes). Batch and sweep keep 1 and run slices
   // in parallel instead.
   int threads = 1;
@@ -42,7 +42,7 @@ struct CuspReport {
   std::string D_squarefree; // the integer under the root of the field's generator (scaled units)
   bool rational_field = true;
   bool flat_platform = false;
-  std::string route;
+  Route route = Route::Paper;
   std::string route_reason;
   long resultant_degree = -1;
   long resultant_degree_bound = -1;

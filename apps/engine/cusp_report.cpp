@@ -32,7 +32,7 @@ void write_cusp_report_json(json::Writer& w, const CuspReport& r, const Geometry
   w.key("generator").value("sqrt(" + r.D_squarefree + ")");
   w.end_object();
   w.key("flat_platform").value(r.flat_platform);
-  w.key("route").value(r.route);
+  w.key("route").value(route_name(r.route));
   w.key("route_reason").value(r.route_reason);
   w.key("resultant_degree").value(r.resultant_degree);
   w.key("resultant_degree_bound").value(r.resultant_degree_bound);
@@ -78,7 +78,7 @@ void print_cusp_table(std::ostream& out, const CuspReport& r, bool explain) {
       << "   slice L1 = " << r.L1_text << "\n";
   out << "field     " << (r.rational_field ? "Q" : "Q(sqrt(D)), D = q^2 = " + r.D)
       << (r.flat_platform ? "   (flat platform)" : "") << "\n";
-  out << "route     " << r.route << " (" << r.route_reason << ")\n";
+  out << "route     " << route_name(r.route) << " (" << r.route_reason << ")\n";
   out << "R(t1)     degree " << r.resultant_degree << " (bound " << r.resultant_degree_bound << "), Q degree "
       << r.q_degree << ", " << r.removed.size() << " removed factor(s)\n";
   if (explain) {

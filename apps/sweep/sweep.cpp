@@ -381,7 +381,7 @@ struct State {
       pr = prover(lo, hi, remaining);
       std::lock_guard<std::mutex> l(m);
       // A result cut short by the wall-clock budget is not cached: it says nothing stable.
-      if (pr.status != PieceProof::kIncomplete || pr.detail.find("budget") == std::string::npos)
+      if (pr.status != PieceProof::kIncomplete || !pr.stopped_by_time)
         proofs[{lo, hi}] = pr;
     }
     if (pr.status == PieceProof::kProved) {
@@ -550,6 +550,7 @@ IntervalProver box_prover(const Geometry& g, const BoxProverOptions& options) {
     const double call_ms = std::max(1.0, std::min(budget_ms, options.max_call_ms));
     long spent_boxes = 0;
     std::string tx_detail;
+    bool tx_stopped_by_time = false;
     bool has_hint = false;
     mpq_class hint_lo, hint_hi;
     if (lo < hi) {
@@ -559,6 +560,7 @@ IntervalProver box_prover(const Geometry& g, const BoxProverOptions& options) {
       to.time_budget_ms = call_ms;
       const TransitionProof t = prove_no_cusp_events(g, lo, hi, to);
       spent_boxes += t.boxes;
+      tx_stopped_by_time = t.stopped_by_time;
       if (t.proved) {
         BoxCuspOptions bo;
         bo.max_boxes = options.max_boxes;
@@ -604,7 +606,9 @@ IntervalProver box_prover(const Geometry& g, const BoxProverOptions& options) {
       p.hint_lo = hint_lo;
       p.hint_hi = hint_hi;
       p.detail = tx_detail + "box solver incomplete: " + b.why;
-      if (b.elapsed_ms >= bo.time_budget_ms || ms_since(t0) >= call_ms) p.detail += " (time budget)";
+      p.stopped_by_time =
+          tx_stopped_by_time || b.stopped_by_time || b.elapsed_ms >= bo.time_budget_ms || ms_since(t0) >= call_ms;
+      if (p.stopped_by_time) p.detail += " (time budget)";
     }
     return p;
   };

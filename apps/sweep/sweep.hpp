@@ -37,6 +37,9 @@ struct PieceProof {
   enum Status { kProved, kIncomplete, kUnavailable } status = kUnavailable;
   int count = -1;      // when proved: the number of cusps of every slice of the piece
   std::string detail;  // why incomplete, or what proved it
+  // Incomplete because the wall-clock budget ran out (not a property of the piece: such a
+  // result is not cached and may be retried).
+  bool stopped_by_time = false;
   long boxes = 0;
   double ms = 0;
   // When incomplete because of a likely cusp event: the event box's L1 range, where the sweep

@@ -35,7 +35,7 @@ void write_sweep_json(std::string* out, const SweepResult& r, const SweepOutputI
   write_geometry(w, *info.geometry);
   if (!info.from.empty()) w.key("from").value(info.from);
   if (!info.to.empty()) w.key("to").value(info.to);
-  w.key("route").value(info.route);
+  w.key("route").value(route_choice_name(info.route));
   w.key("method").begin_object();
   w.key("slices").value(kSliceMethod);
   w.key("transitions").value("bisection on certified counts at exact rational points (the shortest decimal within "

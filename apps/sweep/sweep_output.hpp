@@ -10,7 +10,7 @@ namespace cuspidal {
 struct SweepOutputInfo {
   const Geometry* geometry = nullptr;
   std::string from, to;  // exact strings, empty when not given
-  std::string route;
+  RouteChoice route = RouteChoice::Auto;
   std::string rel_tol;
   int threads = 1;
 };
