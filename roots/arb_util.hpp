@@ -1,4 +1,4 @@
-// Thin owners for Arb balls and the evaluations the pipeline needs. A ball predicate is true
+// Arb balls (owners in algebra/owners.hpp) and the evaluations the pipeline needs. A ball predicate is true
 // only when certainly true (Arb's convention); "false" means false or undecided.
 #pragma once
 #include <acb.h>
@@ -9,35 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "algebra/owners.hpp"
 #include "algebra/zw_poly.hpp"
 
 namespace cuspidal {
-
-class Arb {
- public:
-  Arb() { arb_init(x_); }
-  Arb(const Arb& o) { arb_init(x_); arb_set(x_, o.x_); }
-  Arb& operator=(const Arb& o) { arb_set(x_, o.x_); return *this; }
-  ~Arb() { arb_clear(x_); }
-  arb_ptr get() { return x_; }
-  arb_srcptr get() const { return x_; }
-
- private:
-  arb_t x_;
-};
-
-class Acb {
- public:
-  Acb() { acb_init(x_); }
-  Acb(const Acb& o) { acb_init(x_); acb_set(x_, o.x_); }
-  Acb& operator=(const Acb& o) { acb_set(x_, o.x_); return *this; }
-  ~Acb() { acb_clear(x_); }
-  acb_ptr get() { return x_; }
-  acb_srcptr get() const { return x_; }
-
- private:
-  acb_t x_;
-};
 
 // An integer or a rational as a ball (exact when it fits the precision).
 Arb ball(const mpz_class& v, slong prec);
