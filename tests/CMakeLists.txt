@@ -22,3 +22,6 @@ foreach(t ${CLI_TESTS})
   get_filename_component(name ${t} NAME_WE)
   add_test(NAME cli_${name} COMMAND bash ${t} $<TARGET_FILE:cuspidal> ${CMAKE_SOURCE_DIR})
 endforeach()
+
+# The module layering (docs/architecture.md): includes point one way, nothing loose in apps/.
+add_test(NAME layout_layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layering.sh ${CMAKE_SOURCE_DIR})
