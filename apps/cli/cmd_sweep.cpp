@@ -158,9 +158,7 @@ int run_sweep(const std::vector<std::string>& argv) {
     const bool svg = lower.size() > 4 && lower.substr(lower.size() - 4) == ".svg";
     const bool png = lower.size() > 4 && lower.substr(lower.size() - 4) == ".png";
     if (!svg && !png) throw InputError("--plot", "expected a file name ending in .svg or .png, got '" + plot_path + "'");
-#ifndef CUSPIDAL_HAVE_CAIRO
-    if (png) throw InputError("--plot", "PNG output needs Cairo, which this build does not have; use .svg");
-#endif
+    if (png && !plot::available()) throw InputError("--plot", "PNG output needs Cairo, which this build does not have; use .svg");
   }
   std::vector<mpq_class> grid_L1;
   const std::string grid_path = args.get_or("grid", "");

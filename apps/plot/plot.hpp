@@ -1,8 +1,12 @@
-// A small 2-D line-plot renderer on Cairo (SVG and PNG): a data window with axes, ticks and
-// labels, polylines, circled markers, text labels, a legend strip, a title, and zoomed insets
-// that repeat the content of a sub-window in a box of the plot. Polylines are simplified in
-// device space (Douglas-Peucker, a fraction of a pixel) so that files stay small.
+// The one figure back end of the project: a small 2-D plot described as data (plot::Figure) and
+// rendered to SVG (written here, text kept as text, no library needed) or PNG (Cairo, when this
+// build has it). A figure is a data window with axes, ticks and labels, polylines, circled
+// markers, labelled vertical marks, text labels, a legend strip, a title, and zoomed insets that
+// repeat the content of a sub-window in a box of the plot; several figures can share one file
+// as the panels of a grid. Polylines are simplified in device space (Douglas-Peucker, a fraction
+// of a pixel) so that files stay small.
 #pragma once
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,7 +38,17 @@ struct Markers {
   Rgb color;
   double radius = 7;      // device pixels
   double width = 1.6;
+  std::optional<Rgb> fill;  // none: only the ring
   std::vector<std::pair<double, double>> points;
+};
+
+// Vertical lines across the plot at given x, each with its label written upwards above the
+// frame; crowded labels are pushed apart and joined to their line by a short leader.
+struct VerticalMarks {
+  Rgb color;
+  double width = 0.8;
+  bool dashed = true;
+  std::vector<std::pair<double, std::string>> at;
 };
 
 struct Text {
@@ -49,6 +63,7 @@ struct Text {
 struct Axis {
   std::string label;
   bool pi_ticks = false;  // ticks at multiples of pi/2, labelled with pi
+  bool integer = false;   // integer ticks only (counts)
 };
 
 struct Inset {
@@ -60,24 +75,36 @@ struct Inset {
 struct Figure {
   std::string title, subtitle;
   int width = 800, height = 800;
+  double font = 0;    // base font size in pixels; 0: from the figure's size
   View view;
   Axis x, y;
+  bool grid = false;  // light lines at the ticks
   std::vector<Series> series;
   std::vector<Markers> markers;
+  std::vector<VerticalMarks> vertical;
   std::vector<Text> labels;
   std::vector<Inset> insets;
   bool equal_aspect = false;
 };
 
-// Renders to `path` as "svg" or "png". False with *error set when it cannot (no Cairo in this
-// build, an unwritable path, ...).
+// Renders to `path` as "svg" or "png". False with *error set when it cannot (PNG without Cairo
+// in this build, an unwritable path, ...).
 bool render(const Figure& f, const std::string& path, const std::string& format, std::string* error);
 
-// Whether this build has Cairo.
+// The figures as panels of one image, `columns` per row in reading order, under a bold title;
+// every cell has the size of the largest panel.
+bool render_grid(const std::vector<Figure>& panels, int columns, const std::string& title, const std::string& path,
+                 const std::string& format, std::string* error);
+
+// "svg" or "png" from the file name's extension (any case), "" for anything else.
+std::string format_of(const std::string& path);
+
+// Whether this build has Cairo (PNG output; SVG is always available).
 bool available();
 
-// Nice tick positions covering [lo, hi] (about `target` of them).
-std::vector<double> nice_ticks(double lo, double hi, int target);
+// The one tick rule: 1, 2, 2.5 or 5 times a power of ten (integer: 1, 2 or 5 times, at least
+// 1), about `target` ticks covering [lo, hi].
+std::vector<double> nice_ticks(double lo, double hi, int target, bool integer = false);
 
 }  // namespace plot
 }  // namespace cuspidal
