@@ -364,6 +364,13 @@ class Tracer {
   void find_events();
   void analyze_events();
   void match_event(int e);
+  Arb event_x(const EventData& E, int chart, slong prec) const;
+  Chart ordering_chart(const EventData& E) const;
+  void make_joints(int e);
+  const Sample& near_sample(const EventData& E, int k, int side, int chart, const Chart& best);
+  std::vector<int> branches_per_point(const EventData& E, const Sample& near, int n);
+  static int nearest_point(const EventData& E, double alpha);
+  std::vector<int> assign_branches(int e, int k, int side, const Chart& best);
   void refine_interval(int k);
   void finish_arcs();
   bool segment_needs_refinement(const CurveVertex& a, const CurveVertex& b) const;
@@ -566,12 +573,7 @@ void Tracer::analyze_events() {
           e.ev.theta1_ball = theta;
         }
         chart = chart_of(e.ev.theta1);
-        if (e.factor) {
-          Arb t1;
-          arb_set(t1.get(), acb_realref(e.factor->roots[e.root_index].value.get()));
-          if (chart == 0) x = t1;
-          else { arb_inv(x.get(), t1.get(), prec); arb_neg(x.get(), x.get()); }
-        }
+        x = event_x(e, chart, prec);
       }
       RealPoly c = coefficients_at(P_[chart], x, w(prec), prec);
       bool cert = true;
@@ -590,14 +592,21 @@ void Tracer::analyze_events() {
   }
 }
 
-// Attaches the arcs of both neighbouring intervals to the points of event e's fiber.
-void Tracer::match_event(int e) {
-  EventData& E = events_[e];
-  const int n_events = int(events_.size());
-  // Interval ending at e: k = e + 1 for the seam (the last), else e; starting at e: e + 1, or 0 for the seam.
-  const int left_k = e == n_events - 1 ? n_events - 1 : e;
-  const int right_k = e == n_events - 1 ? 0 : e + 1;
-  // Choose the ordering chart: its point at infinity far from every real fiber point.
+// The event's coordinate in the t1 chart (t1 = tan(theta/2)) or the u chart (u = -1/t1): its
+// resultant root; 0 for the seam (u = 0) and for an event without a known root.
+Arb Tracer::event_x(const EventData& E, int chart, slong prec) const {
+  Arb x;
+  if (E.ev.seam || !E.factor) return x;
+  Arb t1;
+  arb_set(t1.get(), acb_realref(E.factor->roots[E.root_index].value.get()));
+  if (chart == 0) return t1;
+  arb_inv(x.get(), t1.get(), prec);
+  arb_neg(x.get(), x.get());
+  return x;
+}
+
+// The alpha chart that orders the fiber: its point at infinity far from every real fiber point.
+Chart Tracer::ordering_chart(const EventData& E) const {
   Chart best = kCharts[0];
   double best_margin = -1;
   for (const Chart& ch : kCharts) {
@@ -605,122 +614,136 @@ void Tracer::match_event(int e) {
     for (const auto& p : E.points) margin = std::min(margin, circle_distance(mid(p.alpha), ch.phi() + kPi));
     if (margin > best_margin) { best_margin = margin; best = ch; }
   }
+  return best;
+}
+
+// One joint per real point of event e's fiber (made once: both sides attach to them).
+void Tracer::make_joints(int e) {
+  EventData& E = events_[e];
+  if (!E.joint_of_point.empty()) return;
+  for (const auto& p : E.points) {
+    CurveJoint j;
+    j.event = e;
+    j.multiplicity = p.multiplicity;
+    j.point = vertex(E.ev.theta1_ball, p.alpha, 256);
+    E.joint_of_point.push_back(int(out_.joints.size()));
+    out_.joints.push_back(std::move(j));
+  }
+}
+
+// The scan line of interval k nearest the event on `side` (0: the interval ends at the event),
+// moved closer until no root can cross the ordering chart's point at infinity between it and the
+// event (certified by a nonzero value of G there); a note when that cannot be certified.
+const Sample& Tracer::near_sample(const EventData& E, int k, int side, int chart, const Chart& best) {
+  bool ok = false;
+  for (int attempt = 0; attempt < 12 && !ok; ++attempt) {
+    auto& S = samples_[k];
+    const Sample& near = side == 0 ? S.back() : S.front();
+    Arb x_near = x_of(near.theta, chart, 256), x_event = event_x(E, chart, 256);
+    Arb hull;
+    arb_union(hull.get(), x_near.get(), x_event.get(), 256);
+    RealPoly c = coefficients_at(P_[chart], hull, w(256), 256);
+    Arb v = value_at_chart_infinity(c, best, 256);
+    if (!arb_contains_zero(v.get())) { ok = true; break; }
+    const double s_new = side == 0 ? 1 - (1 - near.s) / 8 : near.s / 8;
+    Sample smp;
+    if (!make_sample(k, s_new, &smp)) break;
+    if (side == 0) S.push_back(std::move(smp));
+    else S.insert(S.begin(), std::move(smp));
+  }
+  if (!ok) {
+    out_.certified = false;
+    out_.notes.push_back("event theta1 = " + std::to_string(E.ev.theta1) +
+                         ": could not certify that no branch crosses the ordering chart's seam near the event");
+  }
+  return side == 0 ? samples_[k].back() : samples_[k].front();
+}
+
+// How many of the n branches on one side end at each fiber point: a simple point takes 1, a
+// double point 0 or 2. Decided by the counts alone when they allow one pattern; else (several
+// double roots share the fiber) by proximity on the nearest scan line, uncertified.
+std::vector<int> Tracer::branches_per_point(const EventData& E, const Sample& near, int n) {
+  int simple = 0, doubles = 0;
+  for (const auto& p : E.points) (p.multiplicity == 1 ? simple : doubles)++;
+  std::vector<int> count(E.points.size(), 0);
+  const int extra = n - simple;
+  if (extra >= 0 && extra % 2 == 0 && extra <= 2 * doubles && (doubles <= 1 || extra == 0 || extra == 2 * doubles)) {
+    for (size_t i = 0; i < E.points.size(); ++i) count[i] = E.points[i].multiplicity == 1 ? 1 : (extra > 0 ? 2 : 0);
+    return count;
+  }
+  for (int a = 0; a < n; ++a)
+    if (const int i = nearest_point(E, near.v[a].alpha); i >= 0) count[i]++;
+  bool consistent = true;
+  for (size_t i = 0; i < E.points.size(); ++i)
+    if ((E.points[i].multiplicity == 1 && count[i] != 1) || (E.points[i].multiplicity == 2 && count[i] % 2))
+      consistent = false;
+  out_.certified = false;
+  out_.notes.push_back("event theta1 = " + std::to_string(E.ev.theta1) + ": arcs attached by proximity (" +
+                       (consistent ? "consistent" : "inconsistent") + ")");
+  return count;
+}
+
+// The fiber point nearest alpha on the circle; -1 when the fiber has none.
+int Tracer::nearest_point(const EventData& E, double alpha) {
+  int best = -1;
+  double bd = 1e9;
+  for (size_t i = 0; i < E.points.size(); ++i) {
+    const double d = circle_distance(alpha, mid(E.points[i].alpha));
+    if (d < bd) { bd = d; best = int(i); }
+  }
+  return best;
+}
+
+// The fiber point of each of the n branches on one side: branches and points both in the
+// ordering chart's order, each point taking its count of branches in turn.
+std::vector<int> Tracer::assign_branches(int e, int k, int side, const Chart& best) {
+  const EventData& E = events_[e];
+  const int n = out_.intervals[k].branches;
+  std::vector<int> assign(n, -1);
+  if (n == 0) return assign;
   const double phi = best.phi();
   const int chart = E.ev.seam ? 1 : chart_of(E.ev.theta1);
-  // Joints for the fiber's real points (once).
-  if (E.joint_of_point.empty()) {
-    for (const auto& p : E.points) {
-      CurveJoint j;
-      j.event = e;
-      j.multiplicity = p.multiplicity;
-      j.point = vertex(E.ev.theta1_ball, p.alpha, 256);
-      E.joint_of_point.push_back(int(out_.joints.size()));
-      out_.joints.push_back(std::move(j));
-    }
-  }
-  // Fiber points in chart order.
+  const Sample& near = near_sample(E, k, side, chart, best);
   std::vector<int> order(E.points.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = int(i);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     return key_from(mid(E.points[a].alpha), phi) < key_from(mid(E.points[b].alpha), phi);
   });
-  int simple = 0, doubles = 0;
-  for (const auto& p : E.points) (p.multiplicity == 1 ? simple : doubles)++;
+  std::vector<int> arc_order(n);
+  for (int i = 0; i < n; ++i) arc_order[i] = i;
+  std::sort(arc_order.begin(), arc_order.end(),
+            [&](int a, int b) { return key_from(near.v[a].alpha, phi) < key_from(near.v[b].alpha, phi); });
+  const std::vector<int> count = branches_per_point(E, near, n);
+  int pos = 0;
+  for (int oi : order)
+    for (int c = 0; c < count[oi] && pos < n; ++c) assign[arc_order[pos++]] = oi;
+  for (int a = 0; a < n; ++a)
+    if (assign[a] < 0) {
+      // Left over (inconsistent counts): the nearest point, uncertified.
+      assign[a] = nearest_point(E, near.v[a].alpha);
+      out_.certified = false;
+    }
+  return assign;
+}
 
+// Attaches the arcs of both neighbouring intervals to the points of event e's fiber.
+void Tracer::match_event(int e) {
+  const int n_events = int(events_.size());
+  // Interval ending at e: k = e + 1 for the seam (the last), else e; starting at e: e + 1, or 0 for the seam.
+  const int left_k = e == n_events - 1 ? n_events - 1 : e;
+  const int right_k = e == n_events - 1 ? 0 : e + 1;
+  const Chart best = ordering_chart(events_[e]);
+  make_joints(e);
   for (int side = 0; side < 2; ++side) {
     const int k = side == 0 ? left_k : right_k;
-    const int n = out_.intervals[k].branches;
-    std::vector<int> assign(n, -1);
-    if (n > 0) {
-      // The scan line nearest the event on this side; move closer until no root can cross the
-      // chart's point at infinity between it and the event (certified by a nonzero value of G there).
-      bool ok = false;
-      for (int attempt = 0; attempt < 12 && !ok; ++attempt) {
-        auto& S = samples_[k];
-        const Sample& near = side == 0 ? S.back() : S.front();
-        Arb x_near = x_of(near.theta, chart, 256), x_event;
-        if (E.ev.seam) x_event = Arb();
-        else if (E.factor) {
-          Arb t1;
-          arb_set(t1.get(), acb_realref(E.factor->roots[E.root_index].value.get()));
-          if (chart == 0) x_event = t1;
-          else { arb_inv(x_event.get(), t1.get(), 256); arb_neg(x_event.get(), x_event.get()); }
-        }
-        Arb hull;
-        arb_union(hull.get(), x_near.get(), x_event.get(), 256);
-        RealPoly c = coefficients_at(P_[chart], hull, w(256), 256);
-        Arb v = value_at_chart_infinity(c, best, 256);
-        if (!arb_contains_zero(v.get())) { ok = true; break; }
-        const double s_new = side == 0 ? 1 - (1 - near.s) / 8 : near.s / 8;
-        Sample smp;
-        if (!make_sample(k, s_new, &smp)) break;
-        if (side == 0) S.push_back(std::move(smp));
-        else S.insert(S.begin(), std::move(smp));
-      }
-      if (!ok) {
-        out_.certified = false;
-        out_.notes.push_back("event theta1 = " + std::to_string(E.ev.theta1) +
-                             ": could not certify that no branch crosses the ordering chart's seam near the event");
-      }
-      const Sample& near = side == 0 ? samples_[k].back() : samples_[k].front();
-      std::vector<int> arc_order(n);
-      for (int i = 0; i < n; ++i) arc_order[i] = i;
-      std::sort(arc_order.begin(), arc_order.end(),
-                [&](int a, int b) { return key_from(near.v[a].alpha, phi) < key_from(near.v[b].alpha, phi); });
-      // Counts per fiber point: simple 1, double 0 or 2.
-      std::vector<int> count(E.points.size(), 0);
-      const int extra = n - simple;
-      bool decided = false;
-      if (extra >= 0 && extra % 2 == 0 && extra <= 2 * doubles) {
-        if (doubles <= 1 || extra == 0 || extra == 2 * doubles) {
-          for (size_t i = 0; i < E.points.size(); ++i)
-            count[i] = E.points[i].multiplicity == 1 ? 1 : (extra > 0 ? 2 : 0);
-          decided = true;
-        }
-      }
-      if (!decided) {
-        // Several double roots share the fiber: decide by proximity on the nearest scan line,
-        // then require the pattern to be consistent.
-        std::fill(count.begin(), count.end(), 0);
-        for (int a = 0; a < n; ++a) {
-          int bestp = 0;
-          double bd = 1e9;
-          for (size_t i = 0; i < E.points.size(); ++i) {
-            const double d = circle_distance(near.v[a].alpha, mid(E.points[i].alpha));
-            if (d < bd) { bd = d; bestp = int(i); }
-          }
-          count[bestp]++;
-        }
-        bool consistent = true;
-        for (size_t i = 0; i < E.points.size(); ++i)
-          if ((E.points[i].multiplicity == 1 && count[i] != 1) || (E.points[i].multiplicity == 2 && count[i] % 2))
-            consistent = false;
-        out_.certified = false;
-        out_.notes.push_back("event theta1 = " + std::to_string(E.ev.theta1) + ": arcs attached by proximity (" +
-                             (consistent ? "consistent" : "inconsistent") + ")");
-      }
-      int pos = 0;
-      for (int oi : order)
-        for (int c = 0; c < count[oi] && pos < n; ++c) assign[arc_order[pos++]] = oi;
-      for (int a = 0; a < n; ++a)
-        if (assign[a] < 0) {
-          // Left over (inconsistent counts): nearest point.
-          double bd = 1e9;
-          for (size_t i = 0; i < E.points.size(); ++i) {
-            const double d = circle_distance(near.v[a].alpha, mid(E.points[i].alpha));
-            if (d < bd) { bd = d; assign[a] = int(i); }
-          }
-          out_.certified = false;
-        }
-    }
-    for (int a = 0; a < n; ++a) {
-      const int j = assign[a] >= 0 ? E.joint_of_point[assign[a]] : -1;
+    const std::vector<int> assign = assign_branches(e, k, side, best);
+    for (size_t a = 0; a < assign.size(); ++a) {
+      const int j = assign[a] >= 0 ? events_[e].joint_of_point[assign[a]] : -1;
       if (j >= 0) (side == 0 ? out_.joints[j].left : out_.joints[j].right)++;
       (side == 0 ? end_joint_[k][a] : start_joint_[k][a]) = j;
     }
   }
 }
-
 
 bool Tracer::strictly_inside(int k, const Arb& theta) const {
   const CurveInterval& I = out_.intervals[k];
