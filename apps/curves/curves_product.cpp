@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 
 #include "apps/io/geometry_input.hpp"
 
@@ -61,6 +62,19 @@ std::vector<plot::Text> region_texts(const std::vector<RegionLabel>& regions, in
     out.push_back(t);
   }
   return out;
+}
+
+// Writes `path` with `fill` and records it in *written.
+bool write_file(const std::string& path, const std::function<void(std::ostream&)>& fill,
+                std::vector<std::string>* written, std::string* error) {
+  std::ofstream f(path);
+  fill(f);
+  if (!f) {
+    *error = "cannot write " + path;
+    return false;
+  }
+  written->push_back(path);
+  return true;
 }
 
 }  // namespace
@@ -362,22 +376,16 @@ bool write_curves_outputs(const Geometry& g, const CurvesRequest& req, CurvesPro
     if (req.joint && req.has_inset && !emit(joint_figure(g, req, p, true), "joint-zoom")) return false;
   }
   p.timings_ms.figures = ms_since(t0);
-  if (req.csv) {
-    const std::string path = base + "curves.csv";
-    std::ofstream f(path);
-    write_curves_csv(f, p.curves);
-    if (!f) { *error = "cannot write " + path; return false; }
-    written->push_back(path);
-  }
-  if (req.json) {
-    const std::string path = base + "curves.json";
-    std::ofstream f(path);
-    json::Writer w;
-    write_curves_json(w, g, req, p);
-    f << w.str() << "\n";
-    if (!f) { *error = "cannot write " + path; return false; }
-    written->push_back(path);
-  }
+  if (req.csv && !write_file(base + "curves.csv", [&](std::ostream& f) { write_curves_csv(f, p.curves); }, written, error))
+    return false;
+  if (req.json && !write_file(base + "curves.json",
+                              [&](std::ostream& f) {
+                                json::Writer w;
+                                write_curves_json(w, g, req, p);
+                                f << w.str() << "\n";
+                              },
+                              written, error))
+    return false;
   return true;
 }
 

@@ -25,6 +25,13 @@ const char* kIntervalMethod =
     "box-krawczyk: the interval branch-and-bound solver (roots/box_cusps) proves that EVERY L1 of the piece has "
     "exactly `count` cusps; runs are subdivided where it is incomplete; sampled: only the samples are certified";
 
+// `key: [items]`.
+void write_strings(json::Writer& w, const char* key, const std::vector<std::string>& items) {
+  w.key(key).begin_array();
+  for (const auto& x : items) w.value(x);
+  w.end_array();
+}
+
 }  // namespace
 
 void write_sweep_json(std::string* out, const SweepResult& r, const SweepOutputInfo& info, bool with_timings) {
@@ -56,21 +63,15 @@ void write_sweep_json(std::string* out, const SweepResult& r, const SweepOutputI
     if (!s.point.certified_by.empty()) w.key("certified_by").value(s.point.certified_by);
     if (s.point.engine_count >= 0) {
       w.key("engine_count").value(s.point.engine_count);
-      w.key("engine_uncertified_reasons").begin_array();
-      for (const auto& x : s.point.reasons) w.value(x);
-      w.end_array();
+      write_strings(w, "engine_uncertified_reasons", s.point.reasons);
     }
     if (s.point.perturbed) {
       w.key("perturbed").value(true);
       w.key("evaluated_L1").value(sweep_number(s.point.at));
-      w.key("reasons_at_L1").begin_array();
-      for (const auto& x : s.point.requested_reasons) w.value(x);
-      w.end_array();
+      write_strings(w, "reasons_at_L1", s.point.requested_reasons);
     }
     if (!s.point.certified) {
-      w.key("uncertified_reasons").begin_array();
-      for (const auto& x : s.point.reasons) w.value(x);
-      w.end_array();
+      write_strings(w, "uncertified_reasons", s.point.reasons);
     }
     w.end_object();
   }
@@ -120,9 +121,7 @@ void write_sweep_json(std::string* out, const SweepResult& r, const SweepOutputI
 
   w.key("samples").value(long(r.samples.size()));
   w.key("certify_budget_exhausted").value(r.certify_budget_exhausted);
-  w.key("notes").begin_array();
-  for (const auto& n : r.notes) w.value(n);
-  w.end_array();
+  write_strings(w, "notes", r.notes);
   if (with_timings) {
     w.key("threads").value(info.threads);
     w.key("engine_calls").value(r.engine_calls);
