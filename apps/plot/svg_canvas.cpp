@@ -82,10 +82,10 @@ class SvgCanvas : public Canvas {
        << (f.bold ? " font-weight=\"bold\"" : "") << ">" << escaped(s) << "</text>\n";
   }
   double text_width(const std::string& s, const Font& f) override {
-    // No font metrics here: an average advance of 0.56 em (0.62 bold) per character.
+    // No font metrics here: an average advance of 0.6 em (0.66 bold) per character, on the wide side.
     size_t chars = 0;
     for (unsigned char ch : s) chars += (ch & 0xc0) != 0x80;  // UTF-8 lead bytes
-    return chars * f.size * (f.bold ? 0.62 : 0.56);
+    return chars * f.size * (f.bold ? 0.66 : 0.6);
   }
   void push_clip(double x, double y, double w, double h) override {
     const std::string id = "clip" + std::to_string(++clips_);
