@@ -4,9 +4,11 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "apps/plot/plot.hpp"
 #include "apps/sweep/sweep_figures.hpp"
