@@ -1,6 +1,7 @@
 #include "algebra/bivariate.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace cuspidal {
 
@@ -143,11 +144,13 @@ size_t IntPoly2::max_bits() const {
 ZwPoly2 add(const ZwPoly2& x, const ZwPoly2& y) { return {x.a + y.a, x.b + y.b}; }
 ZwPoly2 sub(const ZwPoly2& x, const ZwPoly2& y) { return {x.a - y.a, x.b - y.b}; }
 
-ZwPoly2 mul(const ZwPoly2& x, const ZwPoly2& y, const mpz_class& D) {
+ZwPoly2 mul(const ZwPoly2& x, const ZwPoly2& y, const QuadraticField& K) {
   const bool xr = x.rational(), yr = y.rational();
   if (xr && yr) return {x.a * y.a, IntPoly2::constant(0)};
   if (xr) return {x.a * y.a, x.a * y.b};
   if (yr) return {x.a * y.a, x.b * y.a};
+  if (K.is_rational()) throw std::logic_error("mul: two w-parts multiplied in Q (w does not exist there)");
+  const mpz_class& D = K.D();
   // Karatsuba: three products instead of four.
   IntPoly2 aa = x.a * y.a, bb = x.b * y.b;
   IntPoly2 cross = (x.a + x.b) * (y.a + y.b) - aa - bb;

@@ -6,6 +6,8 @@
 
 #include <vector>
 
+#include "algebra/quadratic_field.hpp"
+
 namespace cuspidal {
 
 class IntPoly2 {
@@ -46,7 +48,7 @@ class IntPoly2 {
   std::vector<mpz_class> c_;
 };
 
-// a + w b with w^2 = D (D held by the caller: it is the field's, see QuadraticField).
+// a + w b with w^2 = D. D is the field's: whatever multiplies w-parts takes the QuadraticField.
 struct ZwPoly2 {
   IntPoly2 a, b;
   bool rational() const { return b.is_zero(); }
@@ -58,7 +60,7 @@ struct ZwPoly2 {
 
 ZwPoly2 add(const ZwPoly2& x, const ZwPoly2& y);
 ZwPoly2 sub(const ZwPoly2& x, const ZwPoly2& y);
-ZwPoly2 mul(const ZwPoly2& x, const ZwPoly2& y, const mpz_class& D);
+ZwPoly2 mul(const ZwPoly2& x, const ZwPoly2& y, const QuadraticField& K);
 ZwPoly2 scale(const ZwPoly2& x, const mpz_class& s);
 // Removes the integer content common to both parts; returns it.
 mpz_class make_primitive(ZwPoly2* x);

@@ -56,7 +56,7 @@ HalfAngleForm HalfAngleAlgebra::sub(const HalfAngleForm& x, const HalfAngleForm&
 
 HalfAngleForm HalfAngleAlgebra::mul(const HalfAngleForm& x, const HalfAngleForm& y) const {
   HalfAngleForm r;
-  r.num = cuspidal::mul(x.num, y.num, D_);
+  r.num = cuspidal::mul(x.num, y.num, K_);
   r.m = x.m + y.m;
   r.n = x.n + y.n;
   return r;

@@ -19,11 +19,10 @@ struct HalfAngleForm {
   static HalfAngleForm sin_alpha();
 };
 
-// Arithmetic needs the field's D for products of w-parts.
+// Arithmetic needs the field for products of w-parts.
 class HalfAngleAlgebra {
  public:
-  explicit HalfAngleAlgebra(mpz_class D) : D_(std::move(D)) {}
-  const mpz_class& D() const { return D_; }
+  explicit HalfAngleAlgebra(QuadraticField K) : K_(std::move(K)) {}
 
   HalfAngleForm add(const HalfAngleForm& x, const HalfAngleForm& y) const;
   HalfAngleForm sub(const HalfAngleForm& x, const HalfAngleForm& y) const;
@@ -38,7 +37,7 @@ class HalfAngleAlgebra {
   void reduce(HalfAngleForm* x) const;
 
  private:
-  mpz_class D_;
+  QuadraticField K_;
 };
 
 }  // namespace cuspidal

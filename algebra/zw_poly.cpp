@@ -2,6 +2,8 @@
 
 #include <flint/fmpz.h>
 
+#include <stdexcept>
+
 namespace cuspidal {
 
 mpz_class ZPoly::coeff(long i) const {
@@ -56,6 +58,12 @@ ZPoly norm(const ZwPoly& P, const mpz_class& D) {
   fmpz_poly_scalar_mul_fmpz(bb.get(), bb.get(), d);
   fmpz_clear(d);
   return aa - bb;
+}
+
+ZPoly norm(const ZwPoly& P, const QuadraticField& K) {
+  if (!K.is_rational()) return norm(P, K.D());
+  if (!P.b.is_zero()) throw std::logic_error("norm: a w-part in Q (w does not exist there)");
+  return P.a;
 }
 
 ZwPoly coefficient_in_t(const ZwPoly2& f, int j) {

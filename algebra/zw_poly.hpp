@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "algebra/bivariate.hpp"
+#include "algebra/quadratic_field.hpp"
 
 namespace cuspidal {
 
@@ -47,6 +48,9 @@ struct ZwPoly {
 };
 
 // N(P) = P * conj(P) = a^2 - D b^2 in Z[x]: its roots are this platform's and the mirror's.
+// For K = Q the norm is P itself (P must have no w-part).
+ZPoly norm(const ZwPoly& P, const QuadraticField& K);
+// The same with w^2 = D as a bare integer: roots/direct_kinematics, until it takes a QuadraticField.
 ZPoly norm(const ZwPoly& P, const mpz_class& D);
 
 // The coefficient of t^j of a bivariate polynomial, as a polynomial in t1 (or the t1^i slice in t).

@@ -39,10 +39,10 @@ int main(int argc, char** argv) {
   const PaperEquations e = paper_equations(s, sys);
   ZwPoly R1;
   cuspidal_bench::measure("modular resultant (FLINT nmod), 1 thread", runs,
-                          [&] { R1 = resultant_in_t(e.eq6, e.eq11, s.D0, false, nullptr, 1); });
+                          [&] { R1 = resultant_in_t(e.eq6, e.eq11, s.field, nullptr, 1); });
   cuspidal_bench::measure("modular resultant (FLINT nmod), 2 threads", runs,
-                          [&] { R1 = resultant_in_t(e.eq6, e.eq11, s.D0, false, nullptr, 2); });
-  const Poly2 F = to_cgal(e.eq6, s.D0), G = to_cgal(e.eq11, s.D0);
+                          [&] { R1 = resultant_in_t(e.eq6, e.eq11, s.field, nullptr, 2); });
+  const Poly2 F = to_cgal(e.eq6, s.field.D()), G = to_cgal(e.eq11, s.field.D());
   Poly1 R2;
   cuspidal_bench::measure("CGAL::resultant over Sqrt_extension", std::max(1, runs / 5),
                           [&] { R2 = CGAL::resultant(F, G); }, 0);

@@ -46,7 +46,8 @@ std::string format_value(const Arb& x, int digits) {
 bool exact_sign_change(const ZPoly& f, const mpq_class& lo, const mpq_class& hi) {
   ZwPoly P;
   P.a = f;
-  return sign_at(P, lo, mpz_class(1)) * sign_at(P, hi, mpz_class(1)) < 0;
+  const QuadraticField Q = QuadraticField::rationals();
+  return sign_at(P, lo, Q) * sign_at(P, hi, Q) < 0;
 }
 
 FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, const RootAt& root_at, int digits) {
@@ -58,7 +59,7 @@ FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, con
   for (; prec <= max_prec; prec *= 2) {
     Arb t1;
     if (!root_at(prec, &t1)) { v.why = "root refinement lost track of the root"; return v; }
-    const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
+    const Arb w = s.field.generator(prec);
     Fiber fiber = solve_fiber(eq.curve, t1, w, prec);
     if (!fiber.ok) { v.why = fiber.why; continue; }
     std::vector<size_t> zero;
@@ -143,7 +144,7 @@ void angles_of(const PointRef& pt, slong prec, Arb* theta1, Arb* alpha) {
 // legs are not differentiable there, paper Sec. IV). Empty when it cannot be shown.
 std::string refute_cusp(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys,
                         const PointRef& pt, slong prec) {
-  const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
+  const Arb w = s.field.generator(prec);
   Arb theta1, alpha;
   angles_of(pt, prec, &theta1, &alpha);
   Configuration c = configuration_at(s, theta1, alpha, w, prec);
@@ -181,7 +182,7 @@ std::string refute_cusp(const RouteEquations& eq, const ScaledSlice& s, const Co
 // adj(J); or the first row of dF).
 bool confirm_cusp(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys, const PointRef& pt,
                   slong prec) {
-  const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
+  const Arb w = s.field.generator(prec);
   if (eq.route == Route::Whitney)
     return !acb_contains_zero(evaluate_at(eq.whitney_row1[0], pt, w, prec).get()) ||
            !acb_contains_zero(evaluate_at(eq.whitney_row1[1], pt, w, prec).get());
@@ -207,7 +208,7 @@ bool exact_fiber_points(const RouteEquations& eq, const ScaledSlice& s, const mp
                         slong prec, std::vector<PointRef>* points, std::string* why) {
   const ZwPoly g = homogeneous_fiber(eq.curve2, n, d), h = homogeneous_fiber(eq.condition2, n, d);
   std::vector<ExactCommonRoot> roots;
-  if (!exact_common_roots(g, eq.curve2.deg2(), h, eq.condition2.deg2(), s.D0, s.rational_field, prec, &roots, why))
+  if (!exact_common_roots(g, eq.curve2.deg2(), h, eq.condition2.deg2(), s.field, prec, &roots, why))
     return false;
   points->clear();
   for (const auto& r : roots) {
@@ -245,7 +246,7 @@ std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& 
     } else {
       if (!refine_factor_roots(factor, prec)) break;
       const Arb t1 = real_part(factor->roots[root_index].value);
-      const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
+      const Arb w = s.field.generator(prec);
       Fiber fiber = solve_fiber(eq.curve, t1, w, prec);
       if (!fiber.ok) continue;
       for (const auto& root : fiber.roots) {

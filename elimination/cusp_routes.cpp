@@ -10,8 +10,8 @@ Locus locus_from(const std::string& name, const std::string& reason, const ZwPol
   Locus l;
   l.name = name;
   l.reason = reason;
-  l.poly = resultant_in_t(f1, f2, s.D0, s.rational_field);
-  l.norm = s.rational_field ? l.poly.a : norm(l.poly, s.D0);
+  l.poly = resultant_in_t(f1, f2, s.field);
+  l.norm = norm(l.poly, s.field);
   return l;
 }
 

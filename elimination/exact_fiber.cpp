@@ -32,8 +32,7 @@ bool divides(const ZPoly& f, const ZwPoly& P) {
 
 }  // namespace
 
-bool exact_common_roots(const ZwPoly& g, int m, const ZwPoly& h, int n, const mpz_class& D, bool rational,
-                        slong prec, std::vector<ExactCommonRoot>* out, std::string* why) {
+bool exact_common_roots(const ZwPoly& g, int m, const ZwPoly& h, int n, const QuadraticField& K, slong prec, std::vector<ExactCommonRoot>* out, std::string* why) {
   out->clear();
   if (g.is_zero()) {
     *why = "the curve's fiber polynomial vanishes identically (the whole line t1 = const lies on the curve)";
@@ -52,8 +51,8 @@ bool exact_common_roots(const ZwPoly& g, int m, const ZwPoly& h, int n, const mp
   std::vector<ResultantFactor> factors;
   FactorOptions opt;
   opt.root_prec = prec;
-  if (!split_resultant(g, D, rational, {}, &factors, why, opt)) return false;
-  const ZPoly Nh = rational ? h.a : norm(h, D);
+  if (!split_resultant(g, K, {}, &factors, why, opt)) return false;
+  const ZPoly Nh = norm(h, K);
   for (auto& F : factors) {
     if (!h_vanishes && !Nh.divisible_by(F.f)) continue;  // h is nonzero at every root of F.f
     const bool whole = h_vanishes || divides(F.f, h);
@@ -64,7 +63,7 @@ bool exact_common_roots(const ZwPoly& g, int m, const ZwPoly& h, int n, const mp
         // Exactly one of h, conj(h) vanishes at the root: decide which.
         int side = 0;
         for (slong p = prec; p <= 16384 && side == 0; p *= 2) {
-          const Arb w = sqrt_ball(D, p);
+          const Arb w = K.generator(p);
           ZwPoly hc = h;
           fmpz_poly_neg(hc.b.get(), hc.b.get());
           Acb v = evaluate(hc, root.value, w, p);

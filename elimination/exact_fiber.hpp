@@ -24,7 +24,6 @@ struct ExactCommonRoot {
 
 // Distinct common roots (in P^1) of g and h over K, g and h with formal degrees m, n in t.
 // Returns false (with *why) if a decision could not be certified.
-bool exact_common_roots(const ZwPoly& g, int m, const ZwPoly& h, int n, const mpz_class& D, bool rational,
-                        slong prec, std::vector<ExactCommonRoot>* out, std::string* why);
+bool exact_common_roots(const ZwPoly& g, int m, const ZwPoly& h, int n, const QuadraticField& K, slong prec, std::vector<ExactCommonRoot>* out, std::string* why);
 
 }  // namespace cuspidal

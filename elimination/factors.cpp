@@ -46,8 +46,8 @@ ZwPoly conjugate(const ZwPoly& P) {
 // Decides, for a root r of f with f | N(P) and f not dividing P, whether P(r) = 0:
 // exactly one of P(r), conj(P)(r) vanishes, so a certified nonzero value decides.
 // Returns +1 (P(r) = 0), -1 (conj(P)(r) = 0), 0 (undecided at this precision).
-int which_conjugate(const ZwPoly& P, const Acb& r, const mpz_class& D, slong prec) {
-  const Arb w = sqrt_ball(D, prec);
+int which_conjugate(const ZwPoly& P, const Acb& r, const QuadraticField& K, slong prec) {
+  const Arb w = K.generator(prec);
   Acb v = evaluate(conjugate(P), r, w, prec);
   if (!acb_contains_zero(v.get())) return +1;
   v = evaluate(P, r, w, prec);
@@ -61,7 +61,7 @@ bool divides_exactly(const ZPoly& f, const ZwPoly& P) {
 
 }  // namespace
 
-bool ensure_platform_roots(ResultantFactor* F, const ZwPoly& R, const mpz_class& D, slong root_prec,
+bool ensure_platform_roots(ResultantFactor* F, const ZwPoly& R, const QuadraticField& K, slong root_prec,
                            std::string* why) {
   if (F->root_prec > 0) return true;
   F->roots = complex_roots(F->f, root_prec);
@@ -72,7 +72,7 @@ bool ensure_platform_roots(ResultantFactor* F, const ZwPoly& R, const mpz_class&
   for (slong prec = 2 * root_prec; prec <= 65536; prec *= 2) {
     bool undecided = false;
     for (size_t k = 0; k < F->roots.size(); ++k)
-      if (side[k] == 0 && (side[k] = which_conjugate(R, F->roots[k].value, D, prec)) == 0) undecided = true;
+      if (side[k] == 0 && (side[k] = which_conjugate(R, F->roots[k].value, K, prec)) == 0) undecided = true;
     if (!undecided) break;
     refine_factor_roots(F, prec);
   }
@@ -87,7 +87,7 @@ bool ensure_platform_roots(ResultantFactor* F, const ZwPoly& R, const mpz_class&
   return true;
 }
 
-bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const std::vector<Locus>& loci,
+bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector<Locus>& loci,
                      std::vector<ResultantFactor>* factors, std::string* why, const FactorOptions& opt,
                      FactorStats* stats) {
   using Clock = std::chrono::steady_clock;
@@ -99,7 +99,8 @@ bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const s
   // The irreducible factors of N(R): first those of the loci (small polynomials, factored
   // cheaply) divided out as often as they go, then the factorisation of what is left.
   std::vector<std::pair<ZPoly, long>> pieces;
-  ZPoly rest = rational ? R.a : norm(R, D);
+  const bool rational = K.is_rational();
+  ZPoly rest = norm(R, K);
   {
     std::vector<ZPoly> candidates;
     for (const Locus& L : loci) {
@@ -155,14 +156,14 @@ bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const s
         continue;
       }
       if (!L.norm.divisible_by(F.f)) continue;
-      if (!(ok = ensure_platform_roots(&F, R, D, opt.root_prec, why))) break;
+      if (!(ok = ensure_platform_roots(&F, R, K, opt.root_prec, why))) break;
       const FactorRoot* platform_root = nullptr;
       for (const auto& r : F.roots)
         if (r.this_platform) { platform_root = &r; break; }
       if (!platform_root) continue;
       int side = 0;
       for (slong prec = 2 * opt.root_prec; prec <= 65536 && side == 0; prec *= 2)
-        side = which_conjugate(L.poly, platform_root->value, D, prec);
+        side = which_conjugate(L.poly, platform_root->value, K, prec);
       if (side > 0) F.loci.push_back(int(j));
     }
     st.loci_ms += since(t0);
@@ -176,7 +177,7 @@ bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const s
     // caller isolates Q over K itself.
     if (F.removed() || !opt.lazy_kept_roots) {
       t0 = Clock::now();
-      ok = ensure_platform_roots(&F, R, D, opt.root_prec, why);
+      ok = ensure_platform_roots(&F, R, K, opt.root_prec, why);
       st.isolate_ms += since(t0);
     }
     factors->push_back(std::move(F));

@@ -54,14 +54,14 @@ struct FactorStats {
   double loci_ms = 0;     // proving the reasons of the removed factors
 };
 
-// Factors R (with field D; rational = K is Q) and classifies each factor against the loci.
+// Factors R (over the field K) and classifies each factor against the loci.
 // Returns false with *why set when a decision could not be certified.
-bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const std::vector<Locus>& loci,
+bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector<Locus>& loci,
                      std::vector<ResultantFactor>* factors, std::string* why, const FactorOptions& opt = {},
                      FactorStats* stats = nullptr);
 
 // Isolates the roots of a factor and decides which are this platform's (no-op when done).
-bool ensure_platform_roots(ResultantFactor* factor, const ZwPoly& R, const mpz_class& D, slong root_prec,
+bool ensure_platform_roots(ResultantFactor* factor, const ZwPoly& R, const QuadraticField& K, slong root_prec,
                            std::string* why);
 
 // Recomputes the enclosures of f's roots at a higher target precision (no-op when they are

@@ -74,17 +74,17 @@ KNum coeff(const KPoly& x, long i) {
   return k;
 }
 
-KNum kmul(const KNum& x, const KNum& y, const mpz_class& D) {
-  return {x.a * y.a + mpq_class(D) * x.b * y.b, x.a * y.b + x.b * y.a};
+KNum kmul(const KNum& x, const KNum& y, const QuadraticField& K) {
+  return {x.a * y.a + mpq_class(K.D()) * x.b * y.b, x.a * y.b + x.b * y.a};
 }
 
-KNum kinv(const KNum& x, const mpz_class& D) {
-  const mpq_class n = x.a * x.a - mpq_class(D) * x.b * x.b;  // nonzero for x != 0 (D not a square)
+KNum kinv(const KNum& x, const QuadraticField& K) {
+  const mpq_class n = x.a * x.a - mpq_class(K.D()) * x.b * x.b;  // nonzero for x != 0 (D is not a square)
   return {x.a / n, -x.b / n};
 }
 
 // x - c t^k y
-void submul_shift(KPoly* x, const KNum& c, long k, const KPoly& y, const mpz_class& D) {
+void submul_shift(KPoly* x, const KNum& c, long k, const KPoly& y, const QuadraticField& K) {
   KPoly cy;
   // c y = (ca + w cb)(ya + w yb)
   fmpq_t q;
@@ -95,7 +95,7 @@ void submul_shift(KPoly* x, const KNum& c, long k, const KPoly& y, const mpz_cla
     fmpq_poly_scalar_mul_fmpq(out->get(), p.get(), q);
   };
   scale(y.a, c.a, &t1);
-  scale(y.b, c.b * mpq_class(D), &t2);
+  scale(y.b, c.b * mpq_class(K.D()), &t2);
   fmpq_poly_add(cy.a.get(), t1.get(), t2.get());
   scale(y.b, c.a, &t1);
   scale(y.a, c.b, &t2);
@@ -107,40 +107,40 @@ void submul_shift(KPoly* x, const KNum& c, long k, const KPoly& y, const mpz_cla
   fmpq_clear(q);
 }
 
-KPoly rem(KPoly x, const KPoly& y, const mpz_class& D) {
+KPoly rem(KPoly x, const KPoly& y, const QuadraticField& K) {
   const long dy = y.degree();
-  const KNum inv = kinv(coeff(y, dy), D);
+  const KNum inv = kinv(coeff(y, dy), K);
   for (long dx = x.degree(); dx >= dy && !x.is_zero(); dx = x.degree())
-    submul_shift(&x, kmul(coeff(x, dx), inv, D), dx - dy, y, D);
+    submul_shift(&x, kmul(coeff(x, dx), inv, K), dx - dy, y, K);
   return x;
 }
 
-KPoly monic(const KPoly& x, const mpz_class& D) {
+KPoly monic(const KPoly& x, const QuadraticField& K) {
   KPoly r;
-  const KNum inv = kinv(coeff(x, x.degree()), D);
+  const KNum inv = kinv(coeff(x, x.degree()), K);
   KPoly zero;
   r = zero;
-  submul_shift(&r, KNum{-inv.a, -inv.b}, 0, x, D);  // r = inv * x
+  submul_shift(&r, KNum{-inv.a, -inv.b}, 0, x, K);  // r = inv * x
   return r;
 }
 
-KPoly kgcd(KPoly x, KPoly y, const mpz_class& D) {
+KPoly kgcd(KPoly x, KPoly y, const QuadraticField& K) {
   while (!y.is_zero()) {
-    KPoly r = rem(x, y, D);
+    KPoly r = rem(x, y, K);
     x = y;
     y = r;
   }
-  return monic(x, D);
+  return monic(x, K);
 }
 
 }  // namespace
 
-ZwPoly gcd_over_K(const ZwPoly& x, const ZwPoly& y, const mpz_class& D) {
-  return to_zw(kgcd(from_zw(x), from_zw(y), D));
+ZwPoly gcd_over_K(const ZwPoly& x, const ZwPoly& y, const QuadraticField& K) {
+  return to_zw(kgcd(from_zw(x), from_zw(y), K));
 }
 
-bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& factors, const mpz_class& D,
-                         bool rational, ZwPoly* Q, std::string* why, const std::vector<const ZwPoly*>& loci) {
+bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& factors, const QuadraticField& K,
+                         ZwPoly* Q, std::string* why, const std::vector<const ZwPoly*>& loci) {
   auto locus_polys = [&](const ResultantFactor& F) {
     std::vector<const ZwPoly*> out;
     for (int j : F.loci)
@@ -155,13 +155,13 @@ bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& fa
   den.set_coeff(0, 1);
   fmpz_t d;
   fmpz_init(d);
-  fmpz_set_mpz(d, D.get_mpz_t());
+  fmpz_set_mpz(d, K.D().get_mpz_t());
   for (const auto& F : factors) {
     if (!F.removed()) continue;
     ZPoly fm;
     fmpz_poly_pow(fm.get(), F.f.get(), ulong(F.multiplicity));
     den = den * fm;
-    if (F.divides_R || rational) continue;
+    if (F.divides_R || K.is_rational()) continue;
     // g = gcd_K(f, P) for a small P that g divides but conj(g) does not: the proved locus
     // polynomial first (small coefficients), R itself (reduced mod f part by part) otherwise.
     ZwPoly f_zw;
@@ -172,7 +172,7 @@ bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& fa
       KPoly r = from_zw(P), quotient;
       fmpq_poly_divrem(quotient.a.get(), r.a.get(), r.a.get(), f.get());
       fmpq_poly_divrem(quotient.b.get(), r.b.get(), r.b.get(), f.get());
-      return to_zw(kgcd(from_zw(f_zw), from_zw(to_zw(r)), D));
+      return to_zw(kgcd(from_zw(f_zw), from_zw(to_zw(r)), K));
     };
     for (const ZwPoly* P : locus_polys(F)) {
       g = k_factor(*P);
@@ -203,7 +203,7 @@ bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& fa
   return true;
 }
 
-int sign_at(const ZwPoly& P, const mpq_class& x, const mpz_class& D) {
+int sign_at(const ZwPoly& P, const mpq_class& x, const QuadraticField& K) {
   fmpq_t xq, va, vb;
   fmpq_init(xq); fmpq_init(va); fmpq_init(vb);
   fmpq_set_mpq(xq, x.get_mpq_t());
@@ -216,8 +216,8 @@ int sign_at(const ZwPoly& P, const mpq_class& x, const mpz_class& D) {
   const int sa = sgn(a), sb = sgn(b);
   if (sb == 0 || sa == sb) return sa != 0 ? sa : sb;
   if (sa == 0) return sb;
-  // Opposite signs: compare a^2 with D b^2.
-  const mpq_class diff = a * a - mpq_class(D) * b * b;
+  // Opposite signs (so b != 0 and K is not Q): compare a^2 with D b^2.
+  const mpq_class diff = a * a - mpq_class(K.D()) * b * b;
   return sgn(diff) == 0 ? 0 : (sgn(diff) > 0 ? sa : sb);
 }
 

@@ -13,13 +13,13 @@ namespace cuspidal {
 // loci[j] is the polynomial of locus j (ResultantFactor::loci indexes it): g divides it, and
 // its small coefficients make gcd_K(f, locus) cheap. Returns false (with *why) if an exact
 // division fails (which would be a bug).
-bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& factors, const mpz_class& D,
-                         bool rational, ZwPoly* Q, std::string* why, const std::vector<const ZwPoly*>& loci = {});
+bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& factors, const QuadraticField& K,
+                         ZwPoly* Q, std::string* why, const std::vector<const ZwPoly*>& loci = {});
 
 // gcd over K of two polynomials over Z[w] (monic over K, returned primitive over Z[w]).
-ZwPoly gcd_over_K(const ZwPoly& x, const ZwPoly& y, const mpz_class& D);
+ZwPoly gcd_over_K(const ZwPoly& x, const ZwPoly& y, const QuadraticField& K);
 
 // Exact sign of P(x) = a(x) + w b(x) at a rational x (w = +sqrt D > 0).
-int sign_at(const ZwPoly& P, const mpq_class& x, const mpz_class& D);
+int sign_at(const ZwPoly& P, const mpq_class& x, const QuadraticField& K);
 
 }  // namespace cuspidal

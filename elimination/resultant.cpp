@@ -81,9 +81,9 @@ bool resultant_values(const std::vector<nmod_poly_struct>& f, const std::vector<
 
 }  // namespace
 
-long resultant_bound_bits(const ZwPoly2& f, const ZwPoly2& g, const mpz_class& D) {
-  mpz_class r;
-  mpz_sqrt(r.get_mpz_t(), D.get_mpz_t());
+long resultant_bound_bits(const ZwPoly2& f, const ZwPoly2& g, const QuadraticField& K) {
+  mpz_class r;  // ceil(sqrt D) bounds |w| (w = 1 stands in for K = Q, where every b part is zero)
+  mpz_sqrt(r.get_mpz_t(), K.D().get_mpz_t());
   r += 1;
   const mpz_class sf = sum_of_squares(one_norms_in_t(f, r)), sg = sum_of_squares(one_norms_in_t(g, r));
   const int m = f.deg2(), n = g.deg2();
@@ -165,8 +165,9 @@ void crt_accumulate(fmpz_poly_t acc, const fmpz_t modulus, const std::vector<ulo
 
 }  // namespace
 
-ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const mpz_class& D, bool rational,
-                      ResultantStats* stats, int threads) {
+ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const QuadraticField& K, ResultantStats* stats,
+                      int threads) {
+  const bool rational = K.is_rational();
   // Exact degrees: a nominal leading coefficient that is zero would never be found nonzero.
   ZwPoly2 f = f_in, g = g_in;
   f.trim();
@@ -174,7 +175,7 @@ ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const mpz_class&
   const int m = f.deg2(), n = g.deg2();
   if (m < 0 || n < 0) throw std::logic_error("resultant_in_t: zero polynomial");
   const long N = long(m) * g.deg1() + long(n) * f.deg1();  // degree bound in t1
-  const long bound_bits = resultant_bound_bits(f, g, rational ? mpz_class(1) : D) + 1;  // sign
+  const long bound_bits = resultant_bound_bits(f, g, K) + 1;  // sign
 
   fmpz_poly_t Ra, Rb;
   fmpz_poly_init(Ra);
@@ -192,7 +193,7 @@ ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const mpz_class&
       p = n_nextprime(p, 1);
       ulong root = 0;
       if (!rational) {
-        const ulong Dp = mpz_fdiv_ui(D.get_mpz_t(), p);
+        const ulong Dp = mpz_fdiv_ui(K.D().get_mpz_t(), p);
         if (Dp == 0) continue;
         root = n_sqrtmod(Dp, p);
         if (root == 0) continue;  // D is not a square mod p

@@ -19,13 +19,13 @@ struct ResultantStats {
 };
 
 // Formal degrees in t are the actual degrees of f and g in t (both must be >= 1 unless one is
-// constant). rational = true means w does not occur (b parts zero).
+// constant). For K = Q, w does not occur (b parts zero).
 // threads > 1 computes the images modulo different primes in parallel (the result does not
 // depend on it).
-ZwPoly resultant_in_t(const ZwPoly2& f, const ZwPoly2& g, const mpz_class& D, bool rational,
-                      ResultantStats* stats = nullptr, int threads = 1);
+ZwPoly resultant_in_t(const ZwPoly2& f, const ZwPoly2& g, const QuadraticField& K, ResultantStats* stats = nullptr,
+                      int threads = 1);
 
 // Hadamard bound (bits) for the coefficients of Res_t(f, g) in either real embedding.
-long resultant_bound_bits(const ZwPoly2& f, const ZwPoly2& g, const mpz_class& D);
+long resultant_bound_bits(const ZwPoly2& f, const ZwPoly2& g, const QuadraticField& K);
 
 }  // namespace cuspidal

@@ -41,10 +41,10 @@ ScaledSlice ScaledSlice::make(const Geometry& g, const mpq_class& L1) {
   if (delta == 0) {
     s.flat = true;
     s.s = 0;
-    s.D0 = 1;
   } else {
-    split_square(delta, &s.s, &s.D0);
-    s.rational_field = s.D0 == 1;
+    mpz_class core;
+    split_square(delta, &s.s, &core);
+    s.field = QuadraticField::from_radicand(core);
   }
   return s;
 }

@@ -1,10 +1,11 @@
 // A slice L1 = const of a geometry, rescaled to integers. The cusp problem is invariant
 // under a common scaling of all lengths (angles do not change), so the engine multiplies
-// every length by Lambda = lcm(denominators) * 2 d1' and works over Z[w], w = sqrt(D0):
-//   p = d1'^2 + d3'^2 - d2'^2,  q = s w,  s^2 D0 = 4 d1'^2 d3'^2 - p^2.
+// every length by Lambda = lcm(denominators) * 2 d1' and works over Z[w], w = sqrt(D) of the
+// slice's field K:  p = d1'^2 + d3'^2 - d2'^2,  q = s w,  s^2 D = 4 d1'^2 d3'^2 - p^2.
 #pragma once
 #include <gmpxx.h>
 
+#include "algebra/quadratic_field.hpp"
 #include "kinematics/geometry.hpp"
 
 namespace cuspidal {
@@ -13,8 +14,7 @@ struct ScaledSlice {
   mpz_class lambda;                   // the scale factor (lengths_scaled = lambda * lengths)
   mpz_class a2, a3x, a3y, d1, d2, d3, L1;
   mpz_class p, s;                     // B3 - B1 = R(alpha) (p, s w)
-  mpz_class D0;                       // w^2 = D0 (1 when q is rational or zero)
-  bool rational_field = true;         // K = Q
+  QuadraticField field = QuadraticField::rationals();  // K: Q when q is rational or zero
   bool flat = false;                  // q = 0
 
   static ScaledSlice make(const Geometry& g, const mpq_class& L1);

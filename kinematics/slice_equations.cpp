@@ -7,11 +7,11 @@ using F = HalfAngleForm;
 
 }  // namespace
 
-SliceForms::SliceForms(const ScaledSlice& s) : algebra(s.rational_field ? mpz_class(1) : s.D0) {
+SliceForms::SliceForms(const ScaledSlice& s) : algebra(s.field) {
   const HalfAngleAlgebra& A = algebra;
   const F c1 = F::cos_theta1(), s1 = F::sin_theta1(), ca = F::cos_alpha(), sa = F::sin_alpha();
   // q = s w, or the rational s itself when K = Q.
-  const F q = s.rational_field ? F::constant(s.s) : F::constant(0, s.s);
+  const F q = s.field.is_rational() ? F::constant(s.s) : F::constant(0, s.s);
   const F X1 = A.scale(c1, s.L1), Y1 = A.scale(s1, s.L1);
   const F X2 = A.sub(A.add(X1, A.scale(ca, s.d1)), F::constant(s.a2));
   const F Y2 = A.add(Y1, A.scale(sa, s.d1));

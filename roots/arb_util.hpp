@@ -18,7 +18,8 @@ namespace cuspidal {
 Arb ball(const mpz_class& v, slong prec);
 Arb ball(const mpq_class& v, slong prec);
 
-// sqrt(D) as a ball (D = 1 means the rational field: w is never used then).
+// sqrt(D) as a ball. Only roots/k_roots and roots/direct_kinematics still pass their field as
+// a bare D; everything else asks QuadraticField::generator.
 Arb sqrt_ball(const mpz_class& D, slong prec);
 
 // P(x) = a(x) + w b(x) at a real or complex ball.

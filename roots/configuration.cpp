@@ -10,7 +10,7 @@ Configuration configuration_at(const ScaledSlice& s, const Arb& theta1, const Ar
   arb_sin_cos(s1.get(), c1.get(), theta1.get(), prec);
   arb_sin_cos(sa.get(), ca.get(), alpha.get(), prec);
   Arb q = ball(s.s, prec);
-  if (!s.rational_field) arb_mul(q.get(), q.get(), w.get(), prec);
+  if (!s.field.is_rational()) arb_mul(q.get(), q.get(), w.get(), prec);
   const Arb L1 = ball(s.L1, prec), d1 = ball(s.d1, prec), p = ball(s.p, prec);
   Configuration c;
   auto& X = c.legs;

@@ -58,9 +58,10 @@ TEST_CASE("exact numbers are read exactly, bad ones are named", "[algebra]") {
 TEST_CASE("bivariate products agree with products of values", "[algebra]") {
   std::mt19937_64 rng(cuspidal_test::seed(11));
   const mpz_class D = 7;
+  const QuadraticField K = QuadraticField::adjoin_sqrt(D);
   for (int trial = 0; trial < 30; ++trial) {
     ZwPoly2 f{random_poly(rng, 3, 2), random_poly(rng, 3, 2)}, g{random_poly(rng, 2, 4), random_poly(rng, 2, 4)};
-    const ZwPoly2 h = mul(f, g, D);
+    const ZwPoly2 h = mul(f, g, K);
     const mpz_class x = int(rng() % 9) - 4, y = int(rng() % 9) - 4;
     auto [fa, fb] = eval(f, x, y);
     auto [ga, gb] = eval(g, x, y);
@@ -89,7 +90,7 @@ TEST_CASE("division by 1 + t^2 inverts multiplication and refuses a remainder", 
 }
 
 TEST_CASE("half-angle forms: cos^2 + sin^2 = 1 and d/dtheta sin = cos", "[algebra]") {
-  HalfAngleAlgebra A(mpz_class(1));
+  HalfAngleAlgebra A(QuadraticField::rationals());
   for (int var = 1; var <= 2; ++var) {
     const HalfAngleForm c = var == 1 ? HalfAngleForm::cos_theta1() : HalfAngleForm::cos_alpha();
     const HalfAngleForm s = var == 1 ? HalfAngleForm::sin_theta1() : HalfAngleForm::sin_alpha();
@@ -111,7 +112,8 @@ TEST_CASE("half-angle forms: cos^2 + sin^2 = 1 and d/dtheta sin = cos", "[algebr
 TEST_CASE("modular resultant: Res_t(t - a(t1), g) = g(t1, a(t1)) and multiplicativity", "[algebra]") {
   std::mt19937_64 rng(cuspidal_test::seed(13));
   for (bool rational : {true, false}) {
-    const mpz_class D = rational ? 1 : 13;
+    const QuadraticField K = rational ? QuadraticField::rationals() : QuadraticField::adjoin_sqrt(13);
+    const mpz_class& D = K.D();
     for (int trial = 0; trial < 8; ++trial) {
       // f = t - a(t1): Res_t(f, g) = g(t1, a(t1)) exactly.
       ZwPoly2 f;
@@ -124,7 +126,7 @@ TEST_CASE("modular resultant: Res_t(t - a(t1), g) = g(t1, a(t1)) and multiplicat
       }
       f.a.at(0, 1) = 1;
       ZwPoly2 g{random_poly(rng, 3, 3), rational ? IntPoly2::constant(0) : random_poly(rng, 3, 3)};
-      const ZwPoly R = resultant_in_t(f, g, D, rational);
+      const ZwPoly R = resultant_in_t(f, g, K);
       INFO("rational " << rational << " trial " << trial << " seed " << cuspidal_test::seed(13));
       for (int x = -3; x <= 3; ++x) {
         // a(x) as a + w b, then g(x, a(x)) by Horner in Z[w].
@@ -147,8 +149,8 @@ TEST_CASE("modular resultant: Res_t(t - a(t1), g) = g(t1, a(t1)) and multiplicat
       // Res(f1 f2, g) = Res(f1, g) Res(f2, g).
       ZwPoly2 f2{random_poly(rng, 1, 2), rational ? IntPoly2::constant(0) : random_poly(rng, 1, 2)};
       ZwPoly2 g2{random_poly(rng, 2, 2), rational ? IntPoly2::constant(0) : random_poly(rng, 2, 2)};
-      const ZwPoly lhs = resultant_in_t(mul(f, f2, D), g2, D, rational);
-      const ZwPoly r1 = resultant_in_t(f, g2, D, rational), r2 = resultant_in_t(f2, g2, D, rational);
+      const ZwPoly lhs = resultant_in_t(mul(f, f2, K), g2, K);
+      const ZwPoly r1 = resultant_in_t(f, g2, K), r2 = resultant_in_t(f2, g2, K);
       ZPoly Da;  // D as a constant polynomial
       Da.set_coeff(0, D);
       const ZPoly pa = r1.a * r2.a + Da * r1.b * r2.b, pb = r1.a * r2.b + r1.b * r2.a;

@@ -108,7 +108,7 @@ TEST_CASE("the flat platform zein2006b is certified by Whitney's route at L1 = 5
     INFO("L1 = " << L1);
     CHECK(r.route == Route::Whitney);
     CHECK(r.flat_platform);
-    CHECK(r.rational_field);
+    CHECK(r.field.is_rational());
     CHECK(r.certified);
     CHECK(r.count() == 4);
     // The degree drop (theta1 = pi) was examined, not skipped.

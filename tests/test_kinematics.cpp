@@ -103,7 +103,7 @@ TEST_CASE("det(J) = 8 d1 q (L1 L2 L3 Eq. 6) on assembled configurations", "[kine
   std::mt19937_64 rng(cuspidal_test::seed(22));
   // A platform with rational q: d = (4, 5, 3) has p = 0, q = 3.
   const ScaledSlice s = slice_of({"5", "1", "4", "4", "5", "3"}, "3");
-  REQUIRE(s.rational_field);
+  REQUIRE(s.field.is_rational());
   const ConstraintSystem sys = derive_constraints(s);
   for (int trial = 0; trial < 20; ++trial) {
     const Trig t1 = rational_angle(rng), ta = rational_angle(rng);

@@ -47,15 +47,15 @@ bool agree_up_to_sign(const Poly1& c, const ZwPoly& r) {
 TEST_CASE("modular resultant equals CGAL's on the paper's Eq. 6 / Eq. 11 pair", "[elimination][cgal]") {
   const ScaledSlice s = ScaledSlice::make(resolve_geometry("zein2006"), parse_exact_number("14.98", "L1"));
   const PaperEquations e = paper_equations(s, derive_constraints(s));
-  const ZwPoly mine = resultant_in_t(e.eq6, e.eq11, s.D0, false, nullptr, 2);
+  const ZwPoly mine = resultant_in_t(e.eq6, e.eq11, s.field, nullptr, 2);
   CHECK(mine.degree() == 96);
-  CHECK(agree_up_to_sign(CGAL::resultant(to_cgal(e.eq6, s.D0), to_cgal(e.eq11, s.D0)), mine));
+  CHECK(agree_up_to_sign(CGAL::resultant(to_cgal(e.eq6, s.field.D()), to_cgal(e.eq11, s.field.D())), mine));
 }
 
 TEST_CASE("modular resultant equals CGAL's on Whitney's equations (rational field)", "[elimination][cgal]") {
   const ScaledSlice s = ScaledSlice::make(resolve_geometry("zein2006b"), parse_exact_number("5", "L1"));
   const WhitneyEquations w = whitney_equations(s);
-  const ZwPoly mine = resultant_in_t(w.g, w.h2, mpz_class(1), true);
+  const ZwPoly mine = resultant_in_t(w.g, w.h2, s.field);
   CHECK(agree_up_to_sign(CGAL::resultant(to_cgal(w.g, mpz_class(1)), to_cgal(w.h2, mpz_class(1))), mine));
 }
 #endif

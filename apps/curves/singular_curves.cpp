@@ -389,7 +389,7 @@ class Tracer {
 const Arb& Tracer::w(slong prec) {
   auto it = w_.find(prec);
   if (it != w_.end()) return it->second;
-  return w_[prec] = sqrt_ball(s_.rational_field ? mpz_class(1) : s_.D0, prec);
+  return w_[prec] = s_.field.generator(prec);
 }
 
 Arb Tracer::x_of(const Arb& theta, int chart, slong prec) const {
@@ -497,14 +497,14 @@ void Tracer::find_events() {
   const ZwPoly2& G = out_.G;
   const ZwPoly2 Gt = derivative_t(G);
   ResultantStats stats;
-  ZwPoly R = resultant_in_t(G, Gt, s_.D0, s_.rational_field, &stats);
+  ZwPoly R = resultant_in_t(G, Gt, s_.field, &stats);
   if (R.is_zero())
     throw std::runtime_error("Res_t(G, dG/dt) vanishes identically: the singular curve has a multiple component "
                              "(a degenerate design); it cannot be traced by scan lines");
   out_.resultant_degree = R.degree();
   out_.resultant_degree_bound = long(G.deg1()) * (Gt.deg2() + G.deg2());
   std::string why;
-  if (!split_resultant(R, s_.D0, s_.rational_field, {}, &factors_, &why)) {
+  if (!split_resultant(R, s_.field, {}, &factors_, &why)) {
     out_.certified = false;
     out_.notes.push_back("resultant split: " + why);
   }
@@ -1025,7 +1025,7 @@ Arb curve_value(const SingularCurves& c, const Arb& theta1, const Arb& alpha, sl
     return x;
   };
   const Arb x = chart_value(theta1, c1), y = chart_value(alpha, c2);
-  const Arb w = sqrt_ball(c.slice.rational_field ? mpz_class(1) : c.slice.D0, prec);
+  const Arb w = c.slice.field.generator(prec);
   SlicePolynomial S = SlicePolynomial::from(P);
   RealPoly coeffs = coefficients_at(S, x, w, prec);
   return horner(coeffs, y, prec);

@@ -26,8 +26,7 @@ void fill_geometry(CuspReport* rep, const Geometry& g, const mpq_class& L1, cons
   for (const auto& t : g.input().text) rep->geometry_text.push_back(t);
   rep->L1_text = L1_text;
   rep->D = exact_string(g.q_squared());
-  rep->D_squarefree = s.D0.get_str();
-  rep->rational_field = s.rational_field;
+  rep->field = s.field;
   rep->flat_platform = s.flat;
 }
 
@@ -62,7 +61,6 @@ class SliceRun {
     rep_.certified = false;
     rep_.uncertified_reasons.push_back(why);
   }
-  const Arb w_at(slong prec) const { return sqrt_ball(s_.rational_field ? mpz_class(1) : s_.D0, prec); }
 
   // The paper's route unless the platform is flat (then Eq. 11 is void) or the user asks.
   void build_route() {
@@ -87,7 +85,7 @@ class SliceRun {
   bool eliminate() {
     const auto t0 = Clock::now();
     ResultantStats stats;
-    R_ = resultant_in_t(eq_.curve2, eq_.condition2, s_.D0, s_.rational_field, &stats, options_.threads);
+    R_ = resultant_in_t(eq_.curve2, eq_.condition2, s_.field, &stats, options_.threads);
     if (R_.is_zero() && route_ == Route::Paper) divide_common_component(&stats);
     if (R_.is_zero() && route_ == Route::Paper) {
       rep_.notes.push_back(
@@ -95,7 +93,7 @@ class SliceRun {
       rep_.route_reason = "the paper's resultant vanished identically";
       route_ = Route::Whitney;
       eq_ = whitney_route(s_);
-      R_ = resultant_in_t(eq_.curve2, eq_.condition2, s_.D0, s_.rational_field, &stats, options_.threads);
+      R_ = resultant_in_t(eq_.curve2, eq_.condition2, s_.field, &stats, options_.threads);
     }
     rep_.timings_ms.resultant = ms_since(t0);
     rep_.route = eq_.route;
@@ -131,7 +129,7 @@ class SliceRun {
     eq_.loci.push_back(locus_from("common-component",
                                   "the point lies on the common component as well (a crossing of two components)",
                                   G1, C, s_));
-    R_ = resultant_in_t(eq_.curve2, eq_.condition2, s_.D0, s_.rational_field, stats, options_.threads);
+    R_ = resultant_in_t(eq_.curve2, eq_.condition2, s_.field, stats, options_.threads);
   }
 
   // R = prod P_i^a_i Q: factors, loci, reasons.
@@ -140,7 +138,7 @@ class SliceRun {
     FactorStats fstats;
     FactorOptions fopt;
     fopt.lazy_kept_roots = true;  // Q is isolated over K instead
-    if (!split_resultant(R_, s_.D0, s_.rational_field, eq_.loci, &factors_, &why, fopt, &fstats)) uncertified(why);
+    if (!split_resultant(R_, s_.field, eq_.loci, &factors_, &why, fopt, &fstats)) uncertified(why);
     // "factor": factoring the norm and proving each removed factor's reason; "isolate": the
     // certified root enclosures with their platform-versus-mirror decisions.
     rep_.timings_ms.factor = fstats.factor_ms + fstats.loci_ms;
@@ -249,8 +247,8 @@ class SliceRun {
     std::unique_ptr<KRoots> qroots;
     std::vector<const ZwPoly*> locus_polys;
     for (const auto& L : eq_.loci) locus_polys.push_back(&L.poly);
-    if (quotient_by_removed(R_, factors_, s_.D0, s_.rational_field, &Q, &qwhy, locus_polys)) {
-      qroots.reset(new KRoots(Q, s_.D0, s_.rational_field));
+    if (quotient_by_removed(R_, factors_, s_.field, &Q, &qwhy, locus_polys)) {
+      qroots.reset(new KRoots(Q, s_.field.D(), s_.field.is_rational()));  // KRoots takes the field as a pair still
       if (!qroots->isolate(128)) qroots.reset();
     }
     const double isolate_ms = ms_since(t_isolate);
@@ -268,7 +266,7 @@ class SliceRun {
         if (!accept(v)) continue;
         mpq_class lo, hi;
         ball_endpoints(real_part(qroots->roots()[i]), &lo, &hi);
-        add_cusp(v, 1, lo, hi, sign_at(Q, lo, s_.D0) * sign_at(Q, hi, s_.D0) < 0);
+        add_cusp(v, 1, lo, hi, sign_at(Q, lo, s_.field) * sign_at(Q, hi, s_.field) < 0);
       }
       return isolate_ms;
     }
@@ -277,7 +275,7 @@ class SliceRun {
     for (auto& F : factors_) {
       if (F.removed()) continue;
       std::string why;
-      if (!ensure_platform_roots(&F, R_, s_.D0, 128, &why)) {
+      if (!ensure_platform_roots(&F, R_, s_.field, 128, &why)) {
         uncertified(why);
         continue;
       }
@@ -305,7 +303,7 @@ class SliceRun {
       for (slong prec = 256;; prec *= 2) {
         Arb theta1, alpha;
         angles_of(pt, prec, &theta1, &alpha);
-        const Configuration c = configuration_at(s_, theta1, alpha, w_at(prec), prec);
+        const Configuration c = configuration_at(s_, theta1, alpha, s_.field.generator(prec), prec);
         const Arb L2 = leg_length(s_, c, 2, prec), L3 = leg_length(s_, c, 3, prec);
         const bool enough = enough_digits(alpha, options_.digits) && enough_digits(L2, options_.digits) &&
                             enough_digits(L3, options_.digits);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "algebra/quadratic_field.hpp"
 #include "elimination/route.hpp"
 #include "kinematics/geometry.hpp"
 
@@ -39,8 +40,7 @@ struct CuspReport {
   std::vector<std::string> geometry_text;  // the six inputs as given
   std::string L1_text;
   std::string D;            // q^2 as "p/q"
-  std::string D_squarefree; // the integer under the root of the field's generator (scaled units)
-  bool rational_field = true;
+  QuadraticField field = QuadraticField::rationals();  // K of the scaled slice (its D in scaled units)
   bool flat_platform = false;
   Route route = Route::Paper;
   std::string route_reason;

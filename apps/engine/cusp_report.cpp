@@ -28,8 +28,8 @@ void write_cusp_report_json(json::Writer& w, const CuspReport& r, const Geometry
   w.key("L1").value(r.L1_text);
   w.key("field").begin_object();
   w.key("D").value(r.D);
-  w.key("rational").value(r.rational_field);
-  w.key("generator").value("sqrt(" + r.D_squarefree + ")");
+  w.key("rational").value(r.field.is_rational());
+  w.key("generator").value("sqrt(" + r.field.D().get_str() + ")");
   w.end_object();
   w.key("flat_platform").value(r.flat_platform);
   w.key("route").value(route_name(r.route));
@@ -76,7 +76,7 @@ void print_cusp_table(std::ostream& out, const CuspReport& r, bool explain) {
   out << "geometry  a2=" << r.geometry_text[0] << " a3=(" << r.geometry_text[1] << ", " << r.geometry_text[2]
       << ") d=(" << r.geometry_text[3] << ", " << r.geometry_text[4] << ", " << r.geometry_text[5] << ")"
       << "   slice L1 = " << r.L1_text << "\n";
-  out << "field     " << (r.rational_field ? "Q" : "Q(sqrt(D)), D = q^2 = " + r.D)
+  out << "field     " << (r.field.is_rational() ? "Q" : "Q(sqrt(D)), D = q^2 = " + r.D)
       << (r.flat_platform ? "   (flat platform)" : "") << "\n";
   out << "route     " << route_name(r.route) << " (" << r.route_reason << ")\n";
   out << "R(t1)     degree " << r.resultant_degree << " (bound " << r.resultant_degree_bound << "), Q degree "
