@@ -7,10 +7,15 @@
 #include <acb_poly.h>
 #include <arb.h>
 #include <arb_poly.h>
+#include <arf.h>
 #include <flint/fmpq.h>
 #include <flint/fmpq_poly.h>
 #include <flint/fmpz.h>
+#include <flint/fmpz_mpoly.h>
 #include <flint/fmpz_poly.h>
+#include <flint/fmpz_poly_factor.h>
+#include <flint/nmod_poly.h>
+#include <mag.h>
 
 #include <utility>
 
@@ -66,6 +71,18 @@ CUSPIDAL_OWNER_TRAITS(FmpzPolyTraits, fmpz_poly_struct, fmpz_poly)
 CUSPIDAL_OWNER_TRAITS(FmpqPolyTraits, fmpq_poly_struct, fmpq_poly)
 CUSPIDAL_OWNER_TRAITS(ArbPolyTraits, arb_poly_struct, arb_poly)
 CUSPIDAL_OWNER_TRAITS(AcbPolyTraits, acb_poly_struct, acb_poly)
+CUSPIDAL_OWNER_TRAITS(ArfTraits, arf_struct, arf)
+CUSPIDAL_OWNER_TRAITS(MagTraits, mag_struct, mag)
+
+// FLINT has no fmpz_poly_factor_swap. The struct holds its storage through pointers (and an
+// fmpz, itself a word that may point), so exchanging the structs exchanges the objects.
+struct FmpzPolyFactorTraits {
+  using type = fmpz_poly_factor_struct;
+  static void init(type* x) { fmpz_poly_factor_init(x); }
+  static void clear(type* x) { fmpz_poly_factor_clear(x); }
+  static void set(type* x, const type* y) { fmpz_poly_factor_set(x, y); }
+  static void swap(type* x, type* y) noexcept { std::swap(*x, *y); }
+};
 }  // namespace owner_traits
 #undef CUSPIDAL_OWNER_TRAITS
 
@@ -77,5 +94,74 @@ using FmpzPoly = Owner<owner_traits::FmpzPolyTraits>;
 using FmpqPoly = Owner<owner_traits::FmpqPolyTraits>;
 using ArbPoly = Owner<owner_traits::ArbPolyTraits>;
 using AcbPoly = Owner<owner_traits::AcbPolyTraits>;
+using Arf = Owner<owner_traits::ArfTraits>;          // an arbitrary-precision float
+using Mag = Owner<owner_traits::MagTraits>;          // an upper bound (Arb's radius type)
+using FmpzPolyFactor = Owner<owner_traits::FmpzPolyFactorTraits>;
+
+// Owners whose init takes a parameter, so Owner<Traits> cannot hold them. Same rule: init in
+// the constructor, clear in the destructor.
+
+// A polynomial over Z/nZ: the modulus is fixed at construction (nmod_poly_set and _swap keep
+// each side's modulus), so there is no assignment; moves are constructions with the modulus.
+class NmodPoly {
+ public:
+  explicit NmodPoly(mp_limb_t n) { nmod_poly_init(x_, n); }
+  NmodPoly(const NmodPoly&) = delete;
+  NmodPoly(NmodPoly&& o) noexcept {
+    nmod_poly_init(x_, o.x_->mod.n);
+    nmod_poly_swap(x_, o.x_);
+  }
+  NmodPoly& operator=(const NmodPoly&) = delete;
+  NmodPoly& operator=(NmodPoly&&) = delete;
+  ~NmodPoly() { nmod_poly_clear(x_); }
+  nmod_poly_struct* get() { return x_; }
+  const nmod_poly_struct* get() const { return x_; }
+
+ private:
+  nmod_poly_t x_;
+};
+
+// n complex balls in one array (for the root finders, which fill an acb_ptr).
+class AcbVec {
+ public:
+  explicit AcbVec(slong n) : n_(n), v_(_acb_vec_init(n)) {}
+  AcbVec(const AcbVec&) = delete;
+  AcbVec& operator=(const AcbVec&) = delete;
+  ~AcbVec() { _acb_vec_clear(v_, n_); }
+  acb_ptr get() { return v_; }
+  acb_srcptr get() const { return v_; }
+  slong size() const { return n_; }
+
+ private:
+  slong n_;
+  acb_ptr v_;
+};
+
+// A multivariate polynomial over Z and its context (the context outlives its polynomials).
+class FmpzMpolyCtx {
+ public:
+  FmpzMpolyCtx(slong nvars, ordering_t ord) { fmpz_mpoly_ctx_init(ctx_, nvars, ord); }
+  FmpzMpolyCtx(const FmpzMpolyCtx&) = delete;
+  FmpzMpolyCtx& operator=(const FmpzMpolyCtx&) = delete;
+  ~FmpzMpolyCtx() { fmpz_mpoly_ctx_clear(ctx_); }
+  const fmpz_mpoly_ctx_struct* get() const { return ctx_; }
+
+ private:
+  fmpz_mpoly_ctx_t ctx_;
+};
+
+class FmpzMpoly {
+ public:
+  explicit FmpzMpoly(const FmpzMpolyCtx& ctx) : ctx_(ctx) { fmpz_mpoly_init(x_, ctx_.get()); }
+  FmpzMpoly(const FmpzMpoly&) = delete;
+  FmpzMpoly& operator=(const FmpzMpoly&) = delete;
+  ~FmpzMpoly() { fmpz_mpoly_clear(x_, ctx_.get()); }
+  fmpz_mpoly_struct* get() { return x_; }
+  const fmpz_mpoly_struct* get() const { return x_; }
+
+ private:
+  const FmpzMpolyCtx& ctx_;
+  fmpz_mpoly_t x_;
+};
 
 }  // namespace cuspidal

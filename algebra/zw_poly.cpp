@@ -7,44 +7,40 @@
 namespace cuspidal {
 
 mpz_class ZPoly::coeff(long i) const {
-  fmpz_t c;
-  fmpz_init(c);
-  fmpz_poly_get_coeff_fmpz(c, p_, i);
+  Fmpz c;
+  fmpz_poly_get_coeff_fmpz(c.get(), get(), i);
   mpz_class r;
-  fmpz_get_mpz(r.get_mpz_t(), c);
-  fmpz_clear(c);
+  fmpz_get_mpz(r.get_mpz_t(), c.get());
   return r;
 }
 
 void ZPoly::set_coeff(long i, const mpz_class& v) {
-  fmpz_t c;
-  fmpz_init(c);
-  fmpz_set_mpz(c, v.get_mpz_t());
-  fmpz_poly_set_coeff_fmpz(p_, i, c);
-  fmpz_clear(c);
+  Fmpz c;
+  fmpz_set_mpz(c.get(), v.get_mpz_t());
+  fmpz_poly_set_coeff_fmpz(get(), i, c.get());
 }
 
-ZPoly ZPoly::operator+(const ZPoly& o) const { ZPoly r; fmpz_poly_add(r.p_, p_, o.p_); return r; }
-ZPoly ZPoly::operator-(const ZPoly& o) const { ZPoly r; fmpz_poly_sub(r.p_, p_, o.p_); return r; }
-ZPoly ZPoly::operator*(const ZPoly& o) const { ZPoly r; fmpz_poly_mul(r.p_, p_, o.p_); return r; }
-ZPoly ZPoly::derivative() const { ZPoly r; fmpz_poly_derivative(r.p_, p_); return r; }
+ZPoly ZPoly::operator+(const ZPoly& o) const { ZPoly r; fmpz_poly_add(r.get(), get(), o.get()); return r; }
+ZPoly ZPoly::operator-(const ZPoly& o) const { ZPoly r; fmpz_poly_sub(r.get(), get(), o.get()); return r; }
+ZPoly ZPoly::operator*(const ZPoly& o) const { ZPoly r; fmpz_poly_mul(r.get(), get(), o.get()); return r; }
+ZPoly ZPoly::derivative() const { ZPoly r; fmpz_poly_derivative(r.get(), get()); return r; }
 
 bool ZPoly::divisible_by(const ZPoly& d, ZPoly* quotient) const {
   ZPoly q;
   if (d.is_zero()) return false;
-  if (!fmpz_poly_divides(q.p_, p_, d.p_)) return false;
+  if (!fmpz_poly_divides(q.get(), get(), d.get())) return false;
   if (quotient) *quotient = std::move(q);
   return true;
 }
 
 ZPoly ZPoly::primitive_part() const {
   ZPoly r;
-  fmpz_poly_primitive_part(r.p_, p_);
+  fmpz_poly_primitive_part(r.get(), get());
   return r;
 }
 
 std::string ZPoly::to_string(const char* var) const {
-  char* s = fmpz_poly_get_str_pretty(p_, var);
+  char* s = fmpz_poly_get_str_pretty(get(), var);
   std::string r(s);
   flint_free(s);
   return r;
@@ -52,11 +48,9 @@ std::string ZPoly::to_string(const char* var) const {
 
 ZPoly norm(const ZwPoly& P, const mpz_class& D) {
   ZPoly aa = P.a * P.a, bb = P.b * P.b;
-  fmpz_t d;
-  fmpz_init(d);
-  fmpz_set_mpz(d, D.get_mpz_t());
-  fmpz_poly_scalar_mul_fmpz(bb.get(), bb.get(), d);
-  fmpz_clear(d);
+  Fmpz d;
+  fmpz_set_mpz(d.get(), D.get_mpz_t());
+  fmpz_poly_scalar_mul_fmpz(bb.get(), bb.get(), d.get());
   return aa - bb;
 }
 

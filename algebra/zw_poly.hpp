@@ -7,26 +7,21 @@
 #include <utility>
 
 #include "algebra/bivariate.hpp"
+#include "algebra/owners.hpp"
 #include "algebra/quadratic_field.hpp"
 
 namespace cuspidal {
 
+// An fmpz_poly (held by the owner family: copies and moves come from FmpzPoly) with operators.
 class ZPoly {
  public:
-  ZPoly() { fmpz_poly_init(p_); }
-  ZPoly(const ZPoly& o) { fmpz_poly_init(p_); fmpz_poly_set(p_, o.p_); }
-  ZPoly(ZPoly&& o) noexcept { fmpz_poly_init(p_); fmpz_poly_swap(p_, o.p_); }
-  ZPoly& operator=(const ZPoly& o) { if (this != &o) fmpz_poly_set(p_, o.p_); return *this; }
-  ZPoly& operator=(ZPoly&& o) noexcept { fmpz_poly_swap(p_, o.p_); return *this; }
-  ~ZPoly() { fmpz_poly_clear(p_); }
-
-  fmpz_poly_struct* get() { return p_; }
-  const fmpz_poly_struct* get() const { return p_; }
-  long degree() const { return fmpz_poly_degree(p_); }
-  bool is_zero() const { return fmpz_poly_is_zero(p_); }
+  fmpz_poly_struct* get() { return p_.get(); }
+  const fmpz_poly_struct* get() const { return p_.get(); }
+  long degree() const { return fmpz_poly_degree(get()); }
+  bool is_zero() const { return fmpz_poly_is_zero(get()); }
   mpz_class coeff(long i) const;
   void set_coeff(long i, const mpz_class& c);
-  bool operator==(const ZPoly& o) const { return fmpz_poly_equal(p_, o.p_); }
+  bool operator==(const ZPoly& o) const { return fmpz_poly_equal(get(), o.get()); }
 
   ZPoly operator+(const ZPoly& o) const;
   ZPoly operator-(const ZPoly& o) const;
@@ -38,7 +33,7 @@ class ZPoly {
   std::string to_string(const char* var = "x") const;
 
  private:
-  fmpz_poly_t p_;
+  FmpzPoly p_;
 };
 
 struct ZwPoly {

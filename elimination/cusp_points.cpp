@@ -1,7 +1,5 @@
 #include "elimination/cusp_points.hpp"
 
-#include <flint/fmpq.h>
-
 #include <cmath>
 
 #include "elimination/exact_fiber.hpp"
@@ -27,12 +25,9 @@ Arb two_atan(const Arb& t, slong prec) {
 bool enough_digits(const Arb& x, int digits) {
   // Near zero, relative accuracy is meaningless: accept an absolute radius below 10^-(digits+2).
   if (arb_contains_zero(x.get())) {
-    mag_t m;
-    mag_init(m);
-    arb_get_mag(m, x.get());
-    const double bound = mag_get_d(m);
-    mag_clear(m);
-    return bound < std::pow(10.0, -(digits + 2));
+    Mag m;
+    arb_get_mag(m.get(), x.get());
+    return mag_get_d(m.get()) < std::pow(10.0, -(digits + 2));
   }
   return accurate_digits(x) >= digits + 2;
 }
@@ -115,17 +110,15 @@ Acb evaluate_at(const ZwPoly2& P, const PointRef& pt, const Arb& w, slong prec) 
     }
   }
   if (pt.t_infinite) return c[n];
-  acb_poly_t poly;
-  acb_poly_init(poly);
+  AcbPoly poly;
   for (int j = 0; j <= n; ++j) {
     const int k = pt.rotated ? n - j : j;
     Acb v = c[j];
     if (pt.rotated && (j % 2)) acb_neg(v.get(), v.get());
-    acb_poly_set_coeff_acb(poly, k, v.get());
+    acb_poly_set_coeff_acb(poly.get(), k, v.get());
   }
   Acb r;
-  acb_poly_evaluate(r.get(), poly, pt.t.get(), prec);
-  acb_poly_clear(poly);
+  acb_poly_evaluate(r.get(), poly.get(), pt.t.get(), prec);
   return r;
 }
 
@@ -216,13 +209,9 @@ bool exact_fiber_points(const RouteEquations& eq, const ScaledSlice& s, const mp
     PointRef pt;
     pt.t1_infinite = d == 0;
     if (d != 0) {
-      fmpq_t q;
-      fmpq_init(q);
-      fmpz_set_mpz(fmpq_numref(q), n.get_mpz_t());
-      fmpz_set_mpz(fmpq_denref(q), d.get_mpz_t());
-      fmpq_canonicalise(q);
-      arb_set_fmpq(pt.t1.get(), q, prec);
-      fmpq_clear(q);
+      mpq_class t1(n, d);
+      t1.canonicalize();
+      pt.t1 = ball(t1, prec);
     }
     pt.t_infinite = r.at_infinity;
     if (!r.at_infinity) acb_set(pt.t.get(), r.t.get());

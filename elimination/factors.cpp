@@ -27,13 +27,12 @@ namespace {
 std::vector<FactorRoot> complex_roots(const ZPoly& f, slong target_prec) {
   const long n = f.degree();
   std::vector<FactorRoot> out(n);
-  acb_ptr roots = _acb_vec_init(n);
-  arb_fmpz_poly_complex_roots(roots, f.get(), 0, target_prec);
+  AcbVec roots(n);
+  arb_fmpz_poly_complex_roots(roots.get(), f.get(), 0, target_prec);
   for (long i = 0; i < n; ++i) {
-    acb_set(out[i].value.get(), roots + i);
-    out[i].real = arb_is_zero(acb_imagref(roots + i));
+    acb_set(out[i].value.get(), roots.get() + i);
+    out[i].real = arb_is_zero(acb_imagref(roots.get() + i));
   }
-  _acb_vec_clear(roots, n);
   return out;
 }
 
@@ -105,17 +104,15 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
     std::vector<ZPoly> candidates;
     for (const Locus& L : loci) {
       if (L.norm.degree() <= 0) continue;
-      fmpz_poly_factor_t lf;
-      fmpz_poly_factor_init(lf);
-      fmpz_poly_factor(lf, L.norm.get());
-      for (slong i = 0; i < lf->num; ++i) {
+      FmpzPolyFactor lf;
+      fmpz_poly_factor(lf.get(), L.norm.get());
+      for (slong i = 0; i < lf.get()->num; ++i) {
         ZPoly c;
-        fmpz_poly_set(c.get(), lf->p + i);
+        fmpz_poly_set(c.get(), lf.get()->p + i);
         bool seen = false;
         for (const auto& d : candidates) seen = seen || d == c;
         if (!seen) candidates.push_back(std::move(c));
       }
-      fmpz_poly_factor_clear(lf);
     }
     for (const auto& c : candidates) {
       long e = 0;
@@ -128,15 +125,13 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
     }
   }
   if (rest.degree() > 0) {
-    fmpz_poly_factor_t fac;
-    fmpz_poly_factor_init(fac);
-    fmpz_poly_factor(fac, rest.get());
-    for (slong i = 0; i < fac->num; ++i) {
+    FmpzPolyFactor fac;
+    fmpz_poly_factor(fac.get(), rest.get());
+    for (slong i = 0; i < fac.get()->num; ++i) {
       ZPoly c;
-      fmpz_poly_set(c.get(), fac->p + i);
-      pieces.emplace_back(std::move(c), fac->exp[i]);
+      fmpz_poly_set(c.get(), fac.get()->p + i);
+      pieces.emplace_back(std::move(c), fac.get()->exp[i]);
     }
-    fmpz_poly_factor_clear(fac);
   }
   st.factor_ms += since(t0);
   bool ok = true;

@@ -6,71 +6,55 @@
 namespace cuspidal {
 namespace {
 
-// An owned fmpq_poly.
-class QPoly {
- public:
-  QPoly() { fmpq_poly_init(p_); }
-  QPoly(const QPoly& o) { fmpq_poly_init(p_); fmpq_poly_set(p_, o.p_); }
-  QPoly& operator=(const QPoly& o) { fmpq_poly_set(p_, o.p_); return *this; }
-  ~QPoly() { fmpq_poly_clear(p_); }
-  explicit QPoly(const ZPoly& z) { fmpq_poly_init(p_); fmpq_poly_set_fmpz_poly(p_, z.get()); }
-  fmpq_poly_struct* get() { return p_; }
-  const fmpq_poly_struct* get() const { return p_; }
-  long degree() const { return fmpq_poly_degree(p_); }
-  bool is_zero() const { return fmpq_poly_is_zero(p_); }
-
- private:
-  fmpq_poly_t p_;
-};
+FmpqPoly to_fmpq_poly(const ZPoly& z) {
+  FmpqPoly q;
+  fmpq_poly_set_fmpz_poly(q.get(), z.get());
+  return q;
+}
 
 // a + w b over Q.
 struct KPoly {
-  QPoly a, b;
-  long degree() const { return std::max(a.degree(), b.degree()); }
-  bool is_zero() const { return a.is_zero() && b.is_zero(); }
+  FmpqPoly a, b;
+  long degree() const { return std::max(fmpq_poly_degree(a.get()), fmpq_poly_degree(b.get())); }
+  bool is_zero() const { return fmpq_poly_is_zero(a.get()) && fmpq_poly_is_zero(b.get()); }
 };
 
 struct KNum {
   mpq_class a, b;
 };
 
-KPoly from_zw(const ZwPoly& z) { return {QPoly(z.a), QPoly(z.b)}; }
+KPoly from_zw(const ZwPoly& z) { return {to_fmpq_poly(z.a), to_fmpq_poly(z.b)}; }
 
 ZwPoly to_zw(const KPoly& k) {
   // Common denominator, then the integer content removed.
-  fmpz_t da, db, l;
-  fmpz_init(da); fmpz_init(db); fmpz_init(l);
-  fmpq_poly_get_denominator(da, k.a.get());
-  fmpq_poly_get_denominator(db, k.b.get());
-  fmpz_lcm(l, da, db);
-  QPoly A = k.a, B = k.b;
-  fmpq_poly_scalar_mul_fmpz(A.get(), A.get(), l);
-  fmpq_poly_scalar_mul_fmpz(B.get(), B.get(), l);
+  Fmpz da, db, l;
+  fmpq_poly_get_denominator(da.get(), k.a.get());
+  fmpq_poly_get_denominator(db.get(), k.b.get());
+  fmpz_lcm(l.get(), da.get(), db.get());
+  FmpqPoly A = k.a, B = k.b;
+  fmpq_poly_scalar_mul_fmpz(A.get(), A.get(), l.get());
+  fmpq_poly_scalar_mul_fmpz(B.get(), B.get(), l.get());
   ZwPoly z;
   fmpq_poly_get_numerator(z.a.get(), A.get());
   fmpq_poly_get_numerator(z.b.get(), B.get());
-  fmpz_t ca, cb;
-  fmpz_init(ca); fmpz_init(cb);
-  fmpz_poly_content(ca, z.a.get());
-  fmpz_poly_content(cb, z.b.get());
-  fmpz_gcd(l, ca, cb);
-  if (!fmpz_is_zero(l) && !fmpz_is_one(l)) {
-    fmpz_poly_scalar_divexact_fmpz(z.a.get(), z.a.get(), l);
-    fmpz_poly_scalar_divexact_fmpz(z.b.get(), z.b.get(), l);
+  Fmpz ca, cb;
+  fmpz_poly_content(ca.get(), z.a.get());
+  fmpz_poly_content(cb.get(), z.b.get());
+  fmpz_gcd(l.get(), ca.get(), cb.get());
+  if (!fmpz_is_zero(l.get()) && !fmpz_is_one(l.get())) {
+    fmpz_poly_scalar_divexact_fmpz(z.a.get(), z.a.get(), l.get());
+    fmpz_poly_scalar_divexact_fmpz(z.b.get(), z.b.get(), l.get());
   }
-  fmpz_clear(da); fmpz_clear(db); fmpz_clear(l); fmpz_clear(ca); fmpz_clear(cb);
   return z;
 }
 
 KNum coeff(const KPoly& x, long i) {
-  fmpq_t c;
-  fmpq_init(c);
+  Fmpq c;
   KNum k;
-  fmpq_poly_get_coeff_fmpq(c, x.a.get(), i);
-  fmpq_get_mpq(k.a.get_mpq_t(), c);
-  fmpq_poly_get_coeff_fmpq(c, x.b.get(), i);
-  fmpq_get_mpq(k.b.get_mpq_t(), c);
-  fmpq_clear(c);
+  fmpq_poly_get_coeff_fmpq(c.get(), x.a.get(), i);
+  fmpq_get_mpq(k.a.get_mpq_t(), c.get());
+  fmpq_poly_get_coeff_fmpq(c.get(), x.b.get(), i);
+  fmpq_get_mpq(k.b.get_mpq_t(), c.get());
   return k;
 }
 
@@ -87,12 +71,11 @@ KNum kinv(const KNum& x, const QuadraticField& K) {
 void submul_shift(KPoly* x, const KNum& c, long k, const KPoly& y, const QuadraticField& K) {
   KPoly cy;
   // c y = (ca + w cb)(ya + w yb)
-  fmpq_t q;
-  fmpq_init(q);
-  QPoly t1, t2;
-  auto scale = [&](const QPoly& p, const mpq_class& s, QPoly* out) {
-    fmpq_set_mpq(q, s.get_mpq_t());
-    fmpq_poly_scalar_mul_fmpq(out->get(), p.get(), q);
+  Fmpq q;
+  FmpqPoly t1, t2;
+  auto scale = [&](const FmpqPoly& p, const mpq_class& s, FmpqPoly* out) {
+    fmpq_set_mpq(q.get(), s.get_mpq_t());
+    fmpq_poly_scalar_mul_fmpq(out->get(), p.get(), q.get());
   };
   scale(y.a, c.a, &t1);
   scale(y.b, c.b * mpq_class(K.D()), &t2);
@@ -104,7 +87,6 @@ void submul_shift(KPoly* x, const KNum& c, long k, const KPoly& y, const Quadrat
   fmpq_poly_shift_left(cy.b.get(), cy.b.get(), k);
   fmpq_poly_sub(x->a.get(), x->a.get(), cy.a.get());
   fmpq_poly_sub(x->b.get(), x->b.get(), cy.b.get());
-  fmpq_clear(q);
 }
 
 KPoly rem(KPoly x, const KPoly& y, const QuadraticField& K) {
@@ -116,11 +98,9 @@ KPoly rem(KPoly x, const KPoly& y, const QuadraticField& K) {
 }
 
 KPoly monic(const KPoly& x, const QuadraticField& K) {
-  KPoly r;
+  KPoly r;  // zero
   const KNum inv = kinv(coeff(x, x.degree()), K);
-  KPoly zero;
-  r = zero;
-  submul_shift(&r, KNum{-inv.a, -inv.b}, 0, x, K);  // r = inv * x
+  submul_shift(&r, KNum{-inv.a, -inv.b}, 0, x, K);  // r = 0 - (-inv) x = inv x
   return r;
 }
 
@@ -153,9 +133,8 @@ bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& fa
   ZwPoly num = R;
   ZPoly den;
   den.set_coeff(0, 1);
-  fmpz_t d;
-  fmpz_init(d);
-  fmpz_set_mpz(d, K.D().get_mpz_t());
+  Fmpz d;
+  fmpz_set_mpz(d.get(), K.D().get_mpz_t());
   for (const auto& F : factors) {
     if (!F.removed()) continue;
     ZPoly fm;
@@ -168,7 +147,7 @@ bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& fa
     f_zw.a = F.f;
     ZwPoly g;
     auto k_factor = [&](const ZwPoly& P) {
-      QPoly f(F.f);
+      const FmpqPoly f = to_fmpq_poly(F.f);
       KPoly r = from_zw(P), quotient;
       fmpq_poly_divrem(quotient.a.get(), r.a.get(), r.a.get(), f.get());
       fmpq_poly_divrem(quotient.b.get(), r.b.get(), r.b.get(), f.get());
@@ -182,18 +161,16 @@ bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& fa
     if (g.degree() != F.degree_over_K) {
       *why = "the K-factor of a removed factor has degree " + std::to_string(g.degree()) + ", expected " +
              std::to_string(F.degree_over_K);
-      fmpz_clear(d);
       return false;
     }
     for (long k = 0; k < F.multiplicity; ++k) {
       // num *= conj(g) = g.a - w g.b
       ZPoly bb = num.b * g.b;
-      fmpz_poly_scalar_mul_fmpz(bb.get(), bb.get(), d);
+      fmpz_poly_scalar_mul_fmpz(bb.get(), bb.get(), d.get());
       ZwPoly next{num.a * g.a - bb, num.b * g.a - num.a * g.b};
       num = std::move(next);
     }
   }
-  fmpz_clear(d);
   ZwPoly q;
   if (!num.a.divisible_by(den, &q.a) || !num.b.divisible_by(den, &q.b)) {
     *why = "R is not divisible by the product of its removed factors over K";
@@ -204,15 +181,13 @@ bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& fa
 }
 
 int sign_at(const ZwPoly& P, const mpq_class& x, const QuadraticField& K) {
-  fmpq_t xq, va, vb;
-  fmpq_init(xq); fmpq_init(va); fmpq_init(vb);
-  fmpq_set_mpq(xq, x.get_mpq_t());
-  fmpz_poly_evaluate_fmpq(va, P.a.get(), xq);
-  fmpz_poly_evaluate_fmpq(vb, P.b.get(), xq);
+  Fmpq xq, va, vb;
+  fmpq_set_mpq(xq.get(), x.get_mpq_t());
+  fmpz_poly_evaluate_fmpq(va.get(), P.a.get(), xq.get());
+  fmpz_poly_evaluate_fmpq(vb.get(), P.b.get(), xq.get());
   mpq_class a, b;
-  fmpq_get_mpq(a.get_mpq_t(), va);
-  fmpq_get_mpq(b.get_mpq_t(), vb);
-  fmpq_clear(xq); fmpq_clear(va); fmpq_clear(vb);
+  fmpq_get_mpq(a.get_mpq_t(), va.get());
+  fmpq_get_mpq(b.get_mpq_t(), vb.get());
   const int sa = sgn(a), sb = sgn(b);
   if (sb == 0 || sa == sb) return sa != 0 ? sa : sb;
   if (sa == 0) return sb;

@@ -31,29 +31,26 @@ mpz_class sum_of_squares(const std::vector<mpz_class>& v) {
 }
 
 // Image of a Z[w] bivariate polynomial mod p with w -> root: coefficient polys in t1 per t-degree.
-std::vector<nmod_poly_struct> image(const ZwPoly2& f, ulong p, ulong root) {
+std::vector<NmodPoly> image(const ZwPoly2& f, ulong p, ulong root) {
   const int dt = f.deg2(), d1 = f.deg1();
-  std::vector<nmod_poly_struct> out(dt + 1);
+  std::vector<NmodPoly> out;
+  out.reserve(dt + 1);
   nmod_t mod;
   nmod_init(&mod, p);
   for (int j = 0; j <= dt; ++j) {
-    nmod_poly_init(&out[j], p);
+    out.emplace_back(p);
     for (int i = 0; i <= d1; ++i) {
       ulong a = mpz_fdiv_ui(f.a.get(i, j).get_mpz_t(), p);
       ulong b = mpz_fdiv_ui(f.b.get(i, j).get_mpz_t(), p);
       ulong v = nmod_add(a, nmod_mul(b, root, mod), mod);
-      if (v) nmod_poly_set_coeff_ui(&out[j], i, v);
+      if (v) nmod_poly_set_coeff_ui(out[j].get(), i, v);
     }
   }
   return out;
 }
 
-void clear_image(std::vector<nmod_poly_struct>& v) {
-  for (auto& x : v) nmod_poly_clear(&x);
-}
-
 // Values of Res_t at the points, or false if a leading coefficient vanishes at one of them.
-bool resultant_values(const std::vector<nmod_poly_struct>& f, const std::vector<nmod_poly_struct>& g,
+bool resultant_values(const std::vector<NmodPoly>& f, const std::vector<NmodPoly>& g,
                       const std::vector<ulong>& xs, ulong p, std::vector<ulong>* values) {
   // Raw coefficient arrays and FLINT's underscore resultant: this loop is the hot path.
   const int m = int(f.size()) - 1, n = int(g.size()) - 1;
@@ -65,8 +62,8 @@ bool resultant_values(const std::vector<nmod_poly_struct>& f, const std::vector<
   const bool swap = m < n;
   const bool negate = swap && (long(m) * n) % 2 == 1;
   for (size_t k = 0; k < xs.size(); ++k) {
-    for (int j = 0; j <= m; ++j) fu[j] = _nmod_poly_evaluate_nmod(f[j].coeffs, f[j].length, xs[k], mod);
-    for (int j = 0; j <= n; ++j) gu[j] = _nmod_poly_evaluate_nmod(g[j].coeffs, g[j].length, xs[k], mod);
+    for (int j = 0; j <= m; ++j) fu[j] = _nmod_poly_evaluate_nmod(f[j].get()->coeffs, f[j].get()->length, xs[k], mod);
+    for (int j = 0; j <= n; ++j) gu[j] = _nmod_poly_evaluate_nmod(g[j].get()->coeffs, g[j].get()->length, xs[k], mod);
     if (fu[m] == 0 || gu[n] == 0) return false;
     ulong r;
     if (m == 0 && n == 0) r = 1;
@@ -107,8 +104,8 @@ struct PrimeImage {
 void image_of_resultant(const ZwPoly2& f, const ZwPoly2& g, long N, bool rational, PrimeImage* out) {
   const ulong p = out->p, root = out->root;
   const int m = f.deg2(), n = g.deg2();
-  auto fp = image(f, p, root), gp = image(g, p, root);
-  std::vector<nmod_poly_struct> fm, gm;
+  const auto fp = image(f, p, root), gp = image(g, p, root);
+  std::vector<NmodPoly> fm, gm;
   if (!rational) {
     fm = image(f, p, p - root);
     gm = image(g, p, p - root);
@@ -118,18 +115,17 @@ void image_of_resultant(const ZwPoly2& f, const ZwPoly2& g, long N, bool rationa
   std::vector<ulong> xs, vplus, vminus;
   for (ulong x = 1; long(xs.size()) <= N; ++x) {
     if (x > ulong(40 * (N + 10))) { ok = false; break; }
-    bool good = nmod_poly_evaluate_nmod(&fp[m], x) != 0 && nmod_poly_evaluate_nmod(&gp[n], x) != 0;
-    if (good && !rational) good = nmod_poly_evaluate_nmod(&fm[m], x) != 0 && nmod_poly_evaluate_nmod(&gm[n], x) != 0;
+    bool good = nmod_poly_evaluate_nmod(fp[m].get(), x) != 0 && nmod_poly_evaluate_nmod(gp[n].get(), x) != 0;
+    if (good && !rational)
+      good = nmod_poly_evaluate_nmod(fm[m].get(), x) != 0 && nmod_poly_evaluate_nmod(gm[n].get(), x) != 0;
     if (good) xs.push_back(x);
   }
   if (ok) ok = resultant_values(fp, gp, xs, p, &vplus);
   if (ok && !rational) ok = resultant_values(fm, gm, xs, p, &vminus);
   if (ok) {
-    nmod_poly_t ia, ib;
-    nmod_poly_init(ia, p);
-    nmod_poly_init(ib, p);
+    NmodPoly ia(p), ib(p);
     if (rational) {
-      nmod_poly_interpolate_nmod_vec_fast(ia, xs.data(), vplus.data(), long(xs.size()));
+      nmod_poly_interpolate_nmod_vec_fast(ia.get(), xs.data(), vplus.data(), long(xs.size()));
     } else {
       nmod_t mod;
       nmod_init(&mod, p);
@@ -139,28 +135,20 @@ void image_of_resultant(const ZwPoly2& f, const ZwPoly2& g, long N, bool rationa
         va[k] = nmod_mul(nmod_add(vplus[k], vminus[k], mod), half, mod);
         vb[k] = nmod_mul(nmod_sub(vplus[k], vminus[k], mod), inv2root, mod);
       }
-      nmod_poly_interpolate_nmod_vec_fast(ia, xs.data(), va.data(), long(xs.size()));
-      nmod_poly_interpolate_nmod_vec_fast(ib, xs.data(), vb.data(), long(xs.size()));
+      nmod_poly_interpolate_nmod_vec_fast(ia.get(), xs.data(), va.data(), long(xs.size()));
+      nmod_poly_interpolate_nmod_vec_fast(ib.get(), xs.data(), vb.data(), long(xs.size()));
     }
-    out->a.assign(ia->coeffs, ia->coeffs + ia->length);
-    out->b.assign(ib->coeffs, ib->coeffs + ib->length);
-    nmod_poly_clear(ia);
-    nmod_poly_clear(ib);
+    out->a.assign(ia.get()->coeffs, ia.get()->coeffs + ia.get()->length);
+    out->b.assign(ib.get()->coeffs, ib.get()->coeffs + ib.get()->length);
   }
   out->ok = ok;
-  clear_image(fp);
-  clear_image(gp);
-  clear_image(fm);
-  clear_image(gm);
 }
 
-void crt_accumulate(fmpz_poly_t acc, const fmpz_t modulus, const std::vector<ulong>& image, ulong p, bool first) {
-  nmod_poly_t x;
-  nmod_poly_init(x, p);
-  for (size_t k = 0; k < image.size(); ++k) nmod_poly_set_coeff_ui(x, slong(k), image[k]);
-  if (first) fmpz_poly_set_nmod_poly(acc, x);  // symmetric residues
-  else fmpz_poly_CRT_ui(acc, acc, modulus, x, 1);
-  nmod_poly_clear(x);
+void crt_accumulate(ZPoly* acc, const Fmpz& modulus, const std::vector<ulong>& image, ulong p, bool first) {
+  NmodPoly x(p);
+  for (size_t k = 0; k < image.size(); ++k) nmod_poly_set_coeff_ui(x.get(), slong(k), image[k]);
+  if (first) fmpz_poly_set_nmod_poly(acc->get(), x.get());  // symmetric residues
+  else fmpz_poly_CRT_ui(acc->get(), acc->get(), modulus.get(), x.get(), 1);
 }
 
 }  // namespace
@@ -177,17 +165,15 @@ ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const QuadraticF
   const long N = long(m) * g.deg1() + long(n) * f.deg1();  // degree bound in t1
   const long bound_bits = resultant_bound_bits(f, g, K) + 1;  // sign
 
-  fmpz_poly_t Ra, Rb;
-  fmpz_poly_init(Ra);
-  fmpz_poly_init(Rb);
-  fmpz_t modulus;
-  fmpz_init_set_ui(modulus, 1);
+  ZwPoly R;  // accumulated by CRT over the primes
+  Fmpz modulus;
+  fmpz_one(modulus.get());
   int primes = 0;
   ulong p = (UWORD(1) << 62);
   threads = std::max(1, threads);
-  while (long(fmpz_bits(modulus)) <= bound_bits) {
+  while (long(fmpz_bits(modulus.get())) <= bound_bits) {
     // The primes still needed (each adds 62 bits), computed in parallel, combined in order.
-    const long missing = (bound_bits - long(fmpz_bits(modulus))) / 62 + 1;
+    const long missing = (bound_bits - long(fmpz_bits(modulus.get()))) / 62 + 1;
     std::vector<PrimeImage> batch;
     while (long(batch.size()) < missing) {
       p = n_nextprime(p, 1);
@@ -216,18 +202,12 @@ ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const QuadraticF
     }
     for (const auto& im : batch) {
       if (!im.ok) continue;
-      crt_accumulate(Ra, modulus, im.a, im.p, primes == 0);
-      if (!rational) crt_accumulate(Rb, modulus, im.b, im.p, primes == 0);
-      fmpz_mul_ui(modulus, modulus, im.p);
+      crt_accumulate(&R.a, modulus, im.a, im.p, primes == 0);
+      if (!rational) crt_accumulate(&R.b, modulus, im.b, im.p, primes == 0);
+      fmpz_mul_ui(modulus.get(), modulus.get(), im.p);
       ++primes;
     }
   }
-  ZwPoly R;
-  fmpz_poly_set(R.a.get(), Ra);
-  fmpz_poly_set(R.b.get(), Rb);
-  fmpz_poly_clear(Ra);
-  fmpz_poly_clear(Rb);
-  fmpz_clear(modulus);
   if (stats) {
     stats->primes = primes;
     stats->points = int(N + 1);

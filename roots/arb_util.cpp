@@ -9,31 +9,25 @@ namespace cuspidal {
 
 Arb ball(const mpz_class& v, slong prec) {
   Arb r;
-  fmpz_t f;
-  fmpz_init(f);
-  fmpz_set_mpz(f, v.get_mpz_t());
-  arb_set_round_fmpz(r.get(), f, prec);
-  fmpz_clear(f);
+  Fmpz f;
+  fmpz_set_mpz(f.get(), v.get_mpz_t());
+  arb_set_round_fmpz(r.get(), f.get(), prec);
   return r;
 }
 
 Arb ball(const mpq_class& v, slong prec) {
   Arb r;
-  fmpq_t q;
-  fmpq_init(q);
-  fmpq_set_mpq(q, v.get_mpq_t());
-  arb_set_fmpq(r.get(), q, prec);
-  fmpq_clear(q);
+  Fmpq q;
+  fmpq_set_mpq(q.get(), v.get_mpq_t());
+  arb_set_fmpq(r.get(), q.get(), prec);
   return r;
 }
 
 Arb sqrt_ball(const mpz_class& D, slong prec) {
   Arb w;
-  fmpz_t d;
-  fmpz_init(d);
-  fmpz_set_mpz(d, D.get_mpz_t());
-  arb_sqrt_fmpz(w.get(), d, prec);
-  fmpz_clear(d);
+  Fmpz d;
+  fmpz_set_mpz(d.get(), D.get_mpz_t());
+  arb_sqrt_fmpz(w.get(), d.get(), prec);
   return w;
 }
 
@@ -92,20 +86,14 @@ double accurate_digits(const Arb& x) {
 }
 
 void ball_endpoints(const Arb& x, mpq_class* lo, mpq_class* hi) {
-  arf_t l, h;
-  arf_init(l);
-  arf_init(h);
-  arb_get_lbound_arf(l, x.get(), ARF_PREC_EXACT);
-  arb_get_ubound_arf(h, x.get(), ARF_PREC_EXACT);
-  fmpq_t q;
-  fmpq_init(q);
-  arf_get_fmpq(q, l);
-  fmpq_get_mpq(lo->get_mpq_t(), q);
-  arf_get_fmpq(q, h);
-  fmpq_get_mpq(hi->get_mpq_t(), q);
-  fmpq_clear(q);
-  arf_clear(l);
-  arf_clear(h);
+  Arf l, h;
+  arb_get_lbound_arf(l.get(), x.get(), ARF_PREC_EXACT);
+  arb_get_ubound_arf(h.get(), x.get(), ARF_PREC_EXACT);
+  Fmpq q;
+  arf_get_fmpq(q.get(), l.get());
+  fmpq_get_mpq(lo->get_mpq_t(), q.get());
+  arf_get_fmpq(q.get(), h.get());
+  fmpq_get_mpq(hi->get_mpq_t(), q.get());
 }
 
 }  // namespace cuspidal

@@ -35,21 +35,17 @@ Fiber solve_fiber(const SlicePolynomial& G, const Arb& t1, const Arb& w, slong p
     const bool rotated = attempt == 1;
     std::vector<Acb> c = fiber_coefficients(G, t1, w, rotated, prec);
     if (acb_contains_zero(c[m].get())) continue;
-    acb_poly_t poly;
-    acb_poly_init(poly);
-    for (int k = 0; k <= m; ++k) acb_poly_set_coeff_acb(poly, k, c[k].get());
-    acb_ptr roots = _acb_vec_init(m);
-    const slong isolated = acb_poly_find_roots(roots, poly, nullptr, 0, prec);
-    acb_poly_clear(poly);
+    AcbPoly poly;
+    for (int k = 0; k <= m; ++k) acb_poly_set_coeff_acb(poly.get(), k, c[k].get());
+    AcbVec roots(m);
+    const slong isolated = acb_poly_find_roots(roots.get(), poly.get(), nullptr, 0, prec);
     if (isolated != m) {
-      _acb_vec_clear(roots, m);
       fiber.why = "the roots in t of the fiber could not be isolated (a multiple root, or too little precision)";
       return fiber;
     }
     fiber.rotated = rotated;
     fiber.roots.resize(m);
-    for (int i = 0; i < m; ++i) acb_set(fiber.roots[i].t.get(), roots + i);
-    _acb_vec_clear(roots, m);
+    for (int i = 0; i < m; ++i) acb_set(fiber.roots[i].t.get(), roots.get() + i);
     // Real: the conjugate box meets no other root's box, so the conjugate root is this root.
     for (int i = 0; i < m; ++i) {
       Acb conj;
@@ -70,12 +66,10 @@ Fiber solve_fiber(const SlicePolynomial& G, const Arb& t1, const Arb& w, slong p
 Acb evaluate_on_fiber(const SlicePolynomial& P, const Arb& t1, const Arb& w, const Fiber& fiber,
                       const Acb& root, slong prec) {
   std::vector<Acb> c = fiber_coefficients(P, t1, w, fiber.rotated, prec);
-  acb_poly_t poly;
-  acb_poly_init(poly);
-  for (size_t k = 0; k < c.size(); ++k) acb_poly_set_coeff_acb(poly, slong(k), c[k].get());
+  AcbPoly poly;
+  for (size_t k = 0; k < c.size(); ++k) acb_poly_set_coeff_acb(poly.get(), slong(k), c[k].get());
   Acb v;
-  acb_poly_evaluate(v.get(), poly, root.get(), prec);
-  acb_poly_clear(poly);
+  acb_poly_evaluate(v.get(), poly.get(), root.get(), prec);
   return v;
 }
 

@@ -116,42 +116,36 @@ void chart_poly(acb_poly_t out, const RealPoly& c, const Chart& ch, slong prec) 
   acb_poly_zero(out);
   if (!ch.infinite && ch.r == 0) {
     for (slong j = 0; j <= m; ++j) {
-      acb_t v;
-      acb_init(v);
-      acb_set_arb(v, c[j].get());
-      acb_poly_set_coeff_acb(out, j, v);
-      acb_clear(v);
+      Acb v;
+      acb_set_arb(v.get(), c[j].get());
+      acb_poly_set_coeff_acb(out, j, v.get());
     }
     return;
   }
   if (ch.infinite) {
     for (slong j = 0; j <= m; ++j) {
-      acb_t v;
-      acb_init(v);
-      acb_set_arb(v, c[j].get());
-      if (j % 2) acb_neg(v, v);
-      acb_poly_set_coeff_acb(out, m - j, v);
-      acb_clear(v);
+      Acb v;
+      acb_set_arb(v.get(), c[j].get());
+      if (j % 2) acb_neg(v.get(), v.get());
+      acb_poly_set_coeff_acb(out, m - j, v.get());
     }
     return;
   }
-  arb_poly_t a, b, term, pa, pb, acc;
-  arb_poly_init(a); arb_poly_init(b); arb_poly_init(term); arb_poly_init(pa); arb_poly_init(pb); arb_poly_init(acc);
+  ArbPoly a, b, term, pa, pb, acc;
   Arb r = arb_from_double(ch.r), mr;
   arb_neg(mr.get(), r.get());
-  arb_poly_set_coeff_arb(a, 0, r.get());  // s + r
-  arb_poly_set_coeff_si(a, 1, 1);
-  arb_poly_set_coeff_si(b, 0, 1);         // 1 - r s
-  arb_poly_set_coeff_arb(b, 1, mr.get());
+  arb_poly_set_coeff_arb(a.get(), 0, r.get());  // s + r
+  arb_poly_set_coeff_si(a.get(), 1, 1);
+  arb_poly_set_coeff_si(b.get(), 0, 1);         // 1 - r s
+  arb_poly_set_coeff_arb(b.get(), 1, mr.get());
   for (slong j = 0; j <= m; ++j) {
-    arb_poly_pow_ui(pa, a, ulong(j), prec);
-    arb_poly_pow_ui(pb, b, ulong(m - j), prec);
-    arb_poly_mul(term, pa, pb, prec);
-    arb_poly_scalar_mul(term, term, c[j].get(), prec);
-    arb_poly_add(acc, acc, term, prec);
+    arb_poly_pow_ui(pa.get(), a.get(), ulong(j), prec);
+    arb_poly_pow_ui(pb.get(), b.get(), ulong(m - j), prec);
+    arb_poly_mul(term.get(), pa.get(), pb.get(), prec);
+    arb_poly_scalar_mul(term.get(), term.get(), c[j].get(), prec);
+    arb_poly_add(acc.get(), acc.get(), term.get(), prec);
   }
-  acb_poly_set_arb_poly(out, acc);
-  arb_poly_clear(a); arb_poly_clear(b); arb_poly_clear(term); arb_poly_clear(pa); arb_poly_clear(pb); arb_poly_clear(acc);
+  acb_poly_set_arb_poly(out, acc.get());
 }
 
 // alpha = phi + 2 atan(s), brought into (-pi, pi].
@@ -203,61 +197,55 @@ bool analyze_fiber(const RealPoly& c, slong prec, bool expect_double, std::vecto
   for (const Chart& ch : kCharts) {
     Arb lc = value_at_chart_infinity(c, ch, prec);
     if (arb_contains_zero(lc.get())) continue;
-    acb_poly_t p;
-    acb_poly_init(p);
-    chart_poly(p, c, ch, prec);
-    const slong m = acb_poly_degree(p);
-    if (m <= 0) { acb_poly_clear(p); *why = "fiber polynomial is constant"; return m == 0; }
+    AcbPoly p;
+    chart_poly(p.get(), c, ch, prec);
+    const slong m = acb_poly_degree(p.get());
+    if (m <= 0) { *why = "fiber polynomial is constant"; return m == 0; }
     std::vector<Acb> simple, doubles;
-    acb_ptr roots = _acb_vec_init(m);
+    AcbVec roots(m);
     bool ok = false;
-    if (acb_poly_find_roots(roots, p, nullptr, 0, prec) == m) {
-      for (slong i = 0; i < m; ++i) { Acb z; acb_set(z.get(), roots + i); simple.push_back(z); }
+    if (acb_poly_find_roots(roots.get(), p.get(), nullptr, 0, prec) == m) {
+      for (slong i = 0; i < m; ++i) { Acb z; acb_set(z.get(), roots.get() + i); simple.push_back(z); }
       ok = true;
     } else {
-      acb_poly_t dp, ddp;
-      acb_poly_init(dp);
-      acb_poly_init(ddp);
-      acb_poly_derivative(dp, p, prec);
-      acb_poly_derivative(ddp, dp, prec);
-      acb_ptr droots = _acb_vec_init(m - 1);
-      if (m >= 2 && acb_poly_find_roots(droots, dp, nullptr, 0, prec) == m - 1) {
+      AcbPoly dp, ddp;
+      acb_poly_derivative(dp.get(), p.get(), prec);
+      acb_poly_derivative(ddp.get(), dp.get(), prec);
+      AcbVec droots(m - 1);
+      if (m >= 2 && acb_poly_find_roots(droots.get(), dp.get(), nullptr, 0, prec) == m - 1) {
         ok = true;
         for (slong i = 0; i < m - 1 && ok; ++i) {
           Acb v;
-          acb_poly_evaluate(v.get(), p, droots + i, prec);
+          acb_poly_evaluate(v.get(), p.get(), droots.get() + i, prec);
           if (!acb_contains_zero(v.get())) continue;
-          acb_poly_evaluate(v.get(), ddp, droots + i, prec);
+          acb_poly_evaluate(v.get(), ddp.get(), droots.get() + i, prec);
           if (acb_contains_zero(v.get())) { ok = false; *why = "a root of multiplicity > 2 may be present"; break; }
           Acb z;
-          acb_set(z.get(), droots + i);
+          acb_set(z.get(), droots.get() + i);
           doubles.push_back(z);
         }
         if (ok && doubles.empty()) { ok = false; *why = "roots not isolated, and no double root found"; }
         if (ok) {
           // Deflate by prod (s - rho)^2 (monic divisor: the ball quotient encloses the exact one).
-          acb_poly_t d, lin, q, rem;
-          acb_poly_init(d); acb_poly_init(lin); acb_poly_init(q); acb_poly_init(rem);
-          acb_poly_one(d);
+          AcbPoly d, lin, q, rem;
+          acb_poly_one(d.get());
           for (const auto& z : doubles) {
-            acb_poly_zero(lin);
-            acb_t nz;
-            acb_init(nz);
-            acb_neg(nz, z.get());
-            acb_poly_set_coeff_acb(lin, 0, nz);
-            acb_poly_set_coeff_si(lin, 1, 1);
-            acb_clear(nz);
-            acb_poly_mul(d, d, lin, prec);
-            acb_poly_mul(d, d, lin, prec);
+            acb_poly_zero(lin.get());
+            Acb nz;
+            acb_neg(nz.get(), z.get());
+            acb_poly_set_coeff_acb(lin.get(), 0, nz.get());
+            acb_poly_set_coeff_si(lin.get(), 1, 1);
+            acb_poly_mul(d.get(), d.get(), lin.get(), prec);
+            acb_poly_mul(d.get(), d.get(), lin.get(), prec);
           }
-          acb_poly_divrem(q, rem, p, d, prec);
-          const slong mq = acb_poly_degree(q);
+          acb_poly_divrem(q.get(), rem.get(), p.get(), d.get(), prec);
+          const slong mq = acb_poly_degree(q.get());
           if (mq > 0) {
-            acb_ptr qr = _acb_vec_init(mq);
-            if (acb_poly_find_roots(qr, q, nullptr, 0, prec) == mq) {
+            AcbVec qr(mq);
+            if (acb_poly_find_roots(qr.get(), q.get(), nullptr, 0, prec) == mq) {
               for (slong i = 0; i < mq; ++i) {
                 Acb z;
-                acb_set(z.get(), qr + i);
+                acb_set(z.get(), qr.get() + i);
                 for (const auto& dz : doubles)
                   if (acb_overlaps(z.get(), dz.get())) { ok = false; *why = "a triple root may be present"; }
                 simple.push_back(z);
@@ -266,19 +254,12 @@ bool analyze_fiber(const RealPoly& c, slong prec, bool expect_double, std::vecto
               ok = false;
               *why = "the deflated fiber's roots could not be isolated";
             }
-            _acb_vec_clear(qr, mq);
           }
-          acb_poly_clear(d); acb_poly_clear(lin); acb_poly_clear(q); acb_poly_clear(rem);
         }
       } else {
         *why = "neither the fiber's roots nor its derivative's could be isolated";
       }
-      _acb_vec_clear(droots, m - 1);
-      acb_poly_clear(dp);
-      acb_poly_clear(ddp);
     }
-    _acb_vec_clear(roots, m);
-    acb_poly_clear(p);
     if (!ok) return false;
     if (doubles.size() > 1 || (!doubles.empty() && !expect_double)) *certified = false;
     // Realness: the conjugate box meets no other root's box of the same kind.
@@ -438,11 +419,9 @@ CurveVertex Tracer::vertex(const Arb& theta, const Arb& alpha, slong prec) {
     arb_mul(t.get(), Y.get(), Y.get(), prec);
     arb_add(r.get(), r.get(), t.get(), prec);
     arb_sqrtpos(r.get(), r.get(), prec);
-    fmpz_t f;
-    fmpz_init(f);
-    fmpz_set_mpz(f, s_.lambda.get_mpz_t());
-    arb_set_fmpz(lam.get(), f);
-    fmpz_clear(f);
+    Fmpz f;
+    fmpz_set_mpz(f.get(), s_.lambda.get_mpz_t());
+    arb_set_fmpz(lam.get(), f.get());
     arb_div(r.get(), r.get(), lam.get(), prec);
     return mid(r);
   };
