@@ -1,49 +1,10 @@
 #include "elimination/cusp_points.hpp"
 
-#include <cmath>
-
 #include "elimination/exact_fiber.hpp"
-#include "elimination/quotient.hpp"
 #include "roots/configuration.hpp"
 
 namespace cuspidal {
 namespace engine {
-
-Arb real_part(const Acb& z) {
-  Arb r;
-  arb_set(r.get(), acb_realref(z.get()));
-  return r;
-}
-
-Arb two_atan(const Arb& t, slong prec) {
-  Arb a;
-  arb_atan(a.get(), t.get(), prec);
-  arb_mul_2exp_si(a.get(), a.get(), 1);
-  return a;
-}
-
-bool enough_digits(const Arb& x, int digits) {
-  // Near zero, relative accuracy is meaningless: accept an absolute radius below 10^-(digits+2).
-  if (arb_contains_zero(x.get())) {
-    Mag m;
-    arb_get_mag(m.get(), x.get());
-    return mag_get_d(m.get()) < std::pow(10.0, -(digits + 2));
-  }
-  return accurate_digits(x) >= digits + 2;
-}
-
-std::string format_value(const Arb& x, int digits) {
-  if (arb_contains_zero(x.get())) return "0";
-  return decimal_string(x, digits);
-}
-
-// Exact check that [lo, hi] isolates a simple root of f: a sign change at rational endpoints.
-bool exact_sign_change(const ZPoly& f, const mpq_class& lo, const mpq_class& hi) {
-  ZwPoly P;
-  P.a = f;
-  const QuadraticField Q = QuadraticField::rationals();
-  return sign_at(P, lo, Q) * sign_at(P, hi, Q) < 0;
-}
 
 FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, const RootAt& root_at, int digits) {
   FiberVerdict v;

@@ -59,12 +59,5 @@ bool exact_fiber_points(const RouteEquations& eq, const ScaledSlice& s, const mp
 std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys,
                                    ResultantFactor* factor, size_t root_index, bool* certified);
 
-// Small certified-number helpers shared by the pipeline.
-Arb real_part(const Acb& z);
-Arb two_atan(const Arb& t, slong prec);
-bool enough_digits(const Arb& x, int digits);
-std::string format_value(const Arb& x, int digits);
-bool exact_sign_change(const ZPoly& f, const mpq_class& lo, const mpq_class& hi);
-
 }  // namespace engine
 }  // namespace cuspidal

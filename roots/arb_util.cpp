@@ -96,4 +96,42 @@ void ball_endpoints(const Arb& x, mpq_class* lo, mpq_class* hi) {
   fmpq_get_mpq(hi->get_mpq_t(), q.get());
 }
 
+Arb real_part(const Acb& z) {
+  Arb r;
+  arb_set(r.get(), acb_realref(z.get()));
+  return r;
+}
+
+Arb two_atan(const Arb& t, slong prec) {
+  Arb a;
+  arb_atan(a.get(), t.get(), prec);
+  arb_mul_2exp_si(a.get(), a.get(), 1);
+  return a;
+}
+
+bool enough_digits(const Arb& x, int digits) {
+  // Near zero, relative accuracy is meaningless: accept an absolute radius below 10^-(digits+2).
+  if (arb_contains_zero(x.get())) {
+    Mag m;
+    arb_get_mag(m.get(), x.get());
+    return mag_get_d(m.get()) < std::pow(10.0, -(digits + 2));
+  }
+  return accurate_digits(x) >= digits + 2;
+}
+
+std::string format_value(const Arb& x, int digits) {
+  if (arb_contains_zero(x.get())) return "0";
+  return decimal_string(x, digits);
+}
+
+bool exact_sign_change(const ZPoly& f, const mpq_class& lo, const mpq_class& hi) {
+  auto sign_at = [&](const mpq_class& x) {
+    Fmpq xq, v;
+    fmpq_set_mpq(xq.get(), x.get_mpq_t());
+    fmpz_poly_evaluate_fmpq(v.get(), f.get(), xq.get());
+    return fmpq_sgn(v.get());
+  };
+  return sign_at(lo) * sign_at(hi) < 0;
+}
+
 }  // namespace cuspidal

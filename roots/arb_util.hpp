@@ -41,4 +41,14 @@ double accurate_digits(const Arb& x);
 // The exact rational endpoints of a real ball [mid - rad, mid + rad].
 void ball_endpoints(const Arb& x, mpq_class* lo, mpq_class* hi);
 
+Arb real_part(const Acb& z);
+// 2 atan(t): the angle of a half-angle tangent.
+Arb two_atan(const Arb& t, slong prec);
+// The ball is accurate to `digits` significant digits with two to spare (absolutely, near 0).
+bool enough_digits(const Arb& x, int digits);
+// A certified value as printed: decimal_string, or "0" for a ball that contains zero.
+std::string format_value(const Arb& x, int digits);
+// Exact check that [lo, hi] isolates a simple root of f: a sign change at rational endpoints.
+bool exact_sign_change(const ZPoly& f, const mpq_class& lo, const mpq_class& hi);
+
 }  // namespace cuspidal

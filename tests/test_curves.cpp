@@ -256,7 +256,8 @@ TEST_CASE("curves: zein2006 L1 = 14.98 has regions with 2, 4 and 6 assembly mode
   REQUIRE(p.cusps.count() == 6);
   bool sixth = false;
   for (const auto& cu : p.cusps.cusps) {
-    const double L2 = std::stod(cu.L2), L3 = std::stod(cu.L3), th = std::stod(cu.theta1), al = std::stod(cu.alpha);
+    auto value = [](const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); };
+    const double L2 = value(cu.L2), L3 = value(cu.L3), th = value(cu.theta1), al = value(cu.alpha);
     if (std::fabs(th + 1.2065) < 1e-3 && std::fabs(L2 - 0.845) < 1e-3 && std::fabs(L3 - 3.778) < 1e-3) sixth = true;
     double dj = 1e9, dp = 1e9;
     for (const auto& arc : p.curves.arcs)
@@ -264,7 +265,7 @@ TEST_CASE("curves: zein2006 L1 = 14.98 has regions with 2, 4 and 6 assembly mode
         dj = std::min(dj, std::hypot(v.L2 - L2, v.L3 - L3));
         dp = std::min(dp, std::hypot(v.theta1 - th, circle_gap(v.alpha, al)));
       }
-    INFO("cusp " << cu.L2 << ", " << cu.L3);
+    INFO("cusp " << L2 << ", " << L3);
     CHECK(dj < 2e-3);  // the refinement follows the image into the cusp
     CHECK(dp < 5e-3);
   }

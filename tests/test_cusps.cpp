@@ -26,11 +26,11 @@ CuspReport run(const Geometry& g, const std::string& L1, const std::string& rout
   return compute_cusps(g, parse_exact_number(L1, "L1"), L1, o);
 }
 
-// Same significant digits up to the last one (both are faithful roundings of one number).
-bool same_number(const std::string& a, const std::string& b, double rel = 1e-13) {
-  const double x = std::stod(a), y = std::stod(b);
-  return std::abs(x - y) <= rel * std::max(1.0, std::abs(x));
-}
+double value(const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); }
+
+// The same number to the precision compared (both enclose one number to 15 digits or more).
+bool same_number(double x, double y, double rel = 1e-13) { return std::abs(x - y) <= rel * std::max(1.0, std::abs(x)); }
+bool same_number(const Arb& a, const Arb& b, double rel = 1e-13) { return same_number(value(a), value(b), rel); }
 
 // The independent check of a cusp: at its joint point (L1, L2, L3) three direct-kinematics
 // solutions coalesce (certified count of DK solutions, with multiplicity, in a small disc
@@ -38,16 +38,17 @@ bool same_number(const std::string& a, const std::string& b, double rel = 1e-13)
 // Returns the certified count at the first radius where it is decidable, -1 if none is.
 int dk_solutions_at_cusp(const Geometry& g, const std::string& L1, const CuspPointReport& c) {
   const slong prec = 256;
-  auto ball = [&](const std::string& text) {
+  // The 15 printed digits, as a user would pass them on: within one unit of the 15th digit.
+  auto printed = [&](const Arb& v) {
+    const std::string text = format_value(v, 15);
     Arb x;
     arb_set_str(x.get(), text.c_str(), prec);
-    // The printed 15 digits are a faithful rounding: within one unit of the 15th digit.
     Arb err;
     arb_set_d(err.get(), std::max(1.0, std::abs(std::stod(text))) * 1e-14);
     arb_add_error(x.get(), err.get());
     return x;
   };
-  const Arb L2 = ball(c.L2), L3 = ball(c.L3), theta1 = ball(c.theta1);
+  const Arb L2 = printed(c.L2), L3 = printed(c.L3), theta1 = printed(c.theta1);
   for (double radius : {1e-4, 3e-4, 1e-3, 3e-3, 1e-2}) {  // smallest decidable disc first
     Arb r;
     arb_set_d(r.get(), radius);
@@ -86,7 +87,7 @@ TEST_CASE("zein2006 at L1 = 14.98: Q of degree 24, six certified cusps, both rou
   // Each cusp is a triple direct-kinematics solution (independent formulation).
   for (const auto& c : paper.cusps) CHECK(dk_solutions_at_cusp(g, "14.98", c) == 3);
   // The sixth cusp, missed by the earlier work: small legs, near theta1 = -1.2065.
-  CHECK(same_number(paper.cusps[0].L2, "0.845282018280357", 1e-9));
+  CHECK(same_number(value(paper.cusps[0].L2), 0.845282018280357, 1e-9));
 }
 
 TEST_CASE("more digits refine, never contradict", "[cusps]") {
@@ -95,8 +96,9 @@ TEST_CASE("more digits refine, never contradict", "[cusps]") {
   REQUIRE(r15.count() == r40.count());
   for (int i = 0; i < r15.count(); ++i) {
     // The 40-digit value rounded to 15 digits is within one unit of the 15-digit string.
-    CHECK(same_number(r15.cusps[i].theta1, r40.cusps[i].theta1, 2e-14));
-    CHECK(r40.cusps[i].L3.size() >= 40);
+    CHECK(same_number(std::stod(format_value(r15.cusps[i].theta1, r15.digits)),
+                      std::stod(format_value(r40.cusps[i].theta1, r40.digits)), 2e-14));
+    CHECK(format_value(r40.cusps[i].L3, r40.digits).size() >= 40);
   }
 }
 
@@ -159,7 +161,8 @@ TEST_CASE("random geometries: the paper's route and Whitney's route give the sam
       CHECK(same_number(a.cusps[i].alpha, b.cusps[i].alpha));
       // And independently of both: a triple direct-kinematics solution at the joint point.
       const int n = dk_solutions_at_cusp(g, L1, a.cusps[i]);
-      INFO("cusp theta1 " << a.cusps[i].theta1 << " L2 " << a.cusps[i].L2 << " L3 " << a.cusps[i].L3);
+      INFO("cusp theta1 " << value(a.cusps[i].theta1) << " L2 " << value(a.cusps[i].L2) << " L3 "
+                          << value(a.cusps[i].L3));
       if (n >= 0) CHECK(n == 3);
       ++dk_checked;
       dk_certified += n == 3;
@@ -200,7 +203,7 @@ TEST_CASE("the half-angle blind spot: cusps crossing theta1 = pi and alpha = pi 
     const CuspPointReport* near = nullptr;
     double best = 0;
     for (const auto& c : r.cusps) {
-      const double v = std::abs(std::stod(side.theta ? c.theta1 : c.alpha));
+      const double v = std::abs(value(side.theta ? c.theta1 : c.alpha));
       if (v > best) { best = v; near = &c; }
     }
     REQUIRE(near);
@@ -223,8 +226,8 @@ TEST_CASE("scale invariance: all lengths times 10^5 or 10^-5 give the same angle
     CHECK(same_number(base.cusps[i].theta1, b.cusps[i].theta1));
     CHECK(same_number(base.cusps[i].alpha, s.cusps[i].alpha));
     // Lengths scale: the ratios are 10^5 and 10^-5 to the printed precision.
-    CHECK(std::abs(std::stod(b.cusps[i].L2) / std::stod(base.cusps[i].L2) / 1e5 - 1) < 1e-13);
-    CHECK(std::abs(std::stod(s.cusps[i].L3) / std::stod(base.cusps[i].L3) / 1e-5 - 1) < 1e-13);
+    CHECK(std::abs(value(b.cusps[i].L2) / value(base.cusps[i].L2) / 1e5 - 1) < 1e-13);
+    CHECK(std::abs(value(s.cusps[i].L3) / value(base.cusps[i].L3) / 1e-5 - 1) < 1e-13);
   }
 }
 

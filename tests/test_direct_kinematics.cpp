@@ -498,15 +498,17 @@ TEST_CASE("dk_solutions_near: three solutions coalesce at each certified cusp of
   const CuspReport cr = compute_cusps(g, L1, "14.98", CuspOptions{});
   REQUIRE(cr.count() == 6);
   const slong prec = 256;
-  auto ball = [&](const std::string& s, double rad) {
+  // The printed value (as a user would pass it on), widened by rad.
+  auto ball = [&](const Arb& v, double rad) {
     Arb x;
-    arb_set_str(x.get(), s.c_str(), prec);
+    arb_set_str(x.get(), format_value(v, cr.digits).c_str(), prec);
     arb_add_error_2exp_si(x.get(), slong(std::floor(std::log2(rad))));
     return x;
   };
   int triple = 0;
   for (const auto& c : cr.cusps) {
-    INFO("cusp theta1 = " << c.theta1 << " L2 = " << c.L2 << " L3 = " << c.L3);
+    INFO("cusp theta1 = " << format_value(c.theta1, cr.digits) << " L2 = " << format_value(c.L2, cr.digits)
+                          << " L3 = " << format_value(c.L3, cr.digits));
     const Arb L2 = ball(c.L2, 1e-12), L3 = ball(c.L3, 1e-12), th = ball(c.theta1, 1e-12);
     int best = -1;
     for (double rad : {1e-2, 3e-3, 1e-3, 3e-4}) {

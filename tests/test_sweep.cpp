@@ -300,7 +300,8 @@ TEST_CASE("the engine is thread-safe: concurrent slices give the sequential repo
   auto text = [&](const std::string& s) {
     const CuspReport r = compute_cusps(g, Q(s), s, CuspOptions{});
     std::string out = std::to_string(r.certified) + ":" + std::to_string(r.count());
-    for (const auto& c : r.cusps) out += "|" + c.theta1 + "," + c.alpha + "," + c.L2 + "," + c.L3;
+    auto f = [&](const Arb& x) { return format_value(x, r.digits); };
+    for (const auto& c : r.cusps) out += "|" + f(c.theta1) + "," + f(c.alpha) + "," + f(c.L2) + "," + f(c.L3);
     return out;
   };
   std::vector<std::string> seq;

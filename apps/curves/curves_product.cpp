@@ -32,12 +32,10 @@ std::string geometry_line(const Geometry& g, const CurvesRequest& req) {
 
 std::vector<std::pair<double, double>> cusp_points(const CuspReport& r, bool joint) {
   std::vector<std::pair<double, double>> p;
+  auto at = [](const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); };  // drawing only
   for (const auto& c : r.cusps) {
-    try {
-      if (joint) p.push_back({std::stod(c.L2), std::stod(c.L3)});
-      else p.push_back({std::stod(c.theta1), std::stod(c.alpha)});
-    } catch (...) {
-    }
+    if (joint) p.push_back({at(c.L2), at(c.L3)});
+    else p.push_back({at(c.theta1), at(c.alpha)});
   }
   return p;
 }
@@ -309,10 +307,10 @@ void write_curves_json(json::Writer& w, const Geometry& g, const CurvesRequest& 
   w.key("cusps").begin_array();
   for (const auto& cu : p.cusps.cusps) {
     w.begin_object();
-    w.key("theta1").value(cu.theta1);
-    w.key("alpha").value(cu.alpha);
-    w.key("L2").value(cu.L2);
-    w.key("L3").value(cu.L3);
+    w.key("theta1").value(format_value(cu.theta1, p.cusps.digits));
+    w.key("alpha").value(format_value(cu.alpha, p.cusps.digits));
+    w.key("L2").value(format_value(cu.L2, p.cusps.digits));
+    w.key("L3").value(format_value(cu.L3, p.cusps.digits));
     w.end_object();
   }
   w.end_array();

@@ -36,6 +36,7 @@ class SliceRun {
   SliceRun(const Geometry& g, const mpq_class& L1, const std::string& L1_text, const CuspOptions& options)
       : options_(options), s_(ScaledSlice::make(g, L1)), sys_(derive_constraints(s_)) {
     fill_geometry(&rep_, g, L1, L1_text, s_);
+    rep_.digits = options_.digits;
   }
 
   CuspReport run() {
@@ -48,8 +49,10 @@ class SliceRun {
       report_removed_factors();
       const double isolate_ms = isolate_and_backsubstitute();
       report_cusps_at_pi();
-      std::sort(rep_.cusps.begin(), rep_.cusps.end(),
-                [](const CuspPointReport& a, const CuspPointReport& b) { return a.theta1_value < b.theta1_value; });
+      // Output order only (nothing is decided by it): the midpoints, compared exactly.
+      std::sort(rep_.cusps.begin(), rep_.cusps.end(), [](const CuspPointReport& a, const CuspPointReport& b) {
+        return arf_cmp(arb_midref(a.theta1.get()), arb_midref(b.theta1.get())) < 0;
+      });
       rep_.timings_ms.backsubstitute = ms_since(t0) - isolate_ms;
     }
     rep_.timings_ms.total = ms_since(t_start);
@@ -212,15 +215,14 @@ class SliceRun {
   void add_cusp(const FiberVerdict& v, long multiplicity, const mpq_class& lo, const mpq_class& hi,
                 bool interval_checked) {
     CuspPointReport c;
-    c.theta1 = format_value(v.theta1, options_.digits);
-    c.alpha = format_value(v.alpha, options_.digits);
-    c.L2 = format_value(v.L2, options_.digits);
-    c.L3 = format_value(v.L3, options_.digits);
-    c.theta1_value = arf_get_d(arb_midref(v.theta1.get()), ARF_RND_NEAR);  // for sorting only
+    c.theta1 = v.theta1;
+    c.alpha = v.alpha;
+    c.L2 = v.L2;
+    c.L3 = v.L3;
     c.multiplicity = multiplicity;
     if (!interval_checked) uncertified("an isolating interval failed its exact sign-change check");
-    c.t1_lo = exact_string(lo);
-    c.t1_hi = exact_string(hi);
+    c.t1_lo = lo;
+    c.t1_hi = hi;
     rep_.cusps.push_back(std::move(c));
   }
 
@@ -310,13 +312,12 @@ class SliceRun {
         if (!enough && prec < kMaxPrec) continue;
         if (!enough) uncertified("a cusp at theta1 = pi did not reach the requested digits");
         CuspPointReport cp;
-        cp.theta1 = format_value(theta1, options_.digits);
-        cp.alpha = format_value(alpha, options_.digits);
-        cp.L2 = format_value(L2, options_.digits);
-        cp.L3 = format_value(L3, options_.digits);
-        cp.theta1_value = 3.141592653589793;  // for sorting only
-        cp.t1_lo = cp.t1_hi = "infinity";
-        rep_.cusps.push_back(cp);
+        cp.theta1 = theta1;
+        cp.alpha = alpha;
+        cp.L2 = L2;
+        cp.L3 = L3;
+        cp.t1_infinite = true;
+        rep_.cusps.push_back(std::move(cp));
         break;
       }
     }

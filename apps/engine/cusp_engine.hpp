@@ -8,6 +8,7 @@
 #include "algebra/quadratic_field.hpp"
 #include "elimination/route.hpp"
 #include "kinematics/geometry.hpp"
+#include "roots/arb_util.hpp"
 
 namespace cuspidal {
 
@@ -29,11 +30,12 @@ struct RemovedFactorReport {
   std::vector<std::string> reexamined;  // what the fibers over its real roots showed
 };
 
+// The writers print the values with CuspReport::digits (format_value in roots/arb_util.hpp).
 struct CuspPointReport {
-  std::string theta1, alpha, L2, L3;     // decimal, N significant digits
-  std::string t1_lo, t1_hi;              // exact isolating interval of t1 = tan(theta1/2)
-  long multiplicity = 1;                 // of the root's factor in R (1: transversal, ordinary cusp)
-  double theta1_value = 0;               // for sorting only
+  Arb theta1, alpha, L2, L3;  // certified enclosures, accurate to the requested digits
+  bool t1_infinite = false;   // theta1 = pi: t1 = tan(theta1/2) is infinite, no interval
+  mpq_class t1_lo, t1_hi;     // else the exact isolating interval of t1
+  long multiplicity = 1;      // of the root's factor in R (1: transversal, ordinary cusp)
 };
 
 struct CuspReport {
@@ -49,7 +51,8 @@ struct CuspReport {
   long q_degree = 0;
   int resultant_primes = 0;
   std::vector<RemovedFactorReport> removed;
-  std::vector<CuspPointReport> cusps;
+  int digits = 15;  // significant digits the cusps' values were certified to
+  std::vector<CuspPointReport> cusps;  // sorted by theta1
   bool certified = true;
   std::vector<std::string> uncertified_reasons;
   std::vector<std::string> notes;  // --explain log

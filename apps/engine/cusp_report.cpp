@@ -2,6 +2,7 @@
 
 #include <iomanip>
 
+#include "algebra/exact_number.hpp"
 #include "apps/io/geometry_input.hpp"
 
 namespace cuspidal {
@@ -10,11 +11,13 @@ void write_cusp_points_json(json::Writer& w, const CuspReport& r) {
   w.begin_array();
   for (const auto& c : r.cusps) {
     w.begin_object();
-    w.key("theta1").value(c.theta1);
-    w.key("alpha").value(c.alpha);
-    w.key("L2").value(c.L2);
-    w.key("L3").value(c.L3);
-    w.key("t1_interval").begin_array().value(c.t1_lo).value(c.t1_hi).end_array();
+    w.key("theta1").value(format_value(c.theta1, r.digits));
+    w.key("alpha").value(format_value(c.alpha, r.digits));
+    w.key("L2").value(format_value(c.L2, r.digits));
+    w.key("L3").value(format_value(c.L3, r.digits));
+    const std::string lo = c.t1_infinite ? "infinity" : exact_string(c.t1_lo);
+    const std::string hi = c.t1_infinite ? "infinity" : exact_string(c.t1_hi);
+    w.key("t1_interval").begin_array().value(lo).value(hi).end_array();
     w.key("multiplicity").value(c.multiplicity);
     w.end_object();
   }
@@ -95,8 +98,9 @@ void print_cusp_table(std::ostream& out, const CuspReport& r, bool explain) {
     out << "  " << std::left << std::setw(24) << "theta1" << std::setw(24) << "alpha" << std::setw(24) << "L2"
         << std::setw(24) << "L3" << "\n";
     for (const auto& c : r.cusps)
-      out << "  " << std::left << std::setw(24) << c.theta1 << std::setw(24) << c.alpha << std::setw(24) << c.L2
-          << std::setw(24) << c.L3 << "\n";
+      out << "  " << std::left << std::setw(24) << format_value(c.theta1, r.digits) << std::setw(24)
+          << format_value(c.alpha, r.digits) << std::setw(24) << format_value(c.L2, r.digits) << std::setw(24)
+          << format_value(c.L3, r.digits) << "\n";
   }
   out << std::fixed << std::setprecision(1) << "time      " << r.timings_ms.total << " ms (build "
       << r.timings_ms.build << ", resultant " << r.timings_ms.resultant << ", factor " << r.timings_ms.factor

@@ -93,6 +93,14 @@ bool same_cusps(const std::vector<BoxCusp>& boxes, const std::vector<std::pair<d
   return true;
 }
 
+// The engine's cusps as (theta1, alpha) midpoints.
+std::vector<std::pair<double, double>> points_of(const CuspReport& e) {
+  auto mid = [](const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); };
+  std::vector<std::pair<double, double>> pts;
+  for (const CuspPointReport& c : e.cusps) pts.emplace_back(mid(c.theta1), mid(c.alpha));
+  return pts;
+}
+
 std::vector<std::pair<double, double>> points_of(const std::vector<BoxCusp>& boxes) {
   std::vector<std::pair<double, double>> p;
   for (const BoxCusp& c : boxes) p.emplace_back(c.theta1_mid(), c.alpha_mid());
@@ -140,8 +148,7 @@ TEST_CASE("box solver agrees with the elimination engine on random geometries", 
       continue;
     }
     ++comparable;
-    std::vector<std::pair<double, double>> pts;
-    for (const CuspPointReport& c : e.cusps) pts.emplace_back(std::stod(c.theta1), std::stod(c.alpha));
+    const auto pts = points_of(e);
     std::ostringstream eng;
     eng.precision(17);
     for (const auto& p : pts) eng << "  engine theta1 " << p.first << " alpha " << p.second << "\n";
@@ -203,8 +210,7 @@ TEST_CASE("box solver: the flat platform zein2006b has 4 cusps at L1 = 5 and L1 
   for (long L : {5L, 20L}) {
     BoxCuspResult r = box_cusps(g, q(L, 1), BoxCuspOptions{});
     CuspReport e = compute_cusps(g, q(L, 1), std::to_string(L), CuspOptions{});
-    std::vector<std::pair<double, double>> pts;
-    for (const CuspPointReport& c : e.cusps) pts.emplace_back(std::stod(c.theta1), std::stod(c.alpha));
+    const auto pts = points_of(e);
     INFO("L1 = " << L << "\n" << describe(r) << "engine: " << e.cusps.size() << " (certified " << e.certified << ")");
     REQUIRE(r.complete);
     CHECK(r.cusps.size() == 4);
@@ -256,8 +262,7 @@ TEST_CASE("box solver: a cusp 1e-3 from the theta1 = +-pi seam of the torus is c
                              {1.76476530158236, -1.81476290978906}, {2.35524060106050, 1.49027121442507}},
                    1e-12));
   if (e.certified) {
-    std::vector<std::pair<double, double>> pts;
-    for (const CuspPointReport& c : e.cusps) pts.emplace_back(std::stod(c.theta1), std::stod(c.alpha));
+    const auto pts = points_of(e);
     CHECK(same_cusps(r.cusps, pts, 1e-12));
   }
 }
