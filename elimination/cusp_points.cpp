@@ -1,53 +1,10 @@
 #include "elimination/cusp_points.hpp"
 
-#include <flint/fmpq.h>
-
-#include <cmath>
-
 #include "elimination/exact_fiber.hpp"
-#include "elimination/quotient.hpp"
 #include "roots/configuration.hpp"
 
 namespace cuspidal {
 namespace engine {
-
-Arb real_part(const Acb& z) {
-  Arb r;
-  arb_set(r.get(), acb_realref(z.get()));
-  return r;
-}
-
-Arb two_atan(const Arb& t, slong prec) {
-  Arb a;
-  arb_atan(a.get(), t.get(), prec);
-  arb_mul_2exp_si(a.get(), a.get(), 1);
-  return a;
-}
-
-bool enough_digits(const Arb& x, int digits) {
-  // Near zero, relative accuracy is meaningless: accept an absolute radius below 10^-(digits+2).
-  if (arb_contains_zero(x.get())) {
-    mag_t m;
-    mag_init(m);
-    arb_get_mag(m, x.get());
-    const double bound = mag_get_d(m);
-    mag_clear(m);
-    return bound < std::pow(10.0, -(digits + 2));
-  }
-  return accurate_digits(x) >= digits + 2;
-}
-
-std::string format_value(const Arb& x, int digits) {
-  if (arb_contains_zero(x.get())) return "0";
-  return decimal_string(x, digits);
-}
-
-// Exact check that [lo, hi] isolates a simple root of f: a sign change at rational endpoints.
-bool exact_sign_change(const ZPoly& f, const mpq_class& lo, const mpq_class& hi) {
-  ZwPoly P;
-  P.a = f;
-  return sign_at(P, lo, mpz_class(1)) * sign_at(P, hi, mpz_class(1)) < 0;
-}
 
 FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, const RootAt& root_at, int digits) {
   FiberVerdict v;
@@ -58,7 +15,7 @@ FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, con
   for (; prec <= max_prec; prec *= 2) {
     Arb t1;
     if (!root_at(prec, &t1)) { v.why = "root refinement lost track of the root"; return v; }
-    const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
+    const Arb w = s.field.generator(prec);
     Fiber fiber = solve_fiber(eq.curve, t1, w, prec);
     if (!fiber.ok) { v.why = fiber.why; continue; }
     std::vector<size_t> zero;
@@ -114,17 +71,15 @@ Acb evaluate_at(const ZwPoly2& P, const PointRef& pt, const Arb& w, slong prec) 
     }
   }
   if (pt.t_infinite) return c[n];
-  acb_poly_t poly;
-  acb_poly_init(poly);
+  AcbPoly poly;
   for (int j = 0; j <= n; ++j) {
     const int k = pt.rotated ? n - j : j;
     Acb v = c[j];
     if (pt.rotated && (j % 2)) acb_neg(v.get(), v.get());
-    acb_poly_set_coeff_acb(poly, k, v.get());
+    acb_poly_set_coeff_acb(poly.get(), k, v.get());
   }
   Acb r;
-  acb_poly_evaluate(r.get(), poly, pt.t.get(), prec);
-  acb_poly_clear(poly);
+  acb_poly_evaluate(r.get(), poly.get(), pt.t.get(), prec);
   return r;
 }
 
@@ -143,7 +98,7 @@ void angles_of(const PointRef& pt, slong prec, Arb* theta1, Arb* alpha) {
 // legs are not differentiable there, paper Sec. IV). Empty when it cannot be shown.
 std::string refute_cusp(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys,
                         const PointRef& pt, slong prec) {
-  const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
+  const Arb w = s.field.generator(prec);
   Arb theta1, alpha;
   angles_of(pt, prec, &theta1, &alpha);
   Configuration c = configuration_at(s, theta1, alpha, w, prec);
@@ -181,7 +136,7 @@ std::string refute_cusp(const RouteEquations& eq, const ScaledSlice& s, const Co
 // adj(J); or the first row of dF).
 bool confirm_cusp(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys, const PointRef& pt,
                   slong prec) {
-  const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
+  const Arb w = s.field.generator(prec);
   if (eq.route == Route::Whitney)
     return !acb_contains_zero(evaluate_at(eq.whitney_row1[0], pt, w, prec).get()) ||
            !acb_contains_zero(evaluate_at(eq.whitney_row1[1], pt, w, prec).get());
@@ -207,7 +162,7 @@ bool exact_fiber_points(const RouteEquations& eq, const ScaledSlice& s, const mp
                         slong prec, std::vector<PointRef>* points, std::string* why) {
   const ZwPoly g = homogeneous_fiber(eq.curve2, n, d), h = homogeneous_fiber(eq.condition2, n, d);
   std::vector<ExactCommonRoot> roots;
-  if (!exact_common_roots(g, eq.curve2.deg2(), h, eq.condition2.deg2(), s.D0, s.rational_field, prec, &roots, why))
+  if (!exact_common_roots(g, eq.curve2.deg2(), h, eq.condition2.deg2(), s.field, prec, &roots, why))
     return false;
   points->clear();
   for (const auto& r : roots) {
@@ -215,13 +170,9 @@ bool exact_fiber_points(const RouteEquations& eq, const ScaledSlice& s, const mp
     PointRef pt;
     pt.t1_infinite = d == 0;
     if (d != 0) {
-      fmpq_t q;
-      fmpq_init(q);
-      fmpz_set_mpz(fmpq_numref(q), n.get_mpz_t());
-      fmpz_set_mpz(fmpq_denref(q), d.get_mpz_t());
-      fmpq_canonicalise(q);
-      arb_set_fmpq(pt.t1.get(), q, prec);
-      fmpq_clear(q);
+      mpq_class t1(n, d);
+      t1.canonicalize();
+      pt.t1 = ball(t1, prec);
     }
     pt.t_infinite = r.at_infinity;
     if (!r.at_infinity) acb_set(pt.t.get(), r.t.get());
@@ -245,7 +196,7 @@ std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& 
     } else {
       if (!refine_factor_roots(factor, prec)) break;
       const Arb t1 = real_part(factor->roots[root_index].value);
-      const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
+      const Arb w = s.field.generator(prec);
       Fiber fiber = solve_fiber(eq.curve, t1, w, prec);
       if (!fiber.ok) continue;
       for (const auto& root : fiber.roots) {

@@ -18,7 +18,8 @@ namespace cuspidal {
 Arb ball(const mpz_class& v, slong prec);
 Arb ball(const mpq_class& v, slong prec);
 
-// sqrt(D) as a ball (D = 1 means the rational field: w is never used then).
+// sqrt(D) as a ball. Only roots/k_roots and roots/direct_kinematics still pass their field as
+// a bare D; everything else asks QuadraticField::generator.
 Arb sqrt_ball(const mpz_class& D, slong prec);
 
 // P(x) = a(x) + w b(x) at a real or complex ball.
@@ -39,5 +40,15 @@ double accurate_digits(const Arb& x);
 
 // The exact rational endpoints of a real ball [mid - rad, mid + rad].
 void ball_endpoints(const Arb& x, mpq_class* lo, mpq_class* hi);
+
+Arb real_part(const Acb& z);
+// 2 atan(t): the angle of a half-angle tangent.
+Arb two_atan(const Arb& t, slong prec);
+// The ball is accurate to `digits` significant digits with two to spare (absolutely, near 0).
+bool enough_digits(const Arb& x, int digits);
+// A certified value as printed: decimal_string, or "0" for a ball that contains zero.
+std::string format_value(const Arb& x, int digits);
+// Exact check that [lo, hi] isolates a simple root of f: a sign change at rational endpoints.
+bool exact_sign_change(const ZPoly& f, const mpq_class& lo, const mpq_class& hi);
 
 }  // namespace cuspidal

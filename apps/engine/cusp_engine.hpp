@@ -5,8 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "algebra/quadratic_field.hpp"
 #include "elimination/route.hpp"
 #include "kinematics/geometry.hpp"
+#include "roots/arb_util.hpp"
 
 namespace cuspidal {
 
@@ -28,19 +30,19 @@ struct RemovedFactorReport {
   std::vector<std::string> reexamined;  // what the fibers over its real roots showed
 };
 
+// The writers print the values with CuspReport::digits (format_value in roots/arb_util.hpp).
 struct CuspPointReport {
-  std::string theta1, alpha, L2, L3;     // decimal, N significant digits
-  std::string t1_lo, t1_hi;              // exact isolating interval of t1 = tan(theta1/2)
-  long multiplicity = 1;                 // of the root's factor in R (1: transversal, ordinary cusp)
-  double theta1_value = 0;               // for sorting only
+  Arb theta1, alpha, L2, L3;  // certified enclosures, accurate to the requested digits
+  bool t1_infinite = false;   // theta1 = pi: t1 = tan(theta1/2) is infinite, no interval
+  mpq_class t1_lo, t1_hi;     // else the exact isolating interval of t1
+  long multiplicity = 1;      // of the root's factor in R (1: transversal, ordinary cusp)
 };
 
 struct CuspReport {
   std::vector<std::string> geometry_text;  // the six inputs as given
   std::string L1_text;
   std::string D;            // q^2 as "p/q"
-  std::string D_squarefree; // the integer under the root of the field's generator (scaled units)
-  bool rational_field = true;
+  QuadraticField field = QuadraticField::rationals();  // K of the scaled slice (its D in scaled units)
   bool flat_platform = false;
   Route route = Route::Paper;
   std::string route_reason;
@@ -49,7 +51,8 @@ struct CuspReport {
   long q_degree = 0;
   int resultant_primes = 0;
   std::vector<RemovedFactorReport> removed;
-  std::vector<CuspPointReport> cusps;
+  int digits = 15;  // significant digits the cusps' values were certified to
+  std::vector<CuspPointReport> cusps;  // sorted by theta1
   bool certified = true;
   std::vector<std::string> uncertified_reasons;
   std::vector<std::string> notes;  // --explain log
