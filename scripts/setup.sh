@@ -4,7 +4,8 @@
 set -euo pipefail
 root_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 packages=(build-essential cmake pkg-config libgmp-dev libmpfr-dev libboost-dev
-          libcgal-dev libflint-dev libflint-arb-dev catch2 libcairo2-dev python3)
+          libcgal-dev libflint-dev libflint-arb-dev catch2 libcairo2-dev python3
+          nlohmann-json3-dev libcli11-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -76,6 +76,12 @@ TEST_CASE("a JSON Lines record is read exactly", "[batch]") {
   const Record p = record_from_json_line(R"({"id":"p","geometry":"zein2006","L1":"14.98"})", 1);
   REQUIRE(p.ok());
   CHECK(p.geometry->d3() == mpq_class(521, 25));
+  // A surrogate pair is one code point (U+1F600), echoed as UTF-8; a 31-digit L1 stays exact.
+  const Record s = record_from_json_line(R"({"id":"\ud83d\ude00","geometry":"zein2006","L1":1000000000000000000000000000001})", 1);
+  REQUIRE(s.ok());
+  CHECK(s.id_json == "\"\xF0\x9F\x98\x80\"");
+  CHECK(s.slices[0].L1 == mpq_class("1000000000000000000000000000001"));
+  CHECK(s.slices[0].L1_text == "1000000000000000000000000000001");
 }
 
 TEST_CASE("bad records carry the reason, the field and the id when readable", "[batch]") {
@@ -98,6 +104,8 @@ TEST_CASE("bad records carry the reason, the field and the id when readable", "[
       {"{\"id\":\"x\"", "", "JSON"},
       {"42", "", "object"},
       {"{\"id\":\"i\",\"geometry\":\"nonesuch\",\"L1\":\"1\"}", "\"i\"", "preset"},
+      {"{\"id\":\"j\",\"geometry\":\"zein2006\",\"L1\":\"1\",\"L1\":\"2\"}", "", "duplicate key \"L1\""},
+      {"{\"id\":\"k\"," + kZein + ",\"L1\":1.2.3}", "", "L1"},
   };
   for (const auto& c : cases) {
     INFO(c.line);

@@ -20,40 +20,6 @@ namespace {
 constexpr size_t kMaxIdBytes = 1024;
 constexpr size_t kMaxErrorBytes = 600;
 
-bool is_digit(char c) { return c >= '0' && c <= '9'; }
-
-// RFC 8259 number grammar (the parser is lenient about number tokens; records are not).
-bool strict_json_number(const std::string& t) {
-  size_t i = 0;
-  const size_t n = t.size();
-  if (i < n && t[i] == '-') ++i;
-  if (i >= n) return false;
-  if (t[i] == '0') {
-    ++i;
-  } else if (is_digit(t[i])) {
-    while (i < n && is_digit(t[i])) ++i;
-  } else {
-    return false;
-  }
-  if (i < n && t[i] == '.') {
-    ++i;
-    if (i >= n || !is_digit(t[i])) return false;
-    while (i < n && is_digit(t[i])) ++i;
-  }
-  if (i < n && (t[i] == 'e' || t[i] == 'E')) {
-    ++i;
-    if (i < n && (t[i] == '+' || t[i] == '-')) ++i;
-    if (i >= n || !is_digit(t[i])) return false;
-    while (i < n && is_digit(t[i])) ++i;
-  }
-  return i == n;
-}
-
-void require_strict_number(const json::Value& v, const std::string& field) {
-  if (v.type == json::Value::Number && !strict_json_number(v.text))
-    throw InputError(field, "malformed JSON number '" + v.text + "'");
-}
-
 // Error texts echo input; keep them short and valid UTF-8 so the output line always is.
 std::string sanitize(const std::string& s) {
   std::string t = s.size() > kMaxErrorBytes ? s.substr(0, kMaxErrorBytes) + "..." : s;
@@ -235,7 +201,6 @@ std::vector<Slice> parse_L1_spec(const json::Value& v, const std::string& field)
       "expected an exact number (string or JSON number), a list of them or a range {\"from\", \"to\", \"slices\"}";
   auto add_value = [&](const json::Value& x, const std::string& f) {
     if (x.type != json::Value::String && x.type != json::Value::Number) throw InputError(f, kExpected);
-    require_strict_number(x, f);
     push(x.text, parse_leg_length(x.text, f), f);
   };
   auto add_range = [&](const json::Value& o, const std::string& f) {
@@ -249,8 +214,6 @@ std::vector<Slice> parse_L1_spec(const json::Value& v, const std::string& field)
     for (const auto* x : {from, to})
       if (x->type != json::Value::String && x->type != json::Value::Number)
         throw InputError(f, "range ends must be exact numbers");
-    require_strict_number(*from, f + ".from");
-    require_strict_number(*to, f + ".to");
     const mpq_class a = parse_leg_length(from->text, f + ".from");
     const mpq_class b = parse_leg_length(to->text, f + ".to");
     if (slices->type != json::Value::String && slices->type != json::Value::Number)
@@ -304,7 +267,6 @@ Record record_from_value(const json::Value& v, long line) {
       if (!valid_utf8(id->text)) throw InputError("id", "not valid UTF-8 (a bad \\u escape?)");
       r.id_json = json::quote(id->text);
     } else if (id->type == json::Value::Number) {
-      if (!strict_json_number(id->text)) throw InputError("id", "malformed JSON number '" + id->text + "'");
       if (id->text.size() > kMaxIdBytes) throw InputError("id", "longer than " + std::to_string(kMaxIdBytes) + " bytes");
       r.id_json = id->text;
     } else {
@@ -324,13 +286,9 @@ Record record_from_value(const json::Value& v, long line) {
         }
         gi = geometry_from_json(json::parse(*preset), gv->text);
       } else {
-        for (const char* k : GeometryInput::kKeys)
-          if (const json::Value* x = gv->find(k)) require_strict_number(*x, std::string("geometry.") + k);
         gi = geometry_from_json(*gv, "geometry");
       }
     } else {
-      for (const char* k : GeometryInput::kKeys)
-        if (const json::Value* x = v.find(k)) require_strict_number(*x, k);
       gi = geometry_from_json(v, "line " + std::to_string(line));
     }
     r.geometry = Geometry::from_strings(gi);
@@ -581,7 +539,7 @@ std::optional<OutputLine> parse_output_line(const std::string& text) {
   if (o.key.line < 1) return std::nullopt;
   if (const json::Value* id = v.find("id")) {
     if (id->type == json::Value::String) o.key.id_json = json::quote(id->text);
-    else if (id->type == json::Value::Number && strict_json_number(id->text)) o.key.id_json = id->text;
+    else if (id->type == json::Value::Number) o.key.id_json = id->text;
     else return std::nullopt;
   }
   if (const json::Value* L1 = v.find("L1")) {

@@ -1,7 +1,10 @@
 #include "apps/io/json.hpp"
 
-#include <cctype>
+#include <cmath>
 #include <cstdio>
+#include <set>
+
+#include <nlohmann/json.hpp>
 
 namespace cuspidal {
 namespace json {
@@ -15,196 +18,204 @@ const Value* Value::find(const std::string& key) const {
 
 namespace {
 
-struct Parser {
-  const std::string& s;
-  size_t i = 0;
-  int depth = 0;
+using nlohmann::ordered_json;
 
-  [[noreturn]] void fail(const std::string& what) {
-    throw ParseError("invalid JSON at byte " + std::to_string(i) + ": " + what);
-  }
-  void ws() {
-    while (i < s.size() && (s[i] == ' ' || s[i] == '\t' || s[i] == '\n' || s[i] == '\r')) ++i;
-  }
-  bool eat(char c) {
-    ws();
-    if (i < s.size() && s[i] == c) { ++i; return true; }
-    return false;
-  }
-  Value value() {
-    if (++depth > 64) fail("nesting too deep");
-    ws();
-    if (i >= s.size()) fail("unexpected end");
+// nlohmann's exception texts start with "[json.exception.parse_error.101] parse error at line
+// 1, column 7: "; the byte offset we report says where, so keep only the reason.
+std::string reason(const std::string& what) {
+  std::string s = what;
+  if (s.rfind("[json.exception.", 0) == 0 && s.find("] ") != std::string::npos) s = s.substr(s.find("] ") + 2);
+  const size_t colon = s.find(": ");
+  if (s.rfind("parse error", 0) == 0 && colon != std::string::npos) s = s.substr(colon + 2);
+  if (s.find("surrogate") != std::string::npos) s += " (a lone surrogate is not UTF-8)";
+  return s;
+}
+
+// Builds a Value from nlohmann's SAX events. Number events carry the token's text for
+// floats (and integers beyond 64 bits, which the lexer hands over as floats); a 64-bit
+// integer's decimal text is the token itself (JSON has no leading zeros or '+').
+class Builder : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  Value root;
+
+  bool null() override { return place(Value{}); }
+  bool boolean(bool b) override {
     Value v;
-    const char c = s[i];
-    if (c == '{') {
-      ++i;
-      v.type = Value::Object;
-      if (!eat('}')) {
-        do {
-          ws();
-          if (i >= s.size() || s[i] != '"') fail("expected a key string");
-          std::string k = string();
-          if (!eat(':')) fail("expected ':'");
-          v.object.emplace_back(std::move(k), value());
-        } while (eat(','));
-        if (!eat('}')) fail("expected '}' or ','");
-      }
-    } else if (c == '[') {
-      ++i;
-      v.type = Value::Array;
-      if (!eat(']')) {
-        do v.array.push_back(value());
-        while (eat(','));
-        if (!eat(']')) fail("expected ']' or ','");
-      }
-    } else if (c == '"') {
-      v.type = Value::String;
-      v.text = string();
-    } else if (s.compare(i, 4, "true") == 0) {
-      v.type = Value::Bool; v.boolean = true; i += 4;
-    } else if (s.compare(i, 5, "false") == 0) {
-      v.type = Value::Bool; i += 5;
-    } else if (s.compare(i, 4, "null") == 0) {
-      i += 4;
-    } else if (c == '-' || std::isdigit(static_cast<unsigned char>(c))) {
-      v.type = Value::Number;
-      const size_t b = i;
-      if (s[i] == '-') ++i;
-      while (i < s.size() && (std::isdigit(static_cast<unsigned char>(s[i])) || s[i] == '.' || s[i] == 'e' ||
-                              s[i] == 'E' || s[i] == '+' || s[i] == '-'))
-        ++i;
-      v.text = s.substr(b, i - b);
-    } else {
-      fail("unexpected character");
-    }
-    --depth;
-    return v;
+    v.type = Value::Bool;
+    v.boolean = b;
+    return place(std::move(v));
   }
-  std::string string() {
-    ++i;  // opening quote
-    std::string out;
-    while (i < s.size() && s[i] != '"') {
-      char c = s[i++];
-      if (static_cast<unsigned char>(c) < 0x20) fail("control character in string");
-      if (c == '\\') {
-        if (i >= s.size()) fail("bad escape");
-        char e = s[i++];
-        switch (e) {
-          case '"': out += '"'; break;
-          case '\\': out += '\\'; break;
-          case '/': out += '/'; break;
-          case 'b': out += '\b'; break;
-          case 'f': out += '\f'; break;
-          case 'n': out += '\n'; break;
-          case 'r': out += '\r'; break;
-          case 't': out += '\t'; break;
-          case 'u': {
-            if (i + 4 > s.size()) fail("bad \\u escape");
-            unsigned code = 0;
-            for (int k = 0; k < 4; ++k) {
-              char h = s[i++];
-              if (!std::isxdigit(static_cast<unsigned char>(h))) fail("bad \\u escape");
-              code = code * 16 + unsigned(std::isdigit(static_cast<unsigned char>(h)) ? h - '0' : (std::tolower(h) - 'a' + 10));
-            }
-            if (code < 0x80) out += char(code);
-            else if (code < 0x800) { out += char(0xC0 | (code >> 6)); out += char(0x80 | (code & 0x3F)); }
-            else { out += char(0xE0 | (code >> 12)); out += char(0x80 | ((code >> 6) & 0x3F)); out += char(0x80 | (code & 0x3F)); }
-            break;
-          }
-          default: fail("bad escape");
-        }
-      } else {
-        out += c;
-      }
+  bool number_integer(number_integer_t n) override { return number(std::to_string(n)); }
+  bool number_unsigned(number_unsigned_t n) override { return number(std::to_string(n)); }
+  bool number_float(number_float_t, const string_t& text) override { return number(text); }
+  bool string(string_t& s) override {
+    Value v;
+    v.type = Value::String;
+    v.text = std::move(s);
+    return place(std::move(v));
+  }
+  bool binary(binary_t&) override { return false; }  // not produced by the JSON lexer
+  bool start_object(std::size_t) override {
+    Value v;
+    v.type = Value::Object;
+    return open(std::move(v));
+  }
+  bool key(string_t& k) override {
+    if (!frames_.back().keys.insert(k).second) throw ParseError("invalid JSON: duplicate key \"" + k + "\"");
+    frames_.back().last_key = k;
+    key_ = std::move(k);
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override {
+    Value v;
+    v.type = Value::Array;
+    return open(std::move(v));
+  }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) override {
+    // position counts the byte that failed; report the offset of the last good one as before.
+    std::string where = "invalid JSON at byte " + std::to_string(position > 0 ? position - 1 : 0);
+    if (!frames_.empty() && !frames_.back().last_key.empty()) where += " near \"" + frames_.back().last_key + "\"";
+    throw ParseError(where + ": " + reason(ex.what()));
+  }
+
+ private:
+  struct Frame {
+    Value* value;
+    std::set<std::string> keys;  // Object: the keys seen so far
+    std::string last_key;        // names the place of a syntax error
+  };
+  std::vector<Frame> frames_;
+  std::string key_;  // the key of the next member of the innermost object
+
+  bool number(std::string text) {
+    Value v;
+    v.type = Value::Number;
+    v.text = std::move(text);
+    return place(std::move(v));
+  }
+  // Pointers into the parents' vectors stay valid: a parent does not grow while a child is open.
+  Value* place(Value v) {
+    if (frames_.empty()) {
+      root = std::move(v);
+      return &root;
     }
-    if (i >= s.size()) fail("unterminated string");
-    ++i;
-    return out;
+    Value& parent = *frames_.back().value;
+    if (parent.type == Value::Array) {
+      parent.array.push_back(std::move(v));
+      return &parent.array.back();
+    }
+    parent.object.emplace_back(std::move(key_), std::move(v));
+    key_.clear();
+    return &parent.object.back().second;
+  }
+  bool open(Value v) {
+    // A deeper document is no geometry or record; the limit also bounds Value's recursion.
+    if (frames_.size() >= 64) throw ParseError("invalid JSON: nesting too deep");
+    frames_.push_back(Frame{place(std::move(v)), {}, {}});
+    return true;
+  }
+  bool close() {
+    frames_.pop_back();
+    key_.clear();
+    return true;
   }
 };
+
+std::string dump(const ordered_json& j, bool pretty) {
+  return j.dump(pretty ? 2 : -1, ' ', false, ordered_json::error_handler_t::replace);
+}
 
 }  // namespace
 
 Value parse(const std::string& text) {
-  Parser p{text};
-  Value v = p.value();
-  p.ws();
-  if (p.i != text.size()) p.fail("trailing characters");
-  return v;
+  Builder b;
+  nlohmann::json::sax_parse(text, &b, nlohmann::json::input_format_t::json, true);
+  return std::move(b.root);
 }
 
-std::string quote(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += char(c);
-        }
+std::string quote(const std::string& s) { return dump(ordered_json(s), false); }
+
+// nlohmann holds numbers as int64, uint64 or double, which cannot keep an exact text such as
+// "1.50" or 10^30. Writer never stores a JSON null of its own, so each raw text is held as a
+// null in the tree and spliced into the dump in document order.
+struct Writer::Impl {
+  bool pretty;
+  ordered_json root;
+  std::vector<ordered_json*> open;  // the arrays and objects not yet ended, innermost last
+  std::string key;
+  std::vector<std::string> raws;
+
+  void place(ordered_json v) {
+    if (open.empty()) {
+      root = std::move(v);
+      if (root.is_structured()) open.push_back(&root);
+      return;
     }
+    ordered_json& parent = *open.back();
+    ordered_json* slot;
+    if (parent.is_array()) {
+      parent.push_back(std::move(v));
+      slot = &parent.back();
+    } else {
+      slot = &(parent[key] = std::move(v));
+      key.clear();
+    }
+    if (slot->is_structured()) open.push_back(slot);
   }
-  return out + "\"";
-}
+};
 
-void Writer::newline() {
-  if (!pretty_) return;
-  out_ += '\n';
-  out_.append(2 * first_.size(), ' ');
-}
+Writer::Writer(bool pretty) : impl_(new Impl{pretty, {}, {}, {}, {}}) {}
+Writer::~Writer() = default;
 
-void Writer::separator() {
-  if (after_key_) { after_key_ = false; return; }
-  if (!first_.empty()) {
-    if (!first_.back()) out_ += ',';
-    first_.back() = false;
-    newline();
-  }
-}
+Writer& Writer::begin_object() { impl_->place(ordered_json::object()); return *this; }
+Writer& Writer::begin_array() { impl_->place(ordered_json::array()); return *this; }
+Writer& Writer::end_object() { impl_->open.pop_back(); return *this; }
+Writer& Writer::end_array() { impl_->open.pop_back(); return *this; }
+Writer& Writer::key(const std::string& k) { impl_->key = k; return *this; }
+Writer& Writer::value(const std::string& s) { impl_->place(s); return *this; }
+Writer& Writer::value(bool b) { impl_->place(b); return *this; }
+Writer& Writer::value(long v) { impl_->place(v); return *this; }
 
-Writer& Writer::begin_object() { separator(); out_ += '{'; first_.push_back(true); return *this; }
-Writer& Writer::begin_array() { separator(); out_ += '['; first_.push_back(true); return *this; }
-Writer& Writer::end_object() {
-  const bool empty = first_.back();
-  first_.pop_back();
-  if (!empty) newline();
-  out_ += '}';
-  return *this;
-}
-Writer& Writer::end_array() {
-  const bool empty = first_.back();
-  first_.pop_back();
-  if (!empty) newline();
-  out_ += ']';
-  return *this;
-}
-Writer& Writer::key(const std::string& k) {
-  separator();
-  out_ += quote(k);
-  out_ += pretty_ ? ": " : ":";
-  after_key_ = true;
-  return *this;
-}
-Writer& Writer::value(const std::string& s) { separator(); out_ += quote(s); return *this; }
-Writer& Writer::value(bool b) { separator(); out_ += b ? "true" : "false"; return *this; }
-Writer& Writer::value(long v) { separator(); out_ += std::to_string(v); return *this; }
 Writer& Writer::number(double v, int decimals) {
-  separator();
+  if (!std::isfinite(v)) return raw("null");
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  out_ += buf;
+  return raw(buf);
+}
+
+Writer& Writer::raw(const std::string& r) {
+  if (!ordered_json::accept(r)) throw std::logic_error("json::Writer::raw: not a JSON value: " + r);
+  impl_->raws.push_back(r);
+  impl_->place(nullptr);
   return *this;
 }
-Writer& Writer::raw(const std::string& r) { separator(); out_ += r; return *this; }
+
+std::string Writer::str() const {
+  const std::string d = dump(impl_->root, impl_->pretty);
+  if (impl_->raws.empty()) return d;
+  std::string out;
+  size_t next = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < d.size(); ++i) {
+    const char c = d[i];
+    if (in_string) {
+      out += c;
+      if (c == '\\') out += d[++i];
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+      out += c;
+    } else if (d.compare(i, 4, "null") == 0) {
+      out += impl_->raws[next++];
+      i += 3;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
 
 }  // namespace json
 }  // namespace cuspidal

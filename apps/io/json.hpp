@@ -1,8 +1,7 @@
-// A small JSON value with a strict parser and a writer: enough for geometry files, batch
+// A small JSON value and a writer, both on nlohmann-json: enough for geometry files, batch
 // records and the command's output. Numbers keep their source text so that "15.91" in a
 // file is read exactly as written (never through a double).
 #pragma once
-#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -26,14 +25,20 @@ class ParseError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Strict RFC 8259 (one value, no trailing text); an object with a key twice is rejected
+// naming the key. Numbers beyond a double's range (1e400) are rejected by nlohmann's lexer.
 Value parse(const std::string& text);
 
+// s as a JSON string literal.
 std::string quote(const std::string& s);
 
-// Streaming writer with pretty or compact layout.
+// Builds one JSON document, pretty (2-space indent) or compact, keys in insertion order.
 class Writer {
  public:
-  explicit Writer(bool pretty = true) : pretty_(pretty) {}
+  explicit Writer(bool pretty = true);
+  ~Writer();
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
   Writer& begin_object();
   Writer& end_object();
   Writer& begin_array();
@@ -44,17 +49,16 @@ class Writer {
   Writer& value(bool b);
   Writer& value(long v);
   Writer& value(int v) { return value(long(v)); }
+  // v with exactly `decimals` digits after the point, as printf's %.*f.
   Writer& number(double v, int decimals = 3);
+  // A JSON value given as its text, written verbatim: exact numbers (a batch id such as 1.50
+  // or 10^30 is echoed as given), numbers at a chosen precision.
   Writer& raw(const std::string& r);
-  const std::string& str() const { return out_; }
+  std::string str() const;
 
  private:
-  void separator();
-  void newline();
-  bool pretty_;
-  std::string out_;
-  std::vector<bool> first_;
-  bool after_key_ = false;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace json

@@ -76,6 +76,17 @@ expect_bad "bad digits" cusps --geometry zein2006 --L1 5 --digits many
 expect_bad "unknown command" frobnicate
 err=$("$bin" cusps --geometry zein2006 --L1 abc 2>&1 >/dev/null)
 printf '%s' "$err" | grep -q "L1" || { echo "FAIL: message does not name L1: $err"; fail=1; }
+# Numbers in a geometry file follow the JSON grammar: the message names the flag and the key.
+for bad in 1.2.3 --5; do
+  printf '{"a2": %s, "a3x": 0, "a3y": 10, "d1": 17.04, "d2": 16.54, "d3": 20.84}' "$bad" > "$tmp/num.json"
+  expect_bad "number $bad in a geometry file" cusps --geometry "$tmp/num.json" --L1 5
+  err=$("$bin" cusps --geometry "$tmp/num.json" --L1 5 2>&1 >/dev/null)
+  printf '%s' "$err" | grep -q -- "--geometry" && printf '%s' "$err" | grep -q "a2" ||
+    { echo "FAIL: number $bad: message does not name --geometry and a2: $err"; fail=1; }
+done
+printf '{"a2": 15.91, "a3x": 0, "a3y": 10, "d1": 17.04, "d2": 16.54, "d3": 20.84, "d3": 1}' > "$tmp/dup.json"
+err=$("$bin" cusps --geometry "$tmp/dup.json" --L1 5 2>&1 >/dev/null); code=$?
+[ $code -eq 2 ] && printf '%s' "$err" | grep -q 'duplicate key "d3"' || { echo "FAIL: duplicate key: exit $code, '$err'"; fail=1; }
 err=$("$bin" cusps --geometry "$tmp/missing.json" --L1 5 2>&1 >/dev/null)
 printf '%s' "$err" | grep -q "d3" || { echo "FAIL: message does not name d3: $err"; fail=1; }
 exit $fail
