@@ -43,8 +43,7 @@ int main(int argc, char** argv) {
     opt.input = in;
     opt.output = out;
     opt.threads = threads;
-    opt.summary = false;
-    long computed = 0;
+      long computed = 0;
     const double cpu0 = cpu_s(RUSAGE_CHILDREN), self0 = cpu_s(RUSAGE_SELF);
     int n = 0;
     const auto s = cuspidal_bench::measure(

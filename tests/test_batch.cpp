@@ -210,10 +210,10 @@ TEST_CASE("scan of an existing output: torn tail, invalid and duplicate lines", 
 }
 
 TEST_CASE("shards partition the lines", "[batch]") {
-  const Shard s = parse_shard("3/4");
+  const Shard s = parse_shard("3/4", "shard");
   CHECK(s.k == 3);
   CHECK(s.n == 4);
-  for (const char* bad : {"0/4", "5/4", "4", "a/b", "1/0", "-1/4", "1/4/2", ""}) CHECK_THROWS_AS(parse_shard(bad), InputError);
+  for (const char* bad : {"0/4", "5/4", "4", "a/b", "1/0", "-1/4", "1/4/2", ""}) CHECK_THROWS_AS(parse_shard(bad, "shard"), InputError);
   for (long line = 1; line <= 50; ++line) {
     int owners = 0;
     for (long k = 1; k <= 4; ++k) owners += Shard{k, 4}.contains(line);
@@ -267,7 +267,6 @@ TEST_CASE("a small batch end to end: errors, results, resume after a torn line",
   opt.input = in;
   opt.output = out;
   opt.threads = 2;
-  opt.summary = false;
   Stats s = run(opt);
   CHECK(s.records == 2);
   CHECK(s.bad_records == 1);

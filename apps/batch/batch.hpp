@@ -1,14 +1,16 @@
 // The pieces of `cuspidal batch`, `merge` and `generate` (docs/batch.md is the contract):
 // input records (JSON Lines or CSV, one record per line, bad lines become error records),
 // the output lines and their keys (line, id, L1), the scan of an existing output for
-// --resume, shards, the seeded generator of random valid geometries, and the runner
+// resume, shards, the seeded generator of random valid geometries, and the runner
 // (a single-threaded parent that forks one worker process per slice, so that a hung or
 // crashing slice is abandoned without harm, and that alone appends whole lines to the output).
 #pragma once
 #include <gmpxx.h>
 
 #include <array>
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <istream>
 #include <map>
 #include <optional>
@@ -48,7 +50,7 @@ struct Input {
   long blank_lines = 0;         // ignored
 };
 
-// Never throws for a bad record (it becomes Record::error); throws InputError("--input", ...)
+// Never throws for a bad record (it becomes Record::error); throws RunInputError(InputFile)
 // only for the file as a whole (unreadable, CSV header without a required column).
 Input parse_input(const std::string& bytes, Format format, const std::string& name_for_detection = "");
 Input read_input(const std::string& path, Format format);
@@ -112,9 +114,9 @@ struct Shard {
   // The record on input line `line` belongs to shard ((line - 1) mod n) + 1.
   bool contains(long line) const { return (line - 1) % n == k - 1; }
 };
-Shard parse_shard(const std::string& text);  // "K/N", 1 <= K <= N; InputError("--shard")
+Shard parse_shard(const std::string& text, const std::string& field);  // "K/N", 1 <= K <= N; InputError(field)
 
-// ---------------------------------------------------------------- existing output (--resume)
+// ---------------------------------------------------------------- existing output (resume)
 
 struct ScannedLine {
   std::string text;  // without the newline
@@ -150,27 +152,36 @@ std::string generated_json_line(const GeneratedGeometry& g, const std::string& L
 
 enum class FsyncPolicy { Always, Periodic, Never };
 
+// How far a run is, for a progress display.
+struct Progress {
+  long finished = 0, total = 0;  // output lines of this run's work
+  long computed = 0;             // slices run by workers so far
+  long errors = 0, timeouts = 0; // in the whole output so far
+  double seconds = 0;
+};
+
 struct Options {
   std::string input, output;
   Format format = Format::Auto;
   int threads = 1;
   double timeout_s = 0;  // 0: no limit
   bool resume = false;
-  bool retry_timeouts = false;  // --resume: compute the timeouts in the output again
-  bool retry_errors = false;    // --resume: compute the errors in the output again
+  bool retry_timeouts = false;  // resume: compute the timeouts in the output again
+  bool retry_errors = false;    // resume: compute the errors in the output again
   Shard shard;
   CuspOptions cusp;
   FsyncPolicy fsync = FsyncPolicy::Periodic;
   long memory_limit_mb = 0;  // 0: none; else RLIMIT_AS of each worker
-  bool progress = false;     // progress bar on stderr
-  bool summary = true;       // summary on stderr at the end
+  // Set (e.g. by a signal): kill the workers, keep the whole lines written, return.
+  const std::atomic<bool>* stop = nullptr;
+  std::function<void(const Progress&)> progress;  // called from run's thread, often
 };
 
 struct Stats {
   long records = 0;          // records (non-blank lines) of this shard
   long bad_records = 0;
   long slices = 0;           // slices of this shard's good records
-  long already_done = 0;     // slices found in the output on --resume
+  long already_done = 0;     // slices found in the output on resume
   long computed = 0;         // slices run by this invocation
   long dropped_torn_bytes = 0, dropped_invalid_lines = 0, dropped_duplicate_lines = 0;
   long stale_lines = 0;      // lines in the output that match no key of this run
@@ -181,10 +192,22 @@ struct Stats {
   bool interrupted = false;
 };
 
-// Runs a batch; throws InputError for a bad input or output file, std::runtime_error when the
-// output cannot be written.
+// Which of a run's inputs is bad, in the batch's own terms (apps/cli names the flag).
+enum class RunInput { InputFile, OutputFile, Resume };
+class RunInputError : public InputError {
+ public:
+  RunInputError(RunInput which, const std::string& problem);
+  RunInput which() const { return which_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  RunInput which_;
+  std::string problem_;
+};
+
+// Runs a batch; throws RunInputError for a bad input or output file, std::runtime_error when
+// the output cannot be written.
 Stats run(const Options& opt);
-void print_summary(const Options& opt, const Stats& s);
 
 // Number of CPUs this process may use (sched_getaffinity), at least 1.
 int available_cpus();

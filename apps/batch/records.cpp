@@ -373,18 +373,18 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
       continue;
     }
     if (!have_header) {
-      if (!valid_utf8(l)) throw InputError("--input", "the CSV header (line " + std::to_string(n) + ") is not valid UTF-8");
+      if (!valid_utf8(l)) throw RunInputError(RunInput::InputFile, "the CSV header (line " + std::to_string(n) + ") is not valid UTF-8");
       try {
         header = split_csv_line(l);
       } catch (const InputError& e) {
-        throw InputError("--input", "CSV header (line " + std::to_string(n) + "): " + e.what());
+        throw RunInputError(RunInput::InputFile, "CSV header (line " + std::to_string(n) + "): " + e.what());
       }
       std::set<std::string> names;
       for (const auto& h : header)
-        if (!names.insert(h).second) throw InputError("--input", "CSV header repeats the column '" + h + "'");
+        if (!names.insert(h).second) throw RunInputError(RunInput::InputFile, "CSV header repeats the column '" + h + "'");
       for (const char* c : kRequiredColumns)
         if (!names.count(c))
-          throw InputError("--input", std::string("CSV header lacks the column '") + c +
+          throw RunInputError(RunInput::InputFile, std::string("CSV header lacks the column '") + c +
                                           "' (expected id,a2,a3x,a3y,d1,d2,d3,L1 in any order)");
       have_header = true;
       continue;
@@ -440,10 +440,10 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
 
 Input read_input(const std::string& path, Format format) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError("--input", "cannot read '" + path + "': " + std::strerror(errno));
+  if (!f) throw RunInputError(RunInput::InputFile, "cannot read '" + path + "': " + std::strerror(errno));
   std::stringstream buf;
   buf << f.rdbuf();
-  if (f.bad()) throw InputError("--input", "error reading '" + path + "'");
+  if (f.bad()) throw RunInputError(RunInput::InputFile, "error reading '" + path + "'");
   return parse_input(buf.str(), format, path);
 }
 
@@ -577,10 +577,10 @@ std::optional<OutputLine> parse_output_line(const std::string& text) {
 
 // ---------------------------------------------------------------- shards
 
-Shard parse_shard(const std::string& text) {
+Shard parse_shard(const std::string& text, const std::string& field) {
   const size_t slash = text.find('/');
   auto bad = [&]() {
-    return InputError("--shard", "expected K/N with 1 <= K <= N (e.g. 2/4), got '" + text + "'");
+    return InputError(field, "expected K/N with 1 <= K <= N (e.g. 2/4), got '" + text + "'");
   };
   if (slash == std::string::npos) throw bad();
   const std::string a = text.substr(0, slash), b = text.substr(slash + 1);

@@ -1,8 +1,9 @@
 // The batch runner. One parent process, single-threaded, owns the output file and is the only
-// writer: it forks one worker process per slice (at most --threads at a time), reads the
+// writer: it forks one worker process per slice (at most `threads` at a time), reads the
 // worker's one-line answer from a pipe, and appends it to the output with one write(2) of the
-// whole line. A worker past --timeout is killed (SIGKILL) and a `timeout` line written; a worker
-// that crashes yields an `error` line. Workers die with the parent (PR_SET_PDEATHSIG).
+// whole line. A worker past the timeout is killed (SIGKILL) and a `timeout` line written; a
+// worker that crashes yields an `error` line. Workers die with the parent (PR_SET_PDEATHSIG).
+// Every descriptor and child process is owned by an object, so an exception leaks neither.
 #include <errno.h>
 #include <dirent.h>
 #include <fcntl.h>
@@ -19,9 +20,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <set>
 #include <stdexcept>
 
@@ -34,12 +35,39 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-volatile sig_atomic_t g_stop_signal = 0;
-extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
-
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
+
+std::string errno_text() { return std::strerror(errno); }
+
+const char* run_input_name(RunInput which) {
+  switch (which) {
+    case RunInput::InputFile: return "input file";
+    case RunInput::OutputFile: return "output file";
+    case RunInput::Resume: return "resume";
+  }
+  return "?";
+}
+
+// A file descriptor, closed by its destructor.
+class Fd {
+ public:
+  explicit Fd(int fd = -1) : fd_(fd) {}
+  Fd(Fd&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  Fd& operator=(Fd&& o) noexcept {
+    std::swap(fd_, o.fd_);
+    return *this;
+  }
+  ~Fd() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  int get() const { return fd_; }
+  explicit operator bool() const { return fd_ >= 0; }
+
+ private:
+  int fd_;
+};
 
 // The whole buffer, resuming after partial writes and EINTR.
 bool write_all(int fd, const char* p, size_t n) {
@@ -55,32 +83,29 @@ bool write_all(int fd, const char* p, size_t n) {
   return true;
 }
 
-std::string errno_text() { return std::strerror(errno); }
+std::string dir_of(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+}
 
 void fsync_dir_of(const std::string& path) {
-  const size_t slash = path.rfind('/');
-  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-  const int d = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (d >= 0) {
-    ::fsync(d);
-    ::close(d);
-  }
+  const Fd d(::open(dir_of(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  if (d) ::fsync(d.get());
 }
 
 // Opens (creating) and locks the output. Worker processes of a run killed an instant ago may
 // still hold the descriptor for a moment (between fork and their close, or until the kernel
 // has delivered their PR_SET_PDEATHSIG), so wait up to a second.
-int open_locked(const std::string& path, bool create) {
-  const int fd = ::open(path.c_str(), O_RDWR | O_APPEND | O_CLOEXEC | (create ? O_CREAT : 0), 0644);
-  if (fd < 0) throw InputError("--output", "cannot open '" + path + "': " + errno_text());
+Fd open_locked(const std::string& path, bool create) {
+  Fd fd(::open(path.c_str(), O_RDWR | O_APPEND | O_CLOEXEC | (create ? O_CREAT : 0), 0644));
+  if (!fd) throw RunInputError(RunInput::OutputFile, "cannot open '" + path + "': " + errno_text());
   for (int attempt = 0;; ++attempt) {
-    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return fd;
+    if (::flock(fd.get(), LOCK_EX | LOCK_NB) == 0) return fd;
     if (errno == EINTR) continue;
     if ((errno != EWOULDBLOCK && errno != EAGAIN) || attempt >= 20) {
       const std::string why = errno == EWOULDBLOCK || errno == EAGAIN ? "is in use by another running batch (locked)"
                                                                       : "cannot be locked: " + errno_text();
-      ::close(fd);
-      throw InputError("--output", "'" + path + "' " + why);
+      throw RunInputError(RunInput::OutputFile, "'" + path + "' " + why);
     }
     ::usleep(50000);
   }
@@ -88,15 +113,11 @@ int open_locked(const std::string& path, bool create) {
 
 class OutputFile {
  public:
-  OutputFile(int fd, FsyncPolicy policy, bool regular) : fd_(fd), policy_(policy), regular_(regular) {}
-  ~OutputFile() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  int fd() const { return fd_; }
+  OutputFile(Fd fd, FsyncPolicy policy, bool regular) : fd_(std::move(fd)), policy_(policy), regular_(regular) {}
+  int fd() const { return fd_.get(); }
   void append(std::string line) {
     line += '\n';
-    if (!write_all(fd_, line.data(), line.size()))
-      throw std::runtime_error("cannot write the output: " + errno_text());
+    if (!write_all(fd(), line.data(), line.size())) throw std::runtime_error("cannot write the output: " + errno_text());
     dirty_ = true;
     if (policy_ == FsyncPolicy::Always) sync();
     else maybe_sync();
@@ -105,84 +126,34 @@ class OutputFile {
     if (policy_ == FsyncPolicy::Periodic && dirty_ && Clock::now() - last_sync_ >= std::chrono::seconds(1)) sync();
   }
   void sync() {
-    if (dirty_ && regular_ && policy_ != FsyncPolicy::Never && ::fdatasync(fd_) != 0 && errno != EINVAL)
+    if (dirty_ && regular_ && policy_ != FsyncPolicy::Never && ::fdatasync(fd()) != 0 && errno != EINVAL)
       throw std::runtime_error("cannot sync the output: " + errno_text());
     dirty_ = false;
     last_sync_ = Clock::now();
   }
-  bool dirty() const { return dirty_; }
 
  private:
-  int fd_;
+  Fd fd_;
   FsyncPolicy policy_;
   bool regular_;
   bool dirty_ = false;
   Clock::time_point last_sync_ = Clock::now();
 };
 
-struct Task {
-  const Record* rec;
-  const Slice* slice;  // null: the record's own error line
-};
-
-struct Job {
-  pid_t pid;
-  int fd;
-  Task task;
-  Clock::time_point start;
-  std::string out;
-  bool eof = false;
-};
-
-class SignalGuard {
- public:
-  SignalGuard() {
-    g_stop_signal = 0;
-    struct sigaction sa;
-    std::memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0;  // no SA_RESTART: poll returns EINTR
-    for (int i = 0; i < 3; ++i) sigaction(kSignals[i], &sa, &old_[i]);
-  }
-  ~SignalGuard() {
-    for (int i = 0; i < 3; ++i) sigaction(kSignals[i], &old_[i], nullptr);
-  }
-  static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
-
- private:
-  struct sigaction old_[3];
-};
-
-std::string signal_name(int sig) {
-  const char* s = strsignal(sig);
-  return "signal " + std::to_string(sig) + (s ? std::string(" (") + s + ")" : "");
-}
-
-std::string fmt_duration(double s) {
-  if (!(s >= 0) || s > 1e8) return "?";
-  const long t = long(s + 0.5);
-  char buf[32];
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
-  return buf;
-}
-
 // OUTPUT.resume-PID files of runs killed while rewriting. Holding the lock on the output, no
 // live run can own one (a rewriting run holds the lock until its rename is done).
 void remove_stale_rewrites(const std::string& output) {
   const size_t slash = output.rfind('/');
-  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : output.substr(0, slash));
+  const std::string dir = dir_of(output);
   const std::string prefix = (slash == std::string::npos ? output : output.substr(slash + 1)) + ".resume-";
-  DIR* d = ::opendir(dir.c_str());
+  const std::unique_ptr<DIR, int (*)(DIR*)> d(::opendir(dir.c_str()), ::closedir);
   if (!d) return;
-  while (const dirent* e = ::readdir(d)) {
+  while (const dirent* e = ::readdir(d.get())) {
     const std::string name = e->d_name;
     if (name.size() > prefix.size() && name.compare(0, prefix.size(), prefix) == 0 &&
         name.find_first_not_of("0123456789", prefix.size()) == std::string::npos)
       ::unlink((dir + "/" + name).c_str());
   }
-  ::closedir(d);
 }
 
 void tally(Stats& st, const OutputLine& o) {
@@ -197,7 +168,354 @@ void tally(Stats& st, const OutputLine& o) {
   }
 }
 
+// ---------------------------------------------------------------- step 1: the output
+
+struct OpenedOutput {
+  Fd fd;
+  bool regular;
+};
+
+// Opens and locks the output; it must not be the input (truncating it would lose the batch).
+OpenedOutput open_output(const Options& opt) {
+  struct stat in_st, out_st;
+  if (::stat(opt.input.c_str(), &in_st) == 0 && ::stat(opt.output.c_str(), &out_st) == 0 &&
+      in_st.st_dev == out_st.st_dev && in_st.st_ino == out_st.st_ino)
+    throw RunInputError(RunInput::OutputFile, "'" + opt.output + "' is the input file");
+  Fd fd = open_locked(opt.output, true);
+  struct stat fst;
+  if (::fstat(fd.get(), &fst) != 0)
+    throw RunInputError(RunInput::OutputFile, "cannot stat '" + opt.output + "': " + errno_text());
+  const bool regular = S_ISREG(fst.st_mode);
+  if (!regular && opt.resume)
+    throw RunInputError(RunInput::Resume, "needs a regular output file, '" + opt.output + "' is not");
+  remove_stale_rewrites(opt.output);
+  return OpenedOutput{std::move(fd), regular};
+}
+
+// ---------------------------------------------------------------- step 2: resume
+
+struct Resumed {
+  std::set<Key> done;
+  std::vector<OutputLine> kept;
+};
+
+// The kept lines into a new file, synced, then renamed over the old one (atomic: a crash leaves
+// either the old file or the new one, never a mix). Returns the new file, locked.
+Fd rewrite_output(const std::string& output, const std::vector<const ScannedLine*>& keep) {
+  const std::string tmp = output + ".resume-" + std::to_string(::getpid());
+  struct Unlink {  // the temporary file, unless renamed
+    const std::string& path;
+    bool armed = true;
+    ~Unlink() {
+      if (armed) ::unlink(path.c_str());
+    }
+  } unlink_tmp{tmp};
+  {
+    const Fd t(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+    if (!t) throw RunInputError(RunInput::OutputFile, "cannot create '" + tmp + "': " + errno_text());
+    std::string buf;
+    for (const ScannedLine* l : keep) {
+      buf += l->text;
+      buf += '\n';
+      if (buf.size() > (1u << 20)) {
+        if (!write_all(t.get(), buf.data(), buf.size()))
+          throw std::runtime_error("cannot write '" + tmp + "': " + errno_text());
+        buf.clear();
+      }
+    }
+    if (!write_all(t.get(), buf.data(), buf.size()) || ::fsync(t.get()) != 0)
+      throw std::runtime_error("cannot write '" + tmp + "': " + errno_text());
+  }
+  Fd locked = open_locked(tmp, false);
+  if (::rename(tmp.c_str(), output.c_str()) != 0)
+    throw std::runtime_error("cannot replace '" + output + "': " + errno_text());
+  unlink_tmp.armed = false;
+  fsync_dir_of(output);
+  return locked;
+}
+
+// Reads the existing output and leaves in it only whole lines that are kept (not torn, not
+// invalid, not duplicates, not retried); may replace out.fd by a rewritten file.
+Resumed resume_output(const Options& opt, OpenedOutput& out, Stats& st) {
+  ExistingOutput ex;
+  {
+    std::ifstream f(opt.output, std::ios::binary);
+    if (!f) throw RunInputError(RunInput::OutputFile, "cannot read '" + opt.output + "' to resume: " + errno_text());
+    ex = scan_output(f);
+  }
+  const auto retried = [&](const OutputLine& o) {
+    return (opt.retry_timeouts && o.kind == Kind::Timeout) || (opt.retry_errors && o.kind == Kind::Error);
+  };
+  Resumed r;
+  std::vector<const ScannedLine*> keep;
+  for (const auto& l : ex.lines) {
+    if (retried(l.parsed)) continue;
+    keep.push_back(&l);
+    r.done.insert(l.parsed.key);
+    r.kept.push_back(l.parsed);
+  }
+  st.dropped_torn_bytes = long(ex.total_bytes - ex.complete_bytes);
+  st.dropped_invalid_lines = ex.invalid_lines;
+  st.dropped_duplicate_lines = ex.duplicate_lines;
+  if (!ex.clean() || keep.size() < ex.lines.size()) {
+    out.fd = rewrite_output(opt.output, keep);
+  } else if (ex.torn_tail()) {
+    if (::ftruncate(out.fd.get(), off_t(ex.complete_bytes)) != 0 || ::fsync(out.fd.get()) != 0)
+      throw std::runtime_error("cannot truncate the torn last line of '" + opt.output + "': " + errno_text());
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------- step 3: the plan
+
+struct Task {
+  const Record* rec;
+  const Slice* slice;  // null: the record's own error line
+};
+
+// The work of this shard, minus what the output already holds; counts the shard in st.
+std::vector<Task> plan_work(const Input& input, const Options& opt, const Resumed& resumed, Stats& st) {
+  std::vector<Task> tasks;
+  std::set<Key> all_keys;
+  for (const auto& r : input.records) {
+    if (!opt.shard.contains(r.line)) continue;
+    ++st.records;
+    if (!r.ok()) {
+      ++st.bad_records;
+      const Key k = record_key(r);
+      all_keys.insert(k);
+      if (!resumed.done.count(k)) tasks.push_back(Task{&r, nullptr});
+      continue;
+    }
+    for (const auto& s : r.slices) {
+      ++st.slices;
+      const Key k = slice_key(r, s);
+      all_keys.insert(k);
+      if (resumed.done.count(k)) ++st.already_done;
+      else tasks.push_back(Task{&r, &s});
+    }
+  }
+  for (const auto& o : resumed.kept) {
+    tally(st, o);
+    if (!all_keys.count(o.key)) ++st.stale_lines;
+  }
+  return tasks;
+}
+
+// ---------------------------------------------------------------- step 4: the workers
+
+std::string signal_name(int sig) {
+  const char* s = strsignal(sig);
+  return "signal " + std::to_string(sig) + (s ? std::string(" (") + s + ")" : "");
+}
+
+// One worker process and the read end of its pipe. Destroying a job that was not reaped kills
+// and reaps its process.
+struct Job {
+  pid_t pid = -1;
+  Fd fd;
+  Task task;
+  Clock::time_point start = Clock::now();
+  std::string out;
+  bool eof = false;
+
+  Job(pid_t p, Fd f, Task t) : pid(p), fd(std::move(f)), task(t) {}
+  Job(Job&& o) noexcept : pid(o.pid), fd(std::move(o.fd)), task(o.task), start(o.start), out(std::move(o.out)), eof(o.eof) {
+    o.pid = -1;
+  }
+  Job& operator=(Job&& o) noexcept {
+    std::swap(pid, o.pid);
+    fd = std::move(o.fd);
+    task = o.task;
+    start = o.start;
+    out = std::move(o.out);
+    eof = o.eof;
+    return *this;
+  }
+  ~Job() {
+    if (pid > 0) wait(true);
+  }
+  // The exit status; kill: SIGKILL first.
+  int wait(bool kill) {
+    int status = 0;
+    if (kill) ::kill(pid, SIGKILL);
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    pid = -1;
+    return status;
+  }
+};
+
+// The slice in the forked worker: its line on the pipe, then _exit (never returns, never
+// touches the output). Workers keep the parent's signal dispositions: under a handler that
+// only sets the stop flag, a Ctrl-C to the process group leaves them running, the parent kills
+// them, and no worker is mistaken for a crashed slice.
+[[noreturn]] void work(const Options& opt, const Task& task, int out_fd, const std::vector<Job>& jobs, Fd read_end,
+                       Fd write_end, pid_t parent) {
+  ::close(out_fd);
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(99);
+  for (const auto& j : jobs) ::close(j.fd.get());
+  ::close(read_end.get());
+  if (opt.memory_limit_mb > 0) {
+    struct rlimit rl;
+    rl.rlim_cur = rl.rlim_max = rlim_t(opt.memory_limit_mb) * 1024 * 1024;
+    ::setrlimit(RLIMIT_AS, &rl);
+  }
+  const Record& r = *task.rec;
+  const Slice& s = *task.slice;
+  std::string line;
+  const auto start = Clock::now();
+  try {
+    const CuspReport rep = compute_cusps(*r.geometry, s.L1, s.L1_text, opt.cusp);
+    line = result_line(r, s, rep, ms_since(start));
+  } catch (const InputError& e) {
+    line = error_line(r.line, r.id_json, &s.L1_text, e.what());
+  } catch (const std::bad_alloc&) {
+    line = error_line(r.line, r.id_json, &s.L1_text,
+                      opt.memory_limit_mb > 0
+                          ? "out of memory (memory limit " + std::to_string(opt.memory_limit_mb) + " MB)"
+                          : std::string("out of memory"));
+  } catch (const std::exception& e) {
+    line = error_line(r.line, r.id_json, &s.L1_text, std::string("internal error: ") + e.what());
+  } catch (...) {
+    line = error_line(r.line, r.id_json, &s.L1_text, "internal error: unknown exception");
+  }
+  ::_exit(write_all(write_end.get(), line.data(), line.size()) ? 0 : 3);
+}
+
+class Pool {
+ public:
+  Pool(const Options& opt, OutputFile& out, Stats& st, long total) : opt_(opt), out_(out), st_(st), total_(total) {}
+
+  // Until every task has its line or the stop flag is set.
+  void run(const std::vector<Task>& tasks) {
+    size_t next = 0;
+    bool fork_failed = false;
+    while (!stopped()) {
+      while (!fork_failed && int(jobs_.size()) < opt_.threads && next < tasks.size()) {
+        const Task& t = tasks[next];
+        if (!t.slice) {  // a bad record: its error line needs no worker
+          emit(error_line(t.rec->line, t.rec->id_json, nullptr, t.rec->error));
+        } else if (!spawn(t)) {
+          if (jobs_.empty()) throw std::runtime_error("cannot start a worker process: " + errno_text());
+          fork_failed = true;  // retry when a worker has finished
+          break;
+        }
+        ++next;
+      }
+      if (jobs_.empty() && next >= tasks.size()) break;
+      poll_jobs();
+      if (stopped()) break;
+      if (reap_finished()) fork_failed = false;
+      out_.maybe_sync();
+      report();
+    }
+    if (stopped()) {
+      st_.interrupted = true;
+      jobs_.clear();  // kills and reaps
+    }
+    report();
+  }
+
+ private:
+  const Options& opt_;
+  OutputFile& out_;
+  Stats& st_;
+  const long total_;
+  long finished_ = 0;
+  const pid_t parent_ = ::getpid();
+  const Clock::time_point t0_ = Clock::now();
+  std::vector<Job> jobs_;
+
+  bool stopped() const { return opt_.stop && opt_.stop->load(); }
+
+  void emit(const std::string& line) {
+    out_.append(line);
+    if (const auto p = parse_output_line(line)) tally(st_, *p);
+    ++finished_;
+  }
+
+  void report() const {
+    if (opt_.progress)
+      opt_.progress(Progress{finished_, total_, st_.computed, st_.out_errors, st_.out_timeouts, ms_since(t0_) / 1000});
+  }
+
+  bool spawn(const Task& task) {
+    int p[2];
+    if (::pipe2(p, O_CLOEXEC) != 0) return false;
+    Fd read_end(p[0]), write_end(p[1]);
+    const pid_t pid = ::fork();
+    if (pid < 0) return false;
+    if (pid == 0) work(opt_, task, out_.fd(), jobs_, std::move(read_end), std::move(write_end), parent_);
+    ::fcntl(read_end.get(), F_SETFL, ::fcntl(read_end.get(), F_GETFL) | O_NONBLOCK);
+    jobs_.emplace_back(pid, std::move(read_end), task);
+    return true;
+  }
+
+  // Waits for output of any worker, at most until the next timeout (or progress report) is due.
+  void poll_jobs() {
+    int wait_ms = opt_.progress ? 200 : 1000;
+    if (opt_.timeout_s > 0)
+      for (const auto& j : jobs_)
+        wait_ms = std::min(wait_ms, std::max(0, int(opt_.timeout_s * 1000 - ms_since(j.start)) + 1));
+    std::vector<pollfd> fds;
+    for (const auto& j : jobs_) fds.push_back(pollfd{j.fd.get(), POLLIN, 0});
+    const int n = ::poll(fds.data(), nfds_t(fds.size()), wait_ms);
+    if (n < 0 && errno != EINTR) throw std::runtime_error("poll failed: " + errno_text());
+    for (size_t i = 0; n > 0 && i < fds.size(); ++i)
+      if (fds[i].revents) drain(jobs_[i]);
+  }
+
+  static void drain(Job& j) {
+    char buf[65536];
+    while (true) {
+      const ssize_t k = ::read(j.fd.get(), buf, sizeof buf);
+      if (k > 0) {
+        j.out.append(buf, size_t(k));
+        continue;
+      }
+      if (k < 0 && errno == EINTR) continue;
+      if (k == 0 || (errno != EAGAIN && errno != EWOULDBLOCK)) j.eof = true;
+      return;
+    }
+  }
+
+  // Writes the line of every worker that has answered or run out of time; true if any.
+  bool reap_finished() {
+    bool any = false;
+    for (size_t i = 0; i < jobs_.size();) {
+      Job& j = jobs_[i];
+      const bool timed_out = !j.eof && opt_.timeout_s > 0 && ms_since(j.start) >= opt_.timeout_s * 1000;
+      if (!j.eof && !timed_out) {
+        ++i;
+        continue;
+      }
+      const int status = j.wait(timed_out);
+      ++st_.computed;
+      emit(answer(j, status, timed_out));
+      jobs_.erase(jobs_.begin() + long(i));
+      any = true;
+    }
+    return any;
+  }
+
+  std::string answer(const Job& j, int status, bool timed_out) const {
+    const Record& r = *j.task.rec;
+    const Slice& s = *j.task.slice;
+    if (timed_out) return timeout_line(r, s, opt_.timeout_s, ms_since(j.start));
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && parse_output_line(j.out)) return j.out;
+    if (WIFSIGNALED(status))
+      return error_line(r.line, r.id_json, &s.L1_text, "worker process killed by " + signal_name(WTERMSIG(status)));
+    return error_line(r.line, r.id_json, &s.L1_text,
+                      "worker process exited with status " + std::to_string(WEXITSTATUS(status)) + " without a result");
+  }
+};
+
 }  // namespace
+
+RunInputError::RunInputError(RunInput which, const std::string& problem)
+    : InputError(run_input_name(which), problem), which_(which), problem_(problem) {}
 
 int available_cpus() {
   cpu_set_t set;
@@ -213,330 +531,18 @@ int available_cpus() {
 Stats run(const Options& opt) {
   Stats st;
   const Input input = read_input(opt.input, opt.format);
-
-  // The output must not be the input (truncating it would lose the batch).
-  struct stat in_st, out_st;
-  if (::stat(opt.input.c_str(), &in_st) == 0 && ::stat(opt.output.c_str(), &out_st) == 0 &&
-      in_st.st_dev == out_st.st_dev && in_st.st_ino == out_st.st_ino)
-    throw InputError("--output", "'" + opt.output + "' is the input file");
-
-  int fd = open_locked(opt.output, true);
-  struct stat fst;
-  if (::fstat(fd, &fst) != 0) {
-    ::close(fd);
-    throw InputError("--output", "cannot stat '" + opt.output + "': " + errno_text());
-  }
-  const bool regular = S_ISREG(fst.st_mode);
-  if (!regular && opt.resume) {
-    ::close(fd);
-    throw InputError("--resume", "needs a regular output file, '" + opt.output + "' is not");
-  }
-
-  remove_stale_rewrites(opt.output);
-  std::set<Key> done;
-  std::vector<OutputLine> kept;
-  if (opt.resume) {
-    ExistingOutput ex;
-    {
-      std::ifstream f(opt.output, std::ios::binary);
-      if (!f) {
-        ::close(fd);
-        throw InputError("--output", "cannot read '" + opt.output + "' to resume: " + errno_text());
-      }
-      ex = scan_output(f);
-    }
-    auto dropped = [&](const OutputLine& o) {
-      return (opt.retry_timeouts && o.kind == Kind::Timeout) || (opt.retry_errors && o.kind == Kind::Error);
-    };
-    bool drop_some = false;
-    for (const auto& l : ex.lines) drop_some = drop_some || dropped(l.parsed);
-    st.dropped_torn_bytes = long(ex.total_bytes - ex.complete_bytes);
-    st.dropped_invalid_lines = ex.invalid_lines;
-    st.dropped_duplicate_lines = ex.duplicate_lines;
-    if (!ex.clean() || drop_some) {
-      // Rewrite: the good lines into a new file, synced, then renamed over the old one (atomic:
-      // a crash leaves either the old file or the new one, never a mix).
-      const std::string tmp = opt.output + ".resume-" + std::to_string(::getpid());
-      const int t = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-      if (t < 0) {
-        ::close(fd);
-        throw InputError("--output", "cannot create '" + tmp + "': " + errno_text());
-      }
-      std::string buf;
-      for (const auto& l : ex.lines) {
-        if (dropped(l.parsed)) continue;
-        buf += l.text;
-        buf += '\n';
-        if (buf.size() > (1u << 20)) {
-          if (!write_all(t, buf.data(), buf.size())) throw std::runtime_error("cannot write '" + tmp + "': " + errno_text());
-          buf.clear();
-        }
-      }
-      if (!write_all(t, buf.data(), buf.size()) || ::fsync(t) != 0)
-        throw std::runtime_error("cannot write '" + tmp + "': " + errno_text());
-      ::close(t);
-      const int nfd = open_locked(tmp, false);
-      if (::rename(tmp.c_str(), opt.output.c_str()) != 0) {
-        ::close(nfd);
-        ::unlink(tmp.c_str());
-        throw std::runtime_error("cannot replace '" + opt.output + "': " + errno_text());
-      }
-      fsync_dir_of(opt.output);
-      ::close(fd);
-      fd = nfd;
-    } else if (ex.torn_tail()) {
-      if (::ftruncate(fd, off_t(ex.complete_bytes)) != 0 || ::fsync(fd) != 0)
-        throw std::runtime_error("cannot truncate the torn last line of '" + opt.output + "': " + errno_text());
-    }
-    for (const auto& l : ex.lines) {
-      if (dropped(l.parsed)) continue;
-      done.insert(l.parsed.key);
-      kept.push_back(l.parsed);
-    }
-  } else if (regular && ::ftruncate(fd, 0) != 0) {
-    ::close(fd);
-    throw InputError("--output", "cannot truncate '" + opt.output + "': " + errno_text());
-  }
-  OutputFile out(fd, opt.fsync, regular);
-
-  // The work of this shard, minus what the output already holds.
-  std::vector<Task> tasks;
-  std::set<Key> all_keys;
-  for (const auto& r : input.records) {
-    if (!opt.shard.contains(r.line)) continue;
-    ++st.records;
-    if (!r.ok()) {
-      ++st.bad_records;
-      const Key k = record_key(r);
-      all_keys.insert(k);
-      if (!done.count(k)) tasks.push_back(Task{&r, nullptr});
-      continue;
-    }
-    for (const auto& s : r.slices) {
-      ++st.slices;
-      const Key k = slice_key(r, s);
-      all_keys.insert(k);
-      if (done.count(k)) ++st.already_done;
-      else tasks.push_back(Task{&r, &s});
-    }
-  }
-  for (const auto& o : kept) {
-    tally(st, o);
-    if (!all_keys.count(o.key)) ++st.stale_lines;
-  }
-
-  SignalGuard signals;
-  const pid_t parent = ::getpid();
-  std::vector<Job> jobs;
-  size_t next = 0;
-  long finished = 0;
+  OpenedOutput opened = open_output(opt);
+  Resumed resumed;
+  if (opt.resume) resumed = resume_output(opt, opened, st);
+  else if (opened.regular && ::ftruncate(opened.fd.get(), 0) != 0)
+    throw RunInputError(RunInput::OutputFile, "cannot truncate '" + opt.output + "': " + errno_text());
+  OutputFile out(std::move(opened.fd), opt.fsync, opened.regular);
+  const std::vector<Task> tasks = plan_work(input, opt, resumed, st);
   const auto t0 = Clock::now();
-  auto last_progress = Clock::now() - std::chrono::seconds(1);
-  bool fork_failed = false;
-
-  auto emit = [&](const std::string& line) {
-    out.append(line);
-    if (const auto p = parse_output_line(line)) tally(st, *p);
-    ++finished;
-  };
-  auto progress = [&](bool force) {
-    if (!opt.progress) return;
-    const auto now = Clock::now();
-    if (!force && now - last_progress < std::chrono::milliseconds(200)) return;
-    last_progress = now;
-    const long total = long(tasks.size());
-    const double frac = total ? double(finished) / double(total) : 1.0;
-    const int width = 28, filled = int(frac * width);
-    const double secs = ms_since(t0) / 1000;
-    const double rate = secs > 0 ? double(st.computed) / secs : 0;
-    const double eta = rate > 0 ? double(total - finished) / rate : -1;
-    std::fprintf(stderr, "\r\x1b[K[%s%s] %ld/%ld  %.1f slices/s  ETA %s  errors %ld  timeouts %ld",
-                 std::string(size_t(filled), '#').c_str(), std::string(size_t(width - filled), '.').c_str(), finished,
-                 total, rate, fmt_duration(eta).c_str(), st.out_errors, st.out_timeouts);
-    std::fflush(stderr);
-  };
-
-  auto spawn = [&](const Task& task) -> bool {
-    int p[2];
-    if (::pipe2(p, O_CLOEXEC) != 0) return false;
-    const pid_t pid = ::fork();
-    if (pid < 0) {
-      ::close(p[0]);
-      ::close(p[1]);
-      return false;
-    }
-    if (pid == 0) {
-      // The worker: one slice, its line on the pipe, _exit. Nothing here touches the output.
-      ::close(out.fd());
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      if (::getppid() != parent) ::_exit(99);
-      // Stop signals are for the parent (Ctrl-C, scancel): it kills the workers itself, so a
-      // worker never dies of them and is never mistaken for a crashed slice.
-      for (int s : SignalGuard::kSignals) ::signal(s, SIG_IGN);
-      ::signal(SIGPIPE, SIG_DFL);
-      ::close(p[0]);
-      for (const auto& j : jobs) ::close(j.fd);
-      if (opt.memory_limit_mb > 0) {
-        struct rlimit rl;
-        rl.rlim_cur = rl.rlim_max = rlim_t(opt.memory_limit_mb) * 1024 * 1024;
-        ::setrlimit(RLIMIT_AS, &rl);
-      }
-      const Record& r = *task.rec;
-      const Slice& s = *task.slice;
-      std::string line;
-      const auto start = Clock::now();
-      try {
-        const CuspReport rep = compute_cusps(*r.geometry, s.L1, s.L1_text, opt.cusp);
-        line = result_line(r, s, rep, ms_since(start));
-      } catch (const InputError& e) {
-        line = error_line(r.line, r.id_json, &s.L1_text, e.what());
-      } catch (const std::bad_alloc&) {
-        line = error_line(r.line, r.id_json, &s.L1_text,
-                          opt.memory_limit_mb > 0
-                              ? "out of memory (--memory-limit " + std::to_string(opt.memory_limit_mb) + " MB)"
-                              : std::string("out of memory"));
-      } catch (const std::exception& e) {
-        line = error_line(r.line, r.id_json, &s.L1_text, std::string("internal error: ") + e.what());
-      } catch (...) {
-        line = error_line(r.line, r.id_json, &s.L1_text, "internal error: unknown exception");
-      }
-      ::_exit(write_all(p[1], line.data(), line.size()) ? 0 : 3);
-    }
-    ::close(p[1]);
-    ::fcntl(p[0], F_SETFL, ::fcntl(p[0], F_GETFL) | O_NONBLOCK);
-    jobs.push_back(Job{pid, p[0], task, Clock::now(), std::string(), false});
-    return true;
-  };
-
-  auto reap = [&](Job& j, bool timed_out) {
-    int status = 0;
-    if (timed_out) ::kill(j.pid, SIGKILL);
-    while (::waitpid(j.pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    ::close(j.fd);
-    ++st.computed;
-    const Record& r = *j.task.rec;
-    const Slice& s = *j.task.slice;
-    if (timed_out) {
-      emit(timeout_line(r, s, opt.timeout_s, ms_since(j.start)));
-    } else if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && parse_output_line(j.out)) {
-      emit(j.out);
-    } else if (WIFSIGNALED(status)) {
-      emit(error_line(r.line, r.id_json, &s.L1_text, "worker process killed by " + signal_name(WTERMSIG(status))));
-    } else {
-      emit(error_line(r.line, r.id_json, &s.L1_text,
-                      "worker process exited with status " + std::to_string(WEXITSTATUS(status)) + " without a result"));
-    }
-  };
-
-  while (true) {
-    if (g_stop_signal) break;
-    while (!fork_failed && int(jobs.size()) < opt.threads && next < tasks.size()) {
-      const Task& t = tasks[next];
-      if (!t.slice) {  // a bad record: its error line needs no worker
-        emit(error_line(t.rec->line, t.rec->id_json, nullptr, t.rec->error));
-        ++next;
-        continue;
-      }
-      if (!spawn(t)) {
-        if (jobs.empty()) throw std::runtime_error("cannot start a worker process: " + errno_text());
-        fork_failed = true;  // retry when a worker has finished
-        break;
-      }
-      ++next;
-    }
-    if (jobs.empty() && next >= tasks.size()) break;
-
-    int wait_ms = 1000;
-    if (opt.progress) wait_ms = 200;
-    if (opt.timeout_s > 0) {
-      for (const auto& j : jobs) {
-        const double left = opt.timeout_s * 1000 - ms_since(j.start);
-        wait_ms = std::min(wait_ms, std::max(0, int(left) + 1));
-      }
-    }
-    std::vector<pollfd> fds;
-    for (const auto& j : jobs) fds.push_back(pollfd{j.fd, POLLIN, 0});
-    const int n = ::poll(fds.data(), nfds_t(fds.size()), wait_ms);
-    if (n < 0 && errno != EINTR) throw std::runtime_error("poll failed: " + errno_text());
-    if (g_stop_signal) break;
-    if (n > 0) {
-      for (size_t i = 0; i < fds.size(); ++i) {
-        if (!fds[i].revents) continue;
-        Job& j = jobs[i];
-        char buf[65536];
-        while (true) {
-          const ssize_t k = ::read(j.fd, buf, sizeof buf);
-          if (k > 0) {
-            j.out.append(buf, size_t(k));
-            continue;
-          }
-          if (k == 0) j.eof = true;
-          else if (errno == EINTR) continue;
-          else if (errno != EAGAIN && errno != EWOULDBLOCK) j.eof = true;
-          break;
-        }
-      }
-    }
-    for (size_t i = 0; i < jobs.size();) {
-      Job& j = jobs[i];
-      bool finish = j.eof, timed_out = false;
-      if (!finish && opt.timeout_s > 0 && ms_since(j.start) >= opt.timeout_s * 1000) finish = timed_out = true;
-      if (finish) {
-        reap(j, timed_out);
-        jobs.erase(jobs.begin() + long(i));
-        fork_failed = false;
-      } else {
-        ++i;
-      }
-    }
-    out.maybe_sync();
-    progress(false);
-  }
-
-  if (g_stop_signal) {
-    st.interrupted = true;
-    for (auto& j : jobs) {
-      ::kill(j.pid, SIGKILL);
-      int status;
-      while (::waitpid(j.pid, &status, 0) < 0 && errno == EINTR) {
-      }
-      ::close(j.fd);
-    }
-    jobs.clear();
-  }
+  Pool(opt, out, st, long(tasks.size())).run(tasks);
   out.sync();
-  if (opt.progress) {
-    progress(true);
-    std::fprintf(stderr, "\r\x1b[K");
-  }
   st.seconds = ms_since(t0) / 1000;
   return st;
-}
-
-void print_summary(const Options& opt, const Stats& s) {
-  FILE* e = stderr;
-  std::fprintf(e, "cuspidal batch: %s -> %s", opt.input.c_str(), opt.output.c_str());
-  if (opt.shard.n > 1) std::fprintf(e, "  (shard %ld/%ld)", opt.shard.k, opt.shard.n);
-  std::fprintf(e, "%s\n", s.interrupted ? "  INTERRUPTED (rerun with --resume to finish)" : "");
-  std::fprintf(e, "  records     %ld (%ld bad)\n", s.records, s.bad_records);
-  std::fprintf(e, "  slices      %ld (%ld already in the output, %ld computed now)\n", s.slices, s.already_done,
-               s.computed);
-  std::fprintf(e, "  output      %ld results (%ld certified), %ld errors, %ld timeouts", s.out_results, s.out_certified,
-               s.out_errors, s.out_timeouts);
-  if (s.stale_lines) std::fprintf(e, "; %ld lines match no record of this input/shard", s.stale_lines);
-  std::fprintf(e, "\n  counts      ");
-  if (s.histogram.empty()) std::fprintf(e, "-");
-  for (const auto& [c, n] : s.histogram) std::fprintf(e, "%ld cusps: %ld   ", c, n);
-  std::fprintf(e, "\n");
-  if (s.computed > 0 && s.seconds > 0)
-    std::fprintf(e, "  throughput  %.2f slices/s (%ld slices in %.2f s, %d workers)\n", double(s.computed) / s.seconds,
-                 s.computed, s.seconds, opt.threads);
-  else
-    std::fprintf(e, "  throughput  - (nothing computed, %.2f s)\n", s.seconds);
-  if (s.dropped_torn_bytes || s.dropped_invalid_lines || s.dropped_duplicate_lines)
-    std::fprintf(e, "  resume      dropped a torn last line of %ld bytes, %ld invalid and %ld duplicate lines\n",
-                 s.dropped_torn_bytes, s.dropped_invalid_lines, s.dropped_duplicate_lines);
 }
 
 }  // namespace batch

@@ -1,46 +1,19 @@
 // cuspidal sweep: the certified cusp count as a function of L1 over [from, to], with located
 // transitions and intervals of constant count proved for every L1 (docs/sweep.md).
-#include <signal.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <mutex>
 #include <sstream>
 
 #include "apps/cli/args.hpp"
 #include "apps/cli/commands.hpp"
+#include "apps/cli/interrupt.hpp"
+#include "apps/cli/progress.hpp"
 #include "apps/sweep/sweep.hpp"
 #include "apps/sweep/sweep_figures.hpp"
 #include "apps/sweep/sweep_output.hpp"
 
 namespace cuspidal {
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler needs a lock-free flag");
-
-extern "C" void on_sigint(int) { g_interrupted.store(true); }
-
-// Installs the SIGINT handler for the lifetime of the sweep and restores the previous one
-// (a second Ctrl-C after the sweep returns behaves as usual).
-class SigintScope {
- public:
-  SigintScope() {
-    g_interrupted.store(false);
-    struct sigaction sa {};
-    sa.sa_handler = on_sigint;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESTART;
-    sigaction(SIGINT, &sa, &old_);
-  }
-  ~SigintScope() { sigaction(SIGINT, &old_, nullptr); }
-
- private:
-  struct sigaction old_ {};
-};
 
 mpq_class parse_L1(const std::string& text, const std::string& field) {
   const mpq_class x = parse_exact_number(text, field);
@@ -57,33 +30,13 @@ std::vector<std::string> split_list(const std::string& s, const std::string& fie
   return out;
 }
 
-// A one-line progress bar on stderr, redrawn at most every 100 ms.
-class ProgressBar {
- public:
-  void update(const SweepProgress& p) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_ < std::chrono::milliseconds(100)) return;
-    last_ = now;
-    const double frac = p.slices_total ? double(p.slices_done) / p.slices_total : 0;
-    const int width = 30, filled = int(frac * width + 0.5);
-    std::string bar(filled, '#');
-    bar.resize(width, '.');
-    std::fprintf(stderr, "\r\033[K[%s] slices %d/%d  transitions %d/%d  intervals %d/%d  (%ld engine calls) %s",
-                 bar.c_str(), p.slices_done, p.slices_total, p.transitions_located, p.transitions_total,
-                 p.pieces_done, p.pieces_total, p.engine_calls, p.phase.c_str());
-    std::fflush(stderr);
-    drawn_ = true;
-  }
-  void clear() {
-    if (drawn_) std::fprintf(stderr, "\r\033[K");
-    drawn_ = false;
-  }
-  ~ProgressBar() { clear(); }
-
- private:
-  std::chrono::steady_clock::time_point last_{};
-  bool drawn_ = false;
-};
+std::string progress_text(const SweepProgress& p) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "slices %d/%d  transitions %d/%d  intervals %d/%d  (%ld engine calls) %s",
+                p.slices_done, p.slices_total, p.transitions_located, p.transitions_total, p.pieces_done,
+                p.pieces_total, p.engine_calls, p.phase.c_str());
+  return buf;
+}
 
 }  // namespace
 
@@ -176,24 +129,18 @@ int run_sweep(const std::vector<std::string>& argv) {
     if (grid_L1.size() > 24) throw InputError("--grid", "at most 24 slices in one figure");
   }
 
-  ProgressBar bar;
-  std::mutex bar_m;
-  if (isatty(STDERR_FILENO) && !args.flag("no-progress"))
+  ProgressBar bar(!args.flag("no-progress"));
+  if (bar.enabled())
     opt.progress = [&](const SweepProgress& p) {
-      std::lock_guard<std::mutex> l(bar_m);
-      bar.update(p);
+      bar.update(p.slices_total ? double(p.slices_done) / p.slices_total : 0, progress_text(p));
     };
-  opt.stop = &g_interrupted;
-
   SweepResult r;
   {
-    SigintScope sigint;
+    InterruptGuard sigint({SIGINT});
+    opt.stop = sigint.stop_flag();
     r = sweep(req, engine_counter(g, copt), box_prover(g, bopt), opt);
   }
-  {
-    std::lock_guard<std::mutex> l(bar_m);
-    bar.clear();
-  }
+  bar.clear();
 
   SweepOutputInfo info;
   info.geometry = &g;
