@@ -3,7 +3,9 @@
 file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(cuspidal_cli ${SOURCES})
-target_link_libraries(cuspidal_cli PUBLIC cuspidal_sweep cuspidal_batch cuspidal_curves cuspidal_engine)
+find_package(CLI11 2.1 REQUIRED)
+target_link_libraries(cuspidal_cli PUBLIC cuspidal_sweep cuspidal_batch cuspidal_curves cuspidal_engine CLI11::CLI11)
 
 add_executable(cuspidal main.cpp)
 target_link_libraries(cuspidal cuspidal_cli)
+target_compile_definitions(cuspidal PRIVATE CUSPIDAL_VERSION="${PROJECT_VERSION}")

@@ -1,59 +1,68 @@
 #include "apps/cli/args.hpp"
 
+#include <algorithm>
+#include <iostream>
+
+#include "apps/cli/commands.hpp"
+
 namespace cuspidal {
 
-Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& valued,
-           const std::set<std::string>& boolean) {
-  for (size_t i = 0; i < argv.size(); ++i) {
-    std::string a = argv[i];
+FlagSet::FlagSet(const std::string& name) : CLI::App(summary_of(name), "cuspidal " + name) {
+  option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  allow_extras();  // reported by parse_args as "unknown flag", naming it
+}
+
+CLI::Option* FlagSet::text(const std::string& flag, std::string& value, const std::string& help, const std::string& def) {
+  value = def;
+  CLI::Option* o = add_option(flag, value, help);
+  if (!def.empty()) o->default_str(def);
+  return o;
+}
+
+CLI::Option* FlagSet::boolean(const std::string& flag, bool& value, const std::string& help) {
+  return add_flag(flag, value, help)->disable_flag_override();  // no --flag=value
+}
+
+bool FlagSet::parse_args(const std::vector<std::string>& argv) {
+  std::vector<std::string> reversed(argv.rbegin(), argv.rend());  // CLI11 takes them last first
+  try {
+    parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << help();
+    return false;
+  } catch (const CLI::ParseError& e) {
+    throw_unknown();  // a misspelt flag explains a "required" error best
+    // CLI11's messages start with the flag: "--L1: 1 required TEXT missing", "--L1 is required",
+    // "json was given a disallowed flag override".
+    std::string what = e.what();
+    const size_t end = std::min(what.size(), what.find_first_of(": "));
+    std::string flag = what.substr(0, end);
+    if (flag.rfind("--", 0) != 0) flag = "--" + flag;
+    if (!get_option_no_throw(flag)) throw InputError("arguments", what);
+    throw InputError(flag, what.substr(std::min(what.size(), what.find_first_not_of(": ", end))));
+  }
+  throw_unknown();
+  return true;
+}
+
+void FlagSet::throw_unknown() const {
+  for (const std::string& a : remaining()) {
     if (a.rfind("--", 0) != 0) throw InputError(a, "unexpected argument (flags start with --)");
-    std::string key = a.substr(2), value;
-    bool has_value = false;
-    const size_t eq = key.find('=');
-    if (eq != std::string::npos) {
-      value = key.substr(eq + 1);
-      key = key.substr(0, eq);
-      has_value = true;
-    }
-    if (valued.count(key)) {
-      if (!has_value) {
-        if (i + 1 >= argv.size()) throw InputError("--" + key, "missing value");
-        value = argv[++i];
-      }
-      values_[key] = value;
-    } else if (boolean.count(key)) {
-      if (has_value) throw InputError("--" + key, "takes no value");
-      flags_.insert(key);
-    } else {
-      throw InputError("--" + key, "unknown flag");
-    }
+    throw InputError(a.substr(0, a.find('=')), "unknown flag (see " + get_name() + " --help)");
   }
 }
 
-std::string Args::get(const std::string& k) const {
-  auto it = values_.find(k);
-  if (it == values_.end()) throw InputError("--" + k, "is required");
-  return it->second;
-}
-
-std::string Args::get_or(const std::string& k, const std::string& fallback) const {
-  auto it = values_.find(k);
-  return it == values_.end() ? fallback : it->second;
-}
-
-int Args::get_int(const std::string& k, int fallback, int lo, int hi) const {
-  if (!has(k)) return fallback;
-  const std::string v = get(k);
+int int_flag(const FlagSet& flags, const std::string& flag, const std::string& v, int fallback, int lo, int hi) {
+  if (!flags.given(flag)) return fallback;
   if (v.empty() || v.size() > 9 || v.find_first_not_of("0123456789") != std::string::npos)
-    throw InputError("--" + k, "'" + v + "' is not a positive integer");
+    throw InputError(flag, "'" + v + "' is not a positive integer");
   const int n = std::stoi(v);
   if (n < lo || n > hi)
-    throw InputError("--" + k, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + v);
+    throw InputError(flag, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + v);
   return n;
 }
 
-RouteChoice route_flag(const Args& args) {
-  const std::string text = args.get_or("route", "auto");
+RouteChoice route_flag(const std::string& text) {
   if (auto r = parse_route_choice(text)) return *r;
   throw InputError("--route", "expected auto, paper or whitney, got '" + text + "'");
 }

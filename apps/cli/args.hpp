@@ -1,14 +1,14 @@
-// The command line's own pieces: flag parsing and the exit-status convention (2 = bad input,
-// named field). Geometry and number input live in apps/io/geometry_input.hpp.
+// The command line's own pieces: flags on CLI11 and the exit-status convention (2 = bad input,
+// named field). Each sub-command declares its flags on a CLI::App; valued flags are read as
+// text and checked by the command, so that every message names the flag. Geometry and number
+// input live in apps/io/geometry_input.hpp.
 #pragma once
-#include <map>
-#include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "algebra/exact_number.hpp"
-#include "apps/io/geometry_input.hpp"
 #include "elimination/route.hpp"
 
 namespace cuspidal {
@@ -17,23 +17,27 @@ constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
 
-// --key value, --key=value and boolean --key. Unknown keys are errors.
-class Args {
+// A sub-command's flags: `cuspidal <name>`, --key value, --key=value, boolean --key, the
+// last of a repeated flag wins, -h/--help.
+class FlagSet : public CLI::App {
  public:
-  Args(const std::vector<std::string>& argv, const std::set<std::string>& valued,
-       const std::set<std::string>& boolean);
-  bool has(const std::string& k) const { return values_.count(k) > 0; }
-  std::string get(const std::string& k) const;  // InputError when missing
-  std::string get_or(const std::string& k, const std::string& fallback) const;
-  bool flag(const std::string& k) const { return flags_.count(k) > 0; }
-  int get_int(const std::string& k, int fallback, int lo, int hi) const;
+  explicit FlagSet(const std::string& name);
+  // A valued flag kept as text; def is its value when absent, shown by --help.
+  CLI::Option* text(const std::string& flag, std::string& value, const std::string& help, const std::string& def = "");
+  CLI::Option* boolean(const std::string& flag, bool& value, const std::string& help);
+  bool given(const std::string& flag) const { return count(flag) > 0; }
+  // Parses argv (without the program and command names). False when --help was printed;
+  // InputError naming the flag for anything unknown, missing or malformed.
+  bool parse_args(const std::vector<std::string>& argv);
 
  private:
-  std::map<std::string, std::string> values_;
-  std::set<std::string> flags_;
+  void throw_unknown() const;
 };
 
+// A flag's integer in [lo, hi] (fallback when the flag is absent); InputError(flag) otherwise.
+int int_flag(const FlagSet& flags, const std::string& flag, const std::string& text, int fallback, int lo, int hi);
+
 // --route auto|paper|whitney (default auto).
-RouteChoice route_flag(const Args& args);
+RouteChoice route_flag(const std::string& text);
 
 }  // namespace cuspidal

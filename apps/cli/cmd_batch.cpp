@@ -56,40 +56,51 @@ void print_summary(const batch::Options& opt, const batch::Stats& s) {
 }  // namespace
 
 int run_batch(const std::vector<std::string>& argv) {
-  Args args(argv,
-            {"input", "output", "threads", "timeout", "shard", "format", "fsync", "memory-limit", "digits", "route"},
-            {"resume", "retry-timeouts", "retry-errors", "no-progress", "quiet"});
+  FlagSet flags("batch");
   batch::Options opt;
-  opt.input = args.get("input");
-  opt.output = args.get("output");
+  std::string threads, timeout, shard, format, fsync, memory_limit, digits, route;
+  bool quiet = false, no_progress = false;
+  flags.text("--input", opt.input, "records, JSON Lines or CSV (docs/batch.md)")->required();
+  flags.text("--output", opt.output, "output, JSON Lines: one line per slice or bad record")->required();
+  flags.text("--threads", threads, "worker processes, 1 to 4096", std::to_string(batch::available_cpus()));
+  flags.text("--timeout", timeout, "seconds per slice before a timeout line, 0: no limit", "0");
+  flags.text("--shard", shard, "K/N: only the input lines k with (k - 1) mod N = K - 1", "1/1");
+  flags.text("--format", format, "input format: auto, jsonl or csv", "auto");
+  flags.text("--fsync", fsync, "sync the output: always, periodic (each second) or never", "periodic");
+  flags.text("--memory-limit", memory_limit, "address space of each worker in MB (default: no limit)");
+  flags.text("--digits", digits, "significant digits of the cusp coordinates, 1 to 1000", "15");
+  flags.text("--route", route, "elimination route: auto, paper or whitney", "auto");
+  flags.boolean("--resume", opt.resume, "keep the lines already in the output and compute the rest");
+  flags.boolean("--retry-timeouts", opt.retry_timeouts, "with --resume: compute the timeouts again");
+  flags.boolean("--retry-errors", opt.retry_errors, "with --resume: compute the errors again");
+  flags.boolean("--no-progress", no_progress, "no progress bar");
+  flags.boolean("--quiet", quiet, "no progress bar and no summary");
+  if (!flags.parse_args(argv)) return kExitOk;
   if (opt.input.empty()) throw InputError("--input", "empty file name");
   if (opt.output.empty()) throw InputError("--output", "empty file name");
-  opt.threads = args.get_int("threads", batch::available_cpus(), 1, 4096);
-  if (args.has("timeout")) {
-    const std::string t = args.get("timeout");
+  opt.threads = int_flag(flags, "--threads", threads, batch::available_cpus(), 1, 4096);
+  if (flags.given("--timeout")) {
+    const std::string& t = timeout;
     const mpq_class s = parse_exact_number(t, "--timeout");
     if (s < 0) throw InputError("--timeout", "must be >= 0 seconds (0: no limit), got " + t);
     if (s > 1000000000) throw InputError("--timeout", "more than 10^9 seconds, got " + t);
     opt.timeout_s = s.get_d();
     if (s > 0 && opt.timeout_s < 0.001) throw InputError("--timeout", "below a millisecond, got " + t);
   }
-  if (args.has("shard")) opt.shard = batch::parse_shard(args.get("shard"), "--shard");
-  opt.format = batch::parse_format(args.get_or("format", "auto"), "--format");
-  const std::string fs = args.get_or("fsync", "periodic");
+  if (flags.given("--shard")) opt.shard = batch::parse_shard(shard, "--shard");
+  opt.format = batch::parse_format(format, "--format");
+  const std::string& fs = fsync;
   if (fs == "always") opt.fsync = batch::FsyncPolicy::Always;
   else if (fs == "periodic") opt.fsync = batch::FsyncPolicy::Periodic;
   else if (fs == "never") opt.fsync = batch::FsyncPolicy::Never;
   else throw InputError("--fsync", "expected always, periodic or never, got '" + fs + "'");
-  opt.memory_limit_mb = args.get_int("memory-limit", 0, 1, 100000000);
-  opt.cusp.digits = args.get_int("digits", 15, 1, 1000);
-  opt.cusp.route = route_flag(args);
-  opt.resume = args.flag("resume");
-  opt.retry_timeouts = args.flag("retry-timeouts");
-  opt.retry_errors = args.flag("retry-errors");
+  opt.memory_limit_mb = int_flag(flags, "--memory-limit", memory_limit, 0, 1, 100000000);
+  opt.cusp.digits = int_flag(flags, "--digits", digits, 15, 1, 1000);
+  opt.cusp.route = route_flag(route);
   if (opt.retry_timeouts && !opt.resume) throw InputError("--retry-timeouts", "only makes sense with --resume");
   if (opt.retry_errors && !opt.resume) throw InputError("--retry-errors", "only makes sense with --resume");
-  const bool summary = !args.flag("quiet");
-  ProgressBar bar(summary && !args.flag("no-progress"));
+  const bool summary = !quiet;
+  ProgressBar bar(summary && !no_progress);
   if (bar.enabled()) opt.progress = [&](const batch::Progress& p) {
     bar.update(p.total ? double(p.finished) / double(p.total) : 1.0, progress_text(p), p.finished == p.total);
   };

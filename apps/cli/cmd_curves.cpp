@@ -10,6 +10,7 @@
 
 #include "apps/cli/args.hpp"
 #include "apps/cli/commands.hpp"
+#include "apps/io/geometry_input.hpp"
 #include "apps/engine/cusp_engine.hpp"
 #include "apps/curves/singular_curves.hpp"
 #include "apps/curves/curves_product.hpp"
@@ -35,20 +36,30 @@ double parse_double(const std::string& text, const std::string& field) {
 }  // namespace
 
 int run_curves(const std::vector<std::string>& argv) {
-  Args args(argv, {"geometry", "L1", "out", "space", "format", "size", "inset", "view", "grid", "name"}, {"no-regions", "quiet"});
+  FlagSet flags("curves");
   CurvesRequest req;
-  req.geometry_spec = args.get("geometry");
-  req.L1_text = args.get("L1");
+  std::string space, formats, size, inset, view, grid;
+  bool no_regions = false, quiet = false;
+  flags.text("--geometry", req.geometry_spec, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
+  flags.text("--L1", req.L1_text, "the slice's leg length L1, an exact number")->required();
+  flags.text("--out", req.out_dir, "output directory (created if missing)")->required();
+  flags.text("--space", space, "joint (L2, L3), pose (theta1, alpha) or both", "both");
+  flags.text("--format", formats, "comma-separated list of svg, png, csv, json", "svg,png,csv,json");
+  flags.text("--size", size, "figure size WIDTHxHEIGHT in pixels, 200 to 4000 each", "900x900");
+  flags.text("--inset", inset, "a magnified window L2lo,L2hi,L3lo,L3hi in the joint figure (default: none)");
+  flags.text("--view", view, "the joint figure's window L2lo,L2hi,L3lo,L3hi (default: the whole curves)");
+  flags.text("--grid", grid, "grid of the region labelling, 50 to 2000", "400");
+  flags.text("--name", req.name, "file-name prefix of the outputs (default: none)");
+  flags.boolean("--no-regions", no_regions, "no region labelling by direct kinematics");
+  flags.boolean("--quiet", quiet, "no summary on standard output");
+  if (!flags.parse_args(argv)) return kExitOk;
   const Geometry g = resolve_geometry(req.geometry_spec);
   const mpq_class L1 = parse_leg_length(req.L1_text, "--L1");
-  req.out_dir = args.get("out");
   if (req.out_dir.empty()) throw InputError("--out", "empty directory name");
-  const std::string space = args.get_or("space", "both");
   if (space != "joint" && space != "pose" && space != "both")
     throw InputError("--space", "expected joint, pose or both, got '" + space + "'");
   req.pose = space != "joint";
   req.joint = space != "pose";
-  const std::string formats = args.get_or("format", "svg,png,csv,json");
   const auto format_list = split(formats, ',');
   if (format_list.empty()) throw InputError("--format", "empty (expected a comma-separated list of svg, png, csv, json)");
   for (const auto& f : format_list) {
@@ -58,11 +69,11 @@ int run_curves(const std::vector<std::string>& argv) {
     else if (f == "json") req.json = true;
     else throw InputError("--format", "unknown format '" + f + "' (expected a comma-separated list of svg, png, csv, json)");
   }
-  if (args.has("size")) {
-    const auto parts = split(args.get("size"), 'x');
+  if (flags.given("--size")) {
+    const auto parts = split(size, 'x');
     auto dim = [&](const std::string& t) {
       if (t.empty() || t.size() > 5 || t.find_first_not_of("0123456789") != std::string::npos)
-        throw InputError("--size", "expected WIDTHxHEIGHT in pixels, e.g. 900x900, got '" + args.get("size") + "'");
+        throw InputError("--size", "expected WIDTHxHEIGHT in pixels, e.g. 900x900, got '" + size + "'");
       const int v = std::stoi(t);
       if (v < 200 || v > 4000) throw InputError("--size", "each dimension must be between 200 and 4000 pixels");
       return v;
@@ -71,26 +82,24 @@ int run_curves(const std::vector<std::string>& argv) {
     req.width = dim(parts[0]);
     req.height = dim(parts[1]);
   }
-  auto window = [&](const std::string& key) {
-    const std::string field = "--" + key;
-    const auto parts = split(args.get(key), ',');
+  auto window = [&](const std::string& field, const std::string& text) {
+    const auto parts = split(text, ',');
     if (parts.size() != 4) throw InputError(field, "expected L2lo,L2hi,L3lo,L3hi");
     JointWindow w{parse_double(parts[0], field), parse_double(parts[1], field), parse_double(parts[2], field),
                   parse_double(parts[3], field)};
     if (!(w.L2_hi > w.L2_lo) || !(w.L3_hi > w.L3_lo)) throw InputError(field, "expected L2lo < L2hi and L3lo < L3hi");
     return w;
   };
-  if (args.has("inset")) {
-    req.inset = window("inset");
+  if (flags.given("--inset")) {
+    req.inset = window("--inset", inset);
     req.has_inset = true;
   }
-  if (args.has("view")) {
-    req.view = window("view");
+  if (flags.given("--view")) {
+    req.view = window("--view", view);
     req.has_view = true;
   }
-  req.grid = args.get_int("grid", 400, 50, 2000);
-  req.regions = !args.flag("no-regions");
-  req.name = args.get_or("name", "");
+  req.grid = int_flag(flags, "--grid", grid, 400, 50, 2000);
+  req.regions = !no_regions;
   if (req.name.find('/') != std::string::npos) throw InputError("--name", "must be a file-name prefix without '/'");
   if ((req.svg || req.png) && !plot::available())
     throw InputError("--format", "svg and png need Cairo, which this build does not have (use csv,json)");
@@ -107,7 +116,7 @@ int run_curves(const std::vector<std::string>& argv) {
     std::cerr << "cuspidal curves: " << error << "\n";
     return kExitInternal;
   }
-  if (!args.flag("quiet")) {
+  if (!quiet) {
     const auto& c = product.curves;
     int folds = 0, nodes = 0, isolated = 0;
     for (const auto& j : c.joints) {

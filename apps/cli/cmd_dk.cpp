@@ -8,6 +8,7 @@
 
 #include "apps/cli/args.hpp"
 #include "apps/cli/commands.hpp"
+#include "apps/io/geometry_input.hpp"
 #include "roots/direct_kinematics.hpp"
 
 namespace cuspidal {
@@ -40,9 +41,15 @@ std::string coord(const Arb& x, int digits) {
 }  // namespace
 
 int run_dk(const std::vector<std::string>& argv) {
-  Args args(argv, {"geometry", "L", "digits"}, {"json"});
-  const Geometry g = resolve_geometry(args.get("geometry"));
-  const std::string L_text = args.get("L");
+  FlagSet flags("dk");
+  std::string geometry, L_text, digits_text;
+  bool json = false;
+  flags.text("--geometry", geometry, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
+  flags.text("--L", L_text, "the joint point L1,L2,L3, exact numbers (14.98,15.38,12)")->required();
+  flags.text("--digits", digits_text, "guaranteed significant digits, 1 to 1000", "15");
+  flags.boolean("--json", json, "write the poses as JSON");
+  if (!flags.parse_args(argv)) return kExitOk;
+  const Geometry g = resolve_geometry(geometry);
   const std::vector<std::string> parts = split_commas(L_text);
   if (parts.size() != 3)
     throw InputError("--L", "expected three leg lengths L1,L2,L3 (e.g. 14.98,15.38,12), got " +
@@ -50,10 +57,10 @@ int run_dk(const std::vector<std::string>& argv) {
   const char* names[3] = {"L1", "L2", "L3"};
   mpq_class L[3];
   for (int i = 0; i < 3; ++i) L[i] = parse_leg_length(parts[i], names[i]);
-  const int digits = args.get_int("digits", 15, 1, 1000);
+  const int digits = int_flag(flags, "--digits", digits_text, 15, 1, 1000);
   const DkResult r = direct_kinematics(g, L[0], L[1], L[2], digits);
 
-  if (args.flag("json")) {
+  if (json) {
     json::Writer w;
     w.begin_object();
     w.key("geometry");

@@ -5,6 +5,7 @@
 
 #include "apps/cli/args.hpp"
 #include "apps/cli/commands.hpp"
+#include "apps/io/geometry_input.hpp"
 #include "apps/batch/batch.hpp"
 
 namespace cuspidal {
@@ -66,19 +67,24 @@ std::pair<std::string, std::string> parse_L1_flag(const std::string& t) {
 }  // namespace
 
 int run_generate(const std::vector<std::string>& argv) {
-  Args args(argv, {"count", "seed", "output", "L1", "format"}, {});
-  const int count = args.get_int("count", -1, 0, 100000000);
-  if (count < 0) throw InputError("--count", "is required");
-  const std::uint64_t seed = parse_seed(args.get("seed"));
-  const std::string format = args.get_or("format", "jsonl");
+  FlagSet flags("generate");
+  std::string count_text, seed_text, output, L1, format;
+  flags.text("--count", count_text, "number of geometries, 0 to 100000000")->required();
+  flags.text("--seed", seed_text, "seed, 0 to 2^64-1 (the same seed gives the same file)")->required();
+  flags.text("--output", output, "output file (default: standard output)");
+  flags.text("--L1", L1, "L1 of every record: a value, a list a,b or a range from..to:slices (default: random)");
+  flags.text("--format", format, "jsonl or csv", "jsonl");
+  if (!flags.parse_args(argv)) return kExitOk;
+  const int count = int_flag(flags, "--count", count_text, -1, 0, 100000000);
+  const std::uint64_t seed = parse_seed(seed_text);
   if (format != "jsonl" && format != "csv") throw InputError("--format", "expected jsonl or csv, got '" + format + "'");
   std::string L1_json, L1_cell;
-  if (args.has("L1")) std::tie(L1_json, L1_cell) = parse_L1_flag(args.get("L1"));
+  if (flags.given("--L1")) std::tie(L1_json, L1_cell) = parse_L1_flag(L1);
   std::ofstream file;
   std::ostream* out = &std::cout;
-  if (args.has("output")) {
-    file.open(args.get("output"), std::ios::binary | std::ios::trunc);
-    if (!file) throw InputError("--output", "cannot write '" + args.get("output") + "'");
+  if (flags.given("--output")) {
+    file.open(output, std::ios::binary | std::ios::trunc);
+    if (!file) throw InputError("--output", "cannot write '" + output + "'");
     out = &file;
   }
   const auto geoms = batch::generate_geometries(count, seed);

@@ -37,24 +37,15 @@ std::string without_time(const std::string& line) {
 }  // namespace
 
 int run_merge(const std::vector<std::string>& argv) {
+  FlagSet flags("merge");
   std::string output;
   bool quiet = false;
   std::vector<std::string> inputs;
-  for (size_t i = 0; i < argv.size(); ++i) {
-    const std::string& a = argv[i];
-    if (a == "--output") {
-      if (i + 1 >= argv.size()) throw InputError("--output", "missing value");
-      output = argv[++i];
-    } else if (a.rfind("--output=", 0) == 0) {
-      output = a.substr(9);
-    } else if (a == "--quiet") {
-      quiet = true;
-    } else if (a.rfind("--", 0) == 0) {
-      throw InputError(a.substr(0, a.find('=')), "unknown flag (merge --output ALL.jsonl SHARD.jsonl ...)");
-    } else {
-      inputs.push_back(a);
-    }
-  }
+  flags.text("--output", output, "the merged file, written all or nothing")->required();
+  flags.boolean("--quiet", quiet, "no summary");
+  flags.add_option("inputs", inputs, "the shard outputs (JSON Lines) to merge")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  if (!flags.parse_args(argv)) return kExitOk;
   if (output.empty()) throw InputError("--output", "is required");
   if (inputs.empty()) throw InputError("inputs", "no shard files given (merge --output ALL.jsonl SHARD.jsonl ...)");
 

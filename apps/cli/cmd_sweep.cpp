@@ -6,6 +6,7 @@
 
 #include "apps/cli/args.hpp"
 #include "apps/cli/commands.hpp"
+#include "apps/io/geometry_input.hpp"
 #include "apps/cli/interrupt.hpp"
 #include "apps/cli/progress.hpp"
 #include "apps/sweep/sweep.hpp"
@@ -41,69 +42,85 @@ std::string progress_text(const SweepProgress& p) {
 }  // namespace
 
 int run_sweep(const std::vector<std::string>& argv) {
-  Args args(argv,
-            {"geometry", "from", "to", "slices", "step", "plot", "threads", "at", "grid", "route", "tolerance",
-             "certify-budget", "box-max-boxes"},
-            {"json", "csv", "no-certify", "no-progress"});
-  const std::string spec = args.get("geometry");
+  FlagSet flags("sweep");
+  std::string spec, from_s, to_s, slices_s, step_s, plot_path, threads_s, at_s, grid_path, route_s, tol_s, budget_s,
+      boxes_s;
+  bool json = false, csv = false, no_certify = false, no_progress = false;
+  flags.text("--geometry", spec, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
+  flags.text("--from", from_s, "the range's low end of L1 (with --to)");
+  flags.text("--to", to_s, "the range's high end of L1 (with --from)");
+  flags.text("--slices", slices_s, "slices of the grid over [from, to], 2 to 1000000", "100");
+  flags.text("--step", step_s, "grid step over [from, to] instead of --slices");
+  flags.text("--at", at_s, "extra slices L1,L1,... (also the slices of --grid)");
+  flags.text("--threads", threads_s, "threads, 1 to 256", "1");
+  flags.text("--route", route_s, "elimination route: auto, paper or whitney", "auto");
+  flags.text("--tolerance", tol_s, "transition brackets: (hi - lo) <= tolerance * lo, in (0, 1)", "1e-10");
+  flags.text("--certify-budget", budget_s, "seconds for the interval proofs, 0: none", "30");
+  flags.text("--box-max-boxes", boxes_s, "boxes per call of the box solver, 1 to 1000000000", "400000");
+  flags.text("--plot", plot_path, "the count chart, a .svg or .png file (default: none)");
+  flags.text("--grid", grid_path, "a figure of the --at slices, a .svg or .png file (default: none)");
+  flags.boolean("--json", json, "write the result as JSON");
+  flags.boolean("--csv", csv, "write the slices as CSV");
+  flags.boolean("--no-certify", no_certify, "no interval proofs (the counts between slices are sampled)");
+  flags.boolean("--no-progress", no_progress, "no progress bar");
+  if (!flags.parse_args(argv)) return kExitOk;
   const Geometry g = resolve_geometry(spec);
 
-  if (args.flag("json") && args.flag("csv")) throw InputError("--csv", "give either --json or --csv, not both");
-  if (args.has("slices") && args.has("step")) throw InputError("--step", "give either --slices or --step, not both");
-  if (args.has("from") != args.has("to"))
-    throw InputError(args.has("from") ? "--to" : "--from", "is required with " + std::string(args.has("from") ? "--from" : "--to"));
+  if (json && csv) throw InputError("--csv", "give either --json or --csv, not both");
+  if (flags.given("--slices") && flags.given("--step")) throw InputError("--step", "give either --slices or --step, not both");
+  if (flags.given("--from") != flags.given("--to"))
+    throw InputError(flags.given("--from") ? "--to" : "--from", "is required with " + std::string(flags.given("--from") ? "--from" : "--to"));
 
   SweepRequest req;
   std::string from_text, to_text;
-  if (args.has("from")) {
-    const mpq_class from = parse_L1(args.get("from"), "--from");
-    const mpq_class to = parse_L1(args.get("to"), "--to");
-    if (from >= to) throw InputError("--to", "must be greater than --from (" + args.get("from") + " >= " + args.get("to") + ")");
+  if (flags.given("--from")) {
+    const mpq_class from = parse_L1(from_s, "--from");
+    const mpq_class to = parse_L1(to_s, "--to");
+    if (from >= to) throw InputError("--to", "must be greater than --from (" + from_s + " >= " + to_s + ")");
     from_text = sweep_number(from);
     to_text = sweep_number(to);
     std::vector<mpq_class> grid;
-    if (args.has("step")) {
-      const mpq_class step = parse_exact_number(args.get("step"), "--step");
-      if (step <= 0) throw InputError("--step", "must be positive, got " + args.get("step"));
+    if (flags.given("--step")) {
+      const mpq_class step = parse_exact_number(step_s, "--step");
+      if (step <= 0) throw InputError("--step", "must be positive, got " + step_s);
       grid = sweep_grid_step(from, to, step, 1000000);
     } else {
-      if (args.has("slices") && args.get("slices") == "0") throw InputError("--slices", "zero slices: need at least 2");
-      grid = sweep_grid(from, to, args.get_int("slices", 100, 2, 1000000));
+      if (flags.given("--slices") && slices_s == "0") throw InputError("--slices", "zero slices: need at least 2");
+      grid = sweep_grid(from, to, int_flag(flags, "--slices", slices_s, 100, 2, 1000000));
     }
     for (const auto& x : grid) {
       req.L1.push_back(x);
       req.source.push_back("grid");
     }
-  } else if (!args.has("at")) {
+  } else if (!flags.given("--at")) {
     throw InputError("--from", "is required (or give the slices with --at)");
-  } else if (args.has("slices") || args.has("step")) {
-    throw InputError(args.has("slices") ? "--slices" : "--step", "needs --from and --to");
+  } else if (flags.given("--slices") || flags.given("--step")) {
+    throw InputError(flags.given("--slices") ? "--slices" : "--step", "needs --from and --to");
   }
-  if (args.has("at"))
-    for (const auto& item : split_list(args.get("at"), "--at")) {
+  if (flags.given("--at"))
+    for (const auto& item : split_list(at_s, "--at")) {
       req.L1.push_back(parse_L1(item, "--at"));
       req.source.push_back("at");
     }
 
   SweepOptions opt;
-  opt.threads = args.get_int("threads", 1, 1, 256);
-  if (args.has("tolerance")) {
-    opt.rel_tol = parse_exact_number(args.get("tolerance"), "--tolerance");
-    if (opt.rel_tol <= 0 || opt.rel_tol >= 1) throw InputError("--tolerance", "must be in (0, 1), got " + args.get("tolerance"));
+  opt.threads = int_flag(flags, "--threads", threads_s, 1, 1, 256);
+  if (flags.given("--tolerance")) {
+    opt.rel_tol = parse_exact_number(tol_s, "--tolerance");
+    if (opt.rel_tol <= 0 || opt.rel_tol >= 1) throw InputError("--tolerance", "must be in (0, 1), got " + tol_s);
   }
-  opt.certify_intervals = !args.flag("no-certify");
-  if (args.has("certify-budget")) {
-    const mpq_class b = parse_exact_number(args.get("certify-budget"), "--certify-budget");
-    if (b < 0) throw InputError("--certify-budget", "must be a number of seconds >= 0, got " + args.get("certify-budget"));
+  opt.certify_intervals = !no_certify;
+  if (flags.given("--certify-budget")) {
+    const mpq_class b = parse_exact_number(budget_s, "--certify-budget");
+    if (b < 0) throw InputError("--certify-budget", "must be a number of seconds >= 0, got " + budget_s);
     opt.certify_budget_ms = b.get_d() * 1000;
     if (b == 0) opt.certify_intervals = false;  // 0: interval proofs off
   }
   BoxProverOptions bopt;
-  if (args.has("box-max-boxes")) bopt.max_boxes = args.get_int("box-max-boxes", 400000, 1, 1000000000);
+  if (flags.given("--box-max-boxes")) bopt.max_boxes = int_flag(flags, "--box-max-boxes", boxes_s, 400000, 1, 1000000000);
   CuspOptions copt;
-  copt.route = route_flag(args);
-  std::string plot_path = args.get_or("plot", "");
-  if (args.has("plot")) {
+  copt.route = route_flag(route_s);
+  if (flags.given("--plot")) {
     const auto lower = [](std::string s) {
       for (auto& ch : s) ch = char(std::tolower(ch));
       return s;
@@ -116,20 +133,19 @@ int run_sweep(const std::vector<std::string>& argv) {
 #endif
   }
   std::vector<mpq_class> grid_L1;
-  const std::string grid_path = args.get_or("grid", "");
-  if (args.has("grid")) {
-    if (!args.has("at")) throw InputError("--grid", "needs the slices of the figure with --at L1,L1,...");
+  if (flags.given("--grid")) {
+    if (!flags.given("--at")) throw InputError("--grid", "needs the slices of the figure with --at L1,L1,...");
     const auto lower = [](std::string s) {
       for (auto& ch : s) ch = char(std::tolower(ch));
       return s;
     }(grid_path);
     if (!(lower.size() > 4 && (lower.substr(lower.size() - 4) == ".svg" || lower.substr(lower.size() - 4) == ".png")))
       throw InputError("--grid", "expected a file name ending in .svg or .png, got '" + grid_path + "'");
-    for (const auto& item : split_list(args.get("at"), "--at")) grid_L1.push_back(parse_L1(item, "--at"));
+    for (const auto& item : split_list(at_s, "--at")) grid_L1.push_back(parse_L1(item, "--at"));
     if (grid_L1.size() > 24) throw InputError("--grid", "at most 24 slices in one figure");
   }
 
-  ProgressBar bar(!args.flag("no-progress"));
+  ProgressBar bar(!no_progress);
   if (bar.enabled())
     opt.progress = [&](const SweepProgress& p) {
       bar.update(p.slices_total ? double(p.slices_done) / p.slices_total : 0, progress_text(p));
@@ -155,9 +171,9 @@ int run_sweep(const std::vector<std::string>& argv) {
   }
   info.threads = opt.threads;
   std::string out;
-  if (args.flag("json"))
+  if (json)
     write_sweep_json(&out, r, info);
-  else if (args.flag("csv"))
+  else if (csv)
     write_sweep_csv(&out, r);
   else
     write_sweep_text(&out, r, info);

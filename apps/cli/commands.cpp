@@ -20,13 +20,16 @@ const std::vector<Command>& commands() {
   return list;
 }
 
+std::string summary_of(const std::string& name) {
+  for (const auto& c : commands())
+    if (name == c.name) return c.summary;
+  return "";
+}
+
 int run_guarded(const Command& c, const std::vector<std::string>& args) {
   try {
     return c.run(args);
   } catch (const InputError& e) {
-    std::cerr << "cuspidal " << c.name << ": bad input: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const json::ParseError& e) {
     std::cerr << "cuspidal " << c.name << ": bad input: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::bad_alloc&) {

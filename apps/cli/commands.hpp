@@ -1,5 +1,13 @@
-// The sub-commands. Each is int run(args); run_guarded turns InputError into exit status 2
-// with the field named, and anything else into status 1, so that nothing crashes.
+// The sub-commands. Each is int run(args), called through run_guarded.
+//
+// The error policy, for every module:
+// - Bad input (a flag, a file, a record, a number) is an InputError naming the field: the core
+//   modules name it in their own terms (a JSON key, batch::RunInput), apps/cli names the flag.
+//   It is caught only here, in run_guarded: "cuspidal <cmd>: bad input: <field>: ...", exit 2.
+//   (A batch record's InputError becomes its error line; the batch goes on.)
+// - Mathematics that cannot be decided is not an error: the result says `certified: false`
+//   with a reason, and the command succeeds.
+// - Anything else is a bug: run_guarded reports "internal error" and exits 1.
 #pragma once
 #include <string>
 #include <vector>
@@ -13,6 +21,8 @@ struct Command {
 };
 
 const std::vector<Command>& commands();
+// The summary of the command `name` (its --help starts with it).
+std::string summary_of(const std::string& name);
 int run_guarded(const Command& c, const std::vector<std::string>& args);
 
 // One per file apps/cmd_<name>.cpp.

@@ -9,7 +9,8 @@
 namespace {
 
 void usage(std::ostream& out) {
-  out << "usage: cuspidal <command> [flags]\n"
+  out << "usage: cuspidal <command> [flags]   (cuspidal <command> --help lists its flags)\n"
+         "       cuspidal --version\n"
          "commands:\n";
   for (const auto& c : cuspidal::commands()) out << "  " << c.name << "  " << c.summary << "\n";
   out << "presets: zein2006, zein2006b (data/presets)\n";
@@ -25,6 +26,10 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   if (cmd == "--help" || cmd == "-h" || cmd == "help") {
     usage(std::cout);
+    return cuspidal::kExitOk;
+  }
+  if (cmd == "--version") {
+    std::cout << "cuspidal " << CUSPIDAL_VERSION << "\n";
     return cuspidal::kExitOk;
   }
   std::vector<std::string> args(argv + 2, argv + argc);
