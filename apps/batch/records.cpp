@@ -1,5 +1,5 @@
 // Batch records: input lines -> Record (never throws for a bad line), output lines and their
-// keys, shards, the scan of an existing output for --resume, and the seeded generator.
+// keys, shards, the scan of an existing output for a resumed run, and the seeded generator.
 #include <cctype>
 #include <cstdio>
 #include <cstring>

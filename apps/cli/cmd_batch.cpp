@@ -80,20 +80,18 @@ int run_batch(const std::vector<std::string>& argv) {
   if (opt.output.empty()) throw InputError("--output", "empty file name");
   opt.threads = int_flag(flags, "--threads", threads, batch::available_cpus(), 1, 4096);
   if (flags.given("--timeout")) {
-    const std::string& t = timeout;
-    const mpq_class s = parse_exact_number(t, "--timeout");
-    if (s < 0) throw InputError("--timeout", "must be >= 0 seconds (0: no limit), got " + t);
-    if (s > 1000000000) throw InputError("--timeout", "more than 10^9 seconds, got " + t);
+    const mpq_class s = parse_exact_number(timeout, "--timeout");
+    if (s < 0) throw InputError("--timeout", "must be >= 0 seconds (0: no limit), got " + timeout);
+    if (s > 1000000000) throw InputError("--timeout", "more than 10^9 seconds, got " + timeout);
     opt.timeout_s = s.get_d();
-    if (s > 0 && opt.timeout_s < 0.001) throw InputError("--timeout", "below a millisecond, got " + t);
+    if (s > 0 && opt.timeout_s < 0.001) throw InputError("--timeout", "below a millisecond, got " + timeout);
   }
   if (flags.given("--shard")) opt.shard = batch::parse_shard(shard, "--shard");
   opt.format = batch::parse_format(format, "--format");
-  const std::string& fs = fsync;
-  if (fs == "always") opt.fsync = batch::FsyncPolicy::Always;
-  else if (fs == "periodic") opt.fsync = batch::FsyncPolicy::Periodic;
-  else if (fs == "never") opt.fsync = batch::FsyncPolicy::Never;
-  else throw InputError("--fsync", "expected always, periodic or never, got '" + fs + "'");
+  if (fsync == "always") opt.fsync = batch::FsyncPolicy::Always;
+  else if (fsync == "periodic") opt.fsync = batch::FsyncPolicy::Periodic;
+  else if (fsync == "never") opt.fsync = batch::FsyncPolicy::Never;
+  else throw InputError("--fsync", "expected always, periodic or never, got '" + fsync + "'");
   opt.memory_limit_mb = int_flag(flags, "--memory-limit", memory_limit, 0, 1, 100000000);
   opt.cusp.digits = int_flag(flags, "--digits", digits, 15, 1, 1000);
   opt.cusp.route = route_flag(route);

@@ -53,7 +53,7 @@ int run_curves(const std::vector<std::string>& argv) {
   flags.boolean("--no-regions", no_regions, "no region labelling by direct kinematics");
   flags.boolean("--quiet", quiet, "no summary on standard output");
   if (!flags.parse_args(argv)) return kExitOk;
-  const Geometry g = resolve_geometry(req.geometry_spec);
+  const Geometry g = resolve_geometry(req.geometry_spec, "--geometry");
   const mpq_class L1 = parse_leg_length(req.L1_text, "--L1");
   if (req.out_dir.empty()) throw InputError("--out", "empty directory name");
   if (space != "joint" && space != "pose" && space != "both")

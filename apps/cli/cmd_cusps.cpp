@@ -19,7 +19,7 @@ int run_cusps(const std::vector<std::string>& argv) {
   flags.boolean("--json", json, "write the report as JSON");
   flags.boolean("--explain", explain, "explain the certification in the table");
   if (!flags.parse_args(argv)) return kExitOk;
-  const Geometry g = resolve_geometry(geometry);
+  const Geometry g = resolve_geometry(geometry, "--geometry");
   const mpq_class L1 = parse_leg_length(L1_text, "--L1");
   CuspOptions opt;
   opt.digits = int_flag(flags, "--digits", digits, 15, 1, 1000);

@@ -49,7 +49,7 @@ int run_dk(const std::vector<std::string>& argv) {
   flags.text("--digits", digits_text, "guaranteed significant digits, 1 to 1000", "15");
   flags.boolean("--json", json, "write the poses as JSON");
   if (!flags.parse_args(argv)) return kExitOk;
-  const Geometry g = resolve_geometry(geometry);
+  const Geometry g = resolve_geometry(geometry, "--geometry");
   const std::vector<std::string> parts = split_commas(L_text);
   if (parts.size() != 3)
     throw InputError("--L", "expected three leg lengths L1,L2,L3 (e.g. 14.98,15.38,12), got " +

@@ -64,7 +64,7 @@ int run_sweep(const std::vector<std::string>& argv) {
   flags.boolean("--no-certify", no_certify, "no interval proofs (the counts between slices are sampled)");
   flags.boolean("--no-progress", no_progress, "no progress bar");
   if (!flags.parse_args(argv)) return kExitOk;
-  const Geometry g = resolve_geometry(spec);
+  const Geometry g = resolve_geometry(spec, "--geometry");
 
   if (json && csv) throw InputError("--csv", "give either --json or --csv, not both");
   if (flags.given("--slices") && flags.given("--step")) throw InputError("--step", "give either --slices or --step, not both");

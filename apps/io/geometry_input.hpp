@@ -18,7 +18,7 @@ std::optional<std::string> preset_json(const std::string& name);
 // A geometry from a JSON object with the six keys (strings or numbers, read as written).
 GeometryInput geometry_from_json(const json::Value& v, const std::string& where);
 // spec: preset, "a2,a3x,a3y,d1,d2,d3", or a path to a JSON file; `field` names it in errors.
-Geometry resolve_geometry(const std::string& spec, const std::string& field = "--geometry");
+Geometry resolve_geometry(const std::string& spec, const std::string& field = "geometry");
 
 // Writes the geometry inputs as a JSON object.
 void write_geometry(json::Writer& w, const Geometry& g);
