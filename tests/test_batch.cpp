@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -300,5 +301,41 @@ TEST_CASE("a small batch end to end: errors, results, resume after a torn line",
   CHECK(keys.size() == 3);
   std::remove(in.c_str());
   std::remove(out.c_str());
+  rmdir(dir.c_str());
+}
+
+TEST_CASE("a run that fails names its bad input and leaks no descriptor", "[batch]") {
+  const std::string dir = temp_dir();
+  const std::string in = dir + "/in.jsonl";
+  {
+    std::ofstream f(in);
+    f << "{\"id\":\"z\"," << kZein << ",\"L1\":\"14.98\"}\n";
+  }
+  auto open_fds = []() {
+    long n = 0;
+    for (auto it = std::filesystem::directory_iterator("/proc/self/fd"); it != std::filesystem::directory_iterator(); ++it) ++n;
+    return n;
+  };
+  const long before = open_fds();
+  Options opt;
+  opt.input = in;
+  opt.output = "/dev/null";  // opened and locked, then refused: a resume needs a regular file
+  opt.resume = true;
+  try {
+    run(opt);
+    FAIL("no error");
+  } catch (const RunInputError& e) {
+    CHECK(e.which() == RunInput::Resume);
+  }
+  opt.resume = false;
+  opt.output = in;  // the input itself
+  try {
+    run(opt);
+    FAIL("no error");
+  } catch (const RunInputError& e) {
+    CHECK(e.which() == RunInput::OutputFile);
+  }
+  CHECK(open_fds() == before);
+  std::remove(in.c_str());
   rmdir(dir.c_str());
 }
