@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -76,6 +77,12 @@ TEST_CASE("a JSON Lines record is read exactly", "[batch]") {
   const Record p = record_from_json_line(R"({"id":"p","geometry":"zein2006","L1":"14.98"})", 1);
   REQUIRE(p.ok());
   CHECK(p.geometry->d3() == mpq_class(521, 25));
+  // A surrogate pair is one code point (U+1F600), echoed as UTF-8; a 31-digit L1 stays exact.
+  const Record s = record_from_json_line(R"({"id":"\ud83d\ude00","geometry":"zein2006","L1":1000000000000000000000000000001})", 1);
+  REQUIRE(s.ok());
+  CHECK(s.id_json == "\"\xF0\x9F\x98\x80\"");
+  CHECK(s.slices[0].L1 == mpq_class("1000000000000000000000000000001"));
+  CHECK(s.slices[0].L1_text == "1000000000000000000000000000001");
 }
 
 TEST_CASE("bad records carry the reason, the field and the id when readable", "[batch]") {
@@ -98,6 +105,8 @@ TEST_CASE("bad records carry the reason, the field and the id when readable", "[
       {"{\"id\":\"x\"", "", "JSON"},
       {"42", "", "object"},
       {"{\"id\":\"i\",\"geometry\":\"nonesuch\",\"L1\":\"1\"}", "\"i\"", "preset"},
+      {"{\"id\":\"j\",\"geometry\":\"zein2006\",\"L1\":\"1\",\"L1\":\"2\"}", "", "duplicate key \"L1\""},
+      {"{\"id\":\"k\"," + kZein + ",\"L1\":1.2.3}", "", "L1"},
   };
   for (const auto& c : cases) {
     INFO(c.line);
@@ -202,10 +211,10 @@ TEST_CASE("scan of an existing output: torn tail, invalid and duplicate lines", 
 }
 
 TEST_CASE("shards partition the lines", "[batch]") {
-  const Shard s = parse_shard("3/4");
+  const Shard s = parse_shard("3/4", "shard");
   CHECK(s.k == 3);
   CHECK(s.n == 4);
-  for (const char* bad : {"0/4", "5/4", "4", "a/b", "1/0", "-1/4", "1/4/2", ""}) CHECK_THROWS_AS(parse_shard(bad), InputError);
+  for (const char* bad : {"0/4", "5/4", "4", "a/b", "1/0", "-1/4", "1/4/2", ""}) CHECK_THROWS_AS(parse_shard(bad, "shard"), InputError);
   for (long line = 1; line <= 50; ++line) {
     int owners = 0;
     for (long k = 1; k <= 4; ++k) owners += Shard{k, 4}.contains(line);
@@ -259,7 +268,6 @@ TEST_CASE("a small batch end to end: errors, results, resume after a torn line",
   opt.input = in;
   opt.output = out;
   opt.threads = 2;
-  opt.summary = false;
   Stats s = run(opt);
   CHECK(s.records == 2);
   CHECK(s.bad_records == 1);
@@ -293,5 +301,41 @@ TEST_CASE("a small batch end to end: errors, results, resume after a torn line",
   CHECK(keys.size() == 3);
   std::remove(in.c_str());
   std::remove(out.c_str());
+  rmdir(dir.c_str());
+}
+
+TEST_CASE("a run that fails names its bad input and leaks no descriptor", "[batch]") {
+  const std::string dir = temp_dir();
+  const std::string in = dir + "/in.jsonl";
+  {
+    std::ofstream f(in);
+    f << "{\"id\":\"z\"," << kZein << ",\"L1\":\"14.98\"}\n";
+  }
+  auto open_fds = []() {
+    long n = 0;
+    for (auto it = std::filesystem::directory_iterator("/proc/self/fd"); it != std::filesystem::directory_iterator(); ++it) ++n;
+    return n;
+  };
+  const long before = open_fds();
+  Options opt;
+  opt.input = in;
+  opt.output = "/dev/null";  // opened and locked, then refused: a resume needs a regular file
+  opt.resume = true;
+  try {
+    run(opt);
+    FAIL("no error");
+  } catch (const RunInputError& e) {
+    CHECK(e.which() == RunInput::Resume);
+  }
+  opt.resume = false;
+  opt.output = in;  // the input itself
+  try {
+    run(opt);
+    FAIL("no error");
+  } catch (const RunInputError& e) {
+    CHECK(e.which() == RunInput::OutputFile);
+  }
+  CHECK(open_fds() == before);
+  std::remove(in.c_str());
   rmdir(dir.c_str());
 }
