@@ -7,6 +7,8 @@
 #include "elimination/exact_fiber.hpp"
 #include "elimination/quotient.hpp"
 #include "roots/configuration.hpp"
+#include "roots/precision.hpp"
+#include "roots/univariate_kernel.hpp"
 
 namespace cuspidal {
 namespace engine {
@@ -44,18 +46,16 @@ std::string format_value(const Arb& x, int digits) {
 
 // Exact check that [lo, hi] isolates a simple root of f: a sign change at rational endpoints.
 bool exact_sign_change(const ZPoly& f, const mpq_class& lo, const mpq_class& hi) {
-  ZwPoly P;
-  P.a = f;
-  return sign_at(P, lo, mpz_class(1)) * sign_at(P, hi, mpz_class(1)) < 0;
+  const KPolynomial P(ZwPoly{f, ZPoly()}, QuadraticField::rationals());
+  return opposite_signs(P.sign_at(lo), P.sign_at(hi));
 }
 
 FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, const RootAt& root_at, int digits) {
   FiberVerdict v;
-  slong prec = std::max<slong>(128, slong(digits * 3.33) + 64);
-  // Precision buys digits; it does not separate two genuine common roots over one t1 (a
-  // non-generic fiber): past a few thousand bits beyond the digits asked for, stop and say so.
-  const slong max_prec = std::min<slong>(kMaxPrec, std::max<slong>(4096, 4 * prec));
-  for (; prec <= max_prec; prec *= 2) {
+  slong prec = std::max(precision::kIsolationStart, precision::bits_for_digits(digits, 64));
+  // Precision does not separate two genuine common roots over one t1 (a non-generic fiber).
+  const slong max_prec = precision::cap_from(prec);
+  for (; prec <= max_prec; prec = precision::next(prec)) {
     Arb t1;
     if (!root_at(prec, &t1)) { v.why = "root refinement lost track of the root"; return v; }
     const Arb w = sqrt_ball(s.rational_field ? mpz_class(1) : s.D0, prec);
@@ -236,7 +236,7 @@ bool exact_fiber_points(const RouteEquations& eq, const ScaledSlice& s, const mp
 std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys,
                                    ResultantFactor* factor, size_t root_index, bool* certified) {
   std::vector<std::string> out;
-  for (slong prec = 256; prec <= 4096; prec *= 2) {
+  for (slong prec = 2 * precision::kIsolationStart; prec <= precision::kIsolationCap; prec = precision::next(prec)) {
     std::vector<PointRef> points;
     if (factor->f.degree() == 1) {
       std::string why;

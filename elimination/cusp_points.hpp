@@ -14,8 +14,6 @@
 namespace cuspidal {
 namespace engine {
 
-constexpr slong kMaxPrec = 1 << 15;
-
 struct FiberVerdict {
   enum Kind { kCusp, kNoRealCusp, kUndecided } kind = kUndecided;
   Arb theta1, alpha, L2, L3;

@@ -3,6 +3,10 @@
 #include <flint/fmpz_poly_factor.h>
 
 #include <chrono>
+#include <stdexcept>
+
+#include "roots/precision.hpp"
+#include "roots/univariate_kernel.hpp"
 
 namespace cuspidal {
 
@@ -24,16 +28,15 @@ Locus half_angle_locus() {
 
 namespace {
 
+// f is an irreducible factor (square-free), so isolation cannot fail.
 std::vector<FactorRoot> complex_roots(const ZPoly& f, slong target_prec) {
-  const long n = f.degree();
-  std::vector<FactorRoot> out(n);
-  acb_ptr roots = _acb_vec_init(n);
-  arb_fmpz_poly_complex_roots(roots, f.get(), 0, target_prec);
-  for (long i = 0; i < n; ++i) {
-    acb_set(out[i].value.get(), roots + i);
-    out[i].real = arb_is_zero(acb_imagref(roots + i));
+  const Isolation iso = isolate_squarefree(f, target_prec);
+  if (!iso.ok()) throw std::logic_error("resultant factor: " + iso.why);
+  std::vector<FactorRoot> out(iso.roots.size());
+  for (size_t i = 0; i < out.size(); ++i) {
+    out[i].value = iso.roots[i];
+    out[i].real = iso.real[i];
   }
-  _acb_vec_clear(roots, n);
   return out;
 }
 
@@ -69,7 +72,7 @@ bool ensure_platform_roots(ResultantFactor* F, const ZwPoly& R, const mpz_class&
   // This platform's roots: all of them when f | R; otherwise decided root by root, raising
   // the precision of the whole factor's enclosures only while some root is undecided.
   std::vector<int> side(F->roots.size(), F->divides_R ? 1 : 0);
-  for (slong prec = 2 * root_prec; prec <= 65536; prec *= 2) {
+  for (slong prec = 2 * root_prec; prec <= precision::kMax; prec *= 2) {
     bool undecided = false;
     for (size_t k = 0; k < F->roots.size(); ++k)
       if (side[k] == 0 && (side[k] = which_conjugate(R, F->roots[k].value, D, prec)) == 0) undecided = true;
@@ -161,7 +164,7 @@ bool split_resultant(const ZwPoly& R, const mpz_class& D, bool rational, const s
         if (r.this_platform) { platform_root = &r; break; }
       if (!platform_root) continue;
       int side = 0;
-      for (slong prec = 2 * opt.root_prec; prec <= 65536 && side == 0; prec *= 2)
+      for (slong prec = 2 * opt.root_prec; prec <= precision::kMax && side == 0; prec *= 2)
         side = which_conjugate(L.poly, platform_root->value, D, prec);
       if (side > 0) F.loci.push_back(int(j));
     }

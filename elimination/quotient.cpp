@@ -203,22 +203,4 @@ bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& fa
   return true;
 }
 
-int sign_at(const ZwPoly& P, const mpq_class& x, const mpz_class& D) {
-  fmpq_t xq, va, vb;
-  fmpq_init(xq); fmpq_init(va); fmpq_init(vb);
-  fmpq_set_mpq(xq, x.get_mpq_t());
-  fmpz_poly_evaluate_fmpq(va, P.a.get(), xq);
-  fmpz_poly_evaluate_fmpq(vb, P.b.get(), xq);
-  mpq_class a, b;
-  fmpq_get_mpq(a.get_mpq_t(), va);
-  fmpq_get_mpq(b.get_mpq_t(), vb);
-  fmpq_clear(xq); fmpq_clear(va); fmpq_clear(vb);
-  const int sa = sgn(a), sb = sgn(b);
-  if (sb == 0 || sa == sb) return sa != 0 ? sa : sb;
-  if (sa == 0) return sb;
-  // Opposite signs: compare a^2 with D b^2.
-  const mpq_class diff = a * a - mpq_class(D) * b * b;
-  return sgn(diff) == 0 ? 0 : (sgn(diff) > 0 ? sa : sb);
-}
-
 }  // namespace cuspidal

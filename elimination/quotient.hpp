@@ -19,7 +19,4 @@ bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& fa
 // gcd over K of two polynomials over Z[w] (monic over K, returned primitive over Z[w]).
 ZwPoly gcd_over_K(const ZwPoly& x, const ZwPoly& y, const mpz_class& D);
 
-// Exact sign of P(x) = a(x) + w b(x) at a rational x (w = +sqrt D > 0).
-int sign_at(const ZwPoly& P, const mpq_class& x, const mpz_class& D);
-
 }  // namespace cuspidal

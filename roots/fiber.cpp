@@ -1,5 +1,7 @@
 #include "roots/fiber.hpp"
 
+#include "roots/univariate_kernel.hpp"
+
 namespace cuspidal {
 
 SlicePolynomial SlicePolynomial::from(const ZwPoly2& f) {
@@ -22,12 +24,6 @@ std::vector<Acb> fiber_coefficients(const SlicePolynomial& P, const Arb& t1, con
   return c;
 }
 
-namespace {
-
-bool boxes_overlap(const Acb& a, const Acb& b) { return acb_overlaps(a.get(), b.get()); }
-
-}  // namespace
-
 Fiber solve_fiber(const SlicePolynomial& G, const Arb& t1, const Arb& w, slong prec) {
   Fiber fiber;
   const int m = G.degree_in_t();
@@ -35,30 +31,18 @@ Fiber solve_fiber(const SlicePolynomial& G, const Arb& t1, const Arb& w, slong p
     const bool rotated = attempt == 1;
     std::vector<Acb> c = fiber_coefficients(G, t1, w, rotated, prec);
     if (acb_contains_zero(c[m].get())) continue;
-    acb_poly_t poly;
-    acb_poly_init(poly);
-    for (int k = 0; k <= m; ++k) acb_poly_set_coeff_acb(poly, k, c[k].get());
-    acb_ptr roots = _acb_vec_init(m);
-    const slong isolated = acb_poly_find_roots(roots, poly, nullptr, 0, prec);
-    acb_poly_clear(poly);
-    if (isolated != m) {
-      _acb_vec_clear(roots, m);
-      fiber.why = "the roots in t of the fiber could not be isolated (a multiple root, or too little precision)";
+    AcbPoly poly;
+    for (int k = 0; k <= m; ++k) acb_poly_set_coeff_acb(poly.get(), k, c[k].get());
+    const Isolation iso = isolate_once(poly, prec);
+    if (!iso.ok()) {
+      fiber.why = "the roots in t of the fiber: " + iso.why;
       return fiber;
     }
     fiber.rotated = rotated;
     fiber.roots.resize(m);
-    for (int i = 0; i < m; ++i) acb_set(fiber.roots[i].t.get(), roots + i);
-    _acb_vec_clear(roots, m);
-    // Real: the conjugate box meets no other root's box, so the conjugate root is this root.
     for (int i = 0; i < m; ++i) {
-      Acb conj;
-      acb_conj(conj.get(), fiber.roots[i].t.get());
-      bool alone = arb_contains_zero(acb_imagref(fiber.roots[i].t.get()));
-      for (int j = 0; j < m && alone; ++j)
-        if (j != i && boxes_overlap(conj, fiber.roots[j].t)) alone = false;
-      fiber.roots[i].real = alone;
-      if (alone) arb_zero(acb_imagref(fiber.roots[i].t.get()));
+      fiber.roots[i].t = iso.roots[i];
+      fiber.roots[i].real = iso.real[i];
     }
     fiber.ok = true;
     return fiber;

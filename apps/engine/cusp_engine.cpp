@@ -12,7 +12,8 @@
 #include "elimination/quotient.hpp"
 #include "elimination/resultant.hpp"
 #include "roots/configuration.hpp"
-#include "roots/k_roots.hpp"
+#include "roots/precision.hpp"
+#include "roots/univariate_kernel.hpp"
 
 namespace cuspidal {
 namespace {
@@ -250,8 +251,8 @@ class SliceRun {
     std::vector<const ZwPoly*> locus_polys;
     for (const auto& L : eq_.loci) locus_polys.push_back(&L.poly);
     if (quotient_by_removed(R_, factors_, s_.D0, s_.rational_field, &Q, &qwhy, locus_polys)) {
-      qroots.reset(new KRoots(Q, s_.D0, s_.rational_field));
-      if (!qroots->isolate(128)) qroots.reset();
+      qroots.reset(new KRoots(KPolynomial(Q, QuadraticField::from_radicand(s_.D0))));
+      if (!qroots->isolate(precision::kIsolationStart)) qroots.reset();
     }
     const double isolate_ms = ms_since(t_isolate);
     rep_.timings_ms.isolate += isolate_ms;
@@ -268,7 +269,7 @@ class SliceRun {
         if (!accept(v)) continue;
         mpq_class lo, hi;
         ball_endpoints(real_part(qroots->roots()[i]), &lo, &hi);
-        add_cusp(v, 1, lo, hi, sign_at(Q, lo, s_.D0) * sign_at(Q, hi, s_.D0) < 0);
+        add_cusp(v, 1, lo, hi, opposite_signs(qroots->polynomial().sign_at(lo), qroots->polynomial().sign_at(hi)));
       }
       return isolate_ms;
     }
@@ -309,7 +310,7 @@ class SliceRun {
         const Arb L2 = leg_length(s_, c, 2, prec), L3 = leg_length(s_, c, 3, prec);
         const bool enough = enough_digits(alpha, options_.digits) && enough_digits(L2, options_.digits) &&
                             enough_digits(L3, options_.digits);
-        if (!enough && prec < kMaxPrec) continue;
+        if (!enough && prec < precision::kMax) continue;
         if (!enough) uncertified("a cusp at theta1 = pi did not reach the requested digits");
         CuspPointReport cp;
         cp.theta1 = format_value(theta1, options_.digits);

@@ -1,0 +1,207 @@
+#include "roots/univariate_kernel.hpp"
+
+#include <flint/fmpq.h>
+
+#include "roots/precision.hpp"
+
+namespace cuspidal {
+
+Sign sign_of(const Arb& x) {
+  if (arb_is_positive(x.get())) return Sign::Positive;
+  if (arb_is_negative(x.get())) return Sign::Negative;
+  if (arb_is_zero(x.get())) return Sign::Zero;
+  return Sign::Undecided;
+}
+
+Sign compare(const Arb& x, const Arb& y) {
+  if (arb_gt(x.get(), y.get())) return Sign::Positive;
+  if (arb_lt(x.get(), y.get())) return Sign::Negative;
+  if (arb_is_exact(x.get()) && arb_equal(x.get(), y.get())) return Sign::Zero;
+  return Sign::Undecided;
+}
+
+bool opposite_signs(Sign a, Sign b) {
+  return (a == Sign::Positive && b == Sign::Negative) || (a == Sign::Negative && b == Sign::Positive);
+}
+
+AcbPoly KPolynomial::balls(slong prec) const {
+  const long n = degree();
+  const Arb w = K_.generator(prec);
+  AcbPoly p;
+  Arb c, b;
+  for (long k = 0; k <= n; ++k) {
+    const fmpz* ak = fmpz_poly_get_coeff_ptr(P_.a.get(), k);  // null past the length
+    if (ak)
+      arb_set_round_fmpz(c.get(), ak, prec);
+    else
+      arb_zero(c.get());
+    const fmpz* bk = fmpz_poly_get_coeff_ptr(P_.b.get(), k);
+    if (bk && !fmpz_is_zero(bk)) {
+      arb_set_round_fmpz(b.get(), bk, prec);
+      arb_addmul(c.get(), b.get(), w.get(), prec);
+    }
+    Acb z;
+    acb_set_arb(z.get(), c.get());
+    acb_poly_set_coeff_acb(p.get(), k, z.get());
+  }
+  return p;
+}
+
+Sign KPolynomial::sign_at(const mpq_class& x) const {
+  Fmpq xq, va, vb;
+  fmpq_set_mpq(xq.get(), x.get_mpq_t());
+  fmpz_poly_evaluate_fmpq(va.get(), P_.a.get(), xq.get());
+  fmpz_poly_evaluate_fmpq(vb.get(), P_.b.get(), xq.get());
+  mpq_class a, b;
+  fmpq_get_mpq(a.get_mpq_t(), va.get());
+  fmpq_get_mpq(b.get_mpq_t(), vb.get());
+  // a + w b with w = +sqrt D > 0: with opposite signs, compare a^2 with D b^2.
+  const int sa = sgn(a), sb = sgn(b);
+  int s;
+  if (sb == 0 || sa == sb) s = sa != 0 ? sa : sb;
+  else if (sa == 0) s = sb;
+  else {
+    const int d = sgn(a * a - mpq_class(K_.D()) * b * b);
+    s = d == 0 ? 0 : (d > 0 ? sa : sb);
+  }
+  return s > 0 ? Sign::Positive : s < 0 ? Sign::Negative : Sign::Zero;
+}
+
+Sign KPolynomial::sign_at(const Arb& x, slong prec) const {
+  return sign_of(evaluate(P_, x, K_.generator(prec), prec));
+}
+
+namespace {
+
+// Real coefficients: the conjugate of a root is a root, inside the conjugate box. When that
+// box meets no other root's box, the conjugate root is this root: it is real.
+bool decide_realness(Isolation* iso) {
+  const size_t n = iso->roots.size();
+  iso->real.assign(n, false);
+  for (size_t i = 0; i < n; ++i) {
+    if (!arb_contains_zero(acb_imagref(iso->roots[i].get()))) continue;
+    Acb conj;
+    acb_conj(conj.get(), iso->roots[i].get());
+    for (size_t j = 0; j < n; ++j)
+      if (j != i && acb_overlaps(conj.get(), iso->roots[j].get())) {
+        iso->why = "the realness of a root is undecided at " + std::to_string(iso->prec) + " bits";
+        return false;
+      }
+    iso->real[i] = true;
+    arb_zero(acb_imagref(iso->roots[i].get()));
+  }
+  return true;
+}
+
+}  // namespace
+
+Isolation isolate_once(const AcbPoly& p, slong prec, const std::vector<Acb>* initial) {
+  Isolation iso;
+  iso.prec = prec;
+  const slong n = acb_poly_degree(p.get());
+  if (n <= 0) return iso;
+  if (acb_contains_zero(acb_poly_get_coeff_ptr(p.get(), n))) {
+    iso.why = "the leading coefficient may vanish";
+    return iso;
+  }
+  acb_ptr out = _acb_vec_init(n);
+  acb_ptr init = nullptr;
+  if (initial && slong(initial->size()) == n) {
+    init = _acb_vec_init(n);
+    for (slong k = 0; k < n; ++k) {
+      acb_set(init + k, (*initial)[k].get());
+      mag_zero(arb_radref(acb_realref(init + k)));
+      mag_zero(arb_radref(acb_imagref(init + k)));
+    }
+  }
+  const slong isolated = acb_poly_find_roots(out, p.get(), init, 0, prec);
+  if (init) _acb_vec_clear(init, n);
+  if (isolated == n) {
+    iso.roots.resize(n);
+    for (slong k = 0; k < n; ++k) acb_set(iso.roots[k].get(), out + k);
+  } else {
+    iso.why = "the roots could not be isolated at " + std::to_string(prec) + " bits (a multiple root or a cluster)";
+  }
+  _acb_vec_clear(out, n);
+  if (iso.ok()) decide_realness(&iso);
+  return iso;
+}
+
+Isolation isolate_squarefree(const ZPoly& f, slong prec) {
+  Isolation iso;
+  iso.prec = prec;
+  const slong n = f.degree();
+  if (n <= 0) return iso;
+  if (!fmpz_poly_is_squarefree(f.get())) {
+    iso.why = "the polynomial is not square-free";
+    return iso;
+  }
+  acb_ptr r = _acb_vec_init(n);
+  arb_fmpz_poly_complex_roots(r, f.get(), 0, prec);
+  iso.roots.resize(n);
+  iso.real.resize(n);
+  for (slong k = 0; k < n; ++k) {
+    acb_set(iso.roots[k].get(), r + k);
+    iso.real[k] = arb_is_zero(acb_imagref(r + k));  // Arb's solver makes real roots exactly real
+  }
+  _acb_vec_clear(r, n);
+  return iso;
+}
+
+bool KRoots::isolate(slong target_prec) {
+  for (slong prec = target_prec; prec <= precision::kIsolationCap; prec = precision::next(prec)) {
+    iso_ = isolate_once(P_.balls(prec), prec);
+    if (iso_.ok()) return true;
+  }
+  return false;
+}
+
+bool KRoots::refine(slong target_prec) {
+  if (iso_.ok() && iso_.prec >= target_prec) return true;
+  if (!iso_.ok()) return false;
+  Isolation fresh = isolate_once(P_.balls(target_prec), target_prec, &iso_.roots);
+  if (!fresh.ok()) {
+    iso_.why = fresh.why;
+    return false;
+  }
+  // The previous order (matched by overlap); a box that sticks out is cut to the old one.
+  const size_t n = iso_.roots.size();
+  Isolation next;
+  next.prec = target_prec;
+  next.roots.resize(n);
+  next.real.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    const Acb& old = iso_.roots[k];
+    size_t j = 0;
+    while (j < n && !acb_overlaps(old.get(), fresh.roots[j].get())) ++j;
+    if (j == n) {
+      iso_.why = "refinement lost track of a root";
+      return false;
+    }
+    Acb& box = next.roots[k];
+    box = fresh.roots[j];
+    next.real[k] = fresh.real[j];
+    if (!acb_contains(old.get(), box.get()) &&
+        !(arb_intersection(acb_realref(box.get()), acb_realref(box.get()), acb_realref(old.get()), target_prec) &&
+          arb_intersection(acb_imagref(box.get()), acb_imagref(box.get()), acb_imagref(old.get()), target_prec))) {
+      iso_.why = "refinement lost track of a root";
+      return false;
+    }
+  }
+  iso_ = std::move(next);
+  return true;
+}
+
+Sign KRoots::compare(size_t i, const mpq_class& x) const {
+  if (!iso_.ok() || i >= iso_.roots.size() || !iso_.real[i]) return Sign::Undecided;
+  Arb re;
+  arb_set(re.get(), acb_realref(iso_.roots[i].get()));
+  mpq_class lo, hi;
+  ball_endpoints(re, &lo, &hi);
+  if (x < lo) return Sign::Positive;
+  if (x > hi) return Sign::Negative;
+  // x in the box, which holds exactly one root: that root is x exactly when P(x) = 0.
+  return P_.sign_at(x) == Sign::Zero ? Sign::Zero : Sign::Undecided;
+}
+
+}  // namespace cuspidal
