@@ -27,15 +27,16 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "kinematics/scaled_slice.hpp"
+#include "roots/precision.hpp"
+#include "roots/univariate_kernel.hpp"
 
 namespace cuspidal {
 namespace {
-
-constexpr slong kMaxPrec = 1 << 17;
 
 // ---------------------------------------------------------------- exact Z[w] arithmetic
 
@@ -53,11 +54,7 @@ ZPoly zscale(const ZPoly& p, const mpz_class& c) {
   return r;
 }
 
-bool divides(const ZPoly& h, const ZPoly& p) {  // h | p in Q[x] (h primitive)
-  if (p.is_zero()) return true;
-  ZPoly q;
-  return fmpz_poly_divides(q.get(), p.get(), h.get());
-}
+bool divides(const ZPoly& h, const ZPoly& p) { return p.is_zero() || p.divisible_by(h); }  // h primitive
 
 // Sign of a + b sqrt(D), D > 1 not a square (or b = 0).
 int sign_zw(const mpz_class& a, const mpz_class& b, const mpz_class& D) {
@@ -255,7 +252,7 @@ int reduce_f(ZwPoly* f) {
 // ---------------------------------------------------------------- certified roots
 
 // An irreducible factor over Q of the polynomial that carries the real roots, its real
-// roots isolated by Arb (exactly real: the factor is squarefree with integer coefficients).
+// roots isolated by the kernel (exactly real: the factor is square-free over Z).
 struct Factor {
   ZPoly h;
   int eG = 0, eN = 0;  // exponents in gcd(a, b) and in N(f / gcd)
@@ -264,17 +261,11 @@ struct Factor {
 
   void isolate(slong p) {
     if (p <= prec) return;
-    const slong d = h.degree();
-    acb_ptr r = _acb_vec_init(d);
-    arb_fmpz_poly_complex_roots(r, h.get(), 0, p);
+    const Isolation iso = isolate_squarefree(h, p);
+    if (!iso.ok()) throw std::logic_error("direct kinematics: an irreducible factor: " + iso.why);
     std::vector<Acb> re;
-    for (slong i = 0; i < d; ++i)
-      if (acb_is_real(r + i)) {
-        Acb x;
-        acb_set(x.get(), r + i);
-        re.push_back(x);
-      }
-    _acb_vec_clear(r, d);
+    for (size_t i = 0; i < iso.roots.size(); ++i)
+      if (iso.real[i]) re.push_back(iso.roots[i]);
     std::sort(re.begin(), re.end(), [](const Acb& x, const Acb& y) {
       return arf_cmp(arb_midref(acb_realref(x.get())), arb_midref(acb_realref(y.get()))) < 0;
     });
@@ -293,16 +284,19 @@ struct Site {
   int index = 0;
   int multiplicity = 0;
   slong prec = 64;
+  slong cap = precision::kIsolationCap;  // the policy's cap for the digits asked
 
   Arb t1() const {
     Arb t;
     arb_set(t.get(), acb_realref(F->real_roots[index].get()));
     return t;
   }
-  void refine() {
-    if (prec >= kMaxPrec) throw std::runtime_error("direct kinematics: precision limit reached");
-    prec *= 2;
+  // False at the cap: the caller reports "not certified".
+  bool refine() {
+    if (prec >= cap) return false;
+    prec = precision::next(prec);
     if (kind == Finite) F->isolate(prec);
+    return true;
   }
 };
 
@@ -320,8 +314,8 @@ class Certifier {
  public:
   explicit Certifier(const Ring& R) : R_(R) {}
 
-  // Exactly whether V (nominal degree 2k) vanishes at the site.
-  bool is_zero(Site& s, const ZwPoly& V, int k) {
+  // Exactly whether V (nominal degree 2k) vanishes at the site; nullopt at the precision cap.
+  std::optional<bool> is_zero(Site& s, const ZwPoly& V, int k) {
     if (V.is_zero()) return true;
     if (s.kind != Site::Finite) {
       const Zw v = exact_value(s, V, k);
@@ -338,22 +332,26 @@ class Certifier {
       const Arb w = sqrt_ball(R_.D, s.prec);
       if (!arb_contains_zero(ball_value(s, V, w, s.prec).get())) return false;
       if (!arb_contains_zero(ball_value(s, Vc, w, s.prec).get())) return true;
-      s.refine();
+      if (!s.refine()) return std::nullopt;
     }
   }
 
-  // Exact sign of the trig value of V at the site (refines the site as needed).
-  int sign(Site& s, const ZwPoly& V, int k) {
+  // Exact sign of the trig value of V at the site (refines the site as needed); Undecided
+  // only at the precision cap.
+  Sign sign(Site& s, const ZwPoly& V, int k) {
     if (s.kind != Site::Finite) {
       const Zw v = exact_value(s, V, k);
-      return sign_zw(v.a, v.b, R_.D);
+      const int sg = sign_zw(v.a, v.b, R_.D);
+      return sg > 0 ? Sign::Positive : sg < 0 ? Sign::Negative : Sign::Zero;
     }
-    if (is_zero(s, V, k)) return 0;
+    const std::optional<bool> zero = is_zero(s, V, k);
+    if (!zero) return Sign::Undecided;
+    if (*zero) return Sign::Zero;
     for (;;) {
       const Arb w = sqrt_ball(R_.D, s.prec);
-      const int sg = certain_sign(ball_value(s, V, w, s.prec));
-      if (sg != 0) return sg;
-      s.refine();
+      const Sign sg = sign_of(ball_value(s, V, w, s.prec));
+      if (sg != Sign::Undecided) return sg;
+      if (!s.refine()) return Sign::Undecided;
     }
   }
 
@@ -532,10 +530,13 @@ struct Context {
   void solve_site(Site& s) {
     const Ring& R = S.R;
     const int m = s.multiplicity;
-    const int sD = cert.sign(s, E.Delta, 2);
-    if (sD != 0) {
+    const Sign SD = cert.sign(s, E.Delta, 2);
+    if (SD == Sign::Undecided) return undecided_site(s, "Delta");
+    if (SD != Sign::Zero) {
       // Unique pose: (ca, sa) = (X, Y) / Delta.
-      const int sX = cert.sign(s, P.X, 2) * sD, sY = cert.sign(s, P.Y, 2) * sD;
+      const Sign SX = cert.sign(s, P.X, 2), SY = cert.sign(s, P.Y, 2);
+      if (SX == Sign::Undecided || SY == Sign::Undecided) return undecided_site(s, "X or Y");
+      const int sD = as_int(SD), sX = as_int(SX) * sD, sY = as_int(SY) * sD;
       for (;;) {
         const slong prec = s.prec + 32;
         const Arb w = sqrt_ball(R.D, prec);
@@ -559,7 +560,7 @@ struct Context {
         std::vector<DkPose> one;
         bool ok = false;
         add_pose(s, ca, sa, alpha, m, prec, &one, &ok);
-        if (ok || s.prec >= kMaxPrec) {
+        if (ok || s.prec >= s.cap) {
           if (!ok) uncertified("digits not reached at theta1 = " + short_decimal(one[0].theta1));
           res.poses.push_back(one[0]);
           return;
@@ -571,9 +572,12 @@ struct Context {
     const ZwPoly n2 = R.add(R.mul(E.P2.num, E.P2.num), R.mul(E.Q2.num, E.Q2.num));
     const ZwPoly n3 = R.add(R.mul(E.P3.num, E.P3.num), R.mul(E.Q3.num, E.Q3.num));
     int row = 0;
-    if (cert.sign(s, n2, 2) > 0)
+    const Sign S2 = cert.sign(s, n2, 2);
+    const Sign S3 = S2 == Sign::Positive ? Sign::Positive : cert.sign(s, n3, 2);
+    if (S2 == Sign::Undecided || S3 == Sign::Undecided) return undecided_site(s, "P^2 + Q^2");
+    if (S2 == Sign::Positive)
       row = 2;
-    else if (cert.sign(s, n3, 2) > 0)
+    else if (S3 == Sign::Positive)
       row = 3;
     if (row == 0) {
       res.notes.push_back("at t1 = " + site_text(s) +
@@ -587,7 +591,9 @@ struct Context {
     const Lin& Rl = row == 2 ? P.R2 : P.R3;
     const ZwPoly& nn = row == 2 ? n2 : n3;
     const ZwPoly disc = R.sub(nn, R.mul(Rl.num, Rl.num));
-    const int sd = cert.sign(s, disc, 2);
+    const Sign SDisc = cert.sign(s, disc, 2);
+    if (SDisc == Sign::Undecided) return undecided_site(s, "the discriminant in alpha");
+    const int sd = as_int(SDisc);
     std::ostringstream msg;
     msg << "at t1 = " << site_text(s) << " the equations of legs 2 and 3 are dependent (Delta = 0): alpha solved from leg "
         << row << ", ";
@@ -659,7 +665,7 @@ struct Context {
           decided = false;
         }
       }
-      if ((all_ok && decided) || s.prec >= kMaxPrec) {
+      if ((all_ok && decided) || s.prec >= s.cap) {
         if (!all_ok) uncertified("digits not reached on a rank-deficient fiber");
         if (!decided) {
           for (auto& p : got) p.multiplicity = std::max(1, m / 2);
@@ -704,15 +710,21 @@ struct Context {
     return short_decimal(s.t1());
   }
 
+  // A sign the site's precision cap could not decide: no pose is claimed there.
+  void undecided_site(const Site& s, const char* what) {
+    uncertified(std::string("the sign of ") + what + " at t1 = " + site_text(s) + " is undecided at " +
+                std::to_string(s.cap) + " bits (the precision cap)");
+  }
+
+  static int as_int(Sign s) { return s == Sign::Positive ? 1 : s == Sign::Negative ? -1 : 0; }
+
   void uncertified(const std::string& why) {
     res.certified = false;
     res.notes.push_back("not certified: " + why);
   }
 };
 
-bool E_is_zero(const ZwPoly& p) { return p.is_zero(); }
-
-slong start_prec(int digits) { return std::max<slong>(64, slong(digits * 3.33) + 40); }
+slong start_prec(int digits) { return std::max<slong>(64, precision::bits_for_digits(digits, 40)); }
 
 void factor_into(const ZPoly& p, bool of_gcd, std::vector<std::unique_ptr<Factor>>* out) {
   if (p.degree() < 1) return;
@@ -763,7 +775,7 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
   }
   std::vector<std::unique_ptr<Factor>> factors;
   std::vector<Site> sites;
-  const slong p0 = start_prec(digits);
+  const slong p0 = start_prec(digits), cap = precision::cap_from(p0);
   if (L1 == 0) {
     zero_leg = true;
     res.notes.push_back("leg 1 has length 0: B1 = A1 at every pose and theta1 is undefined (reported as 0); the poses "
@@ -772,14 +784,17 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
     s.kind = Site::Zero;
     s.multiplicity = 1;
     s.prec = p0;
-    if (C.cert.is_zero(s, C.P.f, 4)) sites.push_back(s);
+    s.cap = cap;
+    const std::optional<bool> on = C.cert.is_zero(s, C.P.f, 4);
+    if (!on) C.uncertified("whether theta1 = 0 carries a pose is undecided at the precision cap");
+    if (on.value_or(false)) sites.push_back(s);
   } else {
     ZwPoly f = C.P.f;
     const int removed = reduce_f(&f);
     if (f.is_zero()) {
       res.notes.push_back("the DK polynomial vanishes identically: a continuum of assembly modes (self-motion) or a "
                           "degenerate design; the poses are not a finite set");
-      const bool real_continuum = !E_is_zero(C.E.Delta);
+      const bool real_continuum = !C.E.Delta.is_zero();
       if (real_continuum)
         res.notes.push_back("Delta is not identically zero, so every theta1 but finitely many carries a real pose");
       res.certified = false;
@@ -809,9 +824,14 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
         s.F = F.get();
         s.index = k;
         s.prec = p0;
+        s.cap = cap;
         int mult = F->eG;
         if (F->eN > 0) {
-          if (C.cert.is_zero(s, fr, 3))
+          const std::optional<bool> ours = C.cert.is_zero(s, fr, 3);
+          if (!ours)
+            C.uncertified("a real root of the norm is neither certified this platform's nor the mirror's at the "
+                          "precision cap");
+          else if (*ours)
             mult += F->eN;
           else
             ++mirror;
@@ -829,13 +849,15 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
       s.kind = Site::Infinity;
       s.multiplicity = m_inf;
       s.prec = p0;
+      s.cap = cap;
       sites.push_back(s);
       res.notes.push_back("degree drop: the DK polynomial has degree " + std::to_string(deg) + " < " +
                           std::to_string(nominal) + "; theta1 = pi (t1 = infinity, the half-angle blind spot) is a "
                           "root of multiplicity " + std::to_string(m_inf) + ", solved at c1 = -1, s1 = 0 exactly");
     }
     // Disjoint isolating intervals (roots of different factors are distinct).
-    for (bool changed = true; changed;) {
+    bool separated = true;
+    for (bool changed = true; changed && separated;) {
       changed = false;
       std::vector<Site*> fin;
       for (auto& s : sites)
@@ -845,11 +867,14 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
       });
       for (size_t i = 1; i < fin.size(); ++i)
         if (arb_overlaps(fin[i - 1]->t1().get(), fin[i]->t1().get())) {
-          fin[i - 1]->refine();
-          fin[i]->refine();
+          const bool a = fin[i - 1]->refine(), b = fin[i]->refine();
+          separated = separated && (a || b);
           changed = true;
         }
     }
+    if (!separated)
+      C.uncertified("two roots of the DK polynomial could not be separated at the precision cap (" +
+                    std::to_string(cap) + " bits)");
   }
   for (auto& s : sites) C.solve_site(s);
   std::sort(res.poses.begin(), res.poses.end(), [](const DkPose& x, const DkPose& y) {
