@@ -2,6 +2,8 @@
 
 #include <flint/fmpz.h>
 
+#include "algebra/owners.hpp"
+
 namespace cuspidal {
 
 mpz_class ZPoly::coeff(long i) const {
@@ -25,6 +27,14 @@ void ZPoly::set_coeff(long i, const mpz_class& v) {
 ZPoly ZPoly::operator+(const ZPoly& o) const { ZPoly r; fmpz_poly_add(r.p_, p_, o.p_); return r; }
 ZPoly ZPoly::operator-(const ZPoly& o) const { ZPoly r; fmpz_poly_sub(r.p_, p_, o.p_); return r; }
 ZPoly ZPoly::operator*(const ZPoly& o) const { ZPoly r; fmpz_poly_mul(r.p_, p_, o.p_); return r; }
+ZPoly ZPoly::operator*(const mpz_class& c) const {
+  ZPoly r;
+  Fmpz f;
+  fmpz_set_mpz(f.get(), c.get_mpz_t());
+  fmpz_poly_scalar_mul_fmpz(r.p_, p_, f.get());
+  return r;
+}
+
 ZPoly ZPoly::derivative() const { ZPoly r; fmpz_poly_derivative(r.p_, p_); return r; }
 
 bool ZPoly::divisible_by(const ZPoly& d, ZPoly* quotient) const {
@@ -45,6 +55,21 @@ std::string ZPoly::to_string(const char* var) const {
   char* s = fmpz_poly_get_str_pretty(p_, var);
   std::string r(s);
   flint_free(s);
+  return r;
+}
+
+ZwPoly add(const ZwPoly& x, const ZwPoly& y) { return ZwPoly{x.a + y.a, x.b + y.b}; }
+ZwPoly sub(const ZwPoly& x, const ZwPoly& y) { return ZwPoly{x.a - y.a, x.b - y.b}; }
+ZwPoly scale(const ZwPoly& x, const mpz_class& c) { return ZwPoly{x.a * c, x.b * c}; }
+ZwPoly conjugate(const ZwPoly& x) { return ZwPoly{x.a, x.b * mpz_class(-1)}; }
+
+ZwPoly mul(const ZwPoly& x, const ZwPoly& y, const mpz_class& D) {
+  ZwPoly r;
+  r.a = x.a * y.a;
+  if (!(x.b.is_zero() && y.b.is_zero())) {
+    r.a = r.a + (x.b * y.b) * D;
+    r.b = x.a * y.b + x.b * y.a;
+  }
   return r;
 }
 

@@ -30,6 +30,7 @@ class ZPoly {
   ZPoly operator+(const ZPoly& o) const;
   ZPoly operator-(const ZPoly& o) const;
   ZPoly operator*(const ZPoly& o) const;
+  ZPoly operator*(const mpz_class& c) const;
   ZPoly derivative() const;
   // True when *this = d * quotient exactly (quotient may be null).
   bool divisible_by(const ZPoly& d, ZPoly* quotient = nullptr) const;
@@ -45,6 +46,14 @@ struct ZwPoly {
   long degree() const { return std::max(a.degree(), b.degree()); }
   bool is_zero() const { return a.is_zero() && b.is_zero(); }
 };
+
+// Arithmetic in Z[w][x], w^2 = D (for K = Q every b-part is zero and D is not used).
+ZwPoly add(const ZwPoly& x, const ZwPoly& y);
+ZwPoly sub(const ZwPoly& x, const ZwPoly& y);
+ZwPoly mul(const ZwPoly& x, const ZwPoly& y, const mpz_class& D);
+ZwPoly scale(const ZwPoly& x, const mpz_class& c);
+// a - w b: the image under w -> -w (the mirror platform's polynomial).
+ZwPoly conjugate(const ZwPoly& x);
 
 // N(P) = P * conj(P) = a^2 - D b^2 in Z[x]: its roots are this platform's and the mirror's.
 ZPoly norm(const ZwPoly& P, const mpz_class& D);

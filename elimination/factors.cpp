@@ -40,12 +40,6 @@ std::vector<FactorRoot> complex_roots(const ZPoly& f, slong target_prec) {
   return out;
 }
 
-ZwPoly conjugate(const ZwPoly& P) {
-  ZwPoly c = P;
-  fmpz_poly_neg(c.b.get(), c.b.get());
-  return c;
-}
-
 // Decides, for a root r of f with f | N(P) and f not dividing P, whether P(r) = 0:
 // exactly one of P(r), conj(P)(r) vanishes, so a certified nonzero value decides.
 // Returns +1 (P(r) = 0), -1 (conj(P)(r) = 0), 0 (undecided at this precision).

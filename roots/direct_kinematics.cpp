@@ -44,49 +44,17 @@ struct Zw {
   mpz_class a, b;  // a + b w
 };
 
-ZPoly zscale(const ZPoly& p, const mpz_class& c) {
-  ZPoly r;
-  fmpz_t f;
-  fmpz_init(f);
-  fmpz_set_mpz(f, c.get_mpz_t());
-  fmpz_poly_scalar_mul_fmpz(r.get(), p.get(), f);
-  fmpz_clear(f);
-  return r;
-}
-
 bool divides(const ZPoly& h, const ZPoly& p) { return p.is_zero() || p.divisible_by(h); }  // h primitive
 
-// Sign of a + b sqrt(D), D > 1 not a square (or b = 0).
-int sign_zw(const mpz_class& a, const mpz_class& b, const mpz_class& D) {
-  const int sa = sgn(a), sb = sgn(b);
-  if (sb == 0) return sa;
-  if (sa == 0 || sa == sb) return sb;
-  const mpz_class lhs = a * a, rhs = D * b * b;
-  return lhs > rhs ? sa : sb;
-}
-
-class Ring {
- public:
-  mpz_class D = 1;
-  bool rational = true;  // w = 1 folded into the rational part
+// The coefficients' ring Z[w] of K: for K = Q (w = 1) a + b w is folded into a.
+struct Ring {
+  QuadraticField K = QuadraticField::rationals();
 
   Zw num(const mpz_class& x, const mpz_class& y = 0) const {
-    if (rational) return Zw{x + y, 0};
+    if (K.is_rational()) return Zw{x + y, 0};
     return Zw{x, y};
   }
-  ZwPoly add(const ZwPoly& x, const ZwPoly& y) const { return ZwPoly{x.a + y.a, x.b + y.b}; }
-  ZwPoly sub(const ZwPoly& x, const ZwPoly& y) const { return ZwPoly{x.a - y.a, x.b - y.b}; }
-  ZwPoly scale(const ZwPoly& x, const mpz_class& c) const { return ZwPoly{zscale(x.a, c), zscale(x.b, c)}; }
-  ZwPoly mul(const ZwPoly& x, const ZwPoly& y) const {
-    ZwPoly r;
-    r.a = x.a * y.a;
-    if (!rational && !(x.b.is_zero() && y.b.is_zero())) {
-      r.a = r.a + zscale(x.b * y.b, D);
-      r.b = x.a * y.b + x.b * y.a;
-    }
-    return r;
-  }
-  ZwPoly conj(const ZwPoly& x) const { return ZwPoly{x.a, zscale(x.b, -1)}; }
+  ZwPoly mul(const ZwPoly& x, const ZwPoly& y) const { return cuspidal::mul(x, y, K.D()); }
 };
 
 // An affine form A + B c1 + C s1 in (c1, s1) = (cos theta1, sin theta1), and its half-angle
@@ -140,15 +108,13 @@ Scaled make_scaled(const Geometry& g, const mpq_class& L1, const mpz_class& extr
   if (disc == 0) {
     S.flat = true;
     S.s = 0;
-    S.R.D = 1;
   } else {
     // w = sqrt(core) needs only to be irrational (core not a square), not square-free: a short
     // trial division keeps the coefficients small without a costly factorisation.
     mpz_class core;
     split_square(disc, &S.s, &core, 1000);
-    S.R.D = core;
+    S.R.K = QuadraticField::from_radicand(core);
   }
-  S.R.rational = S.R.D == 1;
   return S;
 }
 
@@ -171,7 +137,7 @@ Equations make_equations(const Scaled& S) {
   E.Q3 = make_lin(R.num(-2 * pp * a3y, 2 * s * a3x), R.num(0, -2 * s * L1), R.num(2 * pp * L1));
   E.r3 = make_lin(R.num(2 * d1 * (L1 * L1 + a3x * a3x + a3y * a3y + S.d3 * S.d3)), R.num(-4 * d1 * L1 * a3x),
                   R.num(-4 * d1 * L1 * a3y));
-  E.Delta = R.sub(R.mul(E.P2.num, E.Q3.num), R.mul(E.P3.num, E.Q2.num));
+  E.Delta = sub(R.mul(E.P2.num, E.Q3.num), R.mul(E.P3.num, E.Q2.num));
   return E;
 }
 
@@ -192,30 +158,30 @@ Point make_point(const Scaled& S, const Equations& E, const mpz_class& K2, const
   p.K3 = K3;
   p.R2 = shifted(E.r2, R.num(K2), R);
   p.R3 = shifted(E.r3, R.num(2 * S.d1 * K3), R);
-  p.X = R.sub(R.mul(E.Q2.num, p.R3.num), R.mul(E.Q3.num, p.R2.num));
-  p.Y = R.sub(R.mul(E.P3.num, p.R2.num), R.mul(E.P2.num, p.R3.num));
-  p.f = R.sub(R.add(R.mul(p.X, p.X), R.mul(p.Y, p.Y)), R.mul(E.Delta, E.Delta));
+  p.X = sub(R.mul(E.Q2.num, p.R3.num), R.mul(E.Q3.num, p.R2.num));
+  p.Y = sub(R.mul(E.P3.num, p.R2.num), R.mul(E.P2.num, p.R3.num));
+  p.f = sub(add(R.mul(p.X, p.X), R.mul(p.Y, p.Y)), R.mul(E.Delta, E.Delta));
   return p;
 }
 
 // f in the six monomials of (K2, K3): 1, K2, K3, K2^2, K2 K3, K3^2 (for ball-valued legs).
 std::vector<ZwPoly> f_in_K(const Scaled& S, const Equations& E) {
   const Ring& R = S.R;
-  const ZwPoly X0 = R.sub(R.mul(E.Q2.num, E.r3.num), R.mul(E.Q3.num, E.r2.num));
+  const ZwPoly X0 = sub(R.mul(E.Q2.num, E.r3.num), R.mul(E.Q3.num, E.r2.num));
   const ZwPoly X2 = R.mul(E.Q3.num, E.one.num);
-  const ZwPoly X3 = R.scale(R.mul(E.Q2.num, E.one.num), -2 * S.d1);
-  const ZwPoly Y0 = R.sub(R.mul(E.P3.num, E.r2.num), R.mul(E.P2.num, E.r3.num));
-  const ZwPoly Y2 = R.scale(R.mul(E.P3.num, E.one.num), -1);
-  const ZwPoly Y3 = R.scale(R.mul(E.P2.num, E.one.num), 2 * S.d1);
+  const ZwPoly X3 = scale(R.mul(E.Q2.num, E.one.num), -2 * S.d1);
+  const ZwPoly Y0 = sub(R.mul(E.P3.num, E.r2.num), R.mul(E.P2.num, E.r3.num));
+  const ZwPoly Y2 = scale(R.mul(E.P3.num, E.one.num), -1);
+  const ZwPoly Y3 = scale(R.mul(E.P2.num, E.one.num), 2 * S.d1);
   auto dot = [&](const ZwPoly& a, const ZwPoly& b, const ZwPoly& c, const ZwPoly& d) {
-    return R.add(R.mul(a, b), R.mul(c, d));
+    return add(R.mul(a, b), R.mul(c, d));
   };
   std::vector<ZwPoly> F(6);
-  F[0] = R.sub(dot(X0, X0, Y0, Y0), R.mul(E.Delta, E.Delta));
-  F[1] = R.scale(dot(X0, X2, Y0, Y2), 2);
-  F[2] = R.scale(dot(X0, X3, Y0, Y3), 2);
+  F[0] = sub(dot(X0, X0, Y0, Y0), R.mul(E.Delta, E.Delta));
+  F[1] = scale(dot(X0, X2, Y0, Y2), 2);
+  F[2] = scale(dot(X0, X3, Y0, Y3), 2);
   F[3] = dot(X2, X2, Y2, Y2);
-  F[4] = R.scale(dot(X2, X3, Y2, Y3), 2);
+  F[4] = scale(dot(X2, X3, Y2, Y3), 2);
   F[5] = dot(X3, X3, Y3, Y3);
   return F;
 }
@@ -324,12 +290,12 @@ class Certifier {
     const ZPoly& h = s.F->h;
     const bool ha = divides(h, V.a), hb = divides(h, V.b);
     if (ha && hb) return true;
-    if (R_.rational) return false;
-    if (!divides(h, norm(V, R_.D))) return false;
+    if (R_.K.is_rational()) return false;
+    if (!divides(h, norm(V, R_.K.D()))) return false;
     // Exactly one of V(r), conj(V)(r) vanishes: refine until the other is seen nonzero.
-    const ZwPoly Vc = R_.conj(V);
+    const ZwPoly Vc = conjugate(V);
     for (;;) {
-      const Arb w = sqrt_ball(R_.D, s.prec);
+      const Arb w = R_.K.generator(s.prec);
       if (!arb_contains_zero(ball_value(s, V, w, s.prec).get())) return false;
       if (!arb_contains_zero(ball_value(s, Vc, w, s.prec).get())) return true;
       if (!s.refine()) return std::nullopt;
@@ -341,14 +307,16 @@ class Certifier {
   Sign sign(Site& s, const ZwPoly& V, int k) {
     if (s.kind != Site::Finite) {
       const Zw v = exact_value(s, V, k);
-      const int sg = sign_zw(v.a, v.b, R_.D);
-      return sg > 0 ? Sign::Positive : sg < 0 ? Sign::Negative : Sign::Zero;
+      ZwPoly c;
+      c.a.set_coeff(0, v.a);
+      c.b.set_coeff(0, v.b);
+      return KPolynomial(c, R_.K).sign_at(mpq_class(0));
     }
     const std::optional<bool> zero = is_zero(s, V, k);
     if (!zero) return Sign::Undecided;
     if (*zero) return Sign::Zero;
     for (;;) {
-      const Arb w = sqrt_ball(R_.D, s.prec);
+      const Arb w = R_.K.generator(s.prec);
       const Sign sg = sign_of(ball_value(s, V, w, s.prec));
       if (sg != Sign::Undecided) return sg;
       if (!s.refine()) return Sign::Undecided;
@@ -361,29 +329,10 @@ class Certifier {
 
 // ---------------------------------------------------------------- balls
 
+// a + b w with a, b exact.
 Arb ball_of(const Zw& z, const Arb& w, slong prec) {
-  Arb r;
-  fmpz_t f;
-  fmpz_init(f);
-  fmpz_set_mpz(f, z.a.get_mpz_t());
-  arb_set_fmpz(r.get(), f);
-  if (z.b != 0) {
-    fmpz_set_mpz(f, z.b.get_mpz_t());
-    arb_addmul_fmpz(r.get(), w.get(), f, prec);
-  }
-  fmpz_clear(f);
-  return r;
-}
-
-Arb ball_of(const mpq_class& q, slong prec) { return ball(q, prec); }  // roots/arb_util
-
-Arb ball_of(const mpz_class& z) {
-  Arb r;
-  fmpz_t f;
-  fmpz_init(f);
-  fmpz_set_mpz(f, z.get_mpz_t());
-  arb_set_fmpz(r.get(), f);
-  fmpz_clear(f);
+  Arb r = ball(z.a, ARF_PREC_EXACT);
+  if (z.b != 0) arb_addmul(r.get(), ball(z.b, ARF_PREC_EXACT).get(), w.get(), prec);
   return r;
 }
 
@@ -480,9 +429,9 @@ struct Context {
     pose.multiplicity = multiplicity;
     Arb c1, s1;
     trig_at(s, prec, &c1, &s1);
-    const Arb L1b = ball_of(L1, prec), d1b = ball_of(g.d1(), prec);
-    Arb p = ball_of(g.p(), prec), q;
-    Arb qq = ball_of(g.q_squared(), prec);
+    const Arb L1b = ball(L1, prec), d1b = ball(g.d1(), prec);
+    Arb p = ball(g.p(), prec), q;
+    Arb qq = ball(g.q_squared(), prec);
     arb_sqrt(q.get(), qq.get(), prec);
     arb_mul(pose.B[0][0].get(), L1b.get(), c1.get(), prec);
     arb_mul(pose.B[0][1].get(), L1b.get(), s1.get(), prec);
@@ -539,7 +488,7 @@ struct Context {
       const int sD = as_int(SD), sX = as_int(SX) * sD, sY = as_int(SY) * sD;
       for (;;) {
         const slong prec = s.prec + 32;
-        const Arb w = sqrt_ball(R.D, prec);
+        const Arb w = R.K.generator(prec);
         Arb c1, s1;
         trig_at(s, prec, &c1, &s1);
         const Arb P2 = lin_ball(E.P2, c1, s1, w, prec), Q2 = lin_ball(E.Q2, c1, s1, w, prec),
@@ -569,8 +518,8 @@ struct Context {
       }
     }
     // Delta = 0: legs 2 and 3 give dependent equations at this theta1 (rank <= 1).
-    const ZwPoly n2 = R.add(R.mul(E.P2.num, E.P2.num), R.mul(E.Q2.num, E.Q2.num));
-    const ZwPoly n3 = R.add(R.mul(E.P3.num, E.P3.num), R.mul(E.Q3.num, E.Q3.num));
+    const ZwPoly n2 = add(R.mul(E.P2.num, E.P2.num), R.mul(E.Q2.num, E.Q2.num));
+    const ZwPoly n3 = add(R.mul(E.P3.num, E.P3.num), R.mul(E.Q3.num, E.Q3.num));
     int row = 0;
     const Sign S2 = cert.sign(s, n2, 2);
     const Sign S3 = S2 == Sign::Positive ? Sign::Positive : cert.sign(s, n3, 2);
@@ -590,7 +539,7 @@ struct Context {
     const Lin& Ql = row == 2 ? E.Q2 : E.Q3;
     const Lin& Rl = row == 2 ? P.R2 : P.R3;
     const ZwPoly& nn = row == 2 ? n2 : n3;
-    const ZwPoly disc = R.sub(nn, R.mul(Rl.num, Rl.num));
+    const ZwPoly disc = sub(nn, R.mul(Rl.num, Rl.num));
     const Sign SDisc = cert.sign(s, disc, 2);
     if (SDisc == Sign::Undecided) return undecided_site(s, "the discriminant in alpha");
     const int sd = as_int(SDisc);
@@ -607,7 +556,7 @@ struct Context {
     res.notes.push_back(msg.str());
     for (;;) {
       const slong prec = s.prec + 32;
-      const Arb w = sqrt_ball(R.D, prec);
+      const Arb w = R.K.generator(prec);
       Arb c1, s1;
       trig_at(s, prec, &c1, &s1);
       const Arb Pb = lin_ball(Pl, c1, s1, w, prec), Qb = lin_ball(Ql, c1, s1, w, prec),
@@ -758,8 +707,8 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
   const Ring& R = C.S.R;
   if (C.S.flat)
     res.notes.push_back("flat platform (q = 0): B3 lies on the segment B1B2; the DK polynomial is over Q");
-  else if (!R.rational)
-    res.notes.push_back("coefficient field Q(sqrt(" + R.D.get_str() +
+  else if (!R.K.is_rational())
+    res.notes.push_back("coefficient field Q(sqrt(" + R.K.D().get_str() +
                         ")) in scaled units: the norm's real roots that belong to the mirror platform are discarded "
                         "by a certified zero test");
   bool zero_leg = false;
@@ -815,7 +764,7 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
         throw std::logic_error("direct kinematics: gcd does not divide");
     }
     factor_into(G, true, &factors);
-    if (!f.b.is_zero()) factor_into(norm(fr, R.D), false, &factors);
+    if (!f.b.is_zero()) factor_into(norm(fr, R.K.D()), false, &factors);
     int mirror = 0;
     for (auto& F : factors) {
       F->isolate(p0);
@@ -922,7 +871,7 @@ DkPolynomial dk_polynomial(const Geometry& g, const mpq_class& L1, const mpq_cla
   out.f = P.f;
   out.artefact_power = reduce_f(&out.f);
   out.nominal_degree = 8 - 2 * out.artefact_power;
-  out.D = S.R.D;
+  out.D = S.R.K.D();
   out.lambda = S.lambda;
   return out;
 }
@@ -932,7 +881,7 @@ int dk_solutions_near(const Geometry& g, const mpq_class& L1, const Arb& L2, con
   const Scaled S = make_scaled(g, L1, mpz_class(1));
   const Equations E = make_equations(S);
   const std::vector<ZwPoly> F = f_in_K(S, E);
-  const Arb w = sqrt_ball(S.R.D, prec), lam = ball_of(S.lambda);
+  const Arb w = S.R.K.generator(prec), lam = ball(S.lambda, ARF_PREC_EXACT);
   Arb K2, K3;
   arb_mul(K2.get(), L2.get(), lam.get(), prec);
   arb_sqr(K2.get(), K2.get(), prec);
