@@ -95,14 +95,14 @@ bool decide_realness(Isolation* iso) {
 
 }  // namespace
 
-Isolation isolate_once(const AcbPoly& p, slong prec, const std::vector<Acb>* initial) {
-  Isolation iso;
-  iso.prec = prec;
+bool isolate_boxes(const AcbPoly& p, slong prec, std::vector<Acb>* boxes, std::string* why,
+                   const std::vector<Acb>* initial) {
+  boxes->clear();
   const slong n = acb_poly_degree(p.get());
-  if (n <= 0) return iso;
+  if (n <= 0) return true;
   if (acb_contains_zero(acb_poly_get_coeff_ptr(p.get(), n))) {
-    iso.why = "the leading coefficient may vanish";
-    return iso;
+    if (why) *why = "the leading coefficient may vanish";
+    return false;
   }
   acb_ptr out = _acb_vec_init(n);
   acb_ptr init = nullptr;
@@ -117,13 +117,19 @@ Isolation isolate_once(const AcbPoly& p, slong prec, const std::vector<Acb>* ini
   const slong isolated = acb_poly_find_roots(out, p.get(), init, 0, prec);
   if (init) _acb_vec_clear(init, n);
   if (isolated == n) {
-    iso.roots.resize(n);
-    for (slong k = 0; k < n; ++k) acb_set(iso.roots[k].get(), out + k);
-  } else {
-    iso.why = "the roots could not be isolated at " + std::to_string(prec) + " bits (a multiple root or a cluster)";
+    boxes->resize(n);
+    for (slong k = 0; k < n; ++k) acb_set((*boxes)[k].get(), out + k);
+  } else if (why) {
+    *why = "the roots could not be isolated at " + std::to_string(prec) + " bits (a multiple root or a cluster)";
   }
   _acb_vec_clear(out, n);
-  if (iso.ok()) decide_realness(&iso);
+  return isolated == n;
+}
+
+Isolation isolate_once(const AcbPoly& p, slong prec, const std::vector<Acb>* initial) {
+  Isolation iso;
+  iso.prec = prec;
+  if (isolate_boxes(p, prec, &iso.roots, &iso.why, initial)) decide_realness(&iso);
   return iso;
 }
 

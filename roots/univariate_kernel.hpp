@@ -52,9 +52,14 @@ struct Isolation {
   bool ok() const { return why.empty(); }
 };
 
-// One attempt at `prec` bits on a polynomial with real ball coefficients and a leading
-// coefficient that excludes 0 (Arb's Durand-Kerner iteration with validated inclusion).
-// `initial` (one point per root) seeds the iteration.
+// One attempt at `prec` bits on a polynomial with a leading coefficient that excludes 0
+// (Arb's Durand-Kerner iteration with validated inclusion): one box per root, realness not
+// decided. False (with *why, when given) when not every root is isolated. `initial` (one
+// point per root) seeds the iteration.
+bool isolate_boxes(const AcbPoly& p, slong prec, std::vector<Acb>* boxes, std::string* why = nullptr,
+                   const std::vector<Acb>* initial = nullptr);
+
+// The same on a polynomial with real ball coefficients, realness decided.
 Isolation isolate_once(const AcbPoly& p, slong prec, const std::vector<Acb>* initial = nullptr);
 
 // The roots of a square-free integer polynomial at `prec` bits of relative accuracy (Arb's

@@ -16,6 +16,8 @@
 #include "kinematics/slice_equations.hpp"
 #include "roots/configuration.hpp"
 #include "roots/fiber.hpp"
+#include "roots/precision.hpp"
+#include "roots/univariate_kernel.hpp"
 
 namespace cuspidal {
 
@@ -31,7 +33,6 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr slong kMaxPrec = 2048;
 
 double mid(const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); }
 
@@ -209,10 +210,10 @@ bool analyze_fiber(const RealPoly& c, slong prec, bool expect_double, std::vecto
     const slong m = acb_poly_degree(p);
     if (m <= 0) { acb_poly_clear(p); *why = "fiber polynomial is constant"; return m == 0; }
     std::vector<Acb> simple, doubles;
-    acb_ptr roots = _acb_vec_init(m);
+    AcbPoly pk;
+    acb_poly_set(pk.get(), p);
     bool ok = false;
-    if (acb_poly_find_roots(roots, p, nullptr, 0, prec) == m) {
-      for (slong i = 0; i < m; ++i) { Acb z; acb_set(z.get(), roots + i); simple.push_back(z); }
+    if (isolate_boxes(pk, prec, &simple)) {
       ok = true;
     } else {
       acb_poly_t dp, ddp;
@@ -220,18 +221,18 @@ bool analyze_fiber(const RealPoly& c, slong prec, bool expect_double, std::vecto
       acb_poly_init(ddp);
       acb_poly_derivative(dp, p, prec);
       acb_poly_derivative(ddp, dp, prec);
-      acb_ptr droots = _acb_vec_init(m - 1);
-      if (m >= 2 && acb_poly_find_roots(droots, dp, nullptr, 0, prec) == m - 1) {
+      AcbPoly dpk;
+      acb_poly_set(dpk.get(), dp);
+      std::vector<Acb> droots;
+      if (m >= 2 && isolate_boxes(dpk, prec, &droots)) {
         ok = true;
         for (slong i = 0; i < m - 1 && ok; ++i) {
           Acb v;
-          acb_poly_evaluate(v.get(), p, droots + i, prec);
+          acb_poly_evaluate(v.get(), p, droots[i].get(), prec);
           if (!acb_contains_zero(v.get())) continue;
-          acb_poly_evaluate(v.get(), ddp, droots + i, prec);
+          acb_poly_evaluate(v.get(), ddp, droots[i].get(), prec);
           if (acb_contains_zero(v.get())) { ok = false; *why = "a root of multiplicity > 2 may be present"; break; }
-          Acb z;
-          acb_set(z.get(), droots + i);
-          doubles.push_back(z);
+          doubles.push_back(droots[i]);
         }
         if (ok && doubles.empty()) { ok = false; *why = "roots not isolated, and no double root found"; }
         if (ok) {
@@ -253,11 +254,11 @@ bool analyze_fiber(const RealPoly& c, slong prec, bool expect_double, std::vecto
           acb_poly_divrem(q, rem, p, d, prec);
           const slong mq = acb_poly_degree(q);
           if (mq > 0) {
-            acb_ptr qr = _acb_vec_init(mq);
-            if (acb_poly_find_roots(qr, q, nullptr, 0, prec) == mq) {
-              for (slong i = 0; i < mq; ++i) {
-                Acb z;
-                acb_set(z.get(), qr + i);
+            AcbPoly qk;
+            acb_poly_set(qk.get(), q);
+            std::vector<Acb> qr;
+            if (isolate_boxes(qk, prec, &qr)) {
+              for (const auto& z : qr) {
                 for (const auto& dz : doubles)
                   if (acb_overlaps(z.get(), dz.get())) { ok = false; *why = "a triple root may be present"; }
                 simple.push_back(z);
@@ -266,18 +267,15 @@ bool analyze_fiber(const RealPoly& c, slong prec, bool expect_double, std::vecto
               ok = false;
               *why = "the deflated fiber's roots could not be isolated";
             }
-            _acb_vec_clear(qr, mq);
           }
           acb_poly_clear(d); acb_poly_clear(lin); acb_poly_clear(q); acb_poly_clear(rem);
         }
       } else {
         *why = "neither the fiber's roots nor its derivative's could be isolated";
       }
-      _acb_vec_clear(droots, m - 1);
       acb_poly_clear(dp);
       acb_poly_clear(ddp);
     }
-    _acb_vec_clear(roots, m);
     acb_poly_clear(p);
     if (!ok) return false;
     if (doubles.size() > 1 || (!doubles.empty() && !expect_double)) *certified = false;
@@ -476,7 +474,7 @@ Arb Tracer::theta_at(int k, double s, slong prec) const {
 bool Tracer::make_sample(int k, double s, Sample* out) {
   const CurveInterval& I = out_.intervals[k];
   std::string why;
-  for (slong prec = opt_.prec; prec <= kMaxPrec; prec *= 2) {
+  for (slong prec = opt_.prec; prec <= precision::kIsolationCap; prec *= 2) {
     Arb theta = theta_at(k, s, 256);
     if (!strictly_inside(k, theta)) { why = "scan line not strictly inside its interval"; break; }
     std::vector<Arb> alphas;
@@ -551,7 +549,7 @@ void Tracer::analyze_events() {
   for (auto& e : events_) {
     bool done = false;
     std::string why;
-    for (slong prec = 128; prec <= kMaxPrec && !done; prec *= 2) {
+    for (slong prec = 128; prec <= precision::kIsolationCap && !done; prec *= 2) {
       Arb theta = e.ev.theta1_ball, x;
       int chart;
       if (e.ev.seam) {
