@@ -42,11 +42,13 @@ Arb planted(const mpz_class& a, const mpz_class& b, const mpz_class& q, const mp
 // Exactly one isolated box holds the planted real root, and that box is real.
 void check_planted(const KRoots& R, const Arb& root) {
   int hits = 0;
-  for (size_t i = 0; i < R.roots().size(); ++i)
-    if (arb_overlaps(acb_realref(R.roots()[i].get()), root.get()) && arb_contains_zero(acb_imagref(R.roots()[i].get()))) {
+  for (size_t i = 0; i < R.roots().size(); ++i) {
+    const Acb& z = R.roots()[i];
+    if (arb_overlaps(acb_realref(z.get()), root.get()) && arb_contains_zero(acb_imagref(z.get()))) {
       ++hits;
       CHECK(R.real()[i]);
     }
+  }
   CHECK(hits == 1);
 }
 

@@ -474,7 +474,7 @@ Arb Tracer::theta_at(int k, double s, slong prec) const {
 bool Tracer::make_sample(int k, double s, Sample* out) {
   const CurveInterval& I = out_.intervals[k];
   std::string why;
-  for (slong prec = opt_.prec; prec <= precision::kIsolationCap; prec *= 2) {
+  for (slong prec = opt_.prec; prec <= precision::kIsolationCap; prec = precision::next(prec)) {
     Arb theta = theta_at(k, s, 256);
     if (!strictly_inside(k, theta)) { why = "scan line not strictly inside its interval"; break; }
     std::vector<Arb> alphas;
@@ -549,7 +549,8 @@ void Tracer::analyze_events() {
   for (auto& e : events_) {
     bool done = false;
     std::string why;
-    for (slong prec = 128; prec <= precision::kIsolationCap && !done; prec *= 2) {
+    for (slong prec = precision::kIsolationStart; prec <= precision::kIsolationCap && !done;
+         prec = precision::next(prec)) {
       Arb theta = e.ev.theta1_ball, x;
       int chart;
       if (e.ev.seam) {
