@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "algebra/owners.hpp"
+
 namespace cuspidal {
 
 mpz_class ZPoly::coeff(long i) const {
@@ -23,6 +25,14 @@ void ZPoly::set_coeff(long i, const mpz_class& v) {
 ZPoly ZPoly::operator+(const ZPoly& o) const { ZPoly r; fmpz_poly_add(r.get(), get(), o.get()); return r; }
 ZPoly ZPoly::operator-(const ZPoly& o) const { ZPoly r; fmpz_poly_sub(r.get(), get(), o.get()); return r; }
 ZPoly ZPoly::operator*(const ZPoly& o) const { ZPoly r; fmpz_poly_mul(r.get(), get(), o.get()); return r; }
+ZPoly ZPoly::operator*(const mpz_class& c) const {
+  ZPoly r;
+  Fmpz f;
+  fmpz_set_mpz(f.get(), c.get_mpz_t());
+  fmpz_poly_scalar_mul_fmpz(r.get(), get(), f.get());
+  return r;
+}
+
 ZPoly ZPoly::derivative() const { ZPoly r; fmpz_poly_derivative(r.get(), get()); return r; }
 
 bool ZPoly::divisible_by(const ZPoly& d, ZPoly* quotient) const {
@@ -43,6 +53,21 @@ std::string ZPoly::to_string(const char* var) const {
   char* s = fmpz_poly_get_str_pretty(get(), var);
   std::string r(s);
   flint_free(s);
+  return r;
+}
+
+ZwPoly add(const ZwPoly& x, const ZwPoly& y) { return ZwPoly{x.a + y.a, x.b + y.b}; }
+ZwPoly sub(const ZwPoly& x, const ZwPoly& y) { return ZwPoly{x.a - y.a, x.b - y.b}; }
+ZwPoly scale(const ZwPoly& x, const mpz_class& c) { return ZwPoly{x.a * c, x.b * c}; }
+ZwPoly conjugate(const ZwPoly& x) { return ZwPoly{x.a, x.b * mpz_class(-1)}; }
+
+ZwPoly mul(const ZwPoly& x, const ZwPoly& y, const mpz_class& D) {
+  ZwPoly r;
+  r.a = x.a * y.a;
+  if (!(x.b.is_zero() && y.b.is_zero())) {
+    r.a = r.a + (x.b * y.b) * D;
+    r.b = x.a * y.b + x.b * y.a;
+  }
   return r;
 }
 

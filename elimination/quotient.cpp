@@ -180,20 +180,4 @@ bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& fa
   return true;
 }
 
-int sign_at(const ZwPoly& P, const mpq_class& x, const QuadraticField& K) {
-  Fmpq xq, va, vb;
-  fmpq_set_mpq(xq.get(), x.get_mpq_t());
-  fmpz_poly_evaluate_fmpq(va.get(), P.a.get(), xq.get());
-  fmpz_poly_evaluate_fmpq(vb.get(), P.b.get(), xq.get());
-  mpq_class a, b;
-  fmpq_get_mpq(a.get_mpq_t(), va.get());
-  fmpq_get_mpq(b.get_mpq_t(), vb.get());
-  const int sa = sgn(a), sb = sgn(b);
-  if (sb == 0 || sa == sb) return sa != 0 ? sa : sb;
-  if (sa == 0) return sb;
-  // Opposite signs (so b != 0 and K is not Q): compare a^2 with D b^2.
-  const mpq_class diff = a * a - mpq_class(K.D()) * b * b;
-  return sgn(diff) == 0 ? 0 : (sgn(diff) > 0 ? sa : sb);
-}
-
 }  // namespace cuspidal

@@ -1,5 +1,7 @@
 #include "roots/arb_util.hpp"
 
+#include "roots/univariate_kernel.hpp"
+
 #include <flint/fmpq.h>
 #include <flint/fmpz.h>
 
@@ -125,13 +127,8 @@ std::string format_value(const Arb& x, int digits) {
 }
 
 bool exact_sign_change(const ZPoly& f, const mpq_class& lo, const mpq_class& hi) {
-  auto sign_at = [&](const mpq_class& x) {
-    Fmpq xq, v;
-    fmpq_set_mpq(xq.get(), x.get_mpq_t());
-    fmpz_poly_evaluate_fmpq(v.get(), f.get(), xq.get());
-    return fmpq_sgn(v.get());
-  };
-  return sign_at(lo) * sign_at(hi) < 0;
+  const KPolynomial P(ZwPoly{f, ZPoly()}, QuadraticField::rationals());
+  return opposite_signs(P.sign_at(lo), P.sign_at(hi));
 }
 
 }  // namespace cuspidal

@@ -27,15 +27,16 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "kinematics/scaled_slice.hpp"
+#include "roots/precision.hpp"
+#include "roots/univariate_kernel.hpp"
 
 namespace cuspidal {
 namespace {
-
-constexpr slong kMaxPrec = 1 << 17;
 
 // ---------------------------------------------------------------- exact Z[w] arithmetic
 
@@ -43,53 +44,17 @@ struct Zw {
   mpz_class a, b;  // a + b w
 };
 
-ZPoly zscale(const ZPoly& p, const mpz_class& c) {
-  ZPoly r;
-  fmpz_t f;
-  fmpz_init(f);
-  fmpz_set_mpz(f, c.get_mpz_t());
-  fmpz_poly_scalar_mul_fmpz(r.get(), p.get(), f);
-  fmpz_clear(f);
-  return r;
-}
+bool divides(const ZPoly& h, const ZPoly& p) { return p.is_zero() || p.divisible_by(h); }  // h primitive
 
-bool divides(const ZPoly& h, const ZPoly& p) {  // h | p in Q[x] (h primitive)
-  if (p.is_zero()) return true;
-  ZPoly q;
-  return fmpz_poly_divides(q.get(), p.get(), h.get());
-}
-
-// Sign of a + b sqrt(D), D > 1 not a square (or b = 0).
-int sign_zw(const mpz_class& a, const mpz_class& b, const mpz_class& D) {
-  const int sa = sgn(a), sb = sgn(b);
-  if (sb == 0) return sa;
-  if (sa == 0 || sa == sb) return sb;
-  const mpz_class lhs = a * a, rhs = D * b * b;
-  return lhs > rhs ? sa : sb;
-}
-
-class Ring {
- public:
-  mpz_class D = 1;
-  bool rational = true;  // w = 1 folded into the rational part
+// The coefficients' ring Z[w] of K: for K = Q (w = 1) a + b w is folded into a.
+struct Ring {
+  QuadraticField K = QuadraticField::rationals();
 
   Zw num(const mpz_class& x, const mpz_class& y = 0) const {
-    if (rational) return Zw{x + y, 0};
+    if (K.is_rational()) return Zw{x + y, 0};
     return Zw{x, y};
   }
-  ZwPoly add(const ZwPoly& x, const ZwPoly& y) const { return ZwPoly{x.a + y.a, x.b + y.b}; }
-  ZwPoly sub(const ZwPoly& x, const ZwPoly& y) const { return ZwPoly{x.a - y.a, x.b - y.b}; }
-  ZwPoly scale(const ZwPoly& x, const mpz_class& c) const { return ZwPoly{zscale(x.a, c), zscale(x.b, c)}; }
-  ZwPoly mul(const ZwPoly& x, const ZwPoly& y) const {
-    ZwPoly r;
-    r.a = x.a * y.a;
-    if (!rational && !(x.b.is_zero() && y.b.is_zero())) {
-      r.a = r.a + zscale(x.b * y.b, D);
-      r.b = x.a * y.b + x.b * y.a;
-    }
-    return r;
-  }
-  ZwPoly conj(const ZwPoly& x) const { return ZwPoly{x.a, zscale(x.b, -1)}; }
+  ZwPoly mul(const ZwPoly& x, const ZwPoly& y) const { return cuspidal::mul(x, y, K.D()); }
 };
 
 // An affine form A + B c1 + C s1 in (c1, s1) = (cos theta1, sin theta1), and its half-angle
@@ -143,15 +108,13 @@ Scaled make_scaled(const Geometry& g, const mpq_class& L1, const mpz_class& extr
   if (disc == 0) {
     S.flat = true;
     S.s = 0;
-    S.R.D = 1;
   } else {
     // w = sqrt(core) needs only to be irrational (core not a square), not square-free: a short
     // trial division keeps the coefficients small without a costly factorisation.
     mpz_class core;
     split_square(disc, &S.s, &core, 1000);
-    S.R.D = core;
+    S.R.K = QuadraticField::from_radicand(core);
   }
-  S.R.rational = S.R.D == 1;
   return S;
 }
 
@@ -174,7 +137,7 @@ Equations make_equations(const Scaled& S) {
   E.Q3 = make_lin(R.num(-2 * pp * a3y, 2 * s * a3x), R.num(0, -2 * s * L1), R.num(2 * pp * L1));
   E.r3 = make_lin(R.num(2 * d1 * (L1 * L1 + a3x * a3x + a3y * a3y + S.d3 * S.d3)), R.num(-4 * d1 * L1 * a3x),
                   R.num(-4 * d1 * L1 * a3y));
-  E.Delta = R.sub(R.mul(E.P2.num, E.Q3.num), R.mul(E.P3.num, E.Q2.num));
+  E.Delta = sub(R.mul(E.P2.num, E.Q3.num), R.mul(E.P3.num, E.Q2.num));
   return E;
 }
 
@@ -195,30 +158,30 @@ Point make_point(const Scaled& S, const Equations& E, const mpz_class& K2, const
   p.K3 = K3;
   p.R2 = shifted(E.r2, R.num(K2), R);
   p.R3 = shifted(E.r3, R.num(2 * S.d1 * K3), R);
-  p.X = R.sub(R.mul(E.Q2.num, p.R3.num), R.mul(E.Q3.num, p.R2.num));
-  p.Y = R.sub(R.mul(E.P3.num, p.R2.num), R.mul(E.P2.num, p.R3.num));
-  p.f = R.sub(R.add(R.mul(p.X, p.X), R.mul(p.Y, p.Y)), R.mul(E.Delta, E.Delta));
+  p.X = sub(R.mul(E.Q2.num, p.R3.num), R.mul(E.Q3.num, p.R2.num));
+  p.Y = sub(R.mul(E.P3.num, p.R2.num), R.mul(E.P2.num, p.R3.num));
+  p.f = sub(add(R.mul(p.X, p.X), R.mul(p.Y, p.Y)), R.mul(E.Delta, E.Delta));
   return p;
 }
 
 // f in the six monomials of (K2, K3): 1, K2, K3, K2^2, K2 K3, K3^2 (for ball-valued legs).
 std::vector<ZwPoly> f_in_K(const Scaled& S, const Equations& E) {
   const Ring& R = S.R;
-  const ZwPoly X0 = R.sub(R.mul(E.Q2.num, E.r3.num), R.mul(E.Q3.num, E.r2.num));
+  const ZwPoly X0 = sub(R.mul(E.Q2.num, E.r3.num), R.mul(E.Q3.num, E.r2.num));
   const ZwPoly X2 = R.mul(E.Q3.num, E.one.num);
-  const ZwPoly X3 = R.scale(R.mul(E.Q2.num, E.one.num), -2 * S.d1);
-  const ZwPoly Y0 = R.sub(R.mul(E.P3.num, E.r2.num), R.mul(E.P2.num, E.r3.num));
-  const ZwPoly Y2 = R.scale(R.mul(E.P3.num, E.one.num), -1);
-  const ZwPoly Y3 = R.scale(R.mul(E.P2.num, E.one.num), 2 * S.d1);
+  const ZwPoly X3 = scale(R.mul(E.Q2.num, E.one.num), -2 * S.d1);
+  const ZwPoly Y0 = sub(R.mul(E.P3.num, E.r2.num), R.mul(E.P2.num, E.r3.num));
+  const ZwPoly Y2 = scale(R.mul(E.P3.num, E.one.num), -1);
+  const ZwPoly Y3 = scale(R.mul(E.P2.num, E.one.num), 2 * S.d1);
   auto dot = [&](const ZwPoly& a, const ZwPoly& b, const ZwPoly& c, const ZwPoly& d) {
-    return R.add(R.mul(a, b), R.mul(c, d));
+    return add(R.mul(a, b), R.mul(c, d));
   };
   std::vector<ZwPoly> F(6);
-  F[0] = R.sub(dot(X0, X0, Y0, Y0), R.mul(E.Delta, E.Delta));
-  F[1] = R.scale(dot(X0, X2, Y0, Y2), 2);
-  F[2] = R.scale(dot(X0, X3, Y0, Y3), 2);
+  F[0] = sub(dot(X0, X0, Y0, Y0), R.mul(E.Delta, E.Delta));
+  F[1] = scale(dot(X0, X2, Y0, Y2), 2);
+  F[2] = scale(dot(X0, X3, Y0, Y3), 2);
   F[3] = dot(X2, X2, Y2, Y2);
-  F[4] = R.scale(dot(X2, X3, Y2, Y3), 2);
+  F[4] = scale(dot(X2, X3, Y2, Y3), 2);
   F[5] = dot(X3, X3, Y3, Y3);
   return F;
 }
@@ -255,7 +218,7 @@ int reduce_f(ZwPoly* f) {
 // ---------------------------------------------------------------- certified roots
 
 // An irreducible factor over Q of the polynomial that carries the real roots, its real
-// roots isolated by Arb (exactly real: the factor is squarefree with integer coefficients).
+// roots isolated by the kernel (exactly real: the factor is square-free over Z).
 struct Factor {
   ZPoly h;
   int eG = 0, eN = 0;  // exponents in gcd(a, b) and in N(f / gcd)
@@ -264,17 +227,11 @@ struct Factor {
 
   void isolate(slong p) {
     if (p <= prec) return;
-    const slong d = h.degree();
-    acb_ptr r = _acb_vec_init(d);
-    arb_fmpz_poly_complex_roots(r, h.get(), 0, p);
+    const Isolation iso = isolate_squarefree(h, p);
+    if (!iso.ok()) throw std::logic_error("direct kinematics: an irreducible factor: " + iso.why);
     std::vector<Acb> re;
-    for (slong i = 0; i < d; ++i)
-      if (acb_is_real(r + i)) {
-        Acb x;
-        acb_set(x.get(), r + i);
-        re.push_back(x);
-      }
-    _acb_vec_clear(r, d);
+    for (size_t i = 0; i < iso.roots.size(); ++i)
+      if (iso.real[i]) re.push_back(iso.roots[i]);
     std::sort(re.begin(), re.end(), [](const Acb& x, const Acb& y) {
       return arf_cmp(arb_midref(acb_realref(x.get())), arb_midref(acb_realref(y.get()))) < 0;
     });
@@ -293,16 +250,19 @@ struct Site {
   int index = 0;
   int multiplicity = 0;
   slong prec = 64;
+  slong cap = precision::kIsolationCap;  // the policy's cap for the digits asked
 
   Arb t1() const {
     Arb t;
     arb_set(t.get(), acb_realref(F->real_roots[index].get()));
     return t;
   }
-  void refine() {
-    if (prec >= kMaxPrec) throw std::runtime_error("direct kinematics: precision limit reached");
-    prec *= 2;
+  // False at the cap: the caller reports "not certified".
+  bool refine() {
+    if (prec >= cap) return false;
+    prec = precision::next(prec);
     if (kind == Finite) F->isolate(prec);
+    return true;
   }
 };
 
@@ -320,8 +280,8 @@ class Certifier {
  public:
   explicit Certifier(const Ring& R) : R_(R) {}
 
-  // Exactly whether V (nominal degree 2k) vanishes at the site.
-  bool is_zero(Site& s, const ZwPoly& V, int k) {
+  // Exactly whether V (nominal degree 2k) vanishes at the site; nullopt at the precision cap.
+  std::optional<bool> is_zero(Site& s, const ZwPoly& V, int k) {
     if (V.is_zero()) return true;
     if (s.kind != Site::Finite) {
       const Zw v = exact_value(s, V, k);
@@ -330,30 +290,36 @@ class Certifier {
     const ZPoly& h = s.F->h;
     const bool ha = divides(h, V.a), hb = divides(h, V.b);
     if (ha && hb) return true;
-    if (R_.rational) return false;
-    if (!divides(h, norm(V, R_.D))) return false;
+    if (R_.K.is_rational()) return false;
+    if (!divides(h, norm(V, R_.K.D()))) return false;
     // Exactly one of V(r), conj(V)(r) vanishes: refine until the other is seen nonzero.
-    const ZwPoly Vc = R_.conj(V);
+    const ZwPoly Vc = conjugate(V);
     for (;;) {
-      const Arb w = sqrt_ball(R_.D, s.prec);
+      const Arb w = R_.K.generator(s.prec);
       if (!arb_contains_zero(ball_value(s, V, w, s.prec).get())) return false;
       if (!arb_contains_zero(ball_value(s, Vc, w, s.prec).get())) return true;
-      s.refine();
+      if (!s.refine()) return std::nullopt;
     }
   }
 
-  // Exact sign of the trig value of V at the site (refines the site as needed).
-  int sign(Site& s, const ZwPoly& V, int k) {
+  // Exact sign of the trig value of V at the site (refines the site as needed); Undecided
+  // only at the precision cap.
+  Sign sign(Site& s, const ZwPoly& V, int k) {
     if (s.kind != Site::Finite) {
       const Zw v = exact_value(s, V, k);
-      return sign_zw(v.a, v.b, R_.D);
+      ZwPoly c;
+      c.a.set_coeff(0, v.a);
+      c.b.set_coeff(0, v.b);
+      return KPolynomial(c, R_.K).sign_at(mpq_class(0));
     }
-    if (is_zero(s, V, k)) return 0;
+    const std::optional<bool> zero = is_zero(s, V, k);
+    if (!zero) return Sign::Undecided;
+    if (*zero) return Sign::Zero;
     for (;;) {
-      const Arb w = sqrt_ball(R_.D, s.prec);
-      const int sg = certain_sign(ball_value(s, V, w, s.prec));
-      if (sg != 0) return sg;
-      s.refine();
+      const Arb w = R_.K.generator(s.prec);
+      const Sign sg = sign_of(ball_value(s, V, w, s.prec));
+      if (sg != Sign::Undecided) return sg;
+      if (!s.refine()) return Sign::Undecided;
     }
   }
 
@@ -363,29 +329,10 @@ class Certifier {
 
 // ---------------------------------------------------------------- balls
 
+// a + b w with a, b exact.
 Arb ball_of(const Zw& z, const Arb& w, slong prec) {
-  Arb r;
-  fmpz_t f;
-  fmpz_init(f);
-  fmpz_set_mpz(f, z.a.get_mpz_t());
-  arb_set_fmpz(r.get(), f);
-  if (z.b != 0) {
-    fmpz_set_mpz(f, z.b.get_mpz_t());
-    arb_addmul_fmpz(r.get(), w.get(), f, prec);
-  }
-  fmpz_clear(f);
-  return r;
-}
-
-Arb ball_of(const mpq_class& q, slong prec) { return ball(q, prec); }  // roots/arb_util
-
-Arb ball_of(const mpz_class& z) {
-  Arb r;
-  fmpz_t f;
-  fmpz_init(f);
-  fmpz_set_mpz(f, z.get_mpz_t());
-  arb_set_fmpz(r.get(), f);
-  fmpz_clear(f);
+  Arb r = ball(z.a, ARF_PREC_EXACT);
+  if (z.b != 0) arb_addmul(r.get(), ball(z.b, ARF_PREC_EXACT).get(), w.get(), prec);
   return r;
 }
 
@@ -482,9 +429,9 @@ struct Context {
     pose.multiplicity = multiplicity;
     Arb c1, s1;
     trig_at(s, prec, &c1, &s1);
-    const Arb L1b = ball_of(L1, prec), d1b = ball_of(g.d1(), prec);
-    Arb p = ball_of(g.p(), prec), q;
-    Arb qq = ball_of(g.q_squared(), prec);
+    const Arb L1b = ball(L1, prec), d1b = ball(g.d1(), prec);
+    Arb p = ball(g.p(), prec), q;
+    Arb qq = ball(g.q_squared(), prec);
     arb_sqrt(q.get(), qq.get(), prec);
     arb_mul(pose.B[0][0].get(), L1b.get(), c1.get(), prec);
     arb_mul(pose.B[0][1].get(), L1b.get(), s1.get(), prec);
@@ -532,13 +479,16 @@ struct Context {
   void solve_site(Site& s) {
     const Ring& R = S.R;
     const int m = s.multiplicity;
-    const int sD = cert.sign(s, E.Delta, 2);
-    if (sD != 0) {
+    const Sign SD = cert.sign(s, E.Delta, 2);
+    if (SD == Sign::Undecided) return undecided_site(s, "Delta");
+    if (SD != Sign::Zero) {
       // Unique pose: (ca, sa) = (X, Y) / Delta.
-      const int sX = cert.sign(s, P.X, 2) * sD, sY = cert.sign(s, P.Y, 2) * sD;
+      const Sign SX = cert.sign(s, P.X, 2), SY = cert.sign(s, P.Y, 2);
+      if (SX == Sign::Undecided || SY == Sign::Undecided) return undecided_site(s, "X or Y");
+      const int sD = as_int(SD), sX = as_int(SX) * sD, sY = as_int(SY) * sD;
       for (;;) {
         const slong prec = s.prec + 32;
-        const Arb w = sqrt_ball(R.D, prec);
+        const Arb w = R.K.generator(prec);
         Arb c1, s1;
         trig_at(s, prec, &c1, &s1);
         const Arb P2 = lin_ball(E.P2, c1, s1, w, prec), Q2 = lin_ball(E.Q2, c1, s1, w, prec),
@@ -559,7 +509,7 @@ struct Context {
         std::vector<DkPose> one;
         bool ok = false;
         add_pose(s, ca, sa, alpha, m, prec, &one, &ok);
-        if (ok || s.prec >= kMaxPrec) {
+        if (ok || s.prec >= s.cap) {
           if (!ok) uncertified("digits not reached at theta1 = " + short_decimal(one[0].theta1));
           res.poses.push_back(one[0]);
           return;
@@ -568,12 +518,15 @@ struct Context {
       }
     }
     // Delta = 0: legs 2 and 3 give dependent equations at this theta1 (rank <= 1).
-    const ZwPoly n2 = R.add(R.mul(E.P2.num, E.P2.num), R.mul(E.Q2.num, E.Q2.num));
-    const ZwPoly n3 = R.add(R.mul(E.P3.num, E.P3.num), R.mul(E.Q3.num, E.Q3.num));
+    const ZwPoly n2 = add(R.mul(E.P2.num, E.P2.num), R.mul(E.Q2.num, E.Q2.num));
+    const ZwPoly n3 = add(R.mul(E.P3.num, E.P3.num), R.mul(E.Q3.num, E.Q3.num));
     int row = 0;
-    if (cert.sign(s, n2, 2) > 0)
+    const Sign S2 = cert.sign(s, n2, 2);
+    const Sign S3 = S2 == Sign::Positive ? Sign::Positive : cert.sign(s, n3, 2);
+    if (S2 == Sign::Undecided || S3 == Sign::Undecided) return undecided_site(s, "P^2 + Q^2");
+    if (S2 == Sign::Positive)
       row = 2;
-    else if (cert.sign(s, n3, 2) > 0)
+    else if (S3 == Sign::Positive)
       row = 3;
     if (row == 0) {
       res.notes.push_back("at t1 = " + site_text(s) +
@@ -586,8 +539,10 @@ struct Context {
     const Lin& Ql = row == 2 ? E.Q2 : E.Q3;
     const Lin& Rl = row == 2 ? P.R2 : P.R3;
     const ZwPoly& nn = row == 2 ? n2 : n3;
-    const ZwPoly disc = R.sub(nn, R.mul(Rl.num, Rl.num));
-    const int sd = cert.sign(s, disc, 2);
+    const ZwPoly disc = sub(nn, R.mul(Rl.num, Rl.num));
+    const Sign SDisc = cert.sign(s, disc, 2);
+    if (SDisc == Sign::Undecided) return undecided_site(s, "the discriminant in alpha");
+    const int sd = as_int(SDisc);
     std::ostringstream msg;
     msg << "at t1 = " << site_text(s) << " the equations of legs 2 and 3 are dependent (Delta = 0): alpha solved from leg "
         << row << ", ";
@@ -601,7 +556,7 @@ struct Context {
     res.notes.push_back(msg.str());
     for (;;) {
       const slong prec = s.prec + 32;
-      const Arb w = sqrt_ball(R.D, prec);
+      const Arb w = R.K.generator(prec);
       Arb c1, s1;
       trig_at(s, prec, &c1, &s1);
       const Arb Pb = lin_ball(Pl, c1, s1, w, prec), Qb = lin_ball(Ql, c1, s1, w, prec),
@@ -659,7 +614,7 @@ struct Context {
           decided = false;
         }
       }
-      if ((all_ok && decided) || s.prec >= kMaxPrec) {
+      if ((all_ok && decided) || s.prec >= s.cap) {
         if (!all_ok) uncertified("digits not reached on a rank-deficient fiber");
         if (!decided) {
           for (auto& p : got) p.multiplicity = std::max(1, m / 2);
@@ -704,15 +659,21 @@ struct Context {
     return short_decimal(s.t1());
   }
 
+  // A sign the site's precision cap could not decide: no pose is claimed there.
+  void undecided_site(const Site& s, const char* what) {
+    uncertified(std::string("the sign of ") + what + " at t1 = " + site_text(s) + " is undecided at " +
+                std::to_string(s.cap) + " bits (the precision cap)");
+  }
+
+  static int as_int(Sign s) { return s == Sign::Positive ? 1 : s == Sign::Negative ? -1 : 0; }
+
   void uncertified(const std::string& why) {
     res.certified = false;
     res.notes.push_back("not certified: " + why);
   }
 };
 
-bool E_is_zero(const ZwPoly& p) { return p.is_zero(); }
-
-slong start_prec(int digits) { return std::max<slong>(64, slong(digits * 3.33) + 40); }
+slong start_prec(int digits) { return std::max<slong>(64, precision::bits_for_digits(digits, 40)); }
 
 void factor_into(const ZPoly& p, bool of_gcd, std::vector<std::unique_ptr<Factor>>* out) {
   if (p.degree() < 1) return;
@@ -746,8 +707,8 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
   const Ring& R = C.S.R;
   if (C.S.flat)
     res.notes.push_back("flat platform (q = 0): B3 lies on the segment B1B2; the DK polynomial is over Q");
-  else if (!R.rational)
-    res.notes.push_back("coefficient field Q(sqrt(" + R.D.get_str() +
+  else if (!R.K.is_rational())
+    res.notes.push_back("coefficient field Q(sqrt(" + R.K.D().get_str() +
                         ")) in scaled units: the norm's real roots that belong to the mirror platform are discarded "
                         "by a certified zero test");
   bool zero_leg = false;
@@ -763,7 +724,7 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
   }
   std::vector<std::unique_ptr<Factor>> factors;
   std::vector<Site> sites;
-  const slong p0 = start_prec(digits);
+  const slong p0 = start_prec(digits), cap = precision::cap_from(p0);
   if (L1 == 0) {
     zero_leg = true;
     res.notes.push_back("leg 1 has length 0: B1 = A1 at every pose and theta1 is undefined (reported as 0); the poses "
@@ -772,14 +733,17 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
     s.kind = Site::Zero;
     s.multiplicity = 1;
     s.prec = p0;
-    if (C.cert.is_zero(s, C.P.f, 4)) sites.push_back(s);
+    s.cap = cap;
+    const std::optional<bool> on = C.cert.is_zero(s, C.P.f, 4);
+    if (!on) C.uncertified("whether theta1 = 0 carries a pose is undecided at the precision cap");
+    if (on.value_or(false)) sites.push_back(s);
   } else {
     ZwPoly f = C.P.f;
     const int removed = reduce_f(&f);
     if (f.is_zero()) {
       res.notes.push_back("the DK polynomial vanishes identically: a continuum of assembly modes (self-motion) or a "
                           "degenerate design; the poses are not a finite set");
-      const bool real_continuum = !E_is_zero(C.E.Delta);
+      const bool real_continuum = !C.E.Delta.is_zero();
       if (real_continuum)
         res.notes.push_back("Delta is not identically zero, so every theta1 but finitely many carries a real pose");
       res.certified = false;
@@ -800,7 +764,7 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
         throw std::logic_error("direct kinematics: gcd does not divide");
     }
     factor_into(G, true, &factors);
-    if (!f.b.is_zero()) factor_into(norm(fr, R.D), false, &factors);
+    if (!f.b.is_zero()) factor_into(norm(fr, R.K.D()), false, &factors);
     int mirror = 0;
     for (auto& F : factors) {
       F->isolate(p0);
@@ -809,9 +773,14 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
         s.F = F.get();
         s.index = k;
         s.prec = p0;
+        s.cap = cap;
         int mult = F->eG;
         if (F->eN > 0) {
-          if (C.cert.is_zero(s, fr, 3))
+          const std::optional<bool> ours = C.cert.is_zero(s, fr, 3);
+          if (!ours)
+            C.uncertified("a real root of the norm is neither certified this platform's nor the mirror's at the "
+                          "precision cap");
+          else if (*ours)
             mult += F->eN;
           else
             ++mirror;
@@ -829,13 +798,15 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
       s.kind = Site::Infinity;
       s.multiplicity = m_inf;
       s.prec = p0;
+      s.cap = cap;
       sites.push_back(s);
       res.notes.push_back("degree drop: the DK polynomial has degree " + std::to_string(deg) + " < " +
                           std::to_string(nominal) + "; theta1 = pi (t1 = infinity, the half-angle blind spot) is a "
                           "root of multiplicity " + std::to_string(m_inf) + ", solved at c1 = -1, s1 = 0 exactly");
     }
     // Disjoint isolating intervals (roots of different factors are distinct).
-    for (bool changed = true; changed;) {
+    bool separated = true;
+    for (bool changed = true; changed && separated;) {
       changed = false;
       std::vector<Site*> fin;
       for (auto& s : sites)
@@ -845,11 +816,14 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
       });
       for (size_t i = 1; i < fin.size(); ++i)
         if (arb_overlaps(fin[i - 1]->t1().get(), fin[i]->t1().get())) {
-          fin[i - 1]->refine();
-          fin[i]->refine();
+          const bool a = fin[i - 1]->refine(), b = fin[i]->refine();
+          separated = separated && (a || b);
           changed = true;
         }
     }
+    if (!separated)
+      C.uncertified("two roots of the DK polynomial could not be separated at the precision cap (" +
+                    std::to_string(cap) + " bits)");
   }
   for (auto& s : sites) C.solve_site(s);
   std::sort(res.poses.begin(), res.poses.end(), [](const DkPose& x, const DkPose& y) {
@@ -897,7 +871,7 @@ DkPolynomial dk_polynomial(const Geometry& g, const mpq_class& L1, const mpq_cla
   out.f = P.f;
   out.artefact_power = reduce_f(&out.f);
   out.nominal_degree = 8 - 2 * out.artefact_power;
-  out.D = S.R.D;
+  out.D = S.R.K.D();
   out.lambda = S.lambda;
   return out;
 }
@@ -907,7 +881,7 @@ int dk_solutions_near(const Geometry& g, const mpq_class& L1, const Arb& L2, con
   const Scaled S = make_scaled(g, L1, mpz_class(1));
   const Equations E = make_equations(S);
   const std::vector<ZwPoly> F = f_in_K(S, E);
-  const Arb w = sqrt_ball(S.R.D, prec), lam = ball_of(S.lambda);
+  const Arb w = S.R.K.generator(prec), lam = ball(S.lambda, ARF_PREC_EXACT);
   Arb K2, K3;
   arb_mul(K2.get(), L2.get(), lam.get(), prec);
   arb_sqr(K2.get(), K2.get(), prec);

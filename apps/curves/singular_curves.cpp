@@ -16,6 +16,8 @@
 #include "kinematics/slice_equations.hpp"
 #include "roots/configuration.hpp"
 #include "roots/fiber.hpp"
+#include "roots/precision.hpp"
+#include "roots/univariate_kernel.hpp"
 
 namespace cuspidal {
 
@@ -31,7 +33,6 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr slong kMaxPrec = 2048;
 
 double mid(const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); }
 
@@ -202,27 +203,23 @@ bool analyze_fiber(const RealPoly& c, slong prec, bool expect_double, std::vecto
     const slong m = acb_poly_degree(p.get());
     if (m <= 0) { *why = "fiber polynomial is constant"; return m == 0; }
     std::vector<Acb> simple, doubles;
-    AcbVec roots(m);
     bool ok = false;
-    if (acb_poly_find_roots(roots.get(), p.get(), nullptr, 0, prec) == m) {
-      for (slong i = 0; i < m; ++i) { Acb z; acb_set(z.get(), roots.get() + i); simple.push_back(z); }
+    if (isolate_boxes(p, prec, &simple)) {
       ok = true;
     } else {
       AcbPoly dp, ddp;
       acb_poly_derivative(dp.get(), p.get(), prec);
       acb_poly_derivative(ddp.get(), dp.get(), prec);
-      AcbVec droots(m - 1);
-      if (m >= 2 && acb_poly_find_roots(droots.get(), dp.get(), nullptr, 0, prec) == m - 1) {
+      std::vector<Acb> droots;
+      if (m >= 2 && isolate_boxes(dp, prec, &droots)) {
         ok = true;
         for (slong i = 0; i < m - 1 && ok; ++i) {
           Acb v;
-          acb_poly_evaluate(v.get(), p.get(), droots.get() + i, prec);
+          acb_poly_evaluate(v.get(), p.get(), droots[i].get(), prec);
           if (!acb_contains_zero(v.get())) continue;
-          acb_poly_evaluate(v.get(), ddp.get(), droots.get() + i, prec);
+          acb_poly_evaluate(v.get(), ddp.get(), droots[i].get(), prec);
           if (acb_contains_zero(v.get())) { ok = false; *why = "a root of multiplicity > 2 may be present"; break; }
-          Acb z;
-          acb_set(z.get(), droots.get() + i);
-          doubles.push_back(z);
+          doubles.push_back(droots[i]);
         }
         if (ok && doubles.empty()) { ok = false; *why = "roots not isolated, and no double root found"; }
         if (ok) {
@@ -241,11 +238,9 @@ bool analyze_fiber(const RealPoly& c, slong prec, bool expect_double, std::vecto
           acb_poly_divrem(q.get(), rem.get(), p.get(), d.get(), prec);
           const slong mq = acb_poly_degree(q.get());
           if (mq > 0) {
-            AcbVec qr(mq);
-            if (acb_poly_find_roots(qr.get(), q.get(), nullptr, 0, prec) == mq) {
-              for (slong i = 0; i < mq; ++i) {
-                Acb z;
-                acb_set(z.get(), qr.get() + i);
+            std::vector<Acb> qr;
+            if (isolate_boxes(q, prec, &qr)) {
+              for (const auto& z : qr) {
                 for (const auto& dz : doubles)
                   if (acb_overlaps(z.get(), dz.get())) { ok = false; *why = "a triple root may be present"; }
                 simple.push_back(z);
@@ -462,7 +457,7 @@ Arb Tracer::theta_at(int k, double s, slong prec) const {
 bool Tracer::make_sample(int k, double s, Sample* out) {
   const CurveInterval& I = out_.intervals[k];
   std::string why;
-  for (slong prec = opt_.prec; prec <= kMaxPrec; prec *= 2) {
+  for (slong prec = opt_.prec; prec <= precision::kIsolationCap; prec = precision::next(prec)) {
     Arb theta = theta_at(k, s, 256);
     if (!strictly_inside(k, theta)) { why = "scan line not strictly inside its interval"; break; }
     std::vector<Arb> alphas;
@@ -537,7 +532,8 @@ void Tracer::analyze_events() {
   for (auto& e : events_) {
     bool done = false;
     std::string why;
-    for (slong prec = 128; prec <= kMaxPrec && !done; prec *= 2) {
+    for (slong prec = precision::kIsolationStart; prec <= precision::kIsolationCap && !done;
+         prec = precision::next(prec)) {
       Arb theta = e.ev.theta1_ball, x;
       int chart;
       if (e.ev.seam) {
