@@ -110,7 +110,7 @@ std::string refute_cusp(const RouteEquations& eq, const ScaledSlice& s, const Co
     const Eq11AtConfiguration e11(sys, c, prec);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        if (certain_sign(e11.value(i, j)) != 0)
+        if (arb_is_nonzero(e11.value(i, j).get()))
           return "Eq. 11 with u = row " + std::to_string(i + 1) + ", v = column " + std::to_string(j + 1) +
                  " of adj(J) is nonzero";
     // adj(J) vanishes entirely (corank 2): Whitney's condition with a nonvanishing row of dF.
@@ -146,8 +146,8 @@ bool confirm_cusp(const RouteEquations& eq, const ScaledSlice& s, const Constrai
   Configuration c = configuration_at(s, theta1, alpha, w, prec);
   bool row = false, col = false;
   for (int i = 0; i < 3; ++i) {
-    row = row || certain_sign(evaluate(sys.adjugate[0][i], c, prec)) != 0;
-    col = col || certain_sign(evaluate(sys.adjugate[i][0], c, prec)) != 0;
+    row = row || arb_is_nonzero(evaluate(sys.adjugate[0][i], c, prec).get());
+    col = col || arb_is_nonzero(evaluate(sys.adjugate[i][0], c, prec).get());
   }
   return row && col;
 }

@@ -1,5 +1,7 @@
 #include "kinematics/scaled_slice.hpp"
 
+#include <stdexcept>
+
 namespace cuspidal {
 
 void split_square(const mpz_class& n, mpz_class* s, mpz_class* core, unsigned long limit) {
@@ -20,32 +22,52 @@ void split_square(const mpz_class& n, mpz_class* s, mpz_class* core, unsigned lo
   *core = rest;
 }
 
-ScaledSlice ScaledSlice::make(const Geometry& g, const mpq_class& L1) {
+IntegerLengths IntegerLengths::make(const Geometry& g, const mpq_class& L1, const mpz_class& extra) {
   const mpq_class values[7] = {g.a2(), g.a3x(), g.a3y(), g.d1(), g.d2(), g.d3(), L1};
-  mpz_class lcm = 1;
-  for (const auto& v : values) mpz_lcm(lcm.get_mpz_t(), lcm.get_mpz_t(), v.get_den().get_mpz_t());
-  mpz_class ints[7];
-  for (int i = 0; i < 7; ++i) ints[i] = values[i].get_num() * (lcm / values[i].get_den());
-  const mpz_class two_d1 = 2 * ints[3];
-  ScaledSlice s;
-  s.lambda = lcm * two_d1;
-  s.a2 = ints[0] * two_d1;
-  s.a3x = ints[1] * two_d1;
-  s.a3y = ints[2] * two_d1;
-  s.d1 = ints[3] * two_d1;
-  s.d2 = ints[4] * two_d1;
-  s.d3 = ints[5] * two_d1;
-  s.L1 = ints[6] * two_d1;
-  s.p = ints[3] * ints[3] + ints[5] * ints[5] - ints[4] * ints[4];
-  const mpz_class delta = two_d1 * two_d1 * ints[5] * ints[5] - s.p * s.p;
+  IntegerLengths n;
+  n.lambda = extra;
+  for (const auto& v : values) mpz_lcm(n.lambda.get_mpz_t(), n.lambda.get_mpz_t(), v.get_den().get_mpz_t());
+  mpz_class* out[7] = {&n.a2, &n.a3x, &n.a3y, &n.d1, &n.d2, &n.d3, &n.L1};
+  for (int i = 0; i < 7; ++i) *out[i] = values[i].get_num() * (n.lambda / values[i].get_den());
+  return n;
+}
+
+PlatformSide PlatformSide::make(const mpz_class& d1, const mpz_class& d2, const mpz_class& d3,
+                                unsigned long trial_limit) {
+  PlatformSide side;
+  side.p = d1 * d1 + d3 * d3 - d2 * d2;
+  const mpz_class delta = 4 * d1 * d1 * d3 * d3 - side.p * side.p;
+  // Geometry validation (the strict triangle inequality, or a flat platform) rules this out.
+  if (delta < 0) throw std::logic_error("platform side: the triangle inequality is violated");
   if (delta == 0) {
-    s.flat = true;
-    s.s = 0;
+    side.flat = true;
+    side.s = 0;
   } else {
     mpz_class core;
-    split_square(delta, &s.s, &core);
-    s.field = QuadraticField::from_radicand(core);
+    split_square(delta, &side.s, &core, trial_limit);
+    side.field = QuadraticField::from_radicand(core);
   }
+  return side;
+}
+
+ScaledSlice ScaledSlice::make(const Geometry& g, const mpq_class& L1) {
+  // Lengths times 2 d1' as well, so that B3 - B1 = R(alpha) (p, s w) has integer coordinates.
+  const IntegerLengths n = IntegerLengths::make(g, L1);
+  const mpz_class two_d1 = 2 * n.d1;
+  ScaledSlice s;
+  s.lambda = n.lambda * two_d1;
+  s.a2 = n.a2 * two_d1;
+  s.a3x = n.a3x * two_d1;
+  s.a3y = n.a3y * two_d1;
+  s.d1 = n.d1 * two_d1;
+  s.d2 = n.d2 * two_d1;
+  s.d3 = n.d3 * two_d1;
+  s.L1 = n.L1 * two_d1;
+  const PlatformSide side = PlatformSide::make(n.d1, n.d2, n.d3, 100000);
+  s.p = side.p;
+  s.s = side.s;
+  s.field = side.field;
+  s.flat = side.flat;
   return s;
 }
 

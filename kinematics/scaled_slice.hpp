@@ -20,6 +20,25 @@ struct ScaledSlice {
   static ScaledSlice make(const Geometry& g, const mpq_class& L1);
 };
 
+// The seven lengths a2, a3x, a3y, d1, d2, d3, L1 times lambda = lcm(their denominators and
+// `extra`): integers. The first step of every exact computation on a slice (the engine's
+// ScaledSlice, the direct kinematics, whose `extra` clears the denominators of L2^2, L3^2).
+struct IntegerLengths {
+  mpz_class lambda;
+  mpz_class a2, a3x, a3y, d1, d2, d3, L1;
+  static IntegerLengths make(const Geometry& g, const mpq_class& L1, const mpz_class& extra = 1);
+};
+
+// The platform side B1B3 in the frame of B1B2, for integer side lengths d1, d2, d3:
+// B3 - B1 = R(alpha) (p, q) / (2 d1) with p = d1^2 + d3^2 - d2^2 and q = s w, w^2 = D where
+// s^2 D = 4 d1^2 d3^2 - p^2 (split by split_square up to `trial_limit`). flat: q = 0.
+struct PlatformSide {
+  mpz_class p, s;
+  QuadraticField field = QuadraticField::rationals();
+  bool flat = false;
+  static PlatformSide make(const mpz_class& d1, const mpz_class& d2, const mpz_class& d3, unsigned long trial_limit);
+};
+
 // Largest square dividing n found by trial division up to `limit`, and the perfect-square
 // test of what is left: n = s^2 * core. core is square-free when n's large prime factors
 // are simple; either way Q(sqrt(core)) is the same field as Q(sqrt(n)).

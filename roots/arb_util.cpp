@@ -25,14 +25,6 @@ Arb ball(const mpq_class& v, slong prec) {
   return r;
 }
 
-Arb sqrt_ball(const mpz_class& D, slong prec) {
-  Arb w;
-  Fmpz d;
-  fmpz_set_mpz(d.get(), D.get_mpz_t());
-  arb_sqrt_fmpz(w.get(), d.get(), prec);
-  return w;
-}
-
 Arb evaluate(const ZPoly& P, const Arb& x, slong prec) {
   Arb r;
   arb_fmpz_poly_evaluate_arb(r.get(), P.get(), x.get(), prec);
@@ -60,12 +52,6 @@ Acb evaluate(const ZwPoly& P, const Acb& x, const Arb& w, slong prec) {
   acb_mul_arb(b.get(), b.get(), w.get(), prec);
   acb_add(a.get(), a.get(), b.get(), prec);
   return a;
-}
-
-int certain_sign(const Arb& x) {
-  if (arb_is_positive(x.get())) return 1;
-  if (arb_is_negative(x.get())) return -1;
-  return 0;
 }
 
 std::string decimal_string(const Arb& x, int digits) {

@@ -18,18 +18,11 @@ namespace cuspidal {
 Arb ball(const mpz_class& v, slong prec);
 Arb ball(const mpq_class& v, slong prec);
 
-// sqrt(D) as a ball. Only roots/k_roots and roots/direct_kinematics still pass their field as
-// a bare D; everything else asks QuadraticField::generator.
-Arb sqrt_ball(const mpz_class& D, slong prec);
-
 // P(x) = a(x) + w b(x) at a real or complex ball.
 Arb evaluate(const ZwPoly& P, const Arb& x, const Arb& w, slong prec);
 Acb evaluate(const ZwPoly& P, const Acb& x, const Arb& w, slong prec);
 Arb evaluate(const ZPoly& P, const Arb& x, slong prec);
 Acb evaluate(const ZPoly& P, const Acb& x, slong prec);
-
-// Sign of a ball: +1, -1, or 0 when the ball contains zero (undecided).
-int certain_sign(const Arb& x);
 
 // Decimal with `digits` significant digits of the midpoint (callers make sure the radius is
 // below a unit of the last digit, so the string is faithfully rounded).

@@ -84,37 +84,25 @@ struct Scaled {
   bool flat = false;
 };
 
-mpz_class scaled_int(const mpq_class& v, const mpz_class& lambda) {
-  const mpq_class x = v * lambda;
-  if (x.get_den() != 1) throw std::logic_error("direct kinematics: scaling left a fraction");
-  return x.get_num();
-}
-
+// The kinematics' own integer scaling (lengths times lambda; the platform side B1B3). The short
+// trial division (1000) is enough here: w = sqrt(core) needs only to be irrational, not
+// square-free, and a costly factorisation would dominate a millisecond computation.
 Scaled make_scaled(const Geometry& g, const mpq_class& L1, const mpz_class& extra) {
-  const mpq_class vals[7] = {g.a2(), g.a3x(), g.a3y(), g.d1(), g.d2(), g.d3(), L1};
+  const IntegerLengths n = IntegerLengths::make(g, L1, extra);
   Scaled S;
-  S.lambda = extra;
-  for (const auto& v : vals) mpz_lcm(S.lambda.get_mpz_t(), S.lambda.get_mpz_t(), v.get_den().get_mpz_t());
-  S.a2 = scaled_int(vals[0], S.lambda);
-  S.a3x = scaled_int(vals[1], S.lambda);
-  S.a3y = scaled_int(vals[2], S.lambda);
-  S.d1 = scaled_int(vals[3], S.lambda);
-  S.d2 = scaled_int(vals[4], S.lambda);
-  S.d3 = scaled_int(vals[5], S.lambda);
-  S.L1 = scaled_int(vals[6], S.lambda);
-  S.pp = S.d1 * S.d1 + S.d3 * S.d3 - S.d2 * S.d2;
-  const mpz_class disc = 4 * S.d1 * S.d1 * S.d3 * S.d3 - S.pp * S.pp;
-  if (disc < 0) throw std::logic_error("direct kinematics: platform violates the triangle inequality");
-  if (disc == 0) {
-    S.flat = true;
-    S.s = 0;
-  } else {
-    // w = sqrt(core) needs only to be irrational (core not a square), not square-free: a short
-    // trial division keeps the coefficients small without a costly factorisation.
-    mpz_class core;
-    split_square(disc, &S.s, &core, 1000);
-    S.R.K = QuadraticField::from_radicand(core);
-  }
+  S.lambda = n.lambda;
+  S.a2 = n.a2;
+  S.a3x = n.a3x;
+  S.a3y = n.a3y;
+  S.d1 = n.d1;
+  S.d2 = n.d2;
+  S.d3 = n.d3;
+  S.L1 = n.L1;
+  const PlatformSide side = PlatformSide::make(n.d1, n.d2, n.d3, 1000);
+  S.pp = side.p;
+  S.s = side.s;
+  S.flat = side.flat;
+  S.R.K = side.field;
   return S;
 }
 

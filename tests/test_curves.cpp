@@ -18,6 +18,7 @@
 #include "apps/curves/curves_product.hpp"
 #include "apps/plot/plot.hpp"
 
+#include "roots/univariate_kernel.hpp"
 #include "test_geometries.hpp"
 
 using namespace cuspidal;
@@ -61,7 +62,7 @@ Check check_vertex(const SingularCurves& c, const CurveVertex& v) {
   const int chart = std::fabs(v.alpha) <= kPi / 2 ? 0 : 1;
   const Arb a = curve_value(c, v.theta1_ball, lo, prec, false, chart);
   const Arb b = curve_value(c, v.theta1_ball, hi, prec, false, chart);
-  if (certain_sign(a) * certain_sign(b) < 0) return Check::kSignChange;
+  if (opposite_signs(sign_of(a), sign_of(b))) return Check::kSignChange;
   const Arb z = curve_value(c, v.theta1_ball, v.alpha_ball, prec, false, chart);
   return arb_contains_zero(z.get()) ? Check::kContainsZero : Check::kFailed;
 }
@@ -78,8 +79,9 @@ int sign_changes(const SingularCurves& c, double theta1, int n) {
     const double alpha = -kPi + (2 * kPi) * (i + 0.5) / (n + 1);
     // One chart for the whole circle: t' = -cot(alpha/2) has its pole at alpha = 0, t at pi;
     // use t on (-pi, pi), where the sign of G is continuous.
-    const int s = certain_sign(curve_value(c, point(theta1), point(alpha), 128, false, 0));
-    if (s == 0) continue;
+    const Sign sg = sign_of(curve_value(c, point(theta1), point(alpha), 128, false, 0));
+    if (sg != Sign::Negative && sg != Sign::Positive) continue;
+    const int s = sg == Sign::Positive ? 1 : -1;
     if (prev != 0 && s != prev) ++changes;
     if (first == 0) first = s;
     prev = s;

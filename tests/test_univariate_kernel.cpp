@@ -34,7 +34,7 @@ ZwPoly one() {
 }
 
 Arb planted(const mpz_class& a, const mpz_class& b, const mpz_class& q, const mpz_class& D, slong prec) {
-  Arb r = ball(mpq_class(a, q), prec), s = sqrt_ball(D, prec), bb = ball(mpq_class(b, q), prec);
+  Arb r = ball(mpq_class(a, q), prec), s = QuadraticField::adjoin_sqrt(D).generator(prec), bb = ball(mpq_class(b, q), prec);
   arb_addmul(r.get(), bb.get(), s.get(), prec);
   return r;
 }
@@ -202,7 +202,7 @@ TEST_CASE("kernel: exact signs at rationals agree with GMP evaluation, ball sign
       expected = Sign::Zero;
       ++zeros;
     } else {
-      Arb v = ball(a, 4000), bb = ball(b, 4000), w = sqrt_ball(D, 4000);
+      Arb v = ball(a, 4000), bb = ball(b, 4000), w = QuadraticField::adjoin_sqrt(D).generator(4000);
       arb_addmul(v.get(), bb.get(), w.get(), 4000);
       expected = sign_of(v);
       REQUIRE(expected != Sign::Undecided);

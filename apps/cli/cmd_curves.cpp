@@ -101,8 +101,8 @@ int run_curves(const std::vector<std::string>& argv) {
   req.grid = int_flag(flags, "--grid", grid, 400, 50, 2000);
   req.regions = !no_regions;
   if (req.name.find('/') != std::string::npos) throw InputError("--name", "must be a file-name prefix without '/'");
-  if ((req.svg || req.png) && !plot::available())
-    throw InputError("--format", "svg and png need Cairo, which this build does not have (use csv,json)");
+  if (req.png && !plot::available())
+    throw InputError("--format", "png needs Cairo, which this build does not have (use svg, csv, json)");
 
   std::error_code ec;
   std::filesystem::create_directories(req.out_dir, ec);

@@ -83,7 +83,7 @@ int run_sweep(const std::vector<std::string>& argv) {
     if (flags.given("--step")) {
       const mpq_class step = parse_exact_number(step_s, "--step");
       if (step <= 0) throw InputError("--step", "must be positive, got " + step_s);
-      grid = sweep_grid_step(from, to, step, 1000000);
+      grid = sweep_grid_step(from, to, step, 1000000, "--step");
     } else {
       if (flags.given("--slices") && slices_s == "0") throw InputError("--slices", "zero slices: need at least 2");
       grid = sweep_grid(from, to, int_flag(flags, "--slices", slices_s, 100, 2, 1000000));

@@ -890,14 +890,14 @@ std::vector<mpq_class> sweep_grid(const mpq_class& from, const mpq_class& to, in
 }
 
 std::vector<mpq_class> sweep_grid_step(const mpq_class& from, const mpq_class& to, const mpq_class& step,
-                                       long max_slices) {
+                                       long max_slices, const std::string& field) {
   std::vector<mpq_class> v;
   for (long k = 0;; ++k) {
     mpq_class x = from + step * k;
     x.canonicalize();
     if (x > to) break;
     if (long(v.size()) >= max_slices)
-      throw InputError("--step", "gives more than " + std::to_string(max_slices) + " slices");
+      throw InputError(field, "gives more than " + std::to_string(max_slices) + " slices");
     v.push_back(x);
   }
   if (v.back() != to) v.push_back(to);

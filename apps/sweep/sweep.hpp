@@ -68,7 +68,7 @@ struct SweepRequest {
 std::vector<mpq_class> sweep_grid(const mpq_class& from, const mpq_class& to, int slices);
 // A, A + S, A + 2S, ... while <= B; B is appended when the step does not land on it.
 std::vector<mpq_class> sweep_grid_step(const mpq_class& from, const mpq_class& to, const mpq_class& step,
-                                       long max_slices);
+                                       long max_slices, const std::string& field = "step");
 
 struct SweepProgress {
   int slices_done = 0, slices_total = 0;
