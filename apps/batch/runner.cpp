@@ -27,6 +27,7 @@
 #include <stdexcept>
 
 #include "apps/batch/batch.hpp"
+#include "apps/batch/files.hpp"
 
 namespace cuspidal {
 namespace batch {
@@ -39,8 +40,6 @@ double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
-std::string errno_text() { return std::strerror(errno); }
-
 const char* run_input_name(RunInput which) {
   switch (which) {
     case RunInput::InputFile: return "input file";
@@ -48,49 +47,6 @@ const char* run_input_name(RunInput which) {
     case RunInput::Resume: return "resume";
   }
   return "?";
-}
-
-// A file descriptor, closed by its destructor.
-class Fd {
- public:
-  explicit Fd(int fd = -1) : fd_(fd) {}
-  Fd(Fd&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
-  Fd& operator=(Fd&& o) noexcept {
-    std::swap(fd_, o.fd_);
-    return *this;
-  }
-  ~Fd() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  int get() const { return fd_; }
-  explicit operator bool() const { return fd_ >= 0; }
-
- private:
-  int fd_;
-};
-
-// The whole buffer, resuming after partial writes and EINTR.
-bool write_all(int fd, const char* p, size_t n) {
-  while (n > 0) {
-    const ssize_t k = ::write(fd, p, n);
-    if (k < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    p += k;
-    n -= size_t(k);
-  }
-  return true;
-}
-
-std::string dir_of(const std::string& path) {
-  const size_t slash = path.rfind('/');
-  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-}
-
-void fsync_dir_of(const std::string& path) {
-  const Fd d(::open(dir_of(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
-  if (d) ::fsync(d.get());
 }
 
 // Opens (creating) and locks the output. Worker processes of a run killed an instant ago may
@@ -200,37 +156,13 @@ struct Resumed {
 };
 
 // The kept lines into a new file, synced, then renamed over the old one (atomic: a crash leaves
-// either the old file or the new one, never a mix). Returns the new file, locked.
+// either the old file or the new one, never a mix). Returns the new file, locked before the
+// rename so that no other run can take it in between.
 Fd rewrite_output(const std::string& output, const std::vector<const ScannedLine*>& keep) {
-  const std::string tmp = output + ".resume-" + std::to_string(::getpid());
-  struct Unlink {  // the temporary file, unless renamed
-    const std::string& path;
-    bool armed = true;
-    ~Unlink() {
-      if (armed) ::unlink(path.c_str());
-    }
-  } unlink_tmp{tmp};
-  {
-    const Fd t(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
-    if (!t) throw RunInputError(RunInput::OutputFile, "cannot create '" + tmp + "': " + errno_text());
-    std::string buf;
-    for (const ScannedLine* l : keep) {
-      buf += l->text;
-      buf += '\n';
-      if (buf.size() > (1u << 20)) {
-        if (!write_all(t.get(), buf.data(), buf.size()))
-          throw std::runtime_error("cannot write '" + tmp + "': " + errno_text());
-        buf.clear();
-      }
-    }
-    if (!write_all(t.get(), buf.data(), buf.size()) || ::fsync(t.get()) != 0)
-      throw std::runtime_error("cannot write '" + tmp + "': " + errno_text());
-  }
-  Fd locked = open_locked(tmp, false);
-  if (::rename(tmp.c_str(), output.c_str()) != 0)
-    throw std::runtime_error("cannot replace '" + output + "': " + errno_text());
-  unlink_tmp.armed = false;
-  fsync_dir_of(output);
+  ReplacementFile file(output, ".resume-");
+  for (const ScannedLine* l : keep) file.append(l->text + '\n');
+  Fd locked;
+  file.commit([&](const std::string& tmp) { locked = open_locked(tmp, false); });
   return locked;
 }
 

@@ -1,0 +1,121 @@
+#include "apps/batch/merge.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <map>
+
+#include "apps/batch/batch.hpp"
+#include "apps/batch/files.hpp"
+
+namespace cuspidal {
+namespace batch {
+
+namespace {
+
+struct Entry {
+  Key key;
+  Kind kind;
+  std::string text;
+  bool has_value = false;
+  mpq_class L1;  // for the order
+  size_t seq = 0;
+};
+
+// A finished result beats an error, which beats a timeout (a rerun with a longer timeout).
+int rank(Kind k) { return k == Kind::Result ? 0 : k == Kind::Error ? 1 : 2; }
+
+std::string without_time(const std::string& line) {
+  const size_t p = line.rfind(",\"time_ms\":");
+  return p == std::string::npos ? line : line.substr(0, p);
+}
+
+}  // namespace
+
+MergeStats merge_outputs(const std::vector<std::string>& inputs, const std::string& output,
+                         const std::function<void(const std::string&)>& warn) {
+  std::map<Key, Entry> best;
+  size_t seq = 0;
+  long lines_in = 0, torn = 0, invalid = 0, duplicates = 0, conflicts = 0;
+  for (const auto& path : inputs) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw InputError(path, std::string("cannot read: ") + std::strerror(errno));
+    std::string line;
+    long n = 0;
+    while (std::getline(f, line)) {
+      ++n;
+      if (f.eof()) {
+        ++torn;
+        warn(path + ": ignoring an incomplete last line " + std::to_string(n) +
+             " (a killed shard? finish it with batch --resume first)");
+        break;
+      }
+      ++lines_in;
+      const auto p = parse_output_line(line);
+      if (!p) {
+        ++invalid;
+        warn(path + ":" + std::to_string(n) + ": not a batch output line, skipped");
+        continue;
+      }
+      Entry e{p->key, p->kind, line, false, mpq_class(), seq++};
+      if (e.key.has_L1) {
+        try {
+          e.L1 = parse_exact_number(e.key.L1, "L1");
+          e.has_value = true;
+        } catch (const InputError&) {
+        }
+      }
+      auto it = best.find(e.key);
+      if (it == best.end()) {
+        best.emplace(e.key, std::move(e));
+        continue;
+      }
+      ++duplicates;
+      if (rank(e.kind) < rank(it->second.kind)) {
+        it->second = std::move(e);
+      } else if (e.kind == Kind::Result && it->second.kind == Kind::Result &&
+                 without_time(e.text) != without_time(it->second.text)) {
+        ++conflicts;
+        warn(path + ":" + std::to_string(n) + ": a different result for line " + std::to_string(e.key.line) + " L1 " +
+             e.key.L1 + " than an earlier file; the first is kept");
+      }
+    }
+    if (f.bad()) throw InputError(path, "read error");
+  }
+
+  std::vector<const Entry*> order;
+  for (const auto& [k, e] : best) order.push_back(&e);
+  std::sort(order.begin(), order.end(), [](const Entry* a, const Entry* b) {
+    if (a->key.line != b->key.line) return a->key.line < b->key.line;
+    if (a->key.has_L1 != b->key.has_L1) return !a->key.has_L1;
+    if (a->has_value && b->has_value && a->L1 != b->L1) return a->L1 < b->L1;
+    if (a->key.L1 != b->key.L1) return a->key.L1 < b->key.L1;
+    if (a->key.id_json != b->key.id_json) return a->key.id_json < b->key.id_json;
+    return a->seq < b->seq;
+  });
+
+  // Written to a temporary file in the same folder, synced, renamed: all or nothing.
+  ReplacementFile file(output, ".merge-");
+  long results = 0, errors = 0, timeouts = 0;
+  for (const Entry* e : order) {
+    file.append(e->text + '\n');
+    (e->kind == Kind::Result ? results : e->kind == Kind::Error ? errors : timeouts)++;
+  }
+  file.commit();
+  MergeStats st;
+  st.files = long(inputs.size());
+  st.lines_in = lines_in;
+  st.lines_out = long(order.size());
+  st.results = results;
+  st.errors = errors;
+  st.timeouts = timeouts;
+  st.duplicates = duplicates;
+  st.conflicts = conflicts;
+  st.invalid = invalid;
+  st.torn = torn;
+  return st;
+}
+
+}  // namespace batch
+}  // namespace cuspidal
