@@ -135,12 +135,6 @@ void IntPoly2::divide_exact(const mpz_class& d) {
   for (auto& x : c_) mpz_divexact(x.get_mpz_t(), x.get_mpz_t(), d.get_mpz_t());
 }
 
-size_t IntPoly2::max_bits() const {
-  size_t b = 0;
-  for (const auto& x : c_) b = std::max(b, mpz_sizeinbase(x.get_mpz_t(), 2));
-  return b;
-}
-
 ZwPoly2 add(const ZwPoly2& x, const ZwPoly2& y) { return {x.a + y.a, x.b + y.b}; }
 ZwPoly2 sub(const ZwPoly2& x, const ZwPoly2& y) { return {x.a - y.a, x.b - y.b}; }
 

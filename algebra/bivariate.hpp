@@ -41,7 +41,6 @@ class IntPoly2 {
   IntPoly2 times_variable(int var) const;
   mpz_class content() const;
   void divide_exact(const mpz_class& d);
-  size_t max_bits() const;
 
  private:
   int deg1_, deg2_;

@@ -53,16 +53,6 @@ LegPolynomial LegPolynomial::operator*(const mpz_class& s) const {
   return r;
 }
 
-int LegPolynomial::total_degree() const {
-  int d = -1;
-  for (const auto& [e, c] : terms_) {
-    int s = 0;
-    for (auto x : e) s += x;
-    d = std::max(d, s);
-  }
-  return d;
-}
-
 LegPolynomial LegPolynomial::d_theta(int leg) const {
   // d/dtheta X = -Y, d/dtheta Y = X (X = L cos, Y = L sin).
   const int x = 2 * (leg - 1), y = x + 1;

@@ -30,7 +30,6 @@ class LegPolynomial {
   LegPolynomial operator-() const { return *this * mpz_class(-1); }
   bool operator==(const LegPolynomial& o) const { return terms_ == o.terms_; }
   bool is_zero() const { return terms_.empty(); }
-  int total_degree() const;
 
   // d/dtheta_leg, leg = 1, 2, 3.
   LegPolynomial d_theta(int leg) const;

@@ -32,8 +32,4 @@ Arb QuadraticField::generator(long prec) const {
 
 std::string QuadraticField::describe() const { return rational_ ? "Q" : "Q(sqrt(" + D_.get_str() + "))"; }
 
-void require_same_field(const QuadraticField& a, const QuadraticField& b, const char* where) {
-  if (a != b) throw std::logic_error(std::string(where) + ": elements of " + a.describe() + " and " + b.describe());
-}
-
 }  // namespace cuspidal

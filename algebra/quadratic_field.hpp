@@ -1,7 +1,7 @@
 // The field K = Q(w) of a slice: w = +sqrt(D) for an integer D > 1 that is not a square, or
 // K = Q (then w never occurs: every b-part of a + w b is zero). One value passed to every
-// function that computes in K, instead of a loose (D, rational) pair. Mixing elements of two
-// different fields is a checked error (same_field), never silent.
+// function that computes in K, instead of a loose (D, rational) pair. Elements (ZwPoly, ZwPoly2) do
+// not carry their field: every computation on a slice takes the slice's one QuadraticField.
 #pragma once
 #include <gmpxx.h>
 
@@ -36,8 +36,5 @@ class QuadraticField {
   mpz_class D_ = 1;
   bool rational_ = true;
 };
-
-// Throws std::logic_error when a and b are not the same field (a bug, never bad input).
-void require_same_field(const QuadraticField& a, const QuadraticField& b, const char* where);
 
 }  // namespace cuspidal

@@ -43,12 +43,6 @@ bool ZPoly::divisible_by(const ZPoly& d, ZPoly* quotient) const {
   return true;
 }
 
-ZPoly ZPoly::primitive_part() const {
-  ZPoly r;
-  fmpz_poly_primitive_part(r.get(), get());
-  return r;
-}
-
 std::string ZPoly::to_string(const char* var) const {
   char* s = fmpz_poly_get_str_pretty(get(), var);
   std::string r(s);
@@ -89,13 +83,6 @@ ZwPoly coefficient_in_t(const ZwPoly2& f, int j) {
   ZwPoly r;
   for (int i = 0; i <= f.a.deg1(); ++i) r.a.set_coeff(i, f.a.get(i, j));
   for (int i = 0; i <= f.b.deg1(); ++i) r.b.set_coeff(i, f.b.get(i, j));
-  return r;
-}
-
-ZwPoly coefficient_in_t1(const ZwPoly2& f, int i) {
-  ZwPoly r;
-  for (int j = 0; j <= f.a.deg2(); ++j) r.a.set_coeff(j, f.a.get(i, j));
-  for (int j = 0; j <= f.b.deg2(); ++j) r.b.set_coeff(j, f.b.get(i, j));
   return r;
 }
 

@@ -30,7 +30,6 @@ class ZPoly {
   ZPoly derivative() const;
   // True when *this = d * quotient exactly (quotient may be null).
   bool divisible_by(const ZPoly& d, ZPoly* quotient = nullptr) const;
-  ZPoly primitive_part() const;
   std::string to_string(const char* var = "x") const;
 
  private:
@@ -57,8 +56,7 @@ ZPoly norm(const ZwPoly& P, const QuadraticField& K);
 // The same with w^2 = D as a bare integer: roots/direct_kinematics, until it takes a QuadraticField.
 ZPoly norm(const ZwPoly& P, const mpz_class& D);
 
-// The coefficient of t^j of a bivariate polynomial, as a polynomial in t1 (or the t1^i slice in t).
+// The coefficient of t^j of a bivariate polynomial, as a polynomial in t1.
 ZwPoly coefficient_in_t(const ZwPoly2& f, int j);
-ZwPoly coefficient_in_t1(const ZwPoly2& f, int i);
 
 }  // namespace cuspidal

@@ -66,7 +66,7 @@ bool ensure_platform_roots(ResultantFactor* F, const ZwPoly& R, const QuadraticF
   // This platform's roots: all of them when f | R; otherwise decided root by root, raising
   // the precision of the whole factor's enclosures only while some root is undecided.
   std::vector<int> side(F->roots.size(), F->divides_R ? 1 : 0);
-  for (slong prec = 2 * root_prec; prec <= precision::kMax; prec *= 2) {
+  for (slong prec = 2 * root_prec; prec <= precision::kMax; prec = precision::next(prec)) {
     bool undecided = false;
     for (size_t k = 0; k < F->roots.size(); ++k)
       if (side[k] == 0 && (side[k] = which_conjugate(R, F->roots[k].value, K, prec)) == 0) undecided = true;
@@ -155,7 +155,7 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
         if (r.this_platform) { platform_root = &r; break; }
       if (!platform_root) continue;
       int side = 0;
-      for (slong prec = 2 * opt.root_prec; prec <= precision::kMax && side == 0; prec *= 2)
+      for (slong prec = 2 * opt.root_prec; prec <= precision::kMax && side == 0; prec = precision::next(prec))
         side = which_conjugate(L.poly, platform_root->value, K, prec);
       if (side > 0) F.loci.push_back(int(j));
     }

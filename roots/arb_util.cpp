@@ -102,6 +102,9 @@ bool enough_digits(const Arb& x, int digits) {
   if (arb_contains_zero(x.get())) {
     Mag m;
     arb_get_mag(m.get(), x.get());
+    // 10^-(digits+2) underflows a double beyond about 300 digits: compare with a power of two
+    // there (2^-ceil((digits+2) log2 10) is below 10^-(digits+2), so the test is only stricter).
+    if (digits + 2 > 300) return mag_cmp_2exp_si(m.get(), -slong(std::ceil((digits + 2) * 3.3219280948873623))) < 0;
     return mag_get_d(m.get()) < std::pow(10.0, -(digits + 2));
   }
   return accurate_digits(x) >= digits + 2;

@@ -2,6 +2,8 @@
 
 #include <flint/fmpq.h>
 
+#include <algorithm>
+
 #include "roots/precision.hpp"
 
 namespace cuspidal {
@@ -104,25 +106,23 @@ bool isolate_boxes(const AcbPoly& p, slong prec, std::vector<Acb>* boxes, std::s
     if (why) *why = "the leading coefficient may vanish";
     return false;
   }
-  acb_ptr out = _acb_vec_init(n);
-  acb_ptr init = nullptr;
-  if (initial && slong(initial->size()) == n) {
-    init = _acb_vec_init(n);
+  AcbVec out(n);
+  const bool seeded = initial && slong(initial->size()) == n;
+  AcbVec init(n);
+  if (seeded) {
     for (slong k = 0; k < n; ++k) {
-      acb_set(init + k, (*initial)[k].get());
-      mag_zero(arb_radref(acb_realref(init + k)));
-      mag_zero(arb_radref(acb_imagref(init + k)));
+      acb_set(init.get() + k, (*initial)[k].get());
+      mag_zero(arb_radref(acb_realref(init.get() + k)));
+      mag_zero(arb_radref(acb_imagref(init.get() + k)));
     }
   }
-  const slong isolated = acb_poly_find_roots(out, p.get(), init, 0, prec);
-  if (init) _acb_vec_clear(init, n);
+  const slong isolated = acb_poly_find_roots(out.get(), p.get(), seeded ? init.get() : nullptr, 0, prec);
   if (isolated == n) {
     boxes->resize(n);
-    for (slong k = 0; k < n; ++k) acb_set((*boxes)[k].get(), out + k);
+    for (slong k = 0; k < n; ++k) acb_set((*boxes)[k].get(), out.get() + k);
   } else if (why) {
     *why = "the roots could not be isolated at " + std::to_string(prec) + " bits (a multiple root or a cluster)";
   }
-  _acb_vec_clear(out, n);
   return isolated == n;
 }
 
@@ -142,24 +142,24 @@ Isolation isolate_squarefree(const ZPoly& f, slong prec) {
     iso.why = "the polynomial is not square-free";
     return iso;
   }
-  acb_ptr r = _acb_vec_init(n);
-  arb_fmpz_poly_complex_roots(r, f.get(), 0, prec);
+  AcbVec r(n);
+  arb_fmpz_poly_complex_roots(r.get(), f.get(), 0, prec);
   iso.roots.resize(n);
   iso.real.resize(n);
   for (slong k = 0; k < n; ++k) {
-    acb_set(iso.roots[k].get(), r + k);
-    iso.real[k] = arb_is_zero(acb_imagref(r + k));  // Arb's solver makes real roots exactly real
+    acb_set(iso.roots[k].get(), r.get() + k);
+    iso.real[k] = arb_is_zero(acb_imagref(r.get() + k));  // Arb's solver makes real roots exactly real
   }
-  _acb_vec_clear(r, n);
   return iso;
 }
 
 bool KRoots::isolate(slong target_prec) {
-  for (slong prec = target_prec; prec <= precision::kIsolationCap; prec = precision::next(prec)) {
+  // At least one attempt, at the precision asked even when it is above the isolation cap.
+  for (slong prec = target_prec;; prec = precision::next(prec)) {
     iso_ = isolate_once(P_.balls(prec), prec);
     if (iso_.ok()) return true;
+    if (precision::next(prec) > std::max(precision::kIsolationCap, target_prec)) return false;
   }
-  return false;
 }
 
 bool KRoots::refine(slong target_prec) {
@@ -170,20 +170,35 @@ bool KRoots::refine(slong target_prec) {
     iso_.why = fresh.why;
     return false;
   }
-  // The previous order (matched by overlap); a box that sticks out is cut to the old one.
+  // The previous order. Old and fresh boxes each hold exactly one root and are disjoint among
+  // themselves, so a fresh box that meets exactly one old box holds that box's root; a
+  // bijection of such matches keeps the order, and the intersection of matched boxes still
+  // holds the root (a fresh box that sticks out is cut to the old one).
   const size_t n = iso_.roots.size();
+  if (fresh.roots.size() != n) {
+    iso_.why = "refinement lost track of a root";
+    return false;
+  }
+  std::vector<long> old_of(n, -1), fresh_of(n, -1);
+  for (size_t j = 0; j < n; ++j) {
+    for (size_t k = 0; k < n; ++k) {
+      if (!acb_overlaps(iso_.roots[k].get(), fresh.roots[j].get())) continue;
+      if (old_of[j] >= 0) old_of[j] = -2;  // meets two old boxes: its root is not placed
+      else if (old_of[j] == -1) old_of[j] = long(k);
+    }
+    if (old_of[j] < 0 || fresh_of[size_t(old_of[j])] >= 0) {
+      iso_.why = "refinement lost track of a root";
+      return false;
+    }
+    fresh_of[size_t(old_of[j])] = long(j);
+  }
   Isolation next;
   next.prec = target_prec;
   next.roots.resize(n);
   next.real.resize(n);
   for (size_t k = 0; k < n; ++k) {
     const Acb& old = iso_.roots[k];
-    size_t j = 0;
-    while (j < n && !acb_overlaps(old.get(), fresh.roots[j].get())) ++j;
-    if (j == n) {
-      iso_.why = "refinement lost track of a root";
-      return false;
-    }
+    const size_t j = size_t(fresh_of[k]);
     Acb& box = next.roots[k];
     box = fresh.roots[j];
     next.real[k] = fresh.real[j];

@@ -48,7 +48,7 @@ MergeStats merge_outputs(const std::vector<std::string>& inputs, const std::stri
       if (f.eof()) {
         ++torn;
         warn(path + ": ignoring an incomplete last line " + std::to_string(n) +
-             " (a killed shard? finish it with batch --resume first)");
+             " (a killed shard? resume its batch run first)");
         break;
       }
       ++lines_in;

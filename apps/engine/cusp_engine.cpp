@@ -303,7 +303,7 @@ class SliceRun {
   // Cusps on the theta1 = pi fiber: theta1 = pi exactly; alpha and the lengths to the digits.
   void report_cusps_at_pi() {
     for (const auto& pt : cusps_at_pi_) {
-      for (slong prec = 256;; prec *= 2) {
+      for (slong prec = 2 * precision::kIsolationStart;; prec = precision::next(prec)) {
         Arb theta1, alpha;
         angles_of(pt, prec, &theta1, &alpha);
         const Configuration c = configuration_at(s_, theta1, alpha, s_.field.generator(prec), prec);

@@ -159,6 +159,8 @@ struct Writer::Impl {
       parent.push_back(std::move(v));
       slot = &parent.back();
     } else {
+      // A key written twice would replace the value in place and shift the spliced raw texts.
+      if (parent.contains(key)) throw std::logic_error("json::Writer: key \"" + key + "\" written twice");
       slot = &(parent[key] = std::move(v));
       key.clear();
     }
