@@ -9,78 +9,59 @@
 #include <algorithm>
 #include <cmath>
 
+#include "algebra/owners.hpp"
 #include "kinematics/geometry.hpp"
 
 namespace cuspidal {
 namespace boxjets {
 
 // ---------------------------------------------------------------------------------------------
-// Small RAII ball (kept local: this file is meant to depend on nothing of the engine).
+// A ball of the project's owner family (algebra/owners.hpp), with the short accessor this
+// solver's arithmetic uses.
 struct Ball {
-  arb_t x;
-  Ball() { arb_init(x); }
-  Ball(const Ball& o) { arb_init(x); arb_set(x, o.x); }
-  Ball& operator=(const Ball& o) { arb_set(x, o.x); return *this; }
-  ~Ball() { arb_clear(x); }
-  arb_ptr p() { return x; }
-  arb_srcptr p() const { return x; }
+  Arb v;
+  arb_ptr p() { return v.get(); }
+  arb_srcptr p() const { return v.get(); }
 };
 
 inline void set_mpq(arb_t out, const mpq_class& q, slong prec) {
-  fmpq_t f;
-  fmpq_init(f);
-  fmpq_set_mpq(f, q.get_mpq_t());
-  arb_set_fmpq(out, f, prec);
-  fmpq_clear(f);
+  Fmpq f;
+  fmpq_set_mpq(f.get(), q.get_mpq_t());
+  arb_set_fmpq(out, f.get(), prec);
 }
 
 // The ball containing [lo, hi] (lo, hi exact doubles).
 inline void set_interval(arb_t out, double lo, double hi, slong prec) {
-  arf_t a, b;
-  arf_init(a);
-  arf_init(b);
-  arf_set_d(a, lo);
-  arf_set_d(b, hi);
-  arb_set_interval_arf(out, a, b, prec);
-  arf_clear(a);
-  arf_clear(b);
+  Arf a, b;
+  arf_set_d(a.get(), lo);
+  arf_set_d(b.get(), hi);
+  arb_set_interval_arf(out, a.get(), b.get(), prec);
 }
 
 inline double lower_d(const arb_t x) {
-  arf_t t;
-  arf_init(t);
-  arb_get_lbound_arf(t, x, 53);
-  double d = arf_get_d(t, ARF_RND_FLOOR);
-  arf_clear(t);
-  return d;
+  Arf t;
+  arb_get_lbound_arf(t.get(), x, 53);
+  return arf_get_d(t.get(), ARF_RND_FLOOR);
 }
 inline double upper_d(const arb_t x) {
-  arf_t t;
-  arf_init(t);
-  arb_get_ubound_arf(t, x, 53);
-  double d = arf_get_d(t, ARF_RND_CEIL);
-  arf_clear(t);
-  return d;
+  Arf t;
+  arb_get_ubound_arf(t.get(), x, 53);
+  return arf_get_d(t.get(), ARF_RND_CEIL);
 }
 inline double mid_d(const arb_t x) { return arf_get_d(arb_midref(x), ARF_RND_NEAR); }
 
 // K strictly inside X (the open ball).
 inline bool strictly_inside(const arb_t K, const arb_t X) {
   if (!arb_is_finite(K)) return false;
-  arf_t klo, khi, xlo, xhi;
-  arf_init(klo); arf_init(khi); arf_init(xlo); arf_init(xhi);
-  arb_get_lbound_arf(klo, K, ARF_PREC_EXACT);
-  arb_get_ubound_arf(khi, K, ARF_PREC_EXACT);
+  Arf klo, khi, xlo, xhi;
+  arb_get_lbound_arf(klo.get(), K, ARF_PREC_EXACT);
+  arb_get_ubound_arf(khi.get(), K, ARF_PREC_EXACT);
   // Exact endpoints of X: mid -+ rad with rad converted exactly.
-  arf_t r;
-  arf_init(r);
-  arf_set_mag(r, arb_radref(X));
-  arf_sub(xlo, arb_midref(X), r, ARF_PREC_EXACT, ARF_RND_DOWN);
-  arf_add(xhi, arb_midref(X), r, ARF_PREC_EXACT, ARF_RND_DOWN);
-  bool ok = arf_cmp(klo, xlo) > 0 && arf_cmp(khi, xhi) < 0;
-  arf_clear(r);
-  arf_clear(klo); arf_clear(khi); arf_clear(xlo); arf_clear(xhi);
-  return ok;
+  Arf r;
+  arf_set_mag(r.get(), arb_radref(X));
+  arf_sub(xlo.get(), arb_midref(X), r.get(), ARF_PREC_EXACT, ARF_RND_DOWN);
+  arf_add(xhi.get(), arb_midref(X), r.get(), ARF_PREC_EXACT, ARF_RND_DOWN);
+  return arf_cmp(klo.get(), xlo.get()) > 0 && arf_cmp(khi.get(), xhi.get()) < 0;
 }
 
 // ---------------------------------------------------------------------------------------------

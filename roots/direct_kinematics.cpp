@@ -176,18 +176,14 @@ std::vector<ZwPoly> f_in_K(const Scaled& S, const Equations& E) {
 
 // Removes the content and the (1 + t1^2) artefact; returns how many such factors went.
 int reduce_f(ZwPoly* f) {
-  fmpz_t c, cb;
-  fmpz_init(c);
-  fmpz_init(cb);
-  fmpz_poly_content(c, f->a.get());
-  fmpz_poly_content(cb, f->b.get());
-  fmpz_gcd(c, c, cb);
-  if (!fmpz_is_zero(c) && !fmpz_is_one(c)) {
-    fmpz_poly_scalar_divexact_fmpz(f->a.get(), f->a.get(), c);
-    fmpz_poly_scalar_divexact_fmpz(f->b.get(), f->b.get(), c);
+  Fmpz c, cb;
+  fmpz_poly_content(c.get(), f->a.get());
+  fmpz_poly_content(cb.get(), f->b.get());
+  fmpz_gcd(c.get(), c.get(), cb.get());
+  if (!fmpz_is_zero(c.get()) && !fmpz_is_one(c.get())) {
+    fmpz_poly_scalar_divexact_fmpz(f->a.get(), f->a.get(), c.get());
+    fmpz_poly_scalar_divexact_fmpz(f->b.get(), f->b.get(), c.get());
   }
-  fmpz_clear(c);
-  fmpz_clear(cb);
   ZPoly circ;
   circ.set_coeff(0, 1);
   circ.set_coeff(2, 1);
@@ -665,12 +661,11 @@ slong start_prec(int digits) { return std::max<slong>(64, precision::bits_for_di
 
 void factor_into(const ZPoly& p, bool of_gcd, std::vector<std::unique_ptr<Factor>>* out) {
   if (p.degree() < 1) return;
-  fmpz_poly_factor_t fac;
-  fmpz_poly_factor_init(fac);
-  fmpz_poly_factor(fac, p.get());
-  for (slong i = 0; i < fac->num; ++i) {
+  FmpzPolyFactor fac;
+  fmpz_poly_factor(fac.get(), p.get());
+  for (slong i = 0; i < fac.get()->num; ++i) {
     ZPoly h;
-    fmpz_poly_set(h.get(), fac->p + i);
+    fmpz_poly_set(h.get(), fac.get()->p + i);
     if (fmpz_sgn(fmpz_poly_lead(h.get())) < 0) fmpz_poly_neg(h.get(), h.get());
     Factor* found = nullptr;
     for (auto& f : *out)
@@ -680,9 +675,8 @@ void factor_into(const ZPoly& p, bool of_gcd, std::vector<std::unique_ptr<Factor
       found = out->back().get();
       found->h = h;
     }
-    (of_gcd ? found->eG : found->eN) += int(fac->exp[i]);
+    (of_gcd ? found->eG : found->eN) += int(fac.get()->exp[i]);
   }
-  fmpz_poly_factor_clear(fac);
 }
 
 DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, const mpq_class& L3sq,
@@ -894,16 +888,14 @@ int dk_solutions_near(const Geometry& g, const mpq_class& L1, const Arb& L2, con
   arb_abs(abs_th.get(), theta1.get());
   arb_set_ui(two.get(), 2);
   const bool reversed = !arb_lt(abs_th.get(), two.get());
-  arb_poly_t f, gsh;
-  arb_poly_init(f);
-  arb_poly_init(gsh);
+  ArbPoly f, gsh;
   for (slong i = 0; i < len; ++i) {
     if (!reversed) {
-      arb_poly_set_coeff_arb(f, i, coef[i].get());
+      arb_poly_set_coeff_arb(f.get(), i, coef[i].get());
     } else {
       Arb c = coef[i];
       if (i % 2) arb_neg(c.get(), c.get());
-      arb_poly_set_coeff_arb(f, len - 1 - i, c.get());
+      arb_poly_set_coeff_arb(f.get(), len - 1 - i, c.get());
     }
   }
   Arb center, half;
@@ -916,18 +908,16 @@ int dk_solutions_near(const Geometry& g, const mpq_class& L1, const Arb& L2, con
     arb_mul_2exp_si(half.get(), half.get(), -1);
   }
   arb_tan(center.get(), half.get(), prec);
-  arb_poly_taylor_shift(gsh, f, center.get(), prec);
+  arb_poly_taylor_shift(gsh.get(), f.get(), center.get(), prec);
   Arb r;
-  arf_t ub;
-  arf_init(ub);
-  arb_get_ubound_arf(ub, radius.get(), prec);
-  arb_set_arf(r.get(), ub);
-  arf_clear(ub);
-  const slong n = arb_poly_length(gsh);
+  Arf ub;
+  arb_get_ubound_arf(ub.get(), radius.get(), prec);
+  arb_set_arf(r.get(), ub.get());
+  const slong n = arb_poly_length(gsh.get());
   std::vector<Arb> term(n);
   for (slong j = 0; j < n; ++j) {
     Arb a, rp;
-    arb_abs(a.get(), arb_poly_get_coeff_ptr(gsh, j));
+    arb_abs(a.get(), arb_poly_get_coeff_ptr(gsh.get(), j));
     arb_pow_ui(rp.get(), r.get(), ulong(j), prec);
     arb_mul(term[j].get(), a.get(), rp.get(), prec);
   }
@@ -938,8 +928,6 @@ int dk_solutions_near(const Geometry& g, const mpq_class& L1, const Arb& L2, con
       if (j != k) arb_add(rest.get(), rest.get(), term[j].get(), prec);
     if (arb_gt(term[k].get(), rest.get())) answer = int(k);
   }
-  arb_poly_clear(f);
-  arb_poly_clear(gsh);
   return answer;
 }
 
