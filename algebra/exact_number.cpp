@@ -3,7 +3,6 @@
 #include <cctype>
 
 namespace cuspidal {
-namespace {
 
 bool all_digits(const std::string& s) {
   if (s.empty()) return false;
@@ -11,6 +10,8 @@ bool all_digits(const std::string& s) {
     if (!std::isdigit(static_cast<unsigned char>(c))) return false;
   return true;
 }
+
+namespace {
 
 // Optional sign then digits.
 bool is_integer_literal(const std::string& s) {

@@ -22,6 +22,9 @@ class InputError : public std::runtime_error {
 // Exponents beyond +-kMaxDecimalExponent are refused: they are typing errors, not geometry.
 mpq_class parse_exact_number(const std::string& text, const std::string& field);
 
+// A non-empty run of the decimal digits 0-9 (no sign, no space).
+bool all_digits(const std::string& s);
+
 constexpr int kMaxDecimalExponent = 1000;
 
 // Canonical exact string: "p/q" in lowest terms, or "p" for an integer.

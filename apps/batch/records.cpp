@@ -219,7 +219,7 @@ std::vector<Slice> parse_L1_spec(const json::Value& v, const std::string& field)
     if (slices->type != json::Value::String && slices->type != json::Value::Number)
       throw InputError(f + ".slices", "must be a positive integer");
     const std::string st = trim(slices->text);
-    if (st.empty() || st.size() > 7 || st.find_first_not_of("0123456789") != std::string::npos)
+    if (!all_digits(st) || st.size() > 7)
       throw InputError(f + ".slices", "must be a positive integer up to " + std::to_string(kMaxSlicesPerRecord) +
                                           ", got '" + sanitize(slices->text) + "'");
     const long n = std::stol(st);
@@ -532,8 +532,7 @@ std::optional<OutputLine> parse_output_line(const std::string& text) {
   if (v.type != json::Value::Object) return std::nullopt;
   OutputLine o;
   const json::Value* line = v.find("line");
-  if (!line || line->type != json::Value::Number || line->text.empty() || line->text.size() > 15 ||
-      line->text.find_first_not_of("0123456789") != std::string::npos)
+  if (!line || line->type != json::Value::Number || !all_digits(line->text) || line->text.size() > 15)
     return std::nullopt;
   o.key.line = std::stol(line->text);
   if (o.key.line < 1) return std::nullopt;
@@ -553,8 +552,7 @@ std::optional<OutputLine> parse_output_line(const std::string& text) {
   const json::Value* error = v.find("error");
   const json::Value* timeout = v.find("timeout");
   if (count) {
-    if (count->type != json::Value::Number || count->text.empty() || count->text.size() > 9 ||
-        count->text.find_first_not_of("0123456789") != std::string::npos)
+    if (count->type != json::Value::Number || !all_digits(count->text) || count->text.size() > 9)
       return std::nullopt;
     if (!certified || certified->type != json::Value::Bool || !cusps || cusps->type != json::Value::Array)
       return std::nullopt;
@@ -585,7 +583,7 @@ Shard parse_shard(const std::string& text, const std::string& field) {
   if (slash == std::string::npos) throw bad();
   const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
   for (const auto& s : {a, b})
-    if (s.empty() || s.size() > 7 || s.find_first_not_of("0123456789") != std::string::npos) throw bad();
+    if (!all_digits(s) || s.size() > 7) throw bad();
   Shard sh{std::stol(a), std::stol(b)};
   if (sh.n < 1 || sh.k < 1 || sh.k > sh.n) throw bad();
   return sh;

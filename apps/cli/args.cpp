@@ -54,7 +54,7 @@ void FlagSet::throw_unknown() const {
 
 int int_flag(const FlagSet& flags, const std::string& flag, const std::string& v, int fallback, int lo, int hi) {
   if (!flags.given(flag)) return fallback;
-  if (v.empty() || v.size() > 9 || v.find_first_not_of("0123456789") != std::string::npos)
+  if (!all_digits(v) || v.size() > 9)
     throw InputError(flag, "'" + v + "' is not a positive integer");
   const int n = std::stoi(v);
   if (n < lo || n > hi)
@@ -65,6 +65,15 @@ int int_flag(const FlagSet& flags, const std::string& flag, const std::string& v
 RouteChoice route_flag(const std::string& text) {
   if (auto r = parse_route_choice(text)) return *r;
   throw InputError("--route", "expected auto, paper or whitney, got '" + text + "'");
+}
+
+std::vector<std::string> split_fields(const std::string& s, char sep) {
+  std::vector<std::string> parts(1);
+  for (char c : s) {
+    if (c == sep) parts.emplace_back();
+    else parts.back() += c;
+  }
+  return parts;
 }
 
 }  // namespace cuspidal

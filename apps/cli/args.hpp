@@ -40,4 +40,7 @@ int int_flag(const FlagSet& flags, const std::string& flag, const std::string& t
 // --route auto|paper|whitney (default auto).
 RouteChoice route_flag(const std::string& text);
 
+// The fields of a separated list, empty ones included: "a,,b" -> {"a", "", "b"}, "" -> {""}.
+std::vector<std::string> split_fields(const std::string& s, char sep);
+
 }  // namespace cuspidal

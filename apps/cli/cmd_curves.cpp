@@ -19,15 +19,6 @@
 namespace cuspidal {
 namespace {
 
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, sep)) out.push_back(item);
-  if (!s.empty() && s.back() == sep) out.push_back("");
-  return out;
-}
-
 double parse_double(const std::string& text, const std::string& field) {
   const mpq_class v = parse_exact_number(text, field);
   return v.get_d();
@@ -60,8 +51,8 @@ int run_curves(const std::vector<std::string>& argv) {
     throw InputError("--space", "expected joint, pose or both, got '" + space + "'");
   req.pose = space != "joint";
   req.joint = space != "pose";
-  const auto format_list = split(formats, ',');
-  if (format_list.empty()) throw InputError("--format", "empty (expected a comma-separated list of svg, png, csv, json)");
+  const auto format_list = split_fields(formats, ',');
+  if (formats.empty()) throw InputError("--format", "empty (expected a comma-separated list of svg, png, csv, json)");
   for (const auto& f : format_list) {
     if (f == "svg") req.svg = true;
     else if (f == "png") req.png = true;
@@ -70,9 +61,9 @@ int run_curves(const std::vector<std::string>& argv) {
     else throw InputError("--format", "unknown format '" + f + "' (expected a comma-separated list of svg, png, csv, json)");
   }
   if (flags.given("--size")) {
-    const auto parts = split(size, 'x');
+    const auto parts = split_fields(size, 'x');
     auto dim = [&](const std::string& t) {
-      if (t.empty() || t.size() > 5 || t.find_first_not_of("0123456789") != std::string::npos)
+      if (!all_digits(t) || t.size() > 5)
         throw InputError("--size", "expected WIDTHxHEIGHT in pixels, e.g. 900x900, got '" + size + "'");
       const int v = std::stoi(t);
       if (v < 200 || v > 4000) throw InputError("--size", "each dimension must be between 200 and 4000 pixels");
@@ -83,7 +74,7 @@ int run_curves(const std::vector<std::string>& argv) {
     req.height = dim(parts[1]);
   }
   auto window = [&](const std::string& field, const std::string& text) {
-    const auto parts = split(text, ',');
+    const auto parts = split_fields(text, ',');
     if (parts.size() != 4) throw InputError(field, "expected L2lo,L2hi,L3lo,L3hi");
     JointWindow w{parse_double(parts[0], field), parse_double(parts[1], field), parse_double(parts[2], field),
                   parse_double(parts[3], field)};

@@ -14,21 +14,6 @@
 namespace cuspidal {
 namespace {
 
-std::vector<std::string> split_commas(const std::string& s) {
-  std::vector<std::string> parts;
-  std::string cur;
-  for (char c : s) {
-    if (c == ',') {
-      parts.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  parts.push_back(cur);
-  return parts;
-}
-
 // The engine refines every value until it has `digits` significant digits or its absolute
 // error is below 10^-(digits+2) times the design's size; a ball that still holds 0 (or whose
 // leading digit is not certain) is that small and prints as 0.
@@ -50,7 +35,7 @@ int run_dk(const std::vector<std::string>& argv) {
   flags.boolean("--json", json, "write the poses as JSON");
   if (!flags.parse_args(argv)) return kExitOk;
   const Geometry g = resolve_geometry(geometry, "--geometry");
-  const std::vector<std::string> parts = split_commas(L_text);
+  const std::vector<std::string> parts = split_fields(L_text, ',');
   if (parts.size() != 3)
     throw InputError("--L", "expected three leg lengths L1,L2,L3 (e.g. 14.98,15.38,12), got " +
                                 std::to_string(parts.size()) + " value(s) in '" + L_text + "'");

@@ -13,7 +13,7 @@ namespace cuspidal {
 namespace {
 
 std::uint64_t parse_seed(const std::string& t) {
-  if (t.empty() || t.size() > 20 || t.find_first_not_of("0123456789") != std::string::npos)
+  if (!all_digits(t) || t.size() > 20)
     throw InputError("--seed", "expected an integer 0 .. 2^64-1, got '" + t + "'");
   const mpz_class z(t, 10);
   if (z > mpz_class("18446744073709551615", 10)) throw InputError("--seed", "larger than 2^64-1: " + t);
