@@ -406,7 +406,10 @@ TEST_CASE("zein2006: a hidden 8-cusp window narrower than the samples is found",
   const Geometry g = geometry(kZein2006);
   SweepOptions o;
   o.threads = 2;
-  o.certify_budget_ms = 15000;  // the discovery comes from the first proof attempt
+  // The discovery comes from the first proof attempt; the budget is wall-clock time, so it is
+  // generous enough for a loaded 2-core machine: a pass needs about 13 s of CPU (issue 9
+  // replaces these proofs by exact critical values).
+  o.certify_budget_ms = 30000;
   const SweepResult r = sweep(request({"10.8", "11"}), engine_counter(g, CuspOptions{}), box_prover(g), o);
   REQUIRE(r.transitions.size() == 2);
   CHECK(r.transitions[0].count_below == 6);
