@@ -32,6 +32,9 @@ done
 # The command-line library (CLI11) and the terminal belong to apps/cli alone.
 cli_users=$(grep -rlE '^#include <CLI/' --include='*.cpp' --include='*.hpp' algebra kinematics roots elimination apps | grep -v '^apps/cli/' || true)
 if [ -n "$cli_users" ]; then echo "command-line headers outside apps/cli: $cli_users"; status=1; fi
+# Cairo belongs to apps/plot alone (the one figure back end).
+cairo_users=$(grep -rlE '^#include <cairo' --include='*.cpp' --include='*.hpp' algebra kinematics roots elimination apps tests bench | grep -v '^apps/plot/' || true)
+if [ -n "$cairo_users" ]; then echo "Cairo used outside apps/plot: $cairo_users"; status=1; fi
 loose=$(find apps -maxdepth 1 -type f \( -name '*.cpp' -o -name '*.hpp' \))
 if [ -n "$loose" ]; then echo "source files at the top of apps/: $loose"; status=1; fi
 [ $status -eq 0 ] && echo "layering: every include points down"
