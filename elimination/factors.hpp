@@ -13,6 +13,7 @@
 
 #include "algebra/zw_poly.hpp"
 #include "roots/arb_util.hpp"
+#include "roots/precision.hpp"
 
 namespace cuspidal {
 
@@ -44,7 +45,7 @@ struct ResultantFactor {
 };
 
 struct FactorOptions {
-  slong root_prec = 128;         // target precision of the root enclosures
+  slong root_prec = precision::kIsolationStart;  // target precision of the root enclosures
   bool lazy_kept_roots = false;  // leave the roots of kept factors to ensure_platform_roots
 };
 

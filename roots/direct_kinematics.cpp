@@ -234,7 +234,7 @@ struct Site {
   int index = 0;
   int multiplicity = 0;
   slong prec = 64;
-  slong cap = precision::kIsolationCap;  // the policy's cap for the digits asked
+  slong cap = precision::kMax;  // where refinement stops and the answer says "not certified"
 
   Arb t1() const {
     Arb t;
@@ -706,7 +706,10 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
   }
   std::vector<std::unique_ptr<Factor>> factors;
   std::vector<Site> sites;
-  const slong p0 = start_prec(digits), cap = precision::cap_from(p0);
+  // Values that are exactly zero go to the exact path (exact_value), so refinement here only
+  // has to decide genuinely nonzero numbers and to reach the digits: the absolute cap applies,
+  // not the digits-tied one (which bounds the search for a value that may be exactly zero).
+  const slong p0 = start_prec(digits), cap = precision::kMax;
   if (L1 == 0) {
     zero_leg = true;
     res.notes.push_back("leg 1 has length 0: B1 = A1 at every pose and theta1 is undefined (reported as 0); the poses "

@@ -26,6 +26,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "algebra/exact_number.hpp"
 #include "apps/batch/batch.hpp"
 #include "apps/batch/files.hpp"
 
@@ -106,8 +107,7 @@ void remove_stale_rewrites(const std::string& output) {
   if (!d) return;
   while (const dirent* e = ::readdir(d.get())) {
     const std::string name = e->d_name;
-    if (name.size() > prefix.size() && name.compare(0, prefix.size(), prefix) == 0 &&
-        name.find_first_not_of("0123456789", prefix.size()) == std::string::npos)
+    if (name.compare(0, prefix.size(), prefix) == 0 && all_digits(name.substr(std::min(name.size(), prefix.size()))))
       ::unlink((dir + "/" + name).c_str());
   }
 }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 
+#include "apps/engine/cusp_report.hpp"
 #include "apps/io/geometry_input.hpp"
 
 namespace cuspidal {
@@ -318,16 +319,8 @@ void write_curves_json(json::Writer& w, const Geometry& g, const CurvesRequest& 
   }
   w.end_array();
   w.key("cusps_certified").value(p.cusps.certified);
-  w.key("cusps").begin_array();
-  for (const auto& cu : p.cusps.cusps) {
-    w.begin_object();
-    w.key("theta1").value(format_value(cu.theta1, p.cusps.digits));
-    w.key("alpha").value(format_value(cu.alpha, p.cusps.digits));
-    w.key("L2").value(format_value(cu.L2, p.cusps.digits));
-    w.key("L3").value(format_value(cu.L3, p.cusps.digits));
-    w.end_object();
-  }
-  w.end_array();
+  w.key("cusps");
+  write_cusp_points_json(w, p.cusps);  // the objects of `cusps --json`
   auto regions = [&](const char* key, const std::vector<RegionLabel>& rs) {
     w.key(key).begin_array();
     for (const auto& r : rs) {

@@ -278,7 +278,7 @@ class SliceRun {
     for (auto& F : factors_) {
       if (F.removed()) continue;
       std::string why;
-      if (!ensure_platform_roots(&F, R_, s_.field, 128, &why)) {
+      if (!ensure_platform_roots(&F, R_, s_.field, precision::kIsolationStart, &why)) {
         uncertified(why);
         continue;
       }
