@@ -30,8 +30,9 @@ mpz_class sum_of_squares(const std::vector<mpz_class>& v) {
   return s;
 }
 
-// Image of a Z[w] bivariate polynomial mod p with w -> root: coefficient polys in t1 per t-degree.
-std::vector<NmodPoly> image(const ZwPoly2& f, ulong p, ulong root) {
+}  // namespace
+
+std::vector<NmodPoly> image_mod(const ZwPoly2& f, ulong p, ulong root) {
   const int dt = f.deg2(), d1 = f.deg1();
   std::vector<NmodPoly> out;
   out.reserve(dt + 1);
@@ -48,6 +49,8 @@ std::vector<NmodPoly> image(const ZwPoly2& f, ulong p, ulong root) {
   }
   return out;
 }
+
+namespace {
 
 // Values of Res_t at the points, or false if a leading coefficient vanishes at one of them.
 bool resultant_values(const std::vector<NmodPoly>& f, const std::vector<NmodPoly>& g,
@@ -78,6 +81,20 @@ bool resultant_values(const std::vector<NmodPoly>& f, const std::vector<NmodPoly
 
 }  // namespace
 
+bool resultant_image(const std::vector<NmodPoly>& f, const std::vector<NmodPoly>& g, long N, NmodPoly* out) {
+  const ulong p = f.back().get()->mod.n;
+  const int m = int(f.size()) - 1, n = int(g.size()) - 1;
+  if (nmod_poly_is_zero(f[m].get()) || nmod_poly_is_zero(g[n].get())) return false;
+  std::vector<ulong> xs, values;
+  for (ulong x = 1; long(xs.size()) <= N; ++x) {
+    if (x >= p || x > ulong(40 * (N + 10))) return false;
+    if (nmod_poly_evaluate_nmod(f[m].get(), x) != 0 && nmod_poly_evaluate_nmod(g[n].get(), x) != 0) xs.push_back(x);
+  }
+  if (!resultant_values(f, g, xs, p, &values)) return false;
+  nmod_poly_interpolate_nmod_vec_fast(out->get(), xs.data(), values.data(), long(xs.size()));
+  return true;
+}
+
 long resultant_bound_bits(const ZwPoly2& f, const ZwPoly2& g, const QuadraticField& K) {
   mpz_class r;  // ceil(sqrt D) bounds |w| (w = 1 stands in for K = Q, where every b part is zero)
   mpz_sqrt(r.get_mpz_t(), K.D().get_mpz_t());
@@ -104,11 +121,11 @@ struct PrimeImage {
 void image_of_resultant(const ZwPoly2& f, const ZwPoly2& g, long N, bool rational, PrimeImage* out) {
   const ulong p = out->p, root = out->root;
   const int m = f.deg2(), n = g.deg2();
-  const auto fp = image(f, p, root), gp = image(g, p, root);
+  const auto fp = image_mod(f, p, root), gp = image_mod(g, p, root);
   std::vector<NmodPoly> fm, gm;
   if (!rational) {
-    fm = image(f, p, p - root);
-    gm = image(g, p, p - root);
+    fm = image_mod(f, p, p - root);
+    gm = image_mod(g, p, p - root);
   }
   // Points 1, 2, ... skipping those where a leading coefficient vanishes.
   bool ok = true;

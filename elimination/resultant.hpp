@@ -8,6 +8,11 @@
 // The number of primes comes from Hadamard's bound on the Sylvester determinant at |t1| = 1,
 // computed exactly in integers, so the result is exact, not "stable with high probability".
 #pragma once
+#include <flint/nmod_poly.h>
+
+#include <vector>
+
+#include "algebra/owners.hpp"
 #include "algebra/zw_poly.hpp"
 
 namespace cuspidal {
@@ -27,5 +32,14 @@ ZwPoly resultant_in_t(const ZwPoly2& f, const ZwPoly2& g, const QuadraticField& 
 
 // Hadamard bound (bits) for the coefficients of Res_t(f, g) in either real embedding.
 long resultant_bound_bits(const ZwPoly2& f, const ZwPoly2& g, const QuadraticField& K);
+
+// The modular kernel of the above, for other evaluation/interpolation schemes (the family over
+// L1 of elimination/l1_family.hpp):
+// the image of f mod p with w -> root, one polynomial in t1 per power of t (index = power);
+std::vector<NmodPoly> image_mod(const ZwPoly2& f, ulong p, ulong root);
+// Res_t of two such images (their last entries are the formal leading coefficients in t, which
+// must be nonzero) as a polynomial in t1 of degree <= N, interpolated from N + 1 points where
+// neither leading coefficient vanishes. False when they vanish identically or too few points exist.
+bool resultant_image(const std::vector<NmodPoly>& f, const std::vector<NmodPoly>& g, long N, NmodPoly* out);
 
 }  // namespace cuspidal

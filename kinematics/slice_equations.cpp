@@ -30,7 +30,7 @@ HalfAngleForm SliceForms::evaluate(const LegPolynomial& p) const {
   return r;
 }
 
-ZwPoly2 finish(const HalfAngleAlgebra& algebra, HalfAngleForm f) {
+ZwPoly2 finish(const HalfAngleAlgebra& algebra, HalfAngleForm f, Content content) {
   algebra.reduce(&f);
   // A nonzero numerator may still carry (1 + t^2) beyond the nominal denominator: it has
   // no real zeros, so strip it too.
@@ -43,11 +43,11 @@ ZwPoly2 finish(const HalfAngleAlgebra& algebra, HalfAngleForm f) {
       f.num = {std::move(qa), std::move(qb)};
     }
   f.num.trim();
-  make_primitive(&f.num);
+  if (content == Content::Primitive) make_primitive(&f.num);
   return f.num;
 }
 
-ZwPoly2 eq11_form(const SliceForms& forms, const ConstraintSystem& c, int row, int col) {
+ZwPoly2 eq11_form(const SliceForms& forms, const ConstraintSystem& c, int row, int col, Content content) {
   const HalfAngleAlgebra& A = forms.algebra;
   std::array<F, 3> u, v;
   for (int i = 0; i < 3; ++i) {
@@ -71,20 +71,20 @@ ZwPoly2 eq11_form(const SliceForms& forms, const ConstraintSystem& c, int row, i
     A.reduce(&quad);
     total = A.add(total, A.mul(u[k], quad));
   }
-  return finish(A, total);
+  return finish(A, total, content);
 }
 
-PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c) {
+PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c, Content content) {
   SliceForms forms(s);
   const HalfAngleAlgebra& A = forms.algebra;
   PaperEquations e;
-  e.eq6 = finish(A, forms.evaluate(c.eq6_times_L1L2L3));
-  e.eq11 = eq11_form(forms, c, 0, 0);
-  for (int i = 0; i < 6; ++i) e.k[i] = finish(A, forms.evaluate(c.k[i]));
+  e.eq6 = finish(A, forms.evaluate(c.eq6_times_L1L2L3), content);
+  e.eq11 = eq11_form(forms, c, 0, 0, content);
+  for (int i = 0; i < 6; ++i) e.k[i] = finish(A, forms.evaluate(c.k[i]), content);
   return e;
 }
 
-WhitneyEquations whitney_equations(const ScaledSlice& s) {
+WhitneyEquations whitney_equations(const ScaledSlice& s, Content content) {
   SliceForms forms(s);
   const HalfAngleAlgebra& A = forms.algebra;
   const auto& L = forms.legs;
@@ -100,13 +100,13 @@ WhitneyEquations whitney_equations(const ScaledSlice& s) {
   const F h2 = A.sub(A.mul(g_1, l2_a), A.mul(g_a, l2_1));
   const F h3 = A.sub(A.mul(g_1, l3_a), A.mul(g_a, l3_1));
   WhitneyEquations w;
-  w.g = finish(A, g);
-  w.h2 = finish(A, h2);
-  w.h3 = finish(A, h3);
-  w.dL2_dtheta1 = finish(A, l2_1);
-  w.dL2_dalpha = finish(A, l2_a);
-  w.dL3_dtheta1 = finish(A, l3_1);
-  w.dL3_dalpha = finish(A, l3_a);
+  w.g = finish(A, g, content);
+  w.h2 = finish(A, h2, content);
+  w.h3 = finish(A, h3, content);
+  w.dL2_dtheta1 = finish(A, l2_1, content);
+  w.dL2_dalpha = finish(A, l2_a, content);
+  w.dL3_dtheta1 = finish(A, l3_1, content);
+  w.dL3_dalpha = finish(A, l3_a, content);
   return w;
 }
 

@@ -19,15 +19,22 @@ struct SliceForms {
   HalfAngleForm evaluate(const LegPolynomial& p) const;
 };
 
+// Primitive: each polynomial divided by its integer content (the slice engine). Keep: the
+// content kept, so that every coefficient is a polynomial in L1 (the family over L1 of
+// elimination/l1_family.hpp interpolates the slices of one geometry).
+enum class Content { Primitive, Keep };
+
 struct PaperEquations {
   ZwPoly2 eq6, eq11;
   std::array<ZwPoly2, 6> k;
 };
 
 // Eq. 11 with a chosen row of the adjugate as u and column as v (the paper: row 0, column 0).
-ZwPoly2 eq11_form(const SliceForms& forms, const ConstraintSystem& c, int row, int col);
+ZwPoly2 eq11_form(const SliceForms& forms, const ConstraintSystem& c, int row, int col,
+                  Content content = Content::Primitive);
 
-PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c);
+PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c,
+                               Content content = Content::Primitive);
 
 // Whitney's route on the pose map F(theta1, alpha) = (L2^2, L3^2):
 //   g  = det dF (singular curve),
@@ -39,9 +46,9 @@ struct WhitneyEquations {
   ZwPoly2 dL2_dtheta1, dL2_dalpha, dL3_dtheta1, dL3_dalpha;
 };
 
-WhitneyEquations whitney_equations(const ScaledSlice& s);
+WhitneyEquations whitney_equations(const ScaledSlice& s, Content content = Content::Primitive);
 
-// Reduces, trims and makes primitive.
-ZwPoly2 finish(const HalfAngleAlgebra& algebra, HalfAngleForm f);
+// Reduces, trims and (Content::Primitive) makes primitive.
+ZwPoly2 finish(const HalfAngleAlgebra& algebra, HalfAngleForm f, Content content = Content::Primitive);
 
 }  // namespace cuspidal

@@ -13,6 +13,7 @@ const std::vector<Command>& commands() {
       {"dk", "certified direct kinematics at a joint point (L1, L2, L3)", run_dk},
       {"curves", "singular curves of a slice, regions and cusps, as SVG/PNG/CSV/JSON", run_curves},
       {"sweep", "certified cusp count as a function of L1, with located transitions", run_sweep},
+      {"design", "the complete certified cusp classification of a design over every L1 > 0", run_design},
       {"batch", "batch verification of many geometries (JSON Lines/CSV), resumable, shardable", run_batch},
       {"merge", "join the outputs of batch shards", run_merge},
       {"generate", "seeded random valid geometries for screening and tests", run_generate},

@@ -30,6 +30,7 @@ int run_cusps(const std::vector<std::string>& args);
 int run_dk(const std::vector<std::string>& args);
 int run_curves(const std::vector<std::string>& args);
 int run_sweep(const std::vector<std::string>& args);
+int run_design(const std::vector<std::string>& args);
 int run_batch(const std::vector<std::string>& args);
 int run_merge(const std::vector<std::string>& args);
 int run_generate(const std::vector<std::string>& args);

@@ -1,0 +1,379 @@
+#include "apps/sweep/classification.hpp"
+
+#include <flint/fmpz_poly.h>
+
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include "apps/io/geometry_input.hpp"
+#include "apps/io/json.hpp"
+#include "roots/real_roots.hpp"
+
+namespace cuspidal {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+int exact_sign(const ZPoly& f, const mpq_class& x) {
+  Fmpq q;
+  fmpq_set_mpq(q.get(), x.get_mpq_t());
+  Fmpq v;
+  fmpz_poly_evaluate_fmpq(v.get(), f.get(), q.get());
+  return fmpq_sgn(v.get());
+}
+
+// Shrinks the isolating interval of root r of f so that it lies on one side of x (or is x).
+void separate_from(CriticalValue* c, const ZPoly& f, const mpq_class& x) {
+  if (!(c->lo < x && x < c->hi)) return;
+  const int sx = exact_sign(f, x), slo = exact_sign(f, c->lo);
+  if (sx == 0) c->lo = c->hi = x;
+  else if (slo == 0) c->hi = c->lo;
+  else if (slo != sx) c->hi = x;
+  else c->lo = x;
+}
+
+// Points to try in a gap: its shortest decimal, then the shortest decimals of its thirds.
+std::vector<mpq_class> gap_points(const Gap& g) {
+  std::vector<mpq_class> pts;
+  if (!g.hi) {
+    pts.push_back(shortest_decimal_above(g.lo));
+    pts.push_back(shortest_decimal_above(pts.back()));
+    return pts;
+  }
+  pts.push_back(shortest_decimal_between(g.lo, *g.hi));
+  const mpq_class w = (*g.hi - g.lo) / 3;
+  pts.push_back(shortest_decimal_between(g.lo, g.lo + w));
+  pts.push_back(shortest_decimal_between(*g.hi - w, *g.hi));
+  return pts;
+}
+
+std::string number(const mpq_class& x) { return sweep_number(x); }
+
+}  // namespace
+
+int Classification::max_count() const {
+  int m = -1;
+  for (const auto& g : gaps)
+    if (g.certified) m = std::max(m, g.count);
+  return m;
+}
+
+Classification classify_over_L1(const Geometry& g, const ClassificationOptions& opt, const SliceCounter& counter) {
+  const auto t_all = Clock::now();
+  Classification out;
+  const bool whitney = opt.route == RouteChoice::Whitney || (opt.route == RouteChoice::Auto && g.flat_platform());
+  out.route = whitney ? Route::Whitney : Route::Paper;
+
+  auto t0 = Clock::now();
+  if (opt.progress) opt.progress("Q(t1, L1)", 0, 1);
+  const CuspFamily family = cusp_family(g, out.route, opt.threads);
+  out.timings_ms.family = ms_since(t0);
+  out.family = family.stats;
+  out.field = family.equations.field.describe();
+  out.q_degree_L1 = family.Q.deg1();
+  out.q_degree_t1 = family.Q.deg2();
+
+  t0 = Clock::now();
+  if (opt.progress) opt.progress("critical polynomials", 0, 1);
+  const std::vector<CriticalPolynomial> polys = critical_polynomials(family, opt.threads);
+  std::vector<ZPoly> norms;
+  for (const auto& p : polys) {
+    norms.push_back(norm(p.poly, family.equations.field));
+    Classification::Poly d;
+    d.kind = p.kind;
+    d.meaning = p.meaning;
+    d.degree = p.poly.degree();
+    d.norm_degree = norms.back().degree();
+    out.polynomials.push_back(d);
+    if (p.kind == "discriminant") out.critical_polynomial_degree = d.degree;
+  }
+  out.timings_ms.polynomials = ms_since(t0);
+
+  t0 = Clock::now();
+  if (opt.progress) opt.progress("critical values", 0, 1);
+  const PositiveRoots roots = positive_real_roots(norms, opt.digits);
+  for (const auto& r : roots.roots) {
+    CriticalValue c;
+    c.lo = r.lo;
+    c.hi = r.hi;
+    c.degree = r.degree;
+    for (int i : r.of) c.kinds.push_back(polys[size_t(i)].kind);
+    const ZPoly& f = roots.basis[size_t(r.basis)];
+    separate_from(&c, f, opt.from);
+    if (opt.to) separate_from(&c, f, *opt.to);
+    // Keep the critical values inside the range (from, to).
+    if (c.hi <= opt.from && !(c.lo == c.hi && c.lo > opt.from)) continue;
+    if (opt.to && c.lo >= *opt.to) continue;
+    for (int i : r.of) ++out.polynomials[size_t(i)].roots_in_range;
+    out.critical.push_back(std::move(c));
+  }
+  out.timings_ms.roots = ms_since(t0);
+  out.notes.push_back("the norms over Q of the critical polynomials are isolated: their roots include the mirror "
+                      "platform's critical values, where the count does not change");
+
+  // The gaps between consecutive critical values (and the range's ends).
+  for (size_t i = 0; i <= out.critical.size(); ++i) {
+    Gap gap;
+    gap.lo = i == 0 ? opt.from : out.critical[i - 1].hi;
+    if (i < out.critical.size()) gap.hi = out.critical[i].lo;
+    else gap.hi = opt.to;
+    out.gaps.push_back(gap);
+  }
+
+  // The count in every gap, and at the rational critical values when asked.
+  t0 = Clock::now();
+  struct Job { bool gap; size_t index; };
+  std::vector<Job> jobs;
+  for (size_t i = 0; i < out.gaps.size(); ++i) jobs.push_back({true, i});
+  if (opt.at_events)
+    for (size_t i = 0; i < out.critical.size(); ++i) jobs.push_back({false, i});
+  std::atomic<size_t> next{0};
+  std::atomic<long> calls{0};
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  auto work = [&] {
+    for (;;) {
+      const size_t k = next++;
+      if (k >= jobs.size()) return;
+      if (opt.stop && opt.stop->load()) return;
+      const Job& job = jobs[k];
+      if (job.gap) {
+        Gap& gap = out.gaps[job.index];
+        for (const auto& x : gap_points(gap)) {
+          const SliceCount c = counter(x);
+          ++calls;
+          gap.sample = x;
+          gap.count = c.count;
+          gap.certified = c.certified;
+          gap.reasons = c.reasons;
+          if (c.certified) break;
+        }
+        gap.done = true;
+      } else {
+        CriticalValue& c = out.critical[job.index];
+        c.evaluated = true;
+        if (c.lo == c.hi) {
+          const SliceCount s = counter(c.lo);
+          ++calls;
+          c.count = s.count;
+          c.certified = s.certified;
+          if (!s.certified && !s.reasons.empty()) c.reason = s.reasons.front();
+        } else {
+          c.reason = "an irrational critical value (a root of a degree-" + std::to_string(c.degree) +
+                     " polynomial): the slice engine needs an exact rational L1";
+        }
+      }
+      const int d = ++done;
+      if (opt.progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        opt.progress("counts", d, int(jobs.size()));
+      }
+    }
+  };
+  const int T = std::max(1, std::min<int>(opt.threads, int(jobs.size())));
+  if (T == 1) work();
+  else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < T; ++t) pool.emplace_back(work);
+    for (auto& th : pool) th.join();
+  }
+  out.engine_calls = calls;
+  out.timings_ms.counts = ms_since(t0);
+  out.interrupted = opt.stop && opt.stop->load();
+
+  // Intervals: runs of gaps with the same certified count; transitions where it changes.
+  out.certified = true;
+  for (size_t i = 0; i < out.gaps.size(); ++i) {
+    const Gap& gap = out.gaps[i];
+    if (!gap.done || !gap.certified) out.certified = false;
+    if (!gap.done) continue;
+    const bool extend = !out.intervals.empty() && out.intervals.back().certified && gap.certified &&
+                        out.intervals.back().count == gap.count && out.intervals.back().gaps.back() + 1 == i;
+    if (extend) {
+      out.intervals.back().inside.push_back(i - 1);
+      out.intervals.back().gaps.push_back(i);
+      out.intervals.back().hi = gap.hi;
+    } else {
+      ClassInterval iv;
+      iv.lo = gap.lo;
+      iv.hi = gap.hi;
+      iv.count = gap.count;
+      iv.certified = gap.certified;
+      iv.gaps.push_back(i);
+      out.intervals.push_back(iv);
+    }
+    if (i > 0 && out.gaps[i - 1].done && out.gaps[i - 1].count != gap.count) {
+      ClassTransition t;
+      t.critical = i - 1;
+      t.count_below = out.gaps[i - 1].count;
+      t.count_above = gap.count;
+      t.certified = out.gaps[i - 1].certified && gap.certified;
+      out.transitions.push_back(t);
+    }
+  }
+  out.timings_ms.total = ms_since(t_all);
+  return out;
+}
+
+namespace {
+
+std::string upper_text(const std::optional<mpq_class>& x) { return x ? number(*x) : "inf"; }
+
+void write_critical(json::Writer& w, const CriticalValue& c) {
+  w.key("L1_low").value(number(c.lo));
+  w.key("L1_high").value(number(c.hi));
+  w.key("degree").value(c.degree);
+  w.key("kinds").begin_array();
+  for (const auto& k : c.kinds) w.value(k);
+  w.end_array();
+  if (c.evaluated) {
+    w.key("count_at_event");
+    if (c.count >= 0 && c.lo == c.hi) w.value(c.count);
+    else w.raw("null");
+    w.key("certified_at_event").value(c.certified);
+    if (!c.reason.empty()) w.key("reason_at_event").value(c.reason);
+  }
+}
+
+// The kind of a transition, from the counts and the polynomials it is a root of.
+std::string transition_kind(const ClassTransition& t, const CriticalValue& c) {
+  const int d = t.count_above - t.count_below;
+  std::string what;
+  for (const auto& k : c.kinds) {
+    if (!what.empty()) what += ", ";
+    if (k == "discriminant") what += d > 0 ? "two cusps are born" : "two cusps die";
+    else if (k == "seam-theta1-pi") what += "a cusp crosses theta1 = pi";
+    else if (k.rfind("locus:", 0) == 0) what += "a cusp meets " + k.substr(6);
+    else what += k;
+  }
+  return what;
+}
+
+}  // namespace
+
+void write_classification_json(std::string* out, const Classification& c, const Geometry& g, const std::string& command,
+                               const ClassificationOptions& opt) {
+  json::Writer w;
+  w.begin_object();
+  w.key("command").value(command);
+  w.key("geometry");
+  write_geometry(w, g);
+  w.key("from").value(number(opt.from));
+  w.key("to").value(upper_text(opt.to));
+  w.key("route").value(route_name(c.route));
+  w.key("method").value("critical-values");
+  w.key("certified").value(c.certified);
+  w.key("interrupted").value(c.interrupted);
+  w.key("intervals").begin_array();
+  for (const auto& iv : c.intervals) {
+    w.begin_object();
+    w.key("L1_low").value(number(iv.lo));
+    w.key("L1_high").value(upper_text(iv.hi));
+    w.key("count").value(iv.count);
+    w.key("certified").value(iv.certified);
+    w.key("method").value("critical-values");
+    w.key("samples").begin_array();
+    for (size_t k : iv.gaps) w.value(number(c.gaps[k].sample));
+    w.end_array();
+    if (!iv.certified) {
+      w.key("uncertified_reasons").begin_array();
+      for (size_t k : iv.gaps)
+        for (const auto& r : c.gaps[k].reasons) w.value(r);
+      w.end_array();
+    }
+    // Critical values inside the interval: the count is the same on both sides of each.
+    w.key("critical_values_inside").begin_array();
+    for (size_t k : iv.inside) {
+      w.begin_object();
+      write_critical(w, c.critical[k]);
+      w.end_object();
+    }
+    w.end_array();
+    w.end_object();
+  }
+  w.end_array();
+  w.key("transitions").begin_array();
+  for (const auto& t : c.transitions) {
+    const CriticalValue& cv = c.critical[t.critical];
+    w.begin_object();
+    write_critical(w, cv);
+    w.key("count_below").value(t.count_below);
+    w.key("count_above").value(t.count_above);
+    w.key("certified").value(t.certified);
+    w.key("located").value(true);
+    w.key("kind").value(transition_kind(t, cv));
+    w.key("method").value("critical-values");
+    w.end_object();
+  }
+  w.end_array();
+  w.key("max_count").value(c.max_count());
+  w.key("max_count_intervals").begin_array();
+  for (const auto& iv : c.intervals)
+    if (iv.certified && iv.count == c.max_count()) {
+      w.begin_object();
+      w.key("L1_low").value(number(iv.lo));
+      w.key("L1_high").value(upper_text(iv.hi));
+      w.end_object();
+    }
+  w.end_array();
+  w.key("critical_polynomial_degree").value(c.critical_polynomial_degree);
+  w.key("cusp_polynomial").begin_object();
+  w.key("field").value(c.field);
+  w.key("degree_t1").value(c.q_degree_t1);
+  w.key("degree_L1").value(c.q_degree_L1);
+  w.key("primes").value(c.family.primes);
+  w.key("exact_checks").value(c.family.checks);
+  w.end_object();
+  w.key("critical_polynomials").begin_array();
+  for (const auto& p : c.polynomials) {
+    w.begin_object();
+    w.key("kind").value(p.kind);
+    w.key("meaning").value(p.meaning);
+    w.key("degree").value(p.degree);
+    w.key("norm_degree").value(p.norm_degree);
+    w.key("roots_in_range").value(p.roots_in_range);
+    w.end_object();
+  }
+  w.end_array();
+  w.key("critical_values").value(long(c.critical.size()));
+  w.key("gaps").value(long(c.gaps.size()));
+  w.key("engine_calls").value(c.engine_calls);
+  w.key("threads").value(opt.threads);
+  w.key("notes").begin_array();
+  for (const auto& n : c.notes) w.value(n);
+  w.end_array();
+  w.key("timings_ms").begin_object();
+  w.key("family").number(c.timings_ms.family, 0);
+  w.key("critical_polynomials").number(c.timings_ms.polynomials, 0);
+  w.key("critical_values").number(c.timings_ms.roots, 0);
+  w.key("counts").number(c.timings_ms.counts, 0);
+  w.key("total").number(c.timings_ms.total, 0);
+  w.end_object();
+  w.end_object();
+  *out += w.str();
+  *out += "\n";
+}
+
+void write_classification_text(std::string* out, const Classification& c, const Geometry& g) {
+  (void)g;
+  std::string& s = *out;
+  s += "Cusp count over L1 (critical values, route " + std::string(route_name(c.route)) + ")\n";
+  s += "Q(t1, L1): degree " + std::to_string(c.q_degree_t1) + " in t1, " + std::to_string(c.q_degree_L1) +
+       " in L1 over " + c.field + "; discriminant degree " + std::to_string(c.critical_polynomial_degree) + "\n";
+  s += std::to_string(c.critical.size()) + " critical values, " + std::to_string(c.transitions.size()) +
+       " transitions; " + (c.certified ? "every gap certified" : "NOT every gap certified") + "\n\n";
+  for (const auto& iv : c.intervals) {
+    s += "  L1 in [" + number(iv.lo) + ", " + upper_text(iv.hi) + "]: " + std::to_string(iv.count) + " cusps" +
+         (iv.certified ? "" : " (not certified)") + "\n";
+  }
+  s += "\ntransitions:\n";
+  for (const auto& t : c.transitions) {
+    const CriticalValue& cv = c.critical[t.critical];
+    s += "  " + std::to_string(t.count_below) + " -> " + std::to_string(t.count_above) + " in [" + number(cv.lo) +
+         ", " + number(cv.hi) + "]: " + transition_kind(t, cv) + "\n";
+  }
+}
+
+}  // namespace cuspidal

@@ -1,0 +1,96 @@
+// Every L1 decided (issue 9, `cuspidal design`, `cuspidal sweep --method critical-values`):
+// the critical values of L1 (the positive real roots of the critical polynomials of
+// elimination/l1_family.hpp, isolated by roots/real_roots.hpp) cut (0, inf) into open gaps on
+// which the number of valid cusps is constant; the slice engine certifies the count at one exact
+// rational point of each gap (the shortest decimal in it). Nothing here depends on wall-clock
+// time or the number of threads. See docs/sweep.md, "Critical values of L1".
+#pragma once
+#include <gmpxx.h>
+
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "apps/engine/cusp_engine.hpp"
+#include "apps/sweep/sweep.hpp"
+#include "elimination/l1_family.hpp"
+
+namespace cuspidal {
+
+struct ClassificationOptions {
+  mpq_class from = 0;             // the range: (from, to), from >= 0
+  std::optional<mpq_class> to;    // none: infinity
+  int digits = 12;                // relative width of the critical values' isolating intervals
+  int threads = 1;
+  bool at_events = false;         // also the count at each critical value (rational ones only)
+  RouteChoice route = RouteChoice::Auto;
+  const std::atomic<bool>* stop = nullptr;
+  std::function<void(const std::string& phase, int done, int total)> progress;
+};
+
+struct CriticalValue {
+  mpq_class lo, hi;                 // the isolating interval (lo == hi: exactly this rational)
+  std::vector<std::string> kinds;   // the critical polynomials it is a root of
+  long degree = 0;                  // of the square-free polynomial over Q it is a root of
+  // With at_events:
+  bool evaluated = false;
+  int count = -1;
+  bool certified = false;
+  std::string reason;
+};
+
+struct Gap {
+  mpq_class lo;                     // open gap (lo, hi) between critical values (or the range's ends)
+  std::optional<mpq_class> hi;      // none: infinity
+  mpq_class sample;                 // where the count was computed
+  int count = -1;
+  bool certified = false;
+  bool done = false;                // false when stopped before it was computed
+  std::vector<std::string> reasons;
+};
+
+struct ClassInterval {
+  mpq_class lo;
+  std::optional<mpq_class> hi;
+  int count = -1;
+  bool certified = false;
+  std::vector<size_t> gaps;         // indices into Classification::gaps
+  std::vector<size_t> inside;       // critical values inside it (the count is that of the gaps on both sides)
+};
+
+struct ClassTransition {
+  size_t critical = 0;              // index into Classification::critical
+  int count_below = 0, count_above = 0;
+  bool certified = false;
+};
+
+struct Classification {
+  Route route = Route::Paper;
+  std::string field;
+  long q_degree_t1 = 0, q_degree_L1 = 0;
+  struct Poly { std::string kind, meaning; long degree = 0, norm_degree = 0; int roots_in_range = 0; };
+  std::vector<Poly> polynomials;
+  long critical_polynomial_degree = 0;  // the discriminant's degree in L1
+  std::vector<CriticalValue> critical;  // increasing
+  std::vector<Gap> gaps;                // increasing; gaps[i] lies below critical[i]
+  std::vector<ClassInterval> intervals;
+  std::vector<ClassTransition> transitions;
+  CuspFamilyStats family;
+  long engine_calls = 0;
+  bool interrupted = false;
+  bool certified = false;               // every gap certified
+  std::vector<std::string> notes;
+  struct { double family = 0, polynomials = 0, roots = 0, counts = 0, total = 0; } timings_ms;
+  int max_count() const;
+};
+
+Classification classify_over_L1(const Geometry& g, const ClassificationOptions& options, const SliceCounter& counter);
+
+// JSON of `cuspidal design` (command = "design") and of `cuspidal sweep --method critical-values`.
+void write_classification_json(std::string* out, const Classification& c, const Geometry& g, const std::string& command,
+                               const ClassificationOptions& options);
+void write_classification_text(std::string* out, const Classification& c, const Geometry& g);
+
+}  // namespace cuspidal

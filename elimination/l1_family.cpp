@@ -1,0 +1,697 @@
+#include "elimination/l1_family.hpp"
+
+#include <flint/fmpq.h>
+#include <flint/fmpz_poly.h>
+#include <flint/nmod_poly.h>
+#include <flint/ulong_extras.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+#include "elimination/cusp_routes.hpp"
+#include "elimination/resultant.hpp"
+#include "kinematics/constraints.hpp"
+#include "kinematics/scaled_slice.hpp"
+#include "kinematics/slice_equations.hpp"
+
+namespace cuspidal {
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// ---- exact interpolation in L1 at the integers 1..M -------------------------------------
+
+// Newton's divided differences at x = 1..M, expanded to monomials. The values of an integer
+// polynomial at the integers give back its integer coefficients; anything else is a bug.
+std::vector<mpz_class> interpolate_at_integers(const std::vector<mpz_class>& values) {
+  const size_t M = values.size();
+  std::vector<mpq_class> d(values.begin(), values.end());
+  for (size_t k = 1; k < M; ++k)
+    for (size_t i = M - 1; i >= k; --i) d[i] = (d[i] - d[i - 1]) / mpq_class(long(k));
+  // p(x) = d0 + d1 (x - 1) + d2 (x - 1)(x - 2) + ...: Horner from the top.
+  std::vector<mpq_class> c(M, 0);
+  for (size_t i = M; i-- > 0;) {
+    // c <- c * (x - (i + 1)) + d[i]
+    for (size_t k = M - 1; k > 0; --k) c[k] = c[k - 1] - c[k] * long(i + 1);
+    c[0] = -c[0] * long(i + 1) + d[i];
+  }
+  std::vector<mpz_class> out(M);
+  for (size_t k = 0; k < M; ++k) {
+    c[k].canonicalize();
+    if (c[k].get_den() != 1) throw std::logic_error("l1 family: a non-integral coefficient in L1");
+    out[k] = c[k].get_num();
+  }
+  while (!out.empty() && out.back() == 0) out.pop_back();
+  return out;
+}
+
+// Interpolates integer polynomials p(t1, t) given at L1 = 1..M. False when the degree in L1
+// is not at most M - 3 (two points check the interpolant).
+bool interpolate_bivariate(const std::vector<IntPoly2>& at, std::vector<IntPoly2>* by_power, int* degree) {
+  int d1 = -1, d2 = -1;
+  for (const auto& p : at) d1 = std::max(d1, p.deg1()), d2 = std::max(d2, p.deg2());
+  const int M = int(at.size());
+  std::vector<std::vector<mpz_class>> coeffs;  // [(i, j)] -> coefficients in L1
+  int deg = -1;
+  for (int i = 0; i <= d1; ++i)
+    for (int j = 0; j <= d2; ++j) {
+      std::vector<mpz_class> v(M);
+      for (int c = 0; c < M; ++c) v[c] = at[c].get(i, j);
+      coeffs.push_back(interpolate_at_integers(v));
+      deg = std::max(deg, int(coeffs.back().size()) - 1);
+    }
+  if (deg > M - 3) return false;
+  *degree = std::max(*degree, deg);
+  by_power->assign(std::max(deg, 0) + 1, IntPoly2(std::max(d1, 0), std::max(d2, 0)));
+  size_t idx = 0;
+  for (int i = 0; i <= d1; ++i)
+    for (int j = 0; j <= d2; ++j, ++idx)
+      for (size_t k = 0; k < coeffs[idx].size(); ++k) (*by_power)[k].at(i, j) = coeffs[idx][k];
+  return true;
+}
+
+bool interpolate_family(const std::vector<ZwPoly2>& at, L1Polynomial* out) {
+  std::vector<IntPoly2> a, b;
+  for (const auto& p : at) a.push_back(p.a), b.push_back(p.b);
+  std::vector<IntPoly2> pa, pb;
+  int deg = -1;
+  if (!interpolate_bivariate(a, &pa, &deg) || !interpolate_bivariate(b, &pb, &deg)) return false;
+  out->by_power.clear();
+  for (int k = 0; k <= std::max(deg, 0); ++k) {
+    ZwPoly2 z;
+    z.a = k < int(pa.size()) ? pa[k] : IntPoly2(pa[0].deg1(), pa[0].deg2());
+    z.b = k < int(pb.size()) ? pb[k] : IntPoly2(pb[0].deg1(), pb[0].deg2());
+    out->by_power.push_back(std::move(z));
+  }
+  return true;
+}
+
+// Univariate polynomials in t1 given at L1 = 1..M -> one polynomial in (L1, t1).
+bool interpolate_locus(const std::vector<ZwPoly>& at, ZwPoly2* out) {
+  std::vector<IntPoly2> a, b;
+  for (const auto& p : at) {
+    IntPoly2 pa(0, std::max<long>(p.a.degree(), 0)), pb(0, std::max<long>(p.b.degree(), 0));
+    for (long j = 0; j <= p.a.degree(); ++j) pa.at(0, int(j)) = p.a.coeff(j);
+    for (long j = 0; j <= p.b.degree(); ++j) pb.at(0, int(j)) = p.b.coeff(j);
+    a.push_back(pa), b.push_back(pb);
+  }
+  std::vector<IntPoly2> pa, pb;
+  int deg = -1;
+  if (!interpolate_bivariate(a, &pa, &deg) || !interpolate_bivariate(b, &pb, &deg)) return false;
+  // by_power[k](0, j) -> coefficient (k, j) of (L1, t1).
+  const int dj = std::max(pa[0].deg2(), pb[0].deg2());
+  ZwPoly2 z{IntPoly2(std::max(deg, 0), dj), IntPoly2(std::max(deg, 0), dj)};
+  for (size_t k = 0; k < pa.size(); ++k)
+    for (int j = 0; j <= pa[k].deg2(); ++j) z.a.at(int(k), j) = pa[k].at(0, j);
+  for (size_t k = 0; k < pb.size(); ++k)
+    for (int j = 0; j <= pb[k].deg2(); ++j) z.b.at(int(k), j) = pb[k].at(0, j);
+  z.trim();
+  *out = std::move(z);
+  return true;
+}
+
+struct SliceRoute {
+  ZwPoly2 curve, condition;
+  struct Pair { std::string name, reason; ZwPoly2 f1, f2; };
+  std::vector<Pair> pairs;
+};
+
+SliceRoute slice_route(const ScaledSlice& s, Route route, Content content) {
+  SliceRoute r;
+  if (route == Route::Paper) {
+    const ConstraintSystem sys = derive_constraints(s);
+    const PaperEquations e = paper_equations(s, sys, content);
+    r.curve = e.eq6;
+    r.condition = e.eq11;
+    // The loci of engine::paper_route, by the same pairs of k_i.
+    const engine::RouteEquations reference = engine::paper_route(s, sys);
+    static const int pairs[6][2] = {{1, 4}, {1, 2}, {0, 4}, {0, 2}, {0, 3}, {1, 3}};
+    for (int i = 0; i < 6; ++i)
+      r.pairs.push_back({reference.loci[i + 1].name, reference.loci[i + 1].reason, e.k[pairs[i][0]], e.k[pairs[i][1]]});
+  } else {
+    const WhitneyEquations w = whitney_equations(s, content);
+    r.curve = w.g;
+    r.condition = w.h2;
+    const engine::RouteEquations reference = engine::whitney_route(s);
+    r.pairs.push_back({reference.loci[1].name, reference.loci[1].reason, w.dL2_dtheta1, w.dL2_dalpha});
+  }
+  return r;
+}
+
+}  // namespace
+
+L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
+  for (int M = 12; M <= 48; M *= 2) {
+    L1FamilyEquations fam;
+    fam.route = route;
+    std::vector<ZwPoly2> curve, condition;
+    std::vector<std::vector<ZwPoly>> loci;
+    std::vector<SliceRoute::Pair> names;
+    for (int c = 1; c <= M; ++c) {
+      const ScaledSlice s = ScaledSlice::make(g, mpq_class(c));
+      if (c == 1) fam.field = s.field;
+      if (s.field != fam.field) throw std::logic_error("l1 family: the field changes with L1");
+      SliceRoute r = slice_route(s, route, Content::Keep);
+      curve.push_back(r.curve);
+      condition.push_back(r.condition);
+      loci.resize(r.pairs.size());
+      for (size_t j = 0; j < r.pairs.size(); ++j) {
+        ZwPoly2 f1 = r.pairs[j].f1, f2 = r.pairs[j].f2;
+        loci[j].push_back(resultant_in_t(f1, f2, s.field));
+      }
+      if (c == 1) names = r.pairs;
+    }
+    if (!interpolate_family(curve, &fam.curve) || !interpolate_family(condition, &fam.condition)) continue;
+    bool ok = true;
+    L1Locus half;
+    half.name = "half-angle";
+    half.reason = "1 + t1^2: an artefact of the half-angle substitution, no real point";
+    half.poly = ZwPoly2{IntPoly2(0, 2), IntPoly2(0, 0)};
+    half.poly.a.at(0, 0) = 1;
+    half.poly.a.at(0, 2) = 1;
+    half.has_real_points = false;
+    fam.loci.push_back(half);
+    for (size_t j = 0; j < loci.size() && ok; ++j) {
+      L1Locus l;
+      l.name = names[j].name;
+      l.reason = names[j].reason;
+      ok = interpolate_locus(loci[j], &l.poly);
+      fam.loci.push_back(std::move(l));
+    }
+    if (ok) return fam;
+  }
+  throw std::runtime_error("l1 family: the equations are not polynomial in L1 of degree <= 45");
+}
+
+ZwPoly family_at(const ZwPoly2& Q, const mpq_class& c) {
+  const int E = Q.deg1();
+  const mpz_class num = c.get_num(), den = c.get_den();
+  std::vector<mpz_class> npow(E + 1, 1), dpow(E + 1, 1);
+  for (int k = 1; k <= E; ++k) npow[k] = npow[k - 1] * num, dpow[k] = dpow[k - 1] * den;
+  ZwPoly out;
+  for (int j = 0; j <= Q.deg2(); ++j) {
+    mpz_class va = 0, vb = 0;
+    for (int k = 0; k <= E; ++k) {
+      const mpz_class m = npow[k] * dpow[E - k];
+      va += Q.a.get(k, j) * m;
+      vb += Q.b.get(k, j) * m;
+    }
+    out.a.set_coeff(j, va);
+    out.b.set_coeff(j, vb);
+  }
+  return out;
+}
+
+namespace {
+
+// ---- Q(t1, L1) modulo one prime -------------------------------------------------------
+
+// The family's images modulo p for one embedding w -> root.
+struct FamilyImage {
+  ulong p = 0;
+  std::vector<std::vector<NmodPoly>> curve, condition;  // [power of L1][power of t] -> poly in t1
+  std::vector<std::vector<NmodPoly>> loci;              // [locus][power of t1] -> poly in L1
+  long t1_bound = 0;                                    // deg_t1 Res_t <= t1_bound
+};
+
+std::vector<std::vector<NmodPoly>> image_family(const L1Polynomial& f, ulong p, ulong root, int t_degree) {
+  std::vector<std::vector<NmodPoly>> out;
+  for (const auto& part : f.by_power) {
+    auto im = image_mod(part, p, root);
+    while (int(im.size()) <= t_degree) im.emplace_back(p);
+    out.push_back(std::move(im));
+  }
+  return out;
+}
+
+int t_degree(const L1Polynomial& f) {
+  int d = 0;
+  for (const auto& p : f.by_power) d = std::max(d, p.deg2());
+  return d;
+}
+int t1_degree(const L1Polynomial& f) {
+  int d = 0;
+  for (const auto& p : f.by_power) d = std::max(d, p.deg1());
+  return d;
+}
+
+FamilyImage image_of(const L1FamilyEquations& eq, ulong p, ulong root) {
+  FamilyImage im;
+  im.p = p;
+  const int m = t_degree(eq.curve), n = t_degree(eq.condition);
+  im.curve = image_family(eq.curve, p, root, m);
+  im.condition = image_family(eq.condition, p, root, n);
+  for (const auto& l : eq.loci) im.loci.push_back(image_mod(l.poly, p, root));
+  im.t1_bound = long(m) * t1_degree(eq.condition) + long(n) * t1_degree(eq.curve);
+  return im;
+}
+
+// f(t1, t, c) mod p: one polynomial in t1 per power of t.
+std::vector<NmodPoly> at_L1(const std::vector<std::vector<NmodPoly>>& f, ulong c, ulong p) {
+  const size_t T = f[0].size();
+  std::vector<NmodPoly> out;
+  for (size_t j = 0; j < T; ++j) out.emplace_back(p);
+  nmod_t mod;
+  nmod_init(&mod, p);
+  ulong ck = 1;
+  for (size_t k = 0; k < f.size(); ++k) {
+    for (size_t j = 0; j < T; ++j) {
+      NmodPoly term(p);
+      nmod_poly_scalar_mul_nmod(term.get(), f[k][j].get(), ck);
+      nmod_poly_add(out[j].get(), out[j].get(), term.get());
+    }
+    ck = nmod_mul(ck, c, mod);
+  }
+  return out;
+}
+
+// A locus at L1 = c: a polynomial in t1.
+void locus_at(const std::vector<NmodPoly>& l, ulong c, NmodPoly* out) {
+  nmod_poly_zero(out->get());
+  for (size_t j = 0; j < l.size(); ++j) {
+    const ulong v = nmod_poly_evaluate_nmod(l[j].get(), c);
+    if (v) nmod_poly_set_coeff_ui(out->get(), slong(j), v);
+  }
+}
+
+struct PointValue {
+  ulong c = 0;
+  long deg_R = -1;
+  std::vector<ulong> G;  // coefficients in t1 of R / (its locus part, monic)
+};
+
+// R(t1, c) with its locus part divided out; false when c is not usable (a degree drop in t,
+// R = 0, a locus vanishing identically).
+bool point_value(const FamilyImage& im, ulong c, PointValue* out) {
+  const ulong p = im.p;
+  const auto f = at_L1(im.curve, c, p), g = at_L1(im.condition, c, p);
+  NmodPoly R(p);
+  if (!resultant_image(f, g, im.t1_bound, &R) || nmod_poly_is_zero(R.get())) return false;
+  out->c = c;
+  out->deg_R = nmod_poly_degree(R.get());
+  NmodPoly G(p), l(p), h(p), q(p);
+  nmod_poly_set(G.get(), R.get());
+  for (const auto& locus : im.loci) {
+    locus_at(locus, c, &l);
+    if (nmod_poly_is_zero(l.get())) return false;
+    for (;;) {
+      nmod_poly_gcd(h.get(), G.get(), l.get());
+      if (nmod_poly_degree(h.get()) <= 0) break;
+      nmod_poly_div(q.get(), G.get(), h.get());
+      nmod_poly_swap(G.get(), q.get());
+    }
+  }
+  out->G.assign(G.get()->coeffs, G.get()->coeffs + G.get()->length);
+  return true;
+}
+
+// Q(t1, L1) modulo p for one embedding, normalised: content in L1 removed, the leading
+// coefficient (t1^DG, highest power of L1) equal to 1. coeffs[i][k]: t1^i L1^k.
+struct EmbeddedQ {
+  bool ok = false;
+  long deg_R = -1, deg_G = -1, deg_L1_hat = -1;
+  std::vector<std::vector<ulong>> coeffs;
+  std::vector<ulong> content;  // monic, in L1
+};
+
+EmbeddedQ embedded_Q(const FamilyImage& im, long points_needed) {
+  EmbeddedQ out;
+  const ulong p = im.p;
+  std::vector<PointValue> values;
+  long max_R = -1, max_G = -1;
+  auto good = [&](const PointValue& v) { return v.deg_R == max_R && long(v.G.size()) - 1 == max_G; };
+  long n_good = 0;
+  for (ulong c = 1; n_good < points_needed; ++c) {
+    if (c >= p || long(c) > 4 * points_needed + 100) return out;
+    PointValue v;
+    if (!point_value(im, c, &v)) continue;
+    if (v.deg_R > max_R || long(v.G.size()) - 1 > max_G) {
+      max_R = std::max(max_R, v.deg_R);
+      max_G = std::max(max_G, long(v.G.size()) - 1);
+    }
+    values.push_back(std::move(v));
+    n_good = 0;
+    for (const auto& x : values) n_good += good(x);
+  }
+  std::vector<const PointValue*> pts;
+  for (const auto& x : values)
+    if (good(x)) pts.push_back(&x);
+  // The last point checks the interpolant.
+  const long n = points_needed - 1;
+  std::vector<ulong> xs(n), ys(n);
+  for (long k = 0; k < n; ++k) xs[k] = pts[k]->c;
+  nmod_t mod;
+  nmod_init(&mod, p);
+  std::vector<NmodPoly> hat;  // [power of t1] -> polynomial in L1
+  long deg_hat = -1;
+  for (long i = 0; i <= max_G; ++i) {
+    for (long k = 0; k < n; ++k) ys[k] = pts[k]->G[i];
+    hat.emplace_back(p);
+    nmod_poly_interpolate_nmod_vec_fast(hat.back().get(), xs.data(), ys.data(), n);
+    const PointValue* check = pts[n];
+    if (nmod_poly_evaluate_nmod(hat.back().get(), check->c) != check->G[i]) return out;
+    deg_hat = std::max(deg_hat, long(nmod_poly_degree(hat.back().get())));
+  }
+  NmodPoly content(p), q(p);
+  for (const auto& h : hat) nmod_poly_gcd(content.get(), content.get(), h.get());
+  for (auto& h : hat) {
+    nmod_poly_div(q.get(), h.get(), content.get());
+    nmod_poly_swap(q.get(), h.get());
+  }
+  const ulong lead = nmod_poly_get_coeff_ui(hat.back().get(), nmod_poly_degree(hat.back().get()));
+  const ulong inv = n_invmod(lead, p);
+  out.coeffs.resize(hat.size());
+  for (size_t i = 0; i < hat.size(); ++i) {
+    nmod_poly_scalar_mul_nmod(hat[i].get(), hat[i].get(), inv);
+    out.coeffs[i].assign(hat[i].get()->coeffs, hat[i].get()->coeffs + hat[i].get()->length);
+  }
+  out.content.assign(content.get()->coeffs, content.get()->coeffs + content.get()->length);
+  out.deg_R = max_R;
+  out.deg_G = max_G;
+  out.deg_L1_hat = deg_hat;
+  out.ok = true;
+  return out;
+}
+
+// Both embeddings combined: the a and b parts of Q / lead and of the monic content, mod p.
+struct PrimeQ {
+  ulong p = 0, root = 0;
+  bool ok = false;
+  long deg_R = -1, deg_G = -1, deg_L1_hat = -1;
+  std::vector<long> shape;  // degree in L1 of each t1-coefficient, then of the content
+  std::vector<ulong> a, b;  // flattened in shape order
+};
+
+// points_needed: from the degree found on an earlier prime; full_points: from Sylvester's bound,
+// the fallback when the fewer points do not reproduce the check point.
+void prime_Q(const L1FamilyEquations& eq, long points_needed, long full_points, PrimeQ* out) {
+  const bool rational = eq.field.is_rational();
+  const FamilyImage im = image_of(eq, out->p, out->root);
+  EmbeddedQ plus = embedded_Q(im, points_needed);
+  if (!plus.ok && points_needed < full_points) {
+    points_needed = full_points;
+    plus = embedded_Q(im, points_needed);
+  }
+  if (!plus.ok) return;
+  EmbeddedQ minus;
+  if (!rational) {
+    minus = embedded_Q(image_of(eq, out->p, out->p - out->root), points_needed);
+    if (!minus.ok || minus.coeffs.size() != plus.coeffs.size() || minus.content.size() != plus.content.size()) return;
+    for (size_t i = 0; i < plus.coeffs.size(); ++i)
+      if (plus.coeffs[i].size() != minus.coeffs[i].size()) return;
+  }
+  nmod_t mod;
+  nmod_init(&mod, out->p);
+  const ulong half = n_invmod(2, out->p);
+  const ulong inv2root = rational ? 0 : n_invmod(nmod_mul(2, out->root, mod), out->p);
+  auto push = [&](ulong vp, ulong vm) {
+    if (rational) {
+      out->a.push_back(vp);
+      out->b.push_back(0);
+    } else {
+      out->a.push_back(nmod_mul(nmod_add(vp, vm, mod), half, mod));
+      out->b.push_back(nmod_mul(nmod_sub(vp, vm, mod), inv2root, mod));
+    }
+  };
+  for (size_t i = 0; i < plus.coeffs.size(); ++i) {
+    out->shape.push_back(long(plus.coeffs[i].size()));
+    for (size_t k = 0; k < plus.coeffs[i].size(); ++k) push(plus.coeffs[i][k], rational ? 0 : minus.coeffs[i][k]);
+  }
+  out->shape.push_back(long(plus.content.size()));
+  for (size_t k = 0; k < plus.content.size(); ++k) push(plus.content[k], rational ? 0 : minus.content[k]);
+  out->deg_R = plus.deg_R;
+  out->deg_G = plus.deg_G;
+  out->deg_L1_hat = plus.deg_L1_hat;
+  out->ok = true;
+}
+
+// Luckier primes give larger degrees and a smaller content: compare shapes.
+int compare_shape(const PrimeQ& x, const PrimeQ& y) {
+  auto key = [](const PrimeQ& q) {
+    long qsum = 0;
+    for (size_t i = 0; i + 1 < q.shape.size(); ++i) qsum += q.shape[i];
+    return std::make_tuple(q.deg_R, q.deg_G, qsum, -q.shape.back());
+  };
+  const auto kx = key(x), ky = key(y);
+  if (kx != ky) return kx < ky ? -1 : 1;
+  return x.shape == y.shape ? 0 : 2;  // 2: same size, different shape (unlucky one of them)
+}
+
+// ---- the exact check at a rational L1 ---------------------------------------------------
+
+bool pseudo_divides(const ZPoly& num, const ZPoly& den) {
+  if (num.is_zero()) return true;
+  ZPoly q, r;
+  ulong d;
+  fmpz_poly_pseudo_divrem(q.get(), r.get(), &d, num.get(), den.get());
+  return r.is_zero();
+}
+
+// The exact quotient num / den over Q, made primitive over Z (den must divide num).
+ZPoly primitive_quotient(const ZPoly& num, const ZPoly& den) {
+  ZPoly q, r;
+  ulong d;
+  fmpz_poly_pseudo_divrem(q.get(), r.get(), &d, num.get(), den.get());
+  fmpz_poly_primitive_part(q.get(), q.get());
+  return q;
+}
+
+// Q(t1, c) is exactly the part of the slice resultant prime to the slice's loci: it divides
+// R_c over K, has no root in common with any locus, and what is left of R_c consists of locus
+// roots only (decided on norms over Z, exactly).
+std::string check_at(const Geometry& g, Route route, const ZwPoly2& Q, const mpq_class& c) {
+  const ScaledSlice s = ScaledSlice::make(g, c);
+  SliceRoute r = slice_route(s, route, Content::Primitive);
+  const ZwPoly R = resultant_in_t(r.curve, r.condition, s.field);
+  const ZwPoly Qc = family_at(Q, c);
+  if (Qc.degree() != Q.deg2()) return "Q drops degree at the check point";
+  const ZPoly NR = norm(R, s.field), NQ = norm(Qc, s.field);
+  if (s.field.is_rational()) {
+    if (!pseudo_divides(R.a, Qc.a)) return "Q(t1, c) does not divide the slice resultant";
+  } else {
+    const ZwPoly T = mul(R, conjugate(Qc), s.field.D());
+    if (!pseudo_divides(T.a, NQ) || !pseudo_divides(T.b, NQ)) return "Q(t1, c) does not divide the slice resultant";
+  }
+  std::vector<ZPoly> loci;
+  ZPoly one_plus;
+  one_plus.set_coeff(0, 1);
+  one_plus.set_coeff(2, 1);
+  loci.push_back(one_plus);
+  for (const auto& pr : r.pairs) loci.push_back(norm(resultant_in_t(pr.f1, pr.f2, s.field), s.field));
+  ZPoly rest = primitive_quotient(NR, NQ);
+  for (const auto& l : loci) {
+    ZPoly h;
+    fmpz_poly_gcd(h.get(), NQ.get(), l.get());
+    if (h.degree() > 0) return "Q(t1, c) shares a root with a locus";
+    for (;;) {
+      fmpz_poly_gcd(h.get(), rest.get(), l.get());
+      if (h.degree() <= 0) break;
+      rest = primitive_quotient(rest, h);
+    }
+  }
+  if (rest.degree() > 0) return "the slice resultant has a factor that is neither in Q nor in a locus";
+  return "";
+}
+
+}  // namespace
+
+CuspFamily cusp_family(const Geometry& g, Route route, int threads) {
+  CuspFamily fam;
+  auto t0 = std::chrono::steady_clock::now();
+  fam.equations = l1_family_equations(g, route);
+  fam.stats.equations_ms = ms_since(t0);
+  const L1FamilyEquations& eq = fam.equations;
+  const bool rational = eq.field.is_rational();
+  t0 = std::chrono::steady_clock::now();
+
+  // Points per prime: the degree in L1 of Res_t (Sylvester's bound) + 1, and one check.
+  long bound_L1 = 0;
+  {
+    const long m = t_degree(eq.curve), n = t_degree(eq.condition);
+    bound_L1 = m * eq.condition.degree() + n * eq.curve.degree();
+  }
+  const long full_points = bound_L1 + 2;
+  long points = full_points;
+
+  std::vector<PrimeQ> used;
+  std::vector<Fmpz> residues;
+  Fmpz modulus;
+  std::vector<Fmpq> previous;
+  ulong p = UWORD(1) << 62;
+  threads = std::max(1, threads);
+  const int kMaxPrimes = 4000;
+  int stable = 0;
+  std::vector<Fmpq> result;
+  const mpq_class checks[] = {mpq_class(37, 7), mpq_class(113, 9), mpq_class(7, 11)};
+  int checks_passed = 0;
+  while (int(used.size()) < kMaxPrimes) {
+    std::vector<PrimeQ> batch;
+    while (int(batch.size()) < threads) {
+      p = n_nextprime(p, 1);
+      ulong root = 0;
+      if (!rational) {
+        const ulong Dp = mpz_fdiv_ui(eq.field.D().get_mpz_t(), p);
+        if (Dp == 0) continue;
+        root = n_sqrtmod(Dp, p);
+        if (root == 0) continue;
+      }
+      PrimeQ q;
+      q.p = p;
+      q.root = root;
+      batch.push_back(std::move(q));
+    }
+    if (batch.size() == 1) {
+      prime_Q(eq, points, full_points, &batch[0]);
+    } else {
+      std::vector<std::thread> pool;
+      for (auto& q : batch) pool.emplace_back([&eq, points, full_points, &q] { prime_Q(eq, points, full_points, &q); });
+      for (auto& th : pool) th.join();
+    }
+    bool done = false;
+    for (auto& q : batch) {
+      if (!q.ok) continue;
+      if (!used.empty()) {
+        const int cmp = compare_shape(q, used[0]);
+        if (cmp == -1 || cmp == 2) continue;  // an unlucky prime
+        if (cmp == 1) used.clear(), stable = 0;  // the earlier ones were unlucky
+      }
+      const bool first = used.empty();
+      if (first) {
+        residues.assign(q.a.size() + q.b.size(), Fmpz());
+        fmpz_one(modulus.get());
+        previous.clear();
+        // Later primes need only the degree in L1 found here (+1 point, +1 check).
+        points = q.deg_L1_hat + 2;
+      }
+      for (size_t k = 0; k < q.a.size(); ++k) {
+        fmpz_t r;
+        fmpz_init_set_ui(r, q.a[k]);
+        if (first) fmpz_set(residues[k].get(), r);
+        else fmpz_CRT_ui(residues[k].get(), residues[k].get(), modulus.get(), q.a[k], q.p, 0);
+        fmpz_set_ui(r, q.b[k]);
+        if (first) fmpz_set(residues[q.a.size() + k].get(), r);
+        else fmpz_CRT_ui(residues[q.a.size() + k].get(), residues[q.a.size() + k].get(), modulus.get(), q.b[k], q.p, 0);
+        fmpz_clear(r);
+      }
+      fmpz_mul_ui(modulus.get(), modulus.get(), q.p);
+      used.push_back(q);
+      // Rational reconstruction of every coefficient; stable when a new prime changes none.
+      std::vector<Fmpq> now(residues.size());
+      bool all = true;
+      for (size_t k = 0; k < residues.size() && all; ++k)
+        all = fmpq_reconstruct_fmpz(now[k].get(), residues[k].get(), modulus.get());
+      bool same = all && previous.size() == now.size();
+      for (size_t k = 0; k < now.size() && same; ++k) same = fmpq_equal(now[k].get(), previous[k].get());
+      previous = std::move(now);
+      stable = same ? stable + 1 : 0;
+      if (stable < 1) continue;
+      // Candidate: Q with denominators cleared, checked exactly at rational L1.
+      const PrimeQ& shape = used[0];
+      Fmpz den;
+      fmpz_one(den.get());
+      for (const auto& x : previous) fmpz_lcm(den.get(), den.get(), fmpq_denref(x.get()));
+      auto integral = [&](size_t k) {
+        Fmpz v;
+        fmpz_divexact(v.get(), den.get(), fmpq_denref(previous[k].get()));
+        fmpz_mul(v.get(), v.get(), fmpq_numref(previous[k].get()));
+        mpz_class out;
+        fmpz_get_mpz(out.get_mpz_t(), v.get());
+        return out;
+      };
+      const size_t half = shape.a.size();
+      const long DG = long(shape.shape.size()) - 2;
+      long EL = 0;
+      for (long i = 0; i <= DG; ++i) EL = std::max(EL, shape.shape[i] - 1);
+      ZwPoly2 Q{IntPoly2(int(EL), int(DG)), IntPoly2(int(EL), int(DG))};
+      size_t k = 0;
+      for (long i = 0; i <= DG; ++i)
+        for (long e = 0; e < shape.shape[i]; ++e, ++k) {
+          Q.a.at(int(e), int(i)) = integral(k);
+          Q.b.at(int(e), int(i)) = integral(half + k);
+        }
+      ZwPoly content;
+      for (long e = 0; e < shape.shape.back(); ++e, ++k) {
+        content.a.set_coeff(e, integral(k));
+        content.b.set_coeff(e, integral(half + k));
+      }
+      Q.trim();
+      make_primitive(&Q);
+      const auto tc = std::chrono::steady_clock::now();
+      std::string why;
+      checks_passed = 0;
+      for (const auto& c : checks) {
+        why = check_at(g, route, Q, c);
+        if (!why.empty()) break;
+        ++checks_passed;
+      }
+      fam.stats.check_ms += ms_since(tc);
+      if (!why.empty()) {
+        stable = 0;  // not yet the true Q: more primes
+        continue;
+      }
+      fam.Q = std::move(Q);
+      // The content's integer scale does not matter (only its roots do).
+      fam.content = std::move(content);
+      fam.stats.primes = int(used.size());
+      fam.stats.points_per_prime = int(points);
+      fam.stats.resultant_degree = shape.deg_R;
+      fam.stats.resultant_L1_degree = shape.deg_L1_hat;
+      fam.stats.checks = checks_passed;
+      done = true;
+      break;
+    }
+    if (done) break;
+  }
+  if (fam.Q.is_zero()) throw std::runtime_error("l1 family: the reconstruction of Q(t1, L1) did not stabilise");
+  fam.stats.modular_ms = ms_since(t0) - fam.stats.check_ms;
+  return fam;
+}
+
+std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, int threads) {
+  std::vector<CriticalPolynomial> out;
+  const ZwPoly2& Q = family.Q;
+  const QuadraticField& K = family.equations.field;
+  {
+    auto t0 = std::chrono::steady_clock::now();
+    CriticalPolynomial c;
+    c.kind = "seam-theta1-pi";
+    c.meaning = "the leading coefficient of Q in t1: a cusp passes through theta1 = pi";
+    c.poly = coefficient_in_t(Q, Q.deg2());
+    c.ms = ms_since(t0);
+    out.push_back(std::move(c));
+  }
+  {
+    auto t0 = std::chrono::steady_clock::now();
+    CriticalPolynomial c;
+    c.kind = "discriminant";
+    c.meaning = "the discriminant of Q in t1: two cusps are born or die together, or two cusps share theta1";
+    ZwPoly2 dQ{Q.a.derivative(2), Q.b.derivative(2)};
+    c.poly = resultant_in_t(Q, dQ, K, nullptr, threads);
+    c.ms = ms_since(t0);
+    out.push_back(std::move(c));
+  }
+  for (const auto& l : family.equations.loci) {
+    if (!l.has_real_points) continue;
+    auto t0 = std::chrono::steady_clock::now();
+    CriticalPolynomial c;
+    c.kind = "locus:" + l.name;
+    c.meaning = "a cusp meets the locus " + l.name + " (" + l.reason + ")";
+    c.poly = resultant_in_t(Q, l.poly, K, nullptr, threads);
+    c.ms = ms_since(t0);
+    out.push_back(std::move(c));
+  }
+  if (family.content.degree() > 0) {
+    CriticalPolynomial c;
+    c.kind = "content";
+    c.meaning = "the content in L1 of the resultant's quotient: a slice where the resultant vanishes identically "
+                "or a removed factor loses degree";
+    c.poly = family.content;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+}  // namespace cuspidal

@@ -1,0 +1,80 @@
+// The cusp problem with L1 as a parameter (docs/sweep.md, "Critical values of L1"):
+//  - the route's equations as polynomials in (t1, t, L1), interpolated exactly from slices at
+//    integer L1 (the scale factor of an integer slice does not depend on L1, and the equations
+//    keep their content, so every coefficient is a polynomial in L1);
+//  - the cusp polynomial Q(t1, L1): the part of Res_t(curve, condition) that is prime to every
+//    locus of the route, computed modulo primes at many L1 (resultant, then the locus part
+//    divided out by gcds), interpolated in L1, stripped of its content in L1, normalised, and
+//    lifted by Chinese remaindering and rational reconstruction until it is stable; then checked
+//    exactly against the slice resultant at fixed rational L1;
+//  - the critical polynomials in L1 whose real roots are the only L1 where the number of valid
+//    cusps can change (the discriminant of Q in t1, its leading coefficient, its resultants with
+//    the loci, the content), each exact over Z[w].
+#pragma once
+#include <string>
+#include <vector>
+
+#include "algebra/zw_poly.hpp"
+#include "elimination/route.hpp"
+#include "kinematics/geometry.hpp"
+
+namespace cuspidal {
+
+// sum_k L1^k by_power[k](t1, t).
+struct L1Polynomial {
+  std::vector<ZwPoly2> by_power;
+  int degree() const { return int(by_power.size()) - 1; }
+};
+
+// A locus of the route (elimination/cusp_routes.hpp) with L1 symbolic: Res_t of the pair, as a
+// polynomial in (L1, t1) (first variable L1, second t1).
+struct L1Locus {
+  std::string name, reason;
+  ZwPoly2 poly;
+  bool has_real_points = true;  // false for 1 + t1^2
+};
+
+struct L1FamilyEquations {
+  Route route = Route::Paper;
+  QuadraticField field = QuadraticField::rationals();
+  L1Polynomial curve, condition;  // in (t1, t, L1)
+  std::vector<L1Locus> loci;
+};
+
+// Throws std::invalid_argument for a geometry the family route does not handle.
+L1FamilyEquations l1_family_equations(const Geometry& g, Route route);
+
+struct CuspFamilyStats {
+  int primes = 0;          // primes used by the reconstruction
+  int points_per_prime = 0;
+  long resultant_degree = 0;      // deg_t1 of Res_t (generic)
+  long resultant_L1_degree = 0;   // deg_L1 of the interpolated quotient before its content is removed
+  int checks = 0;                 // exact checks against slices at rational L1
+  double equations_ms = 0, modular_ms = 0, check_ms = 0;
+};
+
+struct CuspFamily {
+  L1FamilyEquations equations;
+  ZwPoly2 Q;        // first variable L1, second t1; primitive over Z
+  ZwPoly content;   // in L1 over Z[w]: the content in L1 of the quotient (degenerate slices)
+  CuspFamilyStats stats;
+};
+
+// Q(t1, L1) for the route. threads > 1 computes primes in parallel (the result does not depend
+// on it). Throws std::runtime_error when the exact check at a rational L1 fails.
+CuspFamily cusp_family(const Geometry& g, Route route, int threads = 1);
+
+// A polynomial in L1 whose real roots are candidate events, with its meaning.
+struct CriticalPolynomial {
+  std::string kind;    // "discriminant", "seam-theta1-pi", "locus:<name>", "content"
+  std::string meaning;
+  ZwPoly poly;         // in L1 over Z[w]
+  double ms = 0;
+};
+
+std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, int threads = 1);
+
+// Q(t1, c) at a rational L1 = c, as an integral polynomial in t1 over Z[w] (denominators cleared).
+ZwPoly family_at(const ZwPoly2& Q, const mpq_class& c);
+
+}  // namespace cuspidal

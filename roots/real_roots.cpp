@@ -1,0 +1,224 @@
+#include "roots/real_roots.hpp"
+
+#include <flint/fmpz_poly_factor.h>
+
+#include <algorithm>
+#include <set>
+#include <stdexcept>
+
+#include "roots/arb_util.hpp"
+#include "roots/precision.hpp"
+#include "roots/univariate_kernel.hpp"
+
+namespace cuspidal {
+namespace {
+
+mpq_class pow10(long e) {
+  mpz_class t;
+  mpz_ui_pow_ui(t.get_mpz_t(), 10, (unsigned long)std::labs(e));
+  return e >= 0 ? mpq_class(t) : mpq_class(mpz_class(1), t);
+}
+
+mpz_class floor_q(const mpq_class& x) {
+  mpz_class r;
+  mpz_fdiv_q(r.get_mpz_t(), x.get_num_mpz_t(), x.get_den_mpz_t());
+  return r;
+}
+mpz_class ceil_q(const mpq_class& x) {
+  mpz_class r;
+  mpz_cdiv_q(r.get_mpz_t(), x.get_num_mpz_t(), x.get_den_mpz_t());
+  return r;
+}
+
+// The largest e with 10^e <= x (x > 0).
+long floor_log10(const mpq_class& x) {
+  long e = long(mpz_sizeinbase(x.get_num_mpz_t(), 10)) - long(mpz_sizeinbase(x.get_den_mpz_t(), 10));
+  while (pow10(e) > x) --e;
+  while (pow10(e + 1) <= x) ++e;
+  return e;
+}
+
+// Square-free parts of f, with its factor x (the root 0) removed.
+ZPoly squarefree_without_zero(const ZPoly& f) {
+  ZPoly g = f;
+  while (!g.is_zero() && g.degree() > 0 && g.coeff(0) == 0) {
+    ZPoly q;
+    fmpz_poly_shift_right(q.get(), g.get(), 1);
+    g = q;
+  }
+  if (g.degree() <= 0) return ZPoly();
+  fmpz_poly_factor_t fac;
+  fmpz_poly_factor_init(fac);
+  fmpz_poly_factor_squarefree(fac, g.get());
+  ZPoly out;
+  out.set_coeff(0, 1);
+  for (slong i = 0; i < fac->num; ++i) {
+    ZPoly p;
+    fmpz_poly_set(p.get(), fac->p + i);
+    out = out * p;
+  }
+  fmpz_poly_factor_clear(fac);
+  fmpz_poly_primitive_part(out.get(), out.get());
+  return out;
+}
+
+ZPoly exact_quotient(const ZPoly& a, const ZPoly& b) {
+  ZPoly q;
+  if (!a.divisible_by(b, &q)) throw std::logic_error("real roots: inexact division in the coprime basis");
+  return q;
+}
+
+struct Element {
+  ZPoly f;
+  std::set<int> of;
+};
+
+// Square-free, pairwise coprime polynomials with the same roots as the inputs.
+std::vector<Element> coprime_basis(const std::vector<ZPoly>& polys) {
+  std::vector<Element> basis;
+  for (size_t i = 0; i < polys.size(); ++i) {
+    ZPoly f = squarefree_without_zero(polys[i]);
+    if (f.degree() <= 0) continue;
+    std::vector<Element> next;
+    for (auto& b : basis) {
+      ZPoly g;
+      fmpz_poly_gcd(g.get(), f.get(), b.f.get());
+      if (g.degree() <= 0) {
+        next.push_back(std::move(b));
+        continue;
+      }
+      Element common{g, b.of};
+      common.of.insert(int(i));
+      ZPoly rest = exact_quotient(b.f, g);
+      f = exact_quotient(f, g);
+      if (rest.degree() > 0) next.push_back(Element{rest, b.of});
+      next.push_back(std::move(common));
+    }
+    if (f.degree() > 0) next.push_back(Element{f, {int(i)}});
+    basis = std::move(next);
+  }
+  return basis;
+}
+
+struct Interval {
+  mpq_class lo, hi;
+  int basis;
+};
+
+// The positive real roots of one square-free element at `prec` bits; false when a real ball
+// still contains 0 (more precision needed).
+bool isolate_positive(const ZPoly& f, slong prec, std::vector<Interval>* out, int index) {
+  if (f.degree() == 1) {
+    const mpq_class r(-f.coeff(0), f.coeff(1));
+    if (r > 0) out->push_back({r, r, index});
+    return true;
+  }
+  const Isolation iso = isolate_squarefree(f, prec);
+  if (!iso.ok()) throw std::logic_error("real roots: " + iso.why);
+  for (size_t k = 0; k < iso.roots.size(); ++k) {
+    if (!iso.real[k]) continue;
+    mpq_class lo, hi;
+    ball_endpoints(real_part(iso.roots[k]), &lo, &hi);
+    if (hi <= 0) continue;
+    if (lo <= 0) return false;
+    out->push_back({lo, hi, index});
+  }
+  return true;
+}
+
+}  // namespace
+
+mpq_class shortest_decimal_between(const mpq_class& lo, const mpq_class& hi) {
+  if (!(lo < hi)) throw std::logic_error("shortest_decimal_between: empty interval");
+  // Coarsest granularity first: 10^e with e from above the width downwards.
+  const mpq_class width = hi - lo;
+  for (long e = floor_log10(width) + 1;; --e) {
+    const mpq_class step = pow10(e);
+    // The multiple of step with the fewest digits: the smallest one above lo.
+    const mpq_class m = mpq_class(floor_q(lo / step) + 1) * step;
+    if (m < hi) return m;
+  }
+}
+
+mpq_class shortest_decimal_above(const mpq_class& x) {
+  if (x < 0) return 0;
+  const mpq_class base = x == 0 ? mpq_class(1) : x;
+  // The next power of ten's multiples: 10^e with 10^e > x has one significant digit.
+  return shortest_decimal_between(x, base * 2 + 1);
+}
+
+PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits) {
+  PositiveRoots out;
+  const std::vector<Element> basis = coprime_basis(polys);
+  std::vector<slong> prec(basis.size(), precision::bits_for_digits(digits, 16));
+  std::vector<std::vector<Interval>> per(basis.size());
+  std::vector<bool> redo(basis.size(), true);
+  for (int round = 0;; ++round) {
+    for (size_t b = 0; b < basis.size(); ++b) {
+      if (!redo[b]) continue;
+      for (;;) {
+        per[b].clear();
+        if (isolate_positive(basis[b].f, prec[b], &per[b], int(b))) break;
+        prec[b] *= 2;
+      }
+      redo[b] = false;
+    }
+    std::vector<Interval> all;
+    for (const auto& v : per) all.insert(all.end(), v.begin(), v.end());
+    std::sort(all.begin(), all.end(), [](const Interval& x, const Interval& y) { return x.lo < y.lo; });
+    bool overlap = false;
+    for (size_t k = 1; k < all.size(); ++k)
+      if (all[k].lo <= all[k - 1].hi) {
+        // Only roots of different elements can meet (one element's balls are disjoint).
+        for (int b : {all[k].basis, all[k - 1].basis}) {
+          if (all[k].lo == all[k].hi && all[k - 1].lo == all[k - 1].hi) continue;
+          redo[size_t(b)] = true;
+        }
+        overlap = true;
+      }
+    if (!overlap) {
+      // Widen each interval to short decimals, never reaching a neighbour.
+      for (size_t k = 0; k < all.size(); ++k) {
+        Interval& x = all[k];
+        if (x.lo == x.hi) continue;
+        const mpq_class left = k > 0 ? all[k - 1].hi : mpq_class(0);
+        const mpq_class right = k + 1 < all.size() ? all[k + 1].lo : x.hi * 2 + 1;
+        // Granularity: 10^-digits relative, or the ball's own width when that is wider.
+        const long e0 = std::max(floor_log10(x.hi - x.lo), floor_log10(x.lo) - digits);
+        for (long e = e0;; --e) {
+          const mpq_class step = pow10(e);
+          const mpq_class lo = mpq_class(floor_q(x.lo / step)) * step, hi = mpq_class(ceil_q(x.hi / step)) * step;
+          if (lo > left && hi < right) {
+            x.lo = lo;
+            x.hi = hi;
+            break;
+          }
+          if (e < e0 - 60) break;  // keep the ball's own endpoints
+        }
+      }
+      for (const auto& x : all) {
+        LabelledRoot r;
+        r.lo = x.lo;
+        r.hi = x.hi;
+        r.basis = x.basis;
+        r.degree = basis[size_t(x.basis)].f.degree();
+        r.of.assign(basis[size_t(x.basis)].of.begin(), basis[size_t(x.basis)].of.end());
+        out.roots.push_back(std::move(r));
+      }
+      break;
+    }
+    for (size_t b = 0; b < basis.size(); ++b)
+      if (redo[b]) {
+        prec[b] *= 2;
+        if (prec[b] > precision::kMax) throw std::runtime_error("real roots: two roots could not be separated");
+      }
+  }
+  for (const auto& e : basis) {
+    out.basis.push_back(e.f);
+    out.basis_of.emplace_back(e.of.begin(), e.of.end());
+  }
+  for (slong p : prec) out.max_prec = std::max<long>(out.max_prec, p);
+  return out;
+}
+
+}  // namespace cuspidal

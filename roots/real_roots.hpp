@@ -1,0 +1,38 @@
+// The positive real roots of a set of integer polynomials, each root once: a square-free,
+// pairwise coprime basis of the polynomials (gcds), every real root of every basis element
+// isolated by Arb's certified complex root finder (all roots in disjoint balls, the real ones
+// exactly real), then widened to short decimal endpoints that still exclude every other real
+// root. Roots of distinct basis elements are distinct numbers, so their intervals are made
+// disjoint by raising the precision. Each root carries the input polynomials that vanish there.
+#pragma once
+#include <gmpxx.h>
+
+#include <vector>
+
+#include "algebra/zw_poly.hpp"
+
+namespace cuspidal {
+
+struct LabelledRoot {
+  mpq_class lo, hi;      // lo == hi: the exact (rational) root; else the root lies in [lo, hi]
+  std::vector<int> of;   // indices of the input polynomials it is a root of
+  long degree = 0;       // degree of the basis polynomial (square-free, over Q) it is a root of
+  int basis = -1;
+};
+
+struct PositiveRoots {
+  std::vector<ZPoly> basis;
+  std::vector<std::vector<int>> basis_of;  // per basis element: the inputs it divides
+  std::vector<LabelledRoot> roots;         // increasing, pairwise disjoint
+  long max_prec = 0;                       // the highest precision the isolation needed
+};
+
+// Relative width of each interval about 10^-digits (wider only to reach short decimals).
+PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits);
+
+// The shortest terminating decimal in the open interval (lo, hi), lo < hi.
+mpq_class shortest_decimal_between(const mpq_class& lo, const mpq_class& hi);
+// The shortest terminating decimal greater than x (x >= 0).
+mpq_class shortest_decimal_above(const mpq_class& x);
+
+}  // namespace cuspidal
