@@ -9,6 +9,7 @@
 #include "apps/io/geometry_input.hpp"
 #include "apps/cli/interrupt.hpp"
 #include "apps/cli/progress.hpp"
+#include "apps/sweep/classification.hpp"
 #include "apps/sweep/sweep.hpp"
 #include "apps/sweep/sweep_figures.hpp"
 #include "apps/sweep/sweep_output.hpp"
@@ -44,11 +45,17 @@ std::string progress_text(const SweepProgress& p) {
 int run_sweep(const std::vector<std::string>& argv) {
   FlagSet flags("sweep");
   std::string spec, from_s, to_s, slices_s, step_s, plot_path, threads_s, at_s, grid_path, route_s, tol_s, budget_s,
-      boxes_s;
-  bool json = false, csv = false, no_certify = false, no_progress = false;
+      boxes_s, method_s, digits_s;
+  bool json = false, csv = false, no_certify = false, no_progress = false, at_events = false;
   flags.text("--geometry", spec, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
-  flags.text("--from", from_s, "the range's low end of L1 (with --to)");
-  flags.text("--to", to_s, "the range's high end of L1 (with --from)");
+  flags.text("--from", from_s, "the range's low end of L1 (with --to); 0 with critical-values");
+  flags.text("--to", to_s, "the range's high end of L1 (with --from); inf with critical-values");
+  flags.text("--method", method_s,
+             "critical-values (every L1 decided exactly) or sample (certified slices, bisection, interval proofs); "
+             "the sampling flags imply sample",
+             "critical-values");
+  flags.text("--digits", digits_s, "critical-values: relative width 10^-digits of the critical values, 1 to 1000", "12");
+  flags.boolean("--at-events", at_events, "critical-values: also the count at each critical value");
   flags.text("--slices", slices_s, "slices of the grid over [from, to], 2 to 1000000", "100");
   flags.text("--step", step_s, "grid step over [from, to] instead of --slices");
   flags.text("--at", at_s, "extra slices L1,L1,... (also the slices of --grid)");
@@ -70,6 +77,57 @@ int run_sweep(const std::vector<std::string>& argv) {
   if (flags.given("--slices") && flags.given("--step")) throw InputError("--step", "give either --slices or --step, not both");
   if (flags.given("--from") != flags.given("--to"))
     throw InputError(flags.given("--from") ? "--to" : "--from", "is required with " + std::string(flags.given("--from") ? "--from" : "--to"));
+
+  // The sampled route is asked for by name or by one of its own flags.
+  const char* sample_flags[] = {"--slices", "--step", "--at", "--tolerance", "--certify-budget", "--box-max-boxes",
+                                "--csv", "--grid", "--no-certify"};
+  std::string implied_by;
+  for (const char* f : sample_flags)
+    if (implied_by.empty() && flags.given(f)) implied_by = f;
+  std::string method = flags.given("--method") ? method_s : (implied_by.empty() ? "critical-values" : "sample");
+  if (method != "critical-values" && method != "sample")
+    throw InputError("--method", "expected critical-values or sample, got '" + method_s + "'");
+  if (method == "critical-values") {
+    if (!implied_by.empty()) throw InputError(implied_by, "belongs to --method sample");
+    if (!flags.given("--from")) throw InputError("--from", "is required (0 for the whole half-line)");
+    ClassificationOptions copt2;
+    copt2.from = parse_exact_number(from_s, "--from");
+    if (copt2.from < 0) throw InputError("--from", "L1 must be >= 0, got " + from_s);
+    if (to_s != "inf") {
+      copt2.to = parse_exact_number(to_s, "--to");
+      if (*copt2.to <= copt2.from) throw InputError("--to", "must be greater than --from (" + from_s + " >= " + to_s + ")");
+    }
+    copt2.digits = int_flag(flags, "--digits", digits_s, 12, 1, 1000);
+    copt2.threads = int_flag(flags, "--threads", threads_s, 1, 1, 256);
+    copt2.route = route_flag(route_s);
+    copt2.at_events = at_events;
+    if (flags.given("--plot")) throw InputError("--plot", "the count chart of the critical-values route is `cuspidal design`'s job; use --method sample for a sampled chart");
+    CuspOptions eopt;
+    eopt.route = copt2.route;
+    ProgressBar cbar(!no_progress);
+    if (cbar.enabled())
+      copt2.progress = [&](const std::string& phase, int done, int total) {
+        cbar.update(total ? double(done) / total : 0, phase + " " + std::to_string(done) + "/" + std::to_string(total));
+      };
+    Classification c;
+    {
+      InterruptGuard sigint({SIGINT});
+      copt2.stop = sigint.stop_flag();
+      c = classify_over_L1(g, copt2, engine_counter(g, eopt));
+    }
+    cbar.clear();
+    std::string text;
+    if (json) write_classification_json(&text, c, g, "sweep", copt2);
+    else write_classification_text(&text, c, g);
+    std::cout << text << std::flush;
+    if (c.interrupted) {
+      std::cerr << "cuspidal sweep: interrupted; the output holds what was done\n";
+      return 130;
+    }
+    return kExitOk;
+  }
+  if (at_events) throw InputError("--at-events", "needs --method critical-values");
+  if (flags.given("--digits")) throw InputError("--digits", "needs --method critical-values");
 
   SweepRequest req;
   std::string from_text, to_text;

@@ -9,8 +9,9 @@ declare -A flags=(
   [cusps]="--geometry --L1 --digits --route --threads --json --explain"
   [dk]="--geometry --L --digits --json"
   [curves]="--geometry --L1 --out --space --format --size --inset --view --grid --name --no-regions --quiet"
-  [sweep]="--geometry --from --to --slices --step --plot --threads --at --grid --route --tolerance --certify-budget --box-max-boxes --json --csv --no-certify --no-progress"
+  [sweep]="--geometry --from --to --method --digits --at-events --slices --step --plot --threads --at --grid --route --tolerance --certify-budget --box-max-boxes --json --csv --no-certify --no-progress"
   [batch]="--input --output --threads --timeout --shard --format --fsync --memory-limit --digits --route --resume --retry-timeouts --retry-errors --no-progress --quiet"
+  [design]="--geometry --digits --threads --route --json --at-events --no-progress"
   [merge]="--output --quiet inputs"
   [generate]="--count --seed --output --L1 --format"
 )

@@ -113,6 +113,36 @@ elif [ $st -ne 1 ] || ! grep -q "not available" "$tmp/grid.err"; then
   echo "FAIL: --grid exited $st"; fail=1
 fi
 
+
+# The default route, critical values (issue 9): every interval certified, identical for 1 and 2
+# threads (timings aside); design over the whole half-line; --from 0 --to inf.
+"$bin" sweep --geometry zein2006b --from 2 --to 40 --json --threads 1 >"$tmp/cv1.json" || { echo "FAIL: critical-values sweep exited $?"; fail=1; }
+"$bin" sweep --geometry zein2006b --from 2 --to 40 --json --threads 2 >"$tmp/cv2.json" || { echo "FAIL: critical-values sweep (2 threads) exited $?"; fail=1; }
+python3 - "$tmp/cv1.json" "$tmp/cv2.json" <<'PY' || fail=1
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert a["method"] == "critical-values" and a["certified"] is True, a["method"]
+assert all(i["certified"] is True and i["method"] == "critical-values" for i in a["intervals"])
+for t in a["transitions"]:
+    for k in ("L1_low", "L1_high", "count_below", "count_above", "degree", "kind", "kinds"):
+        assert k in t, k
+for d in (a, b):
+    d.pop("timings_ms"); d.pop("threads")
+assert a == b, "the output depends on --threads"
+PY
+"$bin" design --geometry zein2006b --json >"$tmp/design.json" || { echo "FAIL: design exited $?"; fail=1; }
+python3 - "$tmp/design.json" <<'PY' || fail=1
+import json, sys
+d = json.load(open(sys.argv[1]))
+for k in ("geometry", "intervals", "transitions", "max_count", "max_count_intervals", "critical_polynomial_degree", "timings_ms"):
+    assert k in d, k
+assert d["intervals"][0]["L1_low"] == "0" and d["intervals"][-1]["L1_high"] == "inf"
+assert all(i["certified"] for i in d["intervals"])
+assert d["max_count"] == max(i["count"] for i in d["intervals"])
+PY
+"$bin" sweep --geometry zein2006b --from 0 --to inf --json >"$tmp/half.json" || { echo "FAIL: sweep --from 0 --to inf exited $?"; fail=1; }
+"$bin" design --geometry zein2006b --digits x >/dev/null 2>"$tmp/err"; [ $? -eq 2 ] && grep -q -- --digits "$tmp/err" || { echo "FAIL: design --digits x"; fail=1; }
+
 # Bad input: exit status 2 and a message naming the field.
 expect_bad() {
   local field="$1"; shift
@@ -127,7 +157,11 @@ expect_bad --slices --geometry zein2006 --from 1 --to 5 --slices 0
 expect_bad --slices --geometry zein2006 --from 1 --to 5 --slices 1
 expect_bad --slices --geometry zein2006 --from 1 --to 5 --slices -3
 expect_bad --from --geometry zein2006 --from -1 --to 5
-expect_bad --from --geometry zein2006 --from 0 --to 5
+expect_bad --from --geometry zein2006 --method sample --from 0 --to 5
+expect_bad --at-events --geometry zein2006 --method sample --from 1 --to 5 --at-events
+expect_bad --method --geometry zein2006 --method guess --from 1 --to 5
+expect_bad --slices --geometry zein2006 --method critical-values --from 1 --to 5 --slices 4
+expect_bad --to --geometry zein2006 --from 1 --to inf --method sample
 expect_bad --step --geometry zein2006 --from 1 --to 5 --slices 4 --step 1
 expect_bad --step --geometry zein2006 --from 1 --to 5 --step 0
 expect_bad --step --geometry zein2006 --from 1 --to 5 --step 1e-9

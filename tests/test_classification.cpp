@@ -1,0 +1,122 @@
+// The exact classification over L1 (issue 9), checked against independent routes: the slice
+// engine just outside every transition's bracket (not at the gap samples the classification
+// used), the sampled sweep at its own slices, the real roots of the interpolated Q(t1, c)
+// against the engine's count at seeded random slices, and determinism in the thread count.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "apps/io/geometry_input.hpp"
+#include "apps/sweep/classification.hpp"
+#include "roots/univariate_kernel.hpp"
+
+using namespace cuspidal;
+
+namespace {
+
+// The count of the classification at L1 = x (x inside a gap), or -1 when x is in a bracket.
+int count_at(const Classification& c, const mpq_class& x) {
+  for (const auto& gap : c.gaps)
+    if (gap.lo < x && (!gap.hi || x < *gap.hi)) return gap.count;
+  return -1;
+}
+
+void check_against_engine_and_samples(const Geometry& g, const Classification& c, const mpq_class& from,
+                                      const mpq_class& to) {
+  REQUIRE(c.certified);
+  const SliceCounter engine = engine_counter(g, CuspOptions{});
+  for (const auto& t : c.transitions) {
+    const CriticalValue& cv = c.critical[t.critical];
+    CAPTURE(sweep_number(cv.lo), sweep_number(cv.hi));
+    REQUIRE(cv.lo < cv.hi);
+    const SliceCount below = engine(cv.lo), above = engine(cv.hi);
+    REQUIRE(below.certified);
+    REQUIRE(above.certified);
+    CHECK(below.count == t.count_below);
+    CHECK(above.count == t.count_above);
+  }
+  // The sampled route at its own grid (no interval proofs: only its certified slices).
+  SweepOptions sopt;
+  sopt.certify_intervals = false;
+  sopt.threads = 2;
+  SweepRequest req;
+  req.L1 = sweep_grid(from, to, 13);
+  const SweepResult s = sweep(req, engine, box_prover(g), sopt);
+  for (const auto& slice : s.slices) {
+    if (!slice.point.certified) continue;
+    const int n = count_at(c, slice.point.at);
+    if (n < 0) continue;
+    CAPTURE(sweep_number(slice.point.at));
+    CHECK(slice.point.count == n);
+  }
+}
+
+std::string without_timings(std::string json) {
+  const size_t k = json.find("\"threads\"");
+  return k == std::string::npos ? json : json.substr(0, k);
+}
+
+}  // namespace
+
+TEST_CASE("classification: zein2006b over [2, 40] agrees with the engine beside every transition and with the "
+          "sampled route, for 1 and 2 threads") {
+  const Geometry g = resolve_geometry("zein2006b");
+  ClassificationOptions opt;
+  opt.from = 2;
+  opt.to = mpq_class(40);
+  opt.threads = 1;
+  const Classification one = classify_over_L1(g, opt, engine_counter(g, CuspOptions{}));
+  CHECK(one.route == Route::Whitney);
+  CHECK(!one.transitions.empty());
+  check_against_engine_and_samples(g, one, 2, 40);
+  opt.threads = 2;
+  const Classification two = classify_over_L1(g, opt, engine_counter(g, CuspOptions{}));
+  std::string a, b;
+  write_classification_json(&a, one, g, "sweep", opt);
+  write_classification_json(&b, two, g, "sweep", opt);
+  CHECK(without_timings(a) == without_timings(b));
+}
+
+TEST_CASE("classification: zein2006 over [2, 3.5] finds the paper's 2 -> 4 -> 6 transitions inside the brackets "
+          "the sampled bisection located") {
+  const Geometry g = resolve_geometry("zein2006");
+  ClassificationOptions opt;
+  opt.from = 2;
+  opt.to = mpq_class(7, 2);
+  opt.threads = 2;
+  const Classification c = classify_over_L1(g, opt, engine_counter(g, CuspOptions{}));
+  check_against_engine_and_samples(g, c, 2, mpq_class(7, 2));
+  REQUIRE(c.transitions.size() == 2);
+  // docs/sweep.md, from the sampled route: [2.26168254235, 2.2616825425] and [2.9751107988, 2.97511079894].
+  const CriticalValue& a = c.critical[c.transitions[0].critical];
+  const CriticalValue& b = c.critical[c.transitions[1].critical];
+  CHECK(a.lo > mpq_class(226168254235, 100000000000));
+  CHECK(a.hi < mpq_class(22616825425, 10000000000));
+  CHECK(b.lo > mpq_class(29751107988, 10000000000));
+  CHECK(b.hi < mpq_class(297511079894, 100000000000));
+  CHECK(c.transitions[0].count_below == 2);
+  CHECK(c.transitions[0].count_above == 4);
+  CHECK(c.transitions[1].count_above == 6);
+}
+
+TEST_CASE("classification: the real roots of the interpolated Q(t1, c) are the engine's cusps at seeded random "
+          "slices") {
+  for (const char* name : {"zein2006", "zein2006b"}) {
+    const Geometry g = resolve_geometry(name);
+    const Route route = g.flat_platform() ? Route::Whitney : Route::Paper;
+    const CuspFamily fam = cusp_family(g, route, 2);
+    std::mt19937 rng(20261216);
+    for (int k = 0; k < 4; ++k) {
+      const mpq_class c(long(rng() % 3900) + 100, long(rng() % 90) + 11);  // about (0.1, 36), odd denominators
+      CAPTURE(name, sweep_number(c));
+      KRoots roots(KPolynomial(family_at(fam.Q, c), fam.equations.field));
+      REQUIRE(roots.isolate(128));
+      int real = 0;
+      for (bool r : roots.real()) real += r;
+      const CuspReport rep = compute_cusps(g, c, sweep_number(c), CuspOptions{});
+      REQUIRE(rep.certified);
+      CHECK(real == rep.count());
+      CHECK(rep.q_degree == fam.Q.deg2());
+    }
+  }
+}
