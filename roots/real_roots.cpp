@@ -3,6 +3,8 @@
 #include <flint/fmpz_poly_factor.h>
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <set>
 #include <stdexcept>
 
@@ -103,6 +105,7 @@ std::vector<Element> coprime_basis(const std::vector<ZPoly>& polys) {
 struct Interval {
   mpq_class lo, hi;
   int basis;
+  Arb ball;
 };
 
 // The positive real roots of one square-free element at `prec` bits; false when a real ball
@@ -110,7 +113,7 @@ struct Interval {
 bool isolate_positive(const ZPoly& f, slong prec, std::vector<Interval>* out, int index) {
   if (f.degree() == 1) {
     const mpq_class r(-f.coeff(0), f.coeff(1));
-    if (r > 0) out->push_back({r, r, index});
+    if (r > 0) out->push_back({r, r, index, ball(r, 64)});
     return true;
   }
   const Isolation iso = isolate_squarefree(f, prec);
@@ -121,7 +124,7 @@ bool isolate_positive(const ZPoly& f, slong prec, std::vector<Interval>* out, in
     ball_endpoints(real_part(iso.roots[k]), &lo, &hi);
     if (hi <= 0) continue;
     if (lo <= 0) return false;
-    out->push_back({lo, hi, index});
+    out->push_back({lo, hi, index, real_part(iso.roots[k])});
   }
   return true;
 }
@@ -147,21 +150,58 @@ mpq_class shortest_decimal_above(const mpq_class& x) {
   return shortest_decimal_between(x, base * 2 + 1);
 }
 
-PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits) {
+bool refine_simple_root(const ZPoly& f, Arb* x, slong prec) {
+  const ZPoly df = f.derivative();
+  for (slong p = 64; ; p = std::min(2 * p, prec + 32)) {
+    if (arb_rel_accuracy_bits(x->get()) >= prec) return true;
+    Arb m;
+    arb_get_mid_arb(m.get(), x->get());
+    const Arb fm = evaluate(f, m, p), dfx = evaluate(df, *x, p);
+    if (arb_contains_zero(dfx.get())) return false;
+    Arb n;
+    arb_div(n.get(), fm.get(), dfx.get(), p);
+    arb_sub(n.get(), m.get(), n.get(), p);
+    if (!arb_overlaps(n.get(), x->get())) return false;
+    Arb both;
+    if (!arb_intersection(both.get(), n.get(), x->get(), p)) return false;
+    if (arb_rel_accuracy_bits(both.get()) <= arb_rel_accuracy_bits(x->get()) && p >= prec + 32) return false;
+    arb_swap(x->get(), both.get());
+  }
+}
+
+PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, int threads) {
   PositiveRoots out;
   const std::vector<Element> basis = coprime_basis(polys);
   std::vector<slong> prec(basis.size(), precision::bits_for_digits(digits, 16));
   std::vector<std::vector<Interval>> per(basis.size());
-  std::vector<bool> redo(basis.size(), true);
+  std::vector<char> redo(basis.size(), 1);  // char: written by worker threads
   for (int round = 0;; ++round) {
-    for (size_t b = 0; b < basis.size(); ++b) {
-      if (!redo[b]) continue;
+    // The elements to (re)isolate, largest first, over the threads.
+    std::vector<size_t> todo;
+    for (size_t b = 0; b < basis.size(); ++b)
+      if (redo[b]) todo.push_back(b);
+    std::sort(todo.begin(), todo.end(),
+              [&](size_t x, size_t y) { return basis[x].f.degree() > basis[y].f.degree(); });
+    auto isolate_one = [&](size_t b) {
       for (;;) {
         per[b].clear();
         if (isolate_positive(basis[b].f, prec[b], &per[b], int(b))) break;
         prec[b] *= 2;
       }
-      redo[b] = false;
+      redo[b] = 0;
+    };
+    const int T = std::max(1, std::min<int>(threads, int(todo.size())));
+    if (T == 1) {
+      for (size_t b : todo) isolate_one(b);
+    } else {
+      std::atomic<size_t> next{0};
+      std::vector<std::thread> pool;
+      for (int t = 0; t < T; ++t)
+        pool.emplace_back([&] {
+          for (size_t k; (k = next++) < todo.size();) isolate_one(todo[k]);
+          flint_cleanup();  // this thread's FLINT caches
+        });
+      for (auto& th : pool) th.join();
     }
     std::vector<Interval> all;
     for (const auto& v : per) all.insert(all.end(), v.begin(), v.end());
@@ -172,7 +212,7 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits) {
         // Only roots of different elements can meet (one element's balls are disjoint).
         for (int b : {all[k].basis, all[k - 1].basis}) {
           if (all[k].lo == all[k].hi && all[k - 1].lo == all[k - 1].hi) continue;
-          redo[size_t(b)] = true;
+          redo[size_t(b)] = 1;
         }
         overlap = true;
       }
@@ -201,6 +241,7 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits) {
         r.lo = x.lo;
         r.hi = x.hi;
         r.basis = x.basis;
+        arb_set(r.ball.get(), x.ball.get());
         r.degree = basis[size_t(x.basis)].f.degree();
         r.of.assign(basis[size_t(x.basis)].of.begin(), basis[size_t(x.basis)].of.end());
         out.roots.push_back(std::move(r));

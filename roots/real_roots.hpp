@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "algebra/zw_poly.hpp"
+#include "roots/arb_util.hpp"
 
 namespace cuspidal {
 
@@ -18,6 +19,7 @@ struct LabelledRoot {
   std::vector<int> of;   // indices of the input polynomials it is a root of
   long degree = 0;       // degree of the basis polynomial (square-free, over Q) it is a root of
   int basis = -1;
+  Arb ball;              // the root's certified enclosure (exact for a rational root)
 };
 
 struct PositiveRoots {
@@ -28,7 +30,12 @@ struct PositiveRoots {
 };
 
 // Relative width of each interval about 10^-digits (wider only to reach short decimals).
-PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits);
+// threads > 1 isolates basis elements in parallel (the result does not depend on it).
+PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, int threads = 1);
+
+// Interval Newton on a simple real root of f: an enclosure of at least `prec` bits inside x
+// (false when the iteration does not contract, e.g. x holds no simple root).
+bool refine_simple_root(const ZPoly& f, Arb* x, slong prec);
 
 // The shortest terminating decimal in the open interval (lo, hi), lo < hi.
 mpq_class shortest_decimal_between(const mpq_class& lo, const mpq_class& hi);

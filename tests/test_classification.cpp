@@ -6,8 +6,10 @@
 
 #include <random>
 
+#include "apps/batch/batch.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "apps/sweep/classification.hpp"
+#include "roots/real_roots.hpp"
 #include "roots/univariate_kernel.hpp"
 
 using namespace cuspidal;
@@ -25,6 +27,23 @@ void check_against_engine_and_samples(const Geometry& g, const Classification& c
                                       const mpq_class& to) {
   REQUIRE(c.certified);
   const SliceCounter engine = engine_counter(g, CuspOptions{});
+  // Every critical value: the engine just outside its bracket (the bracket's own ends, points the
+  // classification did not evaluate) counts what the gaps on either side say.
+  for (size_t k = 0; k < c.critical.size(); ++k) {
+    const CriticalValue& cv = c.critical[k];
+    if (cv.lo == cv.hi) continue;
+    CAPTURE(sweep_number(cv.lo), sweep_number(cv.hi));
+    if (cv.lo > from) {
+      const SliceCount below = engine(cv.lo);
+      REQUIRE(below.certified);
+      CHECK(below.count == c.gaps[k].count);
+    }
+    if (cv.hi < to) {
+      const SliceCount above = engine(cv.hi);
+      REQUIRE(above.certified);
+      CHECK(above.count == c.gaps[k + 1].count);
+    }
+  }
   for (const auto& t : c.transitions) {
     const CriticalValue& cv = c.critical[t.critical];
     CAPTURE(sweep_number(cv.lo), sweep_number(cv.hi));
@@ -119,4 +138,42 @@ TEST_CASE("classification: the real roots of the interpolated Q(t1, c) are the e
       CHECK(rep.q_degree == fam.Q.deg2());
     }
   }
+}
+
+TEST_CASE("classification: zein2006b stretches proved by the interval box solver have the classification's count") {
+  const Geometry g = resolve_geometry("zein2006b");
+  ClassificationOptions opt;
+  opt.from = 2;
+  opt.to = mpq_class(40);
+  opt.threads = 2;
+  const Classification c = classify_over_L1(g, opt, engine_counter(g, CuspOptions{}));
+  REQUIRE(c.certified);
+  const IntervalProver prover = box_prover(g);
+  int proved = 0;
+  for (const auto& iv : c.intervals) {
+    if (!iv.hi || *iv.hi - iv.lo < mpq_class(1, 2)) continue;
+    const mpq_class mid = shortest_decimal_between(iv.lo, *iv.hi);
+    const mpq_class lo = mid, hi = mid + mpq_class(1, 8);
+    if (hi >= *iv.hi) continue;
+    const PieceProof p = prover(lo, hi, 20000);
+    CAPTURE(sweep_number(lo), sweep_number(hi), p.detail);
+    if (p.status != PieceProof::kProved) continue;
+    ++proved;
+    CHECK(p.count == iv.count);
+  }
+  CHECK(proved >= 2);
+}
+
+TEST_CASE("classification: a seeded random design agrees with the engine beside every critical value") {
+  const auto gen = batch::generate_geometries(1, 11);
+  std::string spec;
+  for (const auto& t : gen[0].text) spec += (spec.empty() ? "" : ",") + t;
+  CAPTURE(spec);
+  const Geometry g = resolve_geometry(spec);
+  ClassificationOptions opt;
+  opt.from = 8;
+  opt.to = mpq_class(14);
+  opt.threads = 2;
+  const Classification c = classify_over_L1(g, opt, engine_counter(g, CuspOptions{}));
+  check_against_engine_and_samples(g, c, 8, 14);
 }

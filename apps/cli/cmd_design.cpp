@@ -8,17 +8,19 @@
 #include "apps/cli/progress.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "apps/sweep/classification.hpp"
+#include "apps/sweep/sweep_figures.hpp"
 
 namespace cuspidal {
 
 int run_design(const std::vector<std::string>& argv) {
   FlagSet flags("design");
-  std::string spec, digits_s, threads_s, route_s;
+  std::string spec, digits_s, threads_s, route_s, plot_path;
   bool json = false, at_events = false, no_progress = false;
   flags.text("--geometry", spec, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
   flags.text("--digits", digits_s, "relative width 10^-digits of the critical values' intervals, 1 to 1000", "12");
   flags.text("--threads", threads_s, "threads, 1 to 256", "1");
   flags.text("--route", route_s, "elimination route: auto, paper or whitney", "auto");
+  flags.text("--plot", plot_path, "the count chart on a warped axis (every window visible), a .svg or .png file");
   flags.boolean("--json", json, "write the result as JSON");
   flags.boolean("--at-events", at_events, "also the count at each critical value (certified only at rational ones)");
   flags.boolean("--no-progress", no_progress, "no progress bar");
@@ -29,6 +31,11 @@ int run_design(const std::vector<std::string>& argv) {
   opt.threads = int_flag(flags, "--threads", threads_s, 1, 1, 256);
   opt.route = route_flag(route_s);
   opt.at_events = at_events;
+  if (flags.given("--plot")) {
+    const std::string format = plot::format_of(plot_path);
+    if (format.empty()) throw InputError("--plot", "expected a file name ending in .svg or .png, got '" + plot_path + "'");
+    if (format == "png" && !plot::available()) throw InputError("--plot", "PNG output needs Cairo, which this build does not have; use .svg");
+  }
   CuspOptions copt;
   copt.route = opt.route;
   ProgressBar bar(!no_progress);
@@ -47,6 +54,14 @@ int run_design(const std::vector<std::string>& argv) {
   if (json) write_classification_json(&out, c, g, "design", opt);
   else write_classification_text(&out, c, g);
   std::cout << out << std::flush;
+  if (!plot_path.empty()) {
+    std::string why;
+    const std::string name = preset_json(spec) ? spec : "custom geometry " + spec;
+    if (!plot_classification(c, "Cusp points against L1: " + name, plot_path, &why)) {
+      std::cerr << "cuspidal design: --plot: " << why << "\n";
+      return kExitInternal;
+    }
+  }
   if (c.interrupted) {
     std::cerr << "cuspidal design: interrupted; the output holds what was done\n";
     return 130;

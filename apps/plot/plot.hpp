@@ -64,6 +64,8 @@ struct Axis {
   std::string label;
   bool pi_ticks = false;  // ticks at multiples of pi/2, labelled with pi
   bool integer = false;   // integer ticks only (counts)
+  // When not empty: exactly these ticks (data coordinate, label), e.g. on a warped axis.
+  std::vector<std::pair<double, std::string>> fixed_ticks;
 };
 
 struct Inset {

@@ -60,6 +60,11 @@ std::string pi_label(int k) {  // k * pi/2
 
 std::vector<Tick> axis_ticks(const Axis& a, double lo, double hi, int target) {
   std::vector<Tick> t;
+  if (!a.fixed_ticks.empty()) {
+    for (const auto& f : a.fixed_ticks)
+      if (f.first >= lo - 1e-12 && f.first <= hi + 1e-12) t.push_back({f.first, f.second});
+    return t;
+  }
   if (a.pi_ticks) {
     for (int k = int(std::ceil(lo / (kPi / 2) - 1e-9)); k * kPi / 2 <= hi + 1e-9; ++k) t.push_back({k * kPi / 2, pi_label(k)});
     return t;

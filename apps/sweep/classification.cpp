@@ -6,6 +6,8 @@
 #include <mutex>
 #include <thread>
 
+#include <flint/flint.h>
+
 #include "apps/io/geometry_input.hpp"
 #include "apps/io/json.hpp"
 #include "roots/real_roots.hpp"
@@ -51,6 +53,22 @@ std::vector<mpq_class> gap_points(const Gap& g) {
 
 std::string number(const mpq_class& x) { return sweep_number(x); }
 
+// True when the root x of f (a square-free factor of N(P) = P conj(P)) is certainly not a root
+// of P itself: then it is one of the mirror platform's values (a root of conj(P)) only.
+bool mirror_only(const ZwPoly& P, const ZPoly& f, const Arb& x0, const QuadraticField& K) {
+  if (K.is_rational()) return false;
+  Arb x;
+  arb_set(x.get(), x0.get());
+  const ZwPoly conjP = conjugate(P);
+  for (slong prec = 128; prec <= 8192; prec *= 2) {
+    if (!refine_simple_root(f, &x, prec)) return false;
+    const Arb w = K.generator(prec + 64);
+    if (!arb_contains_zero(evaluate(P, x, w, prec + 64).get())) return true;
+    if (!arb_contains_zero(evaluate(conjP, x, w, prec + 64).get())) return false;
+  }
+  return false;  // undecided: kept (a candidate too many costs one count, never a wrong one)
+}
+
 }  // namespace
 
 int Classification::max_count() const {
@@ -68,7 +86,15 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
 
   auto t0 = Clock::now();
   if (opt.progress) opt.progress("Q(t1, L1)", 0, 1);
-  const CuspFamily family = cusp_family(g, out.route, opt.threads);
+  CuspFamily family;
+  try {
+    family = cusp_family(g, out.route, opt.threads);
+  } catch (const std::exception& e) {
+    // Not decidable by this route (e.g. a design whose cusp polynomial degenerates): say so.
+    out.failure = std::string("the cusp polynomial Q(t1, L1) could not be built: ") + e.what();
+    out.timings_ms.total = ms_since(t_all);
+    return out;
+  }
   out.timings_ms.family = ms_since(t0);
   out.family = family.stats;
   out.field = family.equations.field.describe();
@@ -93,25 +119,52 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
 
   t0 = Clock::now();
   if (opt.progress) opt.progress("critical values", 0, 1);
-  const PositiveRoots roots = positive_real_roots(norms, opt.digits);
-  for (const auto& r : roots.roots) {
+  const PositiveRoots roots = positive_real_roots(norms, opt.digits, opt.threads);
+  // Which labels of each root are this platform's: P_i(root) = 0, not only conj(P_i)(root) = 0.
+  std::vector<std::vector<int>> labels(roots.roots.size());
+  {
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+      for (size_t k; (k = next++) < roots.roots.size();) {
+        const LabelledRoot& r = roots.roots[k];
+        for (int i : r.of)
+          if (!mirror_only(polys[size_t(i)].poly, roots.basis[size_t(r.basis)], r.ball, family.equations.field))
+            labels[k].push_back(i);
+      }
+    };
+    const int T = std::max(1, std::min<int>(opt.threads, int(roots.roots.size())));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < T; ++t) pool.emplace_back([&] { work(); flint_cleanup(); });
+    work();
+    for (auto& th : pool) th.join();
+  }
+  long mirror_dropped = 0;
+  for (size_t k = 0; k < roots.roots.size(); ++k) {
+    const LabelledRoot& r = roots.roots[k];
+    if (labels[k].empty()) {
+      ++mirror_dropped;
+      continue;
+    }
     CriticalValue c;
     c.lo = r.lo;
     c.hi = r.hi;
     c.degree = r.degree;
-    for (int i : r.of) c.kinds.push_back(polys[size_t(i)].kind);
+    for (int i : labels[k]) c.kinds.push_back(polys[size_t(i)].kind);
     const ZPoly& f = roots.basis[size_t(r.basis)];
     separate_from(&c, f, opt.from);
     if (opt.to) separate_from(&c, f, *opt.to);
     // Keep the critical values inside the range (from, to).
     if (c.hi <= opt.from && !(c.lo == c.hi && c.lo > opt.from)) continue;
     if (opt.to && c.lo >= *opt.to) continue;
-    for (int i : r.of) ++out.polynomials[size_t(i)].roots_in_range;
+    for (int i : labels[k]) ++out.polynomials[size_t(i)].roots_in_range;
     out.critical.push_back(std::move(c));
   }
   out.timings_ms.roots = ms_since(t0);
-  out.notes.push_back("the norms over Q of the critical polynomials are isolated: their roots include the mirror "
-                      "platform's critical values, where the count does not change");
+  out.mirror_values = mirror_dropped;
+  if (!family.equations.field.is_rational())
+    out.notes.push_back(std::to_string(mirror_dropped) +
+                        " positive roots of the norms over Q are the mirror platform's only (the critical "
+                        "polynomial over K is certainly nonzero there) and are not events");
 
   // The gaps between consecutive critical values (and the range's ends).
   for (size_t i = 0; i <= out.critical.size(); ++i) {
@@ -266,6 +319,17 @@ void write_classification_json(std::string* out, const Classification& c, const 
   w.key("method").value("critical-values");
   w.key("certified").value(c.certified);
   w.key("interrupted").value(c.interrupted);
+  if (!c.failure.empty()) w.key("uncertified_reason").value(c.failure);
+  // Gaps not computed (a run stopped by SIGINT): exactly what is undecided.
+  w.key("undecided").begin_array();
+  for (const auto& gap : c.gaps)
+    if (!gap.done) {
+      w.begin_object();
+      w.key("L1_low").value(number(gap.lo));
+      w.key("L1_high").value(upper_text(gap.hi));
+      w.end_object();
+    }
+  w.end_array();
   w.key("intervals").begin_array();
   for (const auto& iv : c.intervals) {
     w.begin_object();
@@ -362,6 +426,7 @@ void write_classification_text(std::string* out, const Classification& c, const 
   s += "Cusp count over L1 (critical values, route " + std::string(route_name(c.route)) + ")\n";
   s += "Q(t1, L1): degree " + std::to_string(c.q_degree_t1) + " in t1, " + std::to_string(c.q_degree_L1) +
        " in L1 over " + c.field + "; discriminant degree " + std::to_string(c.critical_polynomial_degree) + "\n";
+  if (!c.failure.empty()) s += "NOT certified: " + c.failure + "\n";
   s += std::to_string(c.critical.size()) + " critical values, " + std::to_string(c.transitions.size()) +
        " transitions; " + (c.certified ? "every gap certified" : "NOT every gap certified") + "\n\n";
   for (const auto& iv : c.intervals) {

@@ -79,8 +79,10 @@ struct Classification {
   std::vector<ClassTransition> transitions;
   CuspFamilyStats family;
   long engine_calls = 0;
+  long mirror_values = 0;               // roots of the norms that are the mirror platform's only
   bool interrupted = false;
   bool certified = false;               // every gap certified
+  std::string failure;                  // when the family route could not be completed: why
   std::vector<std::string> notes;
   struct { double family = 0, polynomials = 0, roots = 0, counts = 0, total = 0; } timings_ms;
   int max_count() const;
