@@ -116,6 +116,15 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
     if (p.kind == "discriminant") out.critical_polynomial_degree = d.degree;
   }
   out.timings_ms.polynomials = ms_since(t0);
+  for (const auto& p : polys)
+    if (p.poly.is_zero()) {
+      // E.g. a repeated factor of Q (a base similar to the platform): the completeness argument
+      // needs every critical polynomial nonzero, so nothing is claimed.
+      out.failure = "the critical polynomial '" + p.kind + "' vanishes identically (" + p.meaning +
+                    "): the critical values of L1 cannot be derived for this design";
+      out.timings_ms.total = ms_since(t_all);
+      return out;
+    }
 
   t0 = Clock::now();
   if (opt.progress) opt.progress("critical values", 0, 1);

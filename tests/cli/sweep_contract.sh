@@ -141,6 +141,22 @@ assert all(i["certified"] for i in d["intervals"])
 assert d["max_count"] == max(i["count"] for i in d["intervals"])
 PY
 "$bin" sweep --geometry zein2006b --from 0 --to inf --json >"$tmp/half.json" || { echo "FAIL: sweep --from 0 --to inf exited $?"; fail=1; }
+python3 - "$tmp/half.json" <<'PY' || fail=1
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["from"] == "0" and d["to"] == "inf" and d["intervals"][-1]["L1_high"] == "inf"
+PY
+"$bin" sweep --geometry zein2006b --from 2 --to 3 --json --at-events --digits 20 >"$tmp/ev.json" || { echo "FAIL: --at-events exited $?"; fail=1; }
+python3 - "$tmp/ev.json" <<'PY' || fail=1
+import json, sys
+from fractions import Fraction
+d = json.load(open(sys.argv[1]))
+assert d["transitions"], "no transition in [2, 3]"
+for t in d["transitions"]:
+    assert "certified_at_event" in t and "count_at_event" in t
+    lo, hi = Fraction(t["L1_low"]), Fraction(t["L1_high"])
+    assert lo == hi or (hi - lo) / lo < Fraction(1, 10**19), (lo, hi)
+PY
 "$bin" design --geometry zein2006b --digits x >/dev/null 2>"$tmp/err"; [ $? -eq 2 ] && grep -q -- --digits "$tmp/err" || { echo "FAIL: design --digits x"; fail=1; }
 
 # Bad input: exit status 2 and a message naming the field.
