@@ -8,8 +8,11 @@ Geometry Geometry::from_strings(const GeometryInput& input) {
   for (int i = 0; i < 6; ++i) g.v_[i] = parse_exact_number(input.text[i], GeometryInput::kKeys[i]);
   if (g.a2() <= 0)
     throw InputError("a2", "must be positive (A2 = (a2, 0) lies on the positive x-axis), got " + input.text[0]);
-  if (g.a3y() == 0)
-    throw InputError("a3y", "is 0: the base A1, A2, A3 is collinear (a degenerate base, not a 3-RPR design)");
+  // A collinear base (a3y = 0) is a 3-RPR design as long as its three points are distinct.
+  if (g.a3y() == 0 && g.a3x() == 0)
+    throw InputError("a3x", "A3 = A1 = (0, 0): coincident base points (a collinear base needs three distinct points)");
+  if (g.a3y() == 0 && g.a3x() == g.a2())
+    throw InputError("a3x", "A3 = A2: coincident base points (a collinear base needs three distinct points)");
   for (int i = 3; i < 6; ++i)
     if (g.v_[i] <= 0)
       throw InputError(GeometryInput::kKeys[i], "platform side must be positive, got " + input.text[i]);

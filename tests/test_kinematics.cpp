@@ -130,7 +130,10 @@ TEST_CASE("geometry validation names the field", "[kinematics]") {
     return "";
   };
   CHECK(field_of({"0", "0", "10", "17", "16", "20"}) == "a2");
-  CHECK(field_of({"15", "3", "0", "17", "16", "20"}) == "a3y");
+  // A collinear base with three distinct points is a design (issue 10); coincident points are not.
+  CHECK(field_of({"15", "3", "0", "17", "16", "20"}) == "");
+  CHECK(field_of({"15", "0", "0", "17", "16", "20"}) == "a3x");
+  CHECK(field_of({"15", "15", "0", "17", "16", "20"}) == "a3x");
   CHECK(field_of({"15", "0", "10", "-1", "16", "20"}) == "d1");
   CHECK(field_of({"15", "0", "10", "17", "0", "20"}) == "d2");
   CHECK(field_of({"15", "0", "10", "1", "1", "3"}) == "d3");  // 3 > 1 + 1

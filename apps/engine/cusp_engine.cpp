@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <memory>
 
 #include "elimination/cusp_points.hpp"
@@ -57,10 +58,22 @@ class SliceRun {
       rep_.timings_ms.backsubstitute = ms_since(t0) - isolate_ms;
     }
     rep_.timings_ms.total = ms_since(t_start);
+    merge_repeated_reasons();
     return std::move(rep_);
   }
 
  private:
+  // One entry per distinct reason, in first-seen order, with how many roots it applies to.
+  void merge_repeated_reasons() {
+    std::vector<std::string> order;
+    std::map<std::string, int> seen;
+    for (const auto& r : rep_.uncertified_reasons)
+      if (seen[r]++ == 0) order.push_back(r);
+    rep_.uncertified_reasons.clear();
+    for (const auto& r : order)
+      rep_.uncertified_reasons.push_back(seen[r] == 1 ? r : r + " [" + std::to_string(seen[r]) + " roots]");
+  }
+
   void uncertified(const std::string& why) {
     rep_.certified = false;
     rep_.uncertified_reasons.push_back(why);

@@ -64,7 +64,8 @@ expect_bad "zero side" cusps --geometry 15.91,0,10,0,16.54,20.84 --L1 5
 expect_bad "negative side" cusps --geometry 15.91,0,10,17.04,-16.54,20.84 --L1 5
 expect_bad "zero base" cusps --geometry 0,0,10,17.04,16.54,20.84 --L1 5
 expect_bad "triangle inequality" cusps --geometry 15.91,0,10,1,1,3 --L1 5
-expect_bad "collinear base" cusps --geometry 15.91,4,0,17.04,16.54,20.84 --L1 5
+expect_bad "coincident base points" cusps --geometry 15.91,0,0,17.04,16.54,20.84 --L1 5
+"$bin" cusps --geometry 15.91,4,0,17.04,16.54,20.84 --L1 5 --json >/dev/null || { echo "FAIL: a collinear base (three distinct points) is refused"; fail=1; }
 expect_bad "five numbers" cusps --geometry 15.91,0,10,17.04,16.54 --L1 5
 expect_bad "bad number in geometry" cusps --geometry 15.91,x,10,17.04,16.54,20.84 --L1 5
 expect_bad "unknown preset" cusps --geometry nosuchpreset --L1 5
