@@ -5,6 +5,9 @@
 #include "apps/engine/cusp_engine.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "roots/box_cusps.hpp"
+#include "roots/direct_kinematics.hpp"
+
+#include <cmath>
 
 using namespace cuspidal;
 
@@ -40,5 +43,58 @@ TEST_CASE("special designs: coincident base points are refused, naming the field
   for (const char* spec : {"12,0,0,6,4,5", "12,12,0,6,4,5"}) {
     CAPTURE(spec);
     CHECK_THROWS_AS(resolve_geometry(spec), InputError);
+  }
+}
+
+namespace {
+bool has_component(const CuspReport& r, const std::string& equation) {
+  for (const auto& c : r.special_components)
+    if (c.equation == equation) return true;
+  return false;
+}
+}  // namespace
+
+TEST_CASE("special designs: a base directly similar to the platform has the lines alpha = 0 and alpha = pi in its "
+          "singular curve, and the crossings with the rest are not claimed as cusps") {
+  // 3-4-5 and 5-12-13 platforms on bases 4 and 2 times larger, same orientation.
+  for (const char* spec : {"20,64/5,48/5,5,3,4", "26,288/13,120/13,13,5,12"}) {
+    const Geometry g = resolve_geometry(spec);
+    for (int L1 : {4, 9, 15}) {
+      CAPTURE(spec, L1);
+      const CuspReport r = compute_cusps(g, L1, std::to_string(L1), CuspOptions{});
+      REQUIRE(has_component(r, "alpha = 0"));
+      REQUIRE(has_component(r, "alpha = pi"));
+      for (const auto& c : r.special_components) CHECK(c.decided);
+      // Each distinct reason once.
+      for (size_t i = 0; i < r.uncertified_reasons.size(); ++i)
+        for (size_t j = i + 1; j < r.uncertified_reasons.size(); ++j)
+          CHECK(r.uncertified_reasons[i] != r.uncertified_reasons[j]);
+      // No certified answer may hide a crossing: a certified report lists only cusps off the lines.
+      if (r.certified)
+        for (const auto& c : r.cusps) CHECK(!arb_contains_zero(c.alpha.get()));
+    }
+  }
+  // The independent check of why a crossing is not an ordinary cusp: the direct kinematics at the
+  // crossing of the 3-4-5 design at L1 = 9 (t1 = -1/2, alpha = 0: L2 = 12, L3 = 15, exact) has one
+  // pose of multiplicity 4, not 3.
+  const DkResult dk = direct_kinematics(resolve_geometry("20,64/5,48/5,5,3,4"), 9, 12, 15);
+  REQUIRE(dk.certified);
+  REQUIRE(dk.poses.size() == 1);
+  CHECK(dk.poses[0].multiplicity == 4);
+}
+
+TEST_CASE("special designs: a congruent base has a line contracted to the joint point (L1, L1, L1), where the "
+          "cusps of nearby designs gather, and no claim is made there") {
+  const Geometry g = resolve_geometry("5,16/5,12/5,5,3,4");
+  const CuspReport r = compute_cusps(g, 15, "15", CuspOptions{});
+  REQUIRE(has_component(r, "alpha = 0"));
+  CHECK_FALSE(r.certified);
+  // A design 1e-6 away is generic: its cusps are certified, and all of them lie at L2 = L3 = L1.
+  const CuspReport near = compute_cusps(resolve_geometry("5.000001,3.2,2.4,5,3,4"), 15, "15", CuspOptions{});
+  REQUIRE(near.certified);
+  REQUIRE(near.count() > 0);
+  for (const auto& c : near.cusps) {
+    CHECK(std::abs(arf_get_d(arb_midref(c.L2.get()), ARF_RND_NEAR) - 15) < 1e-4);
+    CHECK(std::abs(arf_get_d(arb_midref(c.L3.get()), ARF_RND_NEAR) - 15) < 1e-4);
   }
 }

@@ -10,6 +10,7 @@
 #include "elimination/common_component.hpp"
 #include "elimination/exact_fiber.hpp"
 #include "elimination/factors.hpp"
+#include "elimination/special_lines.hpp"
 #include "elimination/quotient.hpp"
 #include "elimination/resultant.hpp"
 #include "roots/configuration.hpp"
@@ -44,6 +45,7 @@ class SliceRun {
   CuspReport run() {
     const auto t_start = Clock::now();
     build_route();
+    take_out_special_lines();
     if (eliminate()) {
       split();
       examine_theta1_pi();
@@ -51,6 +53,7 @@ class SliceRun {
       report_removed_factors();
       const double isolate_ms = isolate_and_backsubstitute();
       report_cusps_at_pi();
+      add_special_line_cusps();
       // Output order only (nothing is decided by it): the midpoints, compared exactly.
       std::sort(rep_.cusps.begin(), rep_.cusps.end(), [](const CuspPointReport& a, const CuspPointReport& b) {
         return arf_cmp(arb_midref(a.theta1.get()), arb_midref(b.theta1.get())) < 0;
@@ -74,6 +77,8 @@ class SliceRun {
       rep_.uncertified_reasons.push_back(seen[r] == 1 ? r : r + " [" + std::to_string(seen[r]) + " roots]");
   }
 
+  SpecialLines special_;  // lines alpha = alpha0 inside the singular curve (similar designs)
+
   void uncertified(const std::string& why) {
     rep_.certified = false;
     rep_.uncertified_reasons.push_back(why);
@@ -95,6 +100,80 @@ class SliceRun {
     const auto t0 = Clock::now();
     eq_ = route_ == Route::Paper ? paper_route(s_, sys_) : whitney_route(s_);
     rep_.timings_ms.build = ms_since(t0);
+  }
+
+  // Lines alpha = alpha0 inside the singular curve (a base similar or congruent to the platform):
+  // decided on their own by Whitney's conditions (elimination/special_lines.hpp) and divided out
+  // of Eq. 6, so that the resultant sees only the rest of the curve.
+  void take_out_special_lines() {
+    if (route_ != Route::Paper) return;
+    special_ = special_lines(s_, options_.digits);
+    const SpecialLines& lines = special_;
+    if (!lines.any()) return;
+    for (const auto& why : lines.unhandled) uncertified(why);
+    for (const auto& line : lines.lines) {
+      SpecialComponentReport r;
+      r.kind = "singular orientation (every position singular: the leg lines are concurrent or parallel)";
+      r.equation = line.equation;
+      r.cusps_on_it = int(line.cusps.size());
+      r.decided = line.decided;
+      r.reason = line.reason;
+      rep_.special_components.push_back(r);
+      if (!line.decided) uncertified("on the special component " + line.equation + ": " + line.reason);
+    }
+    // The rest of the singular curve: Eq. 6 without its factors free of t1.
+    ZwPoly2 rest;
+    if (!divide_out_t_content(eq_.curve2, s_.field, &rest)) {
+      uncertified("the special lines could not be divided out of Eq. 6");
+      return;
+    }
+    rep_.notes.push_back("special lines divided out of Eq. 6: the resultant is that of the rest of the curve");
+    eq_.curve2 = rest;
+    eq_.curve = SlicePolynomial::from(rest);
+  }
+
+  // The rest of the curve meets a special line where its own cusp condition holds: such a point
+  // is where two components of the singular curve cross (four direct-kinematics solutions may
+  // coalesce there), not an ordinary cusp. A cusp of the rest whose alpha may be the line's is
+  // therefore not claimed; then the line's own (ordinary) cusps are added.
+  void add_special_line_cusps() {
+    if (special_.lines.empty()) return;
+    const slong prec = 128;
+    Arb pi;
+    arb_const_pi(pi.get(), prec);
+    std::vector<CuspPointReport> kept;
+    for (auto& c : rep_.cusps) {
+      bool on_line = false;
+      for (const auto& line : special_.lines) {
+        if (line.at_pi) {
+          Arb a;
+          arb_abs(a.get(), c.alpha.get());
+          on_line = on_line || arb_overlaps(a.get(), pi.get());
+        } else if (line.t0 == 0) {
+          on_line = on_line || arb_contains_zero(c.alpha.get());
+        } else {
+          const Arb a0 = two_atan(ball(line.t0, prec), prec);
+          on_line = on_line || arb_overlaps(c.alpha.get(), a0.get());
+        }
+      }
+      if (on_line) uncertified("a cusp of the rest of the singular curve may lie on a special line (where two components cross and four direct-kinematics solutions may coalesce): not claimed");
+      else kept.push_back(std::move(c));
+    }
+    rep_.cusps = std::move(kept);
+    for (const auto& line : special_.lines) {
+      if (!line.decided) continue;
+      for (const auto& c : line.cusps) {
+        CuspPointReport p;
+        p.theta1 = c.theta1;
+        p.alpha = c.alpha;
+        p.L2 = c.L2;
+        p.L3 = c.L3;
+        p.t1_infinite = c.t1_infinite;
+        p.t1_lo = c.t1_lo;
+        p.t1_hi = c.t1_hi;
+        rep_.cusps.push_back(std::move(p));
+      }
+    }
   }
 
   // R = Res_t(curve, condition); a shared component is divided out, or the route switched.

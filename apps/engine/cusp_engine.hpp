@@ -38,6 +38,16 @@ struct CuspPointReport {
   long multiplicity = 1;      // of the root's factor in R (1: transversal, ordinary cusp)
 };
 
+// A component of the singular curve that is a whole line alpha = alpha0 (a base similar or
+// congruent to the platform), and what was proved about the cusps on it.
+struct SpecialComponentReport {
+  std::string kind;      // "singular orientation"
+  std::string equation;  // "alpha = 0", "alpha = pi", "tan(alpha/2) = p/q"
+  int cusps_on_it = 0;
+  bool decided = false;
+  std::string reason;
+};
+
 struct CuspReport {
   std::vector<std::string> geometry_text;  // the six inputs as given
   std::string L1_text;
@@ -51,6 +61,7 @@ struct CuspReport {
   long q_degree = 0;
   int resultant_primes = 0;
   std::vector<RemovedFactorReport> removed;
+  std::vector<SpecialComponentReport> special_components;
   int digits = 15;  // significant digits the cusps' values were certified to
   std::vector<CuspPointReport> cusps;  // sorted by theta1
   bool certified = true;

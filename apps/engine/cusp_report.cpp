@@ -55,6 +55,20 @@ void write_cusp_report_json(json::Writer& w, const CuspReport& r, const Geometry
     w.end_object();
   }
   w.end_array();
+  // Lines alpha = alpha0 inside the singular curve (similar or congruent designs), when any.
+  if (!r.special_components.empty()) {
+    w.key("special_components").begin_array();
+    for (const auto& c : r.special_components) {
+      w.begin_object();
+      w.key("kind").value(c.kind);
+      w.key("equation").value(c.equation);
+      w.key("cusps_on_it").value(c.cusps_on_it);
+      w.key("decided").value(c.decided);
+      w.key("reason").value(c.reason);
+      w.end_object();
+    }
+    w.end_array();
+  }
   w.key("count").value(r.count());
   w.key("certified").value(r.certified);
   w.key("uncertified_reasons").begin_array();

@@ -1,0 +1,328 @@
+#include "elimination/special_lines.hpp"
+
+#include <flint/fmpz_poly_factor.h>
+
+#include "elimination/quotient.hpp"
+#include "kinematics/slice_equations.hpp"
+#include "roots/configuration.hpp"
+#include "roots/precision.hpp"
+#include "roots/univariate_kernel.hpp"
+
+namespace cuspidal {
+namespace {
+
+// The chart turned by pi in alpha: B2 - B1 = -d1 (cos a, sin a), B3 - B1 = -R(a)(p, q).
+ScaledSlice turned_alpha(const ScaledSlice& s) {
+  ScaledSlice r = s;
+  r.d1 = -s.d1;
+  r.p = -s.p;
+  r.s = -s.s;
+  return r;
+}
+// The chart turned by pi in theta1: B1 = -L1 (cos t, sin t).
+ScaledSlice turned_theta1(const ScaledSlice& s) {
+  ScaledSlice r = s;
+  r.L1 = -s.L1;
+  return r;
+}
+
+// P(t1, t0) for a rational t0, denominators cleared.
+ZwPoly restrict_t(const ZwPoly2& P, const mpq_class& t0) {
+  const int E = std::max(P.deg2(), 0);
+  const mpz_class num = t0.get_num(), den = t0.get_den();
+  ZwPoly out;
+  for (int i = 0; i <= P.deg1(); ++i) {
+    mpz_class va = 0, vb = 0, np = 1;
+    std::vector<mpz_class> dp(E + 1, 1);
+    for (int k = 1; k <= E; ++k) dp[k] = dp[k - 1] * den;
+    for (int j = 0; j <= E; ++j) {
+      const mpz_class m = np * dp[E - j];
+      va += P.a.get(i, j) * m;
+      vb += P.b.get(i, j) * m;
+      np *= num;
+    }
+    out.a.set_coeff(i, va);
+    out.b.set_coeff(i, vb);
+  }
+  return out;
+}
+
+ZwPoly row_in_t(const ZwPoly2& g, int i) {
+  ZwPoly r;
+  for (int j = 0; j <= g.deg2(); ++j) {
+    r.a.set_coeff(j, g.a.get(i, j));
+    r.b.set_coeff(j, g.b.get(i, j));
+  }
+  return r;
+}
+
+// The factor of g free of t1: the gcd over K of its rows (polynomials in t).
+ZwPoly t_content(const ZwPoly2& g, const QuadraticField& K) {
+  ZwPoly c;
+  bool first = true;
+  for (int i = 0; i <= g.deg1(); ++i) {
+    const ZwPoly r = row_in_t(g, i);
+    if (r.is_zero()) continue;
+    c = first ? r : gcd_over_K(c, r, K);
+    first = false;
+    if (c.degree() <= 0) break;
+  }
+  return c;
+}
+
+bool vanishes_at_zero(const ZwPoly& c) { return c.a.coeff(0) == 0 && c.b.coeff(0) == 0; }
+
+ZwPoly derivative(const ZwPoly& p) { return ZwPoly{p.a.derivative(), p.b.derivative()}; }
+
+// x / y over K when y divides x, made primitive (false when it does not divide).
+bool divide_over_K(const ZwPoly& x, const ZwPoly& y, const QuadraticField& K, ZwPoly* q) {
+  auto pseudo = [](const ZPoly& a, const ZPoly& b, ZPoly* out) {
+    if (a.is_zero()) { *out = ZPoly(); return true; }
+    ZPoly r;
+    ulong d;
+    fmpz_poly_pseudo_divrem(out->get(), r.get(), &d, a.get(), b.get());
+    return r.is_zero();
+  };
+  if (K.is_rational()) {
+    if (!pseudo(x.a, y.a, &q->a)) return false;
+    q->b = ZPoly();
+  } else {
+    const ZwPoly T = mul(x, conjugate(y), K.D());
+    const ZPoly N = norm(y, K);
+    ZPoly qa, qb;
+    if (!pseudo(T.a, N, &qa) || !pseudo(T.b, N, &qb)) return false;
+    q->a = qa;
+    q->b = qb;
+  }
+  // A common integer content does not change the roots.
+  Fmpz ca, cb, g;
+  fmpz_poly_content(ca.get(), q->a.get());
+  fmpz_poly_content(cb.get(), q->b.get());
+  fmpz_gcd(g.get(), ca.get(), cb.get());
+  if (!fmpz_is_zero(g.get()) && !fmpz_is_one(g.get())) {
+    fmpz_poly_scalar_divexact_fmpz(q->a.get(), q->a.get(), g.get());
+    fmpz_poly_scalar_divexact_fmpz(q->b.get(), q->b.get(), g.get());
+  }
+  return true;
+}
+
+Sign sign_at_ball(const ZwPoly& p, const Arb& x, const QuadraticField& K, slong prec) {
+  return KPolynomial(p, K).sign_at(x, prec);
+}
+bool nonzero(Sign s) { return s == Sign::Positive || s == Sign::Negative; }
+
+struct LineData {
+  ZwPoly a, b, c, d, gt;  // dL2^2/dtheta1, dL2^2/dalpha, dL3^2/dtheta1, dL3^2/dalpha, d(det dF)/dt on the line
+  std::string why;
+};
+
+LineData line_data(const ScaledSlice& chart, const mpq_class& t0) {
+  const WhitneyEquations w = whitney_equations(chart);
+  LineData L;
+  L.a = restrict_t(w.dL2_dtheta1, t0);
+  L.b = restrict_t(w.dL2_dalpha, t0);
+  L.c = restrict_t(w.dL3_dtheta1, t0);
+  L.d = restrict_t(w.dL3_dalpha, t0);
+  L.gt = restrict_t(ZwPoly2{w.g.a.derivative(2), w.g.b.derivative(2)}, t0);
+  return L;
+}
+
+// Whitney's conditions at a point tau of the line (a root of a and c); the cusp when they hold.
+bool classify_point(const ScaledSlice& chart, const LineData& L, const Arb& tau, const Arb& theta1,
+                    const Arb& alpha_chart, const Arb& alpha_true, slong prec, LineCusp* out, std::string* why) {
+  const QuadraticField& K = chart.field;
+  if (!nonzero(sign_at_ball(L.gt, tau, K, prec))) {
+    *why = "the rest of the singular curve may pass through the point (a crossing of two components)";
+    return false;
+  }
+  const bool row1 = nonzero(sign_at_ball(L.b, tau, K, prec));
+  const bool row2 = !row1 && nonzero(sign_at_ball(L.d, tau, K, prec));
+  if (!row1 && !row2) {
+    *why = "dF may vanish at the point (rank 0)";
+    return false;
+  }
+  if (!nonzero(sign_at_ball(derivative(row1 ? L.a : L.c), tau, K, prec))) {
+    *why = "the kernel may be tangent to the line to second order (a degenerate cusp)";
+    return false;
+  }
+  const Configuration conf = configuration_at(chart, theta1, alpha_chart, K.generator(prec), prec);
+  out->L2 = leg_length(chart, conf, 2, prec);
+  out->L3 = leg_length(chart, conf, 3, prec);
+  if (!arb_is_positive(out->L2.get()) || !arb_is_positive(out->L3.get())) {
+    *why = "L2 or L3 may be 0 at the point";
+    return false;
+  }
+  out->theta1 = theta1;
+  out->alpha = alpha_true;
+  return true;
+}
+
+void decide_line(const ScaledSlice& chart, const mpq_class& t0, const Arb& alpha_true, int digits, SpecialLine* line) {
+  const QuadraticField& K = chart.field;
+  const slong prec = precision::bits_for_digits(digits, 64);
+  const LineData L = line_data(chart, t0);
+  line->decided = false;
+  if (L.gt.is_zero()) {
+    line->reason = "the line is a multiple component of det dF: Whitney's conditions do not apply";
+    return;
+  }
+  if (L.a.is_zero() && L.c.is_zero()) {
+    // dF (1, 0) = 0 all along the line: F is constant on it. The whole line is one joint point
+    // (a congruent design: L2 = L3 = L1 there) with a continuum of direct-kinematics solutions.
+    // The cusps of nearby generic designs gather at that joint point, so nothing is claimed there.
+    line->decided = false;
+    line->reason = "the whole line maps to one joint point (dL2^2/dtheta1 = dL3^2/dtheta1 = 0 along it): a "
+                   "self-motion with infinitely many assembly modes at that point; the cusps of nearby designs "
+                   "gather there, and no claim is made about it";
+    return;
+  }
+  ZwPoly G = L.a.is_zero() ? L.c : L.c.is_zero() ? L.a : gcd_over_K(L.a, L.c, K);
+  if (G.degree() > 0) {
+    const ZwPoly h = gcd_over_K(G, derivative(G), K);
+    if (h.degree() > 0) {
+      ZwPoly q;
+      if (!divide_over_K(G, h, K, &q)) {
+        line->reason = "internal: an exact division failed";
+        return;
+      }
+      G = q;
+    }
+  }
+  Arb alpha_chart;
+  if (t0 == 0) arb_zero(alpha_chart.get());
+  else alpha_chart = two_atan(ball(t0, prec), prec);
+  std::string why;
+  if (G.degree() > 0) {
+    KRoots roots(KPolynomial(G, K));
+    if (!roots.isolate(precision::kIsolationStart) || !roots.refine(prec)) {
+      line->reason = "the points of the line where the kernel is tangent could not be isolated: " + roots.why();
+      return;
+    }
+    for (size_t k = 0; k < roots.roots().size(); ++k) {
+      if (!roots.real()[k]) continue;
+      const Arb tau = real_part(roots.roots()[k]);
+      LineCusp cusp;
+      if (!classify_point(chart, L, tau, two_atan(tau, prec), alpha_chart, alpha_true, prec, &cusp, &why)) {
+        line->reason = why;
+        return;
+      }
+      ball_endpoints(tau, &cusp.t1_lo, &cusp.t1_hi);
+      line->cusps.push_back(std::move(cusp));
+    }
+  }
+  // theta1 = pi (t1 = infinity): the point t1' = 0 of the chart turned by pi in theta1.
+  const ScaledSlice turned = turned_theta1(chart);
+  const LineData T = line_data(turned, t0);
+  if (vanishes_at_zero(T.a) && vanishes_at_zero(T.c)) {
+    Arb zero, pi;
+    arb_zero(zero.get());
+    arb_const_pi(pi.get(), prec);
+    LineCusp cusp;
+    if (!classify_point(turned, T, zero, zero, alpha_chart, alpha_true, prec, &cusp, &why)) {
+      line->reason = "at theta1 = pi: " + why;
+      return;
+    }
+    cusp.theta1 = pi;
+    cusp.t1_infinite = true;
+    line->cusps.push_back(std::move(cusp));
+  }
+  line->decided = true;
+  line->reason = std::to_string(line->cusps.size()) +
+                 " ordinary cusps on the line (Whitney: det dF = (t - t0) g~ with g~ != 0, kernel of dF along the "
+                 "line, first-order tangency, L2, L3 > 0), every other point of it a fold";
+}
+
+}  // namespace
+
+bool divide_out_t_content(const ZwPoly2& f, const QuadraticField& K, ZwPoly2* rest) {
+  ZwPoly c = t_content(f, K);
+  if (c.degree() <= 0) {
+    *rest = f;
+    return true;
+  }
+  // Over Q: the primitive content divides every row over Z (Gauss). Over Q(w): only t^m here.
+  int shift = 0;
+  if (!K.is_rational() || !c.b.is_zero()) {
+    while (shift <= c.degree() && c.a.coeff(shift) == 0 && c.b.coeff(shift) == 0) ++shift;
+    if (shift != c.degree()) return false;
+  }
+  fmpz_poly_primitive_part(c.a.get(), c.a.get());
+  const int d1 = f.deg1();
+  const int d2 = f.deg2() - int(c.degree());
+  ZwPoly2 out{IntPoly2(d1, std::max(d2, 0)), IntPoly2(d1, std::max(d2, 0))};
+  for (int i = 0; i <= d1; ++i) {
+    const ZwPoly r = row_in_t(f, i);
+    ZwPoly q;
+    if (shift > 0) {
+      fmpz_poly_shift_right(q.a.get(), r.a.get(), shift);
+      fmpz_poly_shift_right(q.b.get(), r.b.get(), shift);
+    } else {
+      if (!r.a.is_zero() && !r.a.divisible_by(c.a, &q.a)) return false;
+    }
+    for (long j = 0; j <= q.a.degree(); ++j) out.a.at(i, int(j)) = q.a.coeff(j);
+    for (long j = 0; j <= q.b.degree(); ++j) out.b.at(i, int(j)) = q.b.coeff(j);
+  }
+  out.trim();
+  *rest = std::move(out);
+  return true;
+}
+
+SpecialLines special_lines(const ScaledSlice& s, int digits) {
+  SpecialLines out;
+  const QuadraticField& K = s.field;
+  const slong prec = precision::bits_for_digits(digits, 64);
+  const WhitneyEquations w0 = whitney_equations(s);
+  const ZwPoly c0 = t_content(w0.g, K);
+  if (c0.degree() > 0) {
+    if (K.is_rational()) {
+      fmpz_poly_factor_t fac;
+      fmpz_poly_factor_init(fac);
+      fmpz_poly_factor(fac, c0.a.get());
+      for (slong i = 0; i < fac->num; ++i) {
+        const slong deg = fmpz_poly_degree(fac->p + i);
+        if (deg != 1) {
+          out.unhandled.push_back("det dF has a factor of degree " + std::to_string(deg) +
+                                  " free of theta1 (singular orientations with irrational tan(alpha/2)): not decided");
+          continue;
+        }
+        mpz_class f0, f1;
+        fmpz_poly_get_coeff_mpz(f0.get_mpz_t(), fac->p + i, 0);
+        fmpz_poly_get_coeff_mpz(f1.get_mpz_t(), fac->p + i, 1);
+        SpecialLine line;
+        line.t0 = mpq_class(-f0, f1);
+        line.t0.canonicalize();
+        line.equation = line.t0 == 0 ? "alpha = 0" : "tan(alpha/2) = " + line.t0.get_str();
+        Arb alpha;
+        if (line.t0 == 0) arb_zero(alpha.get());
+        else alpha = two_atan(ball(line.t0, prec), prec);
+        decide_line(s, line.t0, alpha, digits, &line);
+        out.lines.push_back(std::move(line));
+      }
+      fmpz_poly_factor_clear(fac);
+    } else if (vanishes_at_zero(c0)) {
+      SpecialLine line;
+      line.equation = "alpha = 0";
+      Arb alpha;
+      arb_zero(alpha.get());
+      decide_line(s, 0, alpha, digits, &line);
+      out.lines.push_back(std::move(line));
+      if (c0.degree() > 1) out.unhandled.push_back("det dF has further factors free of theta1: not decided");
+    } else {
+      out.unhandled.push_back("det dF has a factor free of theta1 over Q(sqrt D): not decided");
+    }
+  }
+  const ScaledSlice turned = turned_alpha(s);
+  const ZwPoly cp = t_content(whitney_equations(turned).g, K);
+  if (cp.degree() > 0 && vanishes_at_zero(cp)) {
+    SpecialLine line;
+    line.at_pi = true;
+    line.equation = "alpha = pi";
+    Arb pi;
+    arb_const_pi(pi.get(), prec);
+    decide_line(turned, 0, pi, digits, &line);
+    out.lines.push_back(std::move(line));
+  }
+  return out;
+}
+
+}  // namespace cuspidal
