@@ -234,6 +234,8 @@ void decide_line(const ScaledSlice& chart, const mpq_class& t0, const Arb& alpha
 
 }  // namespace
 
+bool has_t_content(const ZwPoly2& f, const QuadraticField& K) { return t_content(f, K).degree() > 0; }
+
 bool divide_out_t_content(const ZwPoly2& f, const QuadraticField& K, ZwPoly2* rest) {
   ZwPoly c = t_content(f, K);
   if (c.degree() <= 0) {

@@ -46,6 +46,9 @@ struct SpecialLines {
 // The lines of the slice and their cusps (digits: the accuracy of the reported values).
 SpecialLines special_lines(const ScaledSlice& s, int digits);
 
+// Whether f has a factor free of t1 (a line t = const).
+bool has_t_content(const ZwPoly2& f, const QuadraticField& K);
+
 // f without its factors free of t1 (the lines t = const and, by the trimmed degree, t = inf):
 // false when they cannot be divided out exactly here (a factor with a w part).
 bool divide_out_t_content(const ZwPoly2& f, const QuadraticField& K, ZwPoly2* rest);

@@ -107,6 +107,9 @@ class SliceRun {
   // of Eq. 6, so that the resultant sees only the rest of the curve.
   void take_out_special_lines() {
     if (route_ != Route::Paper) return;
+    // Cheap test first: a line alpha = alpha0 is a factor of Eq. 6 free of t1 (alpha = pi: a
+    // drop below Eq. 6's degree 4 in t). Only then the exact analysis.
+    if (eq_.curve2.deg2() >= 4 && !has_t_content(eq_.curve2, s_.field)) return;
     special_ = special_lines(s_, options_.digits);
     const SpecialLines& lines = special_;
     if (!lines.any()) return;
