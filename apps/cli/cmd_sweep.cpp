@@ -101,7 +101,11 @@ int run_sweep(const std::vector<std::string>& argv) {
     copt2.threads = int_flag(flags, "--threads", threads_s, 1, 1, 256);
     copt2.route = route_flag(route_s);
     copt2.at_events = at_events;
-    if (flags.given("--plot")) throw InputError("--plot", "the count chart of the critical-values route is `cuspidal design`'s job; use --method sample for a sampled chart");
+    if (flags.given("--plot")) {
+      const std::string format = plot::format_of(plot_path);
+      if (format.empty()) throw InputError("--plot", "expected a file name ending in .svg or .png, got '" + plot_path + "'");
+      if (format == "png" && !plot::available()) throw InputError("--plot", "PNG output needs Cairo, which this build does not have; use .svg");
+    }
     CuspOptions eopt;
     eopt.route = copt2.route;
     ProgressBar cbar(!no_progress);
@@ -120,6 +124,14 @@ int run_sweep(const std::vector<std::string>& argv) {
     if (json) write_classification_json(&text, c, g, "sweep", copt2);
     else write_classification_text(&text, c, g);
     std::cout << text << std::flush;
+    if (!plot_path.empty()) {
+      std::string why;
+      const std::string name = preset_json(spec) ? spec : "custom geometry " + spec;
+      if (!plot_classification(c, "Cusp points against L1: " + name, plot_path, &why)) {
+        std::cerr << "cuspidal sweep: --plot: " << why << "\n";
+        return kExitInternal;
+      }
+    }
     if (c.interrupted) {
       std::cerr << "cuspidal sweep: interrupted; the output holds what was done\n";
       return 130;

@@ -157,6 +157,7 @@ for t in d["transitions"]:
     lo, hi = Fraction(t["L1_low"]), Fraction(t["L1_high"])
     assert lo == hi or (hi - lo) / lo < Fraction(1, 10**19), (lo, hi)
 PY
+"$bin" sweep --geometry zein2006b --from 2 --to 5 --plot "$tmp/cv.svg" >/dev/null && grep -q "<svg" "$tmp/cv.svg" || { echo "FAIL: critical-values --plot"; fail=1; }
 "$bin" design --geometry zein2006b --digits x >/dev/null 2>"$tmp/err"; [ $? -eq 2 ] && grep -q -- --digits "$tmp/err" || { echo "FAIL: design --digits x"; fail=1; }
 
 # Bad input: exit status 2 and a message naming the field.
