@@ -186,7 +186,8 @@ bool exact_fiber_points(const RouteEquations& eq, const ScaledSlice& s, const mp
 // must be shown not to be a cusp. Rational roots get the exact fiber; algebraic ones the
 // certified numerical fiber.
 std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys,
-                                   ResultantFactor* factor, size_t root_index, bool* certified) {
+                                   ResultantFactor* factor, size_t root_index, bool* certified,
+                                   std::vector<PointRef>* cusps) {
   std::vector<std::string> out;
   for (slong prec = 2 * precision::kIsolationStart; prec <= precision::kIsolationCap; prec = precision::next(prec)) {
     std::vector<PointRef> points;
@@ -210,14 +211,25 @@ std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& 
         points.push_back(pt);
       }
     }
-    bool all_refuted = true;
+    bool all_decided = true;
     out.clear();
+    std::vector<PointRef> confirmed;
     for (const auto& pt : points) {
       const std::string how = refute_cusp(eq, s, sys, pt, prec);
-      out.push_back("fiber point " + describe(pt, prec) + ": " + (how.empty() ? "undecided" : "not a cusp (" + how + ")"));
-      if (how.empty()) all_refuted = false;
+      if (!how.empty()) {
+        out.push_back("fiber point " + describe(pt, prec) + ": not a cusp (" + how + ")");
+      } else if (cusps && confirm_cusp(eq, s, sys, pt, prec)) {
+        out.push_back("fiber point " + describe(pt, prec) + ": a cusp (kept)");
+        confirmed.push_back(pt);
+      } else {
+        out.push_back("fiber point " + describe(pt, prec) + ": undecided");
+        all_decided = false;
+      }
     }
-    if (all_refuted) return out;
+    if (all_decided) {
+      if (cusps) cusps->insert(cusps->end(), confirmed.begin(), confirmed.end());
+      return out;
+    }
   }
   *certified = false;
   return out;

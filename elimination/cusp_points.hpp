@@ -53,9 +53,11 @@ bool confirm_cusp(const RouteEquations& eq, const ScaledSlice& s, const Constrai
 bool exact_fiber_points(const RouteEquations& eq, const ScaledSlice& s, const mpz_class& n, const mpz_class& d,
                         slong prec, std::vector<PointRef>* points, std::string* why);
 // Over a real root of a removed factor: every real fiber point where the condition may vanish,
-// refuted; *certified = false when one cannot be.
+// refuted, or confirmed as a genuine cusp (a cusp can sit on a removed factor for special
+// geometries: it is then returned in *cusps); *certified = false when one is neither.
 std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys,
-                                   ResultantFactor* factor, size_t root_index, bool* certified);
+                                   ResultantFactor* factor, size_t root_index, bool* certified,
+                                   std::vector<PointRef>* cusps = nullptr);
 
 }  // namespace engine
 }  // namespace cuspidal

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 
@@ -53,6 +54,7 @@ class SliceRun {
       report_removed_factors();
       const double isolate_ms = isolate_and_backsubstitute();
       report_cusps_at_pi();
+      add_cusps_on_removed_factors();
       add_special_line_cusps();
       // Output order only (nothing is decided by it): the midpoints, compared exactly.
       std::sort(rep_.cusps.begin(), rep_.cusps.end(), [](const CuspPointReport& a, const CuspPointReport& b) {
@@ -298,7 +300,19 @@ class SliceRun {
       for (size_t i = 0; i < F.roots.size(); ++i) {
         if (!(F.roots[i].real && F.roots[i].this_platform)) continue;
         bool ok = true;
-        auto lines = reexamine(eq_, s_, sys_, &F, i, &ok);
+        std::vector<PointRef> found;
+        auto lines = reexamine(eq_, s_, sys_, &F, i, &ok, &found);
+        for (const auto& pt : found) {
+          mpq_class lo, hi;
+          if (F.f.degree() == 1) {
+            lo = hi = mpq_class(-F.f.coeff(0), F.f.coeff(1));
+            lo.canonicalize();
+            hi = lo;
+          } else {
+            ball_endpoints(real_part(F.roots[i].value), &lo, &hi);
+          }
+          cusps_on_removed_.push_back({pt, lo, hi});
+        }
         r.reexamined.insert(r.reexamined.end(), lines.begin(), lines.end());
         if (!ok)
           uncertified("a real root of a removed factor (" + r.locus +
@@ -361,6 +375,10 @@ class SliceRun {
           return true;
         };
         const FiberVerdict v = back_substitute(eq_, s_, at, options_.digits);
+        mpq_class r;
+        if (v.kind == FiberVerdict::kUndecided &&
+            rational_root([&](const mpq_class& x) { return qroots->compare(i, x); }, &r) && exact_rational_fiber(r))
+          continue;
         if (!accept(v)) continue;
         mpq_class lo, hi;
         ball_endpoints(real_part(qroots->roots()[i]), &lo, &hi);
@@ -386,6 +404,11 @@ class SliceRun {
           return true;
         };
         const FiberVerdict v = back_substitute(eq_, s_, at, options_.digits);
+        if (v.kind == FiberVerdict::kUndecided && F.f.degree() == 1) {
+          mpq_class r(-F.f.coeff(0), F.f.coeff(1));
+          r.canonicalize();
+          if (exact_rational_fiber(r)) continue;
+        }
         if (!accept(v)) continue;
         mpq_class lo, hi;
         ball_endpoints(real_part(F.roots[i].value), &lo, &hi);
@@ -396,27 +419,86 @@ class SliceRun {
   }
 
   // Cusps on the theta1 = pi fiber: theta1 = pi exactly; alpha and the lengths to the digits.
-  void report_cusps_at_pi() {
-    for (const auto& pt : cusps_at_pi_) {
-      for (slong prec = 2 * precision::kIsolationStart;; prec = precision::next(prec)) {
-        Arb theta1, alpha;
-        angles_of(pt, prec, &theta1, &alpha);
-        const Configuration c = configuration_at(s_, theta1, alpha, s_.field.generator(prec), prec);
-        const Arb L2 = leg_length(s_, c, 2, prec), L3 = leg_length(s_, c, 3, prec);
-        const bool enough = enough_digits(alpha, options_.digits) && enough_digits(L2, options_.digits) &&
-                            enough_digits(L3, options_.digits);
-        if (!enough && prec < precision::kMax) continue;
-        if (!enough) uncertified("a cusp at theta1 = pi did not reach the requested digits");
-        CuspPointReport cp;
-        cp.theta1 = theta1;
-        cp.alpha = alpha;
-        cp.L2 = L2;
-        cp.L3 = L3;
-        cp.t1_infinite = true;
-        rep_.cusps.push_back(std::move(cp));
-        break;
+  // Genuine cusps found on the fibers of removed factors, unless a cusp of Q is the same point.
+  void add_cusps_on_removed_factors() {
+    for (const auto& c : cusps_on_removed_) {
+      const size_t before = rep_.cusps.size();
+      add_exact_cusp(c.pt, false, c.lo);
+      CuspPointReport& added = rep_.cusps.back();
+      added.t1_lo = c.lo;
+      added.t1_hi = c.hi;
+      bool same = false;
+      for (size_t k = 0; k < before; ++k)
+        same = same || (arb_overlaps(rep_.cusps[k].theta1.get(), added.theta1.get()) &&
+                        arb_overlaps(rep_.cusps[k].alpha.get(), added.alpha.get()));
+      if (same) {
+        rep_.cusps.pop_back();
+        rep_.notes.push_back("a cusp on a removed factor's fiber is also a cusp of Q (counted once)");
+      } else {
+        rep_.notes.push_back("a genuine cusp lies on the fiber of a removed factor: kept");
       }
     }
+  }
+
+  void report_cusps_at_pi() {
+    for (const auto& pt : cusps_at_pi_) add_exact_cusp(pt, true, 0);
+  }
+
+  // A cusp at an exact fiber point (theta1 = pi, or a rational t1): the angles and lengths to the
+  // digits asked.
+  void add_exact_cusp(const PointRef& pt, bool t1_infinite, const mpq_class& t1) {
+    for (slong prec = 2 * precision::kIsolationStart;; prec = precision::next(prec)) {
+      Arb theta1, alpha;
+      angles_of(pt, prec, &theta1, &alpha);
+      const Configuration c = configuration_at(s_, theta1, alpha, s_.field.generator(prec), prec);
+      const Arb L2 = leg_length(s_, c, 2, prec), L3 = leg_length(s_, c, 3, prec);
+      const bool enough = enough_digits(alpha, options_.digits) && enough_digits(L2, options_.digits) &&
+                          enough_digits(L3, options_.digits) && (t1_infinite || enough_digits(theta1, options_.digits));
+      if (!enough && prec < precision::kMax) continue;
+      if (!enough) uncertified("a cusp on an exact fiber did not reach the requested digits");
+      CuspPointReport cp;
+      cp.theta1 = theta1;
+      cp.alpha = alpha;
+      cp.L2 = L2;
+      cp.L3 = L3;
+      cp.t1_infinite = t1_infinite;
+      cp.t1_lo = cp.t1_hi = t1;
+      rep_.cusps.push_back(std::move(cp));
+      break;
+    }
+  }
+
+  // The kept factor of degree 1 whose root is the real root of Q compared by `is_root`, if any:
+  // its t1 is rational, and the fiber over it is exact.
+  bool rational_root(const std::function<Sign(const mpq_class&)>& compare_root, mpq_class* r) const {
+    for (const auto& F : factors_) {
+      if (F.removed() || F.f.degree() != 1) continue;
+      const mpq_class x(-F.f.coeff(0), F.f.coeff(1));
+      if (compare_root(x) == Sign::Zero) {
+        *r = x;
+        r->canonicalize();
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // The exact fiber over a rational root t1 of Q (e.g. where the fiber holds both alpha = 0 and
+  // alpha = pi, which balls cannot tell apart): each common point refuted or confirmed exactly.
+  // False when a point stays undecided.
+  bool exact_rational_fiber(const mpq_class& t1) {
+    std::vector<PointRef> points;
+    std::string why;
+    if (!exact_fiber_points(eq_, s_, t1.get_num(), t1.get_den(), 256, &points, &why)) return false;
+    std::vector<const PointRef*> cusps;
+    for (const auto& pt : points) {
+      if (!refute_cusp(eq_, s_, sys_, pt, 256).empty()) continue;
+      if (!confirm_cusp(eq_, s_, sys_, pt, 256)) return false;
+      cusps.push_back(&pt);
+    }
+    rep_.notes.push_back("the fiber over the rational root t1 = " + t1.get_str() + " of Q was decided exactly");
+    for (const auto* pt : cusps) add_exact_cusp(*pt, false, t1);
+    return true;
   }
 
   const CuspOptions options_;
@@ -428,6 +510,8 @@ class SliceRun {
   ZwPoly R_;
   std::vector<ResultantFactor> factors_;
   std::vector<PointRef> cusps_at_pi_;
+  struct RemovedCusp { PointRef pt; mpq_class lo, hi; };
+  std::vector<RemovedCusp> cusps_on_removed_;
 };
 
 }  // namespace
