@@ -98,3 +98,27 @@ TEST_CASE("special designs: a congruent base has a line contracted to the joint 
     CHECK(std::abs(arf_get_d(arb_midref(c.L3.get()), ARF_RND_NEAR) - 15) < 1e-4);
   }
 }
+
+TEST_CASE("special designs perturbed by 1e-6 are certified, and agree with the box solver wherever it completes") {
+  // Similar (3-4-5 x4, 5-12-13 x2), congruent, collinear base with a flat platform: each nudged.
+  const char* designs[] = {"20,12.800001,9.6,5,3,4", "20.000001,12.8,9.6,5,3,4", "26,22.153847,9.230769,13,5,12",
+                           "5,3.2,2.400001,5,3,4",   "5,3.200001,2.4,5,3,4",     "12,5,0.000001,6,4,2",
+                           "12,5,0,5.999999,4,2"};
+  int box_checked = 0;
+  for (const char* spec : designs) {
+    const Geometry g = resolve_geometry(spec);
+    for (int L1 : {5, 9, 15}) {
+      CAPTURE(spec, L1);
+      const CuspReport r = compute_cusps(g, L1, std::to_string(L1), CuspOptions{});
+      CHECK(r.certified);
+      BoxCuspOptions bo;
+      bo.time_budget_ms = 8000;
+      const BoxCuspResult box = box_cusps(g, mpq_class(L1), mpq_class(L1), bo);
+      if (box.complete) {
+        ++box_checked;
+        CHECK(int(box.cusps.size()) == r.count());
+      }
+    }
+  }
+  CHECK(box_checked >= 8);
+}
