@@ -54,29 +54,37 @@ bool has_component(const CuspReport& r, const std::string& equation) {
 }
 }  // namespace
 
-TEST_CASE("special designs: a base directly similar to the platform has the lines alpha = 0 and alpha = pi in its "
-          "singular curve, and the crossings with the rest are not claimed as cusps") {
-  // 3-4-5 and 5-12-13 platforms on bases 4 and 2 times larger, same orientation.
-  for (const char* spec : {"20,64/5,48/5,5,3,4", "26,288/13,120/13,13,5,12"}) {
-    const Geometry g = resolve_geometry(spec);
-    for (int L1 : {4, 9, 15}) {
+TEST_CASE("special designs: a base directly similar to the platform: the lines alpha = 0 and alpha = pi are named, "
+          "and the cusps are those of designs 1e-6 away (less the ones that tend to L2 = 0 or L3 = 0)") {
+  auto d = [](const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); };
+  // 3-4-5 and 5-12-13 platforms on bases 4 and 2 times larger, same orientation; and a nudge.
+  const std::pair<const char*, const char*> designs[] = {{"20,64/5,48/5,5,3,4", "20,12.800001,9.6,5,3,4"},
+                                                         {"26,288/13,120/13,13,5,12", "26,22.153847,9.230769,13,5,12"}};
+  for (const auto& [spec, nudged] : designs) {
+    const Geometry g = resolve_geometry(spec), h = resolve_geometry(nudged);
+    for (int L1 : {5, 9, 15}) {
       CAPTURE(spec, L1);
       const CuspReport r = compute_cusps(g, L1, std::to_string(L1), CuspOptions{});
       REQUIRE(has_component(r, "alpha = 0"));
       REQUIRE(has_component(r, "alpha = pi"));
       for (const auto& c : r.special_components) CHECK(c.decided);
-      // Each distinct reason once.
-      for (size_t i = 0; i < r.uncertified_reasons.size(); ++i)
-        for (size_t j = i + 1; j < r.uncertified_reasons.size(); ++j)
-          CHECK(r.uncertified_reasons[i] != r.uncertified_reasons[j]);
-      // No certified answer may hide a crossing: a certified report lists only cusps off the lines.
-      if (r.certified)
-        for (const auto& c : r.cusps) CHECK(!arb_contains_zero(c.alpha.get()));
+      REQUIRE(r.certified);
+      // Each distinct reason once (none here), and a nearby generic design as the independent route.
+      const CuspReport n = compute_cusps(h, L1, std::to_string(L1), CuspOptions{});
+      REQUIRE(n.certified);
+      int kept = 0;
+      for (const auto& c : n.cusps) kept += std::min(d(c.L2), d(c.L3)) > 0.05;
+      CHECK(r.count() == kept);
+      for (const auto& c : r.cusps) {
+        bool close = false;
+        for (const auto& e : n.cusps) close = close || (std::abs(d(c.L2) - d(e.L2)) < 1e-3 && std::abs(d(c.L3) - d(e.L3)) < 1e-3);
+        CHECK(close);
+      }
     }
   }
-  // The independent check of why a crossing is not an ordinary cusp: the direct kinematics at the
-  // crossing of the 3-4-5 design at L1 = 9 (t1 = -1/2, alpha = 0: L2 = 12, L3 = 15, exact) has one
-  // pose of multiplicity 4, not 3.
+  // Why a crossing of the rest with a line is a cusp point: the direct kinematics at the crossing
+  // of the 3-4-5 design at L1 = 9 (t1 = -1/2, alpha = 0: L2 = 12, L3 = 15, exact) has one pose
+  // where four solutions meet (at least three).
   const DkResult dk = direct_kinematics(resolve_geometry("20,64/5,48/5,5,3,4"), 9, 12, 15);
   REQUIRE(dk.certified);
   REQUIRE(dk.poses.size() == 1);

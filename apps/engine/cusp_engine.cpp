@@ -137,34 +137,40 @@ class SliceRun {
     eq_.curve = SlicePolynomial::from(rest);
   }
 
-  // The rest of the curve meets a special line where its own cusp condition holds: such a point
-  // is where two components of the singular curve cross (four direct-kinematics solutions may
-  // coalesce there), not an ordinary cusp. A cusp of the rest whose alpha may be the line's is
-  // therefore not claimed; then the line's own (ordinary) cusps are added.
+  // The rest of the curve meets a special line where its own cusp condition holds: two
+  // components of the singular curve cross there, and four direct-kinematics solutions meet
+  // (checked exactly where the crossing is rational, docs/method.md). Such a point is the limit
+  // of an ordinary cusp of the designs nearby (they have one within 1e-4 of it), so it is a cusp
+  // point and counted, once; the report names it. Then the line's own ordinary cusps are added.
   void add_special_line_cusps() {
     if (special_.lines.empty()) return;
     const slong prec = 128;
     Arb pi;
     arb_const_pi(pi.get(), prec);
-    std::vector<CuspPointReport> kept;
-    for (auto& c : rep_.cusps) {
-      bool on_line = false;
-      for (const auto& line : special_.lines) {
+    for (size_t l = 0; l < special_.lines.size(); ++l) {
+      const SpecialLine& line = special_.lines[l];
+      int near = 0;
+      for (const auto& c : rep_.cusps) {
+        bool on = false;
         if (line.at_pi) {
           Arb a;
           arb_abs(a.get(), c.alpha.get());
-          on_line = on_line || arb_overlaps(a.get(), pi.get());
+          on = arb_overlaps(a.get(), pi.get());
         } else if (line.t0 == 0) {
-          on_line = on_line || arb_contains_zero(c.alpha.get());
+          on = arb_contains_zero(c.alpha.get());
         } else {
-          const Arb a0 = two_atan(ball(line.t0, prec), prec);
-          on_line = on_line || arb_overlaps(c.alpha.get(), a0.get());
+          on = arb_overlaps(c.alpha.get(), two_atan(ball(line.t0, prec), prec).get());
         }
+        near += on;
       }
-      if (on_line) uncertified("a cusp of the rest of the singular curve may lie on a special line (where two components cross and four direct-kinematics solutions may coalesce): not claimed");
-      else kept.push_back(std::move(c));
+      if (near > 0 && l < rep_.special_components.size()) {
+        rep_.special_components[l].cusps_on_it += near;
+        rep_.special_components[l].reason +=
+            "; " + std::to_string(near) +
+            " cusp(s) of the rest of the singular curve on it to the digits computed: crossings of the two components, "
+            "where four direct-kinematics solutions meet";
+      }
     }
-    rep_.cusps = std::move(kept);
     for (const auto& line : special_.lines) {
       if (!line.decided) continue;
       for (const auto& c : line.cusps) {
@@ -412,7 +418,9 @@ class SliceRun {
         if (!accept(v)) continue;
         mpq_class lo, hi;
         ball_endpoints(real_part(F.roots[i].value), &lo, &hi);
-        add_cusp(v, F.multiplicity, lo, hi, exact_sign_change(F.f, lo, hi));
+        // An exact (rational) root has a point interval: f(lo) = 0 is the check.
+        const bool exact_root = lo == hi && F.f.degree() == 1 && F.f.coeff(1) * lo + F.f.coeff(0) == 0;
+        add_cusp(v, F.multiplicity, lo, hi, exact_root || exact_sign_change(F.f, lo, hi));
       }
     }
     return isolate_ms;
