@@ -58,8 +58,10 @@ TEST_CASE("special designs: a base directly similar to the platform: the lines a
           "and the cusps are those of designs 1e-6 away (less the ones that tend to L2 = 0 or L3 = 0)") {
   auto d = [](const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); };
   // 3-4-5 and 5-12-13 platforms on bases 4 and 2 times larger, same orientation; and a nudge.
+  // And an isosceles platform 6-5-5 on a base twice as large.
   const std::pair<const char*, const char*> designs[] = {{"20,64/5,48/5,5,3,4", "20,12.800001,9.6,5,3,4"},
-                                                         {"26,288/13,120/13,13,5,12", "26,22.153847,9.230769,13,5,12"}};
+                                                         {"26,288/13,120/13,13,5,12", "26,22.153847,9.230769,13,5,12"},
+                                                         {"12,6,8,6,5,5", "12,6,8.000001,6,5,5"}};
   for (const auto& [spec, nudged] : designs) {
     const Geometry g = resolve_geometry(spec), h = resolve_geometry(nudged);
     for (int L1 : {5, 9, 15}) {
@@ -129,4 +131,22 @@ TEST_CASE("special designs perturbed by 1e-6 are certified, and agree with the b
     }
   }
   CHECK(box_checked >= 8);
+}
+
+TEST_CASE("special designs: a base similar to the mirrored platform has no special line and is certified by both routes") {
+  for (const char* spec : {"20,64/5,-48/5,5,3,4", "12,6,-8,6,5,5", "26,288/13,-120/13,13,5,12"}) {
+    const Geometry g = resolve_geometry(spec);
+    for (int L1 : {4, 9, 15}) {
+      CAPTURE(spec, L1);
+      CuspOptions paper, whitney;
+      paper.route = RouteChoice::Paper;
+      whitney.route = RouteChoice::Whitney;
+      const CuspReport a = compute_cusps(g, L1, std::to_string(L1), paper);
+      const CuspReport b = compute_cusps(g, L1, std::to_string(L1), whitney);
+      REQUIRE(a.certified);
+      REQUIRE(b.certified);
+      CHECK(a.special_components.empty());
+      CHECK(a.count() == b.count());
+    }
+  }
 }
