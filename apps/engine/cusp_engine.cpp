@@ -11,9 +11,9 @@
 #include "elimination/common_component.hpp"
 #include "elimination/exact_fiber.hpp"
 #include "elimination/factors.hpp"
-#include "elimination/special_lines.hpp"
 #include "elimination/quotient.hpp"
 #include "elimination/resultant.hpp"
+#include "elimination/special_lines.hpp"
 #include "roots/configuration.hpp"
 #include "roots/precision.hpp"
 #include "roots/univariate_kernel.hpp"
@@ -138,10 +138,11 @@ class SliceRun {
   }
 
   // The rest of the curve meets a special line where its own cusp condition holds: two
-  // components of the singular curve cross there, and four direct-kinematics solutions meet
-  // (checked exactly where the crossing is rational, docs/method.md). Such a point is the limit
-  // of an ordinary cusp of the designs nearby (they have one within 1e-4 of it), so it is a cusp
-  // point and counted, once; the report names it. Then the line's own ordinary cusps are added.
+  // components of the singular curve cross there, and at least three direct-kinematics
+  // solutions meet (four at the crossing checked exactly, docs/method.md); on the designs tested
+  // it is the limit of an ordinary cusp of the designs nearby. So it is a cusp point, counted
+  // once (by the rest's pipeline); the report names it under the line. Then the line's own
+  // ordinary cusps are added.
   void add_special_line_cusps() {
     if (special_.lines.empty()) return;
     const slong prec = 128;
@@ -168,7 +169,7 @@ class SliceRun {
         rep_.special_components[l].reason +=
             "; " + std::to_string(near) +
             " cusp(s) of the rest of the singular curve on it to the digits computed: crossings of the two components, "
-            "where four direct-kinematics solutions meet";
+            "where at least three direct-kinematics solutions meet";
       }
     }
     for (const auto& line : special_.lines) {
