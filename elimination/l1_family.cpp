@@ -9,8 +9,10 @@
 #include <stdexcept>
 #include <thread>
 
+#include "elimination/common_component.hpp"
 #include "elimination/cusp_routes.hpp"
 #include "elimination/resultant.hpp"
+#include "elimination/special_lines.hpp"
 #include "kinematics/constraints.hpp"
 #include "kinematics/scaled_slice.hpp"
 #include "kinematics/slice_equations.hpp"
@@ -126,6 +128,13 @@ SliceRoute slice_route(const ScaledSlice& s, Route route, Content content) {
     const PaperEquations e = paper_equations(s, sys, content);
     r.curve = e.eq6;
     r.condition = e.eq11;
+    // The engine divides the special lines (a base similar to the platform) out of Eq. 6; so here.
+    if (has_t_content(r.curve, s.field)) {
+      ZwPoly2 rest;
+      if (!divide_out_t_content(r.curve, s.field, &rest))
+        throw std::runtime_error("l1 family: the special lines could not be divided out of Eq. 6");
+      r.curve = rest;
+    }
     // The loci of engine::paper_route, by the same pairs of k_i.
     const engine::RouteEquations reference = engine::paper_route(s, sys);
     static const int pairs[6][2] = {{1, 4}, {1, 2}, {0, 4}, {0, 2}, {0, 3}, {1, 3}};
@@ -150,9 +159,26 @@ L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
     std::vector<ZwPoly2> curve, condition;
     std::vector<std::vector<ZwPoly>> loci;
     std::vector<SliceRoute::Pair> names;
+    std::vector<LineEquation> lines;
+    std::vector<std::vector<ZwPoly>> line_a, line_c;
     for (int c = 1; c <= M; ++c) {
       const ScaledSlice s = ScaledSlice::make(g, mpq_class(c));
-      if (c == 1) fam.field = s.field;
+      if (c == 1) {
+        fam.field = s.field;
+        if (route == Route::Paper) {
+          std::vector<std::string> unhandled;
+          lines = find_special_lines(s, &unhandled);
+          if (!unhandled.empty()) throw std::runtime_error("l1 family: " + unhandled.front());
+          line_a.resize(lines.size());
+          line_c.resize(lines.size());
+        }
+      }
+      for (size_t l = 0; l < lines.size(); ++l) {
+        ZwPoly a, cc;
+        kernel_entries_on_line(s, lines[l], true, &a, &cc);
+        line_a[l].push_back(a);
+        line_c[l].push_back(cc);
+      }
       if (s.field != fam.field) throw std::logic_error("l1 family: the field changes with L1");
       SliceRoute r = slice_route(s, route, Content::Keep);
       curve.push_back(r.curve);
@@ -180,6 +206,12 @@ L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
       l.reason = names[j].reason;
       ok = interpolate_locus(loci[j], &l.poly);
       fam.loci.push_back(std::move(l));
+    }
+    for (size_t l = 0; l < lines.size() && ok; ++l) {
+      L1Line line;
+      line.equation = lines[l].equation;
+      ok = interpolate_locus(line_a[l], &line.a) && interpolate_locus(line_c[l], &line.c);
+      fam.lines.push_back(std::move(line));
     }
     if (ok) return fam;
   }
@@ -646,6 +678,17 @@ CuspFamily cusp_family(const Geometry& g, Route route, int threads) {
     if (done) break;
   }
   if (fam.Q.is_zero()) throw std::runtime_error("l1 family: the reconstruction of Q(t1, L1) did not stabilise");
+  // A repeated factor (the crossings of a special line, counted twice by the resultant) would make
+  // the discriminant vanish identically: keep the square-free part (same roots), a gcd over Z.
+  if (fam.equations.field.is_rational()) {
+    const ZwPoly2 dQ{fam.Q.a.derivative(2), fam.Q.b.derivative(2)};
+    ZwPoly2 g, Q1, dQ1;
+    if (common_component(fam.Q, dQ, &g, &Q1, &dQ1) && g.deg2() > 0) {
+      make_primitive(&Q1);
+      fam.Q = Q1;
+      fam.stats.squarefree_reduced = true;
+    }
+  }
   fam.stats.modular_ms = ms_since(t0) - fam.stats.check_ms;
   return fam;
 }
@@ -680,6 +723,22 @@ std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, i
     c.kind = "locus:" + l.name;
     c.meaning = "a cusp meets the locus " + l.name + " (" + l.reason + ")";
     c.poly = resultant_in_t(Q, l.poly, K, nullptr, threads);
+    c.ms = ms_since(t0);
+    out.push_back(std::move(c));
+  }
+  for (const auto& line : family.equations.lines) {
+    // The line's own cusps are the common real roots of a and c: if they have a common factor
+    // for every L1 (or vanish: a line contracted to a point), the cusps on the line move with
+    // L1, which this list does not follow.
+    if (line.a.is_zero() || line.c.is_zero())
+      throw std::runtime_error("the special line " + line.equation + " is contracted to one joint point for every L1");
+    auto t0 = std::chrono::steady_clock::now();
+    CriticalPolynomial c;
+    c.kind = "line-cusp:" + line.equation;
+    c.meaning = "a cusp of the special line " + line.equation + " (the kernel of dF along the line) appears there";
+    c.poly = resultant_in_t(line.a, line.c, K, nullptr, threads);
+    if (c.poly.is_zero())
+      throw std::runtime_error("the special line " + line.equation + " carries cusps over a range of L1: not followed");
     c.ms = ms_since(t0);
     out.push_back(std::move(c));
   }

@@ -34,11 +34,20 @@ struct L1Locus {
   bool has_real_points = true;  // false for 1 + t1^2
 };
 
+// A special line alpha = alpha0 of the singular curve (elimination/special_lines.hpp) with L1
+// symbolic: dL2^2/dtheta1 and dL3^2/dtheta1 on it, in (L1, t1). Their common real roots are the
+// line's own cusps.
+struct L1Line {
+  std::string equation;
+  ZwPoly2 a, c;
+};
+
 struct L1FamilyEquations {
   Route route = Route::Paper;
   QuadraticField field = QuadraticField::rationals();
-  L1Polynomial curve, condition;  // in (t1, t, L1)
+  L1Polynomial curve, condition;  // in (t1, t, L1); the curve without its special lines
   std::vector<L1Locus> loci;
+  std::vector<L1Line> lines;
 };
 
 // Throws std::invalid_argument for a geometry the family route does not handle.
@@ -50,6 +59,7 @@ struct CuspFamilyStats {
   long resultant_degree = 0;      // deg_t1 of Res_t (generic)
   long resultant_L1_degree = 0;   // deg_L1 of the interpolated quotient before its content is removed
   int checks = 0;                 // exact checks against slices at rational L1
+  bool squarefree_reduced = false;  // Q had a repeated factor, replaced by its square-free part
   double equations_ms = 0, modular_ms = 0, check_ms = 0;
 };
 

@@ -269,12 +269,10 @@ bool divide_out_t_content(const ZwPoly2& f, const QuadraticField& K, ZwPoly2* re
   return true;
 }
 
-SpecialLines special_lines(const ScaledSlice& s, int digits) {
-  SpecialLines out;
+std::vector<LineEquation> find_special_lines(const ScaledSlice& s, std::vector<std::string>* unhandled) {
+  std::vector<LineEquation> out;
   const QuadraticField& K = s.field;
-  const slong prec = precision::bits_for_digits(digits, 64);
-  const WhitneyEquations w0 = whitney_equations(s);
-  const ZwPoly c0 = t_content(w0.g, K);
+  const ZwPoly c0 = t_content(whitney_equations(s).g, K);
   if (c0.degree() > 0) {
     if (K.is_rational()) {
       fmpz_poly_factor_t fac;
@@ -283,45 +281,60 @@ SpecialLines special_lines(const ScaledSlice& s, int digits) {
       for (slong i = 0; i < fac->num; ++i) {
         const slong deg = fmpz_poly_degree(fac->p + i);
         if (deg != 1) {
-          out.unhandled.push_back("det dF has a factor of degree " + std::to_string(deg) +
-                                  " free of theta1 (singular orientations with irrational tan(alpha/2)): not decided");
+          unhandled->push_back("det dF has a factor of degree " + std::to_string(deg) +
+                               " free of theta1 (singular orientations with irrational tan(alpha/2)): not decided");
           continue;
         }
         mpz_class f0, f1;
         fmpz_poly_get_coeff_mpz(f0.get_mpz_t(), fac->p + i, 0);
         fmpz_poly_get_coeff_mpz(f1.get_mpz_t(), fac->p + i, 1);
-        SpecialLine line;
+        LineEquation line;
         line.t0 = mpq_class(-f0, f1);
         line.t0.canonicalize();
         line.equation = line.t0 == 0 ? "alpha = 0" : "tan(alpha/2) = " + line.t0.get_str();
-        Arb alpha;
-        if (line.t0 == 0) arb_zero(alpha.get());
-        else alpha = two_atan(ball(line.t0, prec), prec);
-        decide_line(s, line.t0, alpha, digits, &line);
-        out.lines.push_back(std::move(line));
+        out.push_back(line);
       }
       fmpz_poly_factor_clear(fac);
     } else if (vanishes_at_zero(c0)) {
-      SpecialLine line;
+      LineEquation line;
       line.equation = "alpha = 0";
-      Arb alpha;
-      arb_zero(alpha.get());
-      decide_line(s, 0, alpha, digits, &line);
-      out.lines.push_back(std::move(line));
-      if (c0.degree() > 1) out.unhandled.push_back("det dF has further factors free of theta1: not decided");
+      out.push_back(line);
+      if (c0.degree() > 1) unhandled->push_back("det dF has further factors free of theta1: not decided");
     } else {
-      out.unhandled.push_back("det dF has a factor free of theta1 over Q(sqrt D): not decided");
+      unhandled->push_back("det dF has a factor free of theta1 over Q(sqrt D): not decided");
     }
   }
-  const ScaledSlice turned = turned_alpha(s);
-  const ZwPoly cp = t_content(whitney_equations(turned).g, K);
+  const ZwPoly cp = t_content(whitney_equations(turned_alpha(s)).g, K);
   if (cp.degree() > 0 && vanishes_at_zero(cp)) {
-    SpecialLine line;
+    LineEquation line;
     line.at_pi = true;
     line.equation = "alpha = pi";
-    Arb pi;
-    arb_const_pi(pi.get(), prec);
-    decide_line(turned, 0, pi, digits, &line);
+    out.push_back(line);
+  }
+  return out;
+}
+
+void kernel_entries_on_line(const ScaledSlice& s, const LineEquation& line, bool keep_content, ZwPoly* a, ZwPoly* c) {
+  const ScaledSlice chart = line.at_pi ? turned_alpha(s) : s;
+  const WhitneyEquations w = whitney_equations(chart, keep_content ? Content::Keep : Content::Primitive);
+  const mpq_class t0 = line.at_pi ? mpq_class(0) : line.t0;
+  *a = restrict_t(w.dL2_dtheta1, t0);
+  *c = restrict_t(w.dL3_dtheta1, t0);
+}
+
+SpecialLines special_lines(const ScaledSlice& s, int digits) {
+  SpecialLines out;
+  const slong prec = precision::bits_for_digits(digits, 64);
+  for (const auto& eq : find_special_lines(s, &out.unhandled)) {
+    SpecialLine line;
+    line.at_pi = eq.at_pi;
+    line.t0 = eq.t0;
+    line.equation = eq.equation;
+    Arb alpha;
+    if (eq.at_pi) arb_const_pi(alpha.get(), prec);
+    else if (eq.t0 == 0) arb_zero(alpha.get());
+    else alpha = two_atan(ball(eq.t0, prec), prec);
+    decide_line(eq.at_pi ? turned_alpha(s) : s, eq.at_pi ? mpq_class(0) : eq.t0, alpha, digits, &line);
     out.lines.push_back(std::move(line));
   }
   return out;

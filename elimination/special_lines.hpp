@@ -43,6 +43,20 @@ struct SpecialLines {
   bool any() const { return !lines.empty() || !unhandled.empty(); }
 };
 
+// Where the lines are (no decision about their points): rational t0 in the chart t, and
+// alpha = pi; what is not handled goes to *unhandled.
+struct LineEquation {
+  bool at_pi = false;
+  mpq_class t0;
+  std::string equation;
+};
+std::vector<LineEquation> find_special_lines(const ScaledSlice& s, std::vector<std::string>* unhandled);
+
+// dL2^2/dtheta1 and dL3^2/dtheta1 on a line, as polynomials in t1 (their common real roots are
+// where the kernel of dF lies along the line). keep_content: the integer content kept, so that
+// the coefficients are polynomials in L1 over the integer slices of one geometry.
+void kernel_entries_on_line(const ScaledSlice& s, const LineEquation& line, bool keep_content, ZwPoly* a, ZwPoly* c);
+
 // The lines of the slice and their cusps (digits: the accuracy of the reported values).
 SpecialLines special_lines(const ScaledSlice& s, int digits);
 

@@ -29,17 +29,27 @@ void check_against_engine_and_samples(const Geometry& g, const Classification& c
   const SliceCounter engine = engine_counter(g, CuspOptions{});
   // Every critical value: the engine just outside its bracket (the bracket's own ends, points the
   // classification did not evaluate) counts what the gaps on either side say.
+  // Beside an exact (rational) critical value: a point 1e-9 away inside each neighbouring gap.
+  auto below_of = [&](size_t k) {
+    const CriticalValue& cv = c.critical[k];
+    return cv.lo < cv.hi ? cv.lo : mpq_class(cv.lo - std::min<mpq_class>(mpq_class(1, 1000000000), (cv.lo - c.gaps[k].lo) / 2));
+  };
+  auto above_of = [&](size_t k) {
+    const CriticalValue& cv = c.critical[k];
+    if (cv.lo < cv.hi) return cv.hi;
+    const mpq_class room = c.gaps[k + 1].hi ? mpq_class((*c.gaps[k + 1].hi - cv.hi) / 2) : mpq_class(1);
+    return mpq_class(cv.hi + std::min<mpq_class>(mpq_class(1, 1000000000), room));
+  };
   for (size_t k = 0; k < c.critical.size(); ++k) {
     const CriticalValue& cv = c.critical[k];
-    if (cv.lo == cv.hi) continue;
     CAPTURE(sweep_number(cv.lo), sweep_number(cv.hi));
     if (cv.lo > from) {
-      const SliceCount below = engine(cv.lo);
+      const SliceCount below = engine(below_of(k));
       REQUIRE(below.certified);
       CHECK(below.count == c.gaps[k].count);
     }
     if (cv.hi < to) {
-      const SliceCount above = engine(cv.hi);
+      const SliceCount above = engine(above_of(k));
       REQUIRE(above.certified);
       CHECK(above.count == c.gaps[k + 1].count);
     }
@@ -47,8 +57,7 @@ void check_against_engine_and_samples(const Geometry& g, const Classification& c
   for (const auto& t : c.transitions) {
     const CriticalValue& cv = c.critical[t.critical];
     CAPTURE(sweep_number(cv.lo), sweep_number(cv.hi));
-    REQUIRE(cv.lo < cv.hi);
-    const SliceCount below = engine(cv.lo), above = engine(cv.hi);
+    const SliceCount below = engine(below_of(t.critical)), above = engine(above_of(t.critical));
     REQUIRE(below.certified);
     REQUIRE(above.certified);
     CHECK(below.count == t.count_below);
@@ -176,4 +185,20 @@ TEST_CASE("classification: a seeded random design agrees with the engine beside 
   opt.threads = 2;
   const Classification c = classify_over_L1(g, opt, engine_counter(g, CuspOptions{}));
   check_against_engine_and_samples(g, c, 8, 14);
+}
+
+TEST_CASE("classification: a base similar to the platform (special lines divided out, square-free Q) agrees with the "
+          "engine beside every critical value and with the sampled route") {
+  for (const char* spec : {"20,64/5,48/5,5,3,4", "12,6,8,6,5,5"}) {
+    CAPTURE(spec);
+    const Geometry g = resolve_geometry(spec);
+    ClassificationOptions opt;
+    opt.from = 2;
+    opt.to = mpq_class(30);
+    opt.threads = 2;
+    const Classification c = classify_over_L1(g, opt, engine_counter(g, CuspOptions{}));
+    CHECK(c.failure.empty());
+    CHECK(c.family.squarefree_reduced);
+    check_against_engine_and_samples(g, c, 2, 30);
+  }
 }

@@ -251,8 +251,25 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
     const Gap& gap = out.gaps[i];
     if (!gap.done || !gap.certified) out.certified = false;
     if (!gap.done) continue;
-    const bool extend = !out.intervals.empty() && out.intervals.back().certified && gap.certified &&
-                        out.intervals.back().count == gap.count && out.intervals.back().gaps.back() + 1 == i;
+    // A critical value whose own count was certified (--at-events, a rational one) and differs
+    // from the gaps beside it is an interval of its own, [c, c].
+    bool point_apart = false;
+    if (i > 0) {
+      const CriticalValue& cv = out.critical[i - 1];
+      if (cv.evaluated && cv.certified && cv.lo == cv.hi &&
+          (cv.count != gap.count || !out.gaps[i - 1].done || cv.count != out.gaps[i - 1].count)) {
+        ClassInterval iv;
+        iv.lo = cv.lo;
+        iv.hi = cv.hi;
+        iv.count = cv.count;
+        iv.certified = true;
+        out.intervals.push_back(iv);
+        point_apart = true;
+      }
+    }
+    const bool extend = !point_apart && !out.intervals.empty() && out.intervals.back().certified && gap.certified &&
+                        !out.intervals.back().gaps.empty() && out.intervals.back().count == gap.count &&
+                        out.intervals.back().gaps.back() + 1 == i;
     if (extend) {
       out.intervals.back().inside.push_back(i - 1);
       out.intervals.back().gaps.push_back(i);
@@ -349,6 +366,7 @@ void write_classification_json(std::string* out, const Classification& c, const 
     w.key("method").value("critical-values");
     w.key("samples").begin_array();
     for (size_t k : iv.gaps) w.value(number(c.gaps[k].sample));
+    if (iv.gaps.empty()) w.value(number(iv.lo));  // a critical value counted on its own (--at-events)
     w.end_array();
     if (!iv.certified) {
       w.key("uncertified_reasons").begin_array();
