@@ -697,6 +697,13 @@ std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, i
   std::vector<CriticalPolynomial> out;
   const ZwPoly2& Q = family.Q;
   const QuadraticField& K = family.equations.field;
+  // Res_t1 of two polynomials in (L1, t1); one that vanishes identically is named, not a crash.
+  auto resultant_of = [&](const std::string& kind, const ZwPoly2& f, const ZwPoly2& g) {
+    if (f.is_zero() || g.is_zero())
+      throw std::runtime_error(kind + ": a polynomial of the family vanishes identically (a degenerate design)");
+    return resultant_in_t(f, g, K, nullptr, threads);
+  };
+  if (Q.deg2() <= 0) throw std::runtime_error("Q(t1, L1) has no root in t1 (a degenerate design)");
   {
     auto t0 = std::chrono::steady_clock::now();
     CriticalPolynomial c;
@@ -712,7 +719,7 @@ std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, i
     c.kind = "discriminant";
     c.meaning = "the discriminant of Q in t1: two cusps are born or die together, or two cusps share theta1";
     ZwPoly2 dQ{Q.a.derivative(2), Q.b.derivative(2)};
-    c.poly = resultant_in_t(Q, dQ, K, nullptr, threads);
+    c.poly = resultant_of(c.kind, Q, dQ);
     c.ms = ms_since(t0);
     out.push_back(std::move(c));
   }
@@ -722,7 +729,7 @@ std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, i
     CriticalPolynomial c;
     c.kind = "locus:" + l.name;
     c.meaning = "a cusp meets the locus " + l.name + " (" + l.reason + ")";
-    c.poly = resultant_in_t(Q, l.poly, K, nullptr, threads);
+    c.poly = resultant_of(c.kind, Q, l.poly);
     c.ms = ms_since(t0);
     out.push_back(std::move(c));
   }
@@ -736,7 +743,7 @@ std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, i
     CriticalPolynomial c;
     c.kind = "line-cusp:" + line.equation;
     c.meaning = "a cusp of the special line " + line.equation + " (the kernel of dF along the line) appears there";
-    c.poly = resultant_in_t(line.a, line.c, K, nullptr, threads);
+    c.poly = resultant_of(c.kind, line.a, line.c);
     if (c.poly.is_zero())
       throw std::runtime_error("the special line " + line.equation + " carries cusps over a range of L1: not followed");
     c.ms = ms_since(t0);

@@ -202,3 +202,12 @@ TEST_CASE("classification: a base similar to the platform (special lines divided
     check_against_engine_and_samples(g, c, 2, 30);
   }
 }
+
+TEST_CASE("classification: a congruent design (a special line contracted to a point) claims nothing and says why") {
+  const Geometry g = resolve_geometry("5,16/5,12/5,5,3,4");
+  ClassificationOptions opt;
+  const Classification c = classify_over_L1(g, opt, engine_counter(g, CuspOptions{}));
+  CHECK_FALSE(c.certified);
+  CHECK_FALSE(c.failure.empty());
+  CHECK(c.intervals.empty());
+}

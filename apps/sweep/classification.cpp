@@ -103,7 +103,15 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
 
   t0 = Clock::now();
   if (opt.progress) opt.progress("critical polynomials", 0, 1);
-  const std::vector<CriticalPolynomial> polys = critical_polynomials(family, opt.threads);
+  std::vector<CriticalPolynomial> polys;
+  try {
+    polys = critical_polynomials(family, opt.threads);
+  } catch (const std::exception& e) {
+    // E.g. a special line contracted to one joint point (a congruent design): nothing is claimed.
+    out.failure = std::string("the critical polynomials could not be formed: ") + e.what();
+    out.timings_ms.total = ms_since(t_all);
+    return out;
+  }
   std::vector<ZPoly> norms;
   for (const auto& p : polys) {
     norms.push_back(norm(p.poly, family.equations.field));
