@@ -15,18 +15,11 @@ Locus locus_from(const std::string& name, const std::string& reason, const ZwPol
   return l;
 }
 
-RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys) {
-  RouteEquations r;
-  r.route = Route::Paper;
-  PaperEquations e = paper_equations(s, sys);
-  r.curve2 = e.eq6;
-  r.condition2 = e.eq11;
-  r.loci.push_back(half_angle_locus());
+const std::vector<KPairLocus>& paper_locus_pairs() {
   // u = row 1 of adj(J) = (k1 k2, -k2 k5, k3 k5) vanishes iff (k2, k5), (k2, k3) or (k1, k5) vanish;
   // v = column 1 = (k1 k2, k3 k4, -k1 k4) iff (k1, k3), (k1, k4) or (k2, k4). Either makes
   // Eq. 11 hold identically. Each k_i = 0 is a collinearity (algebra-facts: k1 (A2,B2,B3), ...).
-  struct Pair { int a, b; const char* name; const char* reason; };
-  const Pair pairs[] = {
+  static const std::vector<KPairLocus> pairs = {
       {1, 4, "row1:k2=k5=0", "k2 = k5 = 0: legs 2 and 3 both pass through B1; row 1 of adj(J) vanishes, Eq. 11 holds identically"},
       {1, 2, "row1:k2=k3=0", "k2 = k3 = 0: A3, B3, B1, B2 aligned or L3 = 0; row 1 of adj(J) vanishes, Eq. 11 holds identically"},
       {0, 4, "row1:k1=k5=0", "k1 = k5 = 0: A2, B2, B3, B1 aligned or L2 = 0; row 1 of adj(J) vanishes, Eq. 11 holds identically"},
@@ -34,7 +27,22 @@ RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys) {
       {0, 3, "col1:k1=k4=0", "k1 = k4 = 0: legs 1 and 2 both pass through B3; column 1 of adj(J) vanishes, Eq. 11 holds identically"},
       {1, 3, "col1:k2=k4=0", "k2 = k4 = 0: legs 1 and 3 both along the line B1B3; column 1 of adj(J) vanishes, Eq. 11 holds identically"},
   };
-  for (const auto& p : pairs) r.loci.push_back(locus_from(p.name, p.reason, e.k[p.a], e.k[p.b], s));
+  return pairs;
+}
+
+const char* const kWhitneyLocusName = "grad-L2=0";
+const char* const kWhitneyLocusReason =
+    "dL2^2/dtheta1 = dL2^2/dalpha = 0 (L2 stationary, e.g. L2 = 0): the kernel vector taken from the first row "
+    "of dF vanishes, so grad g . k = 0 holds identically";
+
+RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys) {
+  RouteEquations r;
+  r.route = Route::Paper;
+  PaperEquations e = paper_equations(s, sys);
+  r.curve2 = e.eq6;
+  r.condition2 = e.eq11;
+  r.loci.push_back(half_angle_locus());
+  for (const auto& p : paper_locus_pairs()) r.loci.push_back(locus_from(p.name, p.reason, e.k[p.a], e.k[p.b], s));
   r.curve = SlicePolynomial::from(r.curve2);
   r.condition = SlicePolynomial::from(r.condition2);
   return r;
@@ -47,11 +55,7 @@ RouteEquations whitney_route(const ScaledSlice& s) {
   r.curve2 = w.g;
   r.condition2 = w.h2;
   r.loci.push_back(half_angle_locus());
-  r.loci.push_back(locus_from(
-      "grad-L2=0",
-      "dL2^2/dtheta1 = dL2^2/dalpha = 0 (L2 stationary, e.g. L2 = 0): the kernel vector taken from the first row "
-      "of dF vanishes, so grad g . k = 0 holds identically",
-      w.dL2_dtheta1, w.dL2_dalpha, s));
+  r.loci.push_back(locus_from(kWhitneyLocusName, kWhitneyLocusReason, w.dL2_dtheta1, w.dL2_dalpha, s));
   r.whitney_h3 = w.h3;
   r.whitney_row1 = {w.dL2_dtheta1, w.dL2_dalpha};
   r.curve = SlicePolynomial::from(r.curve2);

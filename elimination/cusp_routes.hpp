@@ -34,6 +34,18 @@ struct RouteEquations {
   }
 };
 
+// The paper route's loci: the pairs (k_a, k_b) whose common zeros make a row or column of adj(J)
+// vanish (indices into PaperEquations::k), each with its key and reason.
+struct KPairLocus {
+  int a, b;
+  const char* name;
+  const char* reason;
+};
+const std::vector<KPairLocus>& paper_locus_pairs();
+// Whitney's route: the one locus (dL2^2/dtheta1, dL2^2/dalpha).
+extern const char* const kWhitneyLocusName;
+extern const char* const kWhitneyLocusReason;
+
 // Res_t(f1, f2) as a locus (its norm too).
 Locus locus_from(const std::string& name, const std::string& reason, const ZwPoly2& f1, const ZwPoly2& f2,
                  const ScaledSlice& s);

@@ -11,6 +11,7 @@
 
 #include "elimination/common_component.hpp"
 #include "elimination/cusp_routes.hpp"
+#include "elimination/exact_fiber.hpp"
 #include "elimination/resultant.hpp"
 #include "elimination/special_lines.hpp"
 #include "kinematics/constraints.hpp"
@@ -136,16 +137,12 @@ SliceRoute slice_route(const ScaledSlice& s, Route route, Content content) {
       r.curve = rest;
     }
     // The loci of engine::paper_route, by the same pairs of k_i.
-    const engine::RouteEquations reference = engine::paper_route(s, sys);
-    static const int pairs[6][2] = {{1, 4}, {1, 2}, {0, 4}, {0, 2}, {0, 3}, {1, 3}};
-    for (int i = 0; i < 6; ++i)
-      r.pairs.push_back({reference.loci[i + 1].name, reference.loci[i + 1].reason, e.k[pairs[i][0]], e.k[pairs[i][1]]});
+    for (const auto& p : engine::paper_locus_pairs()) r.pairs.push_back({p.name, p.reason, e.k[p.a], e.k[p.b]});
   } else {
     const WhitneyEquations w = whitney_equations(s, content);
     r.curve = w.g;
     r.condition = w.h2;
-    const engine::RouteEquations reference = engine::whitney_route(s);
-    r.pairs.push_back({reference.loci[1].name, reference.loci[1].reason, w.dL2_dtheta1, w.dL2_dalpha});
+    r.pairs.push_back({engine::kWhitneyLocusName, engine::kWhitneyLocusReason, w.dL2_dtheta1, w.dL2_dalpha});
   }
   return r;
 }
@@ -216,25 +213,6 @@ L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
     if (ok) return fam;
   }
   throw std::runtime_error("l1 family: the equations are not polynomial in L1 of degree <= 45");
-}
-
-ZwPoly family_at(const ZwPoly2& Q, const mpq_class& c) {
-  const int E = Q.deg1();
-  const mpz_class num = c.get_num(), den = c.get_den();
-  std::vector<mpz_class> npow(E + 1, 1), dpow(E + 1, 1);
-  for (int k = 1; k <= E; ++k) npow[k] = npow[k - 1] * num, dpow[k] = dpow[k - 1] * den;
-  ZwPoly out;
-  for (int j = 0; j <= Q.deg2(); ++j) {
-    mpz_class va = 0, vb = 0;
-    for (int k = 0; k <= E; ++k) {
-      const mpz_class m = npow[k] * dpow[E - k];
-      va += Q.a.get(k, j) * m;
-      vb += Q.b.get(k, j) * m;
-    }
-    out.a.set_coeff(j, va);
-    out.b.set_coeff(j, vb);
-  }
-  return out;
 }
 
 namespace {
@@ -498,7 +476,7 @@ std::string check_at(const Geometry& g, Route route, const ZwPoly2& Q, const mpq
   const ScaledSlice s = ScaledSlice::make(g, c);
   SliceRoute r = slice_route(s, route, Content::Primitive);
   const ZwPoly R = resultant_in_t(r.curve, r.condition, s.field);
-  const ZwPoly Qc = family_at(Q, c);
+  const ZwPoly Qc = homogeneous_fiber(Q, c.get_num(), c.get_den());
   if (Qc.degree() != Q.deg2()) return "Q drops degree at the check point";
   const ZPoly NR = norm(R, s.field), NQ = norm(Qc, s.field);
   if (s.field.is_rational()) {

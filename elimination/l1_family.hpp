@@ -84,7 +84,6 @@ struct CriticalPolynomial {
 
 std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, int threads = 1);
 
-// Q(t1, c) at a rational L1 = c, as an integral polynomial in t1 over Z[w] (denominators cleared).
-ZwPoly family_at(const ZwPoly2& Q, const mpq_class& c);
+// Q(t1, c) at a rational L1 = c is homogeneous_fiber(Q, num(c), den(c)) (elimination/exact_fiber.hpp).
 
 }  // namespace cuspidal

@@ -9,6 +9,7 @@
 #include "apps/batch/batch.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "apps/sweep/classification.hpp"
+#include "elimination/exact_fiber.hpp"
 #include "roots/real_roots.hpp"
 #include "roots/univariate_kernel.hpp"
 
@@ -137,7 +138,7 @@ TEST_CASE("classification: the real roots of the interpolated Q(t1, c) are the e
     for (int k = 0; k < 4; ++k) {
       const mpq_class c(long(rng() % 3900) + 100, long(rng() % 90) + 11);  // about (0.1, 36), odd denominators
       CAPTURE(name, sweep_number(c));
-      KRoots roots(KPolynomial(family_at(fam.Q, c), fam.equations.field));
+      KRoots roots(KPolynomial(homogeneous_fiber(fam.Q, c.get_num(), c.get_den()), fam.equations.field));
       REQUIRE(roots.isolate(128));
       int real = 0;
       for (bool r : roots.real()) real += r;
@@ -157,14 +158,18 @@ TEST_CASE("classification: zein2006b stretches proved by the interval box solver
   opt.threads = 2;
   const Classification c = classify_over_L1(g, opt, engine_counter(g, CuspOptions{}));
   REQUIRE(c.certified);
-  const IntervalProver prover = box_prover(g);
+  // The prover's box limit decides, not the clock (its time caps are only a safety net).
+  BoxProverOptions bopt;
+  bopt.max_boxes = 100000;
+  bopt.max_call_ms = 600000;
+  const IntervalProver prover = box_prover(g, bopt);
   int proved = 0;
   for (const auto& iv : c.intervals) {
     if (!iv.hi || *iv.hi - iv.lo < mpq_class(1, 2)) continue;
     const mpq_class mid = shortest_decimal_between(iv.lo, *iv.hi);
     const mpq_class lo = mid, hi = mid + mpq_class(1, 8);
     if (hi >= *iv.hi) continue;
-    const PieceProof p = prover(lo, hi, 20000);
+    const PieceProof p = prover(lo, hi, 600000);
     CAPTURE(sweep_number(lo), sweep_number(hi), p.detail);
     if (p.status != PieceProof::kProved) continue;
     ++proved;

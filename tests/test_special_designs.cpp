@@ -11,6 +11,33 @@
 
 using namespace cuspidal;
 
+namespace {
+
+// The paper's route and Whitney's route at one slice: both certified, the same count.
+int both_routes_count(const Geometry& g, int L1) {
+  CuspOptions paper, whitney;
+  paper.route = RouteChoice::Paper;
+  whitney.route = RouteChoice::Whitney;
+  const CuspReport a = compute_cusps(g, L1, std::to_string(L1), paper);
+  const CuspReport b = compute_cusps(g, L1, std::to_string(L1), whitney);
+  REQUIRE(a.certified);
+  REQUIRE(b.certified);
+  CHECK(a.count() == b.count());
+  return a.count();
+}
+
+// The box solver's count at one slice, or -1 when it does not complete. Its box limit decides,
+// not the clock (the time budget is only a safety net), so the outcome does not depend on load.
+int box_count(const Geometry& g, int L1) {
+  BoxCuspOptions bo;
+  bo.max_boxes = 100000;
+  bo.time_budget_ms = 600000;
+  const BoxCuspResult box = box_cusps(g, mpq_class(L1), mpq_class(L1), bo);
+  return box.complete ? int(box.cusps.size()) : -1;
+}
+
+}  // namespace
+
 TEST_CASE("special designs: a collinear base is a 3-RPR design, certified by both routes and the box solver") {
   // A3 between, left of and right of A1 A2 on the x-axis; platforms of different shapes.
   const char* designs[] = {"12,5,0,6,4,5", "10,-3,0,5,4,4", "12,15,0,6,4,5", "15,7,0,9,8,6"};
@@ -19,20 +46,11 @@ TEST_CASE("special designs: a collinear base is a 3-RPR design, certified by bot
     const Geometry g = resolve_geometry(spec);
     for (int L1 : {4, 9, 15}) {
       CAPTURE(spec, L1);
-      CuspOptions paper, whitney;
-      paper.route = RouteChoice::Paper;
-      whitney.route = RouteChoice::Whitney;
-      const CuspReport a = compute_cusps(g, L1, std::to_string(L1), paper);
-      const CuspReport b = compute_cusps(g, L1, std::to_string(L1), whitney);
-      REQUIRE(a.certified);
-      REQUIRE(b.certified);
-      CHECK(a.count() == b.count());
-      BoxCuspOptions bo;
-      bo.time_budget_ms = 20000;
-      const BoxCuspResult box = box_cusps(g, mpq_class(L1), mpq_class(L1), bo);
-      if (box.complete) {
+      const int n = both_routes_count(g, L1);
+      const int box = box_count(g, L1);
+      if (box >= 0) {
         ++box_checked;
-        CHECK(int(box.cusps.size()) == a.count());
+        CHECK(box == n);
       }
     }
   }
@@ -121,12 +139,10 @@ TEST_CASE("special designs perturbed by 1e-6 are certified, and agree with the b
       CAPTURE(spec, L1);
       const CuspReport r = compute_cusps(g, L1, std::to_string(L1), CuspOptions{});
       CHECK(r.certified);
-      BoxCuspOptions bo;
-      bo.time_budget_ms = 8000;
-      const BoxCuspResult box = box_cusps(g, mpq_class(L1), mpq_class(L1), bo);
-      if (box.complete) {
+      const int box = box_count(g, L1);
+      if (box >= 0) {
         ++box_checked;
-        CHECK(int(box.cusps.size()) == r.count());
+        CHECK(box == r.count());
       }
     }
   }
@@ -138,15 +154,8 @@ TEST_CASE("special designs: a base similar to the mirrored platform has no speci
     const Geometry g = resolve_geometry(spec);
     for (int L1 : {4, 9, 15}) {
       CAPTURE(spec, L1);
-      CuspOptions paper, whitney;
-      paper.route = RouteChoice::Paper;
-      whitney.route = RouteChoice::Whitney;
-      const CuspReport a = compute_cusps(g, L1, std::to_string(L1), paper);
-      const CuspReport b = compute_cusps(g, L1, std::to_string(L1), whitney);
-      REQUIRE(a.certified);
-      REQUIRE(b.certified);
-      CHECK(a.special_components.empty());
-      CHECK(a.count() == b.count());
+      both_routes_count(g, L1);
+      CHECK(compute_cusps(g, L1, std::to_string(L1), CuspOptions{}).special_components.empty());
     }
   }
 }
