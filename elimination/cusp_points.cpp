@@ -18,25 +18,35 @@ FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, con
     if (!root_at(prec, &t1)) { v.why = "root refinement lost track of the root"; return v; }
     const Arb w = s.field.generator(prec);
     Fiber fiber = solve_fiber(eq.curve, t1, w, prec);
-    if (!fiber.ok) { v.why = fiber.why; continue; }
     std::vector<size_t> zero;
-    for (size_t i = 0; i < fiber.roots.size(); ++i) {
-      Acb h = evaluate_on_fiber(eq.condition, t1, w, fiber, fiber.roots[i].t, prec);
-      if (acb_contains_zero(h.get())) zero.push_back(i);
-    }
-    if (zero.size() != 1) {
-      v.why = zero.empty() ? "no common root found on the fiber at this precision"
-                           : "several fiber roots may satisfy the cusp condition";
-      continue;
-    }
-    const FiberRoot& root = fiber.roots[zero[0]];
-    if (!root.real) {
+    if (fiber.ok)
+      for (size_t i = 0; i < fiber.roots.size(); ++i) {
+        Acb h = evaluate_on_fiber(eq.condition, t1, w, fiber, fiber.roots[i].t, prec);
+        if (acb_contains_zero(h.get())) zero.push_back(i);
+      }
+    if (zero.size() == 1 && !fiber.roots[zero[0]].real) {
       v.kind = FiberVerdict::kNoRealCusp;
       v.why = "the common root in t is not real";
       return v;
     }
+    if (zero.size() == 1) {
+      v.alpha = alpha_of(fiber, fiber.roots[zero[0]].t, prec);
+    } else {
+      // A double fiber (its roots cannot be isolated, or balls cannot tell which root is
+      // common): the common root from the first subresultant, if it is the only one.
+      Arb t;
+      bool rotated = false;
+      if (!unique_common_root(eq.curve, eq.condition, t1, w, prec, &t, &rotated)) {
+        v.why = !fiber.ok ? fiber.why
+                : zero.empty() ? "no common root found on the fiber at this precision"
+                               : "several fiber roots may satisfy the cusp condition";
+        continue;
+      }
+      Acb tc;
+      acb_set_arb(tc.get(), t.get());
+      v.alpha = alpha_of(tc, rotated, prec);
+    }
     v.theta1 = two_atan(t1, prec);
-    v.alpha = alpha_of(fiber, root.t, prec);
     Configuration c = configuration_at(s, v.theta1, v.alpha, w, prec);
     v.L2 = leg_length(s, c, 2, prec);
     v.L3 = leg_length(s, c, 3, prec);
@@ -91,6 +101,45 @@ void angles_of(const PointRef& pt, slong prec, Arb* theta1, Arb* alpha) {
   else *theta1 = two_atan(pt.t1, prec);
   if (pt.t_infinite) arb_set(alpha->get(), pi.get());
   else *alpha = alpha_of(pt.t, pt.rotated, prec);
+}
+
+const char* const kRankZeroCusp =
+    "a cusp: dF = 0 there (rank 0, every joint aligned), so at least four direct-kinematics solutions meet";
+
+namespace {
+
+// cos and sin of 2 atan(t) for t = n/d exactly (d = 0: the angle pi).
+void exact_cos_sin(bool infinite, const mpq_class& t, mpq_class* c, mpq_class* sn) {
+  if (infinite) {
+    *c = -1;
+    *sn = 0;
+    return;
+  }
+  const mpq_class den = 1 + t * t;
+  *c = (1 - t * t) / den;
+  *sn = 2 * t / den;
+}
+
+}  // namespace
+
+// Rank 0 needs A1, B1, B2 aligned and A1, B1, B3 aligned (a flat platform through A1) with A2
+// and A3 on that line too, so only a flat platform can have it; there the four partial
+// derivatives of L2^2, L3^2 are written out from the pose, in exact rationals, independently of
+// the half-angle polynomials. L2 = 0 or L3 = 0 is excluded (not a cusp, paper Sec. IV).
+bool rank_zero_at(const ScaledSlice& s, const PointRef& pt) {
+  if (!pt.exact || !s.flat) return false;
+  mpq_class c1, s1, ca, sa;
+  exact_cos_sin(pt.t1_infinite, pt.t1_value, &c1, &s1);
+  exact_cos_sin(pt.t_infinite, pt.t_value, &ca, &sa);
+  const mpq_class L1(s.L1), d1(s.d1), r3(s.p);  // B3 - B1 = R(alpha) (p, 0) in the scaled units
+  const mpq_class b1x = L1 * c1, b1y = L1 * s1;
+  const mpq_class v2x = b1x + d1 * ca - s.a2, v2y = b1y + d1 * sa;                   // B2 - A2
+  const mpq_class v3x = b1x + r3 * ca - s.a3x, v3y = b1y + r3 * sa - s.a3y;          // B3 - A3
+  const mpq_class dB1x = -L1 * s1, dB1y = L1 * c1;                                   // dB1/dtheta1
+  const mpq_class ux = -sa, uy = ca;                                                 // d(direction)/dalpha
+  const bool zero = v2x * dB1x + v2y * dB1y == 0 && d1 * (v2x * ux + v2y * uy) == 0 &&
+                    v3x * dB1x + v3y * dB1y == 0 && r3 * (v3x * ux + v3y * uy) == 0;
+  return zero && v2x * v2x + v2y * v2y != 0 && v3x * v3x + v3y * v3y != 0;
 }
 
 // Shows that a point where the route's condition vanishes is not a cusp, by a condition that
@@ -174,9 +223,12 @@ bool exact_fiber_points(const RouteEquations& eq, const ScaledSlice& s, const mp
       mpq_class t1(n, d);
       t1.canonicalize();
       pt.t1 = ball(t1, prec);
+      pt.t1_value = t1;
     }
     pt.t_infinite = r.at_infinity;
     if (!r.at_infinity) acb_set(pt.t.get(), r.t.get());
+    pt.exact = r.at_infinity || r.rational;
+    if (r.rational) pt.t_value = r.value;
     points->push_back(pt);
   }
   return true;
@@ -215,6 +267,11 @@ std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& 
     out.clear();
     std::vector<PointRef> confirmed;
     for (const auto& pt : points) {
+      if (cusps && rank_zero_at(s, pt)) {
+        out.push_back("fiber point " + describe(pt, prec) + ": " + kRankZeroCusp);
+        confirmed.push_back(pt);
+        continue;
+      }
       const std::string how = refute_cusp(eq, s, sys, pt, prec);
       if (!how.empty()) {
         out.push_back("fiber point " + describe(pt, prec) + ": not a cusp (" + how + ")");

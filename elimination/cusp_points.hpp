@@ -36,12 +36,23 @@ struct PointRef {
   bool rotated = false;
   bool t_infinite = false;
   Acb t;
+  // Both coordinates exact (from an exact fiber): t1 = t1_value unless infinite, t = t_value
+  // unless infinite.
+  bool exact = false;
+  mpq_class t1_value, t_value;
 };
 
 // A bivariate polynomial at the point, up to a nonzero factor (only its zero-ness counts).
 Acb evaluate_at(const ZwPoly2& P, const PointRef& pt, const Arb& w, slong prec);
 void angles_of(const PointRef& pt, slong prec, Arb* theta1, Arb* alpha);
 std::string describe(const PointRef& pt, slong prec);
+
+// At an exact point: dF = 0 (rank 0), decided exactly. It happens only when all six joints are
+// aligned (a collinear base with a flat platform, docs/method.md), and there at least four
+// direct-kinematics solutions meet: a cusp point (intersection multiplicity >= 2 x 2).
+bool rank_zero_at(const ScaledSlice& s, const PointRef& pt);
+// The verdict on a rank-0 point, as written in the report.
+extern const char* const kRankZeroCusp;
 
 // Why the point is not a cusp, or empty when that cannot be shown (see cusp_points.cpp).
 std::string refute_cusp(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys,

@@ -20,6 +20,8 @@ struct ExactCommonRoot {
   Acb t;                 // enclosure (exactly real when real)
   bool real = false;
   bool at_infinity = false;  // t = infinity: alpha = pi
+  bool rational = false;     // t is the exact rational `value` (a root of a linear factor)
+  mpq_class value;
 };
 
 // Distinct common roots (in P^1) of g and h over K, g and h with formal degrees m, n in t.

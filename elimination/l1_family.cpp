@@ -5,6 +5,7 @@
 #include <flint/nmod_poly.h>
 #include <flint/ulong_extras.h>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
@@ -733,6 +734,30 @@ std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, i
     c.meaning = "the content in L1 of the resultant's quotient: a slice where the resultant vanishes identically "
                 "or a removed factor loses degree";
     c.poly = family.content;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::vector<CriticalPolynomial> aligned_leg_zero_polynomials(const Geometry& g) {
+  std::vector<CriticalPolynomial> out;
+  if (g.a3y() != 0 || !g.flat_platform()) return out;
+  // B1 = (+-L1, 0), B2 = B1 +- (d1, 0), B3 = B1 +- (p, 0): L2 = 0 or L3 = 0 at these L1 > 0.
+  std::vector<mpq_class> values;
+  for (int s1 : {1, -1})
+    for (int s2 : {1, -1}) {
+      values.push_back(s1 * g.a2() + s2 * g.d1());
+      values.push_back(s1 * g.a3x() + s2 * g.p());
+    }
+  std::vector<mpq_class> seen;
+  for (const auto& v : values) {
+    if (v <= 0 || std::find(seen.begin(), seen.end(), v) != seen.end()) continue;
+    seen.push_back(v);
+    CriticalPolynomial c;
+    c.kind = "aligned-leg-zero";
+    c.meaning = "an aligned configuration (rank 0, a cusp point at every other L1) has L2 = 0 or L3 = 0";
+    c.poly.a.set_coeff(0, -v.get_num());  // den L1 - num
+    c.poly.a.set_coeff(1, v.get_den());
     out.push_back(std::move(c));
   }
   return out;

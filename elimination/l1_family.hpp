@@ -84,6 +84,12 @@ struct CriticalPolynomial {
 
 std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, int threads = 1);
 
+// A collinear base with a flat platform: its aligned configurations (theta1, alpha in {0, pi})
+// are rank-0 cusp points for every L1 except where one of their legs has length 0, i.e. at
+// L1 = |+-a2 +- d1| and |+-a3x +- p|: one linear polynomial each (so that the critical values stay
+// exact rationals). Empty for any other design.
+std::vector<CriticalPolynomial> aligned_leg_zero_polynomials(const Geometry& g);
+
 // Q(t1, c) at a rational L1 = c is homogeneous_fiber(Q, num(c), den(c)) (elimination/exact_fiber.hpp).
 
 }  // namespace cuspidal

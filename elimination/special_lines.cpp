@@ -171,13 +171,17 @@ void decide_line(const ScaledSlice& chart, const mpq_class& t0, const Arb& alpha
     return;
   }
   if (L.a.is_zero() && L.c.is_zero()) {
-    // dF (1, 0) = 0 all along the line: F is constant on it. The whole line is one joint point
-    // (a congruent design: L2 = L3 = L1 there) with a continuum of direct-kinematics solutions.
-    // The cusps of nearby generic designs gather at that joint point, so nothing is claimed there.
-    line->decided = false;
-    line->reason = "the whole line maps to one joint point (dL2^2/dtheta1 = dL3^2/dtheta1 = 0 along it): a "
-                   "self-motion with infinitely many assembly modes at that point; the cusps of nearby designs "
-                   "gather there, and no claim is made about it";
+    // dF (1, 0) = 0 all along the line: F is constant on it. With v = B1 - A1 on the circle
+    // |v| = L1, |v + c_i|^2 constant forces c_i = 0: the base is the platform turned by alpha0
+    // (a congruent design), B_i - A_i = B1 - A1 for every leg, and the line is the joint point
+    // L2 = L3 = L1 with a continuum of direct-kinematics solutions (a self-motion).
+    line->self_motion = true;
+    line->decided = true;
+    line->reason =
+        "a self-motion: the whole line maps to the one joint point L2 = L3 = L1 (dL2^2/dtheta1 = dL3^2/dtheta1 = 0 "
+        "along it, so the base is congruent to the platform turned by alpha0 and B_i - A_i = B1 - A1 for every leg). "
+        "At that joint point the direct kinematics has a continuum of solutions (the platform translates on a "
+        "circle): it is not an isolated cusp point and is not counted; the cusps of nearby designs gather there";
     return;
   }
   ZwPoly G = L.a.is_zero() ? L.c : L.c.is_zero() ? L.a : gcd_over_K(L.a, L.c, K);

@@ -34,6 +34,7 @@ struct SpecialLine {
   std::string equation;      // "alpha = 0", "alpha = pi", "t = 3/4"
   std::vector<LineCusp> cusps;
   bool decided = false;      // every point of the line classified
+  bool self_motion = false;  // the pose map is constant on the line: one joint point, L2 = L3 = L1
   std::string reason;        // what was proved, or why not
 };
 

@@ -1,5 +1,7 @@
 #include "roots/fiber.hpp"
 
+#include <acb_mat.h>
+
 #include "roots/univariate_kernel.hpp"
 
 namespace cuspidal {
@@ -49,6 +51,56 @@ Fiber solve_fiber(const SlicePolynomial& G, const Arb& t1, const Arb& w, slong p
   }
   fiber.why = "both alpha = 0 and alpha = pi may lie on the fiber (leading and constant coefficients undecided)";
   return fiber;
+}
+
+namespace {
+
+// Coefficient of t^k in the first subresultant of f (degree m) and g (degree n): the determinant
+// of the Sylvester rows t^i f (i < n - 1) and t^i g (i < m - 1), on the columns of t^(m+n-2) ..
+// t^2 and t^k.
+Acb first_subresultant_coefficient(const std::vector<Acb>& f, const std::vector<Acb>& g, int k, slong prec) {
+  const int m = int(f.size()) - 1, n = int(g.size()) - 1, N = m + n - 2;
+  acb_mat_t M;
+  acb_mat_init(M, N, N);
+  auto column_of = [&](int power) { return power == k ? N - 1 : (power >= 2 ? N - 1 - (power - 1) : -1); };
+  int row = 0;
+  auto put = [&](const std::vector<Acb>& p, int shift) {
+    for (size_t e = 0; e < p.size(); ++e) {
+      const int col = column_of(int(e) + shift);
+      if (col >= 0) acb_set(acb_mat_entry(M, row, col), p[e].get());
+    }
+    ++row;
+  };
+  for (int i = 0; i < n - 1; ++i) put(f, i);
+  for (int i = 0; i < m - 1; ++i) put(g, i);
+  Acb d;
+  acb_mat_det(d.get(), M, prec);
+  acb_mat_clear(M);
+  return d;
+}
+
+}  // namespace
+
+bool unique_common_root(const SlicePolynomial& G, const SlicePolynomial& H, const Arb& t1, const Arb& w, slong prec,
+                        Arb* root, bool* rotated) {
+  if (G.degree_in_t() < 2 || H.degree_in_t() < 1) return false;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const bool turn = attempt == 1;
+    const std::vector<Acb> f = fiber_coefficients(G, t1, w, turn, prec), g = fiber_coefficients(H, t1, w, turn, prec);
+    // One leading coefficient nonzero: no common root at infinity of this chart, and the
+    // subresultants specialise to t1.
+    if (acb_contains_zero(f.back().get()) && acb_contains_zero(g.back().get())) continue;
+    const Acb s1 = first_subresultant_coefficient(f, g, 1, prec);
+    if (acb_contains_zero(s1.get())) continue;
+    const Acb s0 = first_subresultant_coefficient(f, g, 0, prec);
+    Acb t;
+    acb_div(t.get(), s0.get(), s1.get(), prec);
+    acb_neg(t.get(), t.get());
+    arb_set(root->get(), acb_realref(t.get()));  // real: the entries are real balls
+    *rotated = turn;
+    return true;
+  }
+  return false;
 }
 
 Acb evaluate_on_fiber(const SlicePolynomial& P, const Arb& t1, const Arb& w, const Fiber& fiber,

@@ -41,6 +41,15 @@ Fiber solve_fiber(const SlicePolynomial& G, const Arb& t1, const Arb& w, slong p
 Acb evaluate_on_fiber(const SlicePolynomial& P, const Arb& t1, const Arb& w, const Fiber& fiber,
                       const Acb& root, slong prec);
 
+// A double fiber (the curve's fiber has a multiple root, so its roots cannot be isolated): the
+// common root of G and H over the ball t1, when they have exactly one, from the first
+// subresultant S1 = s1 t + s0 in t (a rational univariate representation, t = -s0 / s1). With
+// t1 a root of Res_t(G, H), one leading coefficient nonzero at t1 and s1 nonzero there, gcd(G,
+// H) has degree exactly 1 over t1: the common root is unique, real for a real t1, and needs no
+// isolation of the fiber. Tries t, then t' = -1/t (*rotated). False when not certified.
+bool unique_common_root(const SlicePolynomial& G, const SlicePolynomial& H, const Arb& t1, const Arb& w, slong prec,
+                        Arb* root, bool* rotated);
+
 // alpha in (-pi, pi] from a real fiber root (in t, or in t' = -1/t when rotated).
 Arb alpha_of(const Fiber& fiber, const Acb& root, slong prec);
 Arb alpha_of(const Acb& root, bool rotated, slong prec);

@@ -153,12 +153,12 @@ Isolation isolate_squarefree(const ZPoly& f, slong prec) {
   return iso;
 }
 
-bool KRoots::isolate(slong target_prec) {
+bool KRoots::isolate(slong target_prec, slong cap) {
   // At least one attempt, at the precision asked even when it is above the isolation cap.
   for (slong prec = target_prec;; prec = precision::next(prec)) {
     iso_ = isolate_once(P_.balls(prec), prec);
     if (iso_.ok()) return true;
-    if (precision::next(prec) > std::max(precision::kIsolationCap, target_prec)) return false;
+    if (precision::next(prec) > std::max(cap, target_prec)) return false;
   }
 }
 

@@ -10,6 +10,7 @@
 #include "algebra/quadratic_field.hpp"
 #include "algebra/zw_poly.hpp"
 #include "roots/arb_util.hpp"
+#include "roots/precision.hpp"
 
 namespace cuspidal {
 
@@ -73,7 +74,8 @@ class KRoots {
   explicit KRoots(KPolynomial P) : P_(std::move(P)) {}
   // All roots with at least target_prec bits, doubling up to precision::kIsolationCap; false
   // (with why()) when they cannot be isolated there, e.g. P not square-free.
-  bool isolate(slong target_prec);
+  // Up to `cap` bits (at least one attempt at target_prec).
+  bool isolate(slong target_prec, slong cap = precision::kIsolationCap);
   // Tighter boxes at target_prec (a no-op below the current precision): the same order, each
   // new box inside the old one. False (with why()) if the roots cannot be followed.
   bool refine(slong target_prec);

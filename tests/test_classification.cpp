@@ -216,3 +216,26 @@ TEST_CASE("classification: a congruent design (a special line contracted to a po
   CHECK_FALSE(c.failure.empty());
   CHECK(c.intervals.empty());
 }
+
+TEST_CASE("classification: a collinear base with a flat platform has its exact events where an aligned (rank-0) cusp "
+          "point loses a leg, and agrees with the engine beside every critical value") {
+  const Geometry g = resolve_geometry("12,5,0,6,4,2");
+  ClassificationOptions opt;
+  opt.from = 2;
+  opt.to = mpq_class(30);
+  opt.at_events = true;
+  const Classification c = classify_over_L1(g, opt, engine_counter(g, CuspOptions{}));
+  REQUIRE(c.failure.empty());
+  // L2 = |+-L1 +- d1 - a2| = 0 or L3 = |+-L1 +- p - a3x| = 0 with d1 = 6, p = 2: L1 = 3, 6, 7, 18.
+  std::vector<mpq_class> expected = {3, 6, 7, 18}, found;
+  for (const auto& cv : c.critical) {
+    if (std::find(cv.kinds.begin(), cv.kinds.end(), "aligned-leg-zero") == cv.kinds.end()) continue;
+    REQUIRE(cv.lo == cv.hi);
+    found.push_back(cv.lo);
+    // There one aligned configuration has a zero leg and is not a cusp: one less than around it.
+    CHECK(cv.certified);
+    CHECK(cv.count == count_at(c, cv.lo - mpq_class(1, 1000)) - 1);
+  }
+  CHECK(found == expected);
+  check_against_engine_and_samples(g, c, 2, 30);
+}

@@ -174,16 +174,20 @@ TEST_CASE("random geometries: the paper's route and Whitney's route give the sam
   CHECK(dk_certified >= dk_checked * 9 / 10);
 }
 
-TEST_CASE("a base similar to the platform: a shared component is named, never a guess", "[cusps]") {
+TEST_CASE("a congruent base: the self-motion at (L1, L1, L1) is named and not counted, never a guess", "[cusps]") {
   // Base (0,0), (4,0), (0,3) and platform sides (4, 5, 3): congruent, same orientation. The
-  // family "platform parallel to the base" (alpha = 0) is singular and satisfies Eq. 11.
+  // family "platform parallel to the base" (alpha = 0) is singular, and maps to one joint point.
   const Geometry g = geometry({"4", "0", "3", "4", "5", "3"});
   for (const char* L1 : {"1", "5", "14.98"}) {
     const CuspReport r = run(g, L1);
     INFO("L1 = " << L1);
-    CHECK_FALSE(r.certified);
-    REQUIRE_FALSE(r.uncertified_reasons.empty());
-    CHECK(r.uncertified_reasons[0].find("component") != std::string::npos);
+    bool named = false;
+    for (const auto& c : r.special_components) named = named || (c.equation == "alpha = 0" && c.self_motion_L == L1);
+    CHECK(named);
+    CHECK(r.certified);
+    // The direct kinematics, by its own elimination, has a continuum of poses there.
+    const mpq_class L = parse_exact_number(L1, "L1");
+    CHECK(direct_kinematics(g, L, L, L).count == -1);
   }
 }
 

@@ -111,19 +111,128 @@ TEST_CASE("special designs: a base directly similar to the platform: the lines a
   CHECK(dk.poses[0].multiplicity == 4);
 }
 
-TEST_CASE("special designs: a congruent base has a line contracted to the joint point (L1, L1, L1), where the "
-          "cusps of nearby designs gather, and no claim is made there") {
-  const Geometry g = resolve_geometry("5,16/5,12/5,5,3,4");
-  const CuspReport r = compute_cusps(g, 15, "15", CuspOptions{});
-  REQUIRE(has_component(r, "alpha = 0"));
-  CHECK_FALSE(r.certified);
-  // A design 1e-6 away is generic: its cusps are certified, and all of them lie at L2 = L3 = L1.
-  const CuspReport near = compute_cusps(resolve_geometry("5.000001,3.2,2.4,5,3,4"), 15, "15", CuspOptions{});
-  REQUIRE(near.certified);
-  REQUIRE(near.count() > 0);
-  for (const auto& c : near.cusps) {
-    CHECK(std::abs(arf_get_d(arb_midref(c.L2.get()), ARF_RND_NEAR) - 15) < 1e-4);
-    CHECK(std::abs(arf_get_d(arb_midref(c.L3.get()), ARF_RND_NEAR) - 15) < 1e-4);
+namespace {
+double mid(const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); }
+
+// Every cusp of `exact` has a cusp of `near` within tol in (L2, L3); the cusps of `near` left
+// over all lie within tol of `gather` (a joint point where the cusps of nearby designs gather).
+void nearby_design_agrees(const CuspReport& exact, const CuspReport& near, double gather_L2, double gather_L3,
+                          double tol) {
+  std::vector<bool> used(near.cusps.size(), false);
+  for (const auto& c : exact.cusps) {
+    bool found = false;
+    for (size_t k = 0; k < near.cusps.size() && !found; ++k)
+      if (!used[k] && std::abs(mid(c.L2) - mid(near.cusps[k].L2)) < tol &&
+          std::abs(mid(c.L3) - mid(near.cusps[k].L3)) < tol)
+        used[k] = found = true;
+    CHECK(found);
+  }
+  for (size_t k = 0; k < near.cusps.size(); ++k)
+    if (!used[k]) {
+      CHECK(std::abs(mid(near.cusps[k].L2) - gather_L2) < tol);
+      CHECK(std::abs(mid(near.cusps[k].L3) - gather_L3) < tol);
+    }
+}
+}  // namespace
+
+TEST_CASE("special designs: a congruent base: the line alpha = 0 is a self-motion at the joint point (L1, L1, L1), "
+          "named and not counted; the other cusps are certified and are the limits of a nearby design's") {
+  const std::pair<const char*, const char*> designs[] = {{"5,16/5,12/5,5,3,4", "5.000001,3.2,2.4,5,3,4"},
+                                                         {"6,3,4,6,5,5", "6,3,4.000001,6,5,5"},
+                                                         {"13,144/13,60/13,13,5,12", "13,11.076924,4.615385,13,5,12"}};
+  for (const auto& [spec, nudged] : designs) {
+    const Geometry g = resolve_geometry(spec), h = resolve_geometry(nudged);
+    for (int L1 : {5, 9, 15}) {
+      CAPTURE(spec, L1);
+      const CuspReport r = compute_cusps(g, L1, std::to_string(L1), CuspOptions{});
+      REQUIRE(r.certified);
+      bool self_motion = false;
+      for (const auto& c : r.special_components)
+        if (c.equation == "alpha = 0") {
+          self_motion = c.self_motion_L == std::to_string(L1) && c.decided && c.cusps_on_it == 0;
+        }
+      CHECK(self_motion);
+      // The self-motion checked from outside the engine: the direct kinematics at (L1, L1, L1)
+      // is not a finite set of poses.
+      CHECK(direct_kinematics(g, L1, L1, L1).count == -1);
+      // Whitney's route has no special-line step: the nearby generic design is the check.
+      const CuspReport n = compute_cusps(h, L1, std::to_string(L1), CuspOptions{});
+      REQUIRE(n.certified);
+      nearby_design_agrees(r, n, L1, L1, 1e-3);
+    }
+  }
+}
+
+TEST_CASE("special designs: a collinear base with a flat platform: the cusp points are the aligned configurations "
+          "(rank 0), exactly where an independent formula puts them, with four solutions meeting in the direct "
+          "kinematics, and the limits of a nearby design's cusps") {
+  // A3 between, right of and left of A1 A2; B3 between B1 and B2 or beyond one of them.
+  const std::pair<const char*, const char*> designs[] = {
+      {"12,5,0,6,4,2", "12,5,0.000001,6,4,2"}, {"12,15,0,7,4,3", "12,15,0.000001,7,4,3"},
+      {"10,-3,0,5,2,3", "10,-3,0.000001,5,2,3"}, {"9,4,0,9,4,5", "9,4,0.000001,9,4,5"},
+      {"20,8,0,3,1,2", "20,8,0.000001,3,1,2"}};
+  for (const auto& [spec, nudged] : designs) {
+    const Geometry g = resolve_geometry(spec), h = resolve_geometry(nudged);
+    // 9 puts L3 = 0 at one aligned configuration of the design 9,4,0,9,4,5: that one is not a cusp.
+    for (int L1 : {4, 9, 13}) {
+      CAPTURE(spec, L1);
+      // B1 = (c1 L1, 0), B2 = B1 + ca (d1, 0), B3 = B1 + ca (p, 0) with c1, ca = +-1.
+      std::vector<std::pair<mpq_class, mpq_class>> aligned, all_aligned;
+      for (int c1 : {1, -1})
+        for (int ca : {1, -1}) {
+          const mpq_class L2 = abs(c1 * mpq_class(L1) + ca * g.d1() - g.a2());
+          const mpq_class L3 = abs(c1 * mpq_class(L1) + ca * g.p() - g.a3x());
+          all_aligned.push_back({L2, L3});
+          if (L2 > 0 && L3 > 0) aligned.push_back({L2, L3});  // a zero leg is not a cusp (paper Sec. IV)
+        }
+      const CuspReport r = compute_cusps(g, L1, std::to_string(L1), CuspOptions{});
+      REQUIRE(r.certified);
+      REQUIRE(r.count() == int(aligned.size()));
+      for (const auto& [L2, L3] : aligned) {
+        bool listed = false;
+        for (const auto& c : r.cusps)
+          listed = listed || (c.rank_zero && arb_contains(c.L2.get(), ball(L2, 128).get()) &&
+                              arb_contains(c.L3.get(), ball(L3, 128).get()));
+        CHECK(listed);
+        // The direct kinematics (its own exact elimination) has a pose where at least four
+        // solutions meet there: at least three, a cusp point.
+        const DkResult dk = direct_kinematics(g, L1, L2, L3);
+        REQUIRE(dk.certified);
+        int top = 0;
+        for (const auto& pose : dk.poses) top = std::max(top, pose.multiplicity);
+        CHECK(top >= 4);
+      }
+      if (L1 == 9) {
+        // The nearby generic design's cusps all gather at the aligned joint points (also at one
+        // with a zero leg, which the exact design does not count).
+        const CuspReport n = compute_cusps(h, L1, std::to_string(L1), CuspOptions{});
+        REQUIRE(n.certified);
+        for (const auto& c : n.cusps) {
+          bool close = false;
+          for (const auto& [L2, L3] : all_aligned)
+            close = close || (std::abs(mid(c.L2) - L2.get_d()) < 1e-3 && std::abs(mid(c.L3) - L3.get_d()) < 1e-3);
+          CHECK(close);
+        }
+        for (const auto& [L2, L3] : aligned) {
+          bool close = false;
+          for (const auto& c : n.cusps)
+            close = close || (std::abs(mid(c.L2) - L2.get_d()) < 1e-3 && std::abs(mid(c.L3) - L3.get_d()) < 1e-3);
+          CHECK(close);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("special designs: a base congruent to the mirrored platform (double fibers, paired cusps) is certified "
+          "and agrees with Whitney's route") {
+  const Geometry g = resolve_geometry("5,16/5,-12/5,5,3,4");
+  for (int L1 : {1, 5, 9}) {
+    CAPTURE(L1);
+    const int n = both_routes_count(g, L1);
+    const CuspReport r = compute_cusps(g, L1, std::to_string(L1), CuspOptions{});
+    // The design is its own inverse up to a reflection: cusps come in pairs over one joint point.
+    CHECK(r.joint_points < n);
   }
 }
 

@@ -61,6 +61,7 @@ class SliceRun {
         return arf_cmp(arb_midref(a.theta1.get()), arb_midref(b.theta1.get())) < 0;
       });
       rep_.timings_ms.backsubstitute = ms_since(t0) - isolate_ms;
+      count_joint_points();
     }
     rep_.timings_ms.total = ms_since(t_start);
     merge_repeated_reasons();
@@ -77,6 +78,22 @@ class SliceRun {
     rep_.uncertified_reasons.clear();
     for (const auto& r : order)
       rep_.uncertified_reasons.push_back(seen[r] == 1 ? r : r + " [" + std::to_string(seen[r]) + " roots]");
+  }
+
+  // Cusps whose (L2, L3) enclosures overlap are taken as one joint point (to the digits computed).
+  void count_joint_points() {
+    std::vector<const CuspPointReport*> distinct;
+    for (const auto& c : rep_.cusps) {
+      bool same = false;
+      for (const auto* d : distinct)
+        same = same || (arb_overlaps(c.L2.get(), d->L2.get()) && arb_overlaps(c.L3.get(), d->L3.get()));
+      if (!same) distinct.push_back(&c);
+    }
+    rep_.joint_points = int(distinct.size());
+    if (rep_.joint_points < rep_.count())
+      rep_.notes.push_back(std::to_string(rep_.count()) + " cusp poses lie over " + std::to_string(rep_.joint_points) +
+                           " joint points (L2, L3) to the digits computed: poses exchanged by a symmetry of the design "
+                           "share their leg lengths");
   }
 
   SpecialLines special_;  // lines alpha = alpha0 inside the singular curve (similar designs)
@@ -118,7 +135,10 @@ class SliceRun {
     for (const auto& why : lines.unhandled) uncertified(why);
     for (const auto& line : lines.lines) {
       SpecialComponentReport r;
-      r.kind = "singular orientation (every position singular: the leg lines are concurrent or parallel)";
+      r.kind = line.self_motion
+                   ? "self-motion (a singular orientation on which the pose map is constant: one joint point)"
+                   : "singular orientation (every position singular: the leg lines are concurrent or parallel)";
+      if (line.self_motion) r.self_motion_L = rep_.L1_text;
       r.equation = line.equation;
       r.cusps_on_it = int(line.cusps.size());
       r.decided = line.decided;
@@ -163,6 +183,11 @@ class SliceRun {
           on = arb_overlaps(c.alpha.get(), two_atan(ball(line.t0, prec), prec).get());
         }
         near += on;
+      }
+      if (line.self_motion) {
+        // Every pose of the line is in the self-motion's fiber; a listed cusp must be off it.
+        if (near > 0) uncertified("a cusp of the rest of the singular curve may lie on the self-motion line " + line.equation);
+        continue;
       }
       if (near > 0 && l < rep_.special_components.size()) {
         rep_.special_components[l].cusps_on_it += near;
@@ -274,6 +299,11 @@ class SliceRun {
     r.locus = "theta1=pi";
     r.check = "exact fiber at t1 = infinity (leading coefficients in t1), common roots decided exactly";
     for (const auto& pt : points) {
+      if (rank_zero_at(s_, pt)) {
+        r.reexamined.push_back("fiber point " + describe(pt, 256) + ": " + kRankZeroCusp);
+        cusps_at_pi_.push_back(pt);
+        continue;
+      }
       const std::string how = refute_cusp(eq_, s_, sys_, pt, 256);
       if (!how.empty()) {
         r.reexamined.push_back("fiber point " + describe(pt, 256) + ": not a cusp (" + how + ")");
@@ -368,7 +398,12 @@ class SliceRun {
     for (const auto& L : eq_.loci) locus_polys.push_back(&L.poly);
     if (quotient_by_removed(R_, factors_, s_.field, &Q, &qwhy, locus_polys)) {
       qroots.reset(new KRoots(KPolynomial(Q, s_.field)));
-      if (!qroots->isolate(precision::kIsolationStart)) qroots.reset();
+      // A quick attempt first; a failure there is usually a repeated factor (a design with a
+      // symmetry), which the exact gcd with Q' shows at once instead of raising the precision.
+      if (!qroots->isolate(precision::kIsolationStart, 2 * precision::kIsolationStart) &&
+          (gcd_over_K(Q, ZwPoly{Q.a.derivative(), Q.b.derivative()}, s_.field).degree() > 0 ||
+           !qroots->isolate(precision::kIsolationStart)))
+        qroots.reset();
     }
     const double isolate_ms = ms_since(t_isolate);
     rep_.timings_ms.isolate += isolate_ms;
@@ -472,6 +507,7 @@ class SliceRun {
       cp.L3 = L3;
       cp.t1_infinite = t1_infinite;
       cp.t1_lo = cp.t1_hi = t1;
+      cp.rank_zero = rank_zero_at(s_, pt);
       rep_.cusps.push_back(std::move(cp));
       break;
     }
@@ -501,6 +537,10 @@ class SliceRun {
     if (!exact_fiber_points(eq_, s_, t1.get_num(), t1.get_den(), 256, &points, &why)) return false;
     std::vector<const PointRef*> cusps;
     for (const auto& pt : points) {
+      if (rank_zero_at(s_, pt)) {
+        cusps.push_back(&pt);
+        continue;
+      }
       if (!refute_cusp(eq_, s_, sys_, pt, 256).empty()) continue;
       if (!confirm_cusp(eq_, s_, sys_, pt, 256)) return false;
       cusps.push_back(&pt);

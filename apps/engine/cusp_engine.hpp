@@ -36,6 +36,7 @@ struct CuspPointReport {
   bool t1_infinite = false;   // theta1 = pi: t1 = tan(theta1/2) is infinite, no interval
   mpq_class t1_lo, t1_hi;     // else the exact isolating interval of t1
   long multiplicity = 1;      // of the root's factor in R (1: transversal, ordinary cusp)
+  bool rank_zero = false;     // dF = 0 (all joints aligned): at least four solutions meet
 };
 
 // A component of the singular curve that is a whole line alpha = alpha0 (a base similar or
@@ -46,6 +47,7 @@ struct SpecialComponentReport {
   int cusps_on_it = 0;
   bool decided = false;
   std::string reason;
+  std::string self_motion_L;  // a self-motion: the line's joint point, L2 = L3 = this (exact); else empty
 };
 
 struct CuspReport {
@@ -69,6 +71,10 @@ struct CuspReport {
   std::vector<std::string> notes;  // --explain log
   struct Timings { double build = 0, resultant = 0, factor = 0, isolate = 0, backsubstitute = 0, total = 0; } timings_ms;
   int count() const { return int(cusps.size()); }
+  // Distinct (L2, L3) among the cusps, to the digits computed (not a certified figure): poses of
+  // a design with a symmetry (base congruent or mirror-congruent to the platform, a collinear
+  // base with a flat platform) can share one joint point; count() is of poses.
+  int joint_points = 0;
 };
 
 CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::string& L1_text,

@@ -19,6 +19,7 @@ void write_cusp_points_json(json::Writer& w, const CuspReport& r) {
     const std::string hi = c.t1_infinite ? "infinity" : exact_string(c.t1_hi);
     w.key("t1_interval").begin_array().value(lo).value(hi).end_array();
     w.key("multiplicity").value(c.multiplicity);
+    w.key("rank_zero").value(c.rank_zero);
     w.end_object();
   }
   w.end_array();
@@ -65,11 +66,14 @@ void write_cusp_report_json(json::Writer& w, const CuspReport& r, const Geometry
       w.key("cusps_on_it").value(c.cusps_on_it);
       w.key("decided").value(c.decided);
       w.key("reason").value(c.reason);
+      if (!c.self_motion_L.empty())
+        w.key("self_motion_point").begin_object().key("L2").value(c.self_motion_L).key("L3").value(c.self_motion_L).end_object();
       w.end_object();
     }
     w.end_array();
   }
   w.key("count").value(r.count());
+  w.key("joint_points").value(r.joint_points);
   w.key("certified").value(r.certified);
   w.key("uncertified_reasons").begin_array();
   for (const auto& s : r.uncertified_reasons) w.value(s);
@@ -106,7 +110,9 @@ void print_cusp_table(std::ostream& out, const CuspReport& r, bool explain) {
     }
     for (const auto& n : r.notes) out << "  note: " << n << "\n";
   }
-  out << "cusps     " << r.count() << (r.certified ? "  (certified)" : "  (NOT certified)") << "\n";
+  out << "cusps     " << r.count() << (r.certified ? "  (certified)" : "  (NOT certified)");
+  if (r.joint_points < r.count()) out << ", over " << r.joint_points << " joint points (L2, L3) to the digits shown";
+  out << "\n";
   for (const auto& s : r.uncertified_reasons) out << "  not certified: " << s << "\n";
   if (!r.cusps.empty()) {
     out << "  " << std::left << std::setw(24) << "theta1" << std::setw(24) << "alpha" << std::setw(24) << "L2"
@@ -114,7 +120,8 @@ void print_cusp_table(std::ostream& out, const CuspReport& r, bool explain) {
     for (const auto& c : r.cusps)
       out << "  " << std::left << std::setw(24) << format_value(c.theta1, r.digits) << std::setw(24)
           << format_value(c.alpha, r.digits) << std::setw(24) << format_value(c.L2, r.digits) << std::setw(24)
-          << format_value(c.L3, r.digits) << "\n";
+          << format_value(c.L3, r.digits) << (c.rank_zero ? "  rank 0: all joints aligned, >= 4 solutions meet" : "")
+          << "\n";
   }
   out << std::fixed << std::setprecision(1) << "time      " << r.timings_ms.total << " ms (build "
       << r.timings_ms.build << ", resultant " << r.timings_ms.resultant << ", factor " << r.timings_ms.factor

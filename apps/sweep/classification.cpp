@@ -112,6 +112,7 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
     out.timings_ms.total = ms_since(t_all);
     return out;
   }
+  for (auto& aligned : aligned_leg_zero_polynomials(g)) polys.push_back(std::move(aligned));
   std::vector<ZPoly> norms;
   for (const auto& p : polys) {
     norms.push_back(norm(p.poly, family.equations.field));
@@ -333,6 +334,7 @@ std::string transition_kind(const ClassTransition& t, const CriticalValue& c) {
     if (k == "discriminant") what += d > 0 ? "two cusps are born" : "two cusps die";
     else if (k == "seam-theta1-pi") what += "a cusp crosses theta1 = pi";
     else if (k.rfind("locus:", 0) == 0) what += "a cusp meets " + k.substr(6);
+    else if (k == "aligned-leg-zero") what += "an aligned (rank-0) cusp point has a leg of length 0";
     else what += k;
   }
   return what;
