@@ -142,6 +142,29 @@ bool rank_zero_at(const ScaledSlice& s, const PointRef& pt) {
   return zero && v2x * v2x + v2y * v2y != 0 && v3x * v3x + v3y * v3y != 0;
 }
 
+namespace {
+
+// A Whitney polynomial at an exact point, decided exactly: evaluated in the chart turned by pi
+// wherever a coordinate is infinite, so that the point is finite there and no formal degree
+// enters.
+bool whitney_vanishes_exactly(const ScaledSlice& s, const PointRef& pt, ZwPoly2 WhitneyEquations::*which) {
+  ScaledSlice chart = pt.t1_infinite ? turned_theta1(s) : s;
+  if (pt.t_infinite) chart = turned_alpha(chart);
+  const ZwPoly2 P = whitney_equations(chart).*which;
+  const mpq_class x = pt.t1_infinite ? mpq_class(0) : pt.t1_value, y = pt.t_infinite ? mpq_class(0) : pt.t_value;
+  mpq_class a = 0, b = 0, xi = 1;
+  for (int i = 0; i <= P.deg1(); ++i, xi *= x) {
+    mpq_class yj = 1;
+    for (int j = 0; j <= P.deg2(); ++j, yj *= y) {
+      a += mpq_class(P.a.get(i, j)) * xi * yj;
+      b += mpq_class(P.b.get(i, j)) * xi * yj;
+    }
+  }
+  return s.field.is_rational() ? a + b == 0 : a == 0 && b == 0;  // a + b w, w irrational unless K = Q
+}
+
+}  // namespace
+
 // Shows that a point where the route's condition vanishes is not a cusp, by a condition that
 // does not degenerate there: Eq. 11 with another row u and column v of adj(J) (paper route),
 // or the kernel taken from the other row of dF (Whitney), or L2 = 0 / L3 = 0 (not a cusp: the
@@ -187,9 +210,17 @@ std::string refute_cusp(const RouteEquations& eq, const ScaledSlice& s, const Co
 bool confirm_cusp(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys, const PointRef& pt,
                   slong prec) {
   const Arb w = s.field.generator(prec);
-  if (eq.route == Route::Whitney)
-    return !acb_contains_zero(evaluate_at(eq.whitney_row1[0], pt, w, prec).get()) ||
-           !acb_contains_zero(evaluate_at(eq.whitney_row1[1], pt, w, prec).get());
+  if (eq.route == Route::Whitney) {
+    if (!acb_contains_zero(evaluate_at(eq.whitney_row1[0], pt, w, prec).get()) ||
+        !acb_contains_zero(evaluate_at(eq.whitney_row1[1], pt, w, prec).get()))
+      return true;
+    // The first row of dF vanishes (L2 stationary), so the route's condition says nothing there:
+    // at an exact point, Whitney's condition with the kernel from the second row, decided exactly.
+    if (!pt.exact) return false;
+    const bool row2 = !whitney_vanishes_exactly(s, pt, &WhitneyEquations::dL3_dtheta1) ||
+                      !whitney_vanishes_exactly(s, pt, &WhitneyEquations::dL3_dalpha);
+    return row2 && whitney_vanishes_exactly(s, pt, &WhitneyEquations::h3);
+  }
   Arb theta1, alpha;
   angles_of(pt, prec, &theta1, &alpha);
   Configuration c = configuration_at(s, theta1, alpha, w, prec);

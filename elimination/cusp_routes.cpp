@@ -35,6 +35,11 @@ const char* const kWhitneyLocusReason =
     "dL2^2/dtheta1 = dL2^2/dalpha = 0 (L2 stationary, e.g. L2 = 0): the kernel vector taken from the first row "
     "of dF vanishes, so grad g . k = 0 holds identically";
 
+const char* const kWhitneyL3LocusName = "grad-L3=0";
+const char* const kWhitneyL3LocusReason =
+    "dL3^2/dtheta1 = dL3^2/dalpha = 0 (L3 stationary, e.g. L3 = 0): there a point with L3 = 0 is not a cusp (the leg "
+    "is not differentiable, paper Sec. IV) and one with L3 > 0 is decided by the condition of the first row";
+
 RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys) {
   RouteEquations r;
   r.route = Route::Paper;
@@ -56,6 +61,7 @@ RouteEquations whitney_route(const ScaledSlice& s) {
   r.condition2 = w.h2;
   r.loci.push_back(half_angle_locus());
   r.loci.push_back(locus_from(kWhitneyLocusName, kWhitneyLocusReason, w.dL2_dtheta1, w.dL2_dalpha, s));
+  r.loci.push_back(locus_from(kWhitneyL3LocusName, kWhitneyL3LocusReason, w.dL3_dtheta1, w.dL3_dalpha, s));
   r.whitney_h3 = w.h3;
   r.whitney_row1 = {w.dL2_dtheta1, w.dL2_dalpha};
   r.curve = SlicePolynomial::from(r.curve2);

@@ -42,9 +42,12 @@ struct KPairLocus {
   const char* reason;
 };
 const std::vector<KPairLocus>& paper_locus_pairs();
-// Whitney's route: the one locus (dL2^2/dtheta1, dL2^2/dalpha).
+// Whitney's route: the locus (dL2^2/dtheta1, dL2^2/dalpha), where its condition degenerates, and
+// (dL3^2/dtheta1, dL3^2/dalpha), where L3 = 0 can make the fiber undecidable by balls.
 extern const char* const kWhitneyLocusName;
 extern const char* const kWhitneyLocusReason;
+extern const char* const kWhitneyL3LocusName;
+extern const char* const kWhitneyL3LocusReason;
 
 // Res_t(f1, f2) as a locus (its norm too).
 Locus locus_from(const std::string& name, const std::string& reason, const ZwPoly2& f1, const ZwPoly2& f2,

@@ -144,6 +144,7 @@ SliceRoute slice_route(const ScaledSlice& s, Route route, Content content) {
     r.curve = w.g;
     r.condition = w.h2;
     r.pairs.push_back({engine::kWhitneyLocusName, engine::kWhitneyLocusReason, w.dL2_dtheta1, w.dL2_dalpha});
+    r.pairs.push_back({engine::kWhitneyL3LocusName, engine::kWhitneyL3LocusReason, w.dL3_dtheta1, w.dL3_dalpha});
   }
   return r;
 }

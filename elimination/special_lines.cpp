@@ -15,21 +15,6 @@
 namespace cuspidal {
 namespace {
 
-// The chart turned by pi in alpha: B2 - B1 = -d1 (cos a, sin a), B3 - B1 = -R(a)(p, q).
-ScaledSlice turned_alpha(const ScaledSlice& s) {
-  ScaledSlice r = s;
-  r.d1 = -s.d1;
-  r.p = -s.p;
-  r.s = -s.s;
-  return r;
-}
-// The chart turned by pi in theta1: B1 = -L1 (cos t, sin t).
-ScaledSlice turned_theta1(const ScaledSlice& s) {
-  ScaledSlice r = s;
-  r.L1 = -s.L1;
-  return r;
-}
-
 // P(t1, t0) for a rational t0, denominators cleared.
 ZwPoly restrict_t(const ZwPoly2& P, const mpq_class& t0) {
   const int E = std::max(P.deg2(), 0);

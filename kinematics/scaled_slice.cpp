@@ -71,4 +71,18 @@ ScaledSlice ScaledSlice::make(const Geometry& g, const mpq_class& L1) {
   return s;
 }
 
+ScaledSlice turned_alpha(const ScaledSlice& s) {
+  ScaledSlice r = s;
+  r.d1 = -s.d1;
+  r.p = -s.p;
+  r.s = -s.s;
+  return r;
+}
+
+ScaledSlice turned_theta1(const ScaledSlice& s) {
+  ScaledSlice r = s;
+  r.L1 = -s.L1;
+  return r;
+}
+
 }  // namespace cuspidal

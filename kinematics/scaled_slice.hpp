@@ -20,6 +20,12 @@ struct ScaledSlice {
   static ScaledSlice make(const Geometry& g, const mpq_class& L1);
 };
 
+// The same slice in a chart turned by pi, so that a point at the half-angle's infinity becomes
+// the origin: in alpha (B2 - B1 = -d1 (cos a, sin a), B3 - B1 = -R(a)(p, q)), or in theta1
+// (B1 = -L1 (cos t, sin t)).
+ScaledSlice turned_alpha(const ScaledSlice& s);
+ScaledSlice turned_theta1(const ScaledSlice& s);
+
 // The seven lengths a2, a3x, a3y, d1, d2, d3, L1 times lambda = lcm(their denominators and
 // `extra`): integers. The first step of every exact computation on a slice (the engine's
 // ScaledSlice, the direct kinematics, whose `extra` clears the denominators of L2^2, L3^2).

@@ -162,8 +162,79 @@ bool KRoots::isolate(slong target_prec, slong cap) {
   }
 }
 
+namespace {
+
+// The interval [lo, hi] as a ball (it contains both ends).
+Arb ball_between(const mpq_class& lo, const mpq_class& hi, slong prec) {
+  Arb r;
+  arb_union(r.get(), ball(lo, prec).get(), ball(hi, prec).get(), prec);
+  return r;
+}
+
+// Interval Newton on the simple real root inside x (P real): every root in x is in
+// N(x) = m - P(m)/P'(x), so x stays an enclosure as it is cut to N(x), until it has about prec
+// bits or stops shrinking. False when P' may vanish on x.
+bool newton_tighten(const ArbPoly& f, const ArbPoly& df, Arb* x, slong prec) {
+  for (int it = 0; it < 200 && arb_rel_accuracy_bits(x->get()) < prec - 8; ++it) {
+    Arb m, fm, dx, n;
+    arb_set_arf(m.get(), arb_midref(x->get()));
+    arb_poly_evaluate(fm.get(), f.get(), m.get(), prec);
+    arb_poly_evaluate(dx.get(), df.get(), x->get(), prec);
+    if (arb_contains_zero(dx.get())) return false;
+    arb_div(n.get(), fm.get(), dx.get(), prec);
+    arb_sub(n.get(), m.get(), n.get(), prec);
+    Arb cut;
+    if (!arb_intersection(cut.get(), x->get(), n.get(), prec)) return true;  // cannot happen with a root in x
+    if (mag_cmp(arb_radref(cut.get()), arb_radref(x->get())) >= 0) return true;  // no progress
+    *x = cut;
+  }
+  return true;
+}
+
+}  // namespace
+
+// A box from an isolation at high precision can still be wide (a cluster of roots). Each real
+// root's interval is bisected with exact signs until P' is nonzero on it, then cut by interval
+// Newton: as tight as the precision asks.
+void KRoots::tighten_real_roots(slong target_prec) {
+  const AcbPoly P = P_.balls(target_prec);
+  ArbPoly f, df;
+  for (slong k = 0; k <= acb_poly_degree(P.get()); ++k)
+    arb_poly_set_coeff_arb(f.get(), k, acb_realref(acb_poly_get_coeff_ptr(P.get(), k)));
+  arb_poly_derivative(df.get(), f.get(), target_prec);
+  for (size_t k = 0; k < iso_.roots.size(); ++k) {
+    if (!iso_.real[k]) continue;
+    Arb x;
+    arb_set(x.get(), acb_realref(iso_.roots[k].get()));
+    if (arb_rel_accuracy_bits(x.get()) >= target_prec - 8) continue;
+    mpq_class lo, hi;
+    ball_endpoints(x, &lo, &hi);
+    const Sign s_lo = P_.sign_at(lo), s_hi = P_.sign_at(hi);
+    if (s_lo == Sign::Zero || s_hi == Sign::Zero || s_lo == s_hi) continue;  // not a bracket: keep the box
+    for (int it = 0; it < 400; ++it) {
+      Arb y = ball_between(lo, hi, target_prec);
+      if (newton_tighten(f, df, &y, target_prec)) {
+        x = y;
+        break;
+      }
+      const mpq_class mid = (lo + hi) / 2;
+      const Sign s_mid = P_.sign_at(mid);
+      if (s_mid == Sign::Zero) {
+        x = ball(mid, target_prec);
+        break;
+      }
+      (s_mid == s_lo ? lo : hi) = mid;
+      x = ball_between(lo, hi, target_prec);
+    }
+    arb_set(acb_realref(iso_.roots[k].get()), x.get());
+  }
+}
+
 bool KRoots::refine(slong target_prec) {
-  if (iso_.ok() && iso_.prec >= target_prec) return true;
+  if (iso_.ok() && iso_.prec >= target_prec) {
+    tighten_real_roots(target_prec);
+    return true;
+  }
   if (!iso_.ok()) return false;
   Isolation fresh = isolate_once(P_.balls(target_prec), target_prec, &iso_.roots);
   if (!fresh.ok()) {
@@ -210,6 +281,7 @@ bool KRoots::refine(slong target_prec) {
     }
   }
   iso_ = std::move(next);
+  tighten_real_roots(target_prec);
   return true;
 }
 

@@ -72,12 +72,12 @@ Isolation isolate_squarefree(const ZPoly& f, slong prec);
 class KRoots {
  public:
   explicit KRoots(KPolynomial P) : P_(std::move(P)) {}
-  // All roots with at least target_prec bits, doubling up to precision::kIsolationCap; false
-  // (with why()) when they cannot be isolated there, e.g. P not square-free.
-  // Up to `cap` bits (at least one attempt at target_prec).
+  // All roots with at least target_prec bits, doubling up to `cap` (at least one attempt at
+  // target_prec); false (with why()) when they cannot be isolated there, e.g. P not square-free.
   bool isolate(slong target_prec, slong cap = precision::kIsolationCap);
-  // Tighter boxes at target_prec (a no-op below the current precision): the same order, each
-  // new box inside the old one. False (with why()) if the roots cannot be followed.
+  // Tighter boxes at target_prec: the same order, each new box inside the old one, the real
+  // roots cut by interval Newton to about target_prec bits. False (with why()) if the roots
+  // cannot be followed.
   bool refine(slong target_prec);
   // The sign of (real root i) - x, exact: Undecided only while the box holds x and P(x) != 0.
   Sign compare(size_t i, const mpq_class& x) const;
@@ -89,6 +89,7 @@ class KRoots {
   const std::string& why() const { return iso_.why; }
 
  private:
+  void tighten_real_roots(slong target_prec);
   KPolynomial P_;
   Isolation iso_;
 };

@@ -268,3 +268,133 @@ TEST_CASE("special designs: a base similar to the mirrored platform has no speci
     }
   }
 }
+
+namespace {
+
+enum class SpecialClass { Similar, MirrorSimilar, Congruent, MirrorCongruent, Collinear, CollinearFlat };
+
+struct CatalogueDesign {
+  SpecialClass kind;
+  const char* spec;
+};
+
+// Forty-one designs of the special classes (issue 10), with rational coordinates: right
+// triangles 3-4-5 and 5-12-13, the 13-14-15 triangle, isosceles 6-5-5 and 8-5-5, at several
+// scales and both orientations; collinear bases with proper and with flat platforms.
+const CatalogueDesign kCatalogue[] = {
+    {SpecialClass::Similar, "20,64/5,48/5,5,3,4"},          {SpecialClass::Similar, "10,32/5,24/5,5,3,4"},
+    {SpecialClass::Similar, "15/2,24/5,18/5,5,3,4"},        {SpecialClass::Similar, "26,288/13,120/13,13,5,12"},
+    {SpecialClass::Similar, "12,6,8,6,5,5"},                {SpecialClass::Similar, "16,8,6,8,5,5"},
+    {SpecialClass::Similar, "28,18,24,14,13,15"},           {SpecialClass::Similar, "21,27/2,18,14,13,15"},
+    {SpecialClass::Similar, "9,9/2,6,6,5,5"},               {SpecialClass::Similar, "13/2,72/13,30/13,13,5,12"},
+    {SpecialClass::MirrorSimilar, "20,64/5,-48/5,5,3,4"},   {SpecialClass::MirrorSimilar, "10,32/5,-24/5,5,3,4"},
+    {SpecialClass::MirrorSimilar, "26,288/13,-120/13,13,5,12"}, {SpecialClass::MirrorSimilar, "12,6,-8,6,5,5"},
+    {SpecialClass::MirrorSimilar, "28,18,-24,14,13,15"},    {SpecialClass::MirrorSimilar, "16,8,-6,8,5,5"},
+    {SpecialClass::Congruent, "5,16/5,12/5,5,3,4"},         {SpecialClass::Congruent, "6,3,4,6,5,5"},
+    {SpecialClass::Congruent, "13,144/13,60/13,13,5,12"},   {SpecialClass::Congruent, "14,9,12,14,13,15"},
+    {SpecialClass::Congruent, "4,0,3,4,5,3"},               {SpecialClass::Congruent, "8,4,3,8,5,5"},
+    {SpecialClass::MirrorCongruent, "5,16/5,-12/5,5,3,4"},  {SpecialClass::MirrorCongruent, "6,3,-4,6,5,5"},
+    {SpecialClass::MirrorCongruent, "13,144/13,-60/13,13,5,12"}, {SpecialClass::MirrorCongruent, "14,9,-12,14,13,15"},
+    {SpecialClass::MirrorCongruent, "8,4,-3,8,5,5"},
+    {SpecialClass::Collinear, "12,5,0,6,4,5"},              {SpecialClass::Collinear, "10,-3,0,5,4,4"},
+    {SpecialClass::Collinear, "12,15,0,6,4,5"},             {SpecialClass::Collinear, "15,7,0,9,8,6"},
+    {SpecialClass::Collinear, "8,3,0,4,3,2"},               {SpecialClass::Collinear, "20,-5,0,7,5,6"},
+    {SpecialClass::CollinearFlat, "12,5,0,6,4,2"},          {SpecialClass::CollinearFlat, "12,15,0,7,4,3"},
+    {SpecialClass::CollinearFlat, "10,-3,0,5,2,3"},         {SpecialClass::CollinearFlat, "9,4,0,9,4,5"},
+    {SpecialClass::CollinearFlat, "20,8,0,3,1,2"},          {SpecialClass::CollinearFlat, "6,2,0,4,1,3"},
+    {SpecialClass::CollinearFlat, "10,4,0,5,3,2"},          {SpecialClass::CollinearFlat, "7,3,0,2,5,3"},
+};
+
+// The design moved 1e-6 off its class: a3y for a collinear base, a3x otherwise.
+Geometry nudged(const Geometry& g) {
+  GeometryInput in = g.input();
+  const bool collinear = g.a3y() == 0;
+  mpq_class v = (collinear ? g.a3y() : g.a3x()) + mpq_class(1, 1000000);
+  in.text[collinear ? 2 : 1] = v.get_str();
+  return Geometry::from_strings(in);
+}
+
+// The catalogue's checks for one design: every slice certified, then the class's independent route.
+void check_catalogue_design(const CatalogueDesign& d) {
+  const Geometry g = resolve_geometry(d.spec);
+  const Geometry h = nudged(g);
+  for (int L1 : {4, 9, 15}) {
+    CAPTURE(d.spec, L1);
+    const CuspReport r = compute_cusps(g, L1, std::to_string(L1), CuspOptions{});
+    REQUIRE(r.certified);
+    switch (d.kind) {
+      case SpecialClass::MirrorSimilar:
+      case SpecialClass::MirrorCongruent:
+      case SpecialClass::Collinear:
+        // No special line: Whitney's route (its own curve and condition) gives the same count.
+        CHECK(r.special_components.empty());
+        CHECK(both_routes_count(g, L1) == r.count());
+        break;
+      case SpecialClass::Similar:
+        CHECK(has_component(r, "alpha = 0"));
+        CHECK(has_component(r, "alpha = pi"));
+        for (const auto& c : r.special_components) CHECK(c.decided);
+        break;
+      case SpecialClass::Congruent:
+        CHECK(has_component(r, "alpha = 0"));
+        break;
+      case SpecialClass::CollinearFlat: {
+        int aligned = 0;
+        for (int c1 : {1, -1})
+          for (int ca : {1, -1})
+            aligned += abs(c1 * mpq_class(L1) + ca * g.d1() - g.a2()) > 0 && abs(c1 * mpq_class(L1) + ca * g.p() - g.a3x()) > 0;
+        CHECK(r.count() == aligned);
+        for (const auto& c : r.cusps) CHECK(c.rank_zero);
+        break;
+      }
+    }
+    if (L1 != 9) continue;
+    // The design 1e-6 away is generic and certified; each of the exact design's cusps has one of
+    // its cusps within 1e-3. Its other cusps tend to where the exact design has a degenerate
+    // point: a zero leg, the self-motion point (L1, L1) of a congruent base, or a rank-0 point.
+    const CuspReport n = compute_cusps(h, L1, std::to_string(L1), CuspOptions{});
+    REQUIRE(n.certified);
+    std::vector<bool> used(n.cusps.size(), false);
+    for (const auto& c : r.cusps) {
+      bool found = false;
+      for (size_t k = 0; k < n.cusps.size() && !found; ++k)
+        if (!used[k] && std::abs(mid(c.L2) - mid(n.cusps[k].L2)) < 1e-3 && std::abs(mid(c.L3) - mid(n.cusps[k].L3)) < 1e-3)
+          used[k] = found = true;
+      // A rank-0 point gathers several nearby cusps: one match is enough, the rest below.
+      if (!found && c.rank_zero)
+        for (const auto& e : n.cusps) found = found || (std::abs(mid(c.L2) - mid(e.L2)) < 1e-3 && std::abs(mid(c.L3) - mid(e.L3)) < 1e-3);
+      CHECK(found);
+    }
+    for (size_t k = 0; k < n.cusps.size(); ++k) {
+      if (used[k]) continue;
+      const double L2 = mid(n.cusps[k].L2), L3 = mid(n.cusps[k].L3);
+      bool degenerate = std::min(L2, L3) < 0.05;
+      if (d.kind == SpecialClass::Congruent) degenerate = degenerate || (std::abs(L2 - L1) < 1e-3 && std::abs(L3 - L1) < 1e-3);
+      for (const auto& c : r.cusps)
+        degenerate = degenerate || (c.rank_zero && std::abs(mid(c.L2) - L2) < 1e-3 && std::abs(mid(c.L3) - L3) < 1e-3);
+      CAPTURE(L2, L3);
+      CHECK(degenerate);
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("special designs catalogue: similar bases, certified at three slices and the limits of a design 1e-6 away") {
+  for (const auto& d : kCatalogue)
+    if (d.kind == SpecialClass::Similar || d.kind == SpecialClass::MirrorSimilar) check_catalogue_design(d);
+}
+
+TEST_CASE("special designs catalogue: congruent and mirror-congruent bases, certified at three slices and the limits "
+          "of a design 1e-6 away") {
+  for (const auto& d : kCatalogue)
+    if (d.kind == SpecialClass::Congruent || d.kind == SpecialClass::MirrorCongruent) check_catalogue_design(d);
+}
+
+TEST_CASE("special designs catalogue: collinear bases, with proper and flat platforms, certified at three slices and "
+          "the limits of a design 1e-6 away") {
+  for (const auto& d : kCatalogue)
+    if (d.kind == SpecialClass::Collinear || d.kind == SpecialClass::CollinearFlat) check_catalogue_design(d);
+}
+
+TEST_CASE("special designs catalogue: at least forty designs") { CHECK(std::size(kCatalogue) >= 40); }

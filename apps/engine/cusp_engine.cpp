@@ -424,7 +424,10 @@ class SliceRun {
         if (!accept(v)) continue;
         mpq_class lo, hi;
         ball_endpoints(real_part(qroots->roots()[i]), &lo, &hi);
-        add_cusp(v, 1, lo, hi, opposite_signs(qroots->polynomial().sign_at(lo), qroots->polynomial().sign_at(hi)));
+        // A root found exactly (a point interval, e.g. t1 = 0) is checked by Q(lo) = 0.
+        const KPolynomial& P = qroots->polynomial();
+        add_cusp(v, 1, lo, hi,
+                 lo == hi ? P.sign_at(lo) == Sign::Zero : opposite_signs(P.sign_at(lo), P.sign_at(hi)));
       }
       return isolate_ms;
     }
