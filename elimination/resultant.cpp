@@ -52,30 +52,140 @@ std::vector<NmodPoly> image_mod(const ZwPoly2& f, ulong p, ulong root) {
 
 namespace {
 
+// p(x) mod p by Horner with the inline reduction (FLINT's evaluation calls a double-word
+// reduction function per coefficient, which was a tenth of a slice).
+inline ulong horner(const ulong* c, slong len, ulong x, nmod_t mod) {
+  ulong r = 0;
+  for (slong i = len - 1; i >= 0; --i) r = nmod_add(nmod_mul(r, x, mod), c[i], mod);
+  return r;
+}
+
+// Inverts every entry of v in place with one modular inverse (Montgomery's trick); the
+// entries must be nonzero.
+void batch_invert(std::vector<ulong>* v, nmod_t mod) {
+  const size_t k = v->size();
+  if (k == 0) return;
+  std::vector<ulong> prefix(k);
+  prefix[0] = (*v)[0];
+  for (size_t i = 1; i < k; ++i) prefix[i] = nmod_mul(prefix[i - 1], (*v)[i], mod);
+  ulong inv = n_invmod(prefix[k - 1], mod.n);
+  for (size_t i = k - 1; i > 0; --i) {
+    const ulong vi = (*v)[i];
+    (*v)[i] = nmod_mul(inv, prefix[i - 1], mod);
+    inv = nmod_mul(inv, vi, mod);
+  }
+  (*v)[0] = inv;
+}
+
+}  // namespace
+
+// Res(A, B) for many points at once, deg A = a >= deg B = b >= 1 at every point, by the
+// Euclidean algorithm run in lockstep: Res(A, B) = (-1)^(deg A deg B) lc(B)^(deg A - deg R)
+// Res(B, R) with R = A mod B. While every point's remainder has the generic degree (one less
+// than its divisor) the leading coefficients of all points are inverted together, one modular
+// inverse per step instead of one per point (the inverses were most of a slice's resultant
+// time); a point whose remainder drops further is finished by FLINT's resultant on its own.
+// A[k], B[k]: the coefficient vectors of point k (lowest first), consumed.
+void lockstep_resultants(std::vector<std::vector<ulong>>* A, std::vector<std::vector<ulong>>* B, nmod_t mod,
+                         std::vector<ulong>* out) {
+  const size_t K = A->size();
+  out->assign(K, 1);
+  std::vector<char> active(K, 1);
+  std::vector<ulong> inv(K);
+  std::vector<size_t> live;
+  auto finish_alone = [&](size_t k) {
+    // Res(A, B) * (factor so far): FLINT on the point's current pair.
+    const auto& a = (*A)[k];
+    const auto& b = (*B)[k];
+    ulong r = _nmod_poly_resultant(a.data(), slong(a.size()), b.data(), slong(b.size()), mod);
+    (*out)[k] = nmod_mul((*out)[k], r, mod);
+    active[k] = 0;
+  };
+  for (;;) {
+    live.clear();
+    for (size_t k = 0; k < K; ++k)
+      if (active[k]) live.push_back(k);
+    if (live.empty()) return;
+    const size_t da = (*A)[live[0]].size() - 1, db = (*B)[live[0]].size() - 1;
+    if (db == 0) {
+      // Res(A, c) = c^deg A.
+      for (size_t k : live) {
+        (*out)[k] = nmod_mul((*out)[k], nmod_pow_ui((*B)[k][0], da, mod), mod);
+        active[k] = 0;
+      }
+      return;
+    }
+    std::vector<ulong> lc(live.size());
+    for (size_t i = 0; i < live.size(); ++i) lc[i] = (*B)[live[i]][db];
+    batch_invert(&lc, mod);
+    for (size_t i = 0; i < live.size(); ++i) {
+      const size_t k = live[i];
+      std::vector<ulong>& a = (*A)[k];
+      const std::vector<ulong>& b = (*B)[k];
+      // a <- a mod b (schoolbook: b is short).
+      for (size_t top = da; top + 1 > db; --top) {
+        const ulong q = nmod_mul(a[top], lc[i], mod);
+        if (q != 0)
+          for (size_t j = 0; j <= db; ++j) a[top - db + j] = nmod_sub(a[top - db + j], nmod_mul(q, b[j], mod), mod);
+        if (top == db) break;
+      }
+      a.resize(db);  // the remainder, formal degree db - 1
+      const ulong lcb = b[db];
+      if (a.back() == 0) {
+        // Not the generic degree (or R = 0): this point goes on alone. Res(A, B) with deg A = da
+        // and R of true degree r: factor (-1)^(da db) lc(B)^(da - r) Res(B, R), R = 0 gives 0.
+        size_t r = a.size();
+        while (r > 0 && a[r - 1] == 0) --r;
+        if (r == 0) {
+          (*out)[k] = 0;
+          active[k] = 0;
+          continue;
+        }
+        a.resize(r);
+        ulong f = nmod_pow_ui(lcb, da - (r - 1), mod);
+        if ((da * db) % 2 == 1) f = nmod_neg(f, mod);
+        (*out)[k] = nmod_mul((*out)[k], f, mod);
+        std::swap((*A)[k], (*B)[k]);  // now A = B (degree db), B = R
+        finish_alone(k);
+        continue;
+      }
+      ulong f = nmod_pow_ui(lcb, da - (db - 1), mod);
+      if ((da * db) % 2 == 1) f = nmod_neg(f, mod);
+      (*out)[k] = nmod_mul((*out)[k], f, mod);
+      std::swap((*A)[k], (*B)[k]);  // A = B, B = R
+    }
+  }
+}
+
+namespace {
+
 // Values of Res_t at the points, or false if a leading coefficient vanishes at one of them.
 bool resultant_values(const std::vector<NmodPoly>& f, const std::vector<NmodPoly>& g,
                       const std::vector<ulong>& xs, ulong p, std::vector<ulong>* values) {
-  // Raw coefficient arrays and FLINT's underscore resultant: this loop is the hot path.
+  // Raw coefficient arrays: this loop is the hot path.
   const int m = int(f.size()) - 1, n = int(g.size()) - 1;
   nmod_t mod;
   nmod_init(&mod, p);
-  std::vector<ulong> fu(m + 1), gu(n + 1);
   values->resize(xs.size());
-  // Res(f, g) = (-1)^(m n) Res(g, f); FLINT wants the longer polynomial first.
+  // Res(f, g) = (-1)^(m n) Res(g, f): the longer polynomial first.
   const bool swap = m < n;
   const bool negate = swap && (long(m) * n) % 2 == 1;
+  const std::vector<NmodPoly>& big = swap ? g : f;
+  const std::vector<NmodPoly>& small = swap ? f : g;
+  const int a = swap ? n : m, b = swap ? m : n;
+  std::vector<std::vector<ulong>> A(xs.size(), std::vector<ulong>(a + 1)), B(xs.size(), std::vector<ulong>(b + 1));
   for (size_t k = 0; k < xs.size(); ++k) {
-    for (int j = 0; j <= m; ++j) fu[j] = _nmod_poly_evaluate_nmod(f[j].get()->coeffs, f[j].get()->length, xs[k], mod);
-    for (int j = 0; j <= n; ++j) gu[j] = _nmod_poly_evaluate_nmod(g[j].get()->coeffs, g[j].get()->length, xs[k], mod);
-    if (fu[m] == 0 || gu[n] == 0) return false;
-    ulong r;
-    if (m == 0 && n == 0) r = 1;
-    else if (m == 0) r = nmod_pow_ui(fu[0], ulong(n), mod);
-    else if (n == 0) r = nmod_pow_ui(gu[0], ulong(m), mod);
-    else if (swap) r = _nmod_poly_resultant(gu.data(), n + 1, fu.data(), m + 1, mod);
-    else r = _nmod_poly_resultant(fu.data(), m + 1, gu.data(), n + 1, mod);
-    (*values)[k] = negate ? nmod_neg(r, mod) : r;
+    for (int j = 0; j <= a; ++j) A[k][j] = horner(big[j].get()->coeffs, big[j].get()->length, xs[k], mod);
+    for (int j = 0; j <= b; ++j) B[k][j] = horner(small[j].get()->coeffs, small[j].get()->length, xs[k], mod);
+    if (A[k][a] == 0 || B[k][b] == 0) return false;
   }
+  if (b == 0) {
+    for (size_t k = 0; k < xs.size(); ++k) (*values)[k] = a == 0 ? 1 : nmod_pow_ui(B[k][0], ulong(a), mod);
+  } else {
+    lockstep_resultants(&A, &B, mod, values);
+  }
+  if (negate)
+    for (auto& v : *values) v = nmod_neg(v, mod);
   return true;
 }
 

@@ -42,4 +42,10 @@ std::vector<NmodPoly> image_mod(const ZwPoly2& f, ulong p, ulong root);
 // neither leading coefficient vanishes. False when they vanish identically or too few points exist.
 bool resultant_image(const std::vector<NmodPoly>& f, const std::vector<NmodPoly>& g, long N, NmodPoly* out);
 
+// The kernel of resultant_image: Res(A[k], B[k]) mod p for every k, the coefficient vectors
+// (lowest first) with nonzero last entries and A[k].size() >= B[k].size() >= 2, all of the same
+// two sizes; A and B are consumed. Exact: the Euclidean algorithm run for all k in lockstep.
+void lockstep_resultants(std::vector<std::vector<ulong>>* A, std::vector<std::vector<ulong>>* B, nmod_t mod,
+                         std::vector<ulong>* out);
+
 }  // namespace cuspidal
