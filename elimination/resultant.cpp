@@ -5,6 +5,7 @@
 #include <flint/nmod_vec.h>
 #include <flint/ulong_extras.h>
 
+#include <array>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -228,45 +229,158 @@ struct PrimeImage {
   std::vector<ulong> a, b;  // coefficient vectors
 };
 
+// f mod p as its a part and b part (f = a + b w), one polynomial in t1 per power of t.
+struct PartsMod {
+  std::vector<NmodPoly> a, b;
+};
+
+PartsMod parts_mod(const ZwPoly2& f, ulong p, bool rational) {
+  PartsMod r;
+  const int dt = f.deg2(), d1 = f.deg1();
+  for (int j = 0; j <= dt; ++j) {
+    r.a.emplace_back(p);
+    if (!rational) r.b.emplace_back(p);
+    for (int i = 0; i <= d1; ++i) {
+      if (const ulong a = mpz_fdiv_ui(f.a.get(i, j).get_mpz_t(), p)) nmod_poly_set_coeff_ui(r.a[j].get(), i, a);
+      if (rational) continue;
+      if (const ulong b = mpz_fdiv_ui(f.b.get(i, j).get_mpz_t(), p)) nmod_poly_set_coeff_ui(r.b[j].get(), i, b);
+    }
+  }
+  return r;
+}
+
+// c(u) and c(-u) from one pass over the even and the odd coefficients at u^2.
+inline void evaluate_pm(const NmodPoly& c, ulong u, ulong u2, nmod_t mod, ulong* plus, ulong* minus) {
+  const ulong* co = c.get()->coeffs;
+  const slong len = c.get()->length;
+  ulong e = 0, o = 0;
+  for (slong i = (len - 1) | 1; i >= 1; i -= 2) {
+    o = nmod_mul(o, u2, mod);
+    if (i < len) o = nmod_add(o, co[i], mod);
+    e = nmod_mul(e, u2, mod);
+    e = nmod_add(e, co[i - 1], mod);
+  }
+  const ulong uo = nmod_mul(u, o, mod);
+  *plus = nmod_add(e, uo, mod);
+  *minus = nmod_sub(e, uo, mod);
+}
+
+// The coefficient vectors in t of f at t1 = u and t1 = -u, in both embeddings w -> +-root:
+// out[0] = (+root, u), out[1] = (+root, -u), out[2] = (-root, u), out[3] = (-root, -u). One
+// evaluation of each part serves the two points and the two embeddings.
+void coefficients_at_pm(const PartsMod& f, ulong u, ulong root, bool rational, nmod_t mod,
+                        std::array<std::vector<ulong>, 4>* out) {
+  const size_t m = f.a.size();
+  const ulong u2 = nmod_mul(u, u, mod);
+  for (auto& v : *out) v.resize(m);
+  for (size_t j = 0; j < m; ++j) {
+    ulong ap, am;
+    evaluate_pm(f.a[j], u, u2, mod, &ap, &am);
+    if (rational) {
+      (*out)[0][j] = ap;
+      (*out)[1][j] = am;
+      continue;
+    }
+    ulong bp, bm;
+    evaluate_pm(f.b[j], u, u2, mod, &bp, &bm);
+    const ulong rbp = nmod_mul(root, bp, mod), rbm = nmod_mul(root, bm, mod);
+    (*out)[0][j] = nmod_add(ap, rbp, mod);
+    (*out)[1][j] = nmod_add(am, rbm, mod);
+    (*out)[2][j] = nmod_sub(ap, rbp, mod);
+    (*out)[3][j] = nmod_sub(am, rbm, mod);
+  }
+}
+
+// Points +-1, +-2, ... (a pair is skipped when a leading coefficient vanishes at either point in
+// either embedding, so no degree drop changes the Sylvester resultant), at least N + 1 of them.
 void image_of_resultant(const ZwPoly2& f, const ZwPoly2& g, long N, bool rational, PrimeImage* out) {
   const ulong p = out->p, root = out->root;
+  nmod_t mod;
+  nmod_init(&mod, p);
+  const PartsMod fp = parts_mod(f, p, rational), gp = parts_mod(g, p, rational);
   const int m = f.deg2(), n = g.deg2();
-  const auto fp = image_mod(f, p, root), gp = image_mod(g, p, root);
-  std::vector<NmodPoly> fm, gm;
-  if (!rational) {
-    fm = image_mod(f, p, p - root);
-    gm = image_mod(g, p, p - root);
-  }
-  // Points 1, 2, ... skipping those where a leading coefficient vanishes.
+  // Res(f, g) = (-1)^(m n) Res(g, f): the longer polynomial first.
+  const bool swap = m < n;
+  const bool negate = swap && (long(m) * n) % 2 == 1;
+  const PartsMod& big = swap ? gp : fp;
+  const PartsMod& small = swap ? fp : gp;
+  const int E = rational ? 1 : 2;  // embeddings
+  std::vector<ulong> xs;
+  std::vector<std::vector<ulong>> A[2], B[2];  // per embedding, per point
+  std::array<std::vector<ulong>, 4> ca, cb;
   bool ok = true;
-  std::vector<ulong> xs, vplus, vminus;
-  for (ulong x = 1; long(xs.size()) <= N; ++x) {
-    if (x > ulong(40 * (N + 10))) { ok = false; break; }
-    bool good = nmod_poly_evaluate_nmod(fp[m].get(), x) != 0 && nmod_poly_evaluate_nmod(gp[n].get(), x) != 0;
-    if (good && !rational)
-      good = nmod_poly_evaluate_nmod(fm[m].get(), x) != 0 && nmod_poly_evaluate_nmod(gm[n].get(), x) != 0;
-    if (good) xs.push_back(x);
+  for (ulong u = 1; long(xs.size()) <= N; ++u) {
+    if (u > ulong(40 * (N + 10)) || 2 * u >= p) { ok = false; break; }
+    coefficients_at_pm(big, u, root, rational, mod, &ca);
+    coefficients_at_pm(small, u, root, rational, mod, &cb);
+    bool good = true;
+    for (int k = 0; k < 2 * E; ++k) good = good && ca[k].back() != 0 && cb[k].back() != 0;
+    if (!good) continue;
+    xs.push_back(u);
+    xs.push_back(p - u);
+    for (int e = 0; e < E; ++e)
+      for (int side = 0; side < 2; ++side) {
+        A[e].push_back(std::move(ca[2 * e + side]));
+        B[e].push_back(std::move(cb[2 * e + side]));
+      }
   }
-  if (ok) ok = resultant_values(fp, gp, xs, p, &vplus);
-  if (ok && !rational) ok = resultant_values(fm, gm, xs, p, &vminus);
+  std::vector<ulong> v[2];
   if (ok) {
-    NmodPoly ia(p), ib(p);
+    for (int e = 0; e < E; ++e) {
+      const int a = int(A[e][0].size()) - 1, b = int(B[e][0].size()) - 1;
+      if (b == 0) {
+        v[e].resize(xs.size());
+        for (size_t k = 0; k < xs.size(); ++k) v[e][k] = a == 0 ? 1 : nmod_pow_ui(B[e][k][0], ulong(a), mod);
+      } else {
+        lockstep_resultants(&A[e], &B[e], mod, &v[e]);
+      }
+      if (negate)
+        for (auto& x : v[e]) x = nmod_neg(x, mod);
+    }
+    // The a and b parts from the two embeddings, then each split into its even and odd parts
+    // from the values at +-u: R(t1) = E(t1^2) + t1 O(t1^2), interpolated at the M points u^2
+    // with one subproduct tree for the four interpolations.
+    const size_t M = xs.size() / 2;
+    std::vector<ulong> va(xs.size()), vb(rational ? 0 : xs.size());
     if (rational) {
-      nmod_poly_interpolate_nmod_vec_fast(ia.get(), xs.data(), vplus.data(), long(xs.size()));
+      va = v[0];
     } else {
-      nmod_t mod;
-      nmod_init(&mod, p);
-      std::vector<ulong> va(xs.size()), vb(xs.size());
       const ulong half = n_invmod(2, p), inv2root = n_invmod(nmod_mul(2, root, mod), p);
       for (size_t k = 0; k < xs.size(); ++k) {
-        va[k] = nmod_mul(nmod_add(vplus[k], vminus[k], mod), half, mod);
-        vb[k] = nmod_mul(nmod_sub(vplus[k], vminus[k], mod), inv2root, mod);
+        va[k] = nmod_mul(nmod_add(v[0][k], v[1][k], mod), half, mod);
+        vb[k] = nmod_mul(nmod_sub(v[0][k], v[1][k], mod), inv2root, mod);
       }
-      nmod_poly_interpolate_nmod_vec_fast(ia.get(), xs.data(), va.data(), long(xs.size()));
-      nmod_poly_interpolate_nmod_vec_fast(ib.get(), xs.data(), vb.data(), long(xs.size()));
     }
-    out->a.assign(ia.get()->coeffs, ia.get()->coeffs + ia.get()->length);
-    out->b.assign(ib.get()->coeffs, ib.get()->coeffs + ib.get()->length);
+    std::vector<ulong> squares(M), inv2u(M);
+    for (size_t k = 0; k < M; ++k) {
+      squares[k] = nmod_mul(xs[2 * k], xs[2 * k], mod);
+      inv2u[k] = nmod_add(xs[2 * k], xs[2 * k], mod);
+    }
+    batch_invert(&inv2u, mod);
+    const ulong half = n_invmod(2, p);
+    mp_ptr* tree = _nmod_poly_tree_alloc(slong(M));
+    _nmod_poly_tree_build(tree, squares.data(), slong(M), mod);
+    std::vector<ulong> weights(M);
+    _nmod_poly_interpolation_weights(weights.data(), tree, slong(M), mod);
+    auto interpolate = [&](const std::vector<ulong>& vals, std::vector<ulong>* coeffs) {
+      std::vector<ulong> e(M), o(M), pe(M), po(M);
+      for (size_t k = 0; k < M; ++k) {
+        e[k] = nmod_mul(nmod_add(vals[2 * k], vals[2 * k + 1], mod), half, mod);
+        o[k] = nmod_mul(nmod_sub(vals[2 * k], vals[2 * k + 1], mod), inv2u[k], mod);
+      }
+      _nmod_poly_interpolate_nmod_vec_fast_precomp(pe.data(), e.data(), tree, weights.data(), slong(M), mod);
+      _nmod_poly_interpolate_nmod_vec_fast_precomp(po.data(), o.data(), tree, weights.data(), slong(M), mod);
+      coeffs->assign(2 * M, 0);
+      for (size_t k = 0; k < M; ++k) {
+        (*coeffs)[2 * k] = pe[k];
+        (*coeffs)[2 * k + 1] = po[k];
+      }
+      while (!coeffs->empty() && coeffs->back() == 0) coeffs->pop_back();
+    };
+    interpolate(va, &out->a);
+    if (!rational) interpolate(vb, &out->b);
+    else out->b.clear();
+    _nmod_poly_tree_free(tree, slong(M));
   }
   out->ok = ok;
 }
