@@ -1,8 +1,9 @@
 // The batch runner. One parent process, single-threaded, owns the output file and is the only
-// writer: it forks one worker process per slice (at most `threads` at a time), reads the
-// worker's one-line answer from a pipe, and appends it to the output with one write(2) of the
-// whole line. A worker past the timeout is killed (SIGKILL) and a `timeout` line written; a
-// worker that crashes yields an `error` line. Workers die with the parent (PR_SET_PDEATHSIG).
+// writer: it forks up to `threads` long-lived worker processes, hands each a slice at a time
+// (its index on a pipe), reads the one-line answer from another pipe, and appends it to the
+// output with one write(2) of the whole line. A worker past the timeout is killed (SIGKILL) and
+// a `timeout` line written; a worker that crashes yields an `error` line; either is replaced by
+// a fresh worker. Workers die with the parent (PR_SET_PDEATHSIG).
 // Every descriptor and child process is owned by an object, so an exception leaks neither.
 #include <errno.h>
 #include <dirent.h>
@@ -20,6 +21,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <memory>
@@ -241,30 +243,34 @@ std::string signal_name(int sig) {
   return "signal " + std::to_string(sig) + (s ? std::string(" (") + s + ")" : "");
 }
 
-// One worker process and the read end of its pipe. Destroying a job that was not reaped kills
-// and reaps its process.
-struct Job {
+// One long-lived worker process: the write end of its task pipe (task indices, one per line),
+// the read end of its answer pipe (one JSON line per task), and the task it is on. Destroying a
+// worker that was not reaped kills and reaps its process.
+struct Worker {
   pid_t pid = -1;
-  Fd fd;
-  Task task;
+  Fd tasks_fd, answers_fd;
+  long task = -1;  // index into the plan; -1: idle
   Clock::time_point start = Clock::now();
-  std::string out;
+  std::string buffer;  // answer bytes not yet split into lines
   bool eof = false;
 
-  Job(pid_t p, Fd f, Task t) : pid(p), fd(std::move(f)), task(t) {}
-  Job(Job&& o) noexcept : pid(o.pid), fd(std::move(o.fd)), task(o.task), start(o.start), out(std::move(o.out)), eof(o.eof) {
+  Worker(pid_t p, Fd t, Fd a) : pid(p), tasks_fd(std::move(t)), answers_fd(std::move(a)) {}
+  Worker(Worker&& o) noexcept
+      : pid(o.pid), tasks_fd(std::move(o.tasks_fd)), answers_fd(std::move(o.answers_fd)), task(o.task),
+        start(o.start), buffer(std::move(o.buffer)), eof(o.eof) {
     o.pid = -1;
   }
-  Job& operator=(Job&& o) noexcept {
+  Worker& operator=(Worker&& o) noexcept {
     std::swap(pid, o.pid);
-    fd = std::move(o.fd);
+    tasks_fd = std::move(o.tasks_fd);
+    answers_fd = std::move(o.answers_fd);
     task = o.task;
     start = o.start;
-    out = std::move(o.out);
+    buffer = std::move(o.buffer);
     eof = o.eof;
     return *this;
   }
-  ~Job() {
+  ~Worker() {
     if (pid > 0) wait(true);
   }
   // The exit status; kill: SIGKILL first.
@@ -278,42 +284,70 @@ struct Job {
   }
 };
 
-// The slice in the forked worker: its line on the pipe, then _exit (never returns, never
-// touches the output). Workers keep the parent's signal dispositions: under a handler that
-// only sets the stop flag, a Ctrl-C to the process group leaves them running, the parent kills
-// them, and no worker is mistaken for a crashed slice.
-[[noreturn]] void work(const Options& opt, const Task& task, int out_fd, const std::vector<Job>& jobs, Fd read_end,
-                       Fd write_end, pid_t parent) {
+// One slice, computed in a worker: its answer line (never throws).
+std::string slice_answer(const Options& opt, const Task& task) {
+  const Record& r = *task.rec;
+  const Slice& s = *task.slice;
+  const auto start = Clock::now();
+  try {
+    const CuspReport rep = compute_cusps(*r.geometry, s.L1, s.L1_text, opt.cusp);
+    return result_line(r, s, rep, ms_since(start));
+  } catch (const InputError& e) {
+    return error_line(r.line, r.id_json, &s.L1_text, e.what());
+  } catch (const std::bad_alloc&) {
+    return error_line(r.line, r.id_json, &s.L1_text,
+                      opt.memory_limit_mb > 0
+                          ? "out of memory (memory limit " + std::to_string(opt.memory_limit_mb) + " MB)"
+                          : std::string("out of memory"));
+  } catch (const std::exception& e) {
+    return error_line(r.line, r.id_json, &s.L1_text, std::string("internal error: ") + e.what());
+  } catch (...) {
+    return error_line(r.line, r.id_json, &s.L1_text, "internal error: unknown exception");
+  }
+}
+
+// The worker's loop (never returns, never touches the output): a task index per line on its
+// task pipe, the answer line on its answer pipe, until the task pipe closes. One process serves
+// many slices, so the cost of a process start is paid once per worker, not once per slice; a
+// slice that crashes or hangs still takes only its worker with it (the parent starts another).
+// Workers keep the parent's signal dispositions: under a handler that only sets the stop flag,
+// a Ctrl-C to the process group leaves them running, the parent kills them, and no worker is
+// mistaken for a crashed slice.
+[[noreturn]] void work(const Options& opt, const std::vector<Task>& tasks, int out_fd,
+                       const std::vector<Worker>& others, Fd task_read, Fd task_write, Fd answer_read,
+                       Fd answer_write, pid_t parent) {
   ::close(out_fd);
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) ::_exit(99);
-  for (const auto& j : jobs) ::close(j.fd.get());
-  ::close(read_end.get());
+  for (const auto& w : others) {
+    ::close(w.tasks_fd.get());
+    ::close(w.answers_fd.get());
+  }
+  ::close(task_write.get());
+  ::close(answer_read.get());
   if (opt.memory_limit_mb > 0) {
     struct rlimit rl;
     rl.rlim_cur = rl.rlim_max = rlim_t(opt.memory_limit_mb) * 1024 * 1024;
     ::setrlimit(RLIMIT_AS, &rl);
   }
-  const Record& r = *task.rec;
-  const Slice& s = *task.slice;
-  std::string line;
-  const auto start = Clock::now();
-  try {
-    const CuspReport rep = compute_cusps(*r.geometry, s.L1, s.L1_text, opt.cusp);
-    line = result_line(r, s, rep, ms_since(start));
-  } catch (const InputError& e) {
-    line = error_line(r.line, r.id_json, &s.L1_text, e.what());
-  } catch (const std::bad_alloc&) {
-    line = error_line(r.line, r.id_json, &s.L1_text,
-                      opt.memory_limit_mb > 0
-                          ? "out of memory (memory limit " + std::to_string(opt.memory_limit_mb) + " MB)"
-                          : std::string("out of memory"));
-  } catch (const std::exception& e) {
-    line = error_line(r.line, r.id_json, &s.L1_text, std::string("internal error: ") + e.what());
-  } catch (...) {
-    line = error_line(r.line, r.id_json, &s.L1_text, "internal error: unknown exception");
+  std::string pending;
+  char buf[256];
+  for (;;) {
+    const size_t nl = pending.find('\n');
+    if (nl == std::string::npos) {
+      const ssize_t k = ::read(task_read.get(), buf, sizeof buf);
+      if (k < 0 && errno == EINTR) continue;
+      if (k <= 0) ::_exit(0);  // the parent closed the pipe: no more work
+      pending.append(buf, size_t(k));
+      continue;
+    }
+    const long index = std::strtol(pending.substr(0, nl).c_str(), nullptr, 10);
+    pending.erase(0, nl + 1);
+    if (index < 0 || size_t(index) >= tasks.size()) ::_exit(4);
+    std::string line = slice_answer(opt, tasks[size_t(index)]);
+    line += '\n';
+    if (!write_all(answer_write.get(), line.data(), line.size())) ::_exit(3);
   }
-  ::_exit(write_all(write_end.get(), line.data(), line.size()) ? 0 : 3);
 }
 
 class Pool {
@@ -322,31 +356,25 @@ class Pool {
 
   // Until every task has its line or the stop flag is set.
   void run(const std::vector<Task>& tasks) {
+    tasks_ = &tasks;
     size_t next = 0;
-    bool fork_failed = false;
     while (!stopped()) {
-      while (!fork_failed && int(jobs_.size()) < opt_.threads && next < tasks.size()) {
-        const Task& t = tasks[next];
-        if (!t.slice) {  // a bad record: its error line needs no worker
-          emit(error_line(t.rec->line, t.rec->id_json, nullptr, t.rec->error));
-        } else if (!spawn(t)) {
-          if (jobs_.empty()) throw std::runtime_error("cannot start a worker process: " + errno_text());
-          fork_failed = true;  // retry when a worker has finished
-          break;
-        }
-        ++next;
+      // Bad records need no worker; every idle worker gets the next slice.
+      while (next < tasks.size() && !tasks[next].slice) {
+        const Task& t = tasks[next++];
+        emit(error_line(t.rec->line, t.rec->id_json, nullptr, t.rec->error));
       }
-      if (jobs_.empty() && next >= tasks.size()) break;
-      poll_jobs();
+      if (next < tasks.size() && !assign_idle(&next))
+        throw std::runtime_error("cannot start a worker process: " + errno_text());
+      if (busy() == 0 && next >= tasks.size()) break;
+      poll_workers();
       if (stopped()) break;
-      if (reap_finished()) fork_failed = false;
+      collect();
       out_.maybe_sync();
       report();
     }
-    if (stopped()) {
-      st_.interrupted = true;
-      jobs_.clear();  // kills and reaps
-    }
+    if (stopped()) st_.interrupted = true;
+    workers_.clear();  // closes the task pipes, kills and reaps
     report();
   }
 
@@ -355,12 +383,19 @@ class Pool {
   OutputFile& out_;
   Stats& st_;
   const long total_;
+  const std::vector<Task>* tasks_ = nullptr;
   long finished_ = 0;
   const pid_t parent_ = ::getpid();
   const Clock::time_point t0_ = Clock::now();
-  std::vector<Job> jobs_;
+  std::vector<Worker> workers_;
 
   bool stopped() const { return opt_.stop && opt_.stop->load(); }
+
+  int busy() const {
+    int n = 0;
+    for (const auto& w : workers_) n += w.task >= 0;
+    return n;
+  }
 
   void emit(const std::string& line) {
     out_.append(line);
@@ -373,70 +408,118 @@ class Pool {
       opt_.progress(Progress{finished_, total_, st_.computed, st_.out_errors, st_.out_timeouts, ms_since(t0_) / 1000});
   }
 
-  bool spawn(const Task& task) {
-    int p[2];
-    if (::pipe2(p, O_CLOEXEC) != 0) return false;
-    Fd read_end(p[0]), write_end(p[1]);
-    const pid_t pid = ::fork();
-    if (pid < 0) return false;
-    if (pid == 0) work(opt_, task, out_.fd(), jobs_, std::move(read_end), std::move(write_end), parent_);
-    ::fcntl(read_end.get(), F_SETFL, ::fcntl(read_end.get(), F_GETFL) | O_NONBLOCK);
-    jobs_.emplace_back(pid, std::move(read_end), task);
+  // Hands slices to idle workers, starting workers up to `threads`. False only when no worker
+  // can be started at all (fork or pipe failing with none running: nothing could progress).
+  bool assign_idle(size_t* next) {
+    const std::vector<Task>& tasks = *tasks_;
+    for (auto& w : workers_) {
+      if (*next >= tasks.size()) return true;
+      if (w.task >= 0 || !tasks[*next].slice) continue;
+      give(w, long((*next)++));
+    }
+    while (int(workers_.size()) < opt_.threads && *next < tasks.size() && tasks[*next].slice) {
+      if (!spawn()) return !workers_.empty();
+      give(workers_.back(), long((*next)++));
+    }
     return true;
   }
 
-  // Waits for output of any worker, at most until the next timeout (or progress report) is due.
-  void poll_jobs() {
+  void give(Worker& w, long index) {
+    const std::string line = std::to_string(index) + "\n";
+    w.task = index;
+    w.start = Clock::now();
+    // A worker that died meanwhile shows as EOF on its answers: collect() reports the task.
+    if (!write_all(w.tasks_fd.get(), line.data(), line.size())) w.eof = true;
+  }
+
+  bool spawn() {
+    int t[2], a[2];
+    if (::pipe2(t, O_CLOEXEC) != 0) return false;
+    Fd task_read(t[0]), task_write(t[1]);
+    if (::pipe2(a, O_CLOEXEC) != 0) return false;
+    Fd answer_read(a[0]), answer_write(a[1]);
+    const pid_t pid = ::fork();
+    if (pid < 0) return false;
+    if (pid == 0)
+      work(opt_, *tasks_, out_.fd(), workers_, std::move(task_read), std::move(task_write), std::move(answer_read),
+           std::move(answer_write), parent_);
+    ::fcntl(answer_read.get(), F_SETFL, ::fcntl(answer_read.get(), F_GETFL) | O_NONBLOCK);
+    workers_.emplace_back(pid, std::move(task_write), std::move(answer_read));
+    return true;
+  }
+
+  // Waits for an answer of any busy worker, at most until the next timeout (or report) is due.
+  void poll_workers() {
     int wait_ms = opt_.progress ? 200 : 1000;
     if (opt_.timeout_s > 0)
-      for (const auto& j : jobs_)
-        wait_ms = std::min(wait_ms, std::max(0, int(opt_.timeout_s * 1000 - ms_since(j.start)) + 1));
+      for (const auto& w : workers_)
+        if (w.task >= 0) wait_ms = std::min(wait_ms, std::max(0, int(opt_.timeout_s * 1000 - ms_since(w.start)) + 1));
     std::vector<pollfd> fds;
-    for (const auto& j : jobs_) fds.push_back(pollfd{j.fd.get(), POLLIN, 0});
+    std::vector<size_t> of;
+    for (size_t i = 0; i < workers_.size(); ++i)
+      if (workers_[i].task >= 0 && !workers_[i].eof) {
+        fds.push_back(pollfd{workers_[i].answers_fd.get(), POLLIN, 0});
+        of.push_back(i);
+      }
+    if (fds.empty()) return;
     const int n = ::poll(fds.data(), nfds_t(fds.size()), wait_ms);
     if (n < 0 && errno != EINTR) throw std::runtime_error("poll failed: " + errno_text());
     for (size_t i = 0; n > 0 && i < fds.size(); ++i)
-      if (fds[i].revents) drain(jobs_[i]);
+      if (fds[i].revents) drain(workers_[of[i]]);
   }
 
-  static void drain(Job& j) {
+  static void drain(Worker& w) {
     char buf[65536];
     while (true) {
-      const ssize_t k = ::read(j.fd.get(), buf, sizeof buf);
+      const ssize_t k = ::read(w.answers_fd.get(), buf, sizeof buf);
       if (k > 0) {
-        j.out.append(buf, size_t(k));
+        w.buffer.append(buf, size_t(k));
         continue;
       }
       if (k < 0 && errno == EINTR) continue;
-      if (k == 0 || (errno != EAGAIN && errno != EWOULDBLOCK)) j.eof = true;
+      if (k == 0 || (errno != EAGAIN && errno != EWOULDBLOCK)) w.eof = true;
       return;
     }
   }
 
-  // Writes the line of every worker that has answered or run out of time; true if any.
-  bool reap_finished() {
-    bool any = false;
-    for (size_t i = 0; i < jobs_.size();) {
-      Job& j = jobs_[i];
-      const bool timed_out = !j.eof && opt_.timeout_s > 0 && ms_since(j.start) >= opt_.timeout_s * 1000;
-      if (!j.eof && !timed_out) {
+  // Writes the line of every worker that has answered, died or run out of time. A worker that
+  // answered goes back to idle; one that died or was killed is replaced on the next assignment.
+  void collect() {
+    for (size_t i = 0; i < workers_.size();) {
+      Worker& w = workers_[i];
+      if (w.task < 0) {
         ++i;
         continue;
       }
-      const int status = j.wait(timed_out);
+      const Task& task = (*tasks_)[size_t(w.task)];
+      const size_t nl = w.buffer.find('\n');
+      if (nl != std::string::npos) {
+        std::string line = w.buffer.substr(0, nl);
+        w.buffer.erase(0, nl + 1);
+        ++st_.computed;
+        emit(parse_output_line(line) ? line
+                                     : error_line(task.rec->line, task.rec->id_json, &task.slice->L1_text,
+                                                  "worker process answered a malformed line"));
+        w.task = -1;
+        ++i;
+        continue;
+      }
+      const bool timed_out = !w.eof && opt_.timeout_s > 0 && ms_since(w.start) >= opt_.timeout_s * 1000;
+      if (!w.eof && !timed_out) {
+        ++i;
+        continue;
+      }
+      const int status = w.wait(timed_out);
       ++st_.computed;
-      emit(answer(j, status, timed_out));
-      jobs_.erase(jobs_.begin() + long(i));
-      any = true;
+      emit(failure(task, w, status, timed_out));
+      workers_.erase(workers_.begin() + long(i));
     }
-    return any;
   }
 
-  std::string answer(const Job& j, int status, bool timed_out) const {
-    const Record& r = *j.task.rec;
-    const Slice& s = *j.task.slice;
-    if (timed_out) return timeout_line(r, s, opt_.timeout_s, ms_since(j.start));
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && parse_output_line(j.out)) return j.out;
+  std::string failure(const Task& task, const Worker& w, int status, bool timed_out) const {
+    const Record& r = *task.rec;
+    const Slice& s = *task.slice;
+    if (timed_out) return timeout_line(r, s, opt_.timeout_s, ms_since(w.start));
     if (WIFSIGNALED(status))
       return error_line(r.line, r.id_json, &s.L1_text, "worker process killed by " + signal_name(WTERMSIG(status)));
     return error_line(r.line, r.id_json, &s.L1_text,

@@ -9,7 +9,9 @@ T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-"$BIN" generate --count 24 --seed 5 --output "$T/in.jsonl"
+# Enough slices that the first run is still going when the second starts (a pool of workers
+# does about 60 slices/s on 2 cores).
+"$BIN" generate --count 160 --seed 5 --output "$T/in.jsonl"
 "$BIN" batch --input "$T/in.jsonl" --output "$T/ref.jsonl" --threads 2 --quiet
 
 "$BIN" batch --input "$T/in.jsonl" --output "$T/out.jsonl" --threads 1 --quiet &
@@ -33,7 +35,7 @@ rc=$?
 set -e
 [ "$rc" -eq 130 ] || fail "SIGTERM: exit $rc, expected 130"
 n=$(wc -l < "$T/out.jsonl")
-[ "$n" -lt 24 ] || fail "the batch finished before SIGTERM"
+[ "$n" -lt 160 ] || fail "the batch finished before SIGTERM"
 tail -c 1 "$T/out.jsonl" | od -An -c | grep -q '\\n' || fail "SIGTERM left a partial line"
 sleep 0.3
 if pgrep -f -- "$T/in.jsonl" > /dev/null; then fail "workers outlived SIGTERM"; fi
