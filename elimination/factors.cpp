@@ -1,6 +1,8 @@
 #include "elimination/factors.hpp"
 
 #include <flint/fmpz_poly_factor.h>
+#include <flint/nmod_poly.h>
+#include <flint/ulong_extras.h>
 
 #include <chrono>
 #include <stdexcept>
@@ -54,6 +56,47 @@ int which_conjugate(const ZwPoly& P, const Acb& r, const QuadraticField& K, slon
 
 bool divides_exactly(const ZPoly& f, const ZwPoly& P) {
   return (P.a.is_zero() || P.a.divisible_by(f)) && (P.b.is_zero() || P.b.divisible_by(f));
+}
+
+// How often c divides *rest, dividing it out. The count modulo a prime not dividing lc(c) is an
+// upper bound (a division over Z survives the reduction), and one exact division by c^e then
+// proves it; the failing exact divisions of dividing one factor at a time are saved. An unlucky
+// prime (the bound too high) falls back on one division at a time.
+long divide_out(ZPoly* rest, const ZPoly& c) {
+  ulong p = UWORD(1) << 61;
+  do p = n_nextprime(p, 1);
+  while (fmpz_fdiv_ui(fmpz_poly_lead(c.get()), p) == 0);
+  nmod_poly_t r, d, q, rem;
+  nmod_poly_init(r, p);
+  nmod_poly_init(d, p);
+  nmod_poly_init(q, p);
+  nmod_poly_init(rem, p);
+  fmpz_poly_get_nmod_poly(r, rest->get());
+  fmpz_poly_get_nmod_poly(d, c.get());
+  long bound = 0;
+  while (nmod_poly_degree(r) >= nmod_poly_degree(d)) {
+    nmod_poly_divrem(q, rem, r, d);
+    if (!nmod_poly_is_zero(rem)) break;
+    nmod_poly_swap(r, q);
+    ++bound;
+  }
+  nmod_poly_clear(r);
+  nmod_poly_clear(d);
+  nmod_poly_clear(q);
+  nmod_poly_clear(rem);
+  if (bound == 0) return 0;
+  ZPoly power, quotient;
+  fmpz_poly_pow(power.get(), c.get(), ulong(bound));
+  if (rest->divisible_by(power, &quotient)) {
+    *rest = std::move(quotient);
+    return bound;
+  }
+  long e = 0;
+  while (rest->degree() >= c.degree() && rest->divisible_by(c, &quotient)) {
+    *rest = std::move(quotient);
+    ++e;
+  }
+  return e;
 }
 
 }  // namespace
@@ -112,17 +155,15 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
         if (!seen) candidates.push_back(std::move(c));
       }
     }
-    for (const auto& c : candidates) {
-      long e = 0;
-      ZPoly q;
-      while (rest.degree() >= c.degree() && rest.divisible_by(c, &q)) {
-        rest = std::move(q);
-        ++e;
-      }
-      if (e > 0) pieces.emplace_back(c, e);
-    }
+    for (const auto& c : candidates)
+      if (const long e = divide_out(&rest, c)) pieces.emplace_back(c, e);
   }
-  if (rest.degree() > 0) {
+  if (rest.degree() > 0 && opt.lazy_kept_factors) {
+    ResultantFactor F;
+    F.f = std::move(rest);
+    F.unfactored = true;
+    factors->push_back(std::move(F));
+  } else if (rest.degree() > 0) {
     FmpzPolyFactor fac;
     fmpz_poly_factor(fac.get(), rest.get());
     for (slong i = 0; i < fac.get()->num; ++i) {
@@ -176,6 +217,32 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
     factors->push_back(std::move(F));
   }
   return ok;
+}
+
+bool factor_kept(const ZwPoly& R, const QuadraticField& K, std::vector<ResultantFactor>* factors, std::string* why,
+                 const FactorOptions& opt) {
+  for (size_t i = 0; i < factors->size(); ++i) {
+    if (!(*factors)[i].unfactored) continue;
+    const ZPoly rest = (*factors)[i].f;
+    factors->erase(factors->begin() + long(i));
+    // The kept part as a "resultant" of its own: its factors, none of them on a locus (those
+    // were divided out), classified against R by the same code.
+    FmpzPolyFactor fac;
+    fmpz_poly_factor(fac.get(), rest.get());
+    const bool rational = K.is_rational();
+    for (slong k = 0; k < fac.get()->num; ++k) {
+      ResultantFactor F;
+      fmpz_poly_set(F.f.get(), fac.get()->p + k);
+      F.exponent_in_norm = fac.get()->exp[k];
+      F.divides_R = rational || divides_exactly(F.f, R);
+      F.degree_over_K = F.divides_R ? F.f.degree() : F.f.degree() / 2;
+      F.multiplicity = (F.divides_R && !rational) ? F.exponent_in_norm / 2 : F.exponent_in_norm;
+      if (!opt.lazy_kept_roots && !ensure_platform_roots(&F, R, K, opt.root_prec, why)) return false;
+      factors->push_back(std::move(F));
+    }
+    return true;
+  }
+  return true;
 }
 
 bool refine_factor_roots(ResultantFactor* factor, slong target_prec) {

@@ -40,6 +40,9 @@ struct ResultantFactor {
   slong root_prec = 0;          // target precision the enclosures were computed at
   std::vector<int> loci;        // indices of the loci it is proved to divide
   std::string check;            // how the reason was checked
+  // FactorOptions::lazy_kept_factors: f is the whole kept part of N(R), not factored (nor its
+  // multiplicity, divides_R, degree_over_K known); factor_kept() replaces it by its factors.
+  bool unfactored = false;
   bool removed() const { return !loci.empty(); }
   int real_platform_roots() const;
 };
@@ -47,6 +50,9 @@ struct ResultantFactor {
 struct FactorOptions {
   slong root_prec = precision::kIsolationStart;  // target precision of the root enclosures
   bool lazy_kept_roots = false;  // leave the roots of kept factors to ensure_platform_roots
+  // Leave the kept part of N(R) unfactored (one `unfactored` entry): the caller works with Q over
+  // K and factors the kept part only when it needs its factors (factor_kept).
+  bool lazy_kept_factors = false;
 };
 
 struct FactorStats {
@@ -60,6 +66,11 @@ struct FactorStats {
 bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector<Locus>& loci,
                      std::vector<ResultantFactor>* factors, std::string* why, const FactorOptions& opt = {},
                      FactorStats* stats = nullptr);
+// Replaces an `unfactored` entry by the irreducible factors of its polynomial, classified as
+// split_resultant would (no locus divides them: the loci's factors were divided out before).
+// A no-op without one. False with *why when a decision could not be certified.
+bool factor_kept(const ZwPoly& R, const QuadraticField& K, std::vector<ResultantFactor>* factors, std::string* why,
+                 const FactorOptions& opt = {});
 
 // Isolates the roots of a factor and decides which are this platform's (no-op when done).
 bool ensure_platform_roots(ResultantFactor* factor, const ZwPoly& R, const QuadraticField& K, slong root_prec,

@@ -270,14 +270,38 @@ class SliceRun {
     std::string why;
     FactorStats fstats;
     FactorOptions fopt;
-    fopt.lazy_kept_roots = true;  // Q is isolated over K instead
+    fopt.lazy_kept_roots = true;    // Q is isolated over K instead
+    fopt.lazy_kept_factors = true;  // and factored only if that fails (factor_kept_part)
     if (!split_resultant(R_, s_.field, eq_.loci, &factors_, &why, fopt, &fstats)) uncertified(why);
     // "factor": factoring the norm and proving each removed factor's reason; "isolate": the
     // certified root enclosures with their platform-versus-mirror decisions.
     rep_.timings_ms.factor = fstats.factor_ms + fstats.loci_ms;
     rep_.timings_ms.isolate = fstats.isolate_ms;
+    count_q_degree();
+  }
+
+  // deg Q over K, from the kept factors (unless the kept part is still unfactored: then from Q).
+  void count_q_degree() {
+    rep_.q_degree = 0;
     for (const auto& F : factors_)
       if (!F.removed()) rep_.q_degree += F.degree_over_K * F.multiplicity;
+  }
+
+  // The kept part of the resultant factored, when its factors are needed after all (Q over K
+  // cannot be isolated, or a rational root of Q is looked for).
+  bool factor_kept_part() {
+    bool any = false;
+    for (const auto& F : factors_) any = any || F.unfactored;
+    if (!any) return true;
+    std::string why;
+    FactorOptions fopt;
+    fopt.lazy_kept_roots = true;
+    if (!factor_kept(R_, s_.field, &factors_, &why, fopt)) {
+      uncertified(why);
+      return false;
+    }
+    count_q_degree();
+    return true;
   }
 
   // A degree drop is a root at t1 = infinity: theta1 = pi, the half-angle's blind spot. Its
@@ -408,6 +432,7 @@ class SliceRun {
     const double isolate_ms = ms_since(t_isolate);
     rep_.timings_ms.isolate += isolate_ms;
     if (qroots) {
+      rep_.q_degree = Q.degree();
       rep_.notes.push_back("real roots isolated on Q over K (degree " + std::to_string(Q.degree()) + ")");
       for (size_t i = 0; i < qroots->roots().size(); ++i) {
         if (!qroots->real()[i]) continue;
@@ -433,6 +458,7 @@ class SliceRun {
     }
     rep_.notes.push_back(qwhy.empty() ? "Q over K has multiple roots (not square-free); roots taken from the norm's factors"
                                       : "Q over K not formed (" + qwhy + "); roots taken from the norm's factors");
+    if (!factor_kept_part()) return isolate_ms;
     for (auto& F : factors_) {
       if (F.removed()) continue;
       std::string why;
@@ -518,7 +544,8 @@ class SliceRun {
 
   // The kept factor of degree 1 whose root is the real root of Q compared by `is_root`, if any:
   // its t1 is rational, and the fiber over it is exact.
-  bool rational_root(const std::function<Sign(const mpq_class&)>& compare_root, mpq_class* r) const {
+  bool rational_root(const std::function<Sign(const mpq_class&)>& compare_root, mpq_class* r) {
+    if (!factor_kept_part()) return false;
     for (const auto& F : factors_) {
       if (F.removed() || F.f.degree() != 1) continue;
       const mpq_class x(-F.f.coeff(0), F.f.coeff(1));
