@@ -272,7 +272,7 @@ std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& 
                                    ResultantFactor* factor, size_t root_index, bool* certified,
                                    std::vector<PointRef>* cusps) {
   std::vector<std::string> out;
-  for (slong prec = 2 * precision::kIsolationStart; prec <= precision::kIsolationCap; prec = precision::next(prec)) {
+  for (slong prec = precision::kIsolationStart; prec <= precision::kIsolationCap; prec = precision::next(prec)) {
     std::vector<PointRef> points;
     if (factor->f.degree() == 1) {
       std::string why;

@@ -116,7 +116,22 @@ bool isolate_boxes(const AcbPoly& p, slong prec, std::vector<Acb>* boxes, std::s
       mag_zero(arb_radref(acb_imagref(init.get() + k)));
     }
   }
-  const slong isolated = acb_poly_find_roots(out.get(), p.get(), seeded ? init.get() : nullptr, 0, prec);
+  bool have_start = seeded;
+  if (!seeded && prec > 2 * 53) {
+    // Durand-Kerner converges from the default start in many iterations; at 53 bits each is
+    // cheaper, and from the approximations found there the full-precision run needs only a
+    // few. Only the start changes: the boxes are validated at `prec` as before.
+    AcbPoly rough;
+    acb_poly_set_round(rough.get(), p.get(), 53);
+    acb_poly_find_roots(init.get(), rough.get(), nullptr, 0, 53);
+    for (slong k = 0; k < n; ++k) {
+      mag_zero(arb_radref(acb_realref(init.get() + k)));
+      mag_zero(arb_radref(acb_imagref(init.get() + k)));
+    }
+    have_start = true;
+  }
+  slong isolated = acb_poly_find_roots(out.get(), p.get(), have_start ? init.get() : nullptr, 0, prec);
+  if (isolated != n && have_start && !seeded) isolated = acb_poly_find_roots(out.get(), p.get(), nullptr, 0, prec);
   if (isolated == n) {
     boxes->resize(n);
     for (slong k = 0; k < n; ++k) acb_set((*boxes)[k].get(), out.get() + k);
