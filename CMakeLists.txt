@@ -3,11 +3,16 @@ project(cuspidal VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# The libraries also go into a shared object (the Python module, apps/python).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Position-independent code may still inline and call directly within the project: nothing
+# interposes its functions.
+add_compile_options(-fno-semantic-interposition)
 
 # Debian 12 packages: GMP (gmpxx), MPFR, FLINT 2.9, Arb 2.23 (libflint-arb), Boost, CGAL, Catch2.
 find_path(GMP_INCLUDE_DIR gmpxx.h REQUIRED)
@@ -42,4 +47,81 @@ add_subdirectory(bench)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+
+# ---------------------------------------------------------------- install
+# `cmake --install build --prefix P`: bin/cuspidal; lib/libcuspidal.so, the engine (the modules
+# algebra, kinematics, roots, elimination, apps/io, apps/engine in one shared library); their
+# headers under include/cuspidal/ (as in the tree: #include "apps/engine/cusp_engine.hpp");
+# a CMake package (find_package(cuspidal) -> cuspidal::cuspidal) and lib/pkgconfig/cuspidal.pc;
+# the Python module under lib/python3/dist-packages when it is built.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(CUSPIDAL_ENGINE_MODULES cuspidal_engine cuspidal_io cuspidal_elimination cuspidal_roots cuspidal_kinematics
+    cuspidal_algebra)
+file(WRITE ${CMAKE_BINARY_DIR}/generated/libcuspidal.cpp "// The engine's modules, linked whole into libcuspidal.\n")
+add_library(cuspidal_shared SHARED ${CMAKE_BINARY_DIR}/generated/libcuspidal.cpp)
+set(whole_archives)
+foreach(m ${CUSPIDAL_ENGINE_MODULES})
+  list(APPEND whole_archives $<TARGET_FILE:${m}>)
+endforeach()
+add_dependencies(cuspidal_shared ${CUSPIDAL_ENGINE_MODULES})
+target_link_libraries(cuspidal_shared PRIVATE -Wl,--whole-archive ${whole_archives} -Wl,--no-whole-archive
+                      PUBLIC cuspidal_deps)
+set_target_properties(cuspidal_shared PROPERTIES OUTPUT_NAME cuspidal VERSION ${PROJECT_VERSION}
+                      SOVERSION ${PROJECT_VERSION_MAJOR} LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+install(TARGETS cuspidal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS cuspidal_shared LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+foreach(dir algebra kinematics roots elimination apps/io apps/engine)
+  install(DIRECTORY ${CMAKE_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cuspidal/${dir}
+          FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+# What a consumer of the headers needs besides libcuspidal: FLINT/Arb/GMP (the headers use them).
+set(CUSPIDAL_SYSTEM_INCLUDES "${FLINT_INCLUDE_DIR}/flint;${ARB_INCLUDE_DIR};${GMP_INCLUDE_DIR}")
+set(CUSPIDAL_SYSTEM_LIBS "${ARB_LIBRARY};${FLINT_LIBRARY};${MPFR_LIBRARY};${GMPXX_LIBRARY};${GMP_LIBRARY}")
+file(WRITE ${CMAKE_BINARY_DIR}/generated/cuspidalConfig.cmake.in [=[
+# cuspidal's CMake package: find_package(cuspidal) gives the imported target cuspidal::cuspidal.
+@PACKAGE_INIT@
+if(NOT TARGET cuspidal::cuspidal)
+  add_library(cuspidal::cuspidal SHARED IMPORTED)
+  set_target_properties(cuspidal::cuspidal PROPERTIES
+    IMPORTED_LOCATION "@PACKAGE_CMAKE_INSTALL_LIBDIR@/libcuspidal.so"
+    INTERFACE_INCLUDE_DIRECTORIES "@PACKAGE_CMAKE_INSTALL_INCLUDEDIR@/cuspidal;@CUSPIDAL_SYSTEM_INCLUDES@"
+    INTERFACE_LINK_LIBRARIES "@CUSPIDAL_SYSTEM_LIBS@"
+    INTERFACE_COMPILE_FEATURES cxx_std_17)
+endif()
+]=])
+configure_package_config_file(${CMAKE_BINARY_DIR}/generated/cuspidalConfig.cmake.in
+                              ${CMAKE_BINARY_DIR}/generated/cuspidalConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cuspidal
+                              PATH_VARS CMAKE_INSTALL_LIBDIR CMAKE_INSTALL_INCLUDEDIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/generated/cuspidalConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/generated/cuspidalConfig.cmake ${CMAKE_BINARY_DIR}/generated/cuspidalConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cuspidal)
+file(WRITE ${CMAKE_BINARY_DIR}/generated/cuspidal.pc.in [=[
+prefix=@CMAKE_INSTALL_PREFIX@
+libdir=${prefix}/@CMAKE_INSTALL_LIBDIR@
+includedir=${prefix}/@CMAKE_INSTALL_INCLUDEDIR@
+
+Name: cuspidal
+Description: certified cusp points and singular curves of planar 3-RPR parallel manipulators
+Version: @PROJECT_VERSION@
+Cflags: -I${includedir}/cuspidal -I@FLINT_INCLUDE_DIR@/flint -std=c++17
+Libs: -L${libdir} -lcuspidal -lflint-arb -lflint -lmpfr -lgmpxx -lgmp
+]=])
+# The prefix is known only at install time: the .pc file is configured then.
+install(CODE "
+  set(CMAKE_INSTALL_PREFIX \"\${CMAKE_INSTALL_PREFIX}\")
+  set(CMAKE_INSTALL_LIBDIR \"${CMAKE_INSTALL_LIBDIR}\")
+  set(CMAKE_INSTALL_INCLUDEDIR \"${CMAKE_INSTALL_INCLUDEDIR}\")
+  set(PROJECT_VERSION \"${PROJECT_VERSION}\")
+  set(FLINT_INCLUDE_DIR \"${FLINT_INCLUDE_DIR}\")
+  configure_file(\"${CMAKE_BINARY_DIR}/generated/cuspidal.pc.in\" \"${CMAKE_BINARY_DIR}/generated/cuspidal.pc\" @ONLY)
+  file(INSTALL \"${CMAKE_BINARY_DIR}/generated/cuspidal.pc\" DESTINATION \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/pkgconfig\")
+")
+if(TARGET _cuspidal)
+  install(TARGETS _cuspidal LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/cuspidal)
+  install(FILES ${CMAKE_SOURCE_DIR}/apps/python/cuspidal/__init__.py
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/cuspidal)
 endif()

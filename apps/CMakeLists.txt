@@ -1,5 +1,5 @@
 # The front end, one CMake target per module; dependencies point one way:
-#   cli -> {sweep, batch, curves} -> engine -> io ; curves, sweep -> plot
+#   python -> cli -> {sweep, batch, curves} -> engine -> io ; curves, sweep -> plot
 # Nothing below apps/cli knows flags, exit codes, the terminal or signals.
 add_subdirectory(io)
 add_subdirectory(plot)
@@ -8,3 +8,4 @@ add_subdirectory(curves)
 add_subdirectory(sweep)
 add_subdirectory(batch)
 add_subdirectory(cli)
+add_subdirectory(python)

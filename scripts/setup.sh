@@ -5,7 +5,8 @@ set -euo pipefail
 root_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 packages=(build-essential cmake pkg-config libgmp-dev libmpfr-dev libboost-dev
           libcgal-dev libflint-dev libflint-arb-dev catch2 libcairo2-dev python3
-          nlohmann-json3-dev libcli11-dev)
+          nlohmann-json3-dev libcli11-dev
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -23,4 +24,10 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 jobs="$(nproc 2>/dev/null || echo 2)"
 cmake -S "$root_dir" -B "$root_dir/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$root_dir/build" -j "$jobs"
+# CUSPIDAL_TARGETS: only these targets (demo.sh builds just the binary); default: everything.
+if [ -n "${CUSPIDAL_TARGETS:-}" ]; then
+  # shellcheck disable=SC2086
+  cmake --build "$root_dir/build" -j "$jobs" --target $CUSPIDAL_TARGETS
+else
+  cmake --build "$root_dir/build" -j "$jobs"
+fi

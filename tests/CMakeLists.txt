@@ -25,3 +25,19 @@ endforeach()
 
 # The module layering (docs/architecture.md): includes point one way, nothing loose in apps/.
 add_test(NAME layout_layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layering.sh ${CMAKE_SOURCE_DIR})
+
+# The Python module (apps/python): its pytest suite and the docs' example, with the module built
+# into build/python. Only when the module is built (pybind11 present).
+if(TARGET _cuspidal)
+  add_test(NAME python_module COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                                      ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME python_docs_example
+           COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/examples/fig2_singular_curves.py
+                   ${CMAKE_CURRENT_BINARY_DIR}/python_fig2.png)
+  set_tests_properties(python_module python_docs_example PROPERTIES ENVIRONMENT
+                       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg")
+endif()
+
+# An installed prefix used by a program outside the project (CMake package and pkg-config).
+add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${CMAKE_BINARY_DIR}
+                                       ${CMAKE_SOURCE_DIR})

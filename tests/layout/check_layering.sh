@@ -16,6 +16,7 @@ declare -A allowed=(
   [apps/sweep]="algebra kinematics roots elimination apps/io apps/plot apps/engine apps/curves apps/sweep"
   [apps/batch]="algebra kinematics roots elimination apps/io apps/engine apps/batch"
   [apps/cli]="algebra kinematics roots elimination apps/io apps/plot apps/engine apps/curves apps/sweep apps/batch apps/cli"
+  [apps/python]="apps/cli"
 )
 status=0
 for module in "${!allowed[@]}"; do

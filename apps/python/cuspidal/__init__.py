@@ -1,0 +1,232 @@
+"""cuspidal: certified cusp points and singular curves of planar 3-RPR parallel manipulators.
+
+Every function runs the sub-command of the ``cuspidal`` command line of the same name in this
+process and returns its JSON answer as Python objects, with the same keys (docs/python.md):
+
+    >>> import cuspidal
+    >>> r = cuspidal.cusps("zein2006", "14.98")
+    >>> r["count"], r["certified"]
+    (6, True)
+    >>> r["cusps"][0]["L2"], r["cusps"][0]["L2_text"]
+    (0.845282018280357, '0.845282018280357')
+
+``geometry`` is a preset name ("zein2006", "zein2006b"), a sequence of the six numbers
+a2, a3x, a3y, d1, d2, d3 (ints, exact strings such as "15.91" or "1591/100", Fractions, or
+floats, read from their shortest decimal text), or a dict with those six keys. Lengths such as
+L1 are taken the same way. Coordinates come back as floats, with the engine's exact decimal
+text beside them under the key + "_text"; exact intervals stay strings. Bad input raises
+ValueError with the command line's message, which names the field.
+"""
+
+import json
+import os
+import tempfile
+from fractions import Fraction
+
+from . import _cuspidal
+
+__version__ = _cuspidal.__version__
+__all__ = ["cusps", "dk", "curves", "sweep", "design", "batch", "run", "CuspidalError"]
+
+GEOMETRY_KEYS = ("a2", "a3x", "a3y", "d1", "d2", "d3")
+
+# Keys whose string values are decimal coordinates or lengths: they also come as floats.
+_NUMERIC_KEYS = {"theta1", "alpha", "L", "L1", "L2", "L3", "B1", "B2", "B3", "L1_low", "L1_high", "from", "to"}
+
+
+class CuspidalError(RuntimeError):
+    """The engine failed for a reason other than bad input (exit status 1, an internal error)."""
+
+
+def _number_text(value, field):
+    if isinstance(value, bool):
+        raise ValueError(f"{field}: expected a number, got {value!r}")
+    if isinstance(value, Fraction):
+        return f"{value.numerator}/{value.denominator}"
+    if isinstance(value, (int, float, str)):
+        return str(value)
+    try:  # Decimal, numpy scalars, ...
+        return str(value)
+    except Exception as exc:  # pragma: no cover - str() of a number does not fail
+        raise ValueError(f"{field}: expected a number, got {value!r}") from exc
+
+
+def _geometry_spec(geometry):
+    """The --geometry argument for a preset name, six numbers or a dict with the six keys."""
+    if isinstance(geometry, str):
+        return geometry
+    if isinstance(geometry, dict):
+        missing = [k for k in GEOMETRY_KEYS if k not in geometry]
+        if missing:
+            raise ValueError(f"{missing[0]}: missing key in the geometry")
+        values = [geometry[k] for k in GEOMETRY_KEYS]
+    else:
+        try:
+            values = list(geometry)
+        except TypeError:
+            raise ValueError(f"geometry: expected a preset name, six numbers or a dict, got {geometry!r}") from None
+        if len(values) != 6:
+            raise ValueError(f"geometry: expected six numbers a2, a3x, a3y, d1, d2, d3, got {len(values)}")
+    texts = [_number_text(v, k) for k, v in zip(GEOMETRY_KEYS, values)]
+    for k, t in zip(GEOMETRY_KEYS, texts):
+        if "," in t:
+            raise ValueError(f"{k}: '{t}' is not a number")
+    return ",".join(texts)
+
+
+def _as_float(text):
+    try:
+        return float(Fraction(text)) if "/" in text else float(text)
+    except (ValueError, ZeroDivisionError):
+        return None
+
+
+def _numbers(obj):
+    """Floats beside the decimal strings of coordinate keys, recursively (the text is kept)."""
+    if isinstance(obj, list):
+        return [_numbers(x) for x in obj]
+    if not isinstance(obj, dict):
+        return obj
+    out = {}
+    for key, value in obj.items():
+        value = _numbers(value)
+        out[key] = value
+        if key not in _NUMERIC_KEYS:
+            continue
+        if isinstance(value, str) and _as_float(value) is not None:
+            out[key] = _as_float(value)
+            out[key + "_text"] = value
+        elif isinstance(value, list) and value and all(isinstance(v, str) for v in value):
+            floats = [_as_float(v) for v in value]
+            if all(f is not None for f in floats):
+                out[key] = floats
+                out[key + "_text"] = value
+    return out
+
+
+def run(*argv):
+    """Runs ``cuspidal ARGV...`` in this process; returns its standard output (a str).
+
+    Exit status 2 raises ValueError (bad input, the message names the field), 130 raises
+    KeyboardInterrupt, any other failure CuspidalError.
+    """
+    status, out, err = _cuspidal.run([str(a) for a in argv])
+    if status == 0:
+        return out
+    message = err.strip() or f"cuspidal {argv[0] if argv else ''}: exit status {status}"
+    if status == 2:
+        raise ValueError(message)
+    if status == 130:
+        raise KeyboardInterrupt(message)
+    raise CuspidalError(message)
+
+
+def _json(*argv):
+    return _numbers(json.loads(run(*argv)))
+
+
+def _options(**flags):
+    args = []
+    for name, value in flags.items():
+        if value is None or value is False:
+            continue
+        flag = "--" + name.replace("_", "-")
+        args += [flag] if value is True else [flag, _number_text(value, flag)]
+    return args
+
+
+def cusps(geometry, L1, digits=None, route=None, threads=None):
+    """The certified cusp points of the slice L1 = const (``cuspidal cusps --json``)."""
+    return _json("cusps", "--geometry", _geometry_spec(geometry), "--L1", _number_text(L1, "L1"), "--json",
+                 *_options(digits=digits, route=route, threads=threads))
+
+
+def dk(geometry, L, digits=None):
+    """The certified direct kinematics at the joint point L = (L1, L2, L3) (``cuspidal dk``)."""
+    try:
+        L1, L2, L3 = L
+    except (TypeError, ValueError):
+        raise ValueError(f"L: expected three leg lengths (L1, L2, L3), got {L!r}") from None
+    texts = [_number_text(v, n) for v, n in zip((L1, L2, L3), ("L1", "L2", "L3"))]
+    return _json("dk", "--geometry", _geometry_spec(geometry), "--L", ",".join(texts), "--json",
+                 *_options(digits=digits))
+
+
+def curves(geometry, L1, grid=None, regions=True):
+    """The singular curves of the slice L1 = const (``cuspidal curves``, its curves.json).
+
+    Each branch's ``vertices`` is a NumPy array with the columns theta1, alpha, L2, L3 (when
+    NumPy is installed; a list of rows otherwise).
+    """
+    with tempfile.TemporaryDirectory(prefix="cuspidal-") as out:
+        run("curves", "--geometry", _geometry_spec(geometry), "--L1", _number_text(L1, "L1"), "--out", out,
+            "--format", "json", "--quiet", *_options(grid=grid, no_regions=not regions))
+        with open(os.path.join(out, "curves.json"), encoding="utf-8") as f:
+            result = _numbers(json.load(f))
+    try:
+        import numpy
+    except ImportError:  # pragma: no cover - NumPy is a Debian package the tests install
+        return result
+    for branch in result.get("branches", []):
+        branch["vertices"] = numpy.asarray(branch["vertices"], dtype=float).reshape(-1, 4)
+    return result
+
+
+def sweep(geometry, start, stop, method=None, slices=None, digits=None, at_events=False, threads=None, route=None):
+    """The cusp count over L1 in [start, stop] (``cuspidal sweep --json``); stop may be "inf"."""
+    return _json("sweep", "--geometry", _geometry_spec(geometry), "--from", _number_text(start, "from"), "--to",
+                 _number_text(stop, "to"), "--json",
+                 *_options(method=method, slices=slices, digits=digits, at_events=at_events, threads=threads,
+                           route=route, no_progress=True))
+
+
+def design(geometry, digits=None, at_events=False, threads=None, route=None):
+    """The exact classification of the design over every L1 > 0 (``cuspidal design --json``)."""
+    return _json("design", "--geometry", _geometry_spec(geometry), "--json",
+                 *_options(digits=digits, at_events=at_events, threads=threads, route=route, no_progress=True))
+
+
+def _record_line(record, line):
+    if not isinstance(record, dict):
+        raise ValueError(f"records[{line - 1}]: expected a dict with a geometry and L1")
+    rec = {"id": record.get("id", line)}
+    geometry = record.get("geometry")
+    if geometry is None and all(k in record for k in GEOMETRY_KEYS):
+        geometry = {k: record[k] for k in GEOMETRY_KEYS}
+    if geometry is None:
+        raise ValueError(f"records[{line - 1}]: geometry: missing key (a preset, six numbers or a dict)")
+    if isinstance(geometry, str) and "," not in geometry:
+        rec["geometry"] = geometry
+    else:
+        for k, text in zip(GEOMETRY_KEYS, _geometry_spec(geometry).split(",")):
+            rec[k] = text
+    if "L1" not in record:
+        raise ValueError(f"records[{line - 1}]: L1: missing key")
+    L1 = record["L1"]
+    if isinstance(L1, (list, tuple)):
+        rec["L1"] = [_number_text(v, "L1") if not isinstance(v, dict) else v for v in L1]
+    elif isinstance(L1, dict):
+        rec["L1"] = L1
+    else:
+        rec["L1"] = _number_text(L1, "L1")
+    return json.dumps(rec)
+
+
+def batch(records, threads=None, timeout=None, digits=None, route=None):
+    """Many slices at once (``cuspidal batch``): a list with one dict per slice or bad record.
+
+    Each record is a dict with ``geometry`` (or the six keys), ``L1`` (a value, a list, or a
+    range {"from": A, "to": B, "slices": n}) and an optional ``id``. A bad record gives a dict
+    with ``error`` naming the field; the others are computed in worker processes.
+    """
+    with tempfile.TemporaryDirectory(prefix="cuspidal-") as tmp:
+        src, dst = os.path.join(tmp, "in.jsonl"), os.path.join(tmp, "out.jsonl")
+        with open(src, "w", encoding="utf-8") as f:
+            for line, record in enumerate(records, start=1):
+                f.write(_record_line(record, line) + "\n")
+        run("batch", "--input", src, "--output", dst, "--quiet",
+            *_options(threads=threads, timeout=timeout, digits=digits, route=route))
+        with open(dst, encoding="utf-8") as f:
+            rows = [_numbers(json.loads(l)) for l in f if l.strip()]
+    rows.sort(key=lambda r: (r.get("line", 0), Fraction(r["L1_text"]) if "L1_text" in r else 0))
+    return rows
