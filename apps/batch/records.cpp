@@ -482,6 +482,9 @@ std::string result_line(const Record& r, const Slice& s, const CuspReport& rep, 
   w.begin_object();
   w.key("id").raw(r.id_json);
   w.key("line").value(r.line);
+  // The geometry echoed (as the record spelled it), so that a result stands on its own.
+  w.key("geometry");
+  write_geometry(w, *r.geometry);
   w.key("L1").value(s.L1_text);
   w.key("count").value(long(rep.count()));
   w.key("certified").value(rep.certified);

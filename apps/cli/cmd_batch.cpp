@@ -78,6 +78,9 @@ int run_batch(const std::vector<std::string>& argv) {
   if (!flags.parse_args(argv)) return kExitOk;
   if (opt.input.empty()) throw InputError("--input", "empty file name");
   if (opt.output.empty()) throw InputError("--output", "empty file name");
+  // The output is JSON Lines; a .csv name would silently get JSON Lines, so it is refused.
+  if (ends_with_csv(opt.output))
+    throw InputError("--output", "'" + opt.output + "': the output is JSON Lines (one object per slice); name it .jsonl");
   opt.threads = int_flag(flags, "--threads", threads, batch::available_cpus(), 1, 4096);
   if (flags.given("--timeout")) {
     const mpq_class s = parse_exact_number(timeout, "--timeout");

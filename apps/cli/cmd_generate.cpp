@@ -73,11 +73,15 @@ int run_generate(const std::vector<std::string>& argv) {
   flags.text("--seed", seed_text, "seed, 0 to 2^64-1 (the same seed gives the same file)")->required();
   flags.text("--output", output, "output file (default: standard output)");
   flags.text("--L1", L1, "L1 of every record: a value, a list a,b or a range from..to:slices (default: random)");
-  flags.text("--format", format, "jsonl or csv", "jsonl");
+  flags.text("--format", format, "auto (by the --output extension: .csv is CSV), jsonl or csv", "auto");
   if (!flags.parse_args(argv)) return kExitOk;
   const int count = int_flag(flags, "--count", count_text, -1, 0, 100000000);
   const std::uint64_t seed = parse_seed(seed_text);
-  if (format != "jsonl" && format != "csv") throw InputError("--format", "expected jsonl or csv, got '" + format + "'");
+  if (format != "auto" && format != "jsonl" && format != "csv")
+    throw InputError("--format", "expected auto, jsonl or csv, got '" + format + "'");
+  if (format == "auto") {
+    format = ends_with_csv(output) ? "csv" : "jsonl";
+  }
   std::string L1_json, L1_cell;
   if (flags.given("--L1")) std::tie(L1_json, L1_cell) = parse_L1_flag(L1);
   std::ofstream file;

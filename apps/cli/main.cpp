@@ -24,6 +24,14 @@ int main(int argc, char** argv) {
     return cuspidal::kExitBadInput;
   }
   const std::string cmd = argv[1];
+  if (cmd == "help" && argc >= 3) {
+    // cuspidal help CMD: the command's own --help.
+    for (const auto& c : cuspidal::commands())
+      if (c.name == std::string(argv[2])) return cuspidal::run_guarded(c, {"--help"});
+    std::cerr << "cuspidal help: unknown command '" << argv[2] << "'\n";
+    usage(std::cerr);
+    return cuspidal::kExitBadInput;
+  }
   if (cmd == "--help" || cmd == "-h" || cmd == "help") {
     usage(std::cout);
     return cuspidal::kExitOk;
