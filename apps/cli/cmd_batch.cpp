@@ -60,6 +60,7 @@ int run_batch(const std::vector<std::string>& argv) {
   batch::Options opt;
   std::string threads, timeout, shard, format, fsync, memory_limit, digits, route;
   bool quiet = false, no_progress = false;
+  std::string progress_flag;
   flags.text("--input", opt.input, "records, JSON Lines or CSV (docs/batch.md)")->required();
   flags.text("--output", opt.output, "output, JSON Lines: one line per slice or bad record")->required();
   flags.text("--threads", threads, "worker processes, 1 to 4096", std::to_string(batch::available_cpus()));
@@ -73,7 +74,8 @@ int run_batch(const std::vector<std::string>& argv) {
   flags.boolean("--resume", opt.resume, "keep the lines already in the output and compute the rest");
   flags.boolean("--retry-timeouts", opt.retry_timeouts, "with --resume: compute the timeouts again");
   flags.boolean("--retry-errors", opt.retry_errors, "with --resume: compute the errors again");
-  flags.boolean("--no-progress", no_progress, "no progress bar");
+  flags.boolean("--no-progress", no_progress, "no progress report (as --progress none)");
+  flags.text("--progress", progress_flag, "auto (a bar on a terminal, else a line every 5 s), bar, lines or none", "auto");
   flags.boolean("--quiet", quiet, "no progress bar and no summary");
   if (!flags.parse_args(argv)) return kExitOk;
   if (opt.input.empty()) throw InputError("--input", "empty file name");
@@ -101,7 +103,7 @@ int run_batch(const std::vector<std::string>& argv) {
   if (opt.retry_timeouts && !opt.resume) throw InputError("--retry-timeouts", "only makes sense with --resume");
   if (opt.retry_errors && !opt.resume) throw InputError("--retry-errors", "only makes sense with --resume");
   const bool summary = !quiet;
-  ProgressBar bar(summary && !no_progress);
+  ProgressBar bar(summary ? progress_mode(progress_flag, no_progress) : ProgressMode::None);
   if (bar.enabled()) opt.progress = [&](const batch::Progress& p) {
     bar.update(p.total ? double(p.finished) / double(p.total) : 1.0, progress_text(p), p.finished == p.total);
   };

@@ -16,6 +16,7 @@ int run_design(const std::vector<std::string>& argv) {
   FlagSet flags("design");
   std::string spec, digits_s, threads_s, route_s, plot_path;
   bool json = false, at_events = false, no_progress = false;
+  std::string progress_flag;
   flags.text("--geometry", spec, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
   flags.text("--digits", digits_s, "relative width 10^-digits of the critical values' intervals, 1 to 1000", "12");
   flags.text("--threads", threads_s, "threads, 1 to 256", "1");
@@ -23,7 +24,8 @@ int run_design(const std::vector<std::string>& argv) {
   flags.text("--plot", plot_path, "the count chart on a warped axis (every window visible), a .svg or .png file");
   flags.boolean("--json", json, "write the result as JSON");
   flags.boolean("--at-events", at_events, "also the count at each critical value (certified only at rational ones)");
-  flags.boolean("--no-progress", no_progress, "no progress bar");
+  flags.boolean("--no-progress", no_progress, "no progress report (as --progress none)");
+  flags.text("--progress", progress_flag, "auto (a bar on a terminal, else a line every 5 s), bar, lines or none", "auto");
   if (!flags.parse_args(argv)) return kExitOk;
   const Geometry g = resolve_geometry(spec, "--geometry");
   ClassificationOptions opt;
@@ -38,7 +40,7 @@ int run_design(const std::vector<std::string>& argv) {
   }
   CuspOptions copt;
   copt.route = opt.route;
-  ProgressBar bar(!no_progress);
+  ProgressBar bar(progress_mode(progress_flag, no_progress));
   if (bar.enabled())
     opt.progress = [&](const std::string& phase, int done, int total) {
       bar.update(total ? double(done) / total : 0, phase + " " + std::to_string(done) + "/" + std::to_string(total));

@@ -2,6 +2,7 @@
 // The certified direct kinematics at one joint point: every real assembly mode (pose) with
 // guaranteed digits, its exact isolating interval of t1 = tan(theta1/2) and its multiplicity
 // (2 on a fold, 3 at a cusp). See docs/direct-kinematics.md.
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -86,8 +87,8 @@ int run_dk(const std::vector<std::string>& argv) {
   std::cout << "joints    L = (" << parts[0] << ", " << parts[1] << ", " << parts[2] << ")\n";
   std::cout << "assembly modes: " << r.count << (r.on_singular_curve ? "   (on a singular curve)" : "")
             << (r.certified ? "   certified" : "   NOT certified") << "\n";
-  const int wid = digits + 7;
-  std::cout << std::left << std::setw(3) << "#" << std::setw(wid) << "theta1" << std::setw(wid) << "alpha"
+  const int wid = std::max(14, digits + 10);  // a sign, a point and an exponent, then a space
+  std::cout << std::left << std::setw(3) << "#" << std::setw(wid) << "theta1 (rad)" << std::setw(wid) << "alpha (rad)"
             << std::setw(5) << "mult"
             << "B1 | B2 | B3\n";
   int k = 0;

@@ -47,6 +47,7 @@ int run_sweep(const std::vector<std::string>& argv) {
   std::string spec, from_s, to_s, slices_s, step_s, plot_path, threads_s, at_s, grid_path, route_s, tol_s, budget_s,
       boxes_s, method_s, digits_s;
   bool json = false, csv = false, no_certify = false, no_progress = false, at_events = false;
+  std::string progress_flag;
   flags.text("--geometry", spec, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
   flags.text("--from", from_s, "the range's low end of L1 (with --to); 0 with critical-values");
   flags.text("--to", to_s, "the range's high end of L1 (with --from); inf with critical-values");
@@ -69,7 +70,8 @@ int run_sweep(const std::vector<std::string>& argv) {
   flags.boolean("--json", json, "write the result as JSON");
   flags.boolean("--csv", csv, "write the slices as CSV");
   flags.boolean("--no-certify", no_certify, "no interval proofs (the counts between slices are sampled)");
-  flags.boolean("--no-progress", no_progress, "no progress bar");
+  flags.boolean("--no-progress", no_progress, "no progress report (as --progress none)");
+  flags.text("--progress", progress_flag, "auto (a bar on a terminal, else a line every 5 s), bar, lines or none", "auto");
   if (!flags.parse_args(argv)) return kExitOk;
   const Geometry g = resolve_geometry(spec, "--geometry");
 
@@ -108,7 +110,7 @@ int run_sweep(const std::vector<std::string>& argv) {
     }
     CuspOptions eopt;
     eopt.route = copt2.route;
-    ProgressBar cbar(!no_progress);
+    ProgressBar cbar(progress_mode(progress_flag, no_progress));
     if (cbar.enabled())
       copt2.progress = [&](const std::string& phase, int done, int total) {
         cbar.update(total ? double(done) / total : 0, phase + " " + std::to_string(done) + "/" + std::to_string(total));
@@ -213,7 +215,7 @@ int run_sweep(const std::vector<std::string>& argv) {
     if (grid_L1.size() > 24) throw InputError("--grid", "at most 24 slices in one figure");
   }
 
-  ProgressBar bar(!no_progress);
+  ProgressBar bar(progress_mode(progress_flag, no_progress));
   if (bar.enabled())
     opt.progress = [&](const SweepProgress& p) {
       bar.update(p.slices_total ? double(p.slices_done) / p.slices_total : 0, progress_text(p));

@@ -4,16 +4,44 @@
 
 #include <cstdio>
 
+#include "algebra/exact_number.hpp"
+
 namespace cuspidal {
 
-ProgressBar::ProgressBar(bool enabled) : enabled_(enabled && ::isatty(STDERR_FILENO)) {}
+ProgressMode progress_mode(const std::string& text, bool no_progress) {
+  if (no_progress || text == "none") return ProgressMode::None;
+  if (text == "auto") return ProgressMode::Auto;
+  if (text == "bar") return ProgressMode::Bar;
+  if (text == "lines") return ProgressMode::Lines;
+  throw InputError("--progress", "expected auto, bar, lines or none, got '" + text + "'");
+}
+
+namespace {
+ProgressMode resolve(ProgressMode m) {
+  if (m != ProgressMode::Auto) return m;
+  return ::isatty(STDERR_FILENO) ? ProgressMode::Bar : ProgressMode::Lines;
+}
+}  // namespace
+
+ProgressBar::ProgressBar(ProgressMode mode) : mode_(resolve(mode)) {}
 
 ProgressBar::~ProgressBar() { clear(); }
 
 void ProgressBar::update(double fraction, const std::string& text, bool force) {
-  if (!enabled_) return;
+  if (mode_ == ProgressMode::None) return;
   std::lock_guard<std::mutex> l(m_);
   const auto now = std::chrono::steady_clock::now();
+  if (mode_ == ProgressMode::Lines) {
+    // A log line every 5 s, none for a run shorter than that (short commands stay quiet).
+    const auto every = std::chrono::seconds(5);
+    if (now - start_ < every || (drawn_ && now - last_ < every)) return;
+    last_ = now;
+    drawn_ = true;
+    std::fprintf(stderr, "progress %3d%%  %s\n", int(100 * (fraction < 0 ? 0 : fraction > 1 ? 1 : fraction) + 0.5),
+                 text.c_str());
+    std::fflush(stderr);
+    return;
+  }
   if (!force && drawn_ && now - last_ < std::chrono::milliseconds(100)) return;
   last_ = now;
   const int width = 30;
@@ -27,6 +55,7 @@ void ProgressBar::update(double fraction, const std::string& text, bool force) {
 
 void ProgressBar::clear() {
   std::lock_guard<std::mutex> l(m_);
+  if (mode_ != ProgressMode::Bar) return;
   if (drawn_) std::fprintf(stderr, "\r\033[K");
   drawn_ = false;
 }

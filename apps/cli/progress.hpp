@@ -1,5 +1,7 @@
-// The one progress bar of the command line: a line on stderr, redrawn at most ten times a
-// second, only when stderr is a terminal. Thread-safe (the sweep reports from its workers).
+// The one progress report of the command line, on stderr: on a terminal a bar redrawn at most
+// ten times a second; elsewhere (a notebook, a subprocess, a Slurm log) a line every 5 s once a
+// run has lasted 5 s. --progress auto|bar|lines|none. Thread-safe (the sweep reports from its
+// workers).
 #pragma once
 #include <chrono>
 #include <mutex>
@@ -7,22 +9,30 @@
 
 namespace cuspidal {
 
+enum class ProgressMode { Auto, Bar, Lines, None };
+// The --progress flag ("auto", "bar", "lines", "none"); --no-progress means none. InputError
+// naming --progress otherwise.
+ProgressMode progress_mode(const std::string& text, bool no_progress);
+
 class ProgressBar {
  public:
-  // enabled: the user did not turn it off; it is drawn only if stderr is also a terminal.
-  explicit ProgressBar(bool enabled);
+  // Auto: a bar on a terminal, lines otherwise.
+  explicit ProgressBar(ProgressMode mode);
+  // enabled: Auto, else None.
+  explicit ProgressBar(bool enabled) : ProgressBar(enabled ? ProgressMode::Auto : ProgressMode::None) {}
   ~ProgressBar();
   ProgressBar(const ProgressBar&) = delete;
   ProgressBar& operator=(const ProgressBar&) = delete;
 
-  bool enabled() const { return enabled_; }
+  bool enabled() const { return mode_ != ProgressMode::None; }
   // fraction in [0, 1]; text follows the bar. force: draw even if drawn an instant ago.
   void update(double fraction, const std::string& text, bool force = false);
   void clear();
 
  private:
-  const bool enabled_;
+  const ProgressMode mode_;  // Bar, Lines or None (Auto resolved)
   std::mutex m_;
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_{};
   bool drawn_ = false;
 };

@@ -1,5 +1,6 @@
 #include "apps/engine/cusp_report.hpp"
 
+#include <algorithm>
 #include <iomanip>
 
 #include "algebra/exact_number.hpp"
@@ -115,11 +116,13 @@ void print_cusp_table(std::ostream& out, const CuspReport& r, bool explain) {
   out << "\n";
   for (const auto& s : r.uncertified_reasons) out << "  not certified: " << s << "\n";
   if (!r.cusps.empty()) {
-    out << "  " << std::left << std::setw(24) << "theta1" << std::setw(24) << "alpha" << std::setw(24) << "L2"
-        << std::setw(24) << "L3" << "\n";
+    // Columns wide enough for the digits asked (a sign, a point, an exponent) plus a space.
+    const int wid = std::max(24, r.digits + 10);
+    out << "  " << std::left << std::setw(wid) << "theta1 (rad)" << std::setw(wid) << "alpha (rad)" << std::setw(wid)
+        << "L2" << std::setw(wid) << "L3" << "\n";
     for (const auto& c : r.cusps)
-      out << "  " << std::left << std::setw(24) << format_value(c.theta1, r.digits) << std::setw(24)
-          << format_value(c.alpha, r.digits) << std::setw(24) << format_value(c.L2, r.digits) << std::setw(24)
+      out << "  " << std::left << std::setw(wid) << format_value(c.theta1, r.digits) << std::setw(wid)
+          << format_value(c.alpha, r.digits) << std::setw(wid) << format_value(c.L2, r.digits) << std::setw(wid)
           << format_value(c.L3, r.digits) << (c.rank_zero ? "  rank 0: all joints aligned, >= 4 solutions meet" : "")
           << "\n";
   }

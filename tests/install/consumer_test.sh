@@ -15,7 +15,8 @@ for f in bin/cuspidal lib/libcuspidal.so lib/cmake/cuspidal/cuspidalConfig.cmake
   [ -e "$T/prefix/$f" ] || fail "not installed: $f"
 done
 [ "$("$T/prefix/bin/cuspidal" --version)" != "" ] || fail "installed binary"
-"$T/prefix/bin/cuspidal" cusps --geometry zein2006 --L1 14.98 --json | grep -q '"count": 6' || fail "installed binary's cusps"
+"$T/prefix/bin/cuspidal" cusps --geometry zein2006 --L1 14.98 --json > "$T/cusps.json"
+grep -q '"count": 6' "$T/cusps.json" || fail "installed binary's cusps"
 
 cmake -S "$SRC/tests/install/consumer" -B "$T/cmake-build" -DCMAKE_PREFIX_PATH="$T/prefix" -DCMAKE_BUILD_TYPE=Release > "$T/cmake.log"
 cmake --build "$T/cmake-build" > "$T/build.log" || { cat "$T/build.log"; fail "the CMake consumer does not build"; }
