@@ -7,6 +7,7 @@
 #include <map>
 
 #include "apps/batch/batch.hpp"
+#include "apps/batch/csv_output.hpp"
 #include "apps/batch/files.hpp"
 
 namespace cuspidal {
@@ -41,6 +42,7 @@ MergeStats merge_outputs(const std::vector<std::string>& inputs, const std::stri
   for (const auto& path : inputs) {
     std::ifstream f(path, std::ios::binary);
     if (!f) throw InputError(path, std::string("cannot read: ") + std::strerror(errno));
+    const bool csv = is_csv_output(path);
     std::string line;
     long n = 0;
     while (std::getline(f, line)) {
@@ -50,6 +52,11 @@ MergeStats merge_outputs(const std::vector<std::string>& inputs, const std::stri
         warn(path + ": ignoring an incomplete last line " + std::to_string(n) +
              " (a killed shard? resume its batch run first)");
         break;
+      }
+      if (csv && line == kCsvOutputHeader) continue;
+      if (csv) {
+        // The row's JSON line (a row that is not one of ours stays as it is: invalid below).
+        if (const auto json_line = json_line_of_csv_row(line)) line = *json_line;
       }
       ++lines_in;
       const auto p = parse_output_line(line);
@@ -97,9 +104,11 @@ MergeStats merge_outputs(const std::vector<std::string>& inputs, const std::stri
 
   // Written to a temporary file in the same folder, synced, renamed: all or nothing.
   ReplacementFile file(output, ".merge-");
+  const bool csv_out = is_csv_output(output);
+  if (csv_out) file.append(std::string(kCsvOutputHeader) + '\n');
   long results = 0, errors = 0, timeouts = 0;
   for (const Entry* e : order) {
-    file.append(e->text + '\n');
+    file.append((csv_out ? csv_output_row(e->text) : e->text) + '\n');
     (e->kind == Kind::Result ? results : e->kind == Kind::Error ? errors : timeouts)++;
   }
   file.commit();

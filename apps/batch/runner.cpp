@@ -24,12 +24,15 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "algebra/exact_number.hpp"
 #include "apps/batch/batch.hpp"
+#include "apps/batch/csv_output.hpp"
 #include "apps/batch/files.hpp"
 
 namespace cuspidal {
@@ -72,9 +75,16 @@ Fd open_locked(const std::string& path, bool create) {
 
 class OutputFile {
  public:
-  OutputFile(Fd fd, FsyncPolicy policy, bool regular) : fd_(std::move(fd)), policy_(policy), regular_(regular) {}
+  // csv: each JSON line is written as its CSV row (csv_output.hpp).
+  OutputFile(Fd fd, FsyncPolicy policy, bool regular, bool csv)
+      : fd_(std::move(fd)), policy_(policy), regular_(regular), csv_(csv) {}
   int fd() const { return fd_.get(); }
   void append(std::string line) {
+    if (csv_) line = csv_output_row(line);
+    append_raw(line);
+  }
+  // A line as it is (the CSV header).
+  void append_raw(std::string line) {
     line += '\n';
     if (!write_all(fd(), line.data(), line.size())) throw std::runtime_error("cannot write the output: " + errno_text());
     dirty_ = true;
@@ -95,6 +105,7 @@ class OutputFile {
   Fd fd_;
   FsyncPolicy policy_;
   bool regular_;
+  bool csv_;
   bool dirty_ = false;
   Clock::time_point last_sync_ = Clock::now();
 };
@@ -162,7 +173,9 @@ struct Resumed {
 // rename so that no other run can take it in between.
 Fd rewrite_output(const std::string& output, const std::vector<const ScannedLine*>& keep) {
   ReplacementFile file(output, ".resume-");
-  for (const ScannedLine* l : keep) file.append(l->text + '\n');
+  const bool csv = is_csv_output(output);
+  if (csv) file.append(std::string(kCsvOutputHeader) + '\n');
+  for (const ScannedLine* l : keep) file.append((csv ? csv_output_row(l->text) : l->text) + '\n');
   Fd locked;
   file.commit([&](const std::string& tmp) { locked = open_locked(tmp, false); });
   return locked;
@@ -175,7 +188,28 @@ Resumed resume_output(const Options& opt, OpenedOutput& out, Stats& st) {
   {
     std::ifstream f(opt.output, std::ios::binary);
     if (!f) throw RunInputError(RunInput::OutputFile, "cannot read '" + opt.output + "' to resume: " + errno_text());
-    ex = scan_output(f);
+    if (is_csv_output(opt.output)) {
+      // The JSON lines the complete rows carry (a row that is not one of ours goes through as
+      // it is, and is counted invalid); the torn tail is the CSV file's own.
+      const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+      const size_t complete = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
+      std::string lines;
+      size_t at = 0;
+      while (at < complete) {
+        const size_t nl = text.find('\n', at);
+        const std::string row = text.substr(at, nl - at);
+        at = nl + 1;
+        if (row == kCsvOutputHeader) continue;
+        const auto json_line = json_line_of_csv_row(row);
+        lines += (json_line ? *json_line : row) + '\n';
+      }
+      std::istringstream in(lines);
+      ex = scan_output(in);
+      ex.complete_bytes = complete;
+      ex.total_bytes = text.size();
+    } else {
+      ex = scan_output(f);
+    }
   }
   const auto retried = [&](const OutputLine& o) {
     return (opt.retry_timeouts && o.kind == Kind::Timeout) || (opt.retry_errors && o.kind == Kind::Error);
@@ -551,7 +585,13 @@ Stats run(const Options& opt) {
   if (opt.resume) resumed = resume_output(opt, opened, st);
   else if (opened.regular && ::ftruncate(opened.fd.get(), 0) != 0)
     throw RunInputError(RunInput::OutputFile, "cannot truncate '" + opt.output + "': " + errno_text());
-  OutputFile out(std::move(opened.fd), opt.fsync, opened.regular);
+  const bool csv = is_csv_output(opt.output);
+  OutputFile out(std::move(opened.fd), opt.fsync, opened.regular, csv);
+  // A CSV output starts with its header (a resumed one has it already, or was rewritten with it).
+  if (csv) {
+    struct stat st_out;
+    if (::fstat(out.fd(), &st_out) == 0 && st_out.st_size == 0) out.append_raw(kCsvOutputHeader);
+  }
   const std::vector<Task> tasks = plan_work(input, opt, resumed, st);
   const auto t0 = Clock::now();
   Pool(opt, out, st, long(tasks.size())).run(tasks);

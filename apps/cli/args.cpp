@@ -1,7 +1,6 @@
 #include "apps/cli/args.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <iostream>
 
 #include "apps/cli/commands.hpp"
@@ -75,13 +74,6 @@ std::vector<std::string> split_fields(const std::string& s, char sep) {
     else parts.back() += c;
   }
   return parts;
-}
-
-bool ends_with_csv(const std::string& path) {
-  if (path.size() < 4) return false;
-  std::string ext = path.substr(path.size() - 4);
-  for (auto& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-  return ext == ".csv";
 }
 
 }  // namespace cuspidal

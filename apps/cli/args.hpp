@@ -42,7 +42,5 @@ RouteChoice route_flag(const std::string& text);
 
 // The fields of a separated list, empty ones included: "a,,b" -> {"a", "", "b"}, "" -> {""}.
 std::vector<std::string> split_fields(const std::string& s, char sep);
-// Whether a file name ends in .csv (any case).
-bool ends_with_csv(const std::string& path);
 
 }  // namespace cuspidal

@@ -62,7 +62,7 @@ int run_batch(const std::vector<std::string>& argv) {
   bool quiet = false, no_progress = false;
   std::string progress_flag;
   flags.text("--input", opt.input, "records, JSON Lines or CSV (docs/batch.md)")->required();
-  flags.text("--output", opt.output, "output, JSON Lines: one line per slice or bad record")->required();
+  flags.text("--output", opt.output, "output: one line per slice or bad record, JSON Lines (CSV when the name ends in .csv)")->required();
   flags.text("--threads", threads, "worker processes, 1 to 4096", std::to_string(batch::available_cpus()));
   flags.text("--timeout", timeout, "seconds per slice before a timeout line, 0: no limit", "0");
   flags.text("--shard", shard, "K/N: only the input lines k with (k - 1) mod N = K - 1", "1/1");
@@ -80,9 +80,6 @@ int run_batch(const std::vector<std::string>& argv) {
   if (!flags.parse_args(argv)) return kExitOk;
   if (opt.input.empty()) throw InputError("--input", "empty file name");
   if (opt.output.empty()) throw InputError("--output", "empty file name");
-  // The output is JSON Lines; a .csv name would silently get JSON Lines, so it is refused.
-  if (ends_with_csv(opt.output))
-    throw InputError("--output", "'" + opt.output + "': the output is JSON Lines (one object per slice); name it .jsonl");
   opt.threads = int_flag(flags, "--threads", threads, batch::available_cpus(), 1, 4096);
   if (flags.given("--timeout")) {
     const mpq_class s = parse_exact_number(timeout, "--timeout");

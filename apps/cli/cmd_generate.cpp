@@ -7,6 +7,7 @@
 #include "apps/cli/commands.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "apps/batch/batch.hpp"
+#include "apps/batch/csv_output.hpp"
 
 namespace cuspidal {
 
@@ -80,7 +81,7 @@ int run_generate(const std::vector<std::string>& argv) {
   if (format != "auto" && format != "jsonl" && format != "csv")
     throw InputError("--format", "expected auto, jsonl or csv, got '" + format + "'");
   if (format == "auto") {
-    format = ends_with_csv(output) ? "csv" : "jsonl";
+    format = batch::is_csv_output(output) ? "csv" : "jsonl";
   }
   std::string L1_json, L1_cell;
   if (flags.given("--L1")) std::tie(L1_json, L1_cell) = parse_L1_flag(L1);

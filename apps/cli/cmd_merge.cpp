@@ -13,15 +13,12 @@ int run_merge(const std::vector<std::string>& argv) {
   std::string output;
   bool quiet = false;
   std::vector<std::string> inputs;
-  flags.text("--output", output, "the merged file, written all or nothing")->required();
+  flags.text("--output", output, "the merged file, written all or nothing (CSV when the name ends in .csv)")->required();
   flags.boolean("--quiet", quiet, "no summary");
   flags.add_option("inputs", inputs, "the shard outputs (JSON Lines) to merge")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   if (!flags.parse_args(argv)) return kExitOk;
   if (output.empty()) throw InputError("--output", "is required");
-  // The output is JSON Lines; a .csv name would silently get JSON Lines, so it is refused.
-  if (ends_with_csv(output))
-    throw InputError("--output", "'" + output + "': the output is JSON Lines (one object per slice); name it .jsonl");
   if (inputs.empty()) throw InputError("inputs", "no shard files given (merge --output ALL.jsonl SHARD.jsonl ...)");
 
   batch::MergeStats st;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Formats: generate picks CSV or JSON Lines by the output's extension (or --format), batch reads
-# both and its results echo the geometry (exactly), a .csv name for a JSON Lines output is refused (exit 2)
-# instead of silently written, and `cuspidal help CMD` is the command's --help.
+# both and its results echo the geometry (exactly), batch and merge write CSV for a .csv output
+# name and read CSV outputs back (shards, merge, resume), and `cuspidal help CMD` is the
+# command's --help.
 # Usage: formats_contract.sh BIN SRC_DIR
 set -euo pipefail
 BIN=$1
@@ -36,16 +37,26 @@ assert strip(sys.argv[2]) == strip(sys.argv[3])
 print("OK: CSV and JSON Lines inputs give the same results, with the geometry echoed")
 PY
 
-set +e
-"$BIN" batch --input "$T/g.csv" --output "$T/out.csv" 2> "$T/err.txt"; rc=$?
-set -e
-[ "$rc" -eq 2 ] && grep -q -- "--output" "$T/err.txt" || fail "batch --output .csv: exit $rc, $(cat "$T/err.txt")"
-[ ! -e "$T/out.csv" ] || fail "batch --output .csv created the file"
-set +e
-"$BIN" merge --output "$T/m.csv" "$T/from-csv.jsonl" 2> "$T/err.txt"; rc=$?
-set -e
-[ "$rc" -eq 2 ] && grep -q -- "--output" "$T/err.txt" || fail "merge --output .csv: exit $rc"
-echo "OK: a .csv name for JSON Lines output is refused"
+# CSV outputs: generate -> batch (two shards) -> merge in CSV equals the JSON Lines run, and a
+# CSV output with a torn last row is resumed to the same.
+"$BIN" batch --input "$T/g.csv" --output "$T/r1.csv" --shard 1/2 --quiet
+"$BIN" batch --input "$T/g.csv" --output "$T/r2.csv" --shard 2/2 --quiet
+"$BIN" merge --output "$T/all.csv" "$T/r1.csv" "$T/r2.csv" 2> /dev/null
+head -n 1 "$T/all.csv" | grep -q '^id,line,a2,' || fail "merge --output .csv did not write CSV"
+"$BIN" merge --output "$T/back.jsonl" "$T/all.csv" 2> /dev/null
+"$BIN" batch --input "$T/g.csv" --output "$T/whole.csv" --quiet
+size=$(wc -c < "$T/whole.csv")
+head -c $((size - 40)) "$T/whole.csv" > "$T/torn.csv"
+"$BIN" batch --input "$T/g.csv" --output "$T/torn.csv" --resume --quiet
+"$BIN" merge --output "$T/torn.jsonl" "$T/torn.csv" 2> /dev/null
+python3 - "$T/from-csv.jsonl" "$T/back.jsonl" "$T/torn.jsonl" <<'PY'
+import json, sys
+strip = lambda p: sorted(json.dumps({k: v for k, v in json.loads(l).items() if k != "time_ms"}, sort_keys=True) for l in open(p))
+ref = strip(sys.argv[1])
+for p in sys.argv[2:]:
+    assert strip(p) == ref, p
+print("OK: CSV outputs round-trip through batch, shards, merge and a resume")
+PY
 
 for c in cusps dk curves sweep design batch merge generate; do
   diff <("$BIN" help "$c") <("$BIN" "$c" --help) > /dev/null || fail "help $c differs from $c --help"
