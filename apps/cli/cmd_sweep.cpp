@@ -1,6 +1,9 @@
 // cuspidal sweep: the certified cusp count as a function of L1 over [from, to], with located
 // transitions and intervals of constant count proved for every L1 (docs/sweep.md).
+#include <unistd.h>
+
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -47,6 +50,7 @@ int run_sweep(const std::vector<std::string>& argv) {
   std::string spec, from_s, to_s, slices_s, step_s, plot_path, threads_s, at_s, grid_path, route_s, tol_s, budget_s,
       boxes_s, method_s, digits_s;
   bool json = false, csv = false, no_certify = false, no_progress = false, at_events = false;
+  std::string csv_prefix;
   std::string progress_flag;
   flags.text("--geometry", spec, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
   flags.text("--from", from_s, "the range's low end of L1 (with --to); 0 with critical-values");
@@ -69,6 +73,8 @@ int run_sweep(const std::vector<std::string>& argv) {
   flags.text("--grid", grid_path, "a figure of the --at slices, a .svg or .png file (default: none)");
   flags.boolean("--json", json, "write the result as JSON");
   flags.boolean("--csv", csv, "write the slices as CSV");
+  flags.text("--csv-files", csv_prefix,
+             "also PREFIX-slices.csv, PREFIX-transitions.csv and PREFIX-intervals.csv (the sampled method)");
   flags.boolean("--no-certify", no_certify, "no interval proofs (the counts between slices are sampled)");
   flags.boolean("--no-progress", no_progress, "no progress report (as --progress none)");
   flags.text("--progress", progress_flag, "auto (a bar on a terminal, else a line every 5 s), bar, lines or none", "auto");
@@ -76,13 +82,20 @@ int run_sweep(const std::vector<std::string>& argv) {
   const Geometry g = resolve_geometry(spec, "--geometry");
 
   if (json && csv) throw InputError("--csv", "give either --json or --csv, not both");
+  if (flags.given("--csv-files")) {
+    // Checked before the computation: a run must not end on an unwritable folder.
+    const size_t slash = csv_prefix.rfind('/');
+    const std::string dir = slash == std::string::npos ? "." : csv_prefix.substr(0, slash + 1);
+    if (csv_prefix.empty() || csv_prefix.back() == '/' || ::access(dir.c_str(), W_OK) != 0)
+      throw InputError("--csv-files", "'" + csv_prefix + "': expected a file prefix in a writable folder");
+  }
   if (flags.given("--slices") && flags.given("--step")) throw InputError("--step", "give either --slices or --step, not both");
   if (flags.given("--from") != flags.given("--to"))
     throw InputError(flags.given("--from") ? "--to" : "--from", "is required with " + std::string(flags.given("--from") ? "--from" : "--to"));
 
   // The sampled route is asked for by name or by one of its own flags.
   const char* sample_flags[] = {"--slices", "--step", "--at", "--tolerance", "--certify-budget", "--box-max-boxes",
-                                "--csv", "--grid", "--no-certify"};
+                                "--csv", "--csv-files", "--grid", "--no-certify"};
   std::string implied_by;
   for (const char* f : sample_flags)
     if (implied_by.empty() && flags.given(f)) implied_by = f;
@@ -248,6 +261,20 @@ int run_sweep(const std::vector<std::string>& argv) {
   else
     write_sweep_text(&out, r, info);
   std::cout << out << std::flush;
+  if (!csv_prefix.empty()) {
+    std::string slices, transitions, intervals;
+    write_sweep_csv(&slices, r);
+    write_sweep_transitions_csv(&transitions, r);
+    write_sweep_intervals_csv(&intervals, r);
+    for (const auto& [suffix, text] : {std::pair<std::string, const std::string*>{"-slices.csv", &slices},
+                                       {"-transitions.csv", &transitions}, {"-intervals.csv", &intervals}}) {
+      std::ofstream f(csv_prefix + suffix, std::ios::binary | std::ios::trunc);
+      if (!(f << *text) || !(f.flush())) {
+        std::cerr << "cuspidal sweep: --csv-files: cannot write '" << csv_prefix << suffix << "'\n";
+        return kExitInternal;
+      }
+    }
+  }
 
   if (!plot_path.empty()) {
     std::string why;

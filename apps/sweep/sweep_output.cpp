@@ -146,6 +146,24 @@ void write_sweep_csv(std::string* out, const SweepResult& r) {
   *out = o.str();
 }
 
+void write_sweep_transitions_csv(std::string* out, const SweepResult& r) {
+  std::ostringstream o;
+  o << "L1_low,L1_high,count_below,count_above,certified,located,method\n";
+  for (const auto& t : r.transitions)
+    o << sweep_number(t.lo) << "," << sweep_number(t.hi) << "," << t.count_below << "," << t.count_above << ","
+      << (t.certified ? "true" : "false") << "," << (t.located ? "true" : "false") << "," << t.method << "\n";
+  *out = o.str();
+}
+
+void write_sweep_intervals_csv(std::string* out, const SweepResult& r) {
+  std::ostringstream o;
+  o << "L1_low,L1_high,count,certified,samples,method\n";
+  for (const auto& iv : r.intervals)
+    o << sweep_number(iv.lo) << "," << sweep_number(iv.hi) << "," << iv.count << "," << (iv.certified ? "true" : "false")
+      << "," << iv.samples << "," << iv.method << "\n";
+  *out = o.str();
+}
+
 void write_sweep_text(std::string* out, const SweepResult& r, const SweepOutputInfo& info) {
   std::ostringstream o;
   const auto& t = info.geometry->input().text;

@@ -16,6 +16,10 @@ struct SweepOutputInfo {
 };
 void write_sweep_json(std::string* out, const SweepResult& r, const SweepOutputInfo& info, bool with_timings = true);
 void write_sweep_csv(std::string* out, const SweepResult& r);
+// The transitions (L1_low,L1_high,count_below,count_above,certified,located,method) and the
+// intervals of constant count (L1_low,L1_high,count,certified,samples,method) as CSV.
+void write_sweep_transitions_csv(std::string* out, const SweepResult& r);
+void write_sweep_intervals_csv(std::string* out, const SweepResult& r);
 void write_sweep_text(std::string* out, const SweepResult& r, const SweepOutputInfo& info);
 
 }  // namespace cuspidal

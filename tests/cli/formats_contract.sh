@@ -58,6 +58,25 @@ for p in sys.argv[2:]:
 print("OK: CSV outputs round-trip through batch, shards, merge and a resume")
 PY
 
+# sweep --csv-files: slices, transitions and intervals as three CSV files that agree.
+"$BIN" sweep --geometry zein2006b --from 2 --to 10 --slices 30 --csv --csv-files "$T/sw" --no-progress > "$T/sw-stdout.csv"
+cmp -s "$T/sw-stdout.csv" "$T/sw-slices.csv" || fail "--csv-files slices differ from --csv on standard output"
+python3 - "$T/sw" <<'PY'
+import csv, sys
+from fractions import Fraction
+rows = lambda name: list(csv.DictReader(open(sys.argv[1] + name)))
+F = lambda x: Fraction(x)
+slices, trans, ivs = rows("-slices.csv"), rows("-transitions.csv"), rows("-intervals.csv")
+assert slices and ivs, "empty files"
+for s in slices:
+    inside = [iv for iv in ivs if F(iv["L1_low"]) <= F(s["L1"]) <= F(iv["L1_high"])]
+    assert all(int(iv["count"]) == int(s["count"]) for iv in inside), (s, inside)
+for a, b in zip(ivs, ivs[1:]):  # consecutive intervals meet at a transition of their counts
+    t = [t for t in trans if F(t["L1_low"]) == F(a["L1_high"]) and F(t["L1_high"]) == F(b["L1_low"])]
+    assert len(t) == 1 and int(t[0]["count_below"]) == int(a["count"]) and int(t[0]["count_above"]) == int(b["count"])
+print("OK: sweep --csv-files: slices, transitions and intervals agree")
+PY
+
 for c in cusps dk curves sweep design batch merge generate; do
   diff <("$BIN" help "$c") <("$BIN" "$c" --help) > /dev/null || fail "help $c differs from $c --help"
 done
