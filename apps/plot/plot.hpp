@@ -65,7 +65,7 @@ struct Axis {
   bool pi_ticks = false;  // ticks at multiples of pi/2, labelled with pi
   bool integer = false;   // integer ticks only (counts)
   // When not empty: exactly these ticks (data coordinate, label), e.g. on a warped axis.
-  std::vector<std::pair<double, std::string>> fixed_ticks;
+  std::vector<std::pair<double, std::string>> fixed_ticks = {};
 };
 
 struct Inset {
