@@ -1,5 +1,6 @@
 #include "algebra/exact_number.hpp"
 
+#include <algorithm>
 #include <cctype>
 
 namespace cuspidal {
@@ -36,6 +37,14 @@ mpq_class parse_exact_number(const std::string& raw, const std::string& field) {
     const std::string num = trim(text.substr(0, slash)), den = trim(text.substr(slash + 1));
     if (!is_integer_literal(num) || !all_digits(den))
       throw InputError(field, "'" + text + "' is not a fraction p/q of integers");
+    auto significant = [](const std::string& d) {
+      size_t k = d.find_first_not_of("+-0");
+      return k == std::string::npos ? size_t(0) : d.size() - k;
+    };
+    if (significant(num) > size_t(kMaxNumberDigits) || significant(den) > size_t(kMaxNumberDigits))
+      throw InputError(field, "a fraction with more than " + std::to_string(kMaxNumberDigits) +
+                                  " digits in its numerator or denominator (" + std::to_string(text.size()) +
+                                  " characters) is beyond the input limits");
     mpz_class q(den, 10);
     if (q == 0) throw InputError(field, "'" + text + "' has a zero denominator");
     mpq_class r(mpz_class(num[0] == '+' ? num.substr(1) : num, 10), q);
@@ -67,6 +76,16 @@ mpq_class parse_exact_number(const std::string& raw, const std::string& field) {
     exponent = std::stol(exp_text);
   }
   if (i != text.size()) throw InputError(field, "'" + text + "' is not a number (unexpected characters)");
+  {
+    // The digits of the exact value's numerator and denominator, before building them.
+    const std::string all = int_part + frac_part;
+    const size_t lead = all.find_first_not_of('0');
+    const long sig = lead == std::string::npos ? 0 : long(all.size() - lead);
+    const long scale = exponent - long(frac_part.size());  // value = digits * 10^scale
+    if (sig > 0 && (sig + std::max(0L, scale) > kMaxNumberDigits || -std::min(0L, scale) > kMaxNumberDigits))
+      throw InputError(field, "a number whose exact value needs more than " + std::to_string(kMaxNumberDigits) +
+                                  " digits (" + std::to_string(text.size()) + " characters) is beyond the input limits");
+  }
   mpz_class mantissa(int_part + frac_part, 10);
   exponent -= static_cast<long>(frac_part.size());
   mpz_class ten_power;

@@ -26,6 +26,13 @@ mpq_class parse_exact_number(const std::string& text, const std::string& field);
 bool all_digits(const std::string& s);
 
 constexpr int kMaxDecimalExponent = 1000;
+// The numerator and the denominator of a number read from text have at most this many decimal
+// digits (a length of a real design has fewer than 20): beyond, the exact engine's integers
+// would grow without bound, so such input is refused at the edge (docs/architecture.md).
+constexpr int kMaxNumberDigits = 100;
+// The lengths of a design and the L1 of a slice lie within this factor of each other (the
+// exact engine's time grows with the digits of their ratio).
+constexpr double kMaxLengthRatioExponent = 12;  // 10^12
 
 // Canonical exact string: "p/q" in lowest terms, or "p" for an integer.
 std::string exact_string(const mpq_class& x);

@@ -1,5 +1,7 @@
 #include "kinematics/geometry.hpp"
 
+#include "kinematics/scaled_slice.hpp"
+
 namespace cuspidal {
 
 Geometry Geometry::from_strings(const GeometryInput& input) {
@@ -23,6 +25,8 @@ Geometry Geometry::from_strings(const GeometryInput& input) {
                        std::string("violates the triangle inequality: ") + GeometryInput::kKeys[i] + " > " +
                            GeometryInput::kKeys[j] + " + " + GeometryInput::kKeys[k] + " (no platform triangle)");
   }
+  // The scale limit among the design's own lengths (with L1 it is checked per slice).
+  check_length_ratio(g, g.d1());
   return g;
 }
 

@@ -22,7 +22,27 @@ void split_square(const mpz_class& n, mpz_class* s, mpz_class* core, unsigned lo
   *core = rest;
 }
 
+void check_length_ratio(const Geometry& g, const mpq_class& L1) {
+  const mpq_class values[7] = {g.a2(), g.a3x(), g.a3y(), g.d1(), g.d2(), g.d3(), L1};
+  const char* names[7] = {"a2", "a3x", "a3y", "d1", "d2", "d3", "L1"};
+  mpq_class largest = 0;
+  int smallest = -1;
+  for (int i = 0; i < 7; ++i) {
+    const mpq_class v = abs(values[i]);
+    if (v == 0) continue;
+    if (v > largest) largest = v;
+    if (smallest < 0 || v < abs(values[smallest])) smallest = i;
+  }
+  mpz_class limit;
+  mpz_ui_pow_ui(limit.get_mpz_t(), 10, (unsigned long)kMaxLengthRatioExponent);
+  if (smallest >= 0 && largest > abs(values[smallest]) * limit)
+    throw InputError(names[smallest], "the lengths of a design and its L1 must lie within a factor 10^" +
+                                          std::to_string(int(kMaxLengthRatioExponent)) +
+                                          " of each other (the input limits, docs/architecture.md)");
+}
+
 IntegerLengths IntegerLengths::make(const Geometry& g, const mpq_class& L1, const mpz_class& extra) {
+  check_length_ratio(g, L1);
   const mpq_class values[7] = {g.a2(), g.a3x(), g.a3y(), g.d1(), g.d2(), g.d3(), L1};
   IntegerLengths n;
   n.lambda = extra;

@@ -29,6 +29,10 @@ ScaledSlice turned_theta1(const ScaledSlice& s);
 // The seven lengths a2, a3x, a3y, d1, d2, d3, L1 times lambda = lcm(their denominators and
 // `extra`): integers. The first step of every exact computation on a slice (the engine's
 // ScaledSlice, the direct kinematics, whose `extra` clears the denominators of L2^2, L3^2).
+// The input limit on the design's scale (algebra/exact_number.hpp): every nonzero length and
+// L1 within a factor 10^12 of the others. InputError naming the smallest one otherwise.
+void check_length_ratio(const Geometry& g, const mpq_class& L1);
+
 struct IntegerLengths {
   mpz_class lambda;
   mpz_class a2, a3x, a3y, d1, d2, d3, L1;
