@@ -145,6 +145,8 @@ struct GeneratedGeometry {
 // a2 in [10, 20], a3x in [-5, 15], a3y in [5, 15], d_i in [10, 25] with the strict triangle
 // inequality (a proper platform triangle), L1 in [10, 25] — the sizes of zein2006.
 std::vector<GeneratedGeometry> generate_geometries(long count, std::uint64_t seed);
+// The same records one at a time (constant memory, for `generate --count` in the millions).
+void for_each_generated_geometry(long count, std::uint64_t seed, const std::function<void(const GeneratedGeometry&)>& emit);
 // One JSON Lines record; L1_json: raw JSON for the L1 value (empty: the geometry's own L1).
 std::string generated_json_line(const GeneratedGeometry& g, const std::string& L1_json = "");
 

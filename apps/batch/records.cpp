@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -651,10 +652,8 @@ std::string hundredths(long v) {
 
 }  // namespace
 
-std::vector<GeneratedGeometry> generate_geometries(long count, std::uint64_t seed) {
+void for_each_generated_geometry(long count, std::uint64_t seed, const std::function<void(const GeneratedGeometry&)>& emit) {
   SplitMix64 rng{seed};
-  std::vector<GeneratedGeometry> out;
-  out.reserve(size_t(count > 0 ? count : 0));
   for (long i = 1; i <= count; ++i) {
     GeneratedGeometry g;
     g.id = "gen-" + std::to_string(seed) + "-" + std::to_string(i);
@@ -668,8 +667,14 @@ std::vector<GeneratedGeometry> generate_geometries(long count, std::uint64_t see
     const long L1 = rng.uniform(1000, 2500);
     g.text = {hundredths(a2), hundredths(a3x), hundredths(a3y), hundredths(d1), hundredths(d2), hundredths(d3)};
     g.L1 = hundredths(L1);
-    out.push_back(g);
+    emit(g);
   }
+}
+
+std::vector<GeneratedGeometry> generate_geometries(long count, std::uint64_t seed) {
+  std::vector<GeneratedGeometry> out;
+  out.reserve(size_t(count > 0 ? count : 0));
+  for_each_generated_geometry(count, seed, [&](const GeneratedGeometry& g) { out.push_back(g); });
   return out;
 }
 

@@ -92,9 +92,9 @@ int run_generate(const std::vector<std::string>& argv) {
     if (!file) throw InputError("--output", "cannot write '" + output + "'");
     out = &file;
   }
-  const auto geoms = batch::generate_geometries(count, seed);
   if (format == "csv") *out << "id,a2,a3x,a3y,d1,d2,d3,L1\n";
-  for (const auto& g : geoms) {
+  // One record at a time: the memory does not grow with --count.
+  batch::for_each_generated_geometry(count, seed, [&](const batch::GeneratedGeometry& g) {
     if (format == "csv") {
       *out << g.id;
       for (const auto& x : g.text) *out << ',' << x;
@@ -102,7 +102,7 @@ int run_generate(const std::vector<std::string>& argv) {
     } else {
       *out << batch::generated_json_line(g, L1_json) << '\n';
     }
-  }
+  });
   out->flush();
   if (!*out) throw std::runtime_error("write failed");
   return kExitOk;
