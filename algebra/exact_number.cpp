@@ -78,10 +78,13 @@ mpq_class parse_exact_number(const std::string& raw, const std::string& field) {
   if (i != text.size()) throw InputError(field, "'" + text + "' is not a number (unexpected characters)");
   {
     // The digits of the exact value's numerator and denominator, before building them.
-    const std::string all = int_part + frac_part;
+    // Trailing zeros of the fraction change nothing ("1.000" is 1).
+    std::string frac = frac_part;
+    while (!frac.empty() && frac.back() == '0') frac.pop_back();
+    const std::string all = int_part + frac;
     const size_t lead = all.find_first_not_of('0');
     const long sig = lead == std::string::npos ? 0 : long(all.size() - lead);
-    const long scale = exponent - long(frac_part.size());  // value = digits * 10^scale
+    const long scale = exponent - long(frac.size());  // value = digits * 10^scale
     if (sig > 0 && (sig + std::max(0L, scale) > kMaxNumberDigits || -std::min(0L, scale) > kMaxNumberDigits))
       throw InputError(field, "a number whose exact value needs more than " + std::to_string(kMaxNumberDigits) +
                                   " digits (" + std::to_string(text.size()) + " characters) is beyond the input limits");

@@ -63,9 +63,11 @@ bool divides_exactly(const ZPoly& f, const ZwPoly& P) {
 // proves it; the failing exact divisions of dividing one factor at a time are saved. An unlucky
 // prime (the bound too high) falls back on one division at a time.
 long divide_out(ZPoly* rest, const ZPoly& c) {
+  // A prime dividing neither lc(c) nor lc(rest): the reductions keep their degrees, so the
+  // count of divisions modulo p bounds the one over Z.
   ulong p = UWORD(1) << 61;
   do p = n_nextprime(p, 1);
-  while (fmpz_fdiv_ui(fmpz_poly_lead(c.get()), p) == 0);
+  while (fmpz_fdiv_ui(fmpz_poly_lead(c.get()), p) == 0 || fmpz_fdiv_ui(fmpz_poly_lead(rest->get()), p) == 0);
   nmod_poly_t r, d, q, rem;
   nmod_poly_init(r, p);
   nmod_poly_init(d, p);

@@ -358,7 +358,12 @@ void image_of_resultant(const ZwPoly2& f, const ZwPoly2& g, long N, bool rationa
     }
     batch_invert(&inv2u, mod);
     const ulong half = n_invmod(2, p);
-    mp_ptr* tree = _nmod_poly_tree_alloc(slong(M));
+    struct Tree {  // freed on every path, a bad_alloc included
+      mp_ptr* t;
+      slong n;
+      ~Tree() { _nmod_poly_tree_free(t, n); }
+    } owner{_nmod_poly_tree_alloc(slong(M)), slong(M)};
+    mp_ptr* tree = owner.t;
     _nmod_poly_tree_build(tree, squares.data(), slong(M), mod);
     std::vector<ulong> weights(M);
     _nmod_poly_interpolation_weights(weights.data(), tree, slong(M), mod);
@@ -380,7 +385,6 @@ void image_of_resultant(const ZwPoly2& f, const ZwPoly2& g, long N, bool rationa
     interpolate(va, &out->a);
     if (!rational) interpolate(vb, &out->b);
     else out->b.clear();
-    _nmod_poly_tree_free(tree, slong(M));
   }
   out->ok = ok;
 }

@@ -22,9 +22,9 @@ void split_square(const mpz_class& n, mpz_class* s, mpz_class* core, unsigned lo
   *core = rest;
 }
 
-void check_length_ratio(const Geometry& g, const mpq_class& L1) {
+void check_length_ratio(const Geometry& g, const mpq_class& L1, const char* L1_name) {
   const mpq_class values[7] = {g.a2(), g.a3x(), g.a3y(), g.d1(), g.d2(), g.d3(), L1};
-  const char* names[7] = {"a2", "a3x", "a3y", "d1", "d2", "d3", "L1"};
+  const char* names[7] = {"a2", "a3x", "a3y", "d1", "d2", "d3", L1_name};
   mpq_class largest = 0;
   int smallest = -1;
   for (int i = 0; i < 7; ++i) {
@@ -42,7 +42,6 @@ void check_length_ratio(const Geometry& g, const mpq_class& L1) {
 }
 
 IntegerLengths IntegerLengths::make(const Geometry& g, const mpq_class& L1, const mpz_class& extra) {
-  check_length_ratio(g, L1);
   const mpq_class values[7] = {g.a2(), g.a3x(), g.a3y(), g.d1(), g.d2(), g.d3(), L1};
   IntegerLengths n;
   n.lambda = extra;

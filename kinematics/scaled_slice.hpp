@@ -30,8 +30,10 @@ ScaledSlice turned_theta1(const ScaledSlice& s);
 // `extra`): integers. The first step of every exact computation on a slice (the engine's
 // ScaledSlice, the direct kinematics, whose `extra` clears the denominators of L2^2, L3^2).
 // The input limit on the design's scale (algebra/exact_number.hpp): every nonzero length and
-// L1 within a factor 10^12 of the others. InputError naming the smallest one otherwise.
-void check_length_ratio(const Geometry& g, const mpq_class& L1);
+// L1 within a factor 10^12 of the others. InputError naming the smallest one otherwise. Checked
+// where a user's slice enters (cusps, dk, curves), not on the engine's own sample slices (the
+// L1 family interpolates at L1 = 1, 2, ... whatever the design's scale).
+void check_length_ratio(const Geometry& g, const mpq_class& L1, const char* L1_name = "L1");
 
 struct IntegerLengths {
   mpz_class lambda;

@@ -832,6 +832,9 @@ DkResult direct_kinematics(const Geometry& g, const mpq_class& L1, const mpq_cla
   if (L1 < 0) throw InputError("L1", "leg length must be nonnegative");
   if (L2 < 0) throw InputError("L2", "leg length must be nonnegative");
   if (L3 < 0) throw InputError("L3", "leg length must be nonnegative");
+  check_length_ratio(g, L1, "L1");
+  check_length_ratio(g, L2, "L2");
+  check_length_ratio(g, L3, "L3");
   mpz_class extra;
   mpz_lcm(extra.get_mpz_t(), L2.get_den().get_mpz_t(), L3.get_den().get_mpz_t());
   return solve(g, L1, L2 * L2, L3 * L3, extra, digits);

@@ -241,7 +241,11 @@ void KRoots::tighten_real_roots(slong target_prec) {
       (s_mid == s_lo ? lo : hi) = mid;
       x = ball_between(lo, hi, target_prec);
     }
-    arb_set(acb_realref(iso_.roots[k].get()), x.get());
+    // Both the old box and x hold the root: their intersection does (x may stick out of the
+    // old box by a rounding of ball_between).
+    Arb cut;
+    if (arb_intersection(cut.get(), x.get(), acb_realref(iso_.roots[k].get()), target_prec))
+      arb_set(acb_realref(iso_.roots[k].get()), cut.get());
   }
 }
 

@@ -28,11 +28,17 @@ std::string cell(const std::string& s) {
   return q + "\"";
 }
 
-// A scalar JSON value as cell text: strings unquoted, numbers and booleans as written.
+// A scalar JSON value as cell text: strings unquoted (line breaks as spaces, so that every row
+// is one line of the file; the JSON column keeps the exact text), numbers and booleans as written.
 std::string scalar(const json::Value* v) {
   if (!v) return "";
   switch (v->type) {
-    case json::Value::String:
+    case json::Value::String: {
+      std::string t = v->text;
+      for (auto& c : t)
+        if (c == '\n' || c == '\r') c = ' ';
+      return t;
+    }
     case json::Value::Number: return v->text;
     case json::Value::Bool: return v->boolean ? "true" : "false";
     default: return "";

@@ -391,6 +391,17 @@ class Pool {
   // Until every task has its line or the stop flag is set.
   void run(const std::vector<Task>& tasks) {
     tasks_ = &tasks;
+    // A worker that died leaves a broken task pipe: a write to it must fail (EPIPE), not kill
+    // the parent. Restored on return.
+    struct IgnoreSigpipe {
+      struct sigaction old {};
+      IgnoreSigpipe() {
+        struct sigaction ign {};
+        ign.sa_handler = SIG_IGN;
+        ::sigaction(SIGPIPE, &ign, &old);
+      }
+      ~IgnoreSigpipe() { ::sigaction(SIGPIPE, &old, nullptr); }
+    } ignore_sigpipe;
     size_t next = 0;
     while (!stopped()) {
       // Bad records need no worker; every idle worker gets the next slice.
@@ -446,24 +457,43 @@ class Pool {
   // can be started at all (fork or pipe failing with none running: nothing could progress).
   bool assign_idle(size_t* next) {
     const std::vector<Task>& tasks = *tasks_;
-    for (auto& w : workers_) {
+    for (size_t i = 0; i < workers_.size();) {
+      Worker& w = workers_[i];
+      if (w.task < 0 && w.eof) {  // died while idle: reaped, replaced below
+        workers_.erase(workers_.begin() + long(i));
+        continue;
+      }
       if (*next >= tasks.size()) return true;
-      if (w.task >= 0 || !tasks[*next].slice) continue;
-      give(w, long((*next)++));
+      if (w.task >= 0 || !tasks[*next].slice) {
+        ++i;
+        continue;
+      }
+      // A worker that cannot take the task (it died: EPIPE) is replaced; the task stays next.
+      if (!give(w, long(*next))) {
+        workers_.erase(workers_.begin() + long(i));
+        continue;
+      }
+      ++*next;
+      ++i;
     }
     while (int(workers_.size()) < opt_.threads && *next < tasks.size() && tasks[*next].slice) {
       if (!spawn()) return !workers_.empty();
-      give(workers_.back(), long((*next)++));
+      if (!give(workers_.back(), long(*next))) {  // a fresh worker gone at once: like a failed fork
+        workers_.pop_back();
+        return !workers_.empty();
+      }
+      ++*next;
     }
     return true;
   }
 
-  void give(Worker& w, long index) {
+  // False when the worker's task pipe is broken (the worker is gone); the task is not given.
+  bool give(Worker& w, long index) {
     const std::string line = std::to_string(index) + "\n";
+    if (!write_all(w.tasks_fd.get(), line.data(), line.size())) return false;
     w.task = index;
     w.start = Clock::now();
-    // A worker that died meanwhile shows as EOF on its answers: collect() reports the task.
-    if (!write_all(w.tasks_fd.get(), line.data(), line.size())) w.eof = true;
+    return true;
   }
 
   bool spawn() {
@@ -535,6 +565,10 @@ class Pool {
                                      : error_line(task.rec->line, task.rec->id_json, &task.slice->L1_text,
                                                   "worker process answered a malformed line"));
         w.task = -1;
+        if (w.eof) {  // answered, then gone: reaped now, replaced on the next assignment
+          workers_.erase(workers_.begin() + long(i));
+          continue;
+        }
         ++i;
         continue;
       }

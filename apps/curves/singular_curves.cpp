@@ -872,6 +872,7 @@ void Tracer::finish_arcs() {
 void Tracer::run(const mpq_class& L1) {
   const auto t_start = Clock::now();
   auto t0 = Clock::now();
+  check_length_ratio(g_, L1);
   s_ = ScaledSlice::make(g_, L1);
   out_.slice = s_;
   if (s_.flat) {

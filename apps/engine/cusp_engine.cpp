@@ -597,6 +597,7 @@ class SliceRun {
 
 CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::string& L1_text,
                          const CuspOptions& options) {
+  check_length_ratio(g, L1);
   return SliceRun(g, L1, L1_text, options).run();
 }
 

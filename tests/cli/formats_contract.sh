@@ -58,6 +58,16 @@ for p in sys.argv[2:]:
 print("OK: CSV outputs round-trip through batch, shards, merge and a resume")
 PY
 
+# An id with a line break stays one CSV row: a resume keeps it, a merge keeps it.
+printf '%s\n' '{"id":"two\nlines","geometry":"zein2006b","L1":"5"}' > "$T/nl.jsonl"
+"$BIN" batch --input "$T/nl.jsonl" --output "$T/nl.csv" --quiet
+[ "$(wc -l < "$T/nl.csv")" -eq 2 ] || fail "a line break in an id split the CSV row"
+"$BIN" batch --input "$T/nl.jsonl" --output "$T/nl.csv" --resume 2> "$T/resume.txt"
+grep -q "1 already in the output, 0 computed now" "$T/resume.txt" || fail "resume of a CSV row with a line break: $(cat "$T/resume.txt")"
+"$BIN" merge --output "$T/nl-merged.jsonl" "$T/nl.csv" 2> /dev/null
+grep -q '"id":"two\\nlines"' "$T/nl-merged.jsonl" || fail "merge lost the row with a line break"
+echo "OK: a line break inside a field keeps its CSV row"
+
 # sweep --csv-files: slices, transitions and intervals as three CSV files that agree.
 "$BIN" sweep --geometry zein2006b --from 2 --to 10 --slices 30 --csv --csv-files "$T/sw" --no-progress > "$T/sw-stdout.csv"
 cmp -s "$T/sw-stdout.csv" "$T/sw-slices.csv" || fail "--csv-files slices differ from --csv on standard output"
