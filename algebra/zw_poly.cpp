@@ -53,6 +53,8 @@ std::string ZPoly::to_string(const char* var) const {
 ZwPoly add(const ZwPoly& x, const ZwPoly& y) { return ZwPoly{x.a + y.a, x.b + y.b}; }
 ZwPoly sub(const ZwPoly& x, const ZwPoly& y) { return ZwPoly{x.a - y.a, x.b - y.b}; }
 ZwPoly scale(const ZwPoly& x, const mpz_class& c) { return ZwPoly{x.a * c, x.b * c}; }
+ZwPoly derivative(const ZwPoly& x) { return ZwPoly{x.a.derivative(), x.b.derivative()}; }
+
 ZwPoly conjugate(const ZwPoly& x) { return ZwPoly{x.a, x.b * mpz_class(-1)}; }
 
 ZwPoly mul(const ZwPoly& x, const ZwPoly& y, const mpz_class& D) {

@@ -49,6 +49,8 @@ ZwPoly mul(const ZwPoly& x, const ZwPoly& y, const mpz_class& D);
 ZwPoly scale(const ZwPoly& x, const mpz_class& c);
 // a - w b: the image under w -> -w (the mirror platform's polynomial).
 ZwPoly conjugate(const ZwPoly& x);
+// d/dx of both parts.
+ZwPoly derivative(const ZwPoly& x);
 
 // N(P) = P * conj(P) = a^2 - D b^2 in Z[x]: its roots are this platform's and the mirror's.
 // For K = Q the norm is P itself (P must have no w-part).

@@ -232,6 +232,25 @@ bool confirm_cusp(const RouteEquations& eq, const ScaledSlice& s, const Constrai
   return row && col;
 }
 
+PointVerdict classify_fiber_point(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys,
+                                  const PointRef& pt, slong prec, bool may_confirm) {
+  PointVerdict v;
+  const std::string head = "fiber point " + describe(pt, prec) + ": ";
+  if (may_confirm && rank_zero_at(s, pt)) {
+    v.kind = PointVerdict::kCusp;
+    v.line = head + kRankZeroCusp;
+  } else if (const std::string how = refute_cusp(eq, s, sys, pt, prec); !how.empty()) {
+    v.kind = PointVerdict::kNotCusp;
+    v.line = head + "not a cusp (" + how + ")";
+  } else if (may_confirm && confirm_cusp(eq, s, sys, pt, prec)) {
+    v.kind = PointVerdict::kCusp;
+    v.line = head + "a cusp (kept)";
+  } else {
+    v.line = head + "undecided";
+  }
+  return v;
+}
+
 std::string describe(const PointRef& pt, slong prec) {
   Arb theta1, alpha;
   angles_of(pt, prec, &theta1, &alpha);
@@ -298,21 +317,10 @@ std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& 
     out.clear();
     std::vector<PointRef> confirmed;
     for (const auto& pt : points) {
-      if (cusps && rank_zero_at(s, pt)) {
-        out.push_back("fiber point " + describe(pt, prec) + ": " + kRankZeroCusp);
-        confirmed.push_back(pt);
-        continue;
-      }
-      const std::string how = refute_cusp(eq, s, sys, pt, prec);
-      if (!how.empty()) {
-        out.push_back("fiber point " + describe(pt, prec) + ": not a cusp (" + how + ")");
-      } else if (cusps && confirm_cusp(eq, s, sys, pt, prec)) {
-        out.push_back("fiber point " + describe(pt, prec) + ": a cusp (kept)");
-        confirmed.push_back(pt);
-      } else {
-        out.push_back("fiber point " + describe(pt, prec) + ": undecided");
-        all_decided = false;
-      }
+      const PointVerdict v = classify_fiber_point(eq, s, sys, pt, prec, cusps != nullptr);
+      out.push_back(v.line);
+      if (v.kind == PointVerdict::kCusp) confirmed.push_back(pt);
+      if (v.kind == PointVerdict::kUndecided) all_decided = false;
     }
     if (all_decided) {
       if (cusps) cusps->insert(cusps->end(), confirmed.begin(), confirmed.end());

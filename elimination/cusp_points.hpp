@@ -60,6 +60,16 @@ std::string refute_cusp(const RouteEquations& eq, const ScaledSlice& s, const Co
 // At an exact common root: a genuine cusp when the vectors the condition is built from do not vanish.
 bool confirm_cusp(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys, const PointRef& pt,
                   slong prec);
+// One fiber point where the curve and the condition may both vanish, decided: a rank-0 point
+// (a cusp), refuted, confirmed (only when may_confirm), or undecided; `line` says which and why
+// ("fiber point theta1 = ..., alpha = ...: ..."), as the reports print it.
+struct PointVerdict {
+  enum Kind { kCusp, kNotCusp, kUndecided } kind = kUndecided;
+  std::string line;
+};
+PointVerdict classify_fiber_point(const RouteEquations& eq, const ScaledSlice& s, const ConstraintSystem& sys,
+                                  const PointRef& pt, slong prec, bool may_confirm = true);
+
 // The exact fiber over t1 = n/d (d = 0: theta1 = pi): its common real points.
 bool exact_fiber_points(const RouteEquations& eq, const ScaledSlice& s, const mpz_class& n, const mpz_class& d,
                         slong prec, std::vector<PointRef>* points, std::string* why);

@@ -61,8 +61,6 @@ ZwPoly t_content(const ZwPoly2& g, const QuadraticField& K) {
 
 bool vanishes_at_zero(const ZwPoly& c) { return c.a.coeff(0) == 0 && c.b.coeff(0) == 0; }
 
-ZwPoly derivative(const ZwPoly& p) { return ZwPoly{p.a.derivative(), p.b.derivative()}; }
-
 // x / y over K when y divides x, made primitive (false when it does not divide).
 bool divide_over_K(const ZwPoly& x, const ZwPoly& y, const QuadraticField& K, ZwPoly* q) {
   auto pseudo = [](const ZPoly& a, const ZPoly& b, ZPoly* out) {

@@ -305,6 +305,8 @@ const CatalogueDesign kCatalogue[] = {
     {SpecialClass::CollinearFlat, "10,4,0,5,3,2"},          {SpecialClass::CollinearFlat, "7,3,0,2,5,3"},
 };
 
+static_assert(std::size(kCatalogue) >= 40, "issue 10 asks for at least forty special designs");
+
 // The design moved 1e-6 off its class: a3y for a collinear base, a3x otherwise.
 Geometry nudged(const Geometry& g) {
   GeometryInput in = g.input();
@@ -397,4 +399,4 @@ TEST_CASE("special designs catalogue: collinear bases, with proper and flat plat
     if (d.kind == SpecialClass::Collinear || d.kind == SpecialClass::CollinearFlat) check_catalogue_design(d);
 }
 
-TEST_CASE("special designs catalogue: at least forty designs") { CHECK(std::size(kCatalogue) >= 40); }
+

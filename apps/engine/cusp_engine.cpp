@@ -323,21 +323,10 @@ class SliceRun {
     r.locus = "theta1=pi";
     r.check = "exact fiber at t1 = infinity (leading coefficients in t1), common roots decided exactly";
     for (const auto& pt : points) {
-      if (rank_zero_at(s_, pt)) {
-        r.reexamined.push_back("fiber point " + describe(pt, 256) + ": " + kRankZeroCusp);
-        cusps_at_pi_.push_back(pt);
-        continue;
-      }
-      const std::string how = refute_cusp(eq_, s_, sys_, pt, 256);
-      if (!how.empty()) {
-        r.reexamined.push_back("fiber point " + describe(pt, 256) + ": not a cusp (" + how + ")");
-      } else if (confirm_cusp(eq_, s_, sys_, pt, 256)) {
-        r.reexamined.push_back("fiber point " + describe(pt, 256) + ": a cusp (kept)");
-        cusps_at_pi_.push_back(pt);
-      } else {
-        r.reexamined.push_back("fiber point " + describe(pt, 256) + ": undecided");
-        uncertified("a point of the theta1 = pi fiber could not be classified");
-      }
+      const PointVerdict v = classify_fiber_point(eq_, s_, sys_, pt, 256);
+      r.reexamined.push_back(v.line);
+      if (v.kind == PointVerdict::kCusp) cusps_at_pi_.push_back(pt);
+      if (v.kind == PointVerdict::kUndecided) uncertified("a point of the theta1 = pi fiber could not be classified");
     }
     rep_.notes.push_back(drop);
     rep_.removed.push_back(std::move(r));
@@ -424,9 +413,9 @@ class SliceRun {
       qroots.reset(new KRoots(KPolynomial(Q, s_.field)));
       // A quick attempt first; a failure there is usually a repeated factor (a design with a
       // symmetry), which the exact gcd with Q' shows at once instead of raising the precision.
-      if (!qroots->isolate(precision::kIsolationStart, 2 * precision::kIsolationStart) &&
-          (gcd_over_K(Q, ZwPoly{Q.a.derivative(), Q.b.derivative()}, s_.field).degree() > 0 ||
-           !qroots->isolate(precision::kIsolationStart)))
+      const slong quick = 2 * precision::kIsolationStart;
+      if (!qroots->isolate(precision::kIsolationStart, quick) &&
+          (gcd_over_K(Q, derivative(Q), s_.field).degree() > 0 || !qroots->isolate(precision::next(quick))))
         qroots.reset();
     }
     const double isolate_ms = ms_since(t_isolate);
@@ -567,13 +556,9 @@ class SliceRun {
     if (!exact_fiber_points(eq_, s_, t1.get_num(), t1.get_den(), 256, &points, &why)) return false;
     std::vector<const PointRef*> cusps;
     for (const auto& pt : points) {
-      if (rank_zero_at(s_, pt)) {
-        cusps.push_back(&pt);
-        continue;
-      }
-      if (!refute_cusp(eq_, s_, sys_, pt, 256).empty()) continue;
-      if (!confirm_cusp(eq_, s_, sys_, pt, 256)) return false;
-      cusps.push_back(&pt);
+      const PointVerdict v = classify_fiber_point(eq_, s_, sys_, pt, 256);
+      if (v.kind == PointVerdict::kUndecided) return false;
+      if (v.kind == PointVerdict::kCusp) cusps.push_back(&pt);
     }
     rep_.notes.push_back("the fiber over the rational root t1 = " + t1.get_str() + " of Q was decided exactly");
     for (const auto* pt : cusps) add_exact_cusp(*pt, false, t1);
