@@ -51,14 +51,14 @@ endif()
 
 # ---------------------------------------------------------------- install
 # `cmake --install build --prefix P`: bin/cuspidal; lib/libcuspidal.so, the engine (the modules
-# algebra, kinematics, roots, elimination, apps/io, apps/engine in one shared library); their
+# algebra, kinematics, roots, elimination, apps/files, apps/io, apps/engine in one shared library); their
 # headers under include/cuspidal/ (as in the tree: #include "apps/engine/cusp_engine.hpp");
 # a CMake package (find_package(cuspidal) -> cuspidal::cuspidal) and lib/pkgconfig/cuspidal.pc;
 # the Python module under lib/python3/dist-packages when it is built.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-set(CUSPIDAL_ENGINE_MODULES cuspidal_engine cuspidal_io cuspidal_elimination cuspidal_roots cuspidal_kinematics
-    cuspidal_algebra)
+set(CUSPIDAL_ENGINE_MODULES cuspidal_engine cuspidal_io cuspidal_files cuspidal_elimination cuspidal_roots
+    cuspidal_kinematics cuspidal_algebra)
 file(WRITE ${CMAKE_BINARY_DIR}/generated/libcuspidal.cpp "// The engine's modules, linked whole into libcuspidal.\n")
 add_library(cuspidal_shared SHARED ${CMAKE_BINARY_DIR}/generated/libcuspidal.cpp)
 set(whole_archives)
@@ -72,7 +72,7 @@ set_target_properties(cuspidal_shared PROPERTIES OUTPUT_NAME cuspidal VERSION ${
                       SOVERSION ${PROJECT_VERSION_MAJOR} LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 install(TARGETS cuspidal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS cuspidal_shared LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-foreach(dir algebra kinematics roots elimination apps/io apps/engine)
+foreach(dir algebra kinematics roots elimination apps/files apps/io apps/engine)
   install(DIRECTORY ${CMAKE_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cuspidal/${dir}
           FILES_MATCHING PATTERN "*.hpp")
 endforeach()

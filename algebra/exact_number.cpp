@@ -5,6 +5,27 @@
 
 namespace cuspidal {
 
+namespace {
+
+// The longest prefix of s of at most n bytes that does not cut a UTF-8 sequence.
+size_t utf8_prefix(const std::string& s, size_t n) {
+  if (n >= s.size()) return s.size();
+  while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;
+  return n;
+}
+
+}  // namespace
+
+std::string shown(const std::string& value, size_t max_bytes) {
+  if (value.size() <= max_bytes) return value;
+  return value.substr(0, utf8_prefix(value, max_bytes)) + "... (" + std::to_string(value.size()) + " bytes)";
+}
+
+InputError::InputError(std::string field, const std::string& problem)
+    : std::runtime_error(shown(field, 80) + ": " + shown(problem, kMaxMessageBytes)),
+      field_(std::move(field)),
+      field_prefix_(shown(field_, 80).size() + 2) {}
+
 bool all_digits(const std::string& s) {
   if (s.empty()) return false;
   for (char c : s)
@@ -36,7 +57,7 @@ mpq_class parse_exact_number(const std::string& raw, const std::string& field) {
   if (slash != std::string::npos) {
     const std::string num = trim(text.substr(0, slash)), den = trim(text.substr(slash + 1));
     if (!is_integer_literal(num) || !all_digits(den))
-      throw InputError(field, "'" + text + "' is not a fraction p/q of integers");
+      throw InputError(field, "'" + shown(text) + "' is not a fraction p/q of integers");
     auto significant = [](const std::string& d) {
       size_t k = d.find_first_not_of("+-0");
       return k == std::string::npos ? size_t(0) : d.size() - k;
@@ -46,7 +67,7 @@ mpq_class parse_exact_number(const std::string& raw, const std::string& field) {
                                   " digits in its numerator or denominator (" + std::to_string(text.size()) +
                                   " characters) is beyond the input limits");
     mpz_class q(den, 10);
-    if (q == 0) throw InputError(field, "'" + text + "' has a zero denominator");
+    if (q == 0) throw InputError(field, "'" + shown(text) + "' has a zero denominator");
     mpq_class r(mpz_class(num[0] == '+' ? num.substr(1) : num, 10), q);
     r.canonicalize();
     return r;
@@ -61,21 +82,21 @@ mpq_class parse_exact_number(const std::string& raw, const std::string& field) {
     while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) frac_part += text[i++];
   }
   if (int_part.empty() && frac_part.empty())
-    throw InputError(field, "'" + text + "' is not a number (expected e.g. 15.91, 3/2 or 1e-3)");
+    throw InputError(field, "'" + shown(text) + "' is not a number (expected e.g. 15.91, 3/2 or 1e-3)");
   long exponent = 0;
   if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
     ++i;
     std::string exp_text;
     if (i < text.size() && (text[i] == '+' || text[i] == '-')) exp_text += text[i++];
     while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) exp_text += text[i++];
-    if (!is_integer_literal(exp_text)) throw InputError(field, "'" + text + "' has a malformed exponent");
+    if (!is_integer_literal(exp_text)) throw InputError(field, "'" + shown(text) + "' has a malformed exponent");
     const std::string digits = exp_text.substr(exp_text[0] == '+' || exp_text[0] == '-' ? 1 : 0);
     if (digits.size() > 6 || std::stol(exp_text) > kMaxDecimalExponent ||
         std::stol(exp_text) < -kMaxDecimalExponent)
-      throw InputError(field, "'" + text + "' has an exponent beyond +-" + std::to_string(kMaxDecimalExponent));
+      throw InputError(field, "'" + shown(text) + "' has an exponent beyond +-" + std::to_string(kMaxDecimalExponent));
     exponent = std::stol(exp_text);
   }
-  if (i != text.size()) throw InputError(field, "'" + text + "' is not a number (unexpected characters)");
+  if (i != text.size()) throw InputError(field, "'" + shown(text) + "' is not a number (unexpected characters)");
   {
     // The digits of the exact value's numerator and denominator, before building them.
     // Trailing zeros of the fraction change nothing ("1.000" is 1).

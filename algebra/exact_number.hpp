@@ -8,15 +8,24 @@ namespace cuspidal {
 
 // Bad input from the user: names the field (a flag, a JSON key, a column) and the problem.
 // The command line turns it into a message on stderr and exit status 2.
+// A message never grows past kMaxMessageBytes (an echoed 100 KB value is cut, see shown()).
 class InputError : public std::runtime_error {
  public:
-  InputError(std::string field, const std::string& problem)
-      : std::runtime_error(field + ": " + problem), field_(std::move(field)) {}
+  InputError(std::string field, const std::string& problem);
   const std::string& field() const { return field_; }
+  // The message without the field.
+  std::string problem() const { return std::string(what()).substr(field_prefix_); }
 
  private:
   std::string field_;
+  size_t field_prefix_ = 0;
 };
+
+constexpr size_t kMaxMessageBytes = 600;
+
+// A value as a message echoes it: at most max_bytes of it (cut at a character boundary), with
+// its length said when it is cut: "xxxx... (100000 bytes)".
+std::string shown(const std::string& value, size_t max_bytes = 60);
 
 // Parses a decimal ("-1.25", "3", ".5", "2.5e-3") or a fraction ("p/q", integers) exactly.
 // Exponents beyond +-kMaxDecimalExponent are refused: they are typing errors, not geometry.

@@ -1,6 +1,7 @@
 # The front end, one CMake target per module; dependencies point one way:
-#   python -> cli -> {sweep, batch, curves} -> engine -> io ; curves, sweep -> plot
+#   python -> cli -> {sweep, batch, curves} -> engine -> io -> files ; curves, sweep -> plot -> files
 # Nothing below apps/cli knows flags, exit codes, the terminal or signals.
+add_subdirectory(files)
 add_subdirectory(io)
 add_subdirectory(plot)
 add_subdirectory(engine)

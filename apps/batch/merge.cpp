@@ -3,15 +3,16 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <map>
 
 #include "apps/batch/batch.hpp"
 #include "apps/batch/csv_output.hpp"
-#include "apps/batch/files.hpp"
+#include "apps/files/files.hpp"
 
 namespace cuspidal {
 namespace batch {
+
+using namespace files;
 
 namespace {
 
@@ -39,19 +40,31 @@ MergeStats merge_outputs(const std::vector<std::string>& inputs, const std::stri
   std::map<Key, Entry> best;
   size_t seq = 0;
   long lines_in = 0, torn = 0, invalid = 0, duplicates = 0, conflicts = 0;
+  // The output is checked before any input is read (a folder, a socket, a missing folder: at once).
+  OutputTarget target;
+  try {
+    target = check_output(output, "output file");
+  } catch (const InputError& e) {
+    throw RunInputError(RunInput::OutputFile, e.problem());
+  }
   for (const auto& path : inputs) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw InputError(path, std::string("cannot read: ") + std::strerror(errno));
+    LineReader reader(open_input(path, "inputs"), path, kMaxLineBytes, kMaxOutputFileBytes);
     const bool csv = is_csv_output(path);
     std::string line;
     long n = 0;
-    while (std::getline(f, line)) {
+    bool complete = true, too_long = false;
+    while (reader.next(line, &complete, &too_long)) {
       ++n;
-      if (f.eof()) {
+      if (!complete) {
         ++torn;
         warn(path + ": ignoring an incomplete last line " + std::to_string(n) +
              " (a killed shard? resume its batch run first)");
         break;
+      }
+      if (too_long) {
+        ++invalid;
+        warn(path + ":" + std::to_string(n) + ": a line longer than " + bytes_text(kMaxLineBytes) + ", skipped");
+        continue;
       }
       if (csv && line == kCsvOutputHeader) continue;
       if (csv) {
@@ -88,7 +101,6 @@ MergeStats merge_outputs(const std::vector<std::string>& inputs, const std::stri
              e.key.L1 + " than an earlier file; the first is kept");
       }
     }
-    if (f.bad()) throw InputError(path, "read error");
   }
 
   std::vector<const Entry*> order;
@@ -102,16 +114,17 @@ MergeStats merge_outputs(const std::vector<std::string>& inputs, const std::stri
     return a->seq < b->seq;
   });
 
-  // Written to a temporary file in the same folder, synced, renamed: all or nothing.
-  ReplacementFile file(output, ".merge-");
+  // One write: a regular file all or nothing (a temporary file in its folder, synced, renamed),
+  // a device or a FIFO in place.
   const bool csv_out = is_csv_output(output);
-  if (csv_out) file.append(std::string(kCsvOutputHeader) + '\n');
+  std::string text;
+  if (csv_out) text += std::string(kCsvOutputHeader) + '\n';
   long results = 0, errors = 0, timeouts = 0;
   for (const Entry* e : order) {
-    file.append((csv_out ? csv_output_row(e->text) : e->text) + '\n');
+    text += (csv_out ? csv_output_row(e->text) : e->text) + '\n';
     (e->kind == Kind::Result ? results : e->kind == Kind::Error ? errors : timeouts)++;
   }
-  file.commit();
+  write_output(target, text);
   MergeStats st;
   st.files = long(inputs.size());
   st.lines_in = lines_in;

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "apps/files/files.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "apps/engine/cusp_report.hpp"
 #include "apps/batch/batch.hpp"
@@ -93,6 +94,15 @@ json::Value csv_L1_value(const std::string& cell) {
   a.type = json::Value::Array;
   a.array = std::move(items);
   return a;
+}
+
+// A line beyond the line limit is an error record; it is not parsed.
+Record too_long_record(long line, size_t bytes) {
+  Record r;
+  r.line = line;
+  r.error = "the line has " + std::to_string(bytes) + " bytes, more than the limit of " +
+            files::bytes_text(files::kMaxLineBytes);
+  return r;
 }
 
 constexpr const char* kRequiredColumns[] = {"id", "a2", "a3x", "a3y", "d1", "d2", "d3", "L1"};
@@ -361,6 +371,10 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
         ++in.blank_lines;
         continue;
       }
+      if (l.size() > files::kMaxLineBytes) {
+        in.records.push_back(too_long_record(n, l.size()));
+        continue;
+      }
       in.records.push_back(record_from_json_line(l, n));
     }
     return in;
@@ -388,6 +402,10 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
           throw RunInputError(RunInput::InputFile, std::string("CSV header lacks the column '") + c +
                                           "' (expected id,a2,a3x,a3y,d1,d2,d3,L1 in any order)");
       have_header = true;
+      continue;
+    }
+    if (l.size() > files::kMaxLineBytes) {
+      in.records.push_back(too_long_record(n, l.size()));
       continue;
     }
     Record r;
@@ -428,7 +446,8 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
       }
     }
     r = record_from_value(obj, n);
-    if (r.ok() && !L1_error.empty()) {
+    // The L1 cell was there but malformed: say so, not "missing key".
+    if (!L1_error.empty() && (r.ok() || r.error.rfind("L1: missing key", 0) == 0)) {
       r.error = L1_error;
       r.geometry.reset();
       r.slices.clear();
@@ -440,12 +459,13 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
 }
 
 Input read_input(const std::string& path, Format format) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw RunInputError(RunInput::InputFile, "cannot read '" + path + "': " + std::strerror(errno));
-  std::stringstream buf;
-  buf << f.rdbuf();
-  if (f.bad()) throw RunInputError(RunInput::InputFile, "error reading '" + path + "'");
-  return parse_input(buf.str(), format, path);
+  std::string text;
+  try {
+    text = files::read_input_file(path, "input file", files::kMaxRecordsFileBytes);
+  } catch (const InputError& e) {
+    throw RunInputError(RunInput::InputFile, e.problem());
+  }
+  return parse_input(text, format, path);
 }
 
 // ---------------------------------------------------------------- output lines

@@ -33,10 +33,12 @@
 #include "algebra/exact_number.hpp"
 #include "apps/batch/batch.hpp"
 #include "apps/batch/csv_output.hpp"
-#include "apps/batch/files.hpp"
+#include "apps/files/files.hpp"
 
 namespace cuspidal {
 namespace batch {
+
+using namespace files;
 
 namespace {
 
@@ -62,7 +64,20 @@ Fd open_locked(const std::string& path, bool create) {
   Fd fd(::open(path.c_str(), O_RDWR | O_APPEND | O_CLOEXEC | (create ? O_CREAT : 0), 0644));
   if (!fd) throw RunInputError(RunInput::OutputFile, "cannot open '" + path + "': " + errno_text());
   for (int attempt = 0;; ++attempt) {
-    if (::flock(fd.get(), LOCK_EX | LOCK_NB) == 0) return fd;
+    if (::flock(fd.get(), LOCK_EX | LOCK_NB) == 0) {
+      // Locked, but is it still the file the path names? A resume that rewrote the output
+      // renamed a new file over it (locked before the rename); that one must be locked instead,
+      // or this run would append to a file nobody sees.
+      struct stat by_fd, by_path;
+      if (::fstat(fd.get(), &by_fd) != 0) throw RunInputError(RunInput::OutputFile, "cannot stat '" + path + "': " + errno_text());
+      const bool regular = S_ISREG(by_fd.st_mode);
+      if (!regular || (::stat(path.c_str(), &by_path) == 0 && by_path.st_dev == by_fd.st_dev &&
+                       by_path.st_ino == by_fd.st_ino))
+        return fd;
+      fd = Fd(::open(path.c_str(), O_RDWR | O_APPEND | O_CLOEXEC | (create ? O_CREAT : 0), 0644));
+      if (!fd) throw RunInputError(RunInput::OutputFile, "cannot open '" + path + "': " + errno_text());
+      continue;
+    }
     if (errno == EINTR) continue;
     if ((errno != EWOULDBLOCK && errno != EAGAIN) || attempt >= 20) {
       const std::string why = errno == EWOULDBLOCK || errno == EAGAIN ? "is in use by another running batch (locked)"
@@ -611,8 +626,19 @@ int available_cpus() {
   return n > 0 ? int(n) : 1;
 }
 
-Stats run(const Options& opt) {
+Stats run(const Options& given) {
   Stats st;
+  // The output checked before anything is read: a symlink's target is the file written (the
+  // link stays), a folder or a socket is refused, a device or a FIFO is written in place
+  // (never with --resume, which reads it back).
+  Options opt = given;
+  try {
+    opt.output = check_output(given.output, "output file", !given.resume).path;
+  } catch (const RunInputError&) {
+    throw;
+  } catch (const InputError& e) {
+    throw RunInputError(given.resume ? RunInput::Resume : RunInput::OutputFile, e.problem());
+  }
   const Input input = read_input(opt.input, opt.format);
   OpenedOutput opened = open_output(opt);
   Resumed resumed;

@@ -4,11 +4,14 @@
 #include <iostream>
 
 #include "apps/cli/commands.hpp"
+#include "apps/files/files.hpp"
+#include "apps/plot/plot.hpp"
 
 namespace cuspidal {
 
 FlagSet::FlagSet(const std::string& name) : CLI::App(summary_of(name), "cuspidal " + name) {
-  option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  // A flag given twice is a mistake (which one did the user mean?), not "the last wins".
+  option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::Throw);
   allow_extras();  // reported by parse_args as "unknown flag", naming it
 }
 
@@ -35,6 +38,10 @@ bool FlagSet::parse_args(const std::vector<std::string>& argv) {
     // CLI11's messages start with the flag: "--L1: 1 required TEXT missing", "--L1 is required",
     // "json was given a disallowed flag override".
     std::string what = e.what();
+    // MultiOptionPolicy::Throw says "--L1: At Most 1 required but received 2".
+    const size_t twice = what.find(": At Most 1 required but received ");
+    if (twice != std::string::npos && what.rfind("--", 0) == 0)
+      throw InputError(what.substr(0, twice), "given " + what.substr(twice + 34) + " times; give it once");
     const size_t end = std::min(what.size(), what.find_first_of(": "));
     std::string flag = what.substr(0, end);
     if (flag.rfind("--", 0) != 0) flag = "--" + flag;
@@ -54,12 +61,19 @@ void FlagSet::throw_unknown() const {
 
 int int_flag(const FlagSet& flags, const std::string& flag, const std::string& v, int fallback, int lo, int hi) {
   if (!flags.given(flag)) return fallback;
-  if (!all_digits(v) || v.size() > 9)
-    throw InputError(flag, "'" + v + "' is not a positive integer");
-  const int n = std::stoi(v);
+  if (!all_digits(v)) throw InputError(flag, "'" + shown(v) + "' is not a positive integer");
+  const int n = v.size() > 9 ? -1 : std::stoi(v);
   if (n < lo || n > hi)
-    throw InputError(flag, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + v);
+    throw InputError(flag, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + shown(v));
   return n;
+}
+
+void check_figure_path(const std::string& path, const std::string& flag) {
+  const std::string format = plot::format_of(path);
+  if (format.empty()) throw InputError(flag, "expected a file name ending in .svg or .png, got '" + shown(path) + "'");
+  if (format == "png" && !plot::available())
+    throw InputError(flag, "PNG output needs Cairo, which this build does not have; use .svg");
+  files::check_output(path, flag);
 }
 
 RouteChoice route_flag(const std::string& text) {

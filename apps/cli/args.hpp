@@ -17,8 +17,8 @@ constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
 
-// A sub-command's flags: `cuspidal <name>`, --key value, --key=value, boolean --key, the
-// last of a repeated flag wins, -h/--help.
+// A sub-command's flags: `cuspidal <name>`, --key value, --key=value, boolean --key,
+// -h/--help; a flag given twice is an error naming it.
 class FlagSet : public CLI::App {
  public:
   explicit FlagSet(const std::string& name);
@@ -36,6 +36,10 @@ class FlagSet : public CLI::App {
 
 // A flag's integer in [lo, hi] (fallback when the flag is absent); InputError(flag) otherwise.
 int int_flag(const FlagSet& flags, const std::string& flag, const std::string& text, int fallback, int lo, int hi);
+
+// A figure's output path: .svg or .png (PNG only with Cairo), writable (apps/files): checked
+// before any computation. InputError(flag) otherwise.
+void check_figure_path(const std::string& path, const std::string& flag);
 
 // --route auto|paper|whitney (default auto).
 RouteChoice route_flag(const std::string& text);

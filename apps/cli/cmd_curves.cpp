@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "apps/cli/args.hpp"
+#include "apps/files/files.hpp"
 #include "apps/cli/commands.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "apps/engine/cusp_engine.hpp"
@@ -92,13 +93,19 @@ int run_curves(const std::vector<std::string>& argv) {
   req.grid = int_flag(flags, "--grid", grid, 400, 50, 2000);
   req.regions = !no_regions;
   if (req.name.find('/') != std::string::npos) throw InputError("--name", "must be a file-name prefix without '/'");
+  if (req.name.size() > 150) throw InputError("--name", "a prefix of " + std::to_string(req.name.size()) + " bytes is longer than the limit of 150");
   if (req.png && !plot::available())
     throw InputError("--format", "png needs Cairo, which this build does not have (use svg, csv, json)");
 
   std::error_code ec;
   std::filesystem::create_directories(req.out_dir, ec);
   if (ec || !std::filesystem::is_directory(req.out_dir))
-    throw InputError("--out", "cannot create directory '" + req.out_dir + "': " + ec.message());
+    throw InputError("--out", "cannot create directory '" + shown(req.out_dir) + "': " + ec.message());
+  // Every file this run will write, checked before the computation (a file in its place that
+  // is a folder, an unwritable folder).
+  for (const char* stem : {"pose", "joint", "joint-zoom"})
+    for (const char* ext : {".svg", ".png"}) files::check_output(req.out_dir + "/" + req.name + stem + ext, "--out");
+  for (const char* file : {"curves.csv", "curves.json"}) files::check_output(req.out_dir + "/" + req.name + file, "--out");
 
   CurvesProduct product = make_curves(g, L1, req);
   std::string error;

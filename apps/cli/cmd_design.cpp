@@ -33,11 +33,7 @@ int run_design(const std::vector<std::string>& argv) {
   opt.threads = int_flag(flags, "--threads", threads_s, 1, 1, 256);
   opt.route = route_flag(route_s);
   opt.at_events = at_events;
-  if (flags.given("--plot")) {
-    const std::string format = plot::format_of(plot_path);
-    if (format.empty()) throw InputError("--plot", "expected a file name ending in .svg or .png, got '" + plot_path + "'");
-    if (format == "png" && !plot::available()) throw InputError("--plot", "PNG output needs Cairo, which this build does not have; use .svg");
-  }
+  if (flags.given("--plot")) check_figure_path(plot_path, "--plot");
   CuspOptions copt;
   copt.route = opt.route;
   ProgressBar bar(progress_mode(progress_flag, no_progress));

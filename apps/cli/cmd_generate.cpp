@@ -1,9 +1,10 @@
 // cuspidal generate: seeded random valid geometries as JSON Lines (or CSV), for screening
 // runs and tests. The same seed gives the same file on every platform.
-#include <fstream>
 #include <iostream>
+#include <memory>
 
 #include "apps/cli/args.hpp"
+#include "apps/files/files.hpp"
 #include "apps/cli/commands.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "apps/batch/batch.hpp"
@@ -67,16 +68,20 @@ std::pair<std::string, std::string> parse_L1_flag(const std::string& t) {
 
 }  // namespace
 
+// As many records as one batch input holds (files::kMaxRecordsFileBytes at ~120 bytes a
+// record): a bigger screen is several seeds, one file per shard (docs/batch.md).
+constexpr int kMaxGeneratedRecords = 500000;
+
 int run_generate(const std::vector<std::string>& argv) {
   FlagSet flags("generate");
   std::string count_text, seed_text, output, L1, format;
-  flags.text("--count", count_text, "number of geometries, 0 to 100000000")->required();
+  flags.text("--count", count_text, "number of geometries, 0 to 500000 (what one batch input holds)")->required();
   flags.text("--seed", seed_text, "seed, 0 to 2^64-1 (the same seed gives the same file)")->required();
   flags.text("--output", output, "output file (default: standard output)");
   flags.text("--L1", L1, "L1 of every record: a value, a list a,b or a range from..to:slices (default: random)");
   flags.text("--format", format, "auto (by the --output extension: .csv is CSV), jsonl or csv", "auto");
   if (!flags.parse_args(argv)) return kExitOk;
-  const int count = int_flag(flags, "--count", count_text, -1, 0, 100000000);
+  const int count = int_flag(flags, "--count", count_text, -1, 0, kMaxGeneratedRecords);
   const std::uint64_t seed = parse_seed(seed_text);
   if (format != "auto" && format != "jsonl" && format != "csv")
     throw InputError("--format", "expected auto, jsonl or csv, got '" + format + "'");
@@ -85,26 +90,32 @@ int run_generate(const std::vector<std::string>& argv) {
   }
   std::string L1_json, L1_cell;
   if (flags.given("--L1")) std::tie(L1_json, L1_cell) = parse_L1_flag(L1);
-  std::ofstream file;
-  std::ostream* out = &std::cout;
-  if (flags.given("--output")) {
-    file.open(output, std::ios::binary | std::ios::trunc);
-    if (!file) throw InputError("--output", "cannot write '" + output + "'");
-    out = &file;
-  }
-  if (format == "csv") *out << "id,a2,a3x,a3y,d1,d2,d3,L1\n";
+  // Checked before anything is generated; a regular file appears whole or not at all.
+  std::unique_ptr<files::OutputWriter> file;
+  if (flags.given("--output")) file = std::make_unique<files::OutputWriter>(files::check_output(output, "--output"));
+  std::string buffer;
+  const auto emit = [&](bool last) {
+    if (!last && buffer.size() < (1u << 16)) return;
+    if (file) file->append(buffer);
+    else std::cout << buffer;
+    buffer.clear();
+  };
+  if (format == "csv") buffer += "id,a2,a3x,a3y,d1,d2,d3,L1\n";
   // One record at a time: the memory does not grow with --count.
   batch::for_each_generated_geometry(count, seed, [&](const batch::GeneratedGeometry& g) {
     if (format == "csv") {
-      *out << g.id;
-      for (const auto& x : g.text) *out << ',' << x;
-      *out << ',' << (L1_cell.empty() ? g.L1 : L1_cell) << '\n';
+      buffer += g.id;
+      for (const auto& x : g.text) buffer += ',' + x;
+      buffer += ',' + (L1_cell.empty() ? g.L1 : L1_cell) + '\n';
     } else {
-      *out << batch::generated_json_line(g, L1_json) << '\n';
+      buffer += batch::generated_json_line(g, L1_json) + '\n';
     }
+    emit(false);
   });
-  out->flush();
-  if (!*out) throw std::runtime_error("write failed");
+  emit(true);
+  if (file) file->commit();
+  std::cout.flush();
+  if (!std::cout) throw std::runtime_error("write failed");
   return kExitOk;
 }
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "apps/cli/args.hpp"
+#include "apps/files/files.hpp"
 #include "apps/cli/commands.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "apps/cli/interrupt.hpp"
@@ -84,11 +85,13 @@ int run_sweep(const std::vector<std::string>& argv) {
   if (json && csv) throw InputError("--csv", "give either --json or --csv, not both");
   if (flags.given("--csv-files")) {
     // Checked before the computation: a run must not end on an unwritable folder.
-    const size_t slash = csv_prefix.rfind('/');
-    const std::string dir = slash == std::string::npos ? "." : csv_prefix.substr(0, slash + 1);
-    if (csv_prefix.empty() || csv_prefix.back() == '/' || ::access(dir.c_str(), W_OK) != 0)
-      throw InputError("--csv-files", "'" + csv_prefix + "': expected a file prefix in a writable folder");
+    if (csv_prefix.empty() || csv_prefix.back() == '/')
+      throw InputError("--csv-files", "'" + shown(csv_prefix) + "': expected a file prefix such as out/sweep");
+    for (const char* suffix : {"-slices.csv", "-transitions.csv", "-intervals.csv"})
+      files::check_output(csv_prefix + suffix, "--csv-files");
   }
+  if (flags.given("--plot")) check_figure_path(plot_path, "--plot");
+  if (flags.given("--grid")) check_figure_path(grid_path, "--grid");
   if (flags.given("--slices") && flags.given("--step")) throw InputError("--step", "give either --slices or --step, not both");
   if (flags.given("--from") != flags.given("--to"))
     throw InputError(flags.given("--from") ? "--to" : "--from", "is required with " + std::string(flags.given("--from") ? "--from" : "--to"));
@@ -116,11 +119,6 @@ int run_sweep(const std::vector<std::string>& argv) {
     copt2.threads = int_flag(flags, "--threads", threads_s, 1, 1, 256);
     copt2.route = route_flag(route_s);
     copt2.at_events = at_events;
-    if (flags.given("--plot")) {
-      const std::string format = plot::format_of(plot_path);
-      if (format.empty()) throw InputError("--plot", "expected a file name ending in .svg or .png, got '" + plot_path + "'");
-      if (format == "png" && !plot::available()) throw InputError("--plot", "PNG output needs Cairo, which this build does not have; use .svg");
-    }
     CuspOptions eopt;
     eopt.route = copt2.route;
     ProgressBar cbar(progress_mode(progress_flag, no_progress));
@@ -205,25 +203,9 @@ int run_sweep(const std::vector<std::string>& argv) {
   if (flags.given("--box-max-boxes")) bopt.max_boxes = int_flag(flags, "--box-max-boxes", boxes_s, 400000, 1, 1000000000);
   CuspOptions copt;
   copt.route = route_flag(route_s);
-  if (flags.given("--plot")) {
-    const auto lower = [](std::string s) {
-      for (auto& ch : s) ch = char(std::tolower(ch));
-      return s;
-    }(plot_path);
-    const bool svg = lower.size() > 4 && lower.substr(lower.size() - 4) == ".svg";
-    const bool png = lower.size() > 4 && lower.substr(lower.size() - 4) == ".png";
-    if (!svg && !png) throw InputError("--plot", "expected a file name ending in .svg or .png, got '" + plot_path + "'");
-    if (png && !plot::available()) throw InputError("--plot", "PNG output needs Cairo, which this build does not have; use .svg");
-  }
   std::vector<mpq_class> grid_L1;
   if (flags.given("--grid")) {
     if (!flags.given("--at")) throw InputError("--grid", "needs the slices of the figure with --at L1,L1,...");
-    const auto lower = [](std::string s) {
-      for (auto& ch : s) ch = char(std::tolower(ch));
-      return s;
-    }(grid_path);
-    if (!(lower.size() > 4 && (lower.substr(lower.size() - 4) == ".svg" || lower.substr(lower.size() - 4) == ".png")))
-      throw InputError("--grid", "expected a file name ending in .svg or .png, got '" + grid_path + "'");
     for (const auto& item : split_list(at_s, "--at")) grid_L1.push_back(parse_L1(item, "--at"));
     if (grid_L1.size() > 24) throw InputError("--grid", "at most 24 slices in one figure");
   }
@@ -268,11 +250,7 @@ int run_sweep(const std::vector<std::string>& argv) {
     write_sweep_intervals_csv(&intervals, r);
     for (const auto& [suffix, text] : {std::pair<std::string, const std::string*>{"-slices.csv", &slices},
                                        {"-transitions.csv", &transitions}, {"-intervals.csv", &intervals}}) {
-      std::ofstream f(csv_prefix + suffix, std::ios::binary | std::ios::trunc);
-      if (!(f << *text) || !(f.flush())) {
-        std::cerr << "cuspidal sweep: --csv-files: cannot write '" << csv_prefix << suffix << "'\n";
-        return kExitInternal;
-      }
+      files::write_output_file(csv_prefix + suffix, "--csv-files", *text);
     }
   }
 

@@ -4,10 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <functional>
 
 #include "apps/engine/cusp_report.hpp"
+#include "apps/files/files.hpp"
 #include "apps/io/geometry_input.hpp"
 
 namespace cuspidal {
@@ -66,10 +67,12 @@ std::vector<plot::Text> region_texts(const std::vector<RegionLabel>& regions, in
 // Writes `path` with `fill` and records it in *written.
 bool write_file(const std::string& path, const std::function<void(std::ostream&)>& fill,
                 std::vector<std::string>* written, std::string* error) {
-  std::ofstream f(path);
-  fill(f);
-  if (!f) {
-    *error = "cannot write " + path;
+  std::ostringstream text;
+  fill(text);
+  try {
+    files::write_output_file(path, "--out", text.str());
+  } catch (const std::exception& e) {
+    *error = e.what();
     return false;
   }
   written->push_back(path);

@@ -1,7 +1,10 @@
 #include "apps/io/geometry_input.hpp"
 
-#include <fstream>
+#include <unistd.h>
+
 #include <sstream>
+
+#include "apps/files/files.hpp"
 
 #include "presets.hpp"  // generated from data/presets/*.json
 
@@ -49,19 +52,17 @@ Geometry resolve_geometry(const std::string& spec, const std::string& field) {
       throw InputError(field, "expected six numbers a2,a3x,a3y,d1,d2,d3, got " + std::to_string(n));
     return Geometry::from_strings(in);
   }
-  std::ifstream f(spec);
-  if (!f) {
+  if (::access(spec.c_str(), F_OK) != 0) {
     std::string names;
     for (const auto& p : preset_names()) names += (names.empty() ? "" : ", ") + p;
-    throw InputError(field, "'" + spec + "' is neither a preset (" + names + "), six numbers, nor a readable file");
+    throw InputError(field, "'" + shown(spec) + "' is neither a preset (" + names + "), six numbers, nor a readable file");
   }
-  std::stringstream buf;
-  buf << f.rdbuf();
+  const std::string text = files::read_input_file(spec, field, files::kMaxGeometryFileBytes);
   json::Value v;
   try {
-    v = json::parse(buf.str());
+    v = json::parse(text);
   } catch (const json::ParseError& e) {
-    throw InputError(field, spec + ": " + e.what());
+    throw InputError(field, shown(spec) + ": " + e.what());
   }
   return Geometry::from_strings(geometry_from_json(v, spec));
 }

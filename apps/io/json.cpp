@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "algebra/exact_number.hpp"
+
 namespace cuspidal {
 namespace json {
 
@@ -61,7 +63,7 @@ class Builder : public nlohmann::json_sax<nlohmann::json> {
     return open(std::move(v));
   }
   bool key(string_t& k) override {
-    if (!frames_.back().keys.insert(k).second) throw ParseError("invalid JSON: duplicate key \"" + k + "\"");
+    if (!frames_.back().keys.insert(k).second) throw ParseError("invalid JSON: duplicate key \"" + shown(k) + "\"");
     frames_.back().last_key = k;
     key_ = std::move(k);
     return true;
@@ -76,8 +78,8 @@ class Builder : public nlohmann::json_sax<nlohmann::json> {
   bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) override {
     // position counts the byte that failed; report the offset of the last good one as before.
     std::string where = "invalid JSON at byte " + std::to_string(position > 0 ? position - 1 : 0);
-    if (!frames_.empty() && !frames_.back().last_key.empty()) where += " near \"" + frames_.back().last_key + "\"";
-    throw ParseError(where + ": " + reason(ex.what()));
+    if (!frames_.empty() && !frames_.back().last_key.empty()) where += " near \"" + shown(frames_.back().last_key) + "\"";
+    throw ParseError(where + ": " + shown(reason(ex.what()), 200));
   }
 
  private:

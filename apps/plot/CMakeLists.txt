@@ -2,7 +2,7 @@
 # figure of the project; other modules ask plot::available().
 file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(cuspidal_plot ${SOURCES})
-target_link_libraries(cuspidal_plot PUBLIC cuspidal_deps)
+target_link_libraries(cuspidal_plot PUBLIC cuspidal_deps PRIVATE cuspidal_files)
 if(CAIRO_FOUND)
   target_link_libraries(cuspidal_plot PRIVATE PkgConfig::CAIRO)
   target_compile_definitions(cuspidal_plot PRIVATE CUSPIDAL_HAVE_CAIRO=1)

@@ -74,11 +74,16 @@ class CairoCanvas : public Canvas {
     cairo_translate(cr_, dx, dy);
   }
   void pop() override { cairo_restore(cr_); }
-  bool write(const std::string& path, std::string* error) override {
+  bool encode(std::string* bytes, std::string* error) override {
     cairo_surface_flush(surface_);
-    const cairo_status_t st = cairo_surface_write_to_png(surface_, path.c_str());
+    bytes->clear();
+    const auto append = [](void* closure, const unsigned char* data, unsigned int length) {
+      static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+      return CAIRO_STATUS_SUCCESS;
+    };
+    const cairo_status_t st = cairo_surface_write_to_png_stream(surface_, append, bytes);
     if (st == CAIRO_STATUS_SUCCESS) return true;
-    *error = "cannot write " + path + ": " + cairo_status_to_string(st);
+    *error = std::string("cannot encode the PNG: ") + cairo_status_to_string(st);
     return false;
   }
 

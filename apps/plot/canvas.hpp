@@ -39,7 +39,8 @@ class Canvas {
   virtual void push_clip(double x, double y, double w, double h) = 0;
   virtual void push_offset(double dx, double dy) = 0;
   virtual void pop() = 0;
-  virtual bool write(const std::string& path, std::string* error) = 0;
+  // The finished picture's bytes (SVG text or PNG); false with *error when it cannot be made.
+  virtual bool encode(std::string* bytes, std::string* error) = 0;
 };
 
 std::unique_ptr<Canvas> svg_canvas(int width, int height);

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "apps/files/files.hpp"
 #include "apps/plot/canvas.hpp"
 #include "apps/plot/plot.hpp"
 #include "apps/plot/ticks.hpp"
@@ -267,6 +268,19 @@ std::unique_ptr<Canvas> canvas(const std::string& format, int width, int height,
 
 }  // namespace
 
+// Through apps/files: a symlink's target written, a regular file replaced all or nothing.
+bool write_canvas(Canvas& c, const std::string& path, std::string* error) {
+  std::string bytes;
+  if (!c.encode(&bytes, error)) return false;
+  try {
+    files::write_output_file(path, "figure", bytes);
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return false;
+  }
+  return true;
+}
+
 std::string format_of(const std::string& path) {
   std::string ext = path.size() > 4 ? path.substr(path.size() - 4) : "";
   for (auto& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
@@ -277,7 +291,7 @@ bool render(const Figure& f, const std::string& path, const std::string& format,
   auto c = canvas(format, f.width, f.height, error);
   if (!c) return false;
   draw_figure(*c, f);
-  return c->write(path, error);
+  return write_canvas(*c, path, error);
 }
 
 bool render_grid(const std::vector<Figure>& panels, int columns, const std::string& title, const std::string& path,
@@ -298,7 +312,7 @@ bool render_grid(const std::vector<Figure>& panels, int columns, const std::stri
     draw_figure(*c, panels[i]);
     c->pop();
   }
-  return c->write(path, error);
+  return write_canvas(*c, path, error);
 }
 
 }  // namespace plot

@@ -1,7 +1,6 @@
 // plot's SVG writer: plain SVG 1.1 with text kept as <text> (searchable, no font embedded),
 // deterministic output, no library needed.
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 
 #include "apps/plot/canvas.hpp"
@@ -96,13 +95,8 @@ class SvgCanvas : public Canvas {
     o_ << "<g transform=\"translate(" << num(dx) << " " << num(dy) << ")\">\n";
   }
   void pop() override { o_ << "</g>\n"; }
-  bool write(const std::string& path, std::string* error) override {
-    std::ofstream f(path);
-    f << o_.str() << "</svg>\n";
-    if (!f) {
-      *error = "cannot write " + path;
-      return false;
-    }
+  bool encode(std::string* bytes, std::string*) override {
+    *bytes = o_.str() + "</svg>\n";
     return true;
   }
 
