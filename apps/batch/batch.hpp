@@ -48,12 +48,16 @@ struct Input {
   Format format = Format::JsonLines;
   std::vector<Record> records;  // one per non-blank line, in file order (CSV: header excluded)
   long blank_lines = 0;         // ignored
+  bool interrupted = false;     // parsing stopped by the stop flag: records is incomplete
 };
 
 // Never throws for a bad record (it becomes Record::error); throws RunInputError(InputFile)
 // only for the file as a whole (unreadable, CSV header without a required column).
-Input parse_input(const std::string& bytes, Format format, const std::string& name_for_detection = "");
-Input read_input(const std::string& path, Format format);
+// stop (optional) is polled while the records are parsed: once set, parsing ends early with
+// Input::interrupted (a SIGTERM while a large input is read).
+Input parse_input(const std::string& bytes, Format format, const std::string& name_for_detection = "",
+                  const std::atomic<bool>* stop = nullptr);
+Input read_input(const std::string& path, Format format, const std::atomic<bool>* stop = nullptr);
 
 // One JSON Lines record; never throws.
 Record record_from_json_line(const std::string& text, long line);

@@ -336,8 +336,13 @@ Record record_from_json_line(const std::string& text, long line) {
   return record_from_value(v, line);
 }
 
-Input parse_input(const std::string& raw, Format format, const std::string& name) {
+Input parse_input(const std::string& raw, Format format, const std::string& name, const std::atomic<bool>* stop) {
   Input in;
+  const auto stopped = [&](long n) {
+    if (!stop || n % 1024 != 0 || !stop->load()) return false;
+    in.interrupted = true;
+    return true;
+  };
   size_t start = 0;
   if (raw.compare(0, 3, "\xEF\xBB\xBF") == 0) start = 3;  // a UTF-8 byte order mark
   // Lines: split on '\n', one trailing '\r' stripped; the last line needs no newline.
@@ -367,6 +372,7 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
   in.format = format;
   if (format == Format::JsonLines) {
     for (const auto& [n, l] : lines) {
+      if (stopped(n)) break;
       if (blank(l)) {
         ++in.blank_lines;
         continue;
@@ -383,6 +389,7 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
   std::vector<std::string> header;
   bool have_header = false;
   for (const auto& [n, l] : lines) {
+    if (stopped(n)) break;
     if (blank(l)) {
       ++in.blank_lines;
       continue;
@@ -458,14 +465,14 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
   return in;
 }
 
-Input read_input(const std::string& path, Format format) {
+Input read_input(const std::string& path, Format format, const std::atomic<bool>* stop) {
   std::string text;
   try {
     text = files::read_input_file(path, "input file", files::kMaxRecordsFileBytes);
   } catch (const InputError& e) {
     throw RunInputError(RunInput::InputFile, e.problem());
   }
-  return parse_input(text, format, path);
+  return parse_input(text, format, path, stop);
 }
 
 // ---------------------------------------------------------------- output lines

@@ -35,6 +35,9 @@
 #include "apps/batch/csv_output.hpp"
 #include "apps/files/files.hpp"
 
+#include <flint/flint.h>
+#include <gmp.h>
+
 namespace cuspidal {
 namespace batch {
 
@@ -333,6 +336,52 @@ struct Worker {
   }
 };
 
+// ---------------------------------------------------------------- a worker out of memory
+// GMP and FLINT print a message of their own and abort when an allocation fails; under
+// --memory-limit that is an expected answer, so a worker's allocators write the slice's error
+// line (made before the slice starts, when memory is still there) and end the worker.
+namespace out_of_memory {
+
+int answer_fd = -1;
+const std::string* answer = nullptr;
+
+[[noreturn]] void answer_and_exit() {
+  if (answer_fd >= 0 && answer) write_all(answer_fd, answer->data(), answer->size());
+  ::_exit(0);
+}
+void* gmp_allocate(size_t n) {
+  void* p = std::malloc(n);
+  if (!p) answer_and_exit();
+  return p;
+}
+void* gmp_reallocate(void* p, size_t, size_t n) {
+  void* q = std::realloc(p, n);
+  if (!q && n > 0) answer_and_exit();
+  return q;
+}
+void gmp_free(void* p, size_t) { std::free(p); }
+void* flint_allocate(size_t n) { return gmp_allocate(n); }
+void* flint_allocate_zeroed(size_t n, size_t size) {
+  void* p = std::calloc(n, size);
+  if (!p && n > 0 && size > 0) answer_and_exit();
+  return p;
+}
+void* flint_reallocate(void* p, size_t n) { return gmp_reallocate(p, 0, n); }
+void flint_free(void* p) { std::free(p); }
+
+void install(int fd) {
+  answer_fd = fd;
+  mp_set_memory_functions(gmp_allocate, gmp_reallocate, gmp_free);
+  __flint_set_memory_functions(flint_allocate, flint_allocate_zeroed, flint_reallocate, flint_free);
+}
+
+}  // namespace out_of_memory
+
+std::string out_of_memory_text(const Options& opt) {
+  return opt.memory_limit_mb > 0 ? "out of memory (memory limit " + std::to_string(opt.memory_limit_mb) + " MB)"
+                                 : std::string("out of memory");
+}
+
 // One slice, computed in a worker: its answer line (never throws).
 std::string slice_answer(const Options& opt, const Task& task) {
   const Record& r = *task.rec;
@@ -344,10 +393,7 @@ std::string slice_answer(const Options& opt, const Task& task) {
   } catch (const InputError& e) {
     return error_line(r.line, r.id_json, &s.L1_text, e.what());
   } catch (const std::bad_alloc&) {
-    return error_line(r.line, r.id_json, &s.L1_text,
-                      opt.memory_limit_mb > 0
-                          ? "out of memory (memory limit " + std::to_string(opt.memory_limit_mb) + " MB)"
-                          : std::string("out of memory"));
+    return error_line(r.line, r.id_json, &s.L1_text, out_of_memory_text(opt));
   } catch (const std::exception& e) {
     return error_line(r.line, r.id_json, &s.L1_text, std::string("internal error: ") + e.what());
   } catch (...) {
@@ -379,6 +425,8 @@ std::string slice_answer(const Options& opt, const Task& task) {
     rl.rlim_cur = rl.rlim_max = rlim_t(opt.memory_limit_mb) * 1024 * 1024;
     ::setrlimit(RLIMIT_AS, &rl);
   }
+  out_of_memory::install(answer_write.get());
+  std::string oom_answer;
   std::string pending;
   char buf[256];
   for (;;) {
@@ -393,7 +441,11 @@ std::string slice_answer(const Options& opt, const Task& task) {
     const long index = std::strtol(pending.substr(0, nl).c_str(), nullptr, 10);
     pending.erase(0, nl + 1);
     if (index < 0 || size_t(index) >= tasks.size()) ::_exit(4);
-    std::string line = slice_answer(opt, tasks[size_t(index)]);
+    const Task& task = tasks[size_t(index)];
+    oom_answer = error_line(task.rec->line, task.rec->id_json, &task.slice->L1_text, out_of_memory_text(opt)) + '\n';
+    out_of_memory::answer = &oom_answer;
+    std::string line = slice_answer(opt, task);
+    out_of_memory::answer = nullptr;
     line += '\n';
     if (!write_all(answer_write.get(), line.data(), line.size())) ::_exit(3);
   }
@@ -639,7 +691,11 @@ Stats run(const Options& given) {
   } catch (const InputError& e) {
     throw RunInputError(given.resume ? RunInput::Resume : RunInput::OutputFile, e.problem());
   }
-  const Input input = read_input(opt.input, opt.format);
+  const Input input = read_input(opt.input, opt.format, opt.stop);
+  if (input.interrupted) {  // stopped while reading: the output is not touched
+    st.interrupted = true;
+    return st;
+  }
   OpenedOutput opened = open_output(opt);
   Resumed resumed;
   if (opt.resume) resumed = resume_output(opt, opened, st);

@@ -26,6 +26,19 @@ InterruptGuard::InterruptGuard(std::initializer_list<int> signals) {
     sigaction(s, &sa, &old);
     previous_.emplace_back(s, old);
   }
+  // main() may have blocked them from its first instruction (block_stop_signals): one that
+  // came meanwhile is delivered now, to the handler.
+  sigset_t set;
+  sigemptyset(&set);
+  for (int s : signals) sigaddset(&set, s);
+  pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+}
+
+void block_stop_signals(std::initializer_list<int> signals) {
+  sigset_t set;
+  sigemptyset(&set);
+  for (int s : signals) sigaddset(&set, s);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
 }
 
 InterruptGuard::~InterruptGuard() {

@@ -11,6 +11,11 @@
 
 namespace cuspidal {
 
+// Holds the signals back (blocked, kept pending) until an InterruptGuard for them is made: called
+// first thing in main() for the commands that handle them, so that one arriving while the
+// process starts, parses its flags or reads its input is not lost and does not kill it.
+void block_stop_signals(std::initializer_list<int> signals);
+
 class InterruptGuard {
  public:
   explicit InterruptGuard(std::initializer_list<int> signals = {SIGINT});

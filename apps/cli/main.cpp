@@ -1,10 +1,12 @@
 // cuspidal: certified singularity analysis of planar 3-RPR parallel manipulators.
+#include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "apps/cli/args.hpp"
 #include "apps/cli/commands.hpp"
+#include "apps/cli/interrupt.hpp"
 
 namespace {
 
@@ -17,6 +19,15 @@ void usage(std::ostream& out) {
 }
 
 }  // namespace
+
+// batch stops on SIGINT, SIGTERM (scancel) and SIGHUP with whole lines written and its summary.
+// The signals are held from the program's first own instruction (an ELF constructor, which glibc
+// calls with argc and argv, before the other static initialisers and main) until the handler
+// is installed; only the dynamic loader's few milliseconds come before.
+__attribute__((constructor(101))) void hold_stop_signals_of_batch(int argc, char** argv, char**) {
+  if (argc >= 2 && argv && argv[1] && std::strcmp(argv[1], "batch") == 0)
+    cuspidal::block_stop_signals({SIGINT, SIGTERM, SIGHUP});
+}
 
 int main(int argc, char** argv) {
   if (argc < 2) {
