@@ -12,6 +12,7 @@ const std::vector<Command>& commands() {
       {"cusps", "certified cusp points of one slice L1 = const", run_cusps},
       {"dk", "certified direct kinematics at a joint point (L1, L2, L3)", run_dk},
       {"curves", "singular curves of a slice, regions and cusps, as SVG/PNG/CSV/JSON", run_curves},
+      {"path", "certified non-singular paths between the assembly modes of a joint point (around cusps)", run_path},
       {"sweep", "certified cusp count as a function of L1, with located transitions", run_sweep},
       {"design", "the complete certified cusp classification of a design over every L1 > 0", run_design},
       {"batch", "batch verification of many geometries (JSON Lines/CSV), resumable, shardable", run_batch},

@@ -29,6 +29,7 @@ int run_guarded(const Command& c, const std::vector<std::string>& args);
 int run_cusps(const std::vector<std::string>& args);
 int run_dk(const std::vector<std::string>& args);
 int run_curves(const std::vector<std::string>& args);
+int run_path(const std::vector<std::string>& args);
 int run_sweep(const std::vector<std::string>& args);
 int run_design(const std::vector<std::string>& args);
 int run_batch(const std::vector<std::string>& args);

@@ -14,8 +14,9 @@ declare -A allowed=(
   [apps/engine]="algebra kinematics roots elimination apps/io apps/engine"
   [apps/curves]="algebra kinematics roots elimination apps/io apps/plot apps/engine apps/curves"
   [apps/sweep]="algebra kinematics roots elimination apps/io apps/plot apps/engine apps/curves apps/sweep"
+  [apps/path]="algebra kinematics roots elimination apps/io apps/plot apps/engine apps/curves apps/path"
   [apps/batch]="algebra kinematics roots elimination apps/io apps/engine apps/batch"
-  [apps/cli]="algebra kinematics roots elimination apps/io apps/plot apps/engine apps/curves apps/sweep apps/batch apps/cli"
+  [apps/cli]="algebra kinematics roots elimination apps/io apps/plot apps/engine apps/curves apps/sweep apps/path apps/batch apps/cli"
   [apps/python]="apps/cli"
 )
 status=0

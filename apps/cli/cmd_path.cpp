@@ -1,0 +1,132 @@
+// cuspidal path --geometry G --L L1,L2,L3 --from-mode I [--to-mode J] [--free-L1] [--json]
+//               [--plot FILE.svg|.png] [--animate FILE.svg]
+// Non-singular assembly-mode changing motions: which modes of the joint point can be joined
+// without meeting the singular set, each with a certified path (a polyline in joint space along
+// which the tracked pose stays isolated and det J keeps its sign), and a reason for the others.
+// See docs/paths.md.
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "apps/cli/args.hpp"
+#include "apps/cli/commands.hpp"
+#include "apps/io/geometry_input.hpp"
+#include "apps/io/json.hpp"
+#include "apps/path/path_figures.hpp"
+#include "apps/path/path_planner.hpp"
+#include "apps/plot/plot.hpp"
+
+namespace cuspidal {
+namespace {
+
+int mode_flag(const std::string& flag, const std::string& text) {
+  if (!all_digits(text) || text.empty() || text.size() > 6)
+    throw InputError(flag, "'" + text + "' is not a mode number (1, 2, ... in the order of dk's poses)");
+  return std::stoi(text);
+}
+
+}  // namespace
+
+int run_path(const std::vector<std::string>& argv) {
+  FlagSet flags("path");
+  std::string geometry, L_text, from_text, to_text, plot_file, animate_file, grid_text;
+  bool json = false, free_L1 = false;
+  flags.text("--geometry", geometry, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
+  flags.text("--L", L_text, "the joint point L1,L2,L3, exact numbers (14.98,15.38,12)")->required();
+  flags.text("--from-mode", from_text, "the starting assembly mode, numbered as dk's poses (1, 2, ...)")->required();
+  flags.text("--to-mode", to_text, "the mode to reach (default: every mode)");
+  flags.boolean("--free-L1", free_L1, "the path may also change L1 (3-D joint space)");
+  flags.boolean("--json", json, "write the paths as JSON");
+  flags.text("--plot", plot_file, "figure FILE.svg or FILE.png: the path over the singular curves, the platform's motion");
+  flags.text("--animate", animate_file, "animated SVG of the platform's motion along the (first) path");
+  flags.text("--grid", grid_text, "cells per side of the pose-space planning grid, 32 to 1024", "192");
+  if (!flags.parse_args(argv)) return kExitOk;
+  const Geometry g = resolve_geometry(geometry, "--geometry");
+  const std::vector<std::string> parts = split_fields(L_text, ',');
+  if (parts.size() != 3)
+    throw InputError("--L", "expected three leg lengths L1,L2,L3 (e.g. 14.98,15.38,12), got " +
+                                std::to_string(parts.size()) + " value(s) in '" + L_text + "'");
+  const char* names[3] = {"L1", "L2", "L3"};
+  mpq_class L[3];
+  for (int i = 0; i < 3; ++i) L[i] = parse_leg_length(parts[i], names[i]);
+  PathRequest req;
+  req.L1 = L[0], req.L2 = L[1], req.L3 = L[2];
+  req.L1_text = parts[0];
+  req.from_mode = mode_flag("--from-mode", from_text);
+  if (flags.given("--to-mode")) req.to_mode = mode_flag("--to-mode", to_text);
+  req.free_L1 = free_L1;
+  req.grid = int_flag(flags, "--grid", grid_text, 192, 32, 1024);
+  if (flags.given("--plot")) {
+    const std::string f = plot::format_of(plot_file);
+    if (f.empty()) throw InputError("--plot", "expected a file name ending in .svg or .png, got '" + plot_file + "'");
+    if (f == "png" && !plot::available()) throw InputError("--plot", "png needs Cairo, which this build does not have");
+  }
+  if (flags.given("--animate") && plot::format_of(animate_file) != "svg")
+    throw InputError("--animate", "expected a file name ending in .svg, got '" + animate_file + "'");
+
+  // The modes first: the flags are checked against them before anything else is computed.
+  const DkResult dk = direct_kinematics(g, req.L1, req.L2, req.L3, 20);
+  if (dk.on_singular_curve)
+    throw InputError("--L", "the joint point lies on the singular curve (a multiple direct-kinematics solution): "
+                            "its assembly modes are not well defined");
+  if (!dk.certified || dk.count < 0) {
+    std::cerr << "cuspidal path: the direct kinematics at this point is not certified\n";
+    return kExitInternal;
+  }
+  const int modes = int(dk.poses.size());
+  auto in_range = [&](const std::string& flag, int m) {
+    if (m < 1 || m > modes)
+      throw InputError(flag, "mode " + std::to_string(m) + " out of range: the joint point has " +
+                                 std::to_string(modes) + " assembly mode(s)" +
+                                 (modes ? " (1 to " + std::to_string(modes) + ")" : ""));
+  };
+  in_range("--from-mode", req.from_mode);
+  if (req.to_mode) {
+    in_range("--to-mode", *req.to_mode);
+    if (*req.to_mode == req.from_mode) throw InputError("--to-mode", "equals --from-mode: there is nothing to join");
+  }
+
+  const PathResult r = plan_paths(g, req);
+
+  if (flags.given("--plot") || flags.given("--animate")) {
+    std::string error;
+    if (flags.given("--plot") && !write_path_figure(g, req, r, plot_file, &error)) {
+      std::cerr << "cuspidal path: " << error << "\n";
+      return kExitInternal;
+    }
+    if (flags.given("--animate") && !write_path_animation(g, req, r, animate_file, &error)) {
+      std::cerr << "cuspidal path: " << error << "\n";
+      return kExitInternal;
+    }
+  }
+
+  if (json) {
+    json::Writer w;
+    write_path_json(w, g, req, r);
+    std::cout << w.str() << "\n";
+    return kExitOk;
+  }
+  std::cout << "joint point L = (" << parts[0] << ", " << parts[1] << ", " << parts[2] << "): " << modes
+            << " assembly modes, det J signs:";
+  for (int s : r.det_sign) std::cout << " " << (s > 0 ? "+" : s < 0 ? "-" : "?");
+  std::cout << "; slice L1 = " << parts[0] << ": " << r.cusps.count() << " cusps"
+            << (r.cusps.certified ? "" : " (uncertified)") << "\n";
+  for (const auto& p : r.paths) {
+    std::cout << "mode " << req.from_mode << " -> " << p.to_mode << ": certified path, " << p.vertices.size()
+              << " vertices, " << p.steps << " certified steps, min |det J| (normalised) >= "
+              << format_lower_bound(p.min_abs_det_normalized) << ", cusps encircled:";
+    if (p.cusps_encircled.empty()) std::cout << " none";
+    for (const auto& c : p.cusps_encircled)
+      std::cout << " #" << c.cusp << " (winding " << c.winding << ")";
+    if (!p.winding_certified) std::cout << " (winding numbers not certified)";
+    std::cout << "\n";
+  }
+  for (const auto& u : r.unreachable)
+    std::cout << "mode " << req.from_mode << " -> " << u.mode << ": unreachable"
+              << (u.certified ? " (certified)" : " (NOT certified)") << ": " << u.reason << "\n";
+  if (flags.given("--plot")) std::cout << "wrote " << plot_file << "\n";
+  if (flags.given("--animate")) std::cout << "wrote " << animate_file << "\n";
+  return kExitOk;
+}
+
+}  // namespace cuspidal

@@ -1,0 +1,22 @@
+// The outputs of `path`: JSON, the figure (the joint loop over the singular curves of the slice,
+// the platform's motion in the plane) and the animated SVG of the motion.
+#pragma once
+#include <string>
+
+#include "apps/io/json.hpp"
+#include "apps/path/path_planner.hpp"
+
+namespace cuspidal {
+
+// A certified lower bound as text: rounded down to 4 significant digits ("0" for 0).
+std::string format_lower_bound(double x);
+
+void write_path_json(json::Writer& w, const Geometry& g, const PathRequest& req, const PathResult& r);
+
+// FILE.svg or FILE.png (plot::format_of); false with *error when it cannot be written.
+bool write_path_figure(const Geometry& g, const PathRequest& req, const PathResult& r, const std::string& path,
+                       std::string* error);
+bool write_path_animation(const Geometry& g, const PathRequest& req, const PathResult& r, const std::string& path,
+                          std::string* error);
+
+}  // namespace cuspidal

@@ -1,0 +1,681 @@
+#include "apps/path/path_planner.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <sstream>
+
+#include "kinematics/constraints.hpp"
+#include "roots/configuration.hpp"
+#include "kinematics/scaled_slice.hpp"
+
+namespace cuspidal {
+namespace {
+
+constexpr slong kPrec = 128;
+
+// ---------------------------------------------------------------- balls with operators
+
+struct R {
+  Arb v;
+  R() = default;
+  R(const Arb& a) : v(a) {}
+  static R exact(double d) { R r; arb_set_d(r.v.get(), d); return r; }
+  static R of(const mpq_class& q) { return R(ball(q, kPrec)); }
+  arb_ptr p() { return v.get(); }
+  arb_srcptr p() const { return v.get(); }
+};
+R operator+(const R& a, const R& b) { R r; arb_add(r.p(), a.p(), b.p(), kPrec); return r; }
+R operator-(const R& a, const R& b) { R r; arb_sub(r.p(), a.p(), b.p(), kPrec); return r; }
+R operator*(const R& a, const R& b) { R r; arb_mul(r.p(), a.p(), b.p(), kPrec); return r; }
+R operator-(const R& a) { R r; arb_neg(r.p(), a.p()); return r; }
+R sqr(const R& a) { R r; arb_sqr(r.p(), a.p(), kPrec); return r; }
+R hull(const R& a, const R& b) { R r; arb_union(r.p(), a.p(), b.p(), kPrec); return r; }
+double mid(const R& a) { return arf_get_d(arb_midref(a.p()), ARF_RND_NEAR); }
+R ball_around(double c, double rad) {
+  R r;
+  arb_set_d(r.p(), c);
+  mag_set_d(arb_radref(r.p()), rad);
+  return r;
+}
+// Lower bound of |a| (0 when a contains 0), rounded down.
+double abs_lower(const R& a) {
+  Arb t;
+  arb_abs(t.get(), a.p());
+  Arf lo;
+  arb_get_lbound_arf(lo.get(), t.get(), 64);
+  const double d = arf_get_d(lo.get(), ARF_RND_DOWN);
+  return d > 0 ? d : 0;
+}
+double upper(const R& a) {
+  Arf hi;
+  arb_get_ubound_arf(hi.get(), a.p(), 64);
+  return arf_get_d(hi.get(), ARF_RND_UP);
+}
+int sign_of(const R& a) { return arb_is_positive(a.p()) ? 1 : arb_is_negative(a.p()) ? -1 : 0; }
+
+// ---------------------------------------------------------------- the kinematics on balls
+
+struct Consts {
+  R a2, a3x, a3y, d1, p, q;
+  double da2, da3x, da3y, dd1, dp, dq;
+};
+
+Consts make_consts(const Geometry& g) {
+  Consts k;
+  k.a2 = R::of(g.a2());
+  k.a3x = R::of(g.a3x());
+  k.a3y = R::of(g.a3y());
+  k.d1 = R::of(g.d1());
+  k.p = R::of(g.p());
+  arb_sqrt(k.q.p(), ball(g.q_squared(), kPrec).get(), kPrec);
+  k.da2 = mid(k.a2), k.da3x = mid(k.a3x), k.da3y = mid(k.a3y), k.dd1 = mid(k.d1), k.dp = mid(k.p), k.dq = mid(k.q);
+  return k;
+}
+
+// f = (|B2 - A2|^2 - L2^2, |B3 - A3|^2 - L3^2) and its Jacobian in (theta1, alpha); the legs
+// B1 - A1, B2 - A2, B3 - A3 (user units) for det J.
+struct PoseBall {
+  R f[2];
+  R J[2][2];
+  R dL[2][3];  // df_i / dL_j
+  std::array<R, 6> legs;
+};
+
+PoseBall eval_ball(const Consts& k, const R& t1, const R& al, const R& L1, const R& L2, const R& L3) {
+  R c1, s1, ca, sa;
+  arb_sin_cos(s1.p(), c1.p(), t1.p(), kPrec);
+  arb_sin_cos(sa.p(), ca.p(), al.p(), kPrec);
+  PoseBall e;
+  const R B1x = L1 * c1, B1y = L1 * s1;
+  const R u2x = B1x + k.d1 * ca - k.a2, u2y = B1y + k.d1 * sa;
+  const R u3x = B1x + k.p * ca - k.q * sa - k.a3x, u3y = B1y + k.p * sa + k.q * ca - k.a3y;
+  e.f[0] = sqr(u2x) + sqr(u2y) - sqr(L2);
+  e.f[1] = sqr(u3x) + sqr(u3y) - sqr(L3);
+  const R dB1x = -B1y, dB1y = B1x;
+  const R dB2x = -(k.d1 * sa), dB2y = k.d1 * ca;
+  const R dB3x = -(k.p * sa) - k.q * ca, dB3y = k.p * ca - k.q * sa;
+  const R two = R::exact(2);
+  e.J[0][0] = two * (u2x * dB1x + u2y * dB1y);
+  e.J[0][1] = two * (u2x * dB2x + u2y * dB2y);
+  e.J[1][0] = two * (u3x * dB1x + u3y * dB1y);
+  e.J[1][1] = two * (u3x * dB3x + u3y * dB3y);
+  e.dL[0][0] = two * (u2x * c1 + u2y * s1);
+  e.dL[0][1] = -(two * L2);
+  e.dL[0][2] = R::exact(0);
+  e.dL[1][0] = two * (u3x * c1 + u3y * s1);
+  e.dL[1][1] = R::exact(0);
+  e.dL[1][2] = -(two * L3);
+  e.legs = {B1x, B1y, u2x, u2y, u3x, u3y};
+  return e;
+}
+
+// det J of the constraint system (kinematics/constraints.hpp, dGamma/dtheta) at the legs, and
+// its Hadamard normalisation |det J| / (|J_1| |J_2| |J_3|) (rows), a number in [0, 1].
+struct DetJ {
+  const ConstraintSystem sys;
+  explicit DetJ(const ScaledSlice& s) : sys(derive_constraints(s)), lambda(ball(s.lambda, kPrec)) {}
+  Arb lambda;
+  void at(const std::array<R, 6>& legs_user, R* det, double* normalized_lower) const {
+    Configuration c;
+    for (int i = 0; i < 6; ++i) arb_mul(c.legs[i].get(), legs_user[i].p(), lambda.get(), kPrec);
+    R J[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) J[i][j] = R(evaluate(sys.jacobian[i][j], c, kPrec));
+    *det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+           J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+    if (normalized_lower) {
+      double prod = 1;
+      for (int i = 0; i < 3; ++i) {
+        R n = sqr(J[i][0]) + sqr(J[i][1]) + sqr(J[i][2]);
+        arb_sqrt(n.p(), n.p(), kPrec);
+        prod *= upper(n) * (1 + 1e-15);
+      }
+      const double lo = abs_lower(*det);
+      *normalized_lower = prod > 0 ? lo / prod * (1 - 1e-12) : 0;
+    }
+  }
+};
+
+// ---------------------------------------------------------------- the same in doubles (guide)
+
+struct Pose2 {
+  double f[2], J[2][2];
+};
+
+Pose2 eval_d(const Consts& k, double t1, double al, double L1, double L2, double L3) {
+  const double c1 = std::cos(t1), s1 = std::sin(t1), ca = std::cos(al), sa = std::sin(al);
+  const double B1x = L1 * c1, B1y = L1 * s1;
+  const double u2x = B1x + k.dd1 * ca - k.da2, u2y = B1y + k.dd1 * sa;
+  const double u3x = B1x + k.dp * ca - k.dq * sa - k.da3x, u3y = B1y + k.dp * sa + k.dq * ca - k.da3y;
+  Pose2 e;
+  e.f[0] = u2x * u2x + u2y * u2y - L2 * L2;
+  e.f[1] = u3x * u3x + u3y * u3y - L3 * L3;
+  e.J[0][0] = 2 * (u2x * -B1y + u2y * B1x);
+  e.J[0][1] = 2 * (u2x * -k.dd1 * sa + u2y * k.dd1 * ca);
+  e.J[1][0] = 2 * (u3x * -B1y + u3y * B1x);
+  e.J[1][1] = 2 * (u3x * (-k.dp * sa - k.dq * ca) + u3y * (k.dp * ca - k.dq * sa));
+  return e;
+}
+
+void joint_of(const Consts& k, double t1, double al, double L1, double* L2, double* L3) {
+  const double c1 = std::cos(t1), s1 = std::sin(t1), ca = std::cos(al), sa = std::sin(al);
+  const double B1x = L1 * c1, B1y = L1 * s1;
+  const double u2x = B1x + k.dd1 * ca - k.da2, u2y = B1y + k.dd1 * sa;
+  const double u3x = B1x + k.dp * ca - k.dq * sa - k.da3x, u3y = B1y + k.dp * sa + k.dq * ca - k.da3y;
+  *L2 = std::hypot(u2x, u2y);
+  *L3 = std::hypot(u3x, u3y);
+}
+
+// Eq. 6 / (L2 L3) scaled by the base: the guide's measure of distance to the singular set (it
+// has the sign of det J up to a constant factor on assembled poses).
+double eq6_normalized(const Consts& k, double t1, double al, double L1) {
+  const double c1 = std::cos(t1), s1 = std::sin(t1), ca = std::cos(al), sa = std::sin(al);
+  const double X1 = L1 * c1, Y1 = L1 * s1;
+  const double X2 = X1 + k.dd1 * ca - k.da2, Y2 = Y1 + k.dd1 * sa;
+  const double X3 = X1 + k.dp * ca - k.dq * sa - k.da3x, Y3 = Y1 + k.dp * sa + k.dq * ca - k.da3y;
+  const double e = k.da2 * Y2 * (Y3 * X1 - X3 * Y1) + (k.da3x * Y3 - k.da3y * X3) * (Y1 * X2 - X1 * Y2);
+  const double n = L1 * std::hypot(X2, Y2) * std::hypot(X3, Y3) * std::max(k.da2, std::hypot(k.da3x, k.da3y));
+  return n > 0 ? e / n : 0;
+}
+
+// Newton in doubles at joint L: a guide only. False when it does not converge.
+bool newton_d(const Consts& k, double* x, double L1, double L2, double L3) {
+  for (int it = 0; it < 30; ++it) {
+    const Pose2 e = eval_d(k, x[0], x[1], L1, L2, L3);
+    const double det = e.J[0][0] * e.J[1][1] - e.J[0][1] * e.J[1][0];
+    if (!std::isfinite(det) || det == 0) return false;
+    const double dx = (e.J[1][1] * e.f[0] - e.J[0][1] * e.f[1]) / det;
+    const double dy = (-e.J[1][0] * e.f[0] + e.J[0][0] * e.f[1]) / det;
+    x[0] -= dx;
+    x[1] -= dy;
+    if (std::abs(dx) + std::abs(dy) > 0.5) return false;  // jumped: not the branch we follow
+    if (std::abs(dx) + std::abs(dy) < 1e-14) return true;
+  }
+  const Pose2 e = eval_d(k, x[0], x[1], L1, L2, L3);
+  return std::abs(e.f[0]) + std::abs(e.f[1]) < 1e-9 * (1 + L2 * L2 + L3 * L3);
+}
+
+const double kTwoPi = 2 * M_PI;
+double wrap(double a) { return a - kTwoPi * std::floor((a + M_PI) / kTwoPi); }  // into [-pi, pi)
+
+R shift_2pi(const Arb& a, long k) {
+  R r(a);
+  if (k == 0) return r;
+  R pi;
+  arb_const_pi(pi.p(), kPrec);
+  R m;
+  arb_set_si(m.p(), 2 * k);
+  return r + m * pi;
+}
+
+std::string describe_s(int segment, double s) {
+  std::ostringstream o;
+  o << "segment " << segment + 1 << " at s = " << s;
+  return o.str();
+}
+
+// ---------------------------------------------------------------- exact winding numbers
+
+// The winding number of the closed polyline (L2, L3) around the ball point c; false when a
+// comparison cannot be decided (c on or too close to the polyline).
+bool winding_number(const std::vector<std::array<mpq_class, 3>>& v, const Arb& cx, const Arb& cy, int* wn) {
+  *wn = 0;
+  for (size_t i = 0; i + 1 < v.size(); ++i) {
+    const R ax = R::of(v[i][1]), ay = R::of(v[i][2]), bx = R::of(v[i + 1][1]), by = R::of(v[i + 1][2]);
+    const R X(cx), Y(cy);
+    const int sa = sign_of(ay - Y), sb = sign_of(by - Y);
+    if (sa == 0 || sb == 0) return false;
+    if (sa == sb) continue;
+    const int left = sign_of((bx - ax) * (Y - ay) - (X - ax) * (by - ay));
+    if (left == 0) return false;
+    if (sa < 0 && sb > 0 && left > 0) ++*wn;
+    if (sa > 0 && sb < 0 && left < 0) --*wn;
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------- the planning grid
+
+struct Grid {
+  int n = 0;
+  std::vector<double> v;   // eq6_normalized at cell centres
+  std::vector<int> label;  // component of the cell's sign (4-neighbours, wrapping)
+  int components = 0;
+  double centre(int i) const { return -M_PI + kTwoPi * (i + 0.5) / n; }
+  int index(int i, int j) const { return ((i % n + n) % n) * n + ((j % n + n) % n); }
+  int cell_of(double a) const { return std::clamp(int(std::floor((wrap(a) + M_PI) / kTwoPi * n)), 0, n - 1); }
+};
+
+Grid make_grid(const Consts& k, double L1, int n) {
+  Grid g;
+  g.n = n;
+  g.v.resize(size_t(n) * n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) g.v[g.index(i, j)] = eq6_normalized(k, g.centre(i), g.centre(j), L1);
+  g.label.assign(size_t(n) * n, -1);
+  for (int start = 0; start < n * n; ++start) {
+    if (g.label[start] >= 0) continue;
+    const bool pos = g.v[start] > 0;
+    std::vector<int> stack = {start};
+    g.label[start] = g.components;
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      const int i = c / n, j = c % n;
+      const int nb[4] = {g.index(i + 1, j), g.index(i - 1, j), g.index(i, j + 1), g.index(i, j - 1)};
+      for (int d : nb)
+        if (g.label[d] < 0 && (g.v[d] > 0) == pos) {
+          g.label[d] = g.components;
+          stack.push_back(d);
+        }
+    }
+    ++g.components;
+  }
+  return g;
+}
+
+// The cell of a pose with the given sign of the guide measure: its own, or the nearest such.
+int start_cell(const Grid& g, double t1, double al, int sign) {
+  const int i0 = g.cell_of(t1), j0 = g.cell_of(al);
+  int best = -1;
+  double best_d = 1e300;
+  for (int r = 0; r <= 4 && best < 0; ++r)
+    for (int di = -r; di <= r; ++di)
+      for (int dj = -r; dj <= r; ++dj) {
+        const int c = g.index(i0 + di, j0 + dj);
+        if ((g.v[c] > 0 ? 1 : -1) != sign) continue;
+        const double d = di * di + dj * dj;
+        if (d < best_d) best_d = d, best = c;
+      }
+  return best;
+}
+
+// Dijkstra through cells of one component, with a cost that keeps away from the singular curve;
+// the cells from a to b, or empty.
+std::vector<int> grid_path(const Grid& g, int a, int b) {
+  const int n = g.n;
+  double vmax = 0;
+  for (double x : g.v) vmax = std::max(vmax, std::abs(x));
+  std::vector<double> dist(g.v.size(), std::numeric_limits<double>::infinity());
+  std::vector<int> prev(g.v.size(), -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;
+  dist[a] = 0;
+  pq.push({0, a});
+  const int lab = g.label[a];
+  while (!pq.empty()) {
+    auto [d, c] = pq.top();
+    pq.pop();
+    if (d > dist[c]) continue;
+    if (c == b) break;
+    const int i = c / n, j = c % n;
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj) {
+        if (!di && !dj) continue;
+        const int e = g.index(i + di, j + dj);
+        if (g.label[e] != lab) continue;
+        // a diagonal move only between two cells whose common neighbours are in the component
+        if (di && dj && (g.label[g.index(i + di, j)] != lab || g.label[g.index(i, j + dj)] != lab)) continue;
+        const double w = std::abs(g.v[e]) / vmax;
+        const double step = (di && dj ? M_SQRT2 : 1.0) * (1 + 3.0 / (w + 0.03));
+        if (d + step < dist[e]) {
+          dist[e] = d + step;
+          prev[e] = c;
+          pq.push({dist[e], e});
+        }
+      }
+  }
+  if (!std::isfinite(dist[b])) return {};
+  std::vector<int> cells;
+  for (int c = b; c >= 0; c = prev[c]) cells.push_back(c);
+  std::reverse(cells.begin(), cells.end());
+  return cells;
+}
+
+// Douglas-Peucker on a polyline of the plane; keeps the first and last point.
+void simplify(const std::vector<std::array<double, 2>>& pts, size_t a, size_t b, double tol, std::vector<bool>* keep) {
+  if (b <= a + 1) return;
+  const double dx = pts[b][0] - pts[a][0], dy = pts[b][1] - pts[a][1];
+  const double len = std::hypot(dx, dy);
+  double worst = -1;
+  size_t at = a;
+  for (size_t i = a + 1; i < b; ++i) {
+    const double ex = pts[i][0] - pts[a][0], ey = pts[i][1] - pts[a][1];
+    const double d = len > 0 ? std::abs(ex * dy - ey * dx) / len : std::hypot(ex, ey);
+    if (d > worst) worst = d, at = i;
+  }
+  if (worst > tol) {
+    (*keep)[at] = true;
+    simplify(pts, a, at, tol, keep);
+    simplify(pts, at, b, tol, keep);
+  }
+}
+
+// An exact decimal close to x (6 digits after the point).
+mpq_class decimal6(double x) {
+  const long long m = std::llround(x * 1e6);
+  return mpq_class(mpz_class(std::to_string(m)), mpz_class(1000000));
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- certified tracking
+
+int det_sign_at(const Geometry& g, const mpq_class& L1, const DkPose& pose) {
+  const Consts k = make_consts(g);
+  const ScaledSlice s = ScaledSlice::make(g, L1);
+  const DetJ dj(s);
+  const PoseBall e = eval_ball(k, R(pose.theta1), R(pose.alpha), R::of(L1), R::exact(0), R::exact(0));
+  R det;
+  dj.at(e.legs, &det, nullptr);
+  return sign_of(det);
+}
+
+ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_class, 3>>& joints, const DkPose& start,
+                        int start_sign, const DkResult& end_dk, int expect_end) {
+  ModePath out;
+  const Consts k = make_consts(g);
+  const ScaledSlice slice = ScaledSlice::make(g, joints.front()[0]);
+  const DetJ dj(slice);
+  out.min_abs_det_normalized = 1;
+  R E[2] = {R(start.theta1), R(start.alpha)};  // enclosure of the tracked pose at the current s
+  double x[2] = {mid(E[0]), mid(E[1])};
+  R X_last[2];
+  PathVertex v0;
+  v0.L1 = joints[0][0], v0.L2 = joints[0][1], v0.L3 = joints[0][2];
+  v0.theta1 = E[0].v, v0.alpha = E[1].v;
+  out.vertices.push_back(v0);
+  for (size_t seg = 0; seg + 1 < joints.size(); ++seg) {
+    const auto& P = joints[seg];
+    const auto& Q = joints[seg + 1];
+    double Pd[3], Dd[3];
+    R Pr[3], Dr[3];
+    for (int i = 0; i < 3; ++i) {
+      Pr[i] = R::of(P[i]);
+      Dr[i] = R::of(Q[i] - P[i]);
+      Pd[i] = P[i].get_d();
+      Dd[i] = mpq_class(Q[i] - P[i]).get_d();
+    }
+    if (P[0] != Q[0]) out.changes_L1 = true;
+    auto Ld = [&](double s, int i) { return Pd[i] + s * Dd[i]; };
+    double s0 = 0, h = 0.125;
+    int last_sign = start_sign;
+    while (s0 < 1) {
+      if (h < 1e-9) {
+        out.why = "the certified step became too small at " + describe_s(int(seg), s0) +
+                  " (the tracked pose comes too close to a singularity, or the guide lost the branch)";
+        return out;
+      }
+      const double s1 = std::min(1.0, s0 + h);
+      const double sm = 0.5 * (s0 + s1);
+      // predictor / corrector in doubles
+      double xm[2] = {x[0], x[1]}, x1[2];
+      bool ok = newton_d(k, xm, Ld(sm, 0), Ld(sm, 1), Ld(sm, 2));
+      x1[0] = xm[0] + (xm[0] - x[0]), x1[1] = xm[1] + (xm[1] - x[1]);
+      ok = ok && newton_d(k, x1, Ld(s1, 0), Ld(s1, 1), Ld(s1, 2));
+      if (!ok || std::abs(x1[0] - x[0]) + std::abs(x1[1] - x[1]) > 0.2) {
+        h *= 0.5;
+        continue;
+      }
+      // the box X around the midpoint, holding the enclosure E of the previous step's end
+      R X[2];
+      for (int i = 0; i < 2; ++i) {
+        const double rad = 1.5 * std::max(std::abs(x[i] - xm[i]), std::abs(x1[i] - xm[i])) + 1e-9;
+        X[i] = hull(ball_around(xm[i], rad), E[i]);
+        // inflate by 10 % so that K can fall strictly inside
+        mag_t m;
+        mag_init(m);
+        mag_set_d(m, 1.1);
+        mag_mul(arb_radref(X[i].p()), arb_radref(X[i].p()), m);
+        mag_clear(m);
+      }
+      R S;  // [s0, s1]
+      arb_set_d(S.p(), sm);
+      mag_set_d(arb_radref(S.p()), 0.5 * (s1 - s0) * (1 + 1e-12));
+      R Ls[3];
+      for (int i = 0; i < 3; ++i) Ls[i] = Pr[i] + S * Dr[i];
+      // Krawczyk: K = c - Y f(c, S) + (I - Y J(X, S)) (X - c)
+      const R c[2] = {R::exact(mid(X[0])), R::exact(mid(X[1]))};
+      // f(c, S) enclosed by the mean value form in s around sm: f(c, sm) + f_s(c, S) (S - sm), so
+      // that Y f keeps the correlation of the two equations' variations over S
+      R Lm[3];
+      {
+        mpq_class smq;
+        smq = sm;
+        for (int i = 0; i < 3; ++i) Lm[i] = R::of(P[i] + smq * (Q[i] - P[i]));
+      }
+      PoseBall fc = eval_ball(k, c[0], c[1], Lm[0], Lm[1], Lm[2]);
+      const PoseBall fcS = eval_ball(k, c[0], c[1], Ls[0], Ls[1], Ls[2]);
+      R fs[2];
+      for (int i = 0; i < 2; ++i) fs[i] = fcS.dL[i][0] * Dr[0] + fcS.dL[i][1] * Dr[1] + fcS.dL[i][2] * Dr[2];
+      R Sd;  // S - sm
+      arb_zero(Sd.p());
+      mag_set(arb_radref(Sd.p()), arb_radref(S.p()));
+      const PoseBall fX = eval_ball(k, X[0], X[1], Ls[0], Ls[1], Ls[2]);
+      const Pose2 ed = eval_d(k, mid(c[0]), mid(c[1]), Ld(sm, 0), Ld(sm, 1), Ld(sm, 2));
+      const double dd = ed.J[0][0] * ed.J[1][1] - ed.J[0][1] * ed.J[1][0];
+      if (dd == 0 || !std::isfinite(dd)) {
+        h *= 0.5;
+        continue;
+      }
+      const double Yd[2][2] = {{ed.J[1][1] / dd, -ed.J[0][1] / dd}, {-ed.J[1][0] / dd, ed.J[0][0] / dd}};
+      R Y[2][2];
+      for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j) Y[i][j] = R::exact(Yd[i][j]);
+      auto krawczyk = [&](const PoseBall& at_c, const PoseBall& on_box, const R* box, const R* centre, R* K,
+                          const R* f_s) {
+        for (int i = 0; i < 2; ++i) {
+          R acc = centre[i] - (Y[i][0] * at_c.f[0] + Y[i][1] * at_c.f[1]);
+          if (f_s) acc = acc - (Y[i][0] * f_s[0] + Y[i][1] * f_s[1]) * Sd;
+          for (int j = 0; j < 2; ++j) {
+            R m = (i == j ? R::exact(1) : R::exact(0)) - (Y[i][0] * on_box.J[0][j] + Y[i][1] * on_box.J[1][j]);
+            acc = acc + m * (box[j] - centre[j]);
+          }
+          K[i] = acc;
+        }
+      };
+      R K[2];
+      krawczyk(fc, fX, X, c, K, fs);
+      bool proved = arb_contains_interior(X[0].p(), K[0].p()) && arb_contains_interior(X[1].p(), K[1].p());
+      R det;
+      double nlow = 0;
+      if (proved) {
+        // det J over the whole box (K holds the branch, but X is the box proved)
+        dj.at(fX.legs, &det, &nlow);
+        const int sg = sign_of(det);
+        proved = sg != 0 && sg == start_sign;
+        if (sg != 0 && sg != start_sign) last_sign = sg;
+      }
+      if (!proved) {
+        h *= 0.5;
+        continue;
+      }
+      // enclosure at s1: every solution in X at s = s1 lies in K(X) at s1 (and in X)
+      R L1b[3];
+      {
+        mpq_class s1q;
+        s1q = s1;  // s1 is a dyadic double: exact
+        for (int i = 0; i < 3; ++i) L1b[i] = R::of(P[i] + s1q * (Q[i] - P[i]));
+        const R c1[2] = {R::exact(x1[0]), R::exact(x1[1])};
+        const PoseBall f1c = eval_ball(k, c1[0], c1[1], L1b[0], L1b[1], L1b[2]);
+        const PoseBall f1X = eval_ball(k, X[0], X[1], L1b[0], L1b[1], L1b[2]);
+        R K1[2];
+        krawczyk(f1c, f1X, X, c1, K1, nullptr);
+        for (int i = 0; i < 2; ++i) {
+          if (!arb_contains(X[i].p(), K1[i].p())) arb_intersection(K1[i].p(), K1[i].p(), X[i].p(), kPrec);
+          E[i] = K1[i];
+        }
+        // contractions on the small box (more at a vertex, whose pose is reported)
+        for (int it = 0; it < (s1 == 1.0 ? 8 : 1); ++it) {
+          const R c2[2] = {R::exact(mid(E[0])), R::exact(mid(E[1]))};
+          const PoseBall f2c = eval_ball(k, c2[0], c2[1], L1b[0], L1b[1], L1b[2]);
+          const PoseBall f2X = eval_ball(k, E[0], E[1], L1b[0], L1b[1], L1b[2]);
+          R K2[2];
+          krawczyk(f2c, f2X, E, c2, K2, nullptr);
+          for (int i = 0; i < 2; ++i) arb_intersection(E[i].p(), E[i].p(), K2[i].p(), kPrec);
+          if (mag_cmp_2exp_si(arb_radref(E[0].p()), -60) < 0 && mag_cmp_2exp_si(arb_radref(E[1].p()), -60) < 0) break;
+        }
+      }
+      (void)last_sign;
+      out.min_abs_det_normalized = std::min(out.min_abs_det_normalized, nlow);
+      ++out.steps;
+      out.samples.push_back({Ld(sm, 0), Ld(sm, 1), Ld(sm, 2), xm[0], xm[1]});
+      X_last[0] = X[0], X_last[1] = X[1];
+      x[0] = x1[0], x[1] = x1[1];
+      s0 = s1;
+      h = std::min(0.5, h * 1.6);
+    }
+    PathVertex v;
+    v.L1 = Q[0], v.L2 = Q[1], v.L3 = Q[2];
+    v.theta1 = E[0].v, v.alpha = E[1].v;
+    out.vertices.push_back(v);
+  }
+  if (expect_end < 0) {
+    out.certified = true;
+    return out;
+  }
+  // The end: the expected direct-kinematics pose (shifted by multiples of 2 pi) inside the last
+  // proved box, where the solution is unique, is the tracked one.
+  auto inside = [&](int m) {
+    const DkPose& p = end_dk.poses[m];
+    const long kt = std::lround((mid(E[0]) - mid(R(p.theta1))) / kTwoPi);
+    const long ka = std::lround((mid(E[1]) - mid(R(p.alpha))) / kTwoPi);
+    const R t = shift_2pi(p.theta1, kt), a = shift_2pi(p.alpha, ka);
+    return arb_contains(X_last[0].p(), t.p()) && arb_contains(X_last[1].p(), a.p());
+  };
+  if (inside(expect_end)) {
+    out.certified = true;
+    return out;
+  }
+  int ended = -1;
+  for (int m = 0; m < int(end_dk.poses.size()); ++m)
+    if (inside(m)) ended = m;
+  out.why = ended >= 0 ? "the tracked path ends at mode " + std::to_string(ended + 1) + ", not the requested one"
+                       : "the end of the tracked path could not be matched to a direct-kinematics solution";
+  return out;
+}
+
+// ---------------------------------------------------------------- planning
+
+PathResult plan_paths(const Geometry& g, const PathRequest& req) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PathResult res;
+  res.dk = direct_kinematics(g, req.L1, req.L2, req.L3, 20);
+  const int modes = int(res.dk.poses.size());
+  for (const auto& p : res.dk.poses) res.det_sign.push_back(det_sign_at(g, req.L1, p));
+  res.cusps = compute_cusps(g, req.L1, req.L1_text, CuspOptions{});
+  const Consts k = make_consts(g);
+  const double L1d = req.L1.get_d();
+  const Grid grid = make_grid(k, L1d, req.grid);
+  res.aspects_on_grid = grid.components;
+
+  const int I = req.from_mode - 1;
+  std::vector<int> targets;
+  if (req.to_mode) targets.push_back(*req.to_mode - 1);
+  else
+    for (int m = 0; m < modes; ++m)
+      if (m != I) targets.push_back(m);
+
+  const int sI = res.det_sign[I];
+  const DkPose& pI = res.dk.poses[I];
+  const double tI = mid(R(pI.theta1)), aI = mid(R(pI.alpha));
+  const std::array<mpq_class, 3> Pq = {req.L1, req.L2, req.L3};
+  for (int J : targets) {
+    const int sJ = res.det_sign[J];
+    const char* sgn[3] = {"-", "?", "+"};
+    if (sI == 0 || sJ == 0) {
+      res.unreachable.push_back({J + 1, false, "the sign of det J at a mode could not be certified"});
+      continue;
+    }
+    if (sI != sJ) {
+      std::ostringstream o;
+      o << "det J has opposite signs (mode " << I + 1 << ": " << sgn[sI + 1] << ", mode " << J + 1 << ": "
+        << sgn[sJ + 1] << "): the two poses lie in different aspects, every path between them in the joint space "
+        << "(L1 free or not) crosses the singular set det J = 0";
+      res.unreachable.push_back({J + 1, true, o.str()});
+      continue;
+    }
+    const DkPose& pJ = res.dk.poses[J];
+    const double tJ = mid(R(pJ.theta1)), aJ = mid(R(pJ.alpha));
+    // the guide's sign at the modes (eq6 has the sign of det J times a fixed constant)
+    const int gs = eq6_normalized(k, tI, aI, L1d) > 0 ? 1 : -1;
+    const int ca = start_cell(grid, tI, aI, gs), cb = start_cell(grid, tJ, aJ, gs);
+    std::vector<int> cells;
+    if (ca >= 0 && cb >= 0 && grid.label[ca] == grid.label[cb]) cells = grid_path(grid, ca, cb);
+    if (cells.empty()) {
+      std::string why = "no non-singular path found on the pose grid of the slice (the modes seem to lie in "
+                        "different connected components of det J != 0 with the same sign); not proved";
+      if (req.free_L1) why += "; changing L1 (--free-L1) is not searched yet";
+      res.unreachable.push_back({J + 1, false, why});
+      continue;
+    }
+    // the pose path, unwrapped, from mode I to mode J
+    std::vector<std::array<double, 2>> pose = {{tI, aI}};
+    for (int c : cells) {
+      double t = grid.centre(c / grid.n), a = grid.centre(c % grid.n);
+      t += kTwoPi * std::round((pose.back()[0] - t) / kTwoPi);
+      a += kTwoPi * std::round((pose.back()[1] - a) / kTwoPi);
+      pose.push_back({t, a});
+    }
+    {
+      double t = tJ + kTwoPi * std::round((pose.back()[0] - tJ) / kTwoPi);
+      double a = aJ + kTwoPi * std::round((pose.back()[1] - aJ) / kTwoPi);
+      pose.push_back({t, a});
+    }
+    // denser: midpoints, so that the joint chords stay close to the image of the pose path
+    std::vector<std::array<double, 2>> joint(pose.size());
+    for (size_t i = 0; i < pose.size(); ++i) joint_of(k, pose[i][0], pose[i][1], L1d, &joint[i][0], &joint[i][1]);
+    double span = 0;
+    for (const auto& q : joint) span = std::max({span, q[0], q[1]});
+    ModePath best;
+    bool done = false;
+    for (double tol : {0.004, 0.0015, 0.0005, 0.0}) {
+      std::vector<bool> keep(joint.size(), tol == 0.0);
+      keep.front() = keep.back() = true;
+      simplify(joint, 0, joint.size() - 1, tol * span, &keep);
+      std::vector<std::array<mpq_class, 3>> poly = {Pq};
+      for (size_t i = 1; i + 1 < joint.size(); ++i) {
+        if (!keep[i]) continue;
+        std::array<mpq_class, 3> v = {req.L1, decimal6(joint[i][0]), decimal6(joint[i][1])};
+        if (v != poly.back()) poly.push_back(v);
+      }
+      if (poly.size() < 3) continue;
+      poly.push_back(Pq);
+      ModePath mp = track_polyline(g, poly, pI, sI, res.dk, J);
+      mp.to_mode = J + 1;
+      if (mp.certified) {
+        // winding numbers around the slice's cusps (exact vertices, certified cusp balls)
+        mp.winding_certified = res.cusps.certified;
+        for (size_t ci = 0; ci < res.cusps.cusps.size(); ++ci) {
+          int wn = 0;
+          if (!winding_number(poly, res.cusps.cusps[ci].L2, res.cusps.cusps[ci].L3, &wn)) {
+            mp.winding_certified = false;
+            continue;
+          }
+          if (wn != 0)
+            mp.cusps_encircled.push_back(
+                {int(ci) + 1, wn, mid(R(res.cusps.cusps[ci].L2)), mid(R(res.cusps.cusps[ci].L3))});
+        }
+        best = std::move(mp);
+        done = true;
+        break;
+      }
+      if (best.why.empty() || best.vertices.empty()) best = std::move(mp);
+    }
+    if (done) {
+      res.paths.push_back(std::move(best));
+    } else {
+      res.unreachable.push_back({J + 1, false,
+                                 "a path was planned on the pose grid but its certification failed (" + best.why +
+                                     "); not proved either way"});
+    }
+  }
+  res.elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace cuspidal

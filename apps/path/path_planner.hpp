@@ -1,0 +1,99 @@
+// Non-singular assembly-mode changing motions (Zein, Wenger, Chablat, MMT 2008): which assembly
+// modes of a joint point (L1, L2, L3) can be joined without meeting the singular set, and a
+// certified path in joint space that does it. See docs/paths.md.
+//
+// Planning (doubles, a guide only): the pose space of the slice L1 = const is the torus
+// (theta1, alpha); its non-singular part splits into aspects (connected components of det J != 0).
+// A path from mode I to mode J avoiding det J = 0 is searched on a pose grid (Dijkstra, pushed
+// away from the singular curve); its image under the pose map (theta1, alpha) -> (L2, L3) is a
+// loop in joint space around a cusp; the loop is simplified to a polyline with exact rational
+// vertices.
+//
+// Certification (interval arithmetic, Arb): along every segment L(s) = (1 - s) P + s Q the pose
+// solving the two leg equations of legs 2 and 3 is tracked in steps [s0, s1]; on each step a
+// parametric Krawczyk test on the box [s0, s1] x X proves that for every s there is exactly one
+// solution in X, and det J over X (and the leg lengths) is enclosed away from 0 with the sign of
+// mode I. Consecutive boxes are chained (the enclosure at the end of a step lies in the next
+// box); the first box holds the direct-kinematics enclosure of mode I, the last one that of mode
+// J. Unreachability is certified when det J has opposite signs at the two modes (every path in
+// the whole joint space crosses det J = 0); otherwise a failure to join is reported uncertified.
+#pragma once
+#include <gmpxx.h>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "apps/engine/cusp_engine.hpp"
+#include "kinematics/geometry.hpp"
+#include "roots/arb_util.hpp"
+#include "roots/direct_kinematics.hpp"
+
+namespace cuspidal {
+
+struct PathRequest {
+  mpq_class L1, L2, L3;
+  std::string L1_text;
+  int from_mode = 1;              // 1-based, the order of dk's poses
+  std::optional<int> to_mode;     // 1-based; none: every mode
+  bool free_L1 = false;           // the polyline may also change L1
+  int grid = 192;                 // pose grid (cells per side of the torus)
+};
+
+struct PathVertex {
+  mpq_class L1, L2, L3;           // exact joint values of the vertex
+  Arb theta1, alpha;              // certified enclosure of the tracked pose there
+};
+
+struct EncircledCusp {
+  int cusp = 0;                   // 1-based index into the slice's cusps (cusps --json order)
+  int winding = 0;                // winding number of the closed joint loop around it
+  double L2 = 0, L3 = 0;
+};
+
+struct ModePath {
+  int to_mode = 0;                // 1-based
+  bool certified = false;
+  std::string why;                // when not certified
+  std::vector<PathVertex> vertices;
+  double min_abs_det_normalized = 0;  // certified lower bound of |det J| / (|J_1| |J_2| |J_3|)
+  bool winding_certified = false;
+  std::vector<EncircledCusp> cusps_encircled;  // nonzero winding numbers only
+  long steps = 0;                 // certified tracking steps
+  bool changes_L1 = false;
+  // Dense poses along the tracked path (the steps' midpoints, doubles), for figures.
+  std::vector<std::array<double, 5>> samples;  // L1, L2, L3, theta1, alpha
+};
+
+struct Unreachable {
+  int mode = 0;                   // 1-based
+  bool certified = false;
+  std::string reason;
+};
+
+struct PathResult {
+  DkResult dk;
+  std::vector<int> det_sign;      // per mode: +1 / -1 (certified)
+  CuspReport cusps;               // of the slice L1 (for the winding numbers and figures)
+  std::vector<ModePath> paths;
+  std::vector<Unreachable> unreachable;
+  int aspects_on_grid = 0;        // connected components of det J != 0 on the planning grid
+  double elapsed_ms = 0;
+};
+
+// Throws std::invalid_argument-free: bad input is the caller's business (modes in range, point
+// not singular); see check_path_request.
+PathResult plan_paths(const Geometry& g, const PathRequest& req);
+
+// The certified tracker on its own: tracks mode `from` of dk(P) along the polyline `joints`
+// (joints.front() == joints.back() == P when it is a loop), with vertices' joint values exact.
+// Returns certified = true iff every step is proved and the end pose is certified to be the
+// direct-kinematics solution `expect_end` (0-based index into end_dk.poses; -1: not checked).
+ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_class, 3>>& joints,
+                        const DkPose& start, int start_sign, const DkResult& end_dk, int expect_end);
+
+// The certified sign of det J at a direct-kinematics pose of the slice L1 (0 when undecided).
+int det_sign_at(const Geometry& g, const mpq_class& L1, const DkPose& pose);
+
+}  // namespace cuspidal
