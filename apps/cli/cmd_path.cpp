@@ -48,7 +48,7 @@ int run_path(const std::vector<std::string>& argv) {
                                 std::to_string(parts.size()) + " value(s) in '" + L_text + "'");
   const char* names[3] = {"L1", "L2", "L3"};
   mpq_class L[3];
-  for (int i = 0; i < 3; ++i) L[i] = parse_leg_length(parts[i], names[i]);
+  for (int i = 0; i < 3; ++i) L[i] = parse_leg_length(parts[i], std::string("--L (") + names[i] + ")");
   PathRequest req;
   req.L1 = L[0], req.L2 = L[1], req.L3 = L[2];
   req.L1_text = parts[0];

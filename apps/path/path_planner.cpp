@@ -515,6 +515,13 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
           const PoseBall f2c = eval_ball(k, c2[0], c2[1], L1b[0], L1b[1], L1b[2]);
           const PoseBall f2X = eval_ball(k, E[0], E[1], L1b[0], L1b[1], L1b[2]);
           R K2[2];
+          // a preconditioner at this point: the contraction is then quadratic
+          const Pose2 ev = eval_d(k, mid(c2[0]), mid(c2[1]), Ld(s1, 0), Ld(s1, 1), Ld(s1, 2));
+          const double dv = ev.J[0][0] * ev.J[1][1] - ev.J[0][1] * ev.J[1][0];
+          if (dv != 0 && std::isfinite(dv)) {
+            Y[0][0] = R::exact(ev.J[1][1] / dv), Y[0][1] = R::exact(-ev.J[0][1] / dv);
+            Y[1][0] = R::exact(-ev.J[1][0] / dv), Y[1][1] = R::exact(ev.J[0][0] / dv);
+          }
           krawczyk(f2c, f2X, E, c2, K2, nullptr);
           for (int i = 0; i < 2; ++i) arb_intersection(E[i].p(), E[i].p(), K2[i].p(), kPrec);
           if (mag_cmp_2exp_si(arb_radref(E[0].p()), -60) < 0 && mag_cmp_2exp_si(arb_radref(E[1].p()), -60) < 0) break;

@@ -14,6 +14,7 @@ declare -A flags=(
   [design]="--geometry --digits --threads --route --json --at-events --no-progress"
   [merge]="--output --quiet inputs"
   [generate]="--count --seed --output --L1 --format"
+  [path]="--geometry --L --from-mode --to-mode --free-L1 --json --plot --animate --grid"
 )
 for cmd in "${!flags[@]}"; do
   for h in --help -h; do

@@ -1,0 +1,39 @@
+// Certified non-singular path planning (target: a path in under 2 s). Times `plan_paths` for
+// zein2006 at L1 = 14.98: mode 2 -> 3 at the 6-mode point (14.98, 17.106, 18.792) (one path:
+// planning, certified tracking, the slice's cusps), and every mode from mode 1 there (two paths,
+// three certified unreachable answers).
+//   build/bin/bench_path [repetitions]
+#include <cstdlib>
+
+#include "apps/io/geometry_input.hpp"
+#include "apps/path/path_planner.hpp"
+#include "harness.hpp"
+
+int main(int argc, char** argv) {
+  using namespace cuspidal;
+  const int reps = argc > 1 ? std::atoi(argv[1]) : 7;
+  const Geometry g = resolve_geometry("zein2006");
+  PathRequest req;
+  req.L1 = parse_exact_number("14.98", "L1");
+  req.L2 = parse_exact_number("17.106", "L2");
+  req.L3 = parse_exact_number("18.792", "L3");
+  req.L1_text = "14.98";
+  req.from_mode = 2;
+  req.to_mode = 3;
+  size_t certified = 0;
+  const auto one = cuspidal_bench::measure("path zein2006 L=(14.98,17.106,18.792), mode 2 -> 3", reps, [&] {
+    certified = plan_paths(g, req).paths.size();
+  });
+  std::printf("certified paths %zu\n", certified);
+  req.from_mode = 1;
+  req.to_mode.reset();
+  size_t unreachable = 0;
+  cuspidal_bench::measure("path zein2006 L=(14.98,17.106,18.792), every mode from mode 1", reps, [&] {
+    const PathResult r = plan_paths(g, req);
+    certified = r.paths.size();
+    unreachable = r.unreachable.size();
+  });
+  std::printf("certified paths %zu, unreachable %zu\n", certified, unreachable);
+  std::printf("median per path %.1f ms (target < 2000 ms): %s\n", one.median_ms, one.median_ms < 2000 ? "met" : "NOT met");
+  return 0;
+}

@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# Contract of `cuspidal path` checked from outside: JSON keys and types for zein2006 at a point
+# of the 4-mode region of L1 = 14.98, the ends of every path against `cuspidal dk --json`, every
+# vertex's pose against its joint values (Python, double precision), the figure and the
+# animation files, and exit status 2 naming the flag for bad input.
+#   usage: path_contract.sh <cuspidal binary> <source dir>
+set -u
+BIN="$1"
+fail=0
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+bad() { echo "path_contract: FAIL: $*"; fail=1; }
+
+P=14.98,21.978,23.832
+"$BIN" dk --geometry zein2006 --L $P --json >"$tmp/dk.json" || bad "dk failed"
+if ! "$BIN" path --geometry zein2006 --L $P --from-mode 1 --json --plot "$tmp/p.svg" --animate "$tmp/a.svg" \
+    >"$tmp/out.json" 2>"$tmp/err"; then
+  bad "path --json exited non-zero: $(cat "$tmp/err")"
+fi
+python3 - "$tmp/out.json" "$tmp/dk.json" <<'PY' || fail=1
+import json, math, sys
+d = json.load(open(sys.argv[1]))
+dk = json.load(open(sys.argv[2]))
+err = []
+for k in ("geometry", "L", "from_mode", "paths", "unreachable"):
+    if k not in d: err.append("missing key " + k)
+if not err:
+    g = {k: float(v) for k, v in d["geometry"].items()}
+    p = (g["d1"]**2 + g["d3"]**2 - g["d2"]**2) / (2 * g["d1"])
+    q = math.sqrt(g["d3"]**2 - p * p)
+    def legs(L1, t, a):
+        b1 = (L1 * math.cos(t), L1 * math.sin(t))
+        b2 = (b1[0] + g["d1"] * math.cos(a), b1[1] + g["d1"] * math.sin(a))
+        b3 = (b1[0] + p * math.cos(a) - q * math.sin(a), b1[1] + p * math.sin(a) + q * math.cos(a))
+        return math.hypot(b2[0] - g["a2"], b2[1]), math.hypot(b3[0] - g["a3x"], b3[1] - g["a3y"])
+    def gap(a, b): return abs(math.remainder(a - b, 2 * math.pi))
+    n = len(dk["poses"])
+    if d["L"] != ["14.98", "21.978", "23.832"]: err.append("L %r" % d["L"])
+    if d["from_mode"] != 1: err.append("from_mode")
+    seen = sorted([x["to_mode"] for x in d["paths"]] + [x["mode"] for x in d["unreachable"]])
+    if seen != [m for m in range(1, n + 1) if m != 1]: err.append("modes covered %r" % seen)
+    if not d["paths"]: err.append("no path from mode 1")
+    for x in d["unreachable"]:
+        if not isinstance(x["certified"], bool) or not x["reason"]: err.append("unreachable entry %r" % x)
+    for path in d["paths"]:
+        for k in ("to_mode", "certified", "cusps_encircled", "min_abs_det_normalized", "vertices"):
+            if k not in path: err.append("path lacks " + k)
+        if path["certified"] is not True: err.append("a path in paths is not certified")
+        if not (isinstance(path["min_abs_det_normalized"], (int, float)) and 0 < path["min_abs_det_normalized"] <= 1):
+            err.append("min_abs_det_normalized %r" % path["min_abs_det_normalized"])
+        v = path["vertices"]
+        if [v[0]["L1"], v[0]["L2"], v[0]["L3"]] != d["L"] or [v[-1]["L1"], v[-1]["L2"], v[-1]["L3"]] != d["L"]:
+            err.append("the loop does not start and end at L")
+        for x in v:
+            L2, L3 = legs(float(x["L1"]), float(x["theta1"]), float(x["alpha"]))
+            if abs(L2 - float(x["L2"])) > 1e-8 or abs(L3 - float(x["L3"])) > 1e-8:
+                err.append("vertex pose %r does not give its joint values (%g, %g)" % (x, L2, L3))
+        for end, mode in ((v[0], 1), (v[-1], path["to_mode"])):
+            pose = dk["poses"][mode - 1]
+            if gap(float(end["theta1"]), float(pose["theta1"])) + gap(float(end["alpha"]), float(pose["alpha"])) > 1e-9:
+                err.append("end pose %r is not dk pose %d" % (end, mode))
+for e in err: print("path_contract: FAIL:", e)
+sys.exit(1 if err else 0)
+PY
+grep -q "<svg" "$tmp/p.svg" 2>/dev/null || bad "--plot wrote no SVG"
+grep -q "<animate" "$tmp/a.svg" 2>/dev/null || bad "--animate wrote no animated SVG"
+
+# Bad input: exit 2 and the flag named.
+check2() {
+  local flag="$1"; shift
+  err=$("$BIN" path "$@" 2>&1 >/dev/null); code=$?
+  [ $code -eq 2 ] && printf '%s' "$err" | grep -q -- "$flag" || bad "'$*': exit $code, '$err' (expected 2 naming $flag)"
+}
+check2 --from-mode --geometry zein2006 --L $P --from-mode 5
+check2 --from-mode --geometry zein2006 --L $P --from-mode 0
+check2 --from-mode --geometry zein2006 --L $P --from-mode two
+check2 --to-mode --geometry zein2006 --L $P --from-mode 1 --to-mode 9
+check2 --to-mode --geometry zein2006 --L $P --from-mode 2 --to-mode 2
+check2 --L --geometry zein2006 --L 14.98,21.978 --from-mode 1
+check2 --L --geometry zein2006 --L 14.98,abc,23.832 --from-mode 1
+check2 --from-mode --geometry zein2006 --L $P
+check2 --plot --geometry zein2006 --L $P --from-mode 1 --plot out.pdf
+check2 --animate --geometry zein2006 --L $P --from-mode 1 --animate out.png
+# A joint point on the singular curve: legs 2 and 3 through A1 (concurrent leg lines), exact.
+check2 --L --geometry 10,0,-10,40,50,30 --L 50,20,30 --from-mode 1
+[ $fail -eq 0 ] && echo "path_contract: all checks passed"
+exit $fail

@@ -1,0 +1,261 @@
+// Non-singular assembly-mode changing paths (apps/path), tag [path]. Every check is made by a
+// route independent of the planner and its certified tracker:
+//  * each vertex's reported pose is put into the leg equations in 256-bit MPFR (the platform
+//    written here from the geometry's side lengths) and must give the vertex's L2, L3;
+//  * every segment is resampled densely by a plain double Newton tracker (written here) from the
+//    vertex's pose: Eq. 6 in the paper's form (leg angles, a2 s2 s31 + (a3x s3 - a3y c3) s12,
+//    the sign of det J on assembled poses) keeps one sign all along and the tracker arrives at
+//    the next vertex's pose;
+//  * the two ends are the requested direct-kinematics solutions (roots/direct_kinematics) and no
+//    other one;
+//  * the set of joined modes is the set of modes whose Eq. 6 sign (computed here) equals the
+//    start's, and the others are certified unreachable;
+//  * a polyline through a fold of the tracked solution is refused by the certifier.
+#include <mpfr.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+
+#include "apps/io/geometry_input.hpp"
+#include "apps/path/path_planner.hpp"
+#include "roots/direct_kinematics.hpp"
+
+using namespace cuspidal;
+
+namespace {
+
+double mid_d(const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); }
+
+// 256-bit MPFR numbers, just enough arithmetic for the leg equations.
+struct M {
+  mpfr_t v;
+  M() { mpfr_init2(v, 256); mpfr_set_zero(v, 1); }
+  explicit M(const std::string& s) { mpfr_init2(v, 256); mpfr_set_str(v, s.c_str(), 10, MPFR_RNDN); }
+  M(const M& o) { mpfr_init2(v, 256); mpfr_set(v, o.v, MPFR_RNDN); }
+  M& operator=(const M& o) { mpfr_set(v, o.v, MPFR_RNDN); return *this; }
+  ~M() { mpfr_clear(v); }
+  double d() const { return mpfr_get_d(v, MPFR_RNDN); }
+};
+M operator+(const M& a, const M& b) { M r; mpfr_add(r.v, a.v, b.v, MPFR_RNDN); return r; }
+M operator-(const M& a, const M& b) { M r; mpfr_sub(r.v, a.v, b.v, MPFR_RNDN); return r; }
+M operator*(const M& a, const M& b) { M r; mpfr_mul(r.v, a.v, b.v, MPFR_RNDN); return r; }
+M operator/(const M& a, const M& b) { M r; mpfr_div(r.v, a.v, b.v, MPFR_RNDN); return r; }
+M msqrt(const M& a) { M r; mpfr_sqrt(r.v, a.v, MPFR_RNDN); return r; }
+M mcos(const M& a) { M r; mpfr_cos(r.v, a.v, MPFR_RNDN); return r; }
+M msin(const M& a) { M r; mpfr_sin(r.v, a.v, MPFR_RNDN); return r; }
+M of(const mpq_class& q) {
+  M n(q.get_num().get_str()), d(q.get_den().get_str());
+  return n / d;
+}
+
+// L2 and L3 of the pose (theta1, alpha) at leg length L1, from the six design numbers' text.
+void legs_mpfr(const Geometry& g, const mpq_class& L1, const std::string& t1, const std::string& al, M* L2, M* L3) {
+  const auto& t = g.input().text;
+  const M a2(t[0]), a3x(t[1]), a3y(t[2]), d1(t[3]), d2(t[4]), d3(t[5]);
+  const M p = (d1 * d1 + d3 * d3 - d2 * d2) / (M("2") * d1);
+  const M q = msqrt(d3 * d3 - p * p);
+  const M th(t1), a(al), l1 = of(L1);
+  const M x1 = l1 * mcos(th), y1 = l1 * msin(th), ca = mcos(a), sa = msin(a);
+  const M x2 = x1 + d1 * ca - a2, y2 = y1 + d1 * sa;
+  const M x3 = x1 + p * ca - q * sa - a3x, y3 = y1 + p * sa + q * ca - a3y;
+  *L2 = msqrt(x2 * x2 + y2 * y2);
+  *L3 = msqrt(x3 * x3 + y3 * y3);
+}
+
+// The test's own double kinematics.
+struct Kin {
+  double a2, a3x, a3y, d1, p, q;
+  explicit Kin(const Geometry& g) {
+    a2 = g.a2().get_d(), a3x = g.a3x().get_d(), a3y = g.a3y().get_d(), d1 = g.d1().get_d();
+    const double d2 = g.d2().get_d(), d3 = g.d3().get_d();
+    p = (d1 * d1 + d3 * d3 - d2 * d2) / (2 * d1);
+    q = std::sqrt(d3 * d3 - p * p);
+  }
+  void B(double L1, double t1, double al, double b[3][2]) const {
+    b[0][0] = L1 * std::cos(t1), b[0][1] = L1 * std::sin(t1);
+    b[1][0] = b[0][0] + d1 * std::cos(al), b[1][1] = b[0][1] + d1 * std::sin(al);
+    b[2][0] = b[0][0] + p * std::cos(al) - q * std::sin(al), b[2][1] = b[0][1] + p * std::sin(al) + q * std::cos(al);
+  }
+  // Eq. 6 in the paper's form with the leg angles theta_i of A_i B_i.
+  double eq6(double L1, double t1, double al) const {
+    double b[3][2];
+    B(L1, t1, al, b);
+    const double th1 = std::atan2(b[0][1], b[0][0]);
+    const double th2 = std::atan2(b[1][1], b[1][0] - a2);
+    const double th3 = std::atan2(b[2][1] - a3y, b[2][0] - a3x);
+    return a2 * std::sin(th2) * std::sin(th3 - th1) + (a3x * std::sin(th3) - a3y * std::cos(th3)) * std::sin(th1 - th2);
+  }
+  // Newton on (|B2 - A2| - L2, |B3 - A3| - L3) with a finite-difference Jacobian.
+  bool newton(double L1, double L2, double L3, double* x) const {
+    auto F = [&](double t, double a, double* f) {
+      double b[3][2];
+      B(L1, t, a, b);
+      f[0] = std::hypot(b[1][0] - a2, b[1][1]) - L2;
+      f[1] = std::hypot(b[2][0] - a3x, b[2][1] - a3y) - L3;
+    };
+    for (int it = 0; it < 50; ++it) {
+      double f[2], ft[2], fa[2];
+      const double h = 1e-7;
+      F(x[0], x[1], f);
+      if (std::abs(f[0]) + std::abs(f[1]) < 1e-12) return true;
+      F(x[0] + h, x[1], ft);
+      F(x[0], x[1] + h, fa);
+      const double j00 = (ft[0] - f[0]) / h, j10 = (ft[1] - f[1]) / h, j01 = (fa[0] - f[0]) / h, j11 = (fa[1] - f[1]) / h;
+      const double det = j00 * j11 - j01 * j10;
+      if (det == 0) return false;
+      x[0] -= (j11 * f[0] - j01 * f[1]) / det;
+      x[1] -= (-j10 * f[0] + j00 * f[1]) / det;
+    }
+    return false;
+  }
+};
+
+double angle_gap(double a, double b) {
+  const double d = std::remainder(a - b, 2 * M_PI);
+  return std::abs(d);
+}
+
+std::string angle_str(const Arb& a) {
+  char* s = arb_get_str(a.get(), 30, ARB_STR_NO_RADIUS);
+  std::string r(s);
+  flint_free(s);
+  return r;
+}
+
+void check_path(const Geometry& g, const mpq_class L[3], const DkResult& dk, int from, const ModePath& p) {
+  const Kin k(g);
+  INFO("path " << from << " -> " << p.to_mode);
+  REQUIRE(p.certified);
+  REQUIRE(p.vertices.size() >= 3);
+  // the loop starts and ends at the joint point, exactly
+  for (const auto* v : {&p.vertices.front(), &p.vertices.back()}) {
+    CHECK(v->L1 == L[0]);
+    CHECK(v->L2 == L[1]);
+    CHECK(v->L3 == L[2]);
+  }
+  // each vertex's pose gives its joint values (MPFR, 256 bits)
+  for (const auto& v : p.vertices) {
+    CHECK(arb_rel_accuracy_bits(v.theta1.get()) > 40);
+    M L2, L3;
+    legs_mpfr(g, v.L1, angle_str(v.theta1), angle_str(v.alpha), &L2, &L3);
+    CHECK(std::abs((L2 - of(v.L2)).d()) < 1e-9);
+    CHECK(std::abs((L3 - of(v.L3)).d()) < 1e-9);
+  }
+  // the ends are the requested direct-kinematics solutions and no other
+  const auto& s = p.vertices.front();
+  const auto& e = p.vertices.back();
+  for (int m = 0; m < int(dk.poses.size()); ++m) {
+    const double dt_s = angle_gap(mid_d(s.theta1), mid_d(dk.poses[m].theta1)) + angle_gap(mid_d(s.alpha), mid_d(dk.poses[m].alpha));
+    const double dt_e = angle_gap(mid_d(e.theta1), mid_d(dk.poses[m].theta1)) + angle_gap(mid_d(e.alpha), mid_d(dk.poses[m].alpha));
+    if (m == from - 1) CHECK(dt_s < 1e-10);
+    else CHECK(dt_s > 1e-6);
+    if (m == p.to_mode - 1) CHECK(dt_e < 1e-10);
+    else CHECK(dt_e > 1e-6);
+  }
+  // dense resampling of every segment: Eq. 6 keeps the start's sign, and the tracker meets the
+  // next vertex's pose
+  const int sign = k.eq6(L[0].get_d(), mid_d(s.theta1), mid_d(s.alpha)) > 0 ? 1 : -1;
+  for (size_t i = 0; i + 1 < p.vertices.size(); ++i) {
+    const auto& a = p.vertices[i];
+    const auto& b = p.vertices[i + 1];
+    double x[2] = {mid_d(a.theta1), mid_d(a.alpha)};
+    const int n = 400;
+    bool ok = true;
+    for (int j = 1; j <= n && ok; ++j) {
+      const double t = double(j) / n;
+      const double L1 = a.L1.get_d() + t * (b.L1.get_d() - a.L1.get_d());
+      const double L2 = a.L2.get_d() + t * (b.L2.get_d() - a.L2.get_d());
+      const double L3 = a.L3.get_d() + t * (b.L3.get_d() - a.L3.get_d());
+      double y[2] = {x[0], x[1]};
+      ok = k.newton(L1, L2, L3, y) && std::abs(y[0] - x[0]) + std::abs(y[1] - x[1]) < 0.1;
+      x[0] = y[0], x[1] = y[1];
+      const double v = k.eq6(L1, x[0], x[1]);
+      if (ok && (v > 0 ? 1 : -1) != sign) {
+        ok = false;
+        FAIL_CHECK("Eq. 6 changes sign on segment " << i + 1 << " at s = " << t);
+      }
+    }
+    INFO("segment " << i + 1);
+    CHECK(ok);
+    CHECK(angle_gap(x[0], mid_d(b.theta1)) + angle_gap(x[1], mid_d(b.alpha)) < 1e-7);
+  }
+}
+
+void check_point(const std::string& L2, const std::string& L3, int expected_modes) {
+  const Geometry g = resolve_geometry("zein2006");
+  const mpq_class L[3] = {mpq_class("749/50"), parse_exact_number(L2, "L2"), parse_exact_number(L3, "L3")};
+  const DkResult dk = direct_kinematics(g, L[0], L[1], L[2], 20);
+  REQUIRE(dk.certified);
+  REQUIRE(!dk.on_singular_curve);
+  REQUIRE(int(dk.poses.size()) == expected_modes);
+  const Kin k(g);
+  std::vector<int> sign;
+  for (const auto& pose : dk.poses) sign.push_back(k.eq6(L[0].get_d(), mid_d(pose.theta1), mid_d(pose.alpha)) > 0 ? 1 : -1);
+  for (int I = 1; I <= expected_modes; ++I) {
+    PathRequest req;
+    req.L1 = L[0], req.L2 = L[1], req.L3 = L[2];
+    req.L1_text = "14.98";
+    req.from_mode = I;
+    const PathResult r = plan_paths(g, req);
+    INFO("from mode " << I);
+    CHECK(int(r.paths.size() + r.unreachable.size()) == expected_modes - 1);
+    for (int J = 1; J <= expected_modes; ++J) {
+      if (J == I) continue;
+      const ModePath* found = nullptr;
+      for (const auto& p : r.paths)
+        if (p.to_mode == J) found = &p;
+      const Unreachable* u = nullptr;
+      for (const auto& x : r.unreachable)
+        if (x.mode == J) u = &x;
+      INFO("to mode " << J);
+      if (sign[J - 1] != sign[I - 1]) {
+        REQUIRE(u != nullptr);
+        CHECK(u->certified);
+        CHECK(found == nullptr);
+      } else {
+        // the slice's non-singular poses of one sign form one aspect here: a path must exist
+        REQUIRE(found != nullptr);
+        check_path(g, L, dk, I, *found);
+        CHECK(found->min_abs_det_normalized > 0);
+        CHECK(found->winding_certified);
+        CHECK(!found->cusps_encircled.empty());  // a mode change in a slice goes around a cusp
+      }
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("path: zein2006 L1 = 14.98, a point with 6 assembly modes", "[path]") {
+  check_point("17.106", "18.792", 6);
+}
+
+TEST_CASE("path: zein2006 L1 = 14.98, points with 4 assembly modes", "[path]") {
+  check_point("9.797", "6.99", 4);
+  check_point("21.978", "23.832", 4);
+}
+
+TEST_CASE("path: the certifier refuses a polyline through a fold of the tracked solution", "[path]") {
+  // Out from a 6-mode point to a 2-mode point and back: at least four of the six solutions meet a
+  // fold on the way, and their tracking must not be certified.
+  const Geometry g = resolve_geometry("zein2006");
+  const mpq_class L1("749/50");
+  const std::vector<std::array<mpq_class, 3>> line = {
+      {L1, mpq_class("17106/1000"), mpq_class("18792/1000")},
+      {L1, mpq_class("34799/1000"), mpq_class("34896/1000")},
+      {L1, mpq_class("17106/1000"), mpq_class("18792/1000")}};
+  const DkResult dk = direct_kinematics(g, L1, line[0][1], line[0][2], 20);
+  REQUIRE(dk.poses.size() == 6);
+  const DkResult far = direct_kinematics(g, L1, line[1][1], line[1][2], 20);
+  REQUIRE(far.poses.size() == 2);
+  int certified = 0;
+  for (int m = 0; m < 6; ++m) {
+    const int s = det_sign_at(g, L1, dk.poses[m]);
+    REQUIRE(s != 0);
+    const ModePath p = track_polyline(g, line, dk.poses[m], s, dk, m);
+    if (p.certified) ++certified;
+    else CHECK(!p.why.empty());
+  }
+  CHECK(certified <= 2);
+}
