@@ -433,9 +433,7 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
         mag_mul(arb_radref(X[i].p()), arb_radref(X[i].p()), m);
         mag_clear(m);
       }
-      R S;  // [s0, s1]
-      arb_set_d(S.p(), sm);
-      mag_set_d(arb_radref(S.p()), 0.5 * (s1 - s0) * (1 + 1e-12));
+      const R S = hull(R::exact(s0), R::exact(s1));  // contains [s0, s1] (s0, s1 exact doubles)
       R Ls[3];
       for (int i = 0; i < 3; ++i) Ls[i] = Pr[i] + S * Dr[i];
       // Krawczyk: K = c - Y f(c, S) + (I - Y J(X, S)) (X - c)
@@ -452,9 +450,7 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
       const PoseBall fcS = eval_ball(k, c[0], c[1], Ls[0], Ls[1], Ls[2]);
       R fs[2];
       for (int i = 0; i < 2; ++i) fs[i] = fcS.dL[i][0] * Dr[0] + fcS.dL[i][1] * Dr[1] + fcS.dL[i][2] * Dr[2];
-      R Sd;  // S - sm
-      arb_zero(Sd.p());
-      mag_set(arb_radref(Sd.p()), arb_radref(S.p()));
+      const R Sd = S - R::exact(sm);  // S - sm, sm the exact double at which Lm was taken
       const PoseBall fX = eval_ball(k, X[0], X[1], Ls[0], Ls[1], Ls[2]);
       const Pose2 ed = eval_d(k, mid(c[0]), mid(c[1]), Ld(sm, 0), Ld(sm, 1), Ld(sm, 2));
       const double dd = ed.J[0][0] * ed.J[1][1] - ed.J[0][1] * ed.J[1][0];

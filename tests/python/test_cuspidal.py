@@ -144,3 +144,21 @@ def test_version_and_raw_command_line():
     assert "usage" in cuspidal.run("cusps", "--help").lower()
     with pytest.raises(ValueError):
         cuspidal.run("cusps", "--no-such-flag")
+
+
+def test_path_joins_modes_of_one_sign_and_refuses_the_others():
+    L = ("14.98", "9.797", "6.99")
+    modes = cuspidal.dk("zein2006", L)["poses"]
+    r = cuspidal.path("zein2006", L, 2)
+    assert r["from_mode"] == 2
+    covered = sorted([p["to_mode"] for p in r["paths"]] + [u["mode"] for u in r["unreachable"]])
+    assert covered == [m for m in range(1, len(modes) + 1) if m != 2]
+    assert r["paths"], "mode 2 should be joined to another mode around a cusp"
+    for p in r["paths"]:
+        assert p["certified"] is True and p["min_abs_det_normalized"] > 0
+        end = p["vertices"][-1]
+        pose = modes[p["to_mode"] - 1]
+        gap = abs(math.remainder(end["theta1"] - pose["theta1"], 2 * math.pi))
+        assert gap < 1e-9
+    with pytest.raises(ValueError, match="--to-mode"):
+        cuspidal.path("zein2006", L, 2, to_mode=2)

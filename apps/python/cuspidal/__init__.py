@@ -26,7 +26,7 @@ from fractions import Fraction
 from . import _cuspidal
 
 __version__ = _cuspidal.__version__
-__all__ = ["cusps", "dk", "curves", "sweep", "design", "batch", "run", "CuspidalError"]
+__all__ = ["cusps", "dk", "path", "curves", "sweep", "design", "batch", "run", "CuspidalError"]
 
 GEOMETRY_KEYS = ("a2", "a3x", "a3y", "d1", "d2", "d3")
 
@@ -150,6 +150,29 @@ def dk(geometry, L, digits=None):
     texts = [_number_text(v, n) for v, n in zip((L1, L2, L3), ("L1", "L2", "L3"))]
     return _json("dk", "--geometry", _geometry_spec(geometry), "--L", ",".join(texts), "--json",
                  *_options(digits=digits))
+
+
+def path(geometry, L, from_mode, to_mode=None, free_L1=False, plot=None, animate=None):
+    """Certified non-singular paths from assembly mode ``from_mode`` of the joint point L
+    (``cuspidal path --json``, docs/paths.md): ``paths`` (each with its ``vertices``) and
+    ``unreachable``. Modes are numbered from 1 as the poses of ``dk``.
+    """
+    try:
+        L1, L2, L3 = L
+    except (TypeError, ValueError):
+        raise ValueError(f"L: expected three leg lengths (L1, L2, L3), got {L!r}") from None
+    texts = [_number_text(v, n) for v, n in zip((L1, L2, L3), ("L1", "L2", "L3"))]
+    args = ["path", "--geometry", _geometry_spec(geometry), "--L", ",".join(texts), "--from-mode", str(from_mode),
+            "--json"]
+    if to_mode is not None:
+        args += ["--to-mode", str(to_mode)]
+    if free_L1:
+        args += ["--free-L1"]
+    if plot is not None:
+        args += ["--plot", str(plot)]
+    if animate is not None:
+        args += ["--animate", str(animate)]
+    return _json(*args)
 
 
 def curves(geometry, L1, grid=None, regions=True):
