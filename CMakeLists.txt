@@ -14,6 +14,23 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # interposes its functions.
 add_compile_options(-fno-semantic-interposition)
 
+# -DCUSPIDAL_SANITIZE=ON: the whole project under AddressSanitizer and UndefinedBehaviorSanitizer
+# (README, "Sanitizer build"; ctest then runs with tests/sanitizer/lsan.supp, third-party
+# libraries only). Any undefined behaviour stops the program.
+option(CUSPIDAL_SANITIZE "build with -fsanitize=address,undefined" OFF)
+if(CUSPIDAL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# -DCUSPIDAL_FUZZ=ON (with CXX=clang++): the parsers' libFuzzer targets (tests/fuzz), the whole
+# project instrumented for coverage and under AddressSanitizer and UBSan.
+option(CUSPIDAL_FUZZ "build the libFuzzer targets (clang)" OFF)
+if(CUSPIDAL_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Debian 12 packages: GMP (gmpxx), MPFR, FLINT 2.9, Arb 2.23 (libflint-arb), Boost, CGAL, Catch2.
 find_path(GMP_INCLUDE_DIR gmpxx.h REQUIRED)
 find_library(GMP_LIBRARY gmp REQUIRED)

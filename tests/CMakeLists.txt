@@ -14,7 +14,21 @@ if(CGAL_FOUND)
   target_link_libraries(cuspidal_tests CGAL::CGAL)
   target_compile_definitions(cuspidal_tests PRIVATE CUSPIDAL_HAVE_CGAL=1)
 endif()
-catch_discover_tests(cuspidal_tests PROPERTIES ENVIRONMENT "CUSPIDAL_BIN=$<TARGET_FILE:cuspidal>")
+# Under -DCUSPIDAL_SANITIZE=ON every test runs with leak detection on and the suppressions of
+# tests/sanitizer/lsan.supp (third-party libraries only, each one explained there).
+set(CUSPIDAL_SANITIZER_ENV
+    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:detect_stack_use_after_return=0"
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/lsan.supp:print_suppressions=0"
+    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/ubsan.supp")
+set(CUSPIDAL_TEST_ENV "CUSPIDAL_BIN=$<TARGET_FILE:cuspidal>")
+if(CUSPIDAL_SANITIZE)
+  list(APPEND CUSPIDAL_TEST_ENV ${CUSPIDAL_SANITIZER_ENV})
+endif()
+catch_discover_tests(cuspidal_tests PROPERTIES ENVIRONMENT "${CUSPIDAL_TEST_ENV}")
+
+# The parsers' fuzz targets: replayed over their seed corpus everywhere, fuzzed with libFuzzer
+# in a -DCUSPIDAL_FUZZ=ON build (tests/fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)
 
 # Command-line contract tests: every tests/cli/*.sh runs against the built binary.
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
@@ -41,3 +55,15 @@ endif()
 # An installed prefix used by a program outside the project (CMake package and pkg-config).
 add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${CMAKE_BINARY_DIR}
                                        ${CMAKE_SOURCE_DIR})
+
+if(CUSPIDAL_SANITIZE)
+  # Every test but the Catch2 ones (set above): the same sanitizer options.
+  get_property(script_tests DIRECTORY PROPERTY TESTS)
+  foreach(t ${script_tests})
+    get_test_property(${t} ENVIRONMENT env)
+    if(NOT env)
+      set(env "")
+    endif()
+    set_tests_properties(${t} PROPERTIES ENVIRONMENT "${env};${CUSPIDAL_SANITIZER_ENV}")
+  endforeach()
+endif()
