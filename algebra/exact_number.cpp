@@ -96,7 +96,9 @@ mpq_class parse_exact_number(const std::string& raw, const std::string& field) {
       throw InputError(field, "'" + shown(text) + "' has an exponent beyond +-" + std::to_string(kMaxDecimalExponent));
     exponent = std::stol(exp_text);
   }
-  if (i != text.size()) throw InputError(field, "'" + shown(text) + "' is not a number (unexpected characters)");
+  if (i != text.size())
+    throw InputError(field, "'" + shown(text) + "' is not a number (unexpected character at position " +
+                                std::to_string(i + 1) + ")");
   {
     // The digits of the exact value's numerator and denominator, before building them.
     // Trailing zeros of the fraction change nothing ("1.000" is 1).

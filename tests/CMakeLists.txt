@@ -66,4 +66,16 @@ if(CUSPIDAL_SANITIZE)
     endif()
     set_tests_properties(${t} PROPERTIES ENVIRONMENT "${env};${CUSPIDAL_SANITIZER_ENV}")
   endforeach()
+  # Programs that are not ours load our instrumented libraries: the Python interpreter (the
+  # sanitizer runtime preloaded; the interpreter's own memory at exit is not leak-checked, the
+  # module's code is still checked for every other error) and the installed consumer (built
+  # without the runtime, which then need not come first).
+  if(TARGET _cuspidal)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_lib OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan_lib OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set_tests_properties(python_module python_docs_example PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg;LD_PRELOAD=${asan_lib} ${ubsan_lib};ASAN_OPTIONS=detect_leaks=0;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  endif()
+  set_tests_properties(install_consumer PROPERTIES ENVIRONMENT
+    "ASAN_OPTIONS=detect_leaks=1:verify_asan_link_order=0;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/lsan.supp")
 endif()

@@ -171,7 +171,7 @@ std::vector<std::string> split_csv_line(const std::string& line) {
       i = b + 1;
       cur.clear();
       while (true) {
-        if (i >= n) throw InputError("csv", "unterminated quoted field");
+        if (i >= n) throw InputError("csv", "unterminated quoted field (opened at byte " + std::to_string(b + 1) + ")");
         if (line[i] == '"') {
           if (i + 1 < n && line[i + 1] == '"') {
             cur += '"';
@@ -184,12 +184,14 @@ std::vector<std::string> split_csv_line(const std::string& line) {
         cur += line[i++];
       }
       while (i < n && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-      if (i < n && line[i] != ',') throw InputError("csv", "unexpected text after a quoted field");
+      if (i < n && line[i] != ',')
+        throw InputError("csv", "unexpected text after a quoted field at byte " + std::to_string(i + 1));
       fields.push_back(cur);
     } else {
       const size_t e = line.find(',', i);
       const std::string raw = line.substr(i, e == std::string::npos ? std::string::npos : e - i);
-      if (raw.find('"') != std::string::npos) throw InputError("csv", "quote inside an unquoted field");
+      if (raw.find('"') != std::string::npos)
+        throw InputError("csv", "quote inside an unquoted field at byte " + std::to_string(i + raw.find('"') + 1));
       fields.push_back(trim(raw));
       i = e == std::string::npos ? n : e;
     }
