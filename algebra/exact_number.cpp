@@ -108,7 +108,9 @@ mpq_class parse_exact_number(const std::string& raw, const std::string& field) {
     const size_t lead = all.find_first_not_of('0');
     const long sig = lead == std::string::npos ? 0 : long(all.size() - lead);
     const long scale = exponent - long(frac.size());  // value = digits * 10^scale
-    if (sig > 0 && (sig + std::max(0L, scale) > kMaxNumberDigits || -std::min(0L, scale) > kMaxNumberDigits))
+    // The numerator has sig + scale digits when scale > 0; the denominator 10^-scale, when
+    // scale < 0, has 1 - scale digits (before lowest terms: the bound must hold for any digits).
+    if (sig > 0 && (sig + std::max(0L, scale) > kMaxNumberDigits || (scale < 0 && 1 - scale > kMaxNumberDigits)))
       throw InputError(field, "a number whose exact value needs more than " + std::to_string(kMaxNumberDigits) +
                                   " digits (" + std::to_string(text.size()) + " characters) is beyond the input limits");
   }

@@ -16,8 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   // Within the limits: numerator and denominator of at most kMaxNumberDigits digits.
-  if (mpz_sizeinbase(x.get_num_mpz_t(), 10) > size_t(cuspidal::kMaxNumberDigits) + 1 ||
-      mpz_sizeinbase(x.get_den_mpz_t(), 10) > size_t(cuspidal::kMaxNumberDigits) + 1)
+  // (mpz_sizeinbase may say one digit more than there are: the string decides.)
+  if (mpz_class(x.get_num()).get_str().size() > size_t(cuspidal::kMaxNumberDigits) + (x < 0) ||
+      mpz_class(x.get_den()).get_str().size() > size_t(cuspidal::kMaxNumberDigits))
     std::abort();
   if (cuspidal::parse_exact_number(cuspidal::exact_string(x), "x") != x) std::abort();
   if (cuspidal::parse_exact_number(cuspidal::exact_decimal_or_fraction(x), "x") != x) std::abort();
