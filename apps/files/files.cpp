@@ -21,11 +21,6 @@ namespace {
 constexpr size_t kMaxOutputNameBytes = 200;
 constexpr size_t kMaxPathBytes = 4000;
 
-std::string base_of(const std::string& path) {
-  const size_t slash = path.rfind('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
-
 std::string quoted(const std::string& path) { return "'" + shown(path) + "'"; }
 
 // The last component's symlinks followed (the kernel resolves the folders): the file a write
