@@ -559,7 +559,11 @@ CuspFamily cusp_family(const Geometry& g, Route route, int threads) {
       prime_Q(eq, points, full_points, &batch[0]);
     } else {
       std::vector<std::thread> pool;
-      for (auto& q : batch) pool.emplace_back([&eq, points, full_points, &q] { prime_Q(eq, points, full_points, &q); });
+      for (auto& q : batch)
+        pool.emplace_back([&eq, points, full_points, &q] {
+          prime_Q(eq, points, full_points, &q);
+          flint_cleanup();  // this thread's FLINT caches
+        });
       for (auto& th : pool) th.join();
     }
     bool done = false;

@@ -442,6 +442,7 @@ ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const QuadraticF
       for (size_t t = 0; t < T; ++t)
         pool.emplace_back([&, t] {
           for (size_t k = t; k < batch.size(); k += T) image_of_resultant(f, g, N, rational, &batch[k]);
+          flint_cleanup();  // this thread's FLINT caches
         });
       for (auto& th : pool) th.join();
     }

@@ -3,6 +3,7 @@
 // the real engine on the paper's slices of zein2006 and on zein2006b, each located transition
 // re-checked by the engine itself just below and just above it.
 #include <catch2/catch.hpp>
+#include <flint/flint.h>
 
 #include <atomic>
 #include <mutex>
@@ -308,7 +309,11 @@ TEST_CASE("the engine is thread-safe: concurrent slices give the sequential repo
   for (const auto& s : L) seq.push_back(text(s));
   std::vector<std::string> par(L.size());
   std::vector<std::thread> th;
-  for (size_t i = 0; i < L.size(); ++i) th.emplace_back([&, i] { par[i] = text(L[i]); });
+  for (size_t i = 0; i < L.size(); ++i)
+    th.emplace_back([&, i] {
+      par[i] = text(L[i]);
+      flint_cleanup();  // this thread's FLINT/Arb caches
+    });
   for (auto& t : th) t.join();
   CHECK(seq == par);
 }

@@ -247,7 +247,10 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   if (T == 1) work();
   else {
     std::vector<std::thread> pool;
-    for (int t = 0; t < T; ++t) pool.emplace_back(work);
+    for (int t = 0; t < T; ++t) pool.emplace_back([&] {
+      work();
+      flint_cleanup();  // this thread's FLINT/Arb caches
+    });
     for (auto& th : pool) th.join();
   }
   out.engine_calls = calls;
