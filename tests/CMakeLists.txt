@@ -23,6 +23,15 @@ foreach(t ${CLI_TESTS})
   add_test(NAME cli_${name} COMMAND bash ${t} $<TARGET_FILE:cuspidal> ${CMAKE_SOURCE_DIR})
 endforeach()
 
+# The cluster recipes of docs/batch.md (scripts/cluster/) run for real: a one-node Slurm started
+# by the test (root, packages slurmctld slurmd slurm-client munge) and GNU parallel (parallel).
+# Label `cluster`; status 77 (skipped) without the packages or, for Slurm, without root.
+foreach(name slurm_array parallel_shards)
+  add_test(NAME cluster_${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/${name}.sh
+                                        $<TARGET_FILE:cuspidal> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cluster_${name} PROPERTIES LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
+
 # The module layering (docs/architecture.md): includes point one way, nothing loose in apps/.
 add_test(NAME layout_layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layering.sh ${CMAKE_SOURCE_DIR})
 

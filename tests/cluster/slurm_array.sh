@@ -1,0 +1,238 @@
+#!/usr/bin/env bash
+# The Slurm job-array recipe of docs/batch.md, run for real on a one-node Slurm started here from
+# the Debian packages (slurmctld, slurmd, munge): a private munged and slurm.conf in a temporary
+# folder, the daemons in the foreground, no systemd, no cgroups. scripts/cluster/cusps.sbatch and
+# cusps-merge.sbatch are submitted unchanged, as the docs show (4 shards, 1 CPU each); one array
+# task is cancelled mid-run with scancel and requeued, another is requeued while it runs (what a
+# pre-emption does); the merge job then must find every shard finished, and its all.jsonl must
+# equal an unsharded `cuspidal batch` of the same input line by line, time_ms apart.
+# Skips (status 77) when not root or when the packages are missing. Every daemon and job process
+# is stopped and the folder removed on every exit path.
+# Usage: slurm_array.sh BIN SRC_DIR
+set -euo pipefail
+BIN=$(readlink -f "$1")
+SRC=$(cd "$2" && pwd)
+HERE=$SRC/tests/cluster
+skip() { echo "SKIP: $*"; exit 77; }
+[ "$(id -u)" -eq 0 ] || skip "not root (the one-node Slurm runs its daemons as root)"
+export PATH="/usr/sbin:/sbin:$PATH"
+for c in slurmctld slurmd munged sbatch squeue scontrol scancel sinfo python3; do
+  command -v "$c" > /dev/null || skip "$c missing (Debian 12: slurmctld slurmd slurm-client munge)"
+done
+
+T=$(mktemp -d /tmp/cuspidal-slurm.XXXXXX)
+chmod 755 "$T"
+export CUSPIDAL_CLUSTER_TEST=$T     # marks the daemons and every job process for the clean-up
+export SLURM_CONF=$T/etc/slurm.conf
+START=$(date +%s)
+DEADLINE=$(( START + 240 ))   # every wait ends by then (ctest's TIMEOUT is 300 s)
+elapsed() { echo $(( $(date +%s) - START )); }
+DAEMONS=()
+
+dump_logs() {
+  for f in "$T"/log/*.log "$T"/run/logs/*.log; do
+    [ -f "$f" ] || continue
+    echo "---- ${f#$T/} (last 25 lines)" >&2
+    tail -n 25 "$f" >&2
+  done
+}
+cleanup() {
+  local rc=$?
+  trap - EXIT INT TERM HUP
+  [ $rc -eq 0 ] || [ $rc -eq 77 ] || dump_logs
+  if [ ${#DAEMONS[@]} -gt 0 ]; then
+    # jobs first (slurmstepd outlives slurmd), then the daemons, newest first, then anything left
+    timeout 10 scancel --quiet --user=root > /dev/null 2>&1 || true
+    for _ in $(seq 1 40); do
+      [ -z "$(timeout 5 squeue -h -o %i 2> /dev/null || true)" ] && break
+      sleep 0.25
+    done
+    local i pid
+    for (( i=${#DAEMONS[@]}-1; i>=0; i-- )); do
+      pid=${DAEMONS[i]}
+      kill -TERM "$pid" 2> /dev/null || true
+      for _ in $(seq 1 40); do kill -0 "$pid" 2> /dev/null || break; sleep 0.25; done
+      kill -KILL "$pid" 2> /dev/null || true
+      wait "$pid" 2> /dev/null || true
+    done
+    python3 "$HERE/kill_marked.py" "$T" KILL > /dev/null || true
+    for _ in $(seq 1 40); do
+      [ -z "$(python3 "$HERE/kill_marked.py" "$T" --list)" ] && break
+      sleep 0.25
+    done
+    left=$(python3 "$HERE/kill_marked.py" "$T" --list)
+    if [ -n "$left" ]; then echo "FAIL: processes left running: $left" >&2; rc=1; fi
+  fi
+  if [ -n "${CUSPIDAL_CLUSTER_KEEP:-}" ]; then  # a folder to keep the logs in, for debugging
+    mkdir -p "$CUSPIDAL_CLUSTER_KEEP" && cp -r "$T/log" "$T/run/logs" "$T/etc" "$CUSPIDAL_CLUSTER_KEEP"/ 2> /dev/null || true
+  fi
+  rm -rf "$T"
+  exit $rc
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM HUP
+fail() { echo "FAIL ($(elapsed) s): $*" >&2; exit 1; }
+# wait_for SECONDS WHAT COMMAND...: poll COMMAND every 0.2 s, fail naming WHAT after SECONDS.
+wait_for() {
+  local limit=$1 what=$2; shift 2
+  local end=$(( $(date +%s) + limit ))
+  [ "$end" -le "$DEADLINE" ] || end=$DEADLINE
+  until "$@"; do
+    [ "$(date +%s)" -lt "$end" ] || fail "timed out after $limit s waiting for $what"
+    sleep 0.2
+  done
+}
+
+# ---- a one-node cluster in $T
+mkdir -p "$T"/{etc,munge,state,spool,log,run}
+chmod 700 "$T/state" "$T/spool"
+head -c 1024 /dev/urandom > "$T/munge/munge.key"
+chmod 400 "$T/munge/munge.key"
+munged --foreground --force --socket="$T/munge/socket" --key-file="$T/munge/munge.key" \
+  --pid-file="$T/munge/munged.pid" --log-file="$T/log/munged.log" --seed-file="$T/munge/seed" \
+  > "$T/log/munged.out.log" 2>&1 &
+DAEMONS+=($!)
+wait_for 10 "munged's socket" test -S "$T/munge/socket"
+
+# two free TCP ports (bound once to check, then released)
+read -r P1 P2 < <(python3 - <<'PY'
+import random, socket
+ports = []
+while len(ports) < 2:
+    p = random.randint(20000, 32000)
+    s = socket.socket()
+    try:
+        s.bind(("0.0.0.0", p)); ports.append(p)
+    except OSError:
+        pass
+    finally:
+        s.close()
+print(*ports)
+PY
+)
+HOST=$(hostname -s)
+CPUS=$(nproc)
+cat > "$SLURM_CONF" <<EOF
+# one-node test cluster of tests/cluster/slurm_array.sh: no systemd, no cgroups, no accounting
+ClusterName=cuspidaltest
+SlurmctldHost=$HOST(127.0.0.1)
+SlurmctldPort=$P1
+SlurmdPort=$P2
+AuthType=auth/munge
+CredType=cred/munge
+# cred_expire is also how long a requeued job waits before it may start again (default 120 s)
+AuthInfo=socket=$T/munge/socket,cred_expire=10
+SlurmUser=root
+SlurmdUser=root
+StateSaveLocation=$T/state
+SlurmdSpoolDir=$T/spool
+SlurmctldPidFile=$T/state/slurmctld.pid
+SlurmdPidFile=$T/spool/slurmd.pid
+SlurmctldLogFile=$T/log/slurmctld.log
+SlurmdLogFile=$T/log/slurmd.log
+PlugStackConfig=$T/etc/plugstack.conf
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+JobCompType=jobcomp/none
+SwitchType=switch/none
+MpiDefault=none
+SchedulerType=sched/builtin
+# a requeued job becomes eligible cred_expire s later, then waits for the main scheduling loop
+# (default every 60 s): test all pending jobs every 2 s
+SchedulerParameters=sched_interval=2
+SelectType=select/cons_tres
+SelectTypeParameters=CR_CPU
+ReturnToService=2
+MinJobAge=600
+KillWait=5
+MailProg=/bin/true
+NodeName=$HOST NodeAddr=127.0.0.1 CPUs=$CPUS State=UNKNOWN
+PartitionName=debug Nodes=$HOST Default=YES MaxTime=INFINITE State=UP
+EOF
+: > "$T/etc/plugstack.conf"
+slurmctld -D -f "$SLURM_CONF" > "$T/log/slurmctld.out.log" 2>&1 &
+DAEMONS+=($!)
+slurmd -D -f "$SLURM_CONF" > "$T/log/slurmd.out.log" 2>&1 &
+DAEMONS+=($!)
+node_idle() { [ "$(sinfo -h -n "$HOST" -o %T 2> /dev/null)" = idle ]; }
+wait_for 30 "the node to be idle" node_idle
+echo "cluster up ($(elapsed) s): node $HOST, $CPUS CPUs, ports $P1 $P2"
+
+# ---- the input: 4 shards; shards 2 and 3 (input lines 2, 3, 6, 7, ...) are the long ones
+cd "$T/run"
+export PATH="$(dirname "$BIN"):$PATH"   # the recipe calls `cuspidal`
+python3 - "$BIN" <<'PY'
+import subprocess, sys
+bin = sys.argv[1]
+def gen(seed, l1):
+    return subprocess.run([bin, "generate", "--count", "10", "--seed", str(seed), "--L1", l1],
+                          check=True, capture_output=True, text=True).stdout.splitlines()
+short, long2, long3 = gen(11, "10..25:4"), gen(12, "10..25:12"), gen(13, "11..24:12")
+with open("designs.jsonl", "w") as f:
+    for i in range(10):
+        f.write("\n".join([short[i], long2[i], long3[i], short[(i + 5) % 10]]) + "\n")
+PY
+EXPECTED=$(( 10 * 4 + 10 * 12 + 10 * 12 + 10 * 4 ))
+shard_lines() { [ -f "out/shard-$1.jsonl" ] && wc -l < "out/shard-$1.jsonl" || echo 0; }
+state() { scontrol show job "$1" 2> /dev/null | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' | head -n 1; }
+running_with_lines() { [ "$(state "$1")" = RUNNING ] && [ "$(shard_lines "$2")" -ge "$3" ]; }
+state_is() { local s; s=$(state "$1"); for w in "${@:2}"; do [ "$s" = "$w" ] && return 0; done; return 1; }
+
+# ---- the documented submission (docs/batch.md, "Slurm job array"), with the test's sizes
+mkdir -p logs out
+export SHARDS=4 INPUT=designs.jsonl
+jid=$(sbatch --parsable --array=1-4 --cpus-per-task=1 "$SRC/scripts/cluster/cusps.sbatch")
+mid=$(sbatch --parsable --dependency=afterany:"$jid" "$SRC/scripts/cluster/cusps-merge.sbatch")
+echo "submitted ($(elapsed) s): array $jid, merge $mid"
+T0=$(date +%s.%N)
+
+# scancel of task 2 mid-run, then scontrol requeue
+wait_for 90 "task ${jid}_2 running with output" running_with_lines "${jid}_2" 2 8
+scancel "${jid}_2"
+wait_for 30 "task ${jid}_2 cancelled" state_is "${jid}_2" CANCELLED
+n2=$(shard_lines 2)
+[ "$n2" -lt 120 ] || fail "task 2 finished before the cancel ($n2 lines): make its shard longer"
+[ ! -e out/shard-2.done ] || fail "a cancelled task marked its shard done"
+scontrol requeue "${jid}_2"
+echo "task 2 cancelled with $n2 of 120 lines, requeued ($(elapsed) s)"
+
+# task 3 requeued while it runs (a pre-emption with PreemptMode=REQUEUE does the same)
+wait_for 90 "task ${jid}_3 running with output" running_with_lines "${jid}_3" 3 8
+scontrol requeue "${jid}_3"
+wait_for 30 "task ${jid}_3 back in the queue" state_is "${jid}_3" PENDING REQUEUED
+n3=$(shard_lines 3)
+[ "$n3" -lt 120 ] || fail "task 3 finished before the requeue ($n3 lines)"
+echo "task 3 requeued while running, $n3 of 120 lines ($(elapsed) s)"
+
+# all four tasks, then the merge job
+tasks_done() { for k in 1 2 3 4; do state_is "${jid}_$k" COMPLETED || return 1; done; }
+wait_for 150 "the four array tasks to complete" tasks_done
+T1=$(date +%s.%N)
+wait_for 60 "the merge job $mid to end" state_is "$mid" COMPLETED FAILED CANCELLED TIMEOUT
+[ "$(state "$mid")" = COMPLETED ] || { cat logs/cusps-merge.log >&2; fail "merge job $mid: $(state "$mid")"; }
+echo "array and merge done ($(elapsed) s)"
+
+# the logs: the requeued tasks ran twice and the second run resumed; one worker per 1-CPU task
+for k in 2 3; do
+  [ "$(grep -c '^cusps.sbatch: shard' "logs/cusps-$k.log")" -eq 2 ] || fail "task $k: not two runs in logs/cusps-$k.log"
+  grep -Eq "slices +[0-9]+ \([1-9][0-9]* already in the output" "logs/cusps-$k.log" \
+    || fail "task $k: the second run did not resume (logs/cusps-$k.log)"
+done
+grep -q "INTERRUPTED" logs/cusps-2.log || fail "task 2: no INTERRUPTED summary after scancel"
+grep -q ", 1 workers)" logs/cusps-1.log || fail "task 1: --threads did not follow the 1-CPU allocation"
+for k in 1 2 3 4; do [ -e "out/shard-$k.done" ] || fail "shard $k not marked done"; done
+
+# ---- the merged file equals an unsharded run of the same input
+"$BIN" batch --input designs.jsonl --output ref.jsonl --threads "$CPUS" --quiet
+"$BIN" merge --output ref-sorted.jsonl ref.jsonl --quiet
+python3 "$HERE/same_lines.py" all.jsonl ref-sorted.jsonl "$EXPECTED" || fail "merged shards differ from the unsharded run"
+python3 - "$T0" "$T1" "$EXPECTED" <<'PY'
+import sys
+t0, t1, n = float(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3])
+print(f"array wall time {t1 - t0:.1f} s for {n} slices, with one cancel and two requeues "
+      f"(including the requeue delay): {n / (t1 - t0):.1f} slices/s on this node")
+PY
+grep -h "throughput" logs/cusps-*.log | sed 's/^/  /'
+echo "slurm_array: all checks passed ($(elapsed) s)"
