@@ -2,12 +2,17 @@
 # The Slurm job-array recipe of docs/batch.md, run for real on a one-node Slurm started here from
 # the Debian packages (slurmctld, slurmd, munge): a private munged and slurm.conf in a temporary
 # folder, the daemons in the foreground, no systemd, no cgroups. scripts/cluster/cusps.sbatch and
-# cusps-merge.sbatch are submitted unchanged, as the docs show (4 shards, 1 CPU each); one array
-# task is cancelled mid-run with scancel and requeued, another is requeued while it runs (what a
-# pre-emption does); the merge job then must find every shard finished, and its all.jsonl must
-# equal an unsharded `cuspidal batch` of the same input line by line, time_ms apart.
+# cusps-merge.sbatch are submitted unchanged, as the docs show (4 shards, 1 CPU each), and:
+#  * task 2 is cancelled mid-run with scancel, then requeued (scontrol requeue);
+#  * task 3 is requeued while it runs (what a pre-emption with PreemptMode=REQUEUE does);
+#  * task 4 hits its time limit (lowered to Slurm's minimum, 1 minute; its processes are
+#    SIGSTOPped meanwhile so that the shard outlasts the limit without burning CPU): it ends
+#    TIMEOUT and is not requeued by --requeue; the merge job then finds shard 4 unfinished and
+#    fails naming it; task 4 is requeued with its limit restored and the merge submitted again.
+# The second merge's all.jsonl must equal an unsharded `cuspidal batch` of the same input line by
+# line, time_ms apart. About 2 minutes, most of it waiting for the time limit.
 # Skips (status 77) when not root or when the packages are missing. Every daemon and job process
-# is stopped and the folder removed on every exit path.
+# is stopped and the folder removed on every exit path (CUSPIDAL_CLUSTER_KEEP=DIR keeps the logs).
 # Usage: slurm_array.sh BIN SRC_DIR
 set -euo pipefail
 BIN=$(readlink -f "$1")
@@ -25,7 +30,7 @@ chmod 755 "$T"
 export CUSPIDAL_CLUSTER_TEST=$T     # marks the daemons and every job process for the clean-up
 export SLURM_CONF=$T/etc/slurm.conf
 START=$(date +%s)
-DEADLINE=$(( START + 240 ))   # every wait ends by then (ctest's TIMEOUT is 300 s)
+DEADLINE=$(( START + 250 ))   # every wait ends by then (ctest's TIMEOUT is 300 s)
 elapsed() { echo $(( $(date +%s) - START )); }
 DAEMONS=()
 
@@ -160,7 +165,7 @@ node_idle() { [ "$(sinfo -h -n "$HOST" -o %T 2> /dev/null)" = idle ]; }
 wait_for 30 "the node to be idle" node_idle
 echo "cluster up ($(elapsed) s): node $HOST, $CPUS CPUs, ports $P1 $P2"
 
-# ---- the input: 4 shards; shards 2 and 3 (input lines 2, 3, 6, 7, ...) are the long ones
+# ---- the input: 4 shards; shards 2, 3, 4 (input lines 2, 3, 4, 6, ...) are the long ones
 cd "$T/run"
 export PATH="$(dirname "$BIN"):$PATH"   # the recipe calls `cuspidal`
 python3 - "$BIN" <<'PY'
@@ -169,15 +174,24 @@ bin = sys.argv[1]
 def gen(seed, l1):
     return subprocess.run([bin, "generate", "--count", "10", "--seed", str(seed), "--L1", l1],
                           check=True, capture_output=True, text=True).stdout.splitlines()
-short, long2, long3 = gen(11, "10..25:4"), gen(12, "10..25:12"), gen(13, "11..24:12")
+short, long2, long3, long4 = (gen(11, "10..25:4"), gen(12, "10..25:12"), gen(13, "11..24:12"),
+                              gen(14, "10.5..24.5:12"))
 with open("designs.jsonl", "w") as f:
     for i in range(10):
-        f.write("\n".join([short[i], long2[i], long3[i], short[(i + 5) % 10]]) + "\n")
+        f.write("\n".join([short[i], long2[i], long3[i], long4[i]]) + "\n")
 PY
-EXPECTED=$(( 10 * 4 + 10 * 12 + 10 * 12 + 10 * 4 ))
+EXPECTED=$(( 10 * 4 + 3 * 10 * 12 ))
 shard_lines() { [ -f "out/shard-$1.jsonl" ] && wc -l < "out/shard-$1.jsonl" || echo 0; }
 state() { scontrol show job "$1" 2> /dev/null | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' | head -n 1; }
 running_with_lines() { [ "$(state "$1")" = RUNNING ] && [ "$(shard_lines "$2")" -ge "$3" ]; }
+# the cuspidal processes (batch parent, workers) of shard K of this test
+shard_pids() {
+  local p
+  for p in $(pgrep -x cuspidal || true); do
+    [ "$(readlink "/proc/$p/cwd" 2> /dev/null)" = "$T/run" ] || continue
+    tr '\0' ' ' < "/proc/$p/cmdline" 2> /dev/null | grep -q -- "--output out/shard-$1.jsonl " && echo "$p"
+  done
+}
 state_is() { local s; s=$(state "$1"); for w in "${@:2}"; do [ "$s" = "$w" ] && return 0; done; return 1; }
 
 # ---- the documented submission (docs/batch.md, "Slurm job array"), with the test's sizes
@@ -186,41 +200,79 @@ export SHARDS=4 INPUT=designs.jsonl
 jid=$(sbatch --parsable --array=1-4 --cpus-per-task=1 "$SRC/scripts/cluster/cusps.sbatch")
 mid=$(sbatch --parsable --dependency=afterany:"$jid" "$SRC/scripts/cluster/cusps-merge.sbatch")
 echo "submitted ($(elapsed) s): array $jid, merge $mid"
-T0=$(date +%s.%N)
+scontrol update JobId="${jid}_4" TimeLimit=1   # minutes: Slurm's smallest limit
 
-# scancel of task 2 mid-run, then scontrol requeue
-wait_for 90 "task ${jid}_2 running with output" running_with_lines "${jid}_2" 2 8
-scancel "${jid}_2"
-wait_for 30 "task ${jid}_2 cancelled" state_is "${jid}_2" CANCELLED
-n2=$(shard_lines 2)
-[ "$n2" -lt 120 ] || fail "task 2 finished before the cancel ($n2 lines): make its shard longer"
-[ ! -e out/shard-2.done ] || fail "a cancelled task marked its shard done"
-scontrol requeue "${jid}_2"
-echo "task 2 cancelled with $n2 of 120 lines, requeued ($(elapsed) s)"
+# The three faults, each as soon as its task runs and has written some lines (the order in which
+# the tasks get a CPU varies):
+#  2: scancel mid-run, then scontrol requeue;
+#  3: scontrol requeue while it runs (what a pre-emption with PreemptMode=REQUEUE does);
+#  4: SIGSTOP, so that it overruns its 1-minute limit; Slurm then sends SIGCONT, SIGTERM (the
+#     batch syncs and stops) and SIGKILL after KillWait.
+f2= f3= f4=
+end=$(( $(date +%s) + 90 ))
+until [ -n "$f2" ] && [ -n "$f3" ] && [ -n "$f4" ]; do
+  [ "$(date +%s)" -lt "$end" ] || fail "timed out waiting for tasks 2, 3, 4 to run (done: ${f2:+2 }${f3:+3 }${f4:+4})"
+  if [ -z "$f4" ] && running_with_lines "${jid}_4" 4 4; then
+    shard4=$(shard_pids 4)
+    [ -n "$shard4" ] || fail "no cuspidal process of task 4"
+    # shellcheck disable=SC2086
+    kill -STOP $shard4
+    n4=$(shard_lines 4)
+    [ "$n4" -lt 120 ] || fail "task 4 finished before it was stopped"
+    echo "task 4 stopped at $n4 of 120 lines, left to its time limit ($(elapsed) s)"
+    f4=1
+  fi
+  if [ -z "$f2" ] && running_with_lines "${jid}_2" 2 8; then
+    scancel "${jid}_2"
+    wait_for 30 "task ${jid}_2 cancelled" state_is "${jid}_2" CANCELLED
+    n2=$(shard_lines 2)
+    [ "$n2" -lt 120 ] || fail "task 2 finished before the cancel ($n2 lines): make its shard longer"
+    [ ! -e out/shard-2.done ] || fail "a cancelled task marked its shard done"
+    scontrol requeue "${jid}_2"
+    echo "task 2 cancelled with $n2 of 120 lines, requeued ($(elapsed) s)"
+    f2=1
+  fi
+  if [ -z "$f3" ] && running_with_lines "${jid}_3" 3 8; then
+    scontrol requeue "${jid}_3"
+    wait_for 30 "task ${jid}_3 back in the queue" state_is "${jid}_3" PENDING REQUEUED
+    n3=$(shard_lines 3)
+    [ "$n3" -lt 120 ] || fail "task 3 finished before the requeue ($n3 lines)"
+    echo "task 3 requeued while running, $n3 of 120 lines ($(elapsed) s)"
+    f3=1
+  fi
+  sleep 0.2
+done
 
-# task 3 requeued while it runs (a pre-emption with PreemptMode=REQUEUE does the same)
-wait_for 90 "task ${jid}_3 running with output" running_with_lines "${jid}_3" 3 8
-scontrol requeue "${jid}_3"
-wait_for 30 "task ${jid}_3 back in the queue" state_is "${jid}_3" PENDING REQUEUED
-n3=$(shard_lines 3)
-[ "$n3" -lt 120 ] || fail "task 3 finished before the requeue ($n3 lines)"
-echo "task 3 requeued while running, $n3 of 120 lines ($(elapsed) s)"
-
-# all four tasks, then the merge job
-tasks_done() { for k in 1 2 3 4; do state_is "${jid}_$k" COMPLETED || return 1; done; }
-wait_for 150 "the four array tasks to complete" tasks_done
-T1=$(date +%s.%N)
+tasks_done() { for k in "$@"; do state_is "${jid}_$k" COMPLETED || return 1; done; }
+wait_for 120 "tasks 1-3 to complete" tasks_done 1 2 3
+wait_for 150 "task ${jid}_4 to reach its time limit" state_is "${jid}_4" TIMEOUT
+n4=$(shard_lines 4)
+[ "$n4" -lt 120 ] || fail "task 4 finished before its time limit"
+grep -q "DUE TO TIME LIMIT" logs/cusps-4.log || fail "task 4: no time-limit message in logs/cusps-4.log"
+echo "task 4 timed out with $n4 of 120 lines ($(elapsed) s)"
+# afterany: the merge job runs now, finds shard 4 unfinished and says so
 wait_for 60 "the merge job $mid to end" state_is "$mid" COMPLETED FAILED CANCELLED TIMEOUT
-[ "$(state "$mid")" = COMPLETED ] || { cat logs/cusps-merge.log >&2; fail "merge job $mid: $(state "$mid")"; }
+[ "$(state "$mid")" = FAILED ] || fail "merge job $mid: $(state "$mid"), expected FAILED (shard 4 unfinished)"
+grep -q "shards not finished: 4 (of 4)" logs/cusps-merge.log || fail "the merge did not name shard 4"
+[ ! -e all.jsonl ] || fail "a merge was written with a shard unfinished"
+# the documented recovery: requeue the task (with its limit back), submit the merge again
+scontrol requeue "${jid}_4"
+scontrol update JobId="${jid}_4" TimeLimit=04:00:00
+mid=$(sbatch --parsable --dependency=afterany:"$jid" "$SRC/scripts/cluster/cusps-merge.sbatch")
+echo "task 4 requeued, merge $mid submitted again ($(elapsed) s)"
+wait_for 90 "task ${jid}_4 to complete" tasks_done 4
+wait_for 60 "the merge job $mid to end" state_is "$mid" COMPLETED FAILED CANCELLED TIMEOUT
+[ "$(state "$mid")" = COMPLETED ] || fail "merge job $mid: $(state "$mid")"
 echo "array and merge done ($(elapsed) s)"
 
 # the logs: the requeued tasks ran twice and the second run resumed; one worker per 1-CPU task
-for k in 2 3; do
+for k in 2 3 4; do
   [ "$(grep -c '^cusps.sbatch: shard' "logs/cusps-$k.log")" -eq 2 ] || fail "task $k: not two runs in logs/cusps-$k.log"
   grep -Eq "slices +[0-9]+ \([1-9][0-9]* already in the output" "logs/cusps-$k.log" \
     || fail "task $k: the second run did not resume (logs/cusps-$k.log)"
 done
 grep -q "INTERRUPTED" logs/cusps-2.log || fail "task 2: no INTERRUPTED summary after scancel"
+grep -q "INTERRUPTED" logs/cusps-4.log || fail "task 4: no INTERRUPTED summary at its time limit"
 grep -q ", 1 workers)" logs/cusps-1.log || fail "task 1: --threads did not follow the 1-CPU allocation"
 for k in 1 2 3 4; do [ -e "out/shard-$k.done" ] || fail "shard $k not marked done"; done
 
@@ -228,11 +280,5 @@ for k in 1 2 3 4; do [ -e "out/shard-$k.done" ] || fail "shard $k not marked don
 "$BIN" batch --input designs.jsonl --output ref.jsonl --threads "$CPUS" --quiet
 "$BIN" merge --output ref-sorted.jsonl ref.jsonl --quiet
 python3 "$HERE/same_lines.py" all.jsonl ref-sorted.jsonl "$EXPECTED" || fail "merged shards differ from the unsharded run"
-python3 - "$T0" "$T1" "$EXPECTED" <<'PY'
-import sys
-t0, t1, n = float(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3])
-print(f"array wall time {t1 - t0:.1f} s for {n} slices, with one cancel and two requeues "
-      f"(including the requeue delay): {n / (t1 - t0):.1f} slices/s on this node")
-PY
 grep -h "throughput" logs/cusps-*.log | sed 's/^/  /'
 echo "slurm_array: all checks passed ($(elapsed) s)"
