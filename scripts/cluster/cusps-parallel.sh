@@ -1,13 +1,8 @@
 #!/bin/bash
-# The GNU parallel recipe of docs/batch.md: N shards of the input, JOBS at a time with THREADS
-# workers each, into out/shard-K.jsonl, then merged into all.jsonl. Run it from the directory
-# holding the input:
-#
+# GNU parallel recipe of docs/batch.md: SHARDS shards of $INPUT, JOBS at a time with THREADS
+# workers each, into out/shard-K.jsonl, then merged into all.jsonl. After a failure (a killed
+# shard: parallel exits non-zero, nothing is merged) run the same line again: it resumes.
 #   SHARDS=8 JOBS=4 THREADS=2 INPUT=designs.jsonl bash cusps-parallel.sh
-#
-# A killed shard (or a killed run) makes parallel exit non-zero and no merge is written; run the
-# same line again: every shard resumes (a finished one computes nothing) and the merge follows.
-# `cuspidal` must be on PATH. tests/cluster/parallel_shards.sh runs this file unchanged.
 set -euo pipefail
 N=${SHARDS:-8}
 mkdir -p out

@@ -11,6 +11,7 @@ BIN=$(readlink -f "$1")
 SRC=$(cd "$2" && pwd)
 HERE=$SRC/tests/cluster
 skip() { echo "SKIP: $*"; exit 77; }
+python3 "$HERE/docs_match.py" "$SRC" cusps-parallel.sh || { echo "FAIL: docs/batch.md and scripts/cluster/ differ" >&2; exit 1; }
 command -v parallel > /dev/null || skip "GNU parallel missing (Debian 12: parallel)"
 parallel --version 2> /dev/null | grep -q "GNU parallel" || skip "parallel is not GNU parallel (moreutils?)"
 

@@ -19,6 +19,7 @@ BIN=$(readlink -f "$1")
 SRC=$(cd "$2" && pwd)
 HERE=$SRC/tests/cluster
 skip() { echo "SKIP: $*"; exit 77; }
+python3 "$HERE/docs_match.py" "$SRC" cusps.sbatch cusps-merge.sbatch || { echo "FAIL: docs/batch.md and scripts/cluster/ differ" >&2; exit 1; }
 [ "$(id -u)" -eq 0 ] || skip "not root (the one-node Slurm runs its daemons as root)"
 export PATH="/usr/sbin:/sbin:$PATH"
 for c in slurmctld slurmd munged sbatch squeue scontrol scancel sinfo python3; do
@@ -184,20 +185,25 @@ EXPECTED=$(( 10 * 4 + 3 * 10 * 12 ))
 shard_lines() { [ -f "out/shard-$1.jsonl" ] && wc -l < "out/shard-$1.jsonl" || echo 0; }
 state() { scontrol show job "$1" 2> /dev/null | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' | head -n 1; }
 running_with_lines() { [ "$(state "$1")" = RUNNING ] && [ "$(shard_lines "$2")" -ge "$3" ]; }
-# the cuspidal processes (batch parent, workers) of shard K of this test
+# the cuspidal processes (batch parent, workers) of shard K of this test; shell builtins only
+# (fast, and procps need not be installed)
 shard_pids() {
-  local p
-  for p in $(pgrep -x cuspidal || true); do
-    [ "$(readlink "/proc/$p/cwd" 2> /dev/null)" = "$T/run" ] || continue
-    tr '\0' ' ' < "/proc/$p/cmdline" 2> /dev/null | grep -q -- "--output out/shard-$1.jsonl " && echo "$p"
+  local d c cmd
+  for d in /proc/[0-9]*; do
+    { read -r c < "$d/comm"; } 2> /dev/null || continue
+    [ "$c" = cuspidal ] || continue
+    [ "$(readlink "$d/cwd" 2> /dev/null)" = "$T/run" ] || continue
+    { mapfile -d '' cmd < "$d/cmdline"; } 2> /dev/null || continue
+    [[ " ${cmd[*]} " == *" --output out/shard-$1.jsonl "* ]] && echo "${d#/proc/}"
   done
+  return 0
 }
 state_is() { local s; s=$(state "$1"); for w in "${@:2}"; do [ "$s" = "$w" ] && return 0; done; return 1; }
 
 # ---- the documented submission (docs/batch.md, "Slurm job array"), with the test's sizes
 mkdir -p logs out
 export SHARDS=4 INPUT=designs.jsonl
-jid=$(sbatch --parsable --array=1-4 --cpus-per-task=1 "$SRC/scripts/cluster/cusps.sbatch")
+jid=$(sbatch --parsable --array=1-$SHARDS --cpus-per-task=1 "$SRC/scripts/cluster/cusps.sbatch")
 mid=$(sbatch --parsable --dependency=afterany:"$jid" "$SRC/scripts/cluster/cusps-merge.sbatch")
 echo "submitted ($(elapsed) s): array $jid, merge $mid"
 scontrol update JobId="${jid}_4" TimeLimit=1   # minutes: Slurm's smallest limit
@@ -216,7 +222,7 @@ until [ -n "$f2" ] && [ -n "$f3" ] && [ -n "$f4" ]; do
     shard4=$(shard_pids 4)
     [ -n "$shard4" ] || fail "no cuspidal process of task 4"
     # shellcheck disable=SC2086
-    kill -STOP $shard4
+    kill -STOP $shard4 || fail "task 4 ended before it could be stopped (pids $shard4)"
     n4=$(shard_lines 4)
     [ "$n4" -lt 120 ] || fail "task 4 finished before it was stopped"
     echo "task 4 stopped at $n4 of 120 lines, left to its time limit ($(elapsed) s)"
@@ -243,6 +249,9 @@ until [ -n "$f2" ] && [ -n "$f3" ] && [ -n "$f4" ]; do
   sleep 0.2
 done
 
+# the unsharded reference meanwhile, on the CPU that the stopped task 4 holds and leaves idle
+"$BIN" batch --input designs.jsonl --output ref.jsonl --threads 1 --quiet &
+REF_PID=$!
 tasks_done() { for k in "$@"; do state_is "${jid}_$k" COMPLETED || return 1; done; }
 wait_for 120 "tasks 1-3 to complete" tasks_done 1 2 3
 wait_for 150 "task ${jid}_4 to reach its time limit" state_is "${jid}_4" TIMEOUT
@@ -277,7 +286,7 @@ grep -q ", 1 workers)" logs/cusps-1.log || fail "task 1: --threads did not follo
 for k in 1 2 3 4; do [ -e "out/shard-$k.done" ] || fail "shard $k not marked done"; done
 
 # ---- the merged file equals an unsharded run of the same input
-"$BIN" batch --input designs.jsonl --output ref.jsonl --threads "$CPUS" --quiet
+wait "$REF_PID" || fail "the unsharded reference run failed"
 "$BIN" merge --output ref-sorted.jsonl ref.jsonl --quiet
 python3 "$HERE/same_lines.py" all.jsonl ref-sorted.jsonl "$EXPECTED" || fail "merged shards differ from the unsharded run"
 grep -h "throughput" logs/cusps-*.log | sed 's/^/  /'
