@@ -21,9 +21,9 @@ echo "cusps.sbatch: shard $K/$N, run $((${SLURM_RESTART_COUNT:-0} + 1)), job $SL
 mkdir -p out
 rm -f "out/shard-$K.done"
 # --resume always: the first run starts from nothing, a requeued or resubmitted task continues.
-# CPUs passed on: srun does not inherit --cpus-per-task (Slurm >= 22.05), and --threads' default
-# (the affinity mask) is the allocation only where Slurm binds tasks (task/affinity, task/cgroup).
-srun --cpus-per-task="$CPUS" cuspidal batch --input "${INPUT:-designs.jsonl}" \
-     --output "out/shard-$K.jsonl" --shard "$K/$N" --threads "$CPUS" \
-     --timeout 600 --memory-limit 4000 --resume --no-progress
+# --threads from the allocation: its default (the affinity mask) is the allocation only where
+# Slurm binds tasks to CPUs (task/affinity, task/cgroup). No srun: the batch runs in the batch
+# step, so it gets Slurm's SIGTERM once and writes its summary straight into the log.
+cuspidal batch --input "${INPUT:-designs.jsonl}" --output "out/shard-$K.jsonl" --shard "$K/$N" \
+     --threads "$CPUS" --timeout 600 --memory-limit 4000 --resume --no-progress
 touch "out/shard-$K.done"
