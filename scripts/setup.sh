@@ -6,8 +6,12 @@ root_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 packages=(build-essential cmake pkg-config libgmp-dev libmpfr-dev libboost-dev
           libcgal-dev libflint-dev libflint-arb-dev catch2 libcairo2-dev python3
           nlohmann-json3-dev libcli11-dev
-          pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
-          slurmctld slurmd slurm-client munge parallel)
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib)
+# What only the tests use: a one-node Slurm and GNU parallel for the cluster recipes
+# (tests/cluster). demo.sh (CUSPIDAL_TARGETS set) does without them.
+if [ -z "${CUSPIDAL_TARGETS:-}" ]; then
+  packages+=(slurmctld slurmd slurm-client munge parallel)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
