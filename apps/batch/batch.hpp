@@ -54,10 +54,16 @@ struct Input {
 // Never throws for a bad record (it becomes Record::error); throws RunInputError(InputFile)
 // only for the file as a whole (unreadable, CSV header without a required column).
 // stop (optional) is polled while the records are parsed: once set, parsing ends early with
-// Input::interrupted (a SIGTERM while a large input is read).
+// Input::interrupted (a SIGTERM while a large input is read). shard (optional): only the lines
+// of that shard become records (the others are not parsed: a shard of a big input costs its
+// share of the memory and the time, not the whole).
+struct Shard;
+// The records one run (one shard) may hold: about 650 MB of them.
+constexpr size_t kMaxRecordsPerRun = 500000;
 Input parse_input(const std::string& bytes, Format format, const std::string& name_for_detection = "",
-                  const std::atomic<bool>* stop = nullptr);
-Input read_input(const std::string& path, Format format, const std::atomic<bool>* stop = nullptr);
+                  const std::atomic<bool>* stop = nullptr, const Shard* shard = nullptr);
+Input read_input(const std::string& path, Format format, const std::atomic<bool>* stop = nullptr,
+                 const Shard* shard = nullptr);
 
 // One JSON Lines record; never throws.
 Record record_from_json_line(const std::string& text, long line);

@@ -96,6 +96,14 @@ json::Value csv_L1_value(const std::string& cell) {
   return a;
 }
 
+// One run holds its records in memory (about 1.3 KB each): beyond kMaxRecordsPerRun the input
+// is split into shards, each run with its own part.
+void check_record_count(const Input& in) {
+  if (in.records.size() >= kMaxRecordsPerRun)
+    throw RunInputError(RunInput::InputFile, "more than " + std::to_string(kMaxRecordsPerRun) +
+                                                 " records for one run: split it with --shard K/N (docs/batch.md)");
+}
+
 // A line beyond the line limit is an error record; it is not parsed.
 Record too_long_record(long line, size_t bytes) {
   Record r;
@@ -338,7 +346,8 @@ Record record_from_json_line(const std::string& text, long line) {
   return record_from_value(v, line);
 }
 
-Input parse_input(const std::string& raw, Format format, const std::string& name, const std::atomic<bool>* stop) {
+Input parse_input(const std::string& raw, Format format, const std::string& name, const std::atomic<bool>* stop,
+                  const Shard* shard) {
   Input in;
   const auto stopped = [&](long n) {
     if (!stop || n % 1024 != 0 || !stop->load()) return false;
@@ -347,16 +356,30 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
   };
   size_t start = 0;
   if (raw.compare(0, 3, "\xEF\xBB\xBF") == 0) start = 3;  // a UTF-8 byte order mark
-  // Lines: split on '\n', one trailing '\r' stripped; the last line needs no newline.
-  std::vector<std::pair<long, std::string>> lines;
+  // Lines: split on '\n', one trailing '\r' stripped; the last line needs no newline. Kept as
+  // places in raw (a line's text is made when it is read), so that memory is the input's once.
+  struct Span {
+    long number;
+    size_t at, size;
+  };
+  std::vector<Span> spans;
   long ln = 0;
   while (start < raw.size()) {
     size_t e = raw.find('\n', start);
     if (e == std::string::npos) e = raw.size();
-    std::string l = raw.substr(start, e - start);
-    if (!l.empty() && l.back() == '\r') l.pop_back();
-    lines.emplace_back(++ln, std::move(l));
+    size_t size = e - start;
+    if (size > 0 && raw[start + size - 1] == '\r') --size;
+    spans.push_back(Span{++ln, start, size});
     start = e + 1;
+  }
+  const auto text_of = [&](const Span& sp) { return raw.substr(sp.at, sp.size); };
+  {  // Too many records for one run: said at once, before any is parsed (+1: a CSV header).
+    size_t filled = 0;
+    for (const Span& sp : spans) filled += sp.size > 0 && (!shard || shard->contains(sp.number));
+    if (filled > kMaxRecordsPerRun + 1)
+      throw RunInputError(RunInput::InputFile, "about " + std::to_string(filled) + " records, more than " +
+                                                   std::to_string(kMaxRecordsPerRun) +
+                                                   " for one run: split it with --shard K/N (docs/batch.md)");
   }
   if (format == Format::Auto) {
     const std::string ext = ends_with_ext(name);
@@ -364,21 +387,27 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
     else if (ext == "jsonl" || ext == "ndjson" || ext == "json") format = Format::JsonLines;
     else {
       format = Format::JsonLines;
-      for (const auto& [n, l] : lines)
+      for (const Span& sp : spans) {
+        const std::string l = text_of(sp);
         if (!blank(l)) {
           format = trim(l)[0] == '{' ? Format::JsonLines : Format::Csv;
           break;
         }
+      }
     }
   }
   in.format = format;
   if (format == Format::JsonLines) {
-    for (const auto& [n, l] : lines) {
+    for (const Span& sp : spans) {
+      const long n = sp.number;
       if (stopped(n)) break;
+      if (shard && !shard->contains(n)) continue;
+      const std::string l = text_of(sp);
       if (blank(l)) {
         ++in.blank_lines;
         continue;
       }
+      check_record_count(in);
       if (l.size() > files::kMaxLineBytes) {
         in.records.push_back(too_long_record(n, l.size()));
         continue;
@@ -390,8 +419,12 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
   // CSV: the first non-blank line is the header.
   std::vector<std::string> header;
   bool have_header = false;
-  for (const auto& [n, l] : lines) {
+  for (const Span& sp : spans) {
+    const long n = sp.number;
     if (stopped(n)) break;
+    // The header is read in every shard; the rows only in their own.
+    if (have_header && shard && !shard->contains(n)) continue;
+    const std::string l = text_of(sp);
     if (blank(l)) {
       ++in.blank_lines;
       continue;
@@ -413,6 +446,7 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
       have_header = true;
       continue;
     }
+    check_record_count(in);
     if (l.size() > files::kMaxLineBytes) {
       in.records.push_back(too_long_record(n, l.size()));
       continue;
@@ -467,14 +501,14 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
   return in;
 }
 
-Input read_input(const std::string& path, Format format, const std::atomic<bool>* stop) {
+Input read_input(const std::string& path, Format format, const std::atomic<bool>* stop, const Shard* shard) {
   std::string text;
   try {
     text = files::read_input_file(path, "input file", files::kMaxRecordsFileBytes);
   } catch (const InputError& e) {
     throw RunInputError(RunInput::InputFile, e.problem());
   }
-  return parse_input(text, format, path, stop);
+  return parse_input(text, format, path, stop, shard);
 }
 
 // ---------------------------------------------------------------- output lines

@@ -691,7 +691,7 @@ Stats run(const Options& given) {
   } catch (const InputError& e) {
     throw RunInputError(given.resume ? RunInput::Resume : RunInput::OutputFile, e.problem());
   }
-  const Input input = read_input(opt.input, opt.format, opt.stop);
+  const Input input = read_input(opt.input, opt.format, opt.stop, &opt.shard);
   if (input.interrupted) {  // stopped while reading: the output is not touched
     st.interrupted = true;
     return st;

@@ -68,14 +68,14 @@ std::pair<std::string, std::string> parse_L1_flag(const std::string& t) {
 
 }  // namespace
 
-// As many records as one batch input holds (files::kMaxRecordsFileBytes at ~120 bytes a
-// record): a bigger screen is several seeds, one file per shard (docs/batch.md).
-constexpr int kMaxGeneratedRecords = 500000;
+// About what one batch input holds (files::kMaxRecordsFileBytes at ~115 bytes a record, run
+// as shards of at most batch::kMaxRecordsPerRun records); a bigger screen is several seeds.
+constexpr int kMaxGeneratedRecords = 5000000;
 
 int run_generate(const std::vector<std::string>& argv) {
   FlagSet flags("generate");
   std::string count_text, seed_text, output, L1, format;
-  flags.text("--count", count_text, "number of geometries, 0 to 500000 (what one batch input holds)")->required();
+  flags.text("--count", count_text, "number of geometries, 0 to 5000000 (about what one batch input holds)")->required();
   flags.text("--seed", seed_text, "seed, 0 to 2^64-1 (the same seed gives the same file)")->required();
   flags.text("--output", output, "output file (default: standard output)");
   flags.text("--L1", L1, "L1 of every record: a value, a list a,b or a range from..to:slices (default: random)");

@@ -23,9 +23,9 @@ namespace files {
 constexpr size_t kKiB = 1024, kMiB = 1024 * kKiB, kGiB = 1024 * kMiB;
 // A geometry file holds six numbers: a few hundred bytes.
 constexpr size_t kMaxGeometryFileBytes = 64 * kKiB;
-// A batch input: about 500,000 records of 120 bytes, which batch holds in about 650 MB (it
-// parses every record before it starts); bigger screens are split into files (docs/batch.md).
-constexpr size_t kMaxRecordsFileBytes = 64 * kMiB;
+// A batch input: about 9 million records of 120 bytes; one run parses only its shard's lines
+// (at most batch::kMaxRecordsPerRun of them), so a big input is run as shards (docs/batch.md).
+constexpr size_t kMaxRecordsFileBytes = 1 * kGiB;
 // One line of a batch input or output (a record is ~120 bytes, a result line a few KB).
 constexpr size_t kMaxLineBytes = 1 * kMiB;
 // An output file read back (resume, merge).

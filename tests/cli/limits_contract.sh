@@ -56,7 +56,7 @@ refused inputs merge --output "$T/m.jsonl" "$T/dir"
 mkfifo "$T/fifo"
 refused --geometry cusps --geometry "$T/fifo" --L1 3
 # counts and repeated flags
-refused --count generate --count 500001 --seed 1
+refused --count generate --count 5000001 --seed 1
 refused --slices sweep --geometry zein2006 --from 14 --to 15 --slices 1000000000 --no-progress
 refused --L1 cusps --geometry zein2006 --L1 14 --L1 15
 refused --threads batch --input "$T/dir" --output "$T/o.jsonl" --threads 1 --threads=2
