@@ -259,3 +259,48 @@ TEST_CASE("path: the certifier refuses a polyline through a fold of the tracked 
   }
   CHECK(certified <= 2);
 }
+
+TEST_CASE("path: --free-L1 joins two same-sign modes the slice L1 = 27 does not join", "[path]") {
+  // zein2006 at (27, 30.857, 2.787), a 4-mode point of the slice L1 = 27: modes 1 and 3 have the
+  // same det J sign but the in-slice planner finds no path between them; changing L1 does.
+  const Geometry g = resolve_geometry("zein2006");
+  const mpq_class L[3] = {mpq_class(27), parse_exact_number("30.857", "L2"), parse_exact_number("2.787", "L3")};
+  const DkResult dk = direct_kinematics(g, L[0], L[1], L[2], 20);
+  REQUIRE(dk.certified);
+  REQUIRE(dk.poses.size() == 4);
+  const Kin k(g);
+  auto sgn = [&](int m) { return k.eq6(L[0].get_d(), mid_d(dk.poses[m].theta1), mid_d(dk.poses[m].alpha)) > 0 ? 1 : -1; };
+  REQUIRE(sgn(0) == sgn(2));
+  PathRequest req;
+  req.L1 = L[0], req.L2 = L[1], req.L3 = L[2];
+  req.L1_text = "27";
+  req.from_mode = 1;
+  req.to_mode = 3;
+  {
+    // in the slice: not a certified path, and not claimed unreachable either
+    const PathResult r = plan_paths(g, req);
+    CHECK(r.paths.empty());
+    REQUIRE(r.unreachable.size() == 1);
+    CHECK(r.unreachable[0].mode == 3);
+    CHECK(!r.unreachable[0].certified);
+  }
+  req.free_L1 = true;
+  const PathResult r = plan_paths(g, req);
+  REQUIRE(r.paths.size() == 1);
+  const ModePath& p = r.paths[0];
+  CHECK(p.to_mode == 3);
+  CHECK(p.changes_L1);
+  REQUIRE(!p.via_L1.empty());
+  const mpq_class L1p = parse_exact_number(p.via_L1, "L1'");
+  CHECK(L1p != L[0]);
+  // the vertices lie in the slices L1 and L1' only, and some in L1'
+  int in_L1p = 0;
+  for (const auto& v : p.vertices) {
+    CHECK((v.L1 == L[0] || v.L1 == L1p));
+    if (v.L1 == L1p) ++in_L1p;
+  }
+  CHECK(in_L1p >= 3);
+  CHECK(p.min_abs_det_normalized > 0);
+  // MPFR vertices, dense double resampling with Eq. 6's sign kept (L1 interpolated too), the ends
+  check_path(g, L, dk, 1, p);
+}

@@ -118,6 +118,9 @@ int run_path(const std::vector<std::string>& argv) {
     for (const auto& c : p.cusps_encircled)
       std::cout << " #" << c.cusp << " (winding " << c.winding << ")";
     if (!p.winding_certified) std::cout << " (winding numbers not certified)";
+    if (!p.via_L1.empty())
+      std::cout << " of the slice L1' = " << p.via_L1 << " (changes L1: out to L1', mode " << p.via_from_mode
+                << " -> " << p.via_to_mode << " there, back)";
     std::cout << "\n";
   }
   for (const auto& u : r.unreachable)

@@ -259,6 +259,14 @@ void write_path_json(json::Writer& w, const Geometry& g, const PathRequest& req,
     w.key("min_abs_det_normalized").raw(format_lower_bound(p.min_abs_det_normalized));
     w.key("steps").value(p.steps);
     w.key("changes_L1").value(p.changes_L1);
+    if (!p.via_L1.empty()) {
+      // --free-L1: the slice where the modes are joined; cusps_encircled refer to its cusps
+      w.key("via_L1").value(p.via_L1);
+      w.key("via_modes").begin_array();
+      w.value(p.via_from_mode);
+      w.value(p.via_to_mode);
+      w.end_array();
+    }
     w.key("vertices").begin_array();
     for (const auto& v : p.vertices) {
       w.begin_object();

@@ -562,6 +562,121 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
   return out;
 }
 
+// ---------------------------------------------------------------- changing L1 (--free-L1)
+
+namespace {
+
+// An exact rational as text: a terminating decimal when it is one, num/den otherwise.
+std::string exact_text(const mpq_class& q) {
+  mpz_class den = q.get_den();
+  int k = 0;
+  while (k < 40) {
+    mpz_class p10;
+    mpz_ui_pow_ui(p10.get_mpz_t(), 10, k);
+    if (mpz_divisible_p(p10.get_mpz_t(), den.get_mpz_t())) {
+      mpz_class n = q.get_num() * (p10 / den);
+      const bool neg = n < 0;
+      if (neg) n = -n;
+      std::string d = n.get_str();
+      if (k > 0) {
+        if (int(d.size()) <= k) d = std::string(k - d.size() + 1, '0') + d;
+        d.insert(d.size() - k, ".");
+      }
+      return (neg ? "-" : "") + d;
+    }
+    ++k;
+  }
+  return q.get_str();
+}
+
+// The candidate slices L1' = f L1, tried in this order (a fixed list: no dependence on time or
+// threads). Near factors first: the shorter the L1 segment, the likelier both modes survive it.
+const char* const kL1Factors[] = {"49/50", "51/50", "24/25", "26/25", "19/20", "21/20", "9/10", "11/10", "4/5",
+                                  "6/5",   "7/10",  "7/5",   "3/5",   "1/2",   "3/2",   "2/5",  "2",     "3/10"};
+
+// The mode of `dk` nearest to the pose enclosed at the end of `p` (doubles: a guide; the whole
+// path is certified afterwards from its start to the requested end mode). -1 when none is close.
+int arrival_mode(const ModePath& p, const DkResult& dk) {
+  const auto& v = p.vertices.back();
+  const double t = mid(R(v.theta1)), a = mid(R(v.alpha));
+  int best = -1;
+  double gap = 1e-6;
+  for (int m = 0; m < int(dk.poses.size()); ++m) {
+    const double d = std::abs(std::remainder(t - mid(R(dk.poses[m].theta1)), kTwoPi)) +
+                     std::abs(std::remainder(a - mid(R(dk.poses[m].alpha)), kTwoPi));
+    if (d < gap) gap = d, best = m;
+  }
+  return best;
+}
+
+}  // namespace
+
+// Modes I and J (0-based) of the same sign not joined inside the slice: with --free-L1, the
+// construction of docs/paths.md (out along L1 to (L1', L2, L3) tracking both modes, around a cusp
+// of the slice L1' between the arrival modes, back along L1), certified as one polyline from I to
+// J; otherwise, or when every candidate fails, an uncertified answer naming what was tried.
+static void join_or_report(const Geometry& g, const PathRequest& req, PathResult* res, int I, int J,
+                    const std::string& in_slice_why) {
+  if (!req.free_L1) {
+    res->unreachable.push_back(
+        {J + 1, false, in_slice_why + "; not proved either way (L1 kept fixed: --free-L1 searches paths changing L1)"});
+    return;
+  }
+  const int sI = res->det_sign[I];
+  const std::array<mpq_class, 3> P = {req.L1, req.L2, req.L3};
+  std::ostringstream tried;
+  for (const char* f : kL1Factors) {
+    const mpq_class L1p = req.L1 * mpq_class(f);
+    const std::string L1p_text = exact_text(L1p);
+    tried << (tried.tellp() > 0 ? "; " : "") << "L1' = " << L1p_text << ": ";
+    const DkResult dkp = direct_kinematics(g, L1p, req.L2, req.L3, 20);
+    if (!dkp.certified || dkp.on_singular_curve || dkp.poses.size() < 2) {
+      tried << dkp.poses.size() << " assembly mode(s)";
+      continue;
+    }
+    const std::vector<std::array<mpq_class, 3>> out = {P, {L1p, req.L2, req.L3}};
+    const ModePath tI = track_polyline(g, out, res->dk.poses[I], sI, dkp, -1);
+    const ModePath tJ = track_polyline(g, out, res->dk.poses[J], sI, dkp, -1);
+    if (!tI.certified || !tJ.certified) {
+      tried << "mode " << (tI.certified ? J : I) + 1 << " not tracked to it";
+      continue;
+    }
+    const int Ip = arrival_mode(tI, dkp), Jp = arrival_mode(tJ, dkp);
+    if (Ip < 0 || Jp < 0 || Ip == Jp) {
+      tried << "the arrival modes not told apart";
+      continue;
+    }
+    PathRequest sub;
+    sub.L1 = L1p, sub.L2 = req.L2, sub.L3 = req.L3, sub.L1_text = L1p_text;
+    sub.from_mode = Ip + 1, sub.to_mode = Jp + 1, sub.grid = req.grid;
+    const PathResult sr = plan_paths(g, sub);
+    if (sr.paths.empty()) {
+      tried << "modes " << Ip + 1 << ", " << Jp + 1 << " of it not joined in its slice (" << sr.cusps.count()
+            << " cusps)";
+      continue;
+    }
+    const ModePath& loop = sr.paths.front();
+    std::vector<std::array<mpq_class, 3>> poly = {P};
+    for (const auto& v : loop.vertices) poly.push_back({v.L1, v.L2, v.L3});
+    poly.push_back(P);
+    ModePath mp = track_polyline(g, poly, res->dk.poses[I], sI, res->dk, J);
+    if (!mp.certified) {
+      tried << "the whole path not certified (" << mp.why << ")";
+      continue;
+    }
+    mp.to_mode = J + 1;
+    mp.via_L1 = L1p_text;
+    mp.via_from_mode = Ip + 1, mp.via_to_mode = Jp + 1;
+    mp.winding_certified = loop.winding_certified;
+    mp.cusps_encircled = loop.cusps_encircled;  // cusps of the slice L1' (cusps --L1 L1' order)
+    res->paths.push_back(std::move(mp));
+    return;
+  }
+  res->unreachable.push_back({J + 1, false,
+                              in_slice_why + "; with --free-L1 tried (L1 -> L1' -> L1 at fixed L2, L3): " +
+                                  tried.str() + "; not proved either way"});
+}
+
 // ---------------------------------------------------------------- planning
 
 PathResult plan_paths(const Geometry& g, const PathRequest& req) {
@@ -610,10 +725,9 @@ PathResult plan_paths(const Geometry& g, const PathRequest& req) {
     std::vector<int> cells;
     if (ca >= 0 && cb >= 0 && grid.label[ca] == grid.label[cb]) cells = grid_path(grid, ca, cb);
     if (cells.empty()) {
-      std::string why = "no non-singular path found on the pose grid of the slice (the modes seem to lie in "
-                        "different connected components of det J != 0 with the same sign); not proved";
-      if (req.free_L1) why += "; changing L1 (--free-L1) is not searched yet";
-      res.unreachable.push_back({J + 1, false, why});
+      const std::string why = "no non-singular path found on the pose grid of the slice (the modes seem to lie in "
+                              "different connected components of det J != 0 with the same sign)";
+      join_or_report(g, req, &res, I, J, why);
       continue;
     }
     // the pose path, unwrapped, from mode I to mode J
@@ -672,9 +786,8 @@ PathResult plan_paths(const Geometry& g, const PathRequest& req) {
     if (done) {
       res.paths.push_back(std::move(best));
     } else {
-      res.unreachable.push_back({J + 1, false,
-                                 "a path was planned on the pose grid but its certification failed (" + best.why +
-                                     "); not proved either way"});
+      join_or_report(g, req, &res, I, J,
+                     "a path was planned on the pose grid but its certification failed (" + best.why + ")");
     }
   }
   res.elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

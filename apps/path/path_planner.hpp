@@ -62,6 +62,10 @@ struct ModePath {
   std::vector<EncircledCusp> cusps_encircled;  // nonzero winding numbers only
   long steps = 0;                 // certified tracking steps
   bool changes_L1 = false;
+  // --free-L1 paths: the slice L1' where the two modes are joined (exact text; empty when the path
+  // stays in its slice) and the modes I', J' of (L1', L2, L3) at which modes I and J arrive.
+  std::string via_L1;
+  int via_from_mode = 0, via_to_mode = 0;
   // Dense poses along the tracked path (the steps' midpoints, doubles), for figures.
   std::vector<std::array<double, 5>> samples;  // L1, L2, L3, theta1, alpha
 };
