@@ -1,7 +1,7 @@
 // Certified non-singular path planning (target: a path in under 2 s). Times `plan_paths` for
 // zein2006 at L1 = 14.98: mode 2 -> 3 at the 6-mode point (14.98, 17.106, 18.792) (one path:
 // planning, certified tracking, the slice's cusps), and every mode from mode 1 there (two paths,
-// three certified unreachable answers).
+// three certified unreachable answers); and a --free-L1 path at (27, 30.857, 2.787), modes 1 -> 3.
 //   build/bin/bench_path [repetitions]
 #include <cstdlib>
 
@@ -34,6 +34,24 @@ int main(int argc, char** argv) {
     unreachable = r.unreachable.size();
   });
   std::printf("certified paths %zu, unreachable %zu\n", certified, unreachable);
+  // --free-L1: zein2006 (27, 30.857, 2.787), modes 1 -> 3 (same sign, not joined in the slice
+  // L1 = 27): out to L1' = 26.46, around cusps of that slice, back (docs/paths.md).
+  PathRequest fr;
+  fr.L1 = parse_exact_number("27", "L1");
+  fr.L2 = parse_exact_number("30.857", "L2");
+  fr.L3 = parse_exact_number("2.787", "L3");
+  fr.L1_text = "27";
+  fr.from_mode = 1;
+  fr.to_mode = 3;
+  fr.free_L1 = true;
+  bool changes = false;
+  const auto free = cuspidal_bench::measure("path zein2006 L=(27,30.857,2.787), mode 1 -> 3, --free-L1", reps, [&] {
+    const PathResult r = plan_paths(g, fr);
+    certified = r.paths.size();
+    changes = certified && r.paths[0].changes_L1;
+  });
+  std::printf("certified paths %zu, changes L1: %s\n", certified, changes ? "yes" : "no");
   std::printf("median per path %.1f ms (target < 2000 ms): %s\n", one.median_ms, one.median_ms < 2000 ? "met" : "NOT met");
+  std::printf("median --free-L1 path %.1f ms\n", free.median_ms);
   return 0;
 }

@@ -2,7 +2,8 @@
 # Contract of `cuspidal path` checked from outside: JSON keys and types for zein2006 at a point
 # of the 4-mode region of L1 = 14.98, the ends of every path against `cuspidal dk --json`, every
 # vertex's pose against its joint values (Python, double precision), the figure and the
-# animation files, and exit status 2 naming the flag for bad input.
+# animation files, a --free-L1 path at (27, 30.857, 2.787), and exit status 2 naming the flag for bad
+# input.
 #   usage: path_contract.sh <cuspidal binary> <source dir>
 set -u
 BIN="$1"
@@ -64,6 +65,27 @@ sys.exit(1 if err else 0)
 PY
 grep -q "<svg" "$tmp/p.svg" 2>/dev/null || bad "--plot wrote no SVG"
 grep -q "<animate" "$tmp/a.svg" 2>/dev/null || bad "--animate wrote no animated SVG"
+
+# --free-L1: zein2006 (27, 30.857, 2.787), modes 1 -> 3 (same sign): not a certified path in the
+# slice, a certified path changing L1 with the flag.
+F=27,30.857,2.787
+"$BIN" path --geometry zein2006 --L $F --from-mode 1 --to-mode 3 --json >"$tmp/fixed.json" || bad "path (fixed L1) failed"
+"$BIN" path --geometry zein2006 --L $F --from-mode 1 --to-mode 3 --free-L1 --json >"$tmp/free.json" || bad "path --free-L1 failed"
+python3 - "$tmp/fixed.json" "$tmp/free.json" <<'PY' || fail=1
+import json, sys
+a = json.load(open(sys.argv[1])); b = json.load(open(sys.argv[2]))
+err = []
+if a["paths"] or [u["certified"] for u in a["unreachable"]] != [False]: err.append("fixed L1: %r" % a["unreachable"])
+if len(b["paths"]) != 1 or b["unreachable"]: err.append("free L1: no single path")
+else:
+    p = b["paths"][0]
+    if not (p["certified"] and p["changes_L1"] and p["to_mode"] == 3 and p.get("via_L1")): err.append("free path %r" % p.get("via_L1"))
+    if set(v["L1"] for v in p["vertices"]) != {"27", p.get("via_L1")}: err.append("vertex slices")
+    v = p["vertices"]
+    if [v[0]["L1"], v[0]["L2"], v[0]["L3"]] != b["L"] or [v[-1]["L1"], v[-1]["L2"], v[-1]["L3"]] != b["L"]: err.append("ends")
+for e in err: print("path_contract: FAIL:", e)
+sys.exit(1 if err else 0)
+PY
 
 # Bad input: exit 2 and the flag named.
 check2() {
