@@ -15,8 +15,9 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 add_compile_options(-fno-semantic-interposition)
 
 # -DCUSPIDAL_SANITIZE=ON: the whole project under AddressSanitizer and UndefinedBehaviorSanitizer
-# (README, "Sanitizer build"; ctest then runs with tests/sanitizer/lsan.supp, third-party
-# libraries only). Any undefined behaviour stops the program.
+# (README, "Hostile input, sanitizers, fuzzing"); every program of the build then carries the
+# leak suppressions of tests/sanitizer/lsan.supp (third-party libraries only, each explained
+# there). Any undefined behaviour stops the program.
 option(CUSPIDAL_SANITIZE "build with -fsanitize=address,undefined" OFF)
 if(CUSPIDAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
@@ -64,6 +65,41 @@ add_subdirectory(bench)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+
+if(CUSPIDAL_SANITIZE)
+  # Every program of the build carries the sanitizers' defaults (leak detection on, the
+  # suppressions of tests/sanitizer/lsan.supp), however it is started: ctest, a script, by hand.
+  file(READ ${CMAKE_SOURCE_DIR}/tests/sanitizer/lsan.supp lsan_supp)
+  string(REPLACE "\\" "\\\\" lsan_supp "${lsan_supp}")
+  string(REPLACE "\"" "\\\"" lsan_supp "${lsan_supp}")
+  string(REPLACE "\n" "\\n" lsan_supp "${lsan_supp}")
+  file(WRITE ${CMAKE_BINARY_DIR}/generated/sanitizer_defaults.cpp
+       "// Generated from tests/sanitizer/lsan.supp by CMakeLists.txt (CUSPIDAL_SANITIZE).\n"
+       "extern \"C\" const char* __asan_default_options() { return \"detect_leaks=1\"; }\n"
+       "extern \"C\" const char* __ubsan_default_options() { return \"print_stacktrace=1:halt_on_error=1\"; }\n"
+       "extern \"C\" const char* __lsan_default_suppressions() { return \"${lsan_supp}\"; }\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/sanitizer/lsan.supp)
+  function(cuspidal_executables dir out)
+    get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+    get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+    set(found)
+    foreach(t ${targets})
+      get_target_property(type ${t} TYPE)
+      if(type STREQUAL "EXECUTABLE")
+        list(APPEND found ${t})
+      endif()
+    endforeach()
+    foreach(d ${subdirs})
+      cuspidal_executables(${d} sub)
+      list(APPEND found ${sub})
+    endforeach()
+    set(${out} ${found} PARENT_SCOPE)
+  endfunction()
+  cuspidal_executables(${CMAKE_SOURCE_DIR} all_executables)
+  foreach(t ${all_executables})
+    target_sources(${t} PRIVATE ${CMAKE_BINARY_DIR}/generated/sanitizer_defaults.cpp)
+  endforeach()
 endif()
 
 # ---------------------------------------------------------------- install

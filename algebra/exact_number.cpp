@@ -141,6 +141,9 @@ std::string exact_decimal_or_fraction(const mpq_class& x) {
   mpz_class scaled = x.get_num() * scale / x.get_den();  // exact
   const bool negative = scaled < 0;
   std::string s = (negative ? mpz_class(-scaled) : scaled).get_str();
+  // A decimal that parse_exact_number would refuse (its digits beyond the limit) is written
+  // p/q instead: what the engine writes, it reads back.
+  if (s.size() > size_t(kMaxNumberDigits) || digits + 1 > kMaxNumberDigits) return exact_string(x);
   if (static_cast<int>(s.size()) <= digits) s = std::string(digits - s.size() + 1, '0') + s;
   s.insert(s.size() - digits, ".");
   return (negative ? "-" : "") + s;

@@ -46,7 +46,8 @@ constexpr double kMaxLengthRatioExponent = 12;  // 10^12
 // Canonical exact string: "p/q" in lowest terms, or "p" for an integer.
 std::string exact_string(const mpq_class& x);
 
-// Shortest exact decimal when the denominator is 2^a 5^b, else "p/q".
+// Shortest exact decimal when the denominator is 2^a 5^b and the decimal stays within the
+// digit limit (parse_exact_number reads it back), else "p/q".
 std::string exact_decimal_or_fraction(const mpq_class& x);
 
 }  // namespace cuspidal

@@ -14,17 +14,7 @@ if(CGAL_FOUND)
   target_link_libraries(cuspidal_tests CGAL::CGAL)
   target_compile_definitions(cuspidal_tests PRIVATE CUSPIDAL_HAVE_CGAL=1)
 endif()
-# Under -DCUSPIDAL_SANITIZE=ON every test runs with leak detection on and the suppressions of
-# tests/sanitizer/lsan.supp (third-party libraries only, each one explained there).
-set(CUSPIDAL_SANITIZER_ENV
-    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:detect_stack_use_after_return=0"
-    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/lsan.supp:print_suppressions=0"
-    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/ubsan.supp")
-set(CUSPIDAL_TEST_ENV "CUSPIDAL_BIN=$<TARGET_FILE:cuspidal>")
-if(CUSPIDAL_SANITIZE)
-  list(APPEND CUSPIDAL_TEST_ENV ${CUSPIDAL_SANITIZER_ENV})
-endif()
-catch_discover_tests(cuspidal_tests PROPERTIES ENVIRONMENT "${CUSPIDAL_TEST_ENV}")
+catch_discover_tests(cuspidal_tests PROPERTIES ENVIRONMENT "CUSPIDAL_BIN=$<TARGET_FILE:cuspidal>")
 
 # The parsers' fuzz targets: replayed over their seed corpus everywhere, fuzzed with libFuzzer
 # in a -DCUSPIDAL_FUZZ=ON build (tests/fuzz/CMakeLists.txt).
@@ -66,15 +56,8 @@ add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/
                                        ${CMAKE_SOURCE_DIR})
 
 if(CUSPIDAL_SANITIZE)
-  # Every test but the Catch2 ones (set above): the same sanitizer options.
-  get_property(script_tests DIRECTORY PROPERTY TESTS)
-  foreach(t ${script_tests})
-    get_test_property(${t} ENVIRONMENT env)
-    if(NOT env)
-      set(env "")
-    endif()
-    set_tests_properties(${t} PROPERTIES ENVIRONMENT "${env};${CUSPIDAL_SANITIZER_ENV}")
-  endforeach()
+  # The project's own programs carry the sanitizers' defaults (CMakeLists.txt: leak detection on,
+  # the suppressions of tests/sanitizer/lsan.supp).
   # Programs that are not ours load our instrumented libraries: the Python interpreter (the
   # sanitizer runtime preloaded; the interpreter's own memory at exit is not leak-checked, the
   # module's code is still checked for every other error) and the installed consumer (built
