@@ -57,7 +57,13 @@ add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/
 
 if(CUSPIDAL_SANITIZE)
   # The project's own programs carry the sanitizers' defaults (CMakeLists.txt: leak detection on,
-  # the suppressions of tests/sanitizer/lsan.supp).
+  # the suppressions of tests/sanitizer/lsan.supp). The scripts learn that they run an
+  # instrumented binary (CUSPIDAL_SANITIZED): an address-space limit (--memory-limit) cannot
+  # hold AddressSanitizer's shadow memory, so they expect an error line there, not its text.
+  get_property(script_tests DIRECTORY PROPERTY TESTS)
+  foreach(t ${script_tests})
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "CUSPIDAL_SANITIZED=1")
+  endforeach()
   # Programs that are not ours load our instrumented libraries: the Python interpreter (the
   # sanitizer runtime preloaded; the interpreter's own memory at exit is not leak-checked, the
   # module's code is still checked for every other error) and the installed consumer (built
