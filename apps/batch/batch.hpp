@@ -49,6 +49,7 @@ struct Input {
   std::vector<Record> records;  // one per non-blank line, in file order (CSV: header excluded)
   long blank_lines = 0;         // ignored
   bool interrupted = false;     // parsing stopped by the stop flag: records is incomplete
+  size_t slices = 0;            // of all records
 };
 
 // Never throws for a bad record (it becomes Record::error); throws RunInputError(InputFile)
@@ -73,7 +74,10 @@ Record record_from_value(const json::Value& v, long line);
 // L1: a string or number, a list of them, or a range {"from", "to", "slices"}; duplicates (same
 // exact value) are dropped, the first spelling kept. Throws InputError(field).
 std::vector<Slice> parse_L1_spec(const json::Value& v, const std::string& field);
-constexpr long kMaxSlicesPerRecord = 1000000;
+// A record's L1 list or range (a finer grid over L1 is sweep's business); and the slices one
+// run holds (about 120 bytes each: 600 MB at the limit; a bigger input is run as shards).
+constexpr long kMaxSlicesPerRecord = 10000;
+constexpr size_t kMaxSlicesPerRun = 5000000;
 
 // Strict UTF-8 (no overlongs, no surrogates, <= U+10FFFF). bad_offset: first bad byte.
 bool valid_utf8(const std::string& s, size_t* bad_offset = nullptr);

@@ -102,6 +102,14 @@ void check_record_count(const Input& in) {
   if (in.records.size() >= kMaxRecordsPerRun)
     throw RunInputError(RunInput::InputFile, "more than " + std::to_string(kMaxRecordsPerRun) +
                                                  " records for one run: split it with --shard K/N (docs/batch.md)");
+  if (in.slices >= kMaxSlicesPerRun)
+    throw RunInputError(RunInput::InputFile, "more than " + std::to_string(kMaxSlicesPerRun) +
+                                                 " slices for one run: split it with --shard K/N (docs/batch.md)");
+}
+
+void add_record(Input& in, Record r) {
+  in.slices += r.slices.size();
+  in.records.push_back(std::move(r));
 }
 
 // A line beyond the line limit is an error record; it is not parsed.
@@ -412,7 +420,7 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
         in.records.push_back(too_long_record(n, l.size()));
         continue;
       }
-      in.records.push_back(record_from_json_line(l, n));
+      add_record(in, record_from_json_line(l, n));
     }
     return in;
   }
@@ -456,7 +464,7 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
     size_t bad = 0;
     if (!valid_utf8(l, &bad)) {
       r.error = "invalid UTF-8 at byte " + std::to_string(bad + 1) + " of the line";
-      in.records.push_back(r);
+      add_record(in, r);
       continue;
     }
     std::vector<std::string> cells;
@@ -464,13 +472,13 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
       cells = split_csv_line(l);
     } catch (const InputError& e) {
       r.error = sanitize(e.what());
-      in.records.push_back(r);
+      add_record(in, r);
       continue;
     }
     if (cells.size() != header.size()) {
       r.error = "csv: expected " + std::to_string(header.size()) + " fields as in the header, got " +
                 std::to_string(cells.size());
-      in.records.push_back(r);
+      add_record(in, r);
       continue;
     }
     json::Value obj;
@@ -495,7 +503,7 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
       r.geometry.reset();
       r.slices.clear();
     }
-    in.records.push_back(r);
+    add_record(in, r);
   }
   if (!have_header) in.format = Format::Csv;
   return in;

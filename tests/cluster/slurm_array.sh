@@ -21,6 +21,9 @@ HERE=$SRC/tests/cluster
 skip() { echo "SKIP: $*"; exit 77; }
 python3 "$HERE/docs_match.py" "$SRC" cusps.sbatch cusps-merge.sbatch || { echo "FAIL: docs/batch.md and scripts/cluster/ differ" >&2; exit 1; }
 [ "$(id -u)" -eq 0 ] || skip "not root (the one-node Slurm runs its daemons as root)"
+# The recipe runs batch under --memory-limit 4000 (an address-space limit), which cannot hold
+# AddressSanitizer's shadow memory: under the sanitizer build every slice would be an error.
+[ -z "${CUSPIDAL_SANITIZED:-}" ] || skip "the recipe's --memory-limit and AddressSanitizer do not go together"
 export PATH="/usr/sbin:/sbin:$PATH"
 for c in slurmctld slurmd munged sbatch squeue scontrol scancel sinfo python3; do
   command -v "$c" > /dev/null || skip "$c missing (Debian 12: slurmctld slurmd slurm-client munge)"
