@@ -9,17 +9,26 @@
 #include "apps/path/path_planner.hpp"
 #include "harness.hpp"
 
+namespace {
+
+cuspidal::PathRequest request(const char* L1, const char* L2, const char* L3, int from, int to) {
+  cuspidal::PathRequest r;
+  r.L1 = cuspidal::parse_exact_number(L1, "L1");
+  r.L2 = cuspidal::parse_exact_number(L2, "L2");
+  r.L3 = cuspidal::parse_exact_number(L3, "L3");
+  r.L1_text = L1;
+  r.from_mode = from;
+  r.to_mode = to;
+  return r;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace cuspidal;
   const int reps = argc > 1 ? std::atoi(argv[1]) : 7;
   const Geometry g = resolve_geometry("zein2006");
-  PathRequest req;
-  req.L1 = parse_exact_number("14.98", "L1");
-  req.L2 = parse_exact_number("17.106", "L2");
-  req.L3 = parse_exact_number("18.792", "L3");
-  req.L1_text = "14.98";
-  req.from_mode = 2;
-  req.to_mode = 3;
+  PathRequest req = request("14.98", "17.106", "18.792", 2, 3);
   size_t certified = 0;
   const auto one = cuspidal_bench::measure("path zein2006 L=(14.98,17.106,18.792), mode 2 -> 3", reps, [&] {
     certified = plan_paths(g, req).paths.size();
@@ -36,13 +45,7 @@ int main(int argc, char** argv) {
   std::printf("certified paths %zu, unreachable %zu\n", certified, unreachable);
   // --free-L1: zein2006 (27, 30.857, 2.787), modes 1 -> 3 (same sign, not joined in the slice
   // L1 = 27): out to L1' = 26.46, around cusps of that slice, back (docs/paths.md).
-  PathRequest fr;
-  fr.L1 = parse_exact_number("27", "L1");
-  fr.L2 = parse_exact_number("30.857", "L2");
-  fr.L3 = parse_exact_number("2.787", "L3");
-  fr.L1_text = "27";
-  fr.from_mode = 1;
-  fr.to_mode = 3;
+  PathRequest fr = request("27", "30.857", "2.787", 1, 3);
   fr.free_L1 = true;
   bool changes = false;
   const auto free = cuspidal_bench::measure("path zein2006 L=(27,30.857,2.787), mode 1 -> 3, --free-L1", reps, [&] {

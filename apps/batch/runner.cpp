@@ -686,8 +686,6 @@ Stats run(const Options& given) {
   Options opt = given;
   try {
     opt.output = check_output(given.output, "output file", !given.resume).path;
-  } catch (const RunInputError&) {
-    throw;
   } catch (const InputError& e) {
     throw RunInputError(given.resume ? RunInput::Resume : RunInput::OutputFile, e.problem());
   }

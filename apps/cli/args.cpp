@@ -5,6 +5,7 @@
 
 #include "apps/cli/commands.hpp"
 #include "apps/files/files.hpp"
+#include "apps/io/geometry_input.hpp"
 #include "apps/plot/plot.hpp"
 
 namespace cuspidal {
@@ -74,6 +75,19 @@ void check_figure_path(const std::string& path, const std::string& flag) {
   if (format == "png" && !plot::available())
     throw InputError(flag, "PNG output needs Cairo, which this build does not have; use .svg");
   files::check_output(path, flag);
+}
+
+JointPoint parse_joint_point(const std::string& text) {
+  const std::vector<std::string> parts = split_fields(text, ',');
+  if (parts.size() != 3)
+    throw InputError("--L", "expected three leg lengths L1,L2,L3 (e.g. 14.98,15.38,12), got " +
+                                std::to_string(parts.size()) + " value(s) in '" + shown(text) + "'");
+  JointPoint p;
+  for (int i = 0; i < 3; ++i) {
+    p.text[i] = parts[i];
+    p.L[i] = parse_leg_length(parts[i], "--L (L" + std::to_string(i + 1) + ")");
+  }
+  return p;
 }
 
 RouteChoice route_flag(const std::string& text) {

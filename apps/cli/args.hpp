@@ -41,6 +41,13 @@ int int_flag(const FlagSet& flags, const std::string& flag, const std::string& t
 // before any computation. InputError(flag) otherwise.
 void check_figure_path(const std::string& path, const std::string& flag);
 
+// --L L1,L2,L3: three positive exact leg lengths (InputError naming "--L" and the leg).
+struct JointPoint {
+  mpq_class L[3];
+  std::string text[3];  // as the user wrote them
+};
+JointPoint parse_joint_point(const std::string& text);
+
 // --route auto|paper|whitney (default auto).
 RouteChoice route_flag(const std::string& text);
 

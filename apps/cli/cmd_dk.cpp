@@ -36,13 +36,8 @@ int run_dk(const std::vector<std::string>& argv) {
   flags.boolean("--json", json, "write the poses as JSON");
   if (!flags.parse_args(argv)) return kExitOk;
   const Geometry g = resolve_geometry(geometry, "--geometry");
-  const std::vector<std::string> parts = split_fields(L_text, ',');
-  if (parts.size() != 3)
-    throw InputError("--L", "expected three leg lengths L1,L2,L3 (e.g. 14.98,15.38,12), got " +
-                                std::to_string(parts.size()) + " value(s) in '" + L_text + "'");
-  const char* names[3] = {"L1", "L2", "L3"};
-  mpq_class L[3];
-  for (int i = 0; i < 3; ++i) L[i] = parse_leg_length(parts[i], names[i]);
+  const JointPoint point = parse_joint_point(L_text);
+  const mpq_class* L = point.L;
   const int digits = int_flag(flags, "--digits", digits_text, 15, 1, 1000);
   const DkResult r = direct_kinematics(g, L[0], L[1], L[2], digits);
 
@@ -84,7 +79,7 @@ int run_dk(const std::vector<std::string>& argv) {
   const auto& t = g.input().text;
   std::cout << "geometry  a2=" << t[0] << " a3=(" << t[1] << ", " << t[2] << ") d=(" << t[3] << ", " << t[4] << ", "
             << t[5] << ")\n";
-  std::cout << "joints    L = (" << parts[0] << ", " << parts[1] << ", " << parts[2] << ")\n";
+  std::cout << "joints    L = (" << point.text[0] << ", " << point.text[1] << ", " << point.text[2] << ")\n";
   std::cout << "assembly modes: " << r.count << (r.on_singular_curve ? "   (on a singular curve)" : "")
             << (r.certified ? "   certified" : "   NOT certified") << "\n";
   const int wid = std::max(14, digits + 10);  // a sign, a point and an exponent, then a space

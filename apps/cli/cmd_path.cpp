@@ -42,16 +42,10 @@ int run_path(const std::vector<std::string>& argv) {
   flags.text("--grid", grid_text, "cells per side of the pose-space planning grid, 32 to 1024", "192");
   if (!flags.parse_args(argv)) return kExitOk;
   const Geometry g = resolve_geometry(geometry, "--geometry");
-  const std::vector<std::string> parts = split_fields(L_text, ',');
-  if (parts.size() != 3)
-    throw InputError("--L", "expected three leg lengths L1,L2,L3 (e.g. 14.98,15.38,12), got " +
-                                std::to_string(parts.size()) + " value(s) in '" + L_text + "'");
-  const char* names[3] = {"L1", "L2", "L3"};
-  mpq_class L[3];
-  for (int i = 0; i < 3; ++i) L[i] = parse_leg_length(parts[i], std::string("--L (") + names[i] + ")");
+  const JointPoint point = parse_joint_point(L_text);
   PathRequest req;
-  req.L1 = L[0], req.L2 = L[1], req.L3 = L[2];
-  req.L1_text = parts[0];
+  req.L1 = point.L[0], req.L2 = point.L[1], req.L3 = point.L[2];
+  req.L1_text = point.text[0];
   req.from_mode = mode_flag("--from-mode", from_text);
   if (flags.given("--to-mode")) req.to_mode = mode_flag("--to-mode", to_text);
   req.free_L1 = free_L1;
@@ -105,10 +99,10 @@ int run_path(const std::vector<std::string>& argv) {
     std::cout << w.str() << "\n";
     return kExitOk;
   }
-  std::cout << "joint point L = (" << parts[0] << ", " << parts[1] << ", " << parts[2] << "): " << modes
+  std::cout << "joint point L = (" << point.text[0] << ", " << point.text[1] << ", " << point.text[2] << "): " << modes
             << " assembly modes, det J signs:";
   for (int s : r.det_sign) std::cout << " " << (s > 0 ? "+" : s < 0 ? "-" : "?");
-  std::cout << "; slice L1 = " << parts[0] << ": " << r.cusps.count() << " cusps"
+  std::cout << "; slice L1 = " << point.text[0] << ": " << r.cusps.count() << " cusps"
             << (r.cusps.certified ? "" : " (uncertified)") << "\n";
   for (const auto& p : r.paths) {
     std::cout << "mode " << req.from_mode << " -> " << p.to_mode << ": certified path, " << p.vertices.size()

@@ -231,7 +231,6 @@ OutputTarget check_output(const std::string& path, const std::string& field, boo
   if (!S_ISREG(st.st_mode)) throw InputError(field, quoted(path) + " is not a regular file");
   if (::access(t.path.c_str(), W_OK) != 0) throw InputError(field, quoted(path) + " is not writable");
   check_writable_folder(dir_of(t.path), field, path);
-  t.exists = true;
   return t;
 }
 

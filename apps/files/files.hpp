@@ -90,7 +90,6 @@ class LineReader {
 struct OutputTarget {
   std::string path;       // what is written: symlinks followed
   bool in_place = false;  // a character device or a FIFO: written as it is, never replaced
-  bool exists = false;    // a regular file is there now
 };
 
 // Checks an output path before any computation (InputError(field) with the reason).

@@ -10,7 +10,8 @@ set -euo pipefail
 BIN=$(readlink -f "$1")
 SRC=$(cd "$2" && pwd)
 HERE=$SRC/tests/cluster
-skip() { echo "SKIP: $*"; exit 77; }
+# shellcheck source=tests/cluster/common.sh
+source "$HERE/common.sh"
 python3 "$HERE/docs_match.py" "$SRC" cusps-parallel.sh || { echo "FAIL: docs/batch.md and scripts/cluster/ differ" >&2; exit 1; }
 command -v parallel > /dev/null || skip "GNU parallel missing (Debian 12: parallel)"
 parallel --version 2> /dev/null | grep -q "GNU parallel" || skip "parallel is not GNU parallel (moreutils?)"
@@ -21,7 +22,6 @@ export PARALLEL_HOME=$T/parallel-home TMPDIR=$T/tmp   # parallel's own files sta
 mkdir -p "$PARALLEL_HOME" "$TMPDIR" "$T/run"
 START=$(date +%s)
 DEADLINE=$(( START + 180 ))
-elapsed() { echo $(( $(date +%s) - START )); }
 RECIPE_PID=
 cleanup() {
   local rc=$?
@@ -29,27 +29,12 @@ cleanup() {
   if [ -n "$RECIPE_PID" ]; then kill -TERM "$RECIPE_PID" 2> /dev/null || true; fi
   python3 "$HERE/kill_marked.py" "$T" KILL > /dev/null || true
   [ -z "$RECIPE_PID" ] || wait "$RECIPE_PID" 2> /dev/null || true
-  for _ in $(seq 1 40); do
-    [ -z "$(python3 "$HERE/kill_marked.py" "$T" --list)" ] && break
-    sleep 0.25
-  done
-  left=$(python3 "$HERE/kill_marked.py" "$T" --list)
-  if [ -n "$left" ]; then echo "FAIL: processes left running: $left" >&2; rc=1; fi
+  kill_marked || rc=1
   rm -rf "$T"
   exit $rc
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM HUP
-fail() { echo "FAIL ($(elapsed) s): $*" >&2; exit 1; }
-wait_for() {
-  local limit=$1 what=$2; shift 2
-  local end=$(( $(date +%s) + limit ))
-  [ "$end" -le "$DEADLINE" ] || end=$DEADLINE
-  until "$@"; do
-    [ "$(date +%s)" -lt "$end" ] || fail "timed out after $limit s waiting for $what"
-    sleep 0.1
-  done
-}
 
 # ---- the input: 4 shards, shard 2 (input lines 2, 6, 10, ...) the long one
 cd "$T/run"

@@ -18,7 +18,8 @@ set -euo pipefail
 BIN=$(readlink -f "$1")
 SRC=$(cd "$2" && pwd)
 HERE=$SRC/tests/cluster
-skip() { echo "SKIP: $*"; exit 77; }
+# shellcheck source=tests/cluster/common.sh
+source "$HERE/common.sh"
 python3 "$HERE/docs_match.py" "$SRC" cusps.sbatch cusps-merge.sbatch || { echo "FAIL: docs/batch.md and scripts/cluster/ differ" >&2; exit 1; }
 [ "$(id -u)" -eq 0 ] || skip "not root (the one-node Slurm runs its daemons as root)"
 # The recipe runs batch under --memory-limit 4000 (an address-space limit), which cannot hold
@@ -35,7 +36,6 @@ export CUSPIDAL_CLUSTER_TEST=$T     # marks the daemons and every job process fo
 export SLURM_CONF=$T/etc/slurm.conf
 START=$(date +%s)
 DEADLINE=$(( START + 250 ))   # every wait ends by then (ctest's TIMEOUT is 300 s)
-elapsed() { echo $(( $(date +%s) - START )); }
 DAEMONS=()
 
 dump_logs() {
@@ -64,13 +64,7 @@ cleanup() {
       kill -KILL "$pid" 2> /dev/null || true
       wait "$pid" 2> /dev/null || true
     done
-    python3 "$HERE/kill_marked.py" "$T" KILL > /dev/null || true
-    for _ in $(seq 1 40); do
-      [ -z "$(python3 "$HERE/kill_marked.py" "$T" --list)" ] && break
-      sleep 0.25
-    done
-    left=$(python3 "$HERE/kill_marked.py" "$T" --list)
-    if [ -n "$left" ]; then echo "FAIL: processes left running: $left" >&2; rc=1; fi
+    kill_marked || rc=1
   fi
   if [ -n "${CUSPIDAL_CLUSTER_KEEP:-}" ]; then  # a folder to keep the logs in, for debugging
     mkdir -p "$CUSPIDAL_CLUSTER_KEEP" && cp -r "$T/log" "$T/run/logs" "$T/etc" "$CUSPIDAL_CLUSTER_KEEP"/ 2> /dev/null || true
@@ -80,17 +74,6 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM HUP
-fail() { echo "FAIL ($(elapsed) s): $*" >&2; exit 1; }
-# wait_for SECONDS WHAT COMMAND...: poll COMMAND every 0.2 s, fail naming WHAT after SECONDS.
-wait_for() {
-  local limit=$1 what=$2; shift 2
-  local end=$(( $(date +%s) + limit ))
-  [ "$end" -le "$DEADLINE" ] || end=$DEADLINE
-  until "$@"; do
-    [ "$(date +%s)" -lt "$end" ] || fail "timed out after $limit s waiting for $what"
-    sleep 0.2
-  done
-}
 
 # ---- a one-node cluster in $T
 mkdir -p "$T"/{etc,munge,state,spool,log,run}
