@@ -19,11 +19,11 @@ FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, con
     const Arb w = s.field.generator(prec);
     Fiber fiber = solve_fiber(eq.curve, t1, w, prec);
     std::vector<size_t> zero;
-    if (fiber.ok)
-      for (size_t i = 0; i < fiber.roots.size(); ++i) {
-        Acb h = evaluate_on_fiber(eq.condition, t1, w, fiber, fiber.roots[i].t, prec);
-        if (acb_contains_zero(h.get())) zero.push_back(i);
-      }
+    if (fiber.ok) {
+      const FiberRestriction condition(eq.condition, t1, w, fiber.rotated, prec);
+      for (size_t i = 0; i < fiber.roots.size(); ++i)
+        if (acb_contains_zero(condition.at(fiber.roots[i].t).get())) zero.push_back(i);
+    }
     if (zero.size() == 1 && !fiber.roots[zero[0]].real) {
       v.kind = FiberVerdict::kNoRealCusp;
       v.why = "the common root in t is not real";
@@ -303,9 +303,10 @@ std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& 
       const Arb w = s.field.generator(prec);
       Fiber fiber = solve_fiber(eq.curve, t1, w, prec);
       if (!fiber.ok) continue;
+      const FiberRestriction condition(eq.condition, t1, w, fiber.rotated, prec);
       for (const auto& root : fiber.roots) {
         if (!root.real) continue;
-        if (!acb_contains_zero(evaluate_on_fiber(eq.condition, t1, w, fiber, root.t, prec).get())) continue;
+        if (!acb_contains_zero(condition.at(root.t).get())) continue;
         PointRef pt;  // a common root of the curve and the condition (or undecided)
         pt.t1 = t1;
         pt.rotated = fiber.rotated;

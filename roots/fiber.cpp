@@ -103,13 +103,15 @@ bool unique_common_root(const SlicePolynomial& G, const SlicePolynomial& H, cons
   return false;
 }
 
-Acb evaluate_on_fiber(const SlicePolynomial& P, const Arb& t1, const Arb& w, const Fiber& fiber,
-                      const Acb& root, slong prec) {
-  std::vector<Acb> c = fiber_coefficients(P, t1, w, fiber.rotated, prec);
-  AcbPoly poly;
-  for (size_t k = 0; k < c.size(); ++k) acb_poly_set_coeff_acb(poly.get(), slong(k), c[k].get());
+FiberRestriction::FiberRestriction(const SlicePolynomial& P, const Arb& t1, const Arb& w, bool rotated, slong prec)
+    : prec_(prec) {
+  std::vector<Acb> c = fiber_coefficients(P, t1, w, rotated, prec);
+  for (size_t k = 0; k < c.size(); ++k) acb_poly_set_coeff_acb(poly_.get(), slong(k), c[k].get());
+}
+
+Acb FiberRestriction::at(const Acb& root) const {
   Acb v;
-  acb_poly_evaluate(v.get(), poly.get(), root.get(), prec);
+  acb_poly_evaluate(v.get(), poly_.get(), root.get(), prec_);
   return v;
 }
 

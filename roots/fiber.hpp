@@ -37,9 +37,18 @@ std::vector<Acb> fiber_coefficients(const SlicePolynomial& P, const Arb& t1, con
 
 Fiber solve_fiber(const SlicePolynomial& G, const Arb& t1, const Arb& w, slong prec);
 
-// P(t1, t) at a root of the fiber (in the fiber's variable).
-Acb evaluate_on_fiber(const SlicePolynomial& P, const Arb& t1, const Arb& w, const Fiber& fiber,
-                      const Acb& root, slong prec);
+// P(t1, t) restricted to the fiber over the ball t1, in the fiber's variable (t, or t' when
+// `rotated`): evaluated once per fiber, then at each of its roots.
+class FiberRestriction {
+ public:
+  FiberRestriction(const SlicePolynomial& P, const Arb& t1, const Arb& w, bool rotated, slong prec);
+  Acb at(const Acb& root) const;
+
+ private:
+  AcbPoly poly_;
+  slong prec_;
+};
+
 
 // A double fiber (the curve's fiber has a multiple root, so its roots cannot be isolated): the
 // common root of G and H over the ball t1, when they have exactly one, from the first

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "roots/precision.hpp"
+#include "roots/root_guide.hpp"
 
 namespace cuspidal {
 
@@ -52,6 +53,16 @@ AcbPoly KPolynomial::balls(slong prec) const {
 Sign KPolynomial::sign_at(const mpq_class& x) const {
   Fmpq xq, va, vb;
   fmpq_set_mpq(xq.get(), x.get_mpq_t());
+  {
+    // A ball that excludes 0 has the exact value's sign. At twice the point's bits plus a
+    // margin that decides all but points very close to a root of P, at a fraction of the cost
+    // of the exact rational evaluation below.
+    const slong prec = 2 * slong(fmpz_bits(fmpq_numref(xq.get())) + fmpz_bits(fmpq_denref(xq.get()))) + 64;
+    Arb xb;
+    arb_set_fmpq(xb.get(), xq.get(), prec);
+    const Sign quick = sign_at(xb, prec);
+    if (quick != Sign::Undecided) return quick;
+  }
   fmpz_poly_evaluate_fmpq(va.get(), P_.a.get(), xq.get());
   fmpz_poly_evaluate_fmpq(vb.get(), P_.b.get(), xq.get());
   mpq_class a, b;
@@ -97,6 +108,23 @@ bool decide_realness(Isolation* iso) {
 
 }  // namespace
 
+namespace {
+
+// Every box's radius within 2^(24 - prec) of the largest root's size (at least 1): what
+// Arb's own stopping rule reaches when it converges.
+bool tight(acb_srcptr roots, slong n, slong prec) {
+  slong top = 0;
+  for (slong k = 0; k < n; ++k)
+    for (const arb_srcptr part : {acb_realref(roots + k), acb_imagref(roots + k)})
+      if (!arf_is_zero(arb_midref(part))) top = std::max(top, slong(arf_abs_bound_lt_2exp_si(arb_midref(part))));
+  for (slong k = 0; k < n; ++k)
+    for (const arb_srcptr part : {acb_realref(roots + k), acb_imagref(roots + k)})
+      if (mag_cmp_2exp_si(arb_radref(part), top - prec + 24) > 0) return false;
+  return true;
+}
+
+}  // namespace
+
 bool isolate_boxes(const AcbPoly& p, slong prec, std::vector<Acb>* boxes, std::string* why,
                    const std::vector<Acb>* initial) {
   boxes->clear();
@@ -117,20 +145,62 @@ bool isolate_boxes(const AcbPoly& p, slong prec, std::vector<Acb>* boxes, std::s
     }
   }
   bool have_start = seeded;
-  if (!seeded && prec > 2 * 53) {
-    // Durand-Kerner converges from the default start in many iterations; at 53 bits each is
-    // cheaper, and from the approximations found there the full-precision run needs only a
-    // few. Only the start changes: the boxes are validated at `prec` as before.
-    AcbPoly rough;
-    acb_poly_set_round(rough.get(), p.get(), 53);
-    acb_poly_find_roots(init.get(), rough.get(), nullptr, 0, 53);
-    for (slong k = 0; k < n; ++k) {
-      mag_zero(arb_radref(acb_realref(init.get() + k)));
-      mag_zero(arb_radref(acb_imagref(init.get() + k)));
+  if (!seeded) {
+    // Durand-Kerner converges from its default start in many iterations. Approximations from
+    // a double-precision Aberth iteration (or, when that does not settle, from Arb's own
+    // iteration at 53 bits) leave the full-precision run a few. Only the start changes: the
+    // boxes are validated at `prec` as before.
+    std::vector<std::complex<double>> guide;
+    if (approximate_roots(p, &guide)) {
+      for (slong k = 0; k < n; ++k) {
+        acb_zero(init.get() + k);
+        arf_set_d(arb_midref(acb_realref(init.get() + k)), guide[size_t(k)].real());
+        arf_set_d(arb_midref(acb_imagref(init.get() + k)), guide[size_t(k)].imag());
+      }
+      have_start = true;
+    } else if (prec > 2 * 53) {
+      AcbPoly rough;
+      acb_poly_set_round(rough.get(), p.get(), 53);
+      acb_poly_find_roots(init.get(), rough.get(), nullptr, 0, 53);
+      for (slong k = 0; k < n; ++k) {
+        mag_zero(arb_radref(acb_realref(init.get() + k)));
+        mag_zero(arb_radref(acb_imagref(init.get() + k)));
+      }
+      have_start = true;
     }
-    have_start = true;
   }
-  slong isolated = acb_poly_find_roots(out.get(), p.get(), have_start ? init.get() : nullptr, 0, prec);
+  // Arb stops iterating only when the corrections fall below half the precision relative to
+  // the largest root, which roots of very different sizes never reach: from a close start its
+  // default count (2n + sqrt(prec) iterations) is mostly wasted. Validating after 1, 2, 4, ...
+  // iterations within that count stops as soon as every root is isolated in a box about as
+  // tight as the precision allows (callers read digits off the boxes); when the boxes never get
+  // that tight, the last isolation found stands, as Arb's own count would have given.
+  slong isolated = 0;
+  if (have_start) {
+    const slong budget = 2 * n + slong(n_sqrt(ulong(prec)));
+    AcbVec best(n);
+    bool have_best = false;
+    for (slong done = 0, chunk = 1; done < budget; done += chunk, chunk *= 2) {
+      chunk = std::min(chunk, budget - done);
+      isolated = acb_poly_find_roots(out.get(), p.get(), init.get(), chunk, prec);
+      if (isolated == n) {
+        if (tight(out.get(), n, prec)) break;
+        _acb_vec_set(best.get(), out.get(), n);
+        have_best = true;
+      }
+      for (slong k = 0; k < n; ++k) {
+        acb_set(init.get() + k, out.get() + k);
+        mag_zero(arb_radref(acb_realref(init.get() + k)));
+        mag_zero(arb_radref(acb_imagref(init.get() + k)));
+      }
+    }
+    if (isolated != n && have_best) {
+      _acb_vec_set(out.get(), best.get(), n);
+      isolated = n;
+    }
+  } else {
+    isolated = acb_poly_find_roots(out.get(), p.get(), nullptr, 0, prec);
+  }
   if (isolated != n && have_start && !seeded) isolated = acb_poly_find_roots(out.get(), p.get(), nullptr, 0, prec);
   if (isolated == n) {
     boxes->resize(n);
