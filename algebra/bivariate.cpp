@@ -22,22 +22,44 @@ mpz_class IntPoly2::get(int i, int j) const {
   return at(i, j);
 }
 
-IntPoly2 IntPoly2::operator+(const IntPoly2& o) const {
-  IntPoly2 r(std::max(deg1_, o.deg1_), std::max(deg2_, o.deg2_));
-  for (int i = 0; i <= deg1_; ++i)
-    for (int j = 0; j <= deg2_; ++j) r.at(i, j) = at(i, j);
-  for (int i = 0; i <= o.deg1_; ++i)
-    for (int j = 0; j <= o.deg2_; ++j) r.at(i, j) += o.at(i, j);
+namespace {
+
+// r += sign * o, r's ranges containing o's.
+void accumulate(IntPoly2* r, const IntPoly2& o, int sign) {
+  for (int i = 0; i <= o.deg1(); ++i)
+    for (int j = 0; j <= o.deg2(); ++j) {
+      const mpz_class& y = o.at(i, j);
+      if (y == 0) continue;
+      const mpz_ptr x = r->at(i, j).get_mpz_t();
+      if (sign > 0) mpz_add(x, x, y.get_mpz_t());
+      else mpz_sub(x, x, y.get_mpz_t());
+    }
+}
+
+// x + sign * y, without the temporaries of a negation and a zero-filled copy.
+IntPoly2 combine(const IntPoly2& x, const IntPoly2& y, int sign) {
+  if (x.deg1() >= y.deg1() && x.deg2() >= y.deg2()) {
+    IntPoly2 r = x;
+    accumulate(&r, y, sign);
+    return r;
+  }
+  IntPoly2 r(std::max(x.deg1(), y.deg1()), std::max(x.deg2(), y.deg2()));
+  accumulate(&r, x, 1);
+  accumulate(&r, y, sign);
   return r;
 }
+
+}  // namespace
+
+IntPoly2 IntPoly2::operator+(const IntPoly2& o) const { return combine(*this, o, 1); }
 
 IntPoly2 IntPoly2::operator-() const {
   IntPoly2 r = *this;
-  for (auto& x : r.c_) x = -x;
+  for (auto& x : r.c_) mpz_neg(x.get_mpz_t(), x.get_mpz_t());
   return r;
 }
 
-IntPoly2 IntPoly2::operator-(const IntPoly2& o) const { return *this + (-o); }
+IntPoly2 IntPoly2::operator-(const IntPoly2& o) const { return combine(*this, o, -1); }
 
 IntPoly2 IntPoly2::operator*(const IntPoly2& o) const {
   if (deg1_ < 0 || o.deg1_ < 0) return IntPoly2();
@@ -90,8 +112,12 @@ bool IntPoly2::divide_by_one_plus_square(int var, IntPoly2* quotient) const {
   for (int o = 0; o <= other; ++o) {
     auto P = [&](int k) -> const mpz_class& { return var == 1 ? at(k, o) : at(o, k); };
     auto Q = [&](int k) -> mpz_class& { return var == 1 ? q.at(k, o) : q.at(o, k); };
-    for (int k = n - 2; k >= 0; --k) Q(k) = P(k + 2) - (k + 2 <= n - 2 ? Q(k + 2) : mpz_class(0));
-    if (P(1) != (n - 2 >= 1 ? Q(1) : mpz_class(0))) return false;
+    // From the top: Q(k) = P(k + 2) - Q(k + 2); the remainder P(1) - Q(1), P(0) - Q(0) is zero.
+    for (int k = n - 2; k >= 0; --k) {
+      if (k + 2 <= n - 2) mpz_sub(Q(k).get_mpz_t(), P(k + 2).get_mpz_t(), Q(k + 2).get_mpz_t());
+      else Q(k) = P(k + 2);
+    }
+    if (n - 2 >= 1 ? P(1) != Q(1) : P(1) != 0) return false;
     if (P(0) != Q(0)) return false;
   }
   *quotient = std::move(q);
@@ -99,11 +125,19 @@ bool IntPoly2::divide_by_one_plus_square(int var, IntPoly2* quotient) const {
 }
 
 IntPoly2 IntPoly2::times_one_plus_square_power(int var, int power) const {
-  IntPoly2 r = *this;
-  for (int k = 0; k < power; ++k) {
-    IntPoly2 s = r.times_variable(var).times_variable(var);
-    r = r + s;
-  }
+  if (power <= 0 || deg1_ < 0) return *this;
+  IntPoly2 r = var == 1 ? IntPoly2(deg1_ + 2 * power, deg2_) : IntPoly2(deg1_, deg2_ + 2 * power);
+  for (int i = 0; i <= deg1_; ++i)
+    for (int j = 0; j <= deg2_; ++j) r.at(i, j) = at(i, j);
+  // In place, one factor at a time: c_e += c_(e-2) from the top down along the variable.
+  const int n = var == 1 ? deg1_ : deg2_, other = var == 1 ? deg2_ : deg1_;
+  for (int k = 0; k < power; ++k)
+    for (int o = 0; o <= other; ++o)
+      for (int e = n + 2 * k + 2; e >= 2; --e) {
+        mpz_class& hi = var == 1 ? r.at(e, o) : r.at(o, e);
+        const mpz_class& lo = var == 1 ? r.at(e - 2, o) : r.at(o, e - 2);
+        if (lo != 0) mpz_add(hi.get_mpz_t(), hi.get_mpz_t(), lo.get_mpz_t());
+      }
   return r;
 }
 

@@ -52,21 +52,37 @@ T LegPolynomial::evaluate(const std::array<T, kVars>& values,
                           const std::function<T(const mpz_class&)>& from_int,
                           const std::function<T(const T&, const T&)>& add,
                           const std::function<T(const T&, const T&)>& mul) const {
-  // Powers are cached per variable: the derivation produces many shared monomials.
+  // Multivariate Horner: the terms are sorted lexicographically by exponents (X1 first), so
+  // the terms sharing exponents of the first v variables are contiguous and sorted by the
+  // exponent of variable v; each such group is a polynomial in variable v whose coefficients
+  // are evaluated recursively. One product per trie node instead of up to six per term.
   std::array<std::vector<T>, kVars> powers;
   for (int v = 0; v < kVars; ++v) powers[v].push_back(from_int(1));
   auto power = [&](int v, int e) -> const T& {
     while (int(powers[v].size()) <= e) powers[v].push_back(mul(powers[v].back(), values[v]));
     return powers[v][e];
   };
-  T sum = from_int(0);
-  for (const auto& [e, c] : terms_) {
-    T term = from_int(c);
-    for (int v = 0; v < kVars; ++v)
-      if (e[v]) term = mul(term, power(v, e[v]));
-    sum = add(sum, term);
-  }
-  return sum;
+  using Iter = typename std::map<Exponents, mpz_class>::const_iterator;
+  std::function<T(Iter, Iter, int)> horner = [&](Iter begin, Iter end, int v) -> T {
+    if (v == kVars) return from_int(begin->second);  // one term: the exponents are all equal
+    // The groups of equal exponent of v, highest first: r = r x^(gap) + group.
+    std::vector<std::pair<Iter, Iter>> groups;
+    for (Iter it = begin; it != end;) {
+      Iter next = it;
+      while (next != end && next->first[v] == it->first[v]) ++next;
+      groups.emplace_back(it, next);
+      it = next;
+    }
+    T r = horner(groups.back().first, groups.back().second, v + 1);
+    for (size_t g = groups.size() - 1; g-- > 0;) {
+      const int gap = groups[g + 1].first->first[v] - groups[g].first->first[v];
+      r = add(mul(r, power(v, gap)), horner(groups[g].first, groups[g].second, v + 1));
+    }
+    const int lowest = groups.front().first->first[v];
+    return lowest ? mul(r, power(v, lowest)) : r;
+  };
+  if (terms_.empty()) return from_int(0);
+  return horner(terms_.begin(), terms_.end(), 0);
 }
 
 }  // namespace cuspidal

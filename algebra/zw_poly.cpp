@@ -35,9 +35,62 @@ ZPoly ZPoly::operator*(const mpz_class& c) const {
 
 ZPoly ZPoly::derivative() const { ZPoly r; fmpz_poly_derivative(r.get(), get()); return r; }
 
+namespace {
+
+// Schoolbook exact division by a divisor of small degree m: O(n m) products by d's (small)
+// coefficients, where FLINT's general division of a long dividend with large coefficients
+// goes through multiplications of the whole quotient. Stops at the first coefficient the
+// leading coefficient does not divide.
+bool divide_by_small(const fmpz_poly_struct* f, const fmpz_poly_struct* d, fmpz_poly_struct* q) {
+  const slong n = fmpz_poly_degree(f), m = fmpz_poly_degree(d);
+  fmpz_poly_t r;
+  fmpz_poly_init(r);
+  fmpz_poly_set(r, f);
+  fmpz_poly_fit_length(q, n - m + 1);
+  const fmpz* dc = d->coeffs;
+  const fmpz* lc = dc + m;
+  bool ok = true;
+  for (slong k = n - m; k >= 0 && ok; --k) {
+    fmpz* top = r->coeffs + k + m;
+    fmpz* qk = q->coeffs + k;
+    if (fmpz_is_zero(top)) {
+      fmpz_zero(qk);
+      continue;
+    }
+    if (fmpz_is_one(lc)) fmpz_set(qk, top);
+    else if (fmpz_equal_si(lc, -1)) fmpz_neg(qk, top);
+    else if (fmpz_divisible(top, lc)) fmpz_divexact(qk, top, lc);
+    else ok = false;
+    if (!ok) break;
+    for (slong j = 0; j < m; ++j) {
+      if (fmpz_is_zero(dc + j)) continue;
+      fmpz* rj = r->coeffs + k + j;
+      if (fmpz_is_one(dc + j)) fmpz_sub(rj, rj, qk);  // the loci's factors are mostly 0/±1
+      else if (fmpz_equal_si(dc + j, -1)) fmpz_add(rj, rj, qk);
+      else fmpz_submul(rj, qk, dc + j);
+    }
+    fmpz_zero(top);
+  }
+  for (slong j = 0; j < m && ok; ++j) ok = fmpz_is_zero(r->coeffs + j);
+  fmpz_poly_clear(r);
+  if (!ok) return false;
+  _fmpz_poly_set_length(q, n - m + 1);
+  _fmpz_poly_normalise(q);
+  return true;
+}
+
+constexpr slong kSmallDivisorDegree = 8;
+
+}  // namespace
+
 bool ZPoly::divisible_by(const ZPoly& d, ZPoly* quotient) const {
   ZPoly q;
   if (d.is_zero()) return false;
+  if (d.degree() <= kSmallDivisorDegree && degree() >= d.degree() && d.degree() >= 1) {
+    if (!divide_by_small(get(), d.get(), q.get())) return false;
+    if (quotient) *quotient = std::move(q);
+    return true;
+  }
   if (!fmpz_poly_divides(q.get(), get(), d.get())) return false;
   if (quotient) *quotient = std::move(q);
   return true;

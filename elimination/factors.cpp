@@ -59,9 +59,10 @@ bool divides_exactly(const ZPoly& f, const ZwPoly& P) {
 }
 
 // How often c divides *rest, dividing it out. The count modulo a prime not dividing lc(c) is an
-// upper bound (a division over Z survives the reduction), and one exact division by c^e then
-// proves it; the failing exact divisions of dividing one factor at a time are saved. An unlucky
-// prime (the bound too high) falls back on one division at a time.
+// upper bound (a division over Z survives the reduction), and exact divisions (by c^e, or e
+// schoolbook divisions by a small c) then prove it; the failing exact division of dividing one
+// factor at a time until it fails is saved. An unlucky prime (the bound too high) falls back on
+// one division at a time.
 long divide_out(ZPoly* rest, const ZPoly& c) {
   // A prime dividing neither lc(c) nor lc(rest): the reductions keep their degrees, so the
   // count of divisions modulo p bounds the one over Z.
@@ -87,18 +88,53 @@ long divide_out(ZPoly* rest, const ZPoly& c) {
   nmod_poly_clear(q);
   nmod_poly_clear(rem);
   if (bound == 0) return 0;
-  ZPoly power, quotient;
-  fmpz_poly_pow(power.get(), c.get(), ulong(bound));
-  if (rest->divisible_by(power, &quotient)) {
-    *rest = std::move(quotient);
-    return bound;
-  }
+  ZPoly quotient;
   long e = 0;
+  if (c.degree() > 8) {
+    ZPoly power;
+    fmpz_poly_pow(power.get(), c.get(), ulong(bound));
+    if (rest->divisible_by(power, &quotient)) {
+      *rest = std::move(quotient);
+      return bound;
+    }
+  } else {
+    // A small factor: up to `bound` schoolbook divisions cost less than one by its power, and
+    // the bound is never below the multiplicity, so the loop ends with it.
+    while (e < bound && rest->divisible_by(c, &quotient)) {
+      *rest = std::move(quotient);
+      ++e;
+    }
+    return e;
+  }
   while (rest->degree() >= c.degree() && rest->divisible_by(c, &quotient)) {
     *rest = std::move(quotient);
     ++e;
   }
   return e;
+}
+
+// How often a rational c divides P = a + w b over K (c divides both parts), dividing it out.
+// Dividing the loci's rational factors out of R's two parts before forming the norm is the
+// cheap side: half the degree and half the coefficient size of N(R), half the divisions.
+long divide_out_of_parts(ZwPoly* P, const ZPoly& c) {
+  if (P->a.is_zero() && P->b.is_zero()) return 0;
+  ZPoly* first = P->a.is_zero() ? &P->b : &P->a;
+  ZPoly* second = P->a.is_zero() ? nullptr : (P->b.is_zero() ? nullptr : &P->b);
+  const long e1 = divide_out(first, c);
+  if (!second || e1 == 0) return e1;
+  // The second part: at most e1 times.
+  ZPoly quotient;
+  long e2 = 0;
+  while (e2 < e1 && second->divisible_by(c, &quotient)) {
+    *second = std::move(quotient);
+    ++e2;
+  }
+  if (e2 < e1) {
+    ZPoly power;
+    fmpz_poly_pow(power.get(), c.get(), ulong(e1 - e2));
+    *first = *first * power;  // back to c^e2 divided out of both
+  }
+  return e2;
 }
 
 }  // namespace
@@ -140,9 +176,16 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
   auto t0 = Clock::now();
   // The irreducible factors of N(R): first those of the loci (small polynomials, factored
   // cheaply) divided out as often as they go, then the factorisation of what is left.
-  std::vector<std::pair<ZPoly, long>> pieces;
+  // Each irreducible factor of N(R) with its exponent, and whether it divides R when that is
+  // already known (+1 / 0; -1: to be decided).
+  struct Piece {
+    ZPoly f;
+    long exponent;
+    int divides_R;
+  };
+  std::vector<Piece> pieces;
   const bool rational = K.is_rational();
-  ZPoly rest = norm(R, K);
+  ZPoly rest;
   {
     std::vector<ZPoly> candidates;
     for (const Locus& L : loci) {
@@ -157,8 +200,15 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
         if (!seen) candidates.push_back(std::move(c));
       }
     }
-    for (const auto& c : candidates)
-      if (const long e = divide_out(&rest, c)) pieces.emplace_back(c, e);
+    // c^e | R gives c^(2e) | N(R) (c^e when K = Q, where N(R) = R); what is left of c in
+    // N(R / c^e) comes from one conjugate factor of c over K dividing R.
+    ZwPoly reduced = R;
+    std::vector<long> in_parts(candidates.size(), 0);
+    for (size_t i = 0; i < candidates.size(); ++i) in_parts[i] = divide_out_of_parts(&reduced, candidates[i]);
+    rest = norm(reduced, K);
+    for (size_t i = 0; i < candidates.size(); ++i)
+      if (const long e = (rational ? 1 : 2) * in_parts[i] + divide_out(&rest, candidates[i]))
+        pieces.push_back({candidates[i], e, in_parts[i] > 0 ? 1 : 0});
   }
   if (rest.degree() > 0 && opt.lazy_kept_factors) {
     ResultantFactor F;
@@ -171,16 +221,16 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
     for (slong i = 0; i < fac.get()->num; ++i) {
       ZPoly c;
       fmpz_poly_set(c.get(), fac.get()->p + i);
-      pieces.emplace_back(std::move(c), fac.get()->exp[i]);
+      pieces.push_back({std::move(c), fac.get()->exp[i], -1});
     }
   }
   st.factor_ms += since(t0);
   bool ok = true;
   for (size_t i = 0; i < pieces.size() && ok; ++i) {
     ResultantFactor F;
-    F.f = pieces[i].first;
-    F.exponent_in_norm = pieces[i].second;
-    F.divides_R = rational || divides_exactly(F.f, R);
+    F.f = pieces[i].f;
+    F.exponent_in_norm = pieces[i].exponent;
+    F.divides_R = rational || (pieces[i].divides_R >= 0 ? pieces[i].divides_R == 1 : divides_exactly(F.f, R));
     F.degree_over_K = F.divides_R ? F.f.degree() : F.f.degree() / 2;
     F.multiplicity = (F.divides_R && !rational) ? F.exponent_in_norm / 2 : F.exponent_in_norm;
     t0 = Clock::now();
