@@ -2,6 +2,10 @@
 
 #include <flint/fmpz.h>
 
+#include <algorithm>
+#include <array>
+#include <vector>
+
 namespace cuspidal {
 
 Configuration configuration_at(const ScaledSlice& s, const Arb& theta1, const Arb& alpha, const Arb& w,
@@ -38,10 +42,29 @@ Configuration configuration_at(const ScaledSlice& s, const Arb& theta1, const Ar
 }
 
 Arb evaluate(const LegPolynomial& poly, const Configuration& c, slong prec) {
-  return poly.evaluate<Arb>(
-      c.legs, [&](const mpz_class& v) { return ball(v, prec); },
-      [&](const Arb& x, const Arb& y) { Arb r; arb_add(r.get(), x.get(), y.get(), prec); return r; },
-      [&](const Arb& x, const Arb& y) { Arb r; arb_mul(r.get(), x.get(), y.get(), prec); return r; });
+  // The powers of each leg coordinate once, then every term in place: the generic evaluation
+  // makes a temporary ball per operation, which cost more than the arithmetic here.
+  std::array<int, LegPolynomial::kVars> top{};
+  for (const auto& [e, coeff] : poly.terms())
+    for (int v = 0; v < LegPolynomial::kVars; ++v) top[v] = std::max(top[v], int(e[v]));
+  std::array<std::vector<Arb>, LegPolynomial::kVars> power;
+  for (int v = 0; v < LegPolynomial::kVars; ++v) {
+    power[v].resize(size_t(top[v]) + 1);
+    arb_one(power[v][0].get());
+    for (int k = 1; k <= top[v]; ++k) arb_mul(power[v][k].get(), power[v][k - 1].get(), c.legs[v].get(), prec);
+  }
+  Arb sum, term;
+  fmpz_t coefficient;
+  fmpz_init(coefficient);
+  for (const auto& [e, coeff] : poly.terms()) {
+    fmpz_set_mpz(coefficient, coeff.get_mpz_t());
+    arb_set_round_fmpz(term.get(), coefficient, prec);
+    for (int v = 0; v < LegPolynomial::kVars; ++v)
+      if (e[v]) arb_mul(term.get(), term.get(), power[v][e[v]].get(), prec);
+    arb_add(sum.get(), sum.get(), term.get(), prec);
+  }
+  fmpz_clear(coefficient);
+  return sum;
 }
 
 Eq11AtConfiguration::Eq11AtConfiguration(const ConstraintSystem& sys, const Configuration& c, slong prec)

@@ -52,6 +52,11 @@ bool newton_polygon_start(const std::vector<C>& c, std::vector<C>* z) {
   return int(z->size()) == n;
 }
 
+// Aberth's iteration converges cubically once near: well-conditioned polynomials settle in a
+// few dozen sweeps. One that has not settled by then is ill-conditioned for double precision,
+// and its unsettled approximations are still starting points.
+constexpr int kMaxSweeps = 60;
+
 // p(x)/p'(x), evaluated on the reversed polynomial when |x| > 1 so that no power of x is
 // formed: p(x) = x^n q(1/x) gives p/p' = x q / (n q - y q') with y = 1/x. *at_noise: the
 // value is within the rounding error of Horner's rule (Bini's stopping test), so that
@@ -124,7 +129,7 @@ bool approximate_roots(const AcbPoly& p, std::vector<C>* roots) {
   const double tol = 8 * std::numeric_limits<double>::epsilon();
   std::vector<bool> settled(size_t(m), false);
   int open = int(m);
-  for (int it = 0; it < 10 * int(m) + 50 && open > 0; ++it) {
+  for (int it = 0; it < kMaxSweeps && open > 0; ++it) {
     for (slong i = 0; i < m; ++i) {
       if (settled[size_t(i)]) continue;
       bool at_noise = false;

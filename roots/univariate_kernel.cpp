@@ -218,6 +218,68 @@ Isolation isolate_once(const AcbPoly& p, slong prec, const std::vector<Acb>* ini
   return iso;
 }
 
+namespace {
+
+constexpr slong kGuidedDegreeMax = 32;
+
+// The fast path of isolate_squarefree: the guided isolation of f's balls at a working precision
+// with a margin, accepted only with what Arb's solver guarantees (every root to prec bits of
+// relative accuracy, real roots exactly real) and in its order (real roots ascending, then the
+// conjugate pairs, upper root first). False: use Arb's solver.
+bool guided_squarefree_roots(const ZPoly& f, slong prec, Isolation* out) {
+  const slong n = f.degree(), wp = prec + 64;
+  // Beyond small degrees Arb's solver (deflation, its own precision steps) is the better tool;
+  // the guide pays where the polynomial is small and the call frequent (fibers, dk, factors).
+  if (n > kGuidedDegreeMax) return false;
+  AcbPoly p;
+  acb_poly_fit_length(p.get(), n + 1);
+  for (slong k = 0; k <= n; ++k) acb_set_round_fmpz(p.get()->coeffs + k, f.get()->coeffs + k, wp);
+  _acb_poly_set_length(p.get(), n + 1);
+  Isolation iso = isolate_once(p, wp);
+  if (!iso.ok()) return false;
+  for (slong k = 0; k < n; ++k)
+    if (acb_rel_accuracy_bits(iso.roots[size_t(k)].get()) < prec) return false;
+  std::vector<size_t> real, upper, lower;
+  for (size_t k = 0; k < size_t(n); ++k) {
+    if (iso.real[k]) real.push_back(k);
+    else (arb_is_positive(acb_imagref(iso.roots[k].get())) ? upper : lower).push_back(k);
+  }
+  if (upper.size() != lower.size()) return false;
+  auto re_less = [&](size_t a, size_t b) {
+    return arf_cmp(arb_midref(acb_realref(iso.roots[a].get())), arb_midref(acb_realref(iso.roots[b].get()))) < 0;
+  };
+  std::sort(real.begin(), real.end(), re_less);
+  std::vector<bool> taken(lower.size(), false);
+  Isolation sorted;
+  sorted.prec = prec;
+  for (size_t k : real) {
+    sorted.roots.push_back(iso.roots[k]);
+    sorted.real.push_back(true);
+  }
+  for (size_t k : upper) {
+    // Its conjugate: the lower box that holds the conjugate point (boxes are disjoint).
+    Acb conj;
+    acb_conj(conj.get(), iso.roots[k].get());
+    size_t match = lower.size();
+    for (size_t j = 0; j < lower.size(); ++j)
+      if (acb_overlaps(conj.get(), iso.roots[lower[j]].get())) {
+        if (match != lower.size()) return false;
+        match = j;
+      }
+    if (match == lower.size() || taken[match]) return false;
+    taken[match] = true;
+    for (size_t q : {k, lower[match]}) {
+      sorted.roots.push_back(iso.roots[q]);
+      sorted.real.push_back(false);
+    }
+  }
+  if (sorted.roots.size() != size_t(n)) return false;
+  *out = std::move(sorted);
+  return true;
+}
+
+}  // namespace
+
 Isolation isolate_squarefree(const ZPoly& f, slong prec) {
   Isolation iso;
   iso.prec = prec;
@@ -227,6 +289,7 @@ Isolation isolate_squarefree(const ZPoly& f, slong prec) {
     iso.why = "the polynomial is not square-free";
     return iso;
   }
+  if (guided_squarefree_roots(f, prec, &iso)) return iso;
   AcbVec r(n);
   arb_fmpz_poly_complex_roots(r.get(), f.get(), 0, prec);
   iso.roots.resize(n);
