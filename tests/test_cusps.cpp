@@ -5,7 +5,9 @@
 
 #include <random>
 
+#include "apps/batch/batch.hpp"
 #include "apps/engine/cusp_engine.hpp"
+#include "apps/io/geometry_input.hpp"
 #include "roots/direct_kinematics.hpp"
 #include "test_seed.hpp"
 
@@ -172,6 +174,45 @@ TEST_CASE("random geometries: the paper's route and Whitney's route give the sam
   // Nearly every cusp is confirmed as a triple DK solution (a disc count can be undecidable
   // when two cusps' poses are very close; those are reported, never counted as passes).
   CHECK(dk_certified >= dk_checked * 9 / 10);
+}
+
+// The guard of the speed work (issue 11): 200 seeded slices of the class batch screens
+// (generate's designs: 2-decimal lengths, a random L1). The paper's route and Whitney's route
+// (another condition, another resultant) must certify the same cusps: same count, overlapping
+// enclosures of theta1 and alpha. Every tenth slice's cusps are also checked as triple
+// direct-kinematics solutions (a third formulation).
+TEST_CASE("200 seeded random slices: the paper's route and Whitney's route certify the same cusps",
+          "[cusps][property][routes]") {
+  const unsigned long seed = cuspidal_test::seed(1100);
+  const auto designs = batch::generate_geometries(200, seed);
+  int both_certified = 0, cusps_compared = 0, dk_checked = 0, dk_triple = 0;
+  for (size_t k = 0; k < designs.size(); ++k) {
+    GeometryInput in;
+    in.text = designs[k].text;
+    const Geometry g = Geometry::from_strings(in);
+    const CuspReport a = run(g, designs[k].L1, "paper"), b = run(g, designs[k].L1, "whitney");
+    const auto& t = designs[k].text;
+    INFO("seed " << seed << " design " << k << ": " << t[0] << "," << t[1] << "," << t[2] << "," << t[3] << ","
+                 << t[4] << "," << t[5] << " L1 " << designs[k].L1);
+    if (!(a.certified && b.certified)) continue;
+    ++both_certified;
+    REQUIRE(a.count() == b.count());
+    for (int i = 0; i < a.count(); ++i) {
+      CHECK(arb_overlaps(a.cusps[i].theta1.get(), b.cusps[i].theta1.get()));
+      CHECK(arb_overlaps(a.cusps[i].alpha.get(), b.cusps[i].alpha.get()));
+      ++cusps_compared;
+      if (k % 10 == 0) {
+        const int n = dk_solutions_at_cusp(g, designs[k].L1, a.cusps[i]);
+        if (n >= 0) CHECK(n == 3);
+        ++dk_checked;
+        dk_triple += n == 3;
+      }
+    }
+  }
+  INFO("both routes certified " << both_certified << " of 200, " << cusps_compared << " cusps compared");
+  CHECK(both_certified >= 190);
+  CHECK(cusps_compared >= 400);
+  CHECK(dk_triple >= dk_checked * 9 / 10);
 }
 
 TEST_CASE("a congruent base: the self-motion at (L1, L1, L1) is named and not counted, never a guess", "[cusps]") {
