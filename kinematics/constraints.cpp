@@ -48,6 +48,16 @@ ConstraintSystem derive_constraints(const ScaledSlice& g) {
   s.k[3] = two * (L1L3s13 + a3x * Y1 - a3y * X1);
   s.k[4] = -two * (L1L2s12 + a2 * Y2);
   s.k[5] = two * (L1L2s12 + a2 * Y1);
+  // Eq. 9 with the sign of entry (2, 3) corrected; each entry is kept only if it is the derived one.
+  const KProduct eq9[3][3] = {{{0, 1, 1}, {1, 4, -1}, {2, 4, 1}},
+                              {{2, 3, 1}, {1, 5, 1}, {2, 5, -1}},
+                              {{0, 3, -1}, {3, 4, 1}, {0, 5, 1}}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const KProduct& f = eq9[i][j];
+      const P product = s.k[f.a] * s.k[f.b];
+      if (s.adjugate[i][j] == (f.sign > 0 ? product : -product)) s.adjugate_in_k[i][j] = f;
+    }
   return s;
 }
 

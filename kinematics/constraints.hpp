@@ -13,6 +13,11 @@ namespace cuspidal {
 
 using LegMatrix = std::array<std::array<LegPolynomial, 3>, 3>;
 
+// An adjugate entry as sign * k[a] * k[b] (sign 0: no such factorisation).
+struct KProduct {
+  int a = 0, b = 0, sign = 0;
+};
+
 struct ConstraintSystem {
   std::array<LegPolynomial, 3> gamma;       // Eq. 1
   LegMatrix jacobian;                       // dGamma_i / dtheta_j (Eq. 5)
@@ -21,6 +26,10 @@ struct ConstraintSystem {
   LegPolynomial determinant;                // det(J)
   LegPolynomial eq6_times_L1L2L3;           // L1 L2 L3 x Eq. 6 (concurrent leg lines)
   std::array<LegPolynomial, 6> k;           // Eq. 10 as printed, k[0] = k1 ... k[5] = k6
+  // adj(J) entry by entry as the paper's Eq. 9 (sign corrected) in the k_i, where the exact
+  // polynomial identity holds (checked when derived): evaluators form one product of two
+  // degree-2 values instead of evaluating a degree-4 polynomial.
+  std::array<std::array<KProduct, 3>, 3> adjugate_in_k;
 };
 
 // Uses the scaled integer geometry (a2, a3x, a3y, d1, d2, d3) of the slice.

@@ -47,40 +47,69 @@ ZwPoly2 finish(const HalfAngleAlgebra& algebra, HalfAngleForm f, Content content
   return f.num;
 }
 
-ZwPoly2 eq11_form(const SliceForms& forms, const ConstraintSystem& c, int row, int col, Content content) {
+namespace {
+
+std::array<F, 6> k_forms(const SliceForms& forms, const ConstraintSystem& c) {
+  std::array<F, 6> k;
+  for (int i = 0; i < 6; ++i) k[i] = forms.evaluate(c.k[i]);
+  return k;
+}
+
+// An adjugate entry: one product of two k forms where Eq. 9 holds (always, for the derived
+// system), else the evaluation of the entry itself. Reduced either way, so both give the same
+// form.
+F adjugate_form(const SliceForms& forms, const ConstraintSystem& c, const std::array<F, 6>& k, int i, int j) {
+  const KProduct& f = c.adjugate_in_k[i][j];
+  if (f.sign == 0) return forms.evaluate(c.adjugate[i][j]);
+  const HalfAngleAlgebra& A = forms.algebra;
+  F r = A.mul(k[f.a], k[f.b]);
+  if (f.sign < 0) r = A.scale(r, -1);
+  A.reduce(&r);
+  return r;
+}
+
+ZwPoly2 eq11_with(const SliceForms& forms, const ConstraintSystem& c, const std::array<F, 6>& k, int row, int col,
+                  Content content) {
   const HalfAngleAlgebra& A = forms.algebra;
   std::array<F, 3> u, v;
   for (int i = 0; i < 3; ++i) {
-    u[i] = forms.evaluate(c.adjugate[row][i]);
-    v[i] = forms.evaluate(c.adjugate[i][col]);
+    u[i] = adjugate_form(forms, c, k, row, i);
+    v[i] = i == row && col == row ? u[i] : adjugate_form(forms, c, k, i, col);
   }
   // v^T (sum_k u_k H_k) v = sum_k u_k (v^T H_k v); H_k symmetric.
   std::array<std::array<F, 3>, 3> vv;
   for (int i = 0; i < 3; ++i)
     for (int j = i; j < 3; ++j) vv[i][j] = A.mul(v[i], v[j]);
   F total = F::constant(0);
-  for (int k = 0; k < 3; ++k) {
+  for (int m = 0; m < 3; ++m) {
     F quad = F::constant(0);
     for (int i = 0; i < 3; ++i)
       for (int j = i; j < 3; ++j) {
-        if (c.hessian[k][i][j].is_zero()) continue;
-        F h = forms.evaluate(c.hessian[k][i][j]);
+        if (c.hessian[m][i][j].is_zero()) continue;
+        F h = forms.evaluate(c.hessian[m][i][j]);
         F term = A.mul(vv[i][j], h);
         quad = A.add(quad, i == j ? term : A.scale(term, 2));
       }
     A.reduce(&quad);
-    total = A.add(total, A.mul(u[k], quad));
+    total = A.add(total, A.mul(u[m], quad));
   }
   return finish(A, total, content);
+}
+
+}  // namespace
+
+ZwPoly2 eq11_form(const SliceForms& forms, const ConstraintSystem& c, int row, int col, Content content) {
+  return eq11_with(forms, c, k_forms(forms, c), row, col, content);
 }
 
 PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c, Content content) {
   SliceForms forms(s);
   const HalfAngleAlgebra& A = forms.algebra;
+  const std::array<F, 6> k = k_forms(forms, c);
   PaperEquations e;
   e.eq6 = finish(A, forms.evaluate(c.eq6_times_L1L2L3), content);
-  e.eq11 = eq11_form(forms, c, 0, 0, content);
-  for (int i = 0; i < 6; ++i) e.k[i] = finish(A, forms.evaluate(c.k[i]), content);
+  e.eq11 = eq11_with(forms, c, k, 0, 0, content);
+  for (int i = 0; i < 6; ++i) e.k[i] = finish(A, k[i], content);
   return e;
 }
 

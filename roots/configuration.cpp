@@ -69,9 +69,18 @@ Arb evaluate(const LegPolynomial& poly, const Configuration& c, slong prec) {
 
 Eq11AtConfiguration::Eq11AtConfiguration(const ConstraintSystem& sys, const Configuration& c, slong prec)
     : prec_(prec) {
+  // The adjugate from the six k_i where Eq. 9 holds (one product each), as in the exact forms.
+  std::array<Arb, 6> k_values;
+  for (int i = 0; i < 6; ++i) k_values[i] = evaluate(sys.k[i], c, prec);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
-      adj_[i][j] = evaluate(sys.adjugate[i][j], c, prec);
+      const KProduct& f = sys.adjugate_in_k[i][j];
+      if (f.sign == 0) {
+        adj_[i][j] = evaluate(sys.adjugate[i][j], c, prec);
+      } else {
+        arb_mul(adj_[i][j].get(), k_values[f.a].get(), k_values[f.b].get(), prec);
+        if (f.sign < 0) arb_neg(adj_[i][j].get(), adj_[i][j].get());
+      }
       for (int k = 0; k < 3; ++k) {
         hessian_zero_[k][i][j] = sys.hessian[k][i][j].is_zero();
         if (!hessian_zero_[k][i][j]) hessian_[k][i][j] = evaluate(sys.hessian[k][i][j], c, prec);

@@ -126,7 +126,7 @@ bool tight(acb_srcptr roots, slong n, slong prec) {
 }  // namespace
 
 bool isolate_boxes(const AcbPoly& p, slong prec, std::vector<Acb>* boxes, std::string* why,
-                   const std::vector<Acb>* initial) {
+                   const std::vector<Acb>* initial, Boxes goal) {
   boxes->clear();
   const slong n = acb_poly_degree(p.get());
   if (n <= 0) return true;
@@ -184,7 +184,7 @@ bool isolate_boxes(const AcbPoly& p, slong prec, std::vector<Acb>* boxes, std::s
       chunk = std::min(chunk, budget - done);
       isolated = acb_poly_find_roots(out.get(), p.get(), init.get(), chunk, prec);
       if (isolated == n) {
-        if (tight(out.get(), n, prec)) break;
+        if (goal == Boxes::Isolating || tight(out.get(), n, prec)) break;
         _acb_vec_set(best.get(), out.get(), n);
         have_best = true;
       }
@@ -211,10 +211,10 @@ bool isolate_boxes(const AcbPoly& p, slong prec, std::vector<Acb>* boxes, std::s
   return isolated == n;
 }
 
-Isolation isolate_once(const AcbPoly& p, slong prec, const std::vector<Acb>* initial) {
+Isolation isolate_once(const AcbPoly& p, slong prec, const std::vector<Acb>* initial, Boxes goal) {
   Isolation iso;
   iso.prec = prec;
-  if (isolate_boxes(p, prec, &iso.roots, &iso.why, initial)) decide_realness(&iso);
+  if (isolate_boxes(p, prec, &iso.roots, &iso.why, initial, goal)) decide_realness(&iso);
   return iso;
 }
 
@@ -304,7 +304,9 @@ Isolation isolate_squarefree(const ZPoly& f, slong prec) {
 bool KRoots::isolate(slong target_prec, slong cap) {
   // At least one attempt, at the precision asked even when it is above the isolation cap.
   for (slong prec = target_prec;; prec = precision::next(prec)) {
-    iso_ = isolate_once(P_.balls(prec), prec);
+    // The real roots this class hands out are tightened by interval Newton on demand, so the
+    // first isolation is all it needs.
+    iso_ = isolate_once(P_.balls(prec), prec, nullptr, Boxes::Isolating);
     if (iso_.ok()) return true;
     if (precision::next(prec) > std::max(cap, target_prec)) return false;
   }
@@ -388,7 +390,7 @@ bool KRoots::refine(slong target_prec) {
     return true;
   }
   if (!iso_.ok()) return false;
-  Isolation fresh = isolate_once(P_.balls(target_prec), target_prec, &iso_.roots);
+  Isolation fresh = isolate_once(P_.balls(target_prec), target_prec, &iso_.roots, Boxes::Isolating);
   if (!fresh.ok()) {
     iso_.why = fresh.why;
     return false;

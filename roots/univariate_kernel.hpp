@@ -56,12 +56,16 @@ struct Isolation {
 // One attempt at `prec` bits on a polynomial with a leading coefficient that excludes 0
 // (Arb's Durand-Kerner iteration with validated inclusion): one box per root, realness not
 // decided. False (with *why, when given) when not every root is isolated. `initial` (one
-// point per root) seeds the iteration.
+// point per root) seeds the iteration. Boxes::Tight iterates on until the boxes are about as
+// narrow as `prec` allows (callers that read digits off them); Boxes::Isolating stops at the
+// first isolation (callers that refine the roots they need themselves).
+enum class Boxes { Tight, Isolating };
 bool isolate_boxes(const AcbPoly& p, slong prec, std::vector<Acb>* boxes, std::string* why = nullptr,
-                   const std::vector<Acb>* initial = nullptr);
+                   const std::vector<Acb>* initial = nullptr, Boxes goal = Boxes::Tight);
 
 // The same on a polynomial with real ball coefficients, realness decided.
-Isolation isolate_once(const AcbPoly& p, slong prec, const std::vector<Acb>* initial = nullptr);
+Isolation isolate_once(const AcbPoly& p, slong prec, const std::vector<Acb>* initial = nullptr,
+                       Boxes goal = Boxes::Tight);
 
 // The roots of a square-free integer polynomial at `prec` bits of relative accuracy (Arb's
 // solver for exact integer polynomials, which raises its working precision itself, so it
