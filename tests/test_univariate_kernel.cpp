@@ -5,7 +5,13 @@
 
 #include <random>
 
+#include <arb_fmpz_poly.h>
+
+#include <cmath>
+#include <complex>
+
 #include "roots/precision.hpp"
+#include "roots/root_guide.hpp"
 #include "roots/univariate_kernel.hpp"
 #include "test_seed.hpp"
 
@@ -253,4 +259,106 @@ TEST_CASE("kernel: ball signs and comparisons are certain or Undecided", "[kerne
   CHECK(opposite_signs(Sign::Positive, Sign::Negative));
   CHECK_FALSE(opposite_signs(Sign::Positive, Sign::Undecided));
   CHECK_FALSE(opposite_signs(Sign::Zero, Sign::Negative));
+}
+
+// The double-precision guide (roots/root_guide) only chooses where Arb's iteration starts, so
+// it is tested on its own terms: planted roots from 1e-6 to 1e6 in modulus (real ones and
+// conjugate pairs) are each approximated to 1e-9 relative, and it declines rather than return
+// coinciding starts.
+TEST_CASE("kernel: the double-precision guide finds planted roots of very different sizes", "[kernel][guide]") {
+  std::mt19937_64 rng(cuspidal_test::seed(4242));
+  std::uniform_real_distribution<double> exponent(-6, 6), angle(0.1, 3.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<std::complex<double>> planted;
+    for (int k = 0; k < 6; ++k) planted.push_back(std::pow(10.0, exponent(rng)) * (rng() % 2 ? 1.0 : -1.0));
+    for (int k = 0; k < 5; ++k) {
+      const std::complex<double> z = std::polar(std::pow(10.0, exponent(rng)), angle(rng));
+      planted.push_back(z);
+      planted.push_back(std::conj(z));
+    }
+    // prod (x - r) with ball coefficients (exact enough: 53-bit inputs at 256 bits).
+    AcbPoly p;
+    acb_poly_one(p.get());
+    for (const auto& r : planted) {
+      AcbPoly linear;
+      Acb c;
+      arb_set_d(acb_realref(c.get()), -r.real());
+      arb_set_d(acb_imagref(c.get()), -r.imag());
+      acb_poly_set_coeff_acb(linear.get(), 0, c.get());
+      acb_one(c.get());
+      acb_poly_set_coeff_acb(linear.get(), 1, c.get());
+      acb_poly_mul(p.get(), p.get(), linear.get(), 256);
+    }
+    std::vector<std::complex<double>> guide;
+    REQUIRE(approximate_roots(p, &guide));
+    REQUIRE(guide.size() == planted.size());
+    for (const auto& r : planted) {
+      double best = INFINITY;
+      for (const auto& g : guide) best = std::min(best, std::abs(g - r) / std::abs(r));
+      INFO("trial " << trial << " root " << r.real() << " + " << r.imag() << " i");
+      CHECK(best < 1e-9);
+    }
+  }
+  // A double root: Aberth's approximations converge to it slowly from two sides; the guide may
+  // hand them out (they are distinct starts) but the isolation from them must still fail.
+  AcbPoly square;
+  Acb c;
+  arb_set_d(acb_realref(c.get()), 1);
+  acb_poly_set_coeff_acb(square.get(), 0, c.get());
+  arb_set_d(acb_realref(c.get()), -2);
+  acb_poly_set_coeff_acb(square.get(), 1, c.get());
+  arb_set_d(acb_realref(c.get()), 1);
+  acb_poly_set_coeff_acb(square.get(), 2, c.get());
+  std::vector<std::complex<double>> guide;
+  if (approximate_roots(square, &guide)) {
+    REQUIRE(guide.size() == 2);
+    CHECK(guide[0] != guide[1]);
+  }
+  std::vector<Acb> boxes;
+  CHECK_FALSE(isolate_boxes(square, 256, &boxes));
+}
+
+// Two routes to the roots of an integer polynomial: the guided kernel (isolate_squarefree up
+// to degree 32) and Arb's own solver for exact integer polynomials, called here directly. The
+// real roots in the same ascending order, every non-real box meeting exactly one of Arb's
+// non-real boxes (Arb orders the conjugate pairs arbitrarily), the accuracy asked.
+TEST_CASE("kernel: guided isolation of integer polynomials agrees with Arb's solver", "[kernel][guide]") {
+  std::mt19937_64 rng(cuspidal_test::seed(777));
+  std::uniform_int_distribution<long> coeff(-1000000, 1000000);
+  int compared = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 2 + trial % 30;
+    ZPoly f;
+    for (int k = 0; k <= n; ++k) f.set_coeff(k, coeff(rng));
+    if (f.coeff(n) == 0) f.set_coeff(n, 1);
+    if (!fmpz_poly_is_squarefree(f.get())) continue;
+    const slong prec = 128;
+    const Isolation iso = isolate_squarefree(f, prec);
+    REQUIRE(iso.ok());
+    AcbVec arb(n);
+    arb_fmpz_poly_complex_roots(arb.get(), f.get(), 0, prec);
+    REQUIRE(iso.roots.size() == size_t(n));
+    int arb_real = 0;
+    while (arb_real < n && arb_is_zero(acb_imagref(arb.get() + arb_real))) ++arb_real;
+    for (int k = 0; k < n; ++k) {
+      INFO("trial " << trial << " degree " << n << " root " << k);
+      CHECK(acb_rel_accuracy_bits(iso.roots[size_t(k)].get()) >= prec);
+      CHECK(iso.real[size_t(k)] == (k < arb_real));
+      if (k < arb_real) {
+        CHECK(acb_overlaps(iso.roots[size_t(k)].get(), arb.get() + k));
+        continue;
+      }
+      int meets = 0;
+      for (int j = arb_real; j < n; ++j) meets += acb_overlaps(iso.roots[size_t(k)].get(), arb.get() + j);
+      CHECK(meets == 1);
+      if ((k - arb_real) % 2 == 0 && k + 1 < n) {  // a pair: the upper root, then its conjugate
+        Acb conj;
+        acb_conj(conj.get(), iso.roots[size_t(k)].get());
+        CHECK(arb_is_positive(acb_imagref(iso.roots[size_t(k)].get())));
+        CHECK(acb_overlaps(conj.get(), iso.roots[size_t(k) + 1].get()));
+      }
+    }
+    ++compared;
+  }
+  CHECK(compared >= 50);
 }
