@@ -5,6 +5,7 @@
 #include <flint/nmod_vec.h>
 #include <flint/ulong_extras.h>
 
+#include <algorithm>
 #include <array>
 #include <stdexcept>
 #include <thread>
@@ -229,61 +230,79 @@ struct PrimeImage {
   std::vector<ulong> a, b;  // coefficient vectors
 };
 
+// One part of one coefficient polynomial (in t1) mod p, split into its even and odd
+// coefficients: c(+-u) = E(u^2) +- u O(u^2), each a dot product with the powers of u^2, which
+// FLINT sums with one reduction per dot product instead of one per Horner step.
+struct SplitPoly {
+  std::vector<ulong> even, odd;
+};
+
 // f mod p as its a part and b part (f = a + b w), one polynomial in t1 per power of t.
 struct PartsMod {
-  std::vector<NmodPoly> a, b;
+  std::vector<SplitPoly> a, b;
+  size_t half = 0;  // the longest even or odd part
 };
 
 PartsMod parts_mod(const ZwPoly2& f, ulong p, bool rational) {
   PartsMod r;
   const int dt = f.deg2(), d1 = f.deg1();
+  auto split = [&](const IntPoly2& part, int j) {
+    SplitPoly s;
+    s.even.assign(size_t(d1 + 2) / 2, 0);
+    s.odd.assign(size_t(d1 + 1) / 2, 0);
+    if (j > part.deg2()) return s;
+    for (int i = 0; i <= std::min(d1, part.deg1()); ++i)
+      (i % 2 ? s.odd : s.even)[size_t(i / 2)] = mpz_fdiv_ui(part.at(i, j).get_mpz_t(), p);
+    return s;
+  };
   for (int j = 0; j <= dt; ++j) {
-    r.a.emplace_back(p);
-    if (!rational) r.b.emplace_back(p);
-    for (int i = 0; i <= d1; ++i) {
-      if (const ulong a = mpz_fdiv_ui(f.a.get(i, j).get_mpz_t(), p)) nmod_poly_set_coeff_ui(r.a[j].get(), i, a);
-      if (rational) continue;
-      if (const ulong b = mpz_fdiv_ui(f.b.get(i, j).get_mpz_t(), p)) nmod_poly_set_coeff_ui(r.b[j].get(), i, b);
-    }
+    r.a.push_back(split(f.a, j));
+    if (!rational) r.b.push_back(split(f.b, j));
   }
+  r.half = size_t(d1 + 2) / 2;
   return r;
 }
 
-// c(u) and c(-u) from one pass over the even and the odd coefficients at u^2.
-inline void evaluate_pm(const NmodPoly& c, ulong u, ulong u2, nmod_t mod, ulong* plus, ulong* minus) {
-  const ulong* co = c.get()->coeffs;
-  const slong len = c.get()->length;
-  ulong e = 0, o = 0;
-  for (slong i = (len - 1) | 1; i >= 1; i -= 2) {
-    o = nmod_mul(o, u2, mod);
-    if (i < len) o = nmod_add(o, co[i], mod);
-    e = nmod_mul(e, u2, mod);
-    e = nmod_add(e, co[i - 1], mod);
+// The powers 1, u^2, u^4, ... of a point pair, shared by every coefficient polynomial.
+struct PointPowers {
+  ulong u = 0;
+  std::vector<ulong> of_u2;
+};
+
+// Products summed exactly in 128 bits, reduced once per 8 of them: 8 p^2 < 2^128 for the
+// primes of resultant_in_t (just above 2^62; the caller checks p < 2^62 + 2^60), and
+// NMOD2_RED2 takes any 128-bit value.
+constexpr ulong kDotPrimeLimit = (UWORD(1) << 62) + (UWORD(1) << 60);
+inline ulong dot(const std::vector<ulong>& c, const PointPowers& pw, nmod_t mod) {
+  ulong r = 0;
+  const size_t n = c.size();
+  for (size_t k0 = 0; k0 < n; k0 += 8) {
+    unsigned __int128 acc = 0;
+    for (size_t k = k0; k < std::min(n, k0 + 8); ++k) acc += (unsigned __int128)c[k] * pw.of_u2[k];
+    ulong part;
+    NMOD2_RED2(part, ulong(acc >> 64), ulong(acc), mod);
+    r = nmod_add(r, part, mod);
   }
-  const ulong uo = nmod_mul(u, o, mod);
-  *plus = nmod_add(e, uo, mod);
-  *minus = nmod_sub(e, uo, mod);
+  return r;
 }
 
 // The coefficient vectors in t of f at t1 = u and t1 = -u, in both embeddings w -> +-root:
 // out[0] = (+root, u), out[1] = (+root, -u), out[2] = (-root, u), out[3] = (-root, -u). One
 // evaluation of each part serves the two points and the two embeddings.
-void coefficients_at_pm(const PartsMod& f, ulong u, ulong root, bool rational, nmod_t mod,
+void coefficients_at_pm(const PartsMod& f, const PointPowers& pw, ulong root, bool rational, nmod_t mod,
                         std::array<std::vector<ulong>, 4>* out) {
   const size_t m = f.a.size();
-  const ulong u2 = nmod_mul(u, u, mod);
   for (auto& v : *out) v.resize(m);
   for (size_t j = 0; j < m; ++j) {
-    ulong ap, am;
-    evaluate_pm(f.a[j], u, u2, mod, &ap, &am);
+    const ulong ae = dot(f.a[j].even, pw, mod), ao = nmod_mul(pw.u, dot(f.a[j].odd, pw, mod), mod);
+    const ulong ap = nmod_add(ae, ao, mod), am = nmod_sub(ae, ao, mod);
     if (rational) {
       (*out)[0][j] = ap;
       (*out)[1][j] = am;
       continue;
     }
-    ulong bp, bm;
-    evaluate_pm(f.b[j], u, u2, mod, &bp, &bm);
-    const ulong rbp = nmod_mul(root, bp, mod), rbm = nmod_mul(root, bm, mod);
+    const ulong be = dot(f.b[j].even, pw, mod), bo = nmod_mul(pw.u, dot(f.b[j].odd, pw, mod), mod);
+    const ulong rbp = nmod_mul(root, nmod_add(be, bo, mod), mod), rbm = nmod_mul(root, nmod_sub(be, bo, mod), mod);
     (*out)[0][j] = nmod_add(ap, rbp, mod);
     (*out)[1][j] = nmod_add(am, rbm, mod);
     (*out)[2][j] = nmod_sub(ap, rbp, mod);
@@ -295,6 +314,7 @@ void coefficients_at_pm(const PartsMod& f, ulong u, ulong root, bool rational, n
 // either embedding, so no degree drop changes the Sylvester resultant), at least N + 1 of them.
 void image_of_resultant(const ZwPoly2& f, const ZwPoly2& g, long N, bool rational, PrimeImage* out) {
   const ulong p = out->p, root = out->root;
+  if (p >= kDotPrimeLimit) throw std::logic_error("image_of_resultant: a prime beyond the range of dot()");
   nmod_t mod;
   nmod_init(&mod, p);
   const PartsMod fp = parts_mod(f, p, rational), gp = parts_mod(g, p, rational);
@@ -309,10 +329,17 @@ void image_of_resultant(const ZwPoly2& f, const ZwPoly2& g, long N, bool rationa
   std::vector<std::vector<ulong>> A[2], B[2];  // per embedding, per point
   std::array<std::vector<ulong>, 4> ca, cb;
   bool ok = true;
+  PointPowers pw;
+  const size_t half = std::max<size_t>(1, std::max(big.half, small.half));
+  pw.of_u2.resize(half);
   for (ulong u = 1; long(xs.size()) <= N; ++u) {
     if (u > ulong(40 * (N + 10)) || 2 * u >= p) { ok = false; break; }
-    coefficients_at_pm(big, u, root, rational, mod, &ca);
-    coefficients_at_pm(small, u, root, rational, mod, &cb);
+    pw.u = u;
+    const ulong u2 = nmod_mul(u, u, mod);
+    pw.of_u2[0] = 1;
+    for (size_t k = 1; k < half; ++k) pw.of_u2[k] = nmod_mul(pw.of_u2[k - 1], u2, mod);
+    coefficients_at_pm(big, pw, root, rational, mod, &ca);
+    coefficients_at_pm(small, pw, root, rational, mod, &cb);
     bool good = true;
     for (int k = 0; k < 2 * E; ++k) good = good && ca[k].back() != 0 && cb[k].back() != 0;
     if (!good) continue;
