@@ -39,18 +39,15 @@ namespace {
 
 // Schoolbook exact division by a divisor of small degree m: O(n m) products by d's (small)
 // coefficients, where FLINT's general division of a long dividend with large coefficients
-// goes through multiplications of the whole quotient. Stops at the first coefficient the
-// leading coefficient does not divide.
-bool divide_by_small(const fmpz_poly_struct* f, const fmpz_poly_struct* d, fmpz_poly_struct* q) {
-  const slong n = fmpz_poly_degree(f), m = fmpz_poly_degree(d);
-  fmpz_poly_t r;
-  fmpz_poly_init(r);
-  fmpz_poly_set(r, f);
+// goes through multiplications of the whole quotient. r is the dividend and is destroyed (it
+// ends as the zero remainder on success); q gets the quotient. Stops at the first coefficient
+// the leading coefficient does not divide.
+bool divide_by_small_destroying(fmpz_poly_struct* r, const fmpz_poly_struct* d, fmpz_poly_struct* q) {
+  const slong n = fmpz_poly_degree(r), m = fmpz_poly_degree(d);
   fmpz_poly_fit_length(q, n - m + 1);
   const fmpz* dc = d->coeffs;
   const fmpz* lc = dc + m;
-  bool ok = true;
-  for (slong k = n - m; k >= 0 && ok; --k) {
+  for (slong k = n - m; k >= 0; --k) {
     fmpz* top = r->coeffs + k + m;
     fmpz* qk = q->coeffs + k;
     if (fmpz_is_zero(top)) {
@@ -60,8 +57,7 @@ bool divide_by_small(const fmpz_poly_struct* f, const fmpz_poly_struct* d, fmpz_
     if (fmpz_is_one(lc)) fmpz_set(qk, top);
     else if (fmpz_equal_si(lc, -1)) fmpz_neg(qk, top);
     else if (fmpz_divisible(top, lc)) fmpz_divexact(qk, top, lc);
-    else ok = false;
-    if (!ok) break;
+    else return false;
     for (slong j = 0; j < m; ++j) {
       if (fmpz_is_zero(dc + j)) continue;
       fmpz* rj = r->coeffs + k + j;
@@ -71,12 +67,20 @@ bool divide_by_small(const fmpz_poly_struct* f, const fmpz_poly_struct* d, fmpz_
     }
     fmpz_zero(top);
   }
-  for (slong j = 0; j < m && ok; ++j) ok = fmpz_is_zero(r->coeffs + j);
-  fmpz_poly_clear(r);
-  if (!ok) return false;
+  for (slong j = 0; j < m; ++j)
+    if (!fmpz_is_zero(r->coeffs + j)) return false;
   _fmpz_poly_set_length(q, n - m + 1);
   _fmpz_poly_normalise(q);
   return true;
+}
+
+bool divide_by_small(const fmpz_poly_struct* f, const fmpz_poly_struct* d, fmpz_poly_struct* q) {
+  fmpz_poly_t r;
+  fmpz_poly_init(r);
+  fmpz_poly_set(r, f);
+  const bool ok = divide_by_small_destroying(r, d, q);
+  fmpz_poly_clear(r);
+  return ok;
 }
 
 constexpr slong kSmallDivisorDegree = 8;
@@ -94,6 +98,40 @@ bool ZPoly::divisible_by(const ZPoly& d, ZPoly* quotient) const {
   if (!fmpz_poly_divides(q.get(), get(), d.get())) return false;
   if (quotient) *quotient = std::move(q);
   return true;
+}
+
+long ZPoly::divide_out(const ZPoly& d, long at_most) {
+  if (d.degree() < 1 || d.degree() > kSmallDivisorDegree) {
+    long e = 0;
+    ZPoly q;
+    while (e < at_most && degree() >= d.degree() && divisible_by(d, &q)) {
+      *this = std::move(q);
+      ++e;
+    }
+    return e;
+  }
+  // Two buffers swapped after each division: the coefficients' limbs are reused, not copied.
+  ZPoly work = *this, quotient;
+  long e = 0;
+  bool failed = false;
+  while (e < at_most && work.degree() >= d.degree()) {
+    if (!divide_by_small_destroying(work.get(), d.get(), quotient.get())) {
+      failed = true;
+      break;
+    }
+    fmpz_poly_swap(work.get(), quotient.get());
+    ++e;
+  }
+  if (failed) {
+    // The failed division destroyed its dividend: redo the e exact ones (the rare path).
+    work = *this;
+    for (long i = 0; i < e; ++i) {
+      divide_by_small_destroying(work.get(), d.get(), quotient.get());
+      fmpz_poly_swap(work.get(), quotient.get());
+    }
+  }
+  *this = std::move(work);
+  return e;
 }
 
 std::string ZPoly::to_string(const char* var) const {

@@ -30,6 +30,8 @@ class ZPoly {
   ZPoly derivative() const;
   // True when *this = d * quotient exactly (quotient may be null).
   bool divisible_by(const ZPoly& d, ZPoly* quotient = nullptr) const;
+  // Divides d out as often as it goes exactly, at most `at_most` times; returns how often.
+  long divide_out(const ZPoly& d, long at_most);
   std::string to_string(const char* var = "x") const;
 
  private:

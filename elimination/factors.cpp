@@ -88,29 +88,16 @@ long divide_out(ZPoly* rest, const ZPoly& c) {
   nmod_poly_clear(q);
   nmod_poly_clear(rem);
   if (bound == 0) return 0;
-  ZPoly quotient;
-  long e = 0;
-  if (c.degree() > 8) {
-    ZPoly power;
-    fmpz_poly_pow(power.get(), c.get(), ulong(bound));
-    if (rest->divisible_by(power, &quotient)) {
-      *rest = std::move(quotient);
-      return bound;
-    }
-  } else {
-    // A small factor: up to `bound` schoolbook divisions cost less than one by its power, and
-    // the bound is never below the multiplicity, so the loop ends with it.
-    while (e < bound && rest->divisible_by(c, &quotient)) {
-      *rest = std::move(quotient);
-      ++e;
-    }
-    return e;
-  }
-  while (rest->degree() >= c.degree() && rest->divisible_by(c, &quotient)) {
+  // A small factor: up to `bound` schoolbook divisions cost less than one by its power, and
+  // the bound is never below the multiplicity, so they end with it.
+  if (c.degree() <= 8) return rest->divide_out(c, bound);
+  ZPoly power, quotient;
+  fmpz_poly_pow(power.get(), c.get(), ulong(bound));
+  if (rest->divisible_by(power, &quotient)) {
     *rest = std::move(quotient);
-    ++e;
+    return bound;
   }
-  return e;
+  return rest->divide_out(c, bound);  // an unlucky prime: one division at a time
 }
 
 // How often a rational c divides P = a + w b over K (c divides both parts), dividing it out.
@@ -123,12 +110,7 @@ long divide_out_of_parts(ZwPoly* P, const ZPoly& c) {
   const long e1 = divide_out(first, c);
   if (!second || e1 == 0) return e1;
   // The second part: at most e1 times.
-  ZPoly quotient;
-  long e2 = 0;
-  while (e2 < e1 && second->divisible_by(c, &quotient)) {
-    *second = std::move(quotient);
-    ++e2;
-  }
+  const long e2 = second->divide_out(c, e1);
   if (e2 < e1) {
     ZPoly power;
     fmpz_poly_pow(power.get(), c.get(), ulong(e1 - e2));

@@ -137,6 +137,16 @@ bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& fa
   fmpz_set_mpz(d.get(), K.D().get_mpz_t());
   for (const auto& F : factors) {
     if (!F.removed()) continue;
+    if ((F.divides_R || K.is_rational()) && F.f.degree() <= 8) {
+      // A small rational factor of R: divided out of both parts at once, by schoolbook
+      // divisions, instead of joining the denominator's one long division.
+      const long m = F.multiplicity;
+      if ((!num.a.is_zero() && num.a.divide_out(F.f, m) != m) || (!num.b.is_zero() && num.b.divide_out(F.f, m) != m)) {
+        *why = "R is not divisible by the product of its removed factors over K";
+        return false;
+      }
+      continue;
+    }
     ZPoly fm;
     fmpz_poly_pow(fm.get(), F.f.get(), ulong(F.multiplicity));
     den = den * fm;

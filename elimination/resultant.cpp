@@ -95,6 +95,7 @@ void lockstep_resultants(std::vector<std::vector<ulong>>* A, std::vector<std::ve
   std::vector<char> active(K, 1);
   std::vector<ulong> inv(K);
   std::vector<size_t> live;
+  std::vector<ulong> lc;
   auto finish_alone = [&](size_t k) {
     // Res(A, B) * (factor so far): FLINT on the point's current pair.
     const auto& a = (*A)[k];
@@ -117,7 +118,7 @@ void lockstep_resultants(std::vector<std::vector<ulong>>* A, std::vector<std::ve
       }
       return;
     }
-    std::vector<ulong> lc(live.size());
+    lc.resize(live.size());
     for (size_t i = 0; i < live.size(); ++i) lc[i] = (*B)[live[i]][db];
     batch_invert(&lc, mod);
     for (size_t i = 0; i < live.size(); ++i) {
@@ -125,10 +126,13 @@ void lockstep_resultants(std::vector<std::vector<ulong>>* A, std::vector<std::ve
       std::vector<ulong>& a = (*A)[k];
       const std::vector<ulong>& b = (*B)[k];
       // a <- a mod b (schoolbook: b is short).
+      // (The top coefficient itself cancels and is dropped, so its update is skipped.)
       for (size_t top = da; top + 1 > db; --top) {
         const ulong q = nmod_mul(a[top], lc[i], mod);
-        if (q != 0)
-          for (size_t j = 0; j <= db; ++j) a[top - db + j] = nmod_sub(a[top - db + j], nmod_mul(q, b[j], mod), mod);
+        if (q != 0) {
+          ulong* at = a.data() + (top - db);
+          for (size_t j = 0; j < db; ++j) at[j] = nmod_sub(at[j], nmod_mul(q, b[j], mod), mod);
+        }
         if (top == db) break;
       }
       a.resize(db);  // the remainder, formal degree db - 1
