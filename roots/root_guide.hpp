@@ -13,8 +13,10 @@ namespace cuspidal {
 // on circles from the Newton polygon of |coefficients| (Bini's start). Coefficients are
 // scaled by a power of two and the iteration works on the reversed polynomial outside the unit
 // disc, so degree-50 polynomials with 1000-bit coefficients neither overflow nor lose roots.
-// False when the iteration does not settle (a cluster closer than double precision resolves,
-// a leading coefficient with zero midpoint, a non-finite value): then use no guide.
+// Roots that have not settled after a fixed number of sweeps (ill-conditioned in double
+// precision) are still returned as starts. False, and then no guide is used, when the
+// polynomial does not fit (a leading coefficient with zero midpoint, a non-finite value) or
+// two starts coincide to rounding (a cluster doubles cannot separate).
 bool approximate_roots(const AcbPoly& p, std::vector<std::complex<double>>* roots);
 
 }  // namespace cuspidal
