@@ -137,6 +137,22 @@ class AcbVec {
   acb_ptr v_;
 };
 
+// n real balls in one array (for Arb's vector functions, which take an arb_srcptr).
+class ArbVec {
+ public:
+  explicit ArbVec(slong n) : n_(n), v_(_arb_vec_init(n)) {}
+  ArbVec(const ArbVec&) = delete;
+  ArbVec& operator=(const ArbVec&) = delete;
+  ~ArbVec() { _arb_vec_clear(v_, n_); }
+  arb_ptr get() { return v_; }
+  arb_srcptr get() const { return v_; }
+  slong size() const { return n_; }
+
+ private:
+  slong n_;
+  arb_ptr v_;
+};
+
 // A multivariate polynomial over Z and its context (the context outlives its polynomials).
 class FmpzMpolyCtx {
  public:

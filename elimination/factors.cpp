@@ -129,7 +129,8 @@ bool ensure_platform_roots(ResultantFactor* F, const ZwPoly& R, const QuadraticF
   // This platform's roots: all of them when f | R; otherwise decided root by root, raising
   // the precision of the whole factor's enclosures only while some root is undecided.
   std::vector<int> side(F->roots.size(), F->divides_R ? 1 : 0);
-  for (slong prec = 2 * root_prec; prec <= precision::kMax; prec = precision::next(prec)) {
+  // From the roots' own precision: more bits in the evaluation than in the roots buy nothing.
+  for (slong prec = root_prec; prec <= precision::kMax; prec = precision::next(prec)) {
     bool undecided = false;
     for (size_t k = 0; k < F->roots.size(); ++k)
       if (side[k] == 0 && (side[k] = which_conjugate(R, F->roots[k].value, K, prec)) == 0) undecided = true;

@@ -2,6 +2,8 @@
 
 #include <acb_mat.h>
 
+#include <algorithm>
+
 #include "roots/univariate_kernel.hpp"
 
 namespace cuspidal {
@@ -15,9 +17,27 @@ SlicePolynomial SlicePolynomial::from(const ZwPoly2& f) {
 std::vector<Acb> fiber_coefficients(const SlicePolynomial& P, const Arb& t1, const Arb& w, bool rotated,
                                     slong prec) {
   const int m = P.degree_in_t();
+  // The powers of t1 once for every coefficient, each coefficient one dot product of them with
+  // its integer coefficients (Arb's arb_dot_fmpz: one rounding per sum instead of one per
+  // Horner step, the long integers never rounded on their own).
+  slong top = 0;
+  for (const auto& c : P.coeff_in_t) top = std::max(top, std::max(c.a.degree(), c.b.degree()));
+  ArbVec power(top + 1);
+  arb_one(power.get());
+  for (slong k = 1; k <= top; ++k) arb_mul(power.get() + k, power.get() + k - 1, t1.get(), prec);
+  auto dot = [&](const ZPoly& q, Arb* out) {
+    const slong len = q.get()->length;
+    if (len == 0) arb_zero(out->get());
+    else arb_dot_fmpz(out->get(), nullptr, 0, power.get(), 1, q.get()->coeffs, 1, len, prec);
+  };
   std::vector<Acb> c(m + 1);
   for (int j = 0; j <= m; ++j) {
-    Arb v = evaluate(P.coeff_in_t[j], t1, w, prec);
+    Arb v, b;
+    dot(P.coeff_in_t[j].a, &v);
+    if (!P.coeff_in_t[j].b.is_zero()) {
+      dot(P.coeff_in_t[j].b, &b);
+      arb_addmul(v.get(), b.get(), w.get(), prec);
+    }
     // t = -1/t': t'^m P(-1/t') has coefficient (-1)^j c_j at t'^(m-j).
     const int k = rotated ? m - j : j;
     acb_set_arb(c[k].get(), v.get());
