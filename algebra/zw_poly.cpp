@@ -42,6 +42,14 @@ namespace {
 // goes through multiplications of the whole quotient. r is the dividend and is destroyed (it
 // ends as the zero remainder on success); q gets the quotient. Stops at the first coefficient
 // the leading coefficient does not divide.
+// q = 0 after a failed division, which may have written coefficients up to `written` beyond
+// its length (FLINT keeps everything past the length zero).
+bool fail_quotient(fmpz_poly_struct* q, slong written) {
+  if (q->length < written) _fmpz_poly_set_length(q, written);
+  fmpz_poly_zero(q);
+  return false;
+}
+
 bool divide_by_small_destroying(fmpz_poly_struct* r, const fmpz_poly_struct* d, fmpz_poly_struct* q) {
   const slong n = fmpz_poly_degree(r), m = fmpz_poly_degree(d);
   fmpz_poly_fit_length(q, n - m + 1);
@@ -57,7 +65,7 @@ bool divide_by_small_destroying(fmpz_poly_struct* r, const fmpz_poly_struct* d, 
     if (fmpz_is_one(lc)) fmpz_set(qk, top);
     else if (fmpz_equal_si(lc, -1)) fmpz_neg(qk, top);
     else if (fmpz_divisible(top, lc)) fmpz_divexact(qk, top, lc);
-    else return false;
+    else return fail_quotient(q, n - m + 1);
     for (slong j = 0; j < m; ++j) {
       if (fmpz_is_zero(dc + j)) continue;
       fmpz* rj = r->coeffs + k + j;
@@ -68,7 +76,7 @@ bool divide_by_small_destroying(fmpz_poly_struct* r, const fmpz_poly_struct* d, 
     fmpz_zero(top);
   }
   for (slong j = 0; j < m; ++j)
-    if (!fmpz_is_zero(r->coeffs + j)) return false;
+    if (!fmpz_is_zero(r->coeffs + j)) return fail_quotient(q, n - m + 1);
   _fmpz_poly_set_length(q, n - m + 1);
   _fmpz_poly_normalise(q);
   return true;

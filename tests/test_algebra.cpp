@@ -159,3 +159,35 @@ TEST_CASE("modular resultant: Res_t(t - a(t1), g) = g(t1, a(t1)) and multiplicat
     }
   }
 }
+
+// ZPoly::divide_out against its construction: f = c^e g with g not divisible by c (checked
+// by FLINT's own division), for small divisors (the schoolbook path, monic and not) and a
+// degree-10 divisor (FLINT's division), with and without a cap on the count.
+TEST_CASE("ZPoly::divide_out finds the exact multiplicity of a divisor", "[algebra]") {
+  std::mt19937_64 rng(cuspidal_test::seed(606));
+  std::uniform_int_distribution<long> coeff(-50, 50);
+  auto random_poly = [&](int deg, long lead) {
+    ZPoly p;
+    for (int k = 0; k < deg; ++k) p.set_coeff(k, coeff(rng));
+    p.set_coeff(deg, lead);
+    return p;
+  };
+  int checked = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int dc = trial % 3 == 2 ? 10 : 1 + trial % 4;
+    const ZPoly c = random_poly(dc, trial % 2 ? 1 : 3);
+    ZPoly g = random_poly(5 + trial % 7, 7);
+    if (g.divisible_by(c)) continue;
+    const long e = 1 + trial % 6;
+    ZPoly f = g;
+    for (long k = 0; k < e; ++k) f = f * c;
+    ZPoly all = f;
+    CHECK(all.divide_out(c, 100) == e);
+    CHECK(all == g);
+    ZPoly capped = f;
+    CHECK(capped.divide_out(c, e - 1) == e - 1);
+    CHECK(capped == g * c);
+    ++checked;
+  }
+  CHECK(checked >= 40);
+}
