@@ -121,37 +121,25 @@ class NmodPoly {
   nmod_poly_t x_;
 };
 
-// n complex balls in one array (for the root finders, which fill an acb_ptr).
-class AcbVec {
+// n balls in one array, for Arb's vector functions (the root finders fill an acb_ptr, the dot
+// products read an arb_srcptr).
+template <class T, T* (*Init)(slong), void (*Clear)(T*, slong)>
+class BallVec {
  public:
-  explicit AcbVec(slong n) : n_(n), v_(_acb_vec_init(n)) {}
-  AcbVec(const AcbVec&) = delete;
-  AcbVec& operator=(const AcbVec&) = delete;
-  ~AcbVec() { _acb_vec_clear(v_, n_); }
-  acb_ptr get() { return v_; }
-  acb_srcptr get() const { return v_; }
+  explicit BallVec(slong n) : n_(n), v_(Init(n)) {}
+  BallVec(const BallVec&) = delete;
+  BallVec& operator=(const BallVec&) = delete;
+  ~BallVec() { Clear(v_, n_); }
+  T* get() { return v_; }
+  const T* get() const { return v_; }
   slong size() const { return n_; }
 
  private:
   slong n_;
-  acb_ptr v_;
+  T* v_;
 };
-
-// n real balls in one array (for Arb's vector functions, which take an arb_srcptr).
-class ArbVec {
- public:
-  explicit ArbVec(slong n) : n_(n), v_(_arb_vec_init(n)) {}
-  ArbVec(const ArbVec&) = delete;
-  ArbVec& operator=(const ArbVec&) = delete;
-  ~ArbVec() { _arb_vec_clear(v_, n_); }
-  arb_ptr get() { return v_; }
-  arb_srcptr get() const { return v_; }
-  slong size() const { return n_; }
-
- private:
-  slong n_;
-  arb_ptr v_;
-};
+using AcbVec = BallVec<acb_struct, _acb_vec_init, _acb_vec_clear>;
+using ArbVec = BallVec<arb_struct, _arb_vec_init, _arb_vec_clear>;
 
 // A multivariate polynomial over Z and its context (the context outlives its polynomials).
 class FmpzMpolyCtx {
