@@ -64,23 +64,49 @@ IntPoly2 IntPoly2::operator-(const IntPoly2& o) const { return combine(*this, o,
 IntPoly2 IntPoly2::operator*(const IntPoly2& o) const {
   if (deg1_ < 0 || o.deg1_ < 0) return IntPoly2();
   IntPoly2 r(deg1_ + o.deg1_, deg2_ + o.deg2_);
-  for (int i = 0; i <= deg1_; ++i)
-    for (int j = 0; j <= deg2_; ++j) {
-      const mpz_class& x = at(i, j);
-      if (x == 0) continue;
-      for (int k = 0; k <= o.deg1_; ++k)
-        for (int l = 0; l <= o.deg2_; ++l) {
-          const mpz_class& y = o.at(k, l);
-          if (y != 0) mpz_addmul(r.at(i + k, j + l).get_mpz_t(), x.get_mpz_t(), y.get_mpz_t());
+  // Each product coefficient is summed in one scratch integer and then stored at its exact size:
+  // one allocation per nonzero coefficient, where adding into the result would grow each one
+  // several times (the allocator was the largest cost of building Eq. 11).
+  mpz_class acc;
+  for (int p = 0; p <= r.deg1_; ++p)
+    for (int q = 0; q <= r.deg2_; ++q) {
+      acc = 0;
+      const int i0 = std::max(0, p - o.deg1_), i1 = std::min(p, deg1_);
+      const int j0 = std::max(0, q - o.deg2_), j1 = std::min(q, deg2_);
+      for (int i = i0; i <= i1; ++i)
+        for (int j = j0; j <= j1; ++j) {
+          const mpz_class& x = at(i, j);
+          if (x == 0) continue;
+          const mpz_class& y = o.at(p - i, q - j);
+          if (y != 0) mpz_addmul(acc.get_mpz_t(), x.get_mpz_t(), y.get_mpz_t());
         }
+      if (acc != 0) r.at(p, q) = acc;
     }
   return r;
 }
 
 IntPoly2 IntPoly2::operator*(const mpz_class& s) const {
-  IntPoly2 r = *this;
-  for (auto& x : r.c_) x *= s;
+  IntPoly2 r(deg1_, deg2_);
+  for (size_t k = 0; k < c_.size(); ++k)
+    if (c_[k] != 0) mpz_mul(r.c_[k].get_mpz_t(), c_[k].get_mpz_t(), s.get_mpz_t());
   return r;
+}
+
+void IntPoly2::scale_in_place(const mpz_class& s) {
+  for (auto& x : c_)
+    if (x != 0) mpz_mul(x.get_mpz_t(), x.get_mpz_t(), s.get_mpz_t());
+}
+
+void IntPoly2::add_in_place(const IntPoly2& o, int sign) {
+  if (o.deg1_ < 0) return;
+  if (deg1_ < o.deg1_ || deg2_ < o.deg2_) {
+    // Grow to the union of the two ranges, moving (not copying) the coefficients.
+    IntPoly2 r(std::max(deg1_, o.deg1_), std::max(deg2_, o.deg2_));
+    for (int i = 0; i <= deg1_; ++i)
+      for (int j = 0; j <= deg2_; ++j) mpz_swap(r.at(i, j).get_mpz_t(), at(i, j).get_mpz_t());
+    *this = std::move(r);
+  }
+  accumulate(this, o, sign);
 }
 
 bool IntPoly2::operator==(const IntPoly2& o) const {
@@ -179,10 +205,14 @@ ZwPoly2 mul(const ZwPoly2& x, const ZwPoly2& y, const QuadraticField& K) {
   if (yr) return {x.a * y.a, x.b * y.a};
   if (K.is_rational()) throw std::logic_error("mul: two w-parts multiplied in Q (w does not exist there)");
   const mpz_class& D = K.D();
-  // Karatsuba: three products instead of four.
+  // Karatsuba: three products instead of four, the sums taken in place.
   IntPoly2 aa = x.a * y.a, bb = x.b * y.b;
-  IntPoly2 cross = (x.a + x.b) * (y.a + y.b) - aa - bb;
-  return {aa + bb * D, cross};
+  IntPoly2 cross = (x.a + x.b) * (y.a + y.b);
+  cross.add_in_place(aa, -1);
+  cross.add_in_place(bb, -1);
+  bb.scale_in_place(D);
+  aa.add_in_place(bb, 1);
+  return {std::move(aa), std::move(cross)};
 }
 
 ZwPoly2 scale(const ZwPoly2& x, const mpz_class& s) { return {x.a * s, x.b * s}; }

@@ -30,6 +30,9 @@ class IntPoly2 {
   IntPoly2 operator*(const mpz_class& s) const;
   IntPoly2 operator-() const;
   bool operator==(const IntPoly2& o) const;
+  // *this += sign * o; the ranges grow to contain o's (as with operator+).
+  void add_in_place(const IntPoly2& o, int sign = 1);
+  void scale_in_place(const mpz_class& s);
 
   void trim();
   // Exact quotient by (1 + t1^2) (var = 1) or (1 + t^2) (var = 2); false if not divisible.

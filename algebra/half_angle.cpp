@@ -31,27 +31,50 @@ HalfAngleForm HalfAngleForm::sin_theta1() { return form(univariate(1, {0, 2}), 1
 HalfAngleForm HalfAngleForm::cos_alpha() { return form(univariate(2, {1, 0, -1}), 0, 1); }
 HalfAngleForm HalfAngleForm::sin_alpha() { return form(univariate(2, {0, 2}), 0, 1); }
 
-HalfAngleForm HalfAngleAlgebra::lift(const HalfAngleForm& x, int m, int n) const {
-  HalfAngleForm r = x;
-  const int dm = m - x.m, dn = n - x.n;
-  if (dm > 0) r.num = {r.num.a.times_one_plus_square_power(1, dm), r.num.b.times_one_plus_square_power(1, dm)};
-  if (dn > 0) r.num = {r.num.a.times_one_plus_square_power(2, dn), r.num.b.times_one_plus_square_power(2, dn)};
-  r.m = std::max(m, x.m);
-  r.n = std::max(n, x.n);
+namespace {
+
+// x's numerator over the denominators (1 + t1^2)^m (1 + t^2)^n, m >= x.m, n >= x.n.
+ZwPoly2 lifted_num(const HalfAngleForm& x, int m, int n) {
+  ZwPoly2 r = m > x.m ? ZwPoly2{x.num.a.times_one_plus_square_power(1, m - x.m),
+                                x.num.b.times_one_plus_square_power(1, m - x.m)}
+                      : x.num;
+  if (n > x.n) r = {r.a.times_one_plus_square_power(2, n - x.n), r.b.times_one_plus_square_power(2, n - x.n)};
   return r;
 }
 
-HalfAngleForm HalfAngleAlgebra::add(const HalfAngleForm& x, const HalfAngleForm& y) const {
-  const int m = std::max(x.m, y.m), n = std::max(x.n, y.n);
+}  // namespace
+
+HalfAngleForm HalfAngleAlgebra::lift(const HalfAngleForm& x, int m, int n) const {
   HalfAngleForm r;
-  r.num = cuspidal::add(lift(x, m, n).num, lift(y, m, n).num);
-  r.m = m;
-  r.n = n;
+  r.m = std::max(m, x.m);
+  r.n = std::max(n, x.n);
+  r.num = lifted_num(x, r.m, r.n);
+  return r;
+}
+
+void HalfAngleAlgebra::add_to(HalfAngleForm* acc, const HalfAngleForm& y, int sign) const {
+  const int m = std::max(acc->m, y.m), n = std::max(acc->n, y.n);
+  if (m > acc->m || n > acc->n) *acc = lift(*acc, m, n);
+  if (m > y.m || n > y.n) {
+    const ZwPoly2 ly = lifted_num(y, m, n);
+    acc->num.a.add_in_place(ly.a, sign);
+    acc->num.b.add_in_place(ly.b, sign);
+  } else {
+    acc->num.a.add_in_place(y.num.a, sign);
+    acc->num.b.add_in_place(y.num.b, sign);
+  }
+}
+
+HalfAngleForm HalfAngleAlgebra::add(const HalfAngleForm& x, const HalfAngleForm& y) const {
+  HalfAngleForm r = lift(x, y.m, y.n);
+  add_to(&r, y, 1);
   return r;
 }
 
 HalfAngleForm HalfAngleAlgebra::sub(const HalfAngleForm& x, const HalfAngleForm& y) const {
-  return add(x, scale(y, -1));
+  HalfAngleForm r = lift(x, y.m, y.n);
+  add_to(&r, y, -1);
+  return r;
 }
 
 HalfAngleForm HalfAngleAlgebra::mul(const HalfAngleForm& x, const HalfAngleForm& y) const {
@@ -63,8 +86,10 @@ HalfAngleForm HalfAngleAlgebra::mul(const HalfAngleForm& x, const HalfAngleForm&
 }
 
 HalfAngleForm HalfAngleAlgebra::scale(const HalfAngleForm& x, const mpz_class& s) const {
-  HalfAngleForm r = x;
+  HalfAngleForm r;
   r.num = cuspidal::scale(x.num, s);
+  r.m = x.m;
+  r.n = x.n;
   return r;
 }
 

@@ -28,6 +28,8 @@ class HalfAngleAlgebra {
   HalfAngleForm sub(const HalfAngleForm& x, const HalfAngleForm& y) const;
   HalfAngleForm mul(const HalfAngleForm& x, const HalfAngleForm& y) const;
   HalfAngleForm scale(const HalfAngleForm& x, const mpz_class& s) const;
+  // *acc += sign * y, in place (acc lifted to the common denominators first).
+  void add_to(HalfAngleForm* acc, const HalfAngleForm& y, int sign = 1) const;
   // 2 d/dtheta1 (var 1) or 2 d/dalpha (var 2). The factor 2 keeps coefficients integral;
   // callers combine only terms with equally many derivatives, so it is a common scalar.
   HalfAngleForm twice_derivative(const HalfAngleForm& x, int var) const;

@@ -5,6 +5,7 @@
 #pragma once
 #include <array>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -26,12 +27,19 @@ struct RouteEquations {
   ZwPoly2 whitney_h3;                    // Whitney: the condition with the kernel from row 2
   std::array<ZwPoly2, 2> whitney_row1;   // Whitney: dL2^2/dtheta1, dL2^2/dalpha
   // The paper route falls back on Whitney's conditions at points where every row and column
-  // of adj(J) vanishes; they are built only when such a point turns up.
-  mutable std::unique_ptr<WhitneyEquations> whitney;
+  // of adj(J) vanishes; they are built only when such a point turns up, once, by whichever
+  // thread of the slice needs them first.
   const WhitneyEquations& whitney_of(const ScaledSlice& s) const {
-    if (!whitney) whitney.reset(new WhitneyEquations(whitney_equations(s)));
-    return *whitney;
+    std::call_once(whitney_->once, [&] { whitney_->value.reset(new WhitneyEquations(whitney_equations(s))); });
+    return *whitney_->value;
   }
+
+ private:
+  struct LazyWhitney {
+    std::once_flag once;
+    std::unique_ptr<WhitneyEquations> value;
+  };
+  std::unique_ptr<LazyWhitney> whitney_ = std::make_unique<LazyWhitney>();
 };
 
 // The paper route's loci: the pairs (k_a, k_b) whose common zeros make a row or column of adj(J)
@@ -52,7 +60,8 @@ extern const char* const kWhitneyL3LocusReason;
 // Res_t(f1, f2) as a locus (its norm too).
 Locus locus_from(const std::string& name, const std::string& reason, const ZwPoly2& f1, const ZwPoly2& f2,
                  const ScaledSlice& s);
-RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys);
+// threads: shares out Eq. 11's independent exact products (the result does not depend on it).
+RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys, int threads = 1);
 RouteEquations whitney_route(const ScaledSlice& s);
 
 }  // namespace engine

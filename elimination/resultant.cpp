@@ -8,8 +8,9 @@
 #include <algorithm>
 #include <array>
 #include <stdexcept>
-#include <thread>
 #include <vector>
+
+#include "algebra/parallel.hpp"
 
 namespace cuspidal {
 namespace {
@@ -465,18 +466,7 @@ ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const QuadraticF
       im.root = root;
       batch.push_back(std::move(im));
     }
-    if (threads == 1 || batch.size() == 1) {
-      for (auto& im : batch) image_of_resultant(f, g, N, rational, &im);
-    } else {
-      std::vector<std::thread> pool;
-      const size_t T = std::min<size_t>(size_t(threads), batch.size());
-      for (size_t t = 0; t < T; ++t)
-        pool.emplace_back([&, t] {
-          for (size_t k = t; k < batch.size(); k += T) image_of_resultant(f, g, N, rational, &batch[k]);
-          flint_cleanup();  // this thread's FLINT caches
-        });
-      for (auto& th : pool) th.join();
-    }
+    parallel_for(threads, batch.size(), [&](size_t k) { image_of_resultant(f, g, N, rational, &batch[k]); });
     for (const auto& im : batch) {
       if (!im.ok) continue;
       crt_accumulate(&R.a, modulus, im.a, im.p, primes == 0);

@@ -1,5 +1,7 @@
 #include "kinematics/scaled_slice.hpp"
 
+#include <flint/ulong_extras.h>
+
 #include <stdexcept>
 
 namespace cuspidal {
@@ -7,12 +9,17 @@ namespace cuspidal {
 void split_square(const mpz_class& n, mpz_class* s, mpz_class* core, unsigned long limit) {
   mpz_class rest = n;
   *s = 1;
-  for (unsigned long f = 2; f <= limit && f * f <= rest; ++f) {
+  // Primes only: once every p^2 has been divided out, no composite f has f^2 | rest (the
+  // valuation of each of its primes is at most 1), so the composites would never divide.
+  n_primes_t primes;
+  n_primes_init(primes);
+  for (unsigned long f = n_primes_next(primes); f <= limit && f * f <= rest; f = n_primes_next(primes)) {
     while (mpz_divisible_ui_p(rest.get_mpz_t(), f * f)) {
       rest /= f * f;
       *s *= f;
     }
   }
+  n_primes_clear(primes);
   if (mpz_perfect_square_p(rest.get_mpz_t())) {
     mpz_class r;
     mpz_sqrt(r.get_mpz_t(), rest.get_mpz_t());

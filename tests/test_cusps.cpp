@@ -7,7 +7,9 @@
 
 #include "apps/batch/batch.hpp"
 #include "apps/engine/cusp_engine.hpp"
+#include "apps/engine/cusp_report.hpp"
 #include "apps/io/geometry_input.hpp"
+#include "apps/io/json.hpp"
 #include "roots/direct_kinematics.hpp"
 #include "test_seed.hpp"
 
@@ -318,5 +320,37 @@ TEST_CASE("zein2006: a 4-cusp window near L1 = 1.658 between the paper's first e
     CHECK(a.certified);
     CHECK(a.count() == count);
     CHECK(b.count() == count);
+  }
+}
+
+// The engine's threads share out independent exact work (the resultant's primes, Eq. 11's
+// products, the removed factors' fibers beside Q's roots) and apply the outcomes in one fixed
+// order: the whole report, every digit and reason, must be the same for 1, 2 and 3 threads.
+TEST_CASE("a slice's report does not depend on the engine's thread count", "[cusps]") {
+  auto report_text = [](const Geometry& g, const std::string& L1, int threads) {
+    CuspOptions o;
+    o.threads = threads;
+    const CuspReport r = compute_cusps(g, parse_exact_number(L1, "L1"), L1, o);
+    json::Writer w;
+    write_cusp_report_json(w, r, g, false);
+    return w.str();
+  };
+  // The paper's slices, a design with removed-factor cusps and symmetric poses (12,5,0,6,4,2),
+  // then seeded random designs.
+  std::vector<std::pair<Geometry, std::string>> cases = {
+      {geometry(kZein2006), "14.98"}, {geometry(kZein2006), "28.1"}, {geometry(kZein2006), "1.658"},
+      {geometry(kZein2006b), "5"},    {geometry(kZein2006b), "20"},  {geometry({"12", "5", "0", "6", "4", "2"}), "7"},
+      {geometry({"12", "5", "0", "6", "4", "2"}), "3"}};
+  for (const auto& d : batch::generate_geometries(12, cuspidal_test::seed(31))) {
+    GeometryInput in;
+    in.text = d.text;
+    cases.push_back({Geometry::from_strings(in), d.L1});
+  }
+  for (const auto& [g, L1] : cases) {
+    INFO("L1 = " << L1 << ", seed " << cuspidal_test::seed(31));
+    const std::string one = report_text(g, L1, 1);
+    CHECK(one.find("\"count\"") != std::string::npos);
+    CHECK(report_text(g, L1, 2) == one);
+    CHECK(report_text(g, L1, 3) == one);
   }
 }

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "kinematics/constraints.hpp"
+#include "kinematics/scaled_slice.hpp"
 #include "test_seed.hpp"
 
 using namespace cuspidal;
@@ -141,4 +142,43 @@ TEST_CASE("geometry validation names the field", "[kinematics]") {
   // Flat platforms (d2 + d3 = d1) are valid designs.
   CHECK(make({"3", "1.1", "2.7", "1.3", "0.9", "0.4"}).flat_platform());
   CHECK_FALSE(make({"15.91", "0", "10", "17.04", "16.54", "20.84"}).flat_platform());
+}
+
+TEST_CASE("split_square: n = s^2 core from planted factors, and against trial division by every integer", "[kinematics]") {
+  std::mt19937_64 rng(cuspidal_test::seed(23));
+  const unsigned long small_primes[] = {2, 3, 5, 7, 11, 13, 101, 997, 9973, 99991};
+  for (int trial = 0; trial < 200; ++trial) {
+    INFO("trial " << trial << " seed " << cuspidal_test::seed(23));
+    // A planted square part (primes to any power) and a square-free core (distinct primes, one
+    // of them possibly beyond the trial limit).
+    mpz_class s = 1, core = 1;
+    for (unsigned long p : small_primes) {
+      const int e = int(rng() % 4);
+      for (int k = 0; k < e; ++k) s *= p;
+      if (rng() % 3 == 0) core *= p;
+    }
+    if (rng() % 2) core *= mpz_class("1000003");  // a prime beyond the limit, to the first power
+    const mpz_class n = s * s * core;
+    mpz_class got_s, got_core;
+    split_square(n, &got_s, &got_core);
+    // The planted split unless the core itself is a square (core = 1 only).
+    CHECK(got_s * got_s * got_core == n);
+    CHECK(got_s == s);
+    CHECK(got_core == core);
+    // Trial division by every integer up to a small limit gives the same split.
+    const unsigned long limit = 1000;
+    mpz_class ref_s = 1, rest = n;
+    for (unsigned long f = 2; f <= limit && f * f <= rest; ++f)
+      while (mpz_divisible_ui_p(rest.get_mpz_t(), f * f)) rest /= f * f, ref_s *= f;
+    if (mpz_perfect_square_p(rest.get_mpz_t())) {
+      mpz_class r;
+      mpz_sqrt(r.get_mpz_t(), rest.get_mpz_t());
+      ref_s *= r;
+      rest = 1;
+    }
+    mpz_class lim_s, lim_core;
+    split_square(n, &lim_s, &lim_core, limit);
+    CHECK(lim_s == ref_s);
+    CHECK(lim_core == rest);
+  }
 }

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 
+#include "algebra/parallel.hpp"
 #include "elimination/cusp_points.hpp"
 #include "elimination/cusp_routes.hpp"
 #include "elimination/common_component.hpp"
@@ -51,8 +52,7 @@ class SliceRun {
       split();
       examine_theta1_pi();
       const auto t0 = Clock::now();
-      report_removed_factors();
-      const double isolate_ms = isolate_and_backsubstitute();
+      const double isolate_ms = removed_factors_and_q();
       report_cusps_at_pi();
       add_cusps_on_removed_factors();
       add_special_line_cusps();
@@ -117,7 +117,7 @@ class SliceRun {
       rep_.route_reason = "flat platform: the paper's route is void, switched to Whitney's condition";
     }
     const auto t0 = Clock::now();
-    eq_ = route_ == Route::Paper ? paper_route(s_, sys_) : whitney_route(s_);
+    eq_ = route_ == Route::Paper ? paper_route(s_, sys_, options_.threads) : whitney_route(s_);
     rep_.timings_ms.build = ms_since(t0);
   }
 
@@ -332,9 +332,37 @@ class SliceRun {
     rep_.removed.push_back(std::move(r));
   }
 
+  // The last step has two independent halves, run side by side when the slice has two threads:
+  // the removed factors' fibers (they refine the removed factors' roots, nothing else) and Q's
+  // isolation with the back-substitution over its real roots (they read R and the removed
+  // factors' polynomials). Each writes only its own outcome; the outcomes are then applied in
+  // the order of the one-thread run, so the report does not depend on the thread count.
+  double removed_factors_and_q() {
+    RemovedOutcome removed;
+    QOutcome q;
+    parallel_for(options_.threads, 2, [&](size_t half) {
+      if (half == 0) q = isolate_q();
+      else removed = examine_removed_factors();
+    });
+    for (auto& r : removed.reports) rep_.removed.push_back(std::move(r));
+    for (auto& c : removed.cusps) cusps_on_removed_.push_back(std::move(c));
+    for (const auto& why : removed.uncertified) uncertified(why);
+    rep_.timings_ms.isolate += q.isolate_ms;
+    backsubstitute_q(&q);
+    return q.isolate_ms;
+  }
+
+  struct RemovedCusp { PointRef pt; mpq_class lo, hi; };
+  struct RemovedOutcome {
+    std::vector<RemovedFactorReport> reports;
+    std::vector<RemovedCusp> cusps;
+    std::vector<std::string> uncertified;
+  };
+
   // Each removed factor with its reasons, and the fibers over its real roots re-examined so that
   // no genuine cusp is lost there.
-  void report_removed_factors() {
+  RemovedOutcome examine_removed_factors() {
+    RemovedOutcome out;
     for (auto& F : factors_) {
       if (!F.removed()) continue;
       RemovedFactorReport r;
@@ -361,15 +389,16 @@ class SliceRun {
           } else {
             ball_endpoints(real_part(F.roots[i].value), &lo, &hi);
           }
-          cusps_on_removed_.push_back({pt, lo, hi});
+          out.cusps.push_back({pt, lo, hi});
         }
         r.reexamined.insert(r.reexamined.end(), lines.begin(), lines.end());
         if (!ok)
-          uncertified("a real root of a removed factor (" + r.locus +
-                      ") carries a fiber point that could not be shown not to be a cusp");
+          out.uncertified.push_back("a real root of a removed factor (" + r.locus +
+                                    ") carries a fiber point that could not be shown not to be a cusp");
       }
-      rep_.removed.push_back(std::move(r));
+      out.reports.push_back(std::move(r));
     }
+    return out;
   }
 
   void add_cusp(const FiberVerdict& v, long multiplicity, const mpq_class& lo, const mpq_class& hi,
@@ -400,54 +429,79 @@ class SliceRun {
   }
 
   // Q over K: its real roots are this platform's by construction, and it has half the degree
-  // of its norm. If Q cannot be isolated (not square-free), fall back on the roots of the
-  // irreducible factors of the norm with their platform decisions. Returns the isolation time.
-  double isolate_and_backsubstitute() {
-    const auto t_isolate = Clock::now();
+  // of its norm. isolate_q isolates them and back-substitutes over each real one (reading only
+  // R, the removed factors' polynomials and the route's equations); backsubstitute_q then
+  // decides and records. If Q cannot be isolated (not square-free), the roots of the
+  // irreducible factors of the norm are used, with their platform decisions.
+  struct QOutcome {
     ZwPoly Q;
-    std::string qwhy;
-    std::unique_ptr<KRoots> qroots;
+    std::string why;                // why Q was not formed, if it was not
+    std::unique_ptr<KRoots> roots;  // null: Q not formed or not isolated
+    // Per root of Q (the real ones filled): the verdict, and the isolating interval as it stood
+    // right after that root's back-substitution (later roots refine the same isolation).
+    std::vector<FiberVerdict> verdicts;
+    std::vector<std::pair<mpq_class, mpq_class>> intervals;
+    double isolate_ms = 0;
+  };
+
+  QOutcome isolate_q() {
+    QOutcome q;
+    const auto t_isolate = Clock::now();
     std::vector<const ZwPoly*> locus_polys;
     for (const auto& L : eq_.loci) locus_polys.push_back(&L.poly);
-    if (quotient_by_removed(R_, factors_, s_.field, &Q, &qwhy, locus_polys)) {
-      qroots.reset(new KRoots(KPolynomial(Q, s_.field)));
+    if (quotient_by_removed(R_, factors_, s_.field, &q.Q, &q.why, locus_polys)) {
+      q.roots.reset(new KRoots(KPolynomial(q.Q, s_.field)));
       // A quick attempt first; a failure there is usually a repeated factor (a design with a
       // symmetry), which the exact gcd with Q' shows at once instead of raising the precision.
       const slong quick = 2 * precision::kIsolationStart;
-      if (!qroots->isolate(precision::kIsolationStart, quick) &&
-          (gcd_over_K(Q, derivative(Q), s_.field).degree() > 0 || !qroots->isolate(precision::next(quick))))
-        qroots.reset();
+      if (!q.roots->isolate(precision::kIsolationStart, quick) &&
+          (gcd_over_K(q.Q, derivative(q.Q), s_.field).degree() > 0 || !q.roots->isolate(precision::next(quick))))
+        q.roots.reset();
     }
-    const double isolate_ms = ms_since(t_isolate);
-    rep_.timings_ms.isolate += isolate_ms;
-    if (qroots) {
-      rep_.q_degree = Q.degree();
-      rep_.notes.push_back("real roots isolated on Q over K (degree " + std::to_string(Q.degree()) + ")");
-      for (size_t i = 0; i < qroots->roots().size(); ++i) {
-        if (!qroots->real()[i]) continue;
-        const RootAt at = [&, i](slong prec, Arb* t1) {
-          if (!qroots->refine(prec)) return false;
-          *t1 = real_part(qroots->roots()[i]);
-          return true;
-        };
-        const FiberVerdict v = back_substitute(eq_, s_, at, options_.digits);
+    q.isolate_ms = ms_since(t_isolate);
+    if (!q.roots) return q;
+    KRoots& roots = *q.roots;
+    q.verdicts.resize(roots.roots().size());
+    q.intervals.resize(roots.roots().size());
+    for (size_t i = 0; i < roots.roots().size(); ++i) {
+      if (!roots.real()[i]) continue;
+      const RootAt at = [&, i](slong prec, Arb* t1) {
+        if (!roots.refine(prec)) return false;
+        *t1 = real_part(roots.roots()[i]);
+        return true;
+      };
+      q.verdicts[i] = back_substitute(eq_, s_, at, options_.digits);
+      ball_endpoints(real_part(roots.roots()[i]), &q.intervals[i].first, &q.intervals[i].second);
+    }
+    return q;
+  }
+
+  void backsubstitute_q(QOutcome* q) {
+    if (q->roots) {
+      KRoots& roots = *q->roots;
+      rep_.q_degree = q->Q.degree();
+      rep_.notes.push_back("real roots isolated on Q over K (degree " + std::to_string(q->Q.degree()) + ")");
+      for (size_t i = 0; i < roots.roots().size(); ++i) {
+        if (!roots.real()[i]) continue;
+        const FiberVerdict& v = q->verdicts[i];
         mpq_class r;
         if (v.kind == FiberVerdict::kUndecided &&
-            rational_root([&](const mpq_class& x) { return qroots->compare(i, x); }, &r) && exact_rational_fiber(r))
+            rational_root([&](const mpq_class& x) { return roots.compare(i, x); }, &r) && exact_rational_fiber(r))
           continue;
         if (!accept(v)) continue;
-        mpq_class lo, hi;
-        ball_endpoints(real_part(qroots->roots()[i]), &lo, &hi);
+        const mpq_class& lo = q->intervals[i].first;
+        const mpq_class& hi = q->intervals[i].second;
         // A root found exactly (a point interval, e.g. t1 = 0) is checked by Q(lo) = 0.
-        const KPolynomial& P = qroots->polynomial();
+        const KPolynomial& P = roots.polynomial();
         add_cusp(v, 1, lo, hi,
                  lo == hi ? P.sign_at(lo) == Sign::Zero : opposite_signs(P.sign_at(lo), P.sign_at(hi)));
       }
-      return isolate_ms;
+      return;
     }
+    const std::string& qwhy = q->why;
     rep_.notes.push_back(qwhy.empty() ? "Q over K has multiple roots (not square-free); roots taken from the norm's factors"
                                       : "Q over K not formed (" + qwhy + "); roots taken from the norm's factors");
-    if (!factor_kept_part()) return isolate_ms;
+    if (!factor_kept_part()) return;
     for (auto& F : factors_) {
       if (F.removed()) continue;
       std::string why;
@@ -477,7 +531,6 @@ class SliceRun {
         add_cusp(v, F.multiplicity, lo, hi, exact_root || exact_sign_change(F.f, lo, hi));
       }
     }
-    return isolate_ms;
   }
 
   // Cusps on the theta1 = pi fiber: theta1 = pi exactly; alpha and the lengths to the digits.
@@ -574,7 +627,6 @@ class SliceRun {
   ZwPoly R_;
   std::vector<ResultantFactor> factors_;
   std::vector<PointRef> cusps_at_pi_;
-  struct RemovedCusp { PointRef pt; mpq_class lo, hi; };
   std::vector<RemovedCusp> cusps_on_removed_;
 };
 
