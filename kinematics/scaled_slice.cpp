@@ -1,7 +1,5 @@
 #include "kinematics/scaled_slice.hpp"
 
-#include <flint/ulong_extras.h>
-
 #include <stdexcept>
 
 namespace cuspidal {
@@ -9,17 +7,19 @@ namespace cuspidal {
 void split_square(const mpz_class& n, mpz_class* s, mpz_class* core, unsigned long limit) {
   mpz_class rest = n;
   *s = 1;
-  // Primes only: once every p^2 has been divided out, no composite f has f^2 | rest (the
-  // valuation of each of its primes is at most 1), so the composites would never divide.
-  n_primes_t primes;
-  n_primes_init(primes);
-  for (unsigned long f = n_primes_next(primes); f <= limit && f * f <= rest; f = n_primes_next(primes)) {
+  // Trial divisors 2, 3, 5 and then only the integers prime to 30 (a wheel: 8 in every 30).
+  // Skipping composites is safe: once every p^2 has been divided out, no composite f has
+  // f^2 | rest (each of its primes then divides rest at most once). No sieve, no allocation.
+  static const unsigned long gaps[8] = {6, 4, 2, 4, 2, 4, 6, 2};  // 1, 7, 11, 13, 17, 19, 23, 29, 31, ...
+  auto strip = [&](unsigned long f) {
     while (mpz_divisible_ui_p(rest.get_mpz_t(), f * f)) {
       rest /= f * f;
       *s *= f;
     }
-  }
-  n_primes_clear(primes);
+  };
+  for (unsigned long f : {2ul, 3ul, 5ul})
+    if (f <= limit && f * f <= rest) strip(f);
+  for (unsigned long f = 7, k = 1; f <= limit && f * f <= rest; f += gaps[k], k = (k + 1) % 8) strip(f);
   if (mpz_perfect_square_p(rest.get_mpz_t())) {
     mpz_class r;
     mpz_sqrt(r.get_mpz_t(), rest.get_mpz_t());

@@ -181,4 +181,7 @@ TEST_CASE("split_square: n = s^2 core from planted factors, and against trial di
     CHECK(lim_s == ref_s);
     CHECK(lim_core == rest);
   }
+  mpz_class s0, core0;
+  split_square(0, &s0, &core0);  // ends (a flat platform has 4 d1^2 d3^2 - p^2 = 0)
+  CHECK(s0 * s0 * core0 == 0);
 }
