@@ -40,14 +40,13 @@ const char* const kWhitneyL3LocusReason =
     "dL3^2/dtheta1 = dL3^2/dalpha = 0 (L3 stationary, e.g. L3 = 0): there a point with L3 = 0 is not a cusp (the leg "
     "is not differentiable, paper Sec. IV) and one with L3 > 0 is decided by the condition of the first row";
 
-RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys, int threads) {
+RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys) {
   RouteEquations r;
   r.route = Route::Paper;
-  PaperEquations e = paper_equations(s, sys, Content::Primitive, threads);
+  PaperEquations e = paper_equations(s, sys);
   r.curve2 = e.eq6;
   r.condition2 = e.eq11;
   r.loci.push_back(half_angle_locus());
-  // (The six small resultants are not worth a thread: measured slower shared out.)
   for (const auto& p : paper_locus_pairs()) r.loci.push_back(locus_from(p.name, p.reason, e.k[p.a], e.k[p.b], s));
   r.curve = SlicePolynomial::from(r.curve2);
   r.condition = SlicePolynomial::from(r.condition2);

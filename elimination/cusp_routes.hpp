@@ -60,8 +60,7 @@ extern const char* const kWhitneyL3LocusReason;
 // Res_t(f1, f2) as a locus (its norm too).
 Locus locus_from(const std::string& name, const std::string& reason, const ZwPoly2& f1, const ZwPoly2& f2,
                  const ScaledSlice& s);
-// threads: shares out Eq. 11's independent exact products (the result does not depend on it).
-RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys, int threads = 1);
+RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys);
 RouteEquations whitney_route(const ScaledSlice& s);
 
 }  // namespace engine

@@ -421,11 +421,28 @@ void image_of_resultant(const ZwPoly2& f, const ZwPoly2& g, long N, bool rationa
   out->ok = ok;
 }
 
-void crt_accumulate(ZPoly* acc, const Fmpz& modulus, const std::vector<ulong>& image, ulong p, bool first) {
-  NmodPoly x(p);
-  for (size_t k = 0; k < image.size(); ++k) nmod_poly_set_coeff_ui(x.get(), slong(k), image[k]);
-  if (first) fmpz_poly_set_nmod_poly(acc->get(), x.get());  // symmetric residues
-  else fmpz_poly_CRT_ui(acc->get(), acc->get(), modulus.get(), x.get(), 1);
+// The polynomial whose coefficients are congruent to the images modulo their primes, with
+// symmetric residues: one product tree over all the primes, then each coefficient recombined
+// at once (folding the primes in one at a time costs quadratically in their count).
+void crt_combine(ZPoly* out, const std::vector<const std::vector<ulong>*>& images, const std::vector<ulong>& primes) {
+  size_t len = 0;
+  for (const auto* v : images) len = std::max(len, v->size());
+  fmpz_poly_zero(out->get());
+  if (len == 0) return;
+  fmpz_comb_t comb;
+  fmpz_comb_temp_t temp;
+  fmpz_comb_init(comb, primes.data(), slong(primes.size()));
+  fmpz_comb_temp_init(temp, comb);
+  std::vector<ulong> residues(primes.size());
+  fmpz_poly_fit_length(out->get(), slong(len));
+  for (size_t k = 0; k < len; ++k) {
+    for (size_t j = 0; j < images.size(); ++j) residues[j] = k < images[j]->size() ? (*images[j])[k] : 0;
+    fmpz_multi_CRT_ui(out->get()->coeffs + k, residues.data(), comb, temp, 1);
+  }
+  _fmpz_poly_set_length(out->get(), slong(len));
+  _fmpz_poly_normalise(out->get());
+  fmpz_comb_temp_clear(temp);
+  fmpz_comb_clear(comb);
 }
 
 }  // namespace
@@ -442,10 +459,9 @@ ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const QuadraticF
   const long N = long(m) * g.deg1() + long(n) * f.deg1();  // degree bound in t1
   const long bound_bits = resultant_bound_bits(f, g, K) + 1;  // sign
 
-  ZwPoly R;  // accumulated by CRT over the primes
+  std::vector<PrimeImage> good;  // the images of the primes used, in order
   Fmpz modulus;
   fmpz_one(modulus.get());
-  int primes = 0;
   ulong p = (UWORD(1) << 62);
   threads = std::max(1, threads);
   while (long(fmpz_bits(modulus.get())) <= bound_bits) {
@@ -467,14 +483,23 @@ ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const QuadraticF
       batch.push_back(std::move(im));
     }
     parallel_for(threads, batch.size(), [&](size_t k) { image_of_resultant(f, g, N, rational, &batch[k]); });
-    for (const auto& im : batch) {
+    for (auto& im : batch) {
       if (!im.ok) continue;
-      crt_accumulate(&R.a, modulus, im.a, im.p, primes == 0);
-      if (!rational) crt_accumulate(&R.b, modulus, im.b, im.p, primes == 0);
       fmpz_mul_ui(modulus.get(), modulus.get(), im.p);
-      ++primes;
+      good.push_back(std::move(im));
     }
   }
+  const int primes = int(good.size());
+  std::vector<ulong> moduli;
+  std::vector<const std::vector<ulong>*> a_images, b_images;
+  for (const auto& im : good) {
+    moduli.push_back(im.p);
+    a_images.push_back(&im.a);
+    b_images.push_back(&im.b);
+  }
+  ZwPoly R;
+  crt_combine(&R.a, a_images, moduli);
+  if (!rational) crt_combine(&R.b, b_images, moduli);
   if (stats) {
     stats->primes = primes;
     stats->points = int(N + 1);

@@ -1,7 +1,5 @@
 #include "kinematics/slice_equations.hpp"
 
-#include "algebra/parallel.hpp"
-
 namespace cuspidal {
 namespace {
 
@@ -71,37 +69,30 @@ F adjugate_form(const SliceForms& forms, const ConstraintSystem& c, const std::a
 }
 
 ZwPoly2 eq11_with(const SliceForms& forms, const ConstraintSystem& c, const std::array<F, 6>& k, int row, int col,
-                  Content content, int threads = 1) {
+                  Content content) {
   const HalfAngleAlgebra& A = forms.algebra;
   std::array<F, 3> u, v;
   for (int i = 0; i < 3; ++i) {
     u[i] = adjugate_form(forms, c, k, row, i);
     v[i] = i == row && col == row ? u[i] : adjugate_form(forms, c, k, i, col);
   }
-  // v^T (sum_k u_k H_k) v = sum_k u_k (v^T H_k v); H_k symmetric. The products v_i v_j, then the
-  // three terms u_m (v^T H_m v), are independent exact computations (threads only share them out).
-  static const std::array<std::pair<int, int>, 6> upper = {{{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}}};
+  // v^T (sum_k u_k H_k) v = sum_k u_k (v^T H_k v); H_k symmetric.
   std::array<std::array<F, 3>, 3> vv;
-  parallel_for(threads, upper.size(), [&](size_t n) {
-    const auto [i, j] = upper[n];
-    vv[i][j] = A.mul(v[i], v[j]);
-  });
-  std::array<F, 3> term;
-  parallel_for(threads, 3, [&](size_t m) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) vv[i][j] = A.mul(v[i], v[j]);
+  F total = F::constant(0);
+  for (int m = 0; m < 3; ++m) {
     F quad = F::constant(0);
     for (int i = 0; i < 3; ++i)
       for (int j = i; j < 3; ++j) {
         if (c.hessian[m][i][j].is_zero()) continue;
-        F h = forms.evaluate(c.hessian[m][i][j]);
-        F term_ij = A.mul(vv[i][j], h);
-        if (i != j) term_ij.num = scale(term_ij.num, 2);
-        A.add_to(&quad, term_ij);
+        F term = A.mul(vv[i][j], forms.evaluate(c.hessian[m][i][j]));
+        if (i != j) term.num = scale(term.num, 2);
+        A.add_to(&quad, term);
       }
     A.reduce(&quad);
-    term[m] = A.mul(u[m], quad);
-  });
-  F total = F::constant(0);
-  for (int m = 0; m < 3; ++m) A.add_to(&total, term[m]);
+    A.add_to(&total, A.mul(u[m], quad));
+  }
   return finish(A, total, content);
 }
 
@@ -111,13 +102,13 @@ ZwPoly2 eq11_form(const SliceForms& forms, const ConstraintSystem& c, int row, i
   return eq11_with(forms, c, k_forms(forms, c), row, col, content);
 }
 
-PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c, Content content, int threads) {
+PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c, Content content) {
   SliceForms forms(s);
   const HalfAngleAlgebra& A = forms.algebra;
   const std::array<F, 6> k = k_forms(forms, c);
   PaperEquations e;
   e.eq6 = finish(A, forms.evaluate(c.eq6_times_L1L2L3), content);
-  e.eq11 = eq11_with(forms, c, k, 0, 0, content, threads);
+  e.eq11 = eq11_with(forms, c, k, 0, 0, content);
   for (int i = 0; i < 6; ++i) e.k[i] = finish(A, k[i], content);
   return e;
 }

@@ -33,9 +33,8 @@ struct PaperEquations {
 ZwPoly2 eq11_form(const SliceForms& forms, const ConstraintSystem& c, int row, int col,
                   Content content = Content::Primitive);
 
-// threads: Eq. 11's independent products shared out (the result does not depend on it).
 PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c,
-                               Content content = Content::Primitive, int threads = 1);
+                               Content content = Content::Primitive);
 
 // Whitney's route on the pose map F(theta1, alpha) = (L2^2, L3^2):
 //   g  = det dF (singular curve),
