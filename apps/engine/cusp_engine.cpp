@@ -332,21 +332,27 @@ class SliceRun {
     rep_.removed.push_back(std::move(r));
   }
 
-  // The last step has two independent halves, run side by side when the slice has two threads:
-  // the removed factors' fibers (they refine the removed factors' roots, nothing else) and Q's
-  // isolation with the back-substitution over its real roots (they read R and the removed
-  // factors' polynomials). Each writes only its own outcome; the outcomes are then applied in
-  // the order of the one-thread run, so the report does not depend on the thread count.
+  // The last step has independent parts, shared out when the slice has threads: Q's isolation
+  // with the back-substitution over its real roots (they read R and the removed factors'
+  // polynomials), and each removed factor's fibers (they refine that factor's roots, nothing
+  // else). Q is taken first, then the factors one by one, so that a slower second thread only
+  // takes what it has time for. Each part writes only its own outcome; the outcomes are applied
+  // in the order of the one-thread run, so the report does not depend on the thread count.
   double removed_factors_and_q() {
-    RemovedOutcome removed;
+    std::vector<size_t> removed_index;
+    for (size_t i = 0; i < factors_.size(); ++i)
+      if (factors_[i].removed()) removed_index.push_back(i);
+    std::vector<RemovedOutcome> removed(removed_index.size());
     QOutcome q;
-    parallel_for(options_.threads, 2, [&](size_t half) {
-      if (half == 0) q = isolate_q();
-      else removed = examine_removed_factors();
+    parallel_for(options_.threads, 1 + removed_index.size(), [&](size_t part) {
+      if (part == 0) q = isolate_q();
+      else removed[part - 1] = examine_removed_factor(&factors_[removed_index[part - 1]]);
     });
-    for (auto& r : removed.reports) rep_.removed.push_back(std::move(r));
-    for (auto& c : removed.cusps) cusps_on_removed_.push_back(std::move(c));
-    for (const auto& why : removed.uncertified) uncertified(why);
+    for (auto& r : removed) {
+      rep_.removed.push_back(std::move(r.report));
+      for (auto& c : r.cusps) cusps_on_removed_.push_back(std::move(c));
+      for (const auto& why : r.uncertified) uncertified(why);
+    }
     rep_.timings_ms.isolate += q.isolate_ms;
     backsubstitute_q(&q);
     return q.isolate_ms;
@@ -354,49 +360,46 @@ class SliceRun {
 
   struct RemovedCusp { PointRef pt; mpq_class lo, hi; };
   struct RemovedOutcome {
-    std::vector<RemovedFactorReport> reports;
+    RemovedFactorReport report;
     std::vector<RemovedCusp> cusps;
     std::vector<std::string> uncertified;
   };
 
-  // Each removed factor with its reasons, and the fibers over its real roots re-examined so that
+  // A removed factor with its reasons, and the fibers over its real roots re-examined so that
   // no genuine cusp is lost there.
-  RemovedOutcome examine_removed_factors() {
+  RemovedOutcome examine_removed_factor(ResultantFactor* factor) {
+    ResultantFactor& F = *factor;
     RemovedOutcome out;
-    for (auto& F : factors_) {
-      if (!F.removed()) continue;
-      RemovedFactorReport r;
-      r.degree = F.degree_over_K;
-      r.multiplicity = F.multiplicity;
-      r.real_roots = F.real_platform_roots();
-      for (size_t k = 0; k < F.loci.size(); ++k) {
-        const Locus& L = eq_.loci[F.loci[k]];
-        r.reason += (k ? "; " : "") + L.reason;
-        r.locus += (k ? "," : "") + L.name;
-      }
-      r.check = F.check;
-      for (size_t i = 0; i < F.roots.size(); ++i) {
-        if (!(F.roots[i].real && F.roots[i].this_platform)) continue;
-        bool ok = true;
-        std::vector<PointRef> found;
-        auto lines = reexamine(eq_, s_, sys_, &F, i, &ok, &found);
-        for (const auto& pt : found) {
-          mpq_class lo, hi;
-          if (F.f.degree() == 1) {
-            lo = hi = mpq_class(-F.f.coeff(0), F.f.coeff(1));
-            lo.canonicalize();
-            hi = lo;
-          } else {
-            ball_endpoints(real_part(F.roots[i].value), &lo, &hi);
-          }
-          out.cusps.push_back({pt, lo, hi});
+    RemovedFactorReport& r = out.report;
+    r.degree = F.degree_over_K;
+    r.multiplicity = F.multiplicity;
+    r.real_roots = F.real_platform_roots();
+    for (size_t k = 0; k < F.loci.size(); ++k) {
+      const Locus& L = eq_.loci[F.loci[k]];
+      r.reason += (k ? "; " : "") + L.reason;
+      r.locus += (k ? "," : "") + L.name;
+    }
+    r.check = F.check;
+    for (size_t i = 0; i < F.roots.size(); ++i) {
+      if (!(F.roots[i].real && F.roots[i].this_platform)) continue;
+      bool ok = true;
+      std::vector<PointRef> found;
+      auto lines = reexamine(eq_, s_, sys_, &F, i, &ok, &found);
+      for (const auto& pt : found) {
+        mpq_class lo, hi;
+        if (F.f.degree() == 1) {
+          lo = hi = mpq_class(-F.f.coeff(0), F.f.coeff(1));
+          lo.canonicalize();
+          hi = lo;
+        } else {
+          ball_endpoints(real_part(F.roots[i].value), &lo, &hi);
         }
-        r.reexamined.insert(r.reexamined.end(), lines.begin(), lines.end());
-        if (!ok)
-          out.uncertified.push_back("a real root of a removed factor (" + r.locus +
-                                    ") carries a fiber point that could not be shown not to be a cusp");
+        out.cusps.push_back({pt, lo, hi});
       }
-      out.reports.push_back(std::move(r));
+      r.reexamined.insert(r.reexamined.end(), lines.begin(), lines.end());
+      if (!ok)
+        out.uncertified.push_back("a real root of a removed factor (" + r.locus +
+                                  ") carries a fiber point that could not be shown not to be a cusp");
     }
     return out;
   }
