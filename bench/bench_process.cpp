@@ -1,13 +1,17 @@
 // Issue 11's whole-process target: `cuspidal cusps --geometry zein2006 --L1 14.98 --json` from
 // exec to exit, what a script pays per call, beside `cuspidal --version` (the floor: loading
 // the binary and its libraries, nothing computed) and one `dk` call. The binary is the
-// `cuspidal` next to this program. Usage: bench_process [runs=31]
+// `cuspidal` next to this program; then the slice's own time in those fresh processes (the
+// report's timings_ms.total), so that the process's share is the difference. Usage:
+// bench_process [runs=31]
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <climits>
+#include <fstream>
+#include <iterator>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -26,14 +30,15 @@ std::string sibling(const char* name) {
   return path.substr(0, path.rfind('/') + 1) + name;
 }
 
-// One process, its output to /dev/null; false when it does not exit with status 0.
-bool run(const std::vector<std::string>& args) {
+// One process, its output to `out` (/dev/null unless asked); false when it does not exit with
+// status 0.
+bool run(const std::vector<std::string>& args, const char* out = "/dev/null") {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   posix_spawn_file_actions_t io;
   posix_spawn_file_actions_init(&io);
-  posix_spawn_file_actions_addopen(&io, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&io, STDOUT_FILENO, out, O_WRONLY | O_CREAT | O_TRUNC, 0600);
   pid_t pid = 0;
   const int rc = posix_spawn(&pid, argv[0], &io, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&io);
@@ -41,6 +46,14 @@ bool run(const std::vector<std::string>& args) {
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+// The slice's own time inside a fresh process: the report's timings_ms.total (0 if absent).
+double reported_total_ms(const std::string& path) {
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = text.find("\"total\":", text.find("\"timings_ms\""));
+  return at == std::string::npos ? 0 : std::atof(text.c_str() + at + 8);
 }
 
 }  // namespace
@@ -58,6 +71,24 @@ int main(int argc, char** argv) {
         {bin, "cusps", "--geometry", "zein2006", "--L1", "14.98", "--json", "--threads", "1"});
   timed("process: dk zein2006 L=(14.98,15.38,12) --json",
         {bin, "dk", "--geometry", "zein2006", "--L", "14.98,15.38,12", "--json"});
+  // The same fresh processes, the slice's own time as the report gives it: what the process
+  // adds around a cold slice (loading, reading, writing) is the difference.
+  char out[] = "/tmp/cuspidal-bench-process-XXXXXX";
+  const int fd = mkstemp(out);
+  if (fd >= 0) {
+    close(fd);
+    for (const char* threads : {"2", "1"}) {
+      std::vector<double> totals;
+      for (int i = 0; i < runs; ++i) {
+        ok = run({bin, "cusps", "--geometry", "zein2006", "--L1", "14.98", "--json", "--threads", threads}, out) && ok;
+        totals.push_back(reported_total_ms(out));
+      }
+      std::printf("%-48s median %9.2f ms  (n=%d, timings_ms.total of each fresh process)\n",
+                  (std::string("in process, cold slice, --threads ") + threads).c_str(), cuspidal_bench::median(totals),
+                  runs);
+    }
+    unlink(out);
+  }
   if (!ok) std::printf("a process did not exit with status 0\n");
   std::printf("target (issue 11): the cusps process <= 25 ms\n");
   return ok ? 0 : 1;

@@ -12,6 +12,7 @@ Locus locus_from(const std::string& name, const std::string& reason, const ZwPol
   l.reason = reason;
   l.poly = resultant_in_t(f1, f2, s.field);
   l.norm = norm(l.poly, s.field);
+  l.norm_factors = irreducible_factors(l.norm);
   return l;
 }
 
@@ -40,14 +41,17 @@ const char* const kWhitneyL3LocusReason =
     "dL3^2/dtheta1 = dL3^2/dalpha = 0 (L3 stationary, e.g. L3 = 0): there a point with L3 = 0 is not a cusp (the leg "
     "is not differentiable, paper Sec. IV) and one with L3 > 0 is decided by the condition of the first row";
 
-RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys) {
+RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys, int threads) {
   RouteEquations r;
   r.route = Route::Paper;
-  PaperEquations e = paper_equations(s, sys);
+  r.loci.push_back(half_angle_locus());
+  // The loci need only the k_i: they are built beside Eq. 11, the largest part of the build.
+  const PaperEquations e = paper_equations(s, sys, Content::Primitive, threads, [&](const PaperEquations& early) {
+    for (const auto& p : paper_locus_pairs())
+      r.loci.push_back(locus_from(p.name, p.reason, early.k[p.a], early.k[p.b], s));
+  });
   r.curve2 = e.eq6;
   r.condition2 = e.eq11;
-  r.loci.push_back(half_angle_locus());
-  for (const auto& p : paper_locus_pairs()) r.loci.push_back(locus_from(p.name, p.reason, e.k[p.a], e.k[p.b], s));
   r.curve = SlicePolynomial::from(r.curve2);
   r.condition = SlicePolynomial::from(r.condition2);
   return r;

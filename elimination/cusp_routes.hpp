@@ -60,7 +60,8 @@ extern const char* const kWhitneyL3LocusReason;
 // Res_t(f1, f2) as a locus (its norm too).
 Locus locus_from(const std::string& name, const std::string& reason, const ZwPoly2& f1, const ZwPoly2& f2,
                  const ScaledSlice& s);
-RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys);
+// threads >= 2: the loci are built beside Eq. 11 (the result does not depend on it).
+RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys, int threads = 1);
 RouteEquations whitney_route(const ScaledSlice& s);
 
 }  // namespace engine

@@ -25,7 +25,21 @@ Locus half_angle_locus() {
   l.poly.a.set_coeff(0, 1);
   l.poly.a.set_coeff(2, 1);
   l.norm = l.poly.a * l.poly.a;
+  l.norm_factors = irreducible_factors(l.norm);
   return l;
+}
+
+std::vector<ZPoly> irreducible_factors(const ZPoly& f) {
+  std::vector<ZPoly> out;
+  if (f.degree() <= 0) return out;
+  FmpzPolyFactor lf;
+  fmpz_poly_factor(lf.get(), f.get());
+  for (slong i = 0; i < lf.get()->num; ++i) {
+    ZPoly c;
+    fmpz_poly_set(c.get(), lf.get()->p + i);
+    out.push_back(std::move(c));
+  }
+  return out;
 }
 
 namespace {
@@ -173,14 +187,12 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
     std::vector<ZPoly> candidates;
     for (const Locus& L : loci) {
       if (L.norm.degree() <= 0) continue;
-      FmpzPolyFactor lf;
-      fmpz_poly_factor(lf.get(), L.norm.get());
-      for (slong i = 0; i < lf.get()->num; ++i) {
-        ZPoly c;
-        fmpz_poly_set(c.get(), lf.get()->p + i);
+      // A locus made elsewhere may come unfactored.
+      const std::vector<ZPoly> computed = L.norm_factors.empty() ? irreducible_factors(L.norm) : std::vector<ZPoly>();
+      for (const ZPoly& c : L.norm_factors.empty() ? computed : L.norm_factors) {
         bool seen = false;
         for (const auto& d : candidates) seen = seen || d == c;
-        if (!seen) candidates.push_back(std::move(c));
+        if (!seen) candidates.push_back(c);
       }
     }
     // c^e | R gives c^(2e) | N(R) (c^e when K = Q, where N(R) = R); what is left of c in

@@ -22,7 +22,11 @@ struct Locus {
   std::string reason;  // why its roots carry no cusp
   ZwPoly poly;         // in K[t1]
   ZPoly norm;          // N(poly) in Z[t1]
+  std::vector<ZPoly> norm_factors;  // the irreducible factors of norm (locus_from factors it)
 };
+
+// The distinct irreducible factors of f over Q (none when deg f <= 0).
+std::vector<ZPoly> irreducible_factors(const ZPoly& f);
 
 struct FactorRoot {
   Acb value;             // certified enclosure (real ones have exactly zero imaginary part)

@@ -1,5 +1,7 @@
 #include "kinematics/slice_equations.hpp"
 
+#include "algebra/parallel.hpp"
+
 namespace cuspidal {
 namespace {
 
@@ -102,14 +104,19 @@ ZwPoly2 eq11_form(const SliceForms& forms, const ConstraintSystem& c, int row, i
   return eq11_with(forms, c, k_forms(forms, c), row, col, content);
 }
 
-PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c, Content content) {
+PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c, Content content, int threads,
+                               const std::function<void(const PaperEquations&)>& alongside) {
   SliceForms forms(s);
   const HalfAngleAlgebra& A = forms.algebra;
   const std::array<F, 6> k = k_forms(forms, c);
   PaperEquations e;
   e.eq6 = finish(A, forms.evaluate(c.eq6_times_L1L2L3), content);
-  e.eq11 = eq11_with(forms, c, k, 0, 0, content);
   for (int i = 0; i < 6; ++i) e.k[i] = finish(A, k[i], content);
+  // Two independent parts: Eq. 11 writes e.eq11 only, `alongside` reads eq6 and k only.
+  parallel_for(alongside ? threads : 1, alongside ? 2 : 1, [&](size_t part) {
+    if (part == 0) e.eq11 = eq11_with(forms, c, k, 0, 0, content);
+    else alongside(e);
+  });
   return e;
 }
 

@@ -117,7 +117,7 @@ class SliceRun {
       rep_.route_reason = "flat platform: the paper's route is void, switched to Whitney's condition";
     }
     const auto t0 = Clock::now();
-    eq_ = route_ == Route::Paper ? paper_route(s_, sys_) : whitney_route(s_);
+    eq_ = route_ == Route::Paper ? paper_route(s_, sys_, options_.threads) : whitney_route(s_);
     rep_.timings_ms.build = ms_since(t0);
   }
 
