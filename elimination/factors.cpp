@@ -7,6 +7,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "algebra/parallel.hpp"
 #include "roots/precision.hpp"
 #include "roots/univariate_kernel.hpp"
 
@@ -220,24 +221,33 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
     }
   }
   st.factor_ms += since(t0);
-  bool ok = true;
-  for (size_t i = 0; i < pieces.size() && ok; ++i) {
+  // Each piece on its own (shared out when threads > 1): its factor, the loci it lies on, its
+  // roots. The outcomes are then taken in order up to the first failure, as one thread would.
+  struct Outcome {
     ResultantFactor F;
+    bool loci_ok = true, roots_ok = true;
+    std::string why;
+    double loci_ms = 0, isolate_ms = 0;
+  };
+  std::vector<Outcome> outcomes(pieces.size());
+  parallel_for(opt.threads, pieces.size(), [&](size_t i) {
+    Outcome& out = outcomes[i];
+    ResultantFactor& F = out.F;
     F.f = pieces[i].f;
     F.exponent_in_norm = pieces[i].exponent;
     F.divides_R = rational || (pieces[i].divides_R >= 0 ? pieces[i].divides_R == 1 : divides_exactly(F.f, R));
     F.degree_over_K = F.divides_R ? F.f.degree() : F.f.degree() / 2;
     F.multiplicity = (F.divides_R && !rational) ? F.exponent_in_norm / 2 : F.exponent_in_norm;
-    t0 = Clock::now();
+    auto t = Clock::now();
     // Loci: f | L exactly when f divides R; otherwise f | N(L) and L(r) = 0 at a platform root.
-    for (size_t j = 0; j < loci.size() && ok; ++j) {
+    for (size_t j = 0; j < loci.size(); ++j) {
       const Locus& L = loci[j];
       if (F.divides_R) {
         if (divides_exactly(F.f, L.poly)) F.loci.push_back(int(j));
         continue;
       }
       if (!L.norm.divisible_by(F.f)) continue;
-      if (!(ok = ensure_platform_roots(&F, R, K, opt.root_prec, why))) break;
+      if (!(out.loci_ok = ensure_platform_roots(&F, R, K, opt.root_prec, &out.why))) break;
       const FactorRoot* platform_root = nullptr;
       for (const auto& r : F.roots)
         if (r.this_platform) { platform_root = &r; break; }
@@ -247,8 +257,8 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
         side = which_conjugate(L.poly, platform_root->value, K, prec);
       if (side > 0) F.loci.push_back(int(j));
     }
-    st.loci_ms += since(t0);
-    if (!ok) break;
+    out.loci_ms = since(t);
+    if (!out.loci_ok) return;
     if (F.removed()) {
       F.check = F.divides_R ? "exact division: the factor divides the locus polynomial"
                             : "the factor divides the locus's norm, and the locus vanishes at this platform's roots "
@@ -257,13 +267,25 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
     // Removed factors' real roots are re-examined; kept ones are isolated here unless the
     // caller isolates Q over K itself.
     if (F.removed() || !opt.lazy_kept_roots) {
-      t0 = Clock::now();
-      ok = ensure_platform_roots(&F, R, K, opt.root_prec, why);
-      st.isolate_ms += since(t0);
+      t = Clock::now();
+      out.roots_ok = ensure_platform_roots(&F, R, K, opt.root_prec, &out.why);
+      out.isolate_ms = since(t);
     }
-    factors->push_back(std::move(F));
+  });
+  for (auto& out : outcomes) {
+    st.loci_ms += out.loci_ms;
+    st.isolate_ms += out.isolate_ms;
+    if (!out.loci_ok) {
+      *why = out.why;
+      return false;
+    }
+    factors->push_back(std::move(out.F));
+    if (!out.roots_ok) {
+      *why = out.why;
+      return false;
+    }
   }
-  return ok;
+  return true;
 }
 
 bool factor_kept(const ZwPoly& R, const QuadraticField& K, std::vector<ResultantFactor>* factors, std::string* why,

@@ -57,6 +57,7 @@ struct FactorOptions {
   // Leave the kept part of N(R) unfactored (one `unfactored` entry): the caller works with Q over
   // K and factors the kept part only when it needs its factors (factor_kept).
   bool lazy_kept_factors = false;
+  int threads = 1;  // the factors' loci and roots shared out (the result does not depend on it)
 };
 
 struct FactorStats {

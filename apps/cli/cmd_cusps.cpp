@@ -1,5 +1,6 @@
 #include <iostream>
 
+#include "algebra/parallel.hpp"
 #include "apps/cli/args.hpp"
 #include "apps/cli/commands.hpp"
 #include "apps/io/geometry_input.hpp"
@@ -19,12 +20,14 @@ int run_cusps(const std::vector<std::string>& argv) {
   flags.boolean("--json", json, "write the report as JSON");
   flags.boolean("--explain", explain, "explain the certification in the table");
   if (!flags.parse_args(argv)) return kExitOk;
+  CuspOptions opt;
+  opt.threads = int_flag(flags, "--threads", threads, 2, 1, 64);
+  // The engine's threads start now: a CPU that was idle wakes up while the input is read.
+  WorkerPool workers(opt.threads);
   const Geometry g = resolve_geometry(geometry, "--geometry");
   const mpq_class L1 = parse_leg_length(L1_text, "--L1");
-  CuspOptions opt;
   opt.digits = int_flag(flags, "--digits", digits, 15, 1, 1000);
   opt.route = route_flag(route);
-  opt.threads = int_flag(flags, "--threads", threads, 2, 1, 64);
   const CuspReport r = compute_cusps(g, L1, L1_text, opt);
   if (json) {
     json::Writer w;

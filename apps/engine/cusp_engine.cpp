@@ -5,6 +5,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "algebra/parallel.hpp"
 #include "elimination/cusp_points.hpp"
@@ -272,6 +273,7 @@ class SliceRun {
     FactorOptions fopt;
     fopt.lazy_kept_roots = true;    // Q is isolated over K instead
     fopt.lazy_kept_factors = true;  // and factored only if that fails (factor_kept_part)
+    fopt.threads = options_.threads;
     if (!split_resultant(R_, s_.field, eq_.loci, &factors_, &why, fopt, &fstats)) uncertified(why);
     // "factor": factoring the norm and proving each removed factor's reason; "isolate": the
     // certified root enclosures with their platform-versus-mirror decisions.
@@ -638,6 +640,10 @@ class SliceRun {
 CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::string& L1_text,
                          const CuspOptions& options) {
   check_length_ratio(g, L1);
+  // Threads for the slice's parallel steps, unless the caller keeps some (the cusps command
+  // starts them before reading its input).
+  std::optional<WorkerPool> workers;
+  if (options.threads > 1 && !WorkerPool::of_this_thread()) workers.emplace(options.threads);
   return SliceRun(g, L1, L1_text, options).run();
 }
 
