@@ -25,14 +25,22 @@ void take(std::atomic<size_t>& next, size_t n, const std::function<void(size_t)>
   }
 }
 
+// Every item in order on the calling thread; the first failure rethrown at the end (as with
+// threads: the same items run whatever the thread count).
+void in_order(size_t n, const std::function<void(size_t)>& item) {
+  std::atomic<size_t> next{0};
+  std::mutex failure_lock;
+  size_t failed_at = n;
+  std::exception_ptr failure;
+  take(next, n, item, failure_lock, &failed_at, &failure);
+  if (failure) std::rethrow_exception(failure);
+}
+
 }  // namespace
 
 void parallel_for(int threads, size_t n, const std::function<void(size_t)>& item) {
   const size_t T = std::min(n, size_t(std::max(1, threads)));
-  if (T <= 1) {
-    for (size_t k = 0; k < n; ++k) item(k);
-    return;
-  }
+  if (T <= 1) return in_order(n, item);
   if (WorkerPool* pool = WorkerPool::of_this_thread()) {
     pool->run(int(T), n, item);
     return;
@@ -114,10 +122,7 @@ void WorkerPool::worker_loop() {
 
 void WorkerPool::run(int threads, size_t n, const std::function<void(size_t)>& item) {
   const size_t takers = std::min(workers_.size(), size_t(std::max(1, threads)) - 1);
-  if (takers == 0 || n <= 1) {
-    for (size_t k = 0; k < n; ++k) item(k);
-    return;
-  }
+  if (takers == 0 || n <= 1) return in_order(n, item);
   {
     std::lock_guard<std::mutex> hold(lock_);
     const unsigned long g = generation_.load() + 1;

@@ -13,8 +13,8 @@ namespace cuspidal {
 
 // Items 0..n-1, each taken once by one of up to `threads` threads, the caller's thread among
 // them (threads <= 1: in order, on the caller's thread). An item writes only its own results,
-// so what is computed never depends on the thread count or on the schedule. If items throw, the
-// exception of the lowest-numbered one is rethrown once every thread has ended. The extra
+// so what is computed never depends on the thread count or on the schedule. If items throw, every
+// item still runs and the exception of the lowest-numbered one is rethrown at the end. The extra
 // threads are those of the calling thread's WorkerPool if it has one (then `threads` only caps
 // how many take part), else threads started for this call, which free their FLINT/Arb caches
 // when they end.

@@ -2,8 +2,14 @@
 // against an identity or an independent computation (randomized with a fixed seed).
 #include <catch2/catch.hpp>
 
+#include <atomic>
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
 #include <random>
 
+#include "algebra/parallel.hpp"
 #include "algebra/exact_number.hpp"
 #include "algebra/half_angle.hpp"
 #include "elimination/resultant.hpp"
@@ -190,4 +196,49 @@ TEST_CASE("ZPoly::divide_out finds the exact multiplicity of a divisor", "[algeb
     ++checked;
   }
   CHECK(checked >= 40);
+}
+
+// The fork-join of the engine's parallel steps: every item runs exactly once, whatever the
+// threads, with or without a pool, for many jobs in a row (a worker must never run an item of
+// a finished job); the lowest-numbered failure is the one rethrown; pools nest.
+TEST_CASE("parallel_for and WorkerPool: each item once, the first failure rethrown", "[algebra]") {
+  auto check_once = [](int threads, size_t n) {
+    std::vector<std::atomic<int>> hits(n);
+    for (auto& h : hits) h = 0;
+    parallel_for(threads, n, [&](size_t k) { hits[k]++; });
+    for (size_t k = 0; k < n; ++k) REQUIRE(hits[k].load() == 1);
+  };
+  for (int threads : {1, 2, 3}) {
+    INFO("threads " << threads);
+    check_once(threads, 0);
+    check_once(threads, 1);
+    check_once(threads, 37);
+    WorkerPool pool(threads);
+    CHECK(WorkerPool::of_this_thread() == &pool);
+    CHECK(pool.threads() <= threads);
+    for (int job = 0; job < 300; ++job) check_once(threads, size_t(1 + job % 9));
+    // Work that lasts: the workers sleep after their spell of busy waiting and are woken.
+    std::this_thread::sleep_for(std::chrono::milliseconds(WorkerPool::kSpinMillis + 20));
+    check_once(threads, 50);
+    // The lowest failing item's exception, after every item has run.
+    std::vector<std::atomic<int>> hits(40);
+    for (auto& h : hits) h = 0;
+    try {
+      parallel_for(threads, hits.size(), [&](size_t k) {
+        hits[k]++;
+        if (k == 7 || k == 30) throw std::runtime_error("item " + std::to_string(k));
+      });
+      FAIL("no exception");
+    } catch (const std::runtime_error& e) {
+      CHECK(std::string(e.what()) == "item 7");
+    }
+    for (auto& h : hits) CHECK(h.load() == 1);
+    {
+      WorkerPool inner(2);  // a nested pool serves while it lives, then the outer one again
+      CHECK(WorkerPool::of_this_thread() == &inner);
+      check_once(2, 20);
+    }
+    CHECK(WorkerPool::of_this_thread() == &pool);
+  }
+  CHECK(WorkerPool::of_this_thread() == nullptr);
 }
