@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "algebra/parallel.hpp"
+#include "elimination/resultant.hpp"
 #include "roots/precision.hpp"
 #include "roots/univariate_kernel.hpp"
 
@@ -82,7 +83,7 @@ long divide_out(ZPoly* rest, const ZPoly& c) {
   // A prime dividing neither lc(c) nor lc(rest): the reductions keep their degrees, so the
   // count of divisions modulo p bounds the one over Z.
   ulong p = UWORD(1) << 61;
-  do p = n_nextprime(p, 1);
+  do p = next_prime_above(p);
   while (fmpz_fdiv_ui(fmpz_poly_lead(c.get()), p) == 0 || fmpz_fdiv_ui(fmpz_poly_lead(rest->get()), p) == 0);
   nmod_poly_t r, d, q, rem;
   nmod_poly_init(r, p);

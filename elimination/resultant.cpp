@@ -447,6 +447,28 @@ void crt_combine(ZPoly* out, const std::vector<const std::vector<ulong>*>& image
 
 }  // namespace
 
+ulong next_prime_above(ulong p) {
+  // n_nextprime from 2^62 onwards (tests/test_modular_resultant.cpp checks the table against it).
+  static const ulong above_2_62[] = {
+      0x4000000000000087ul, 0x40000000000000a9ul, 0x40000000000000b1ul, 0x40000000000000bbul, 0x40000000000000bdul,
+      0x40000000000000c1ul, 0x40000000000000fdul, 0x4000000000000115ul, 0x400000000000012ful, 0x4000000000000157ul,
+      0x4000000000000171ul, 0x4000000000000177ul, 0x4000000000000181ul, 0x4000000000000183ul, 0x400000000000019ful,
+      0x40000000000001abul, 0x40000000000001bdul, 0x40000000000001c9ul, 0x40000000000001e3ul, 0x400000000000020dul,
+      0x400000000000021ful, 0x400000000000022ful, 0x400000000000023dul, 0x4000000000000261ul, 0x4000000000000267ul,
+      0x40000000000002b9ul, 0x40000000000002c1ul, 0x400000000000031bul, 0x4000000000000331ul, 0x4000000000000373ul,
+      0x4000000000000379ul, 0x40000000000003b5ul, 0x40000000000003f7ul, 0x4000000000000423ul, 0x4000000000000487ul,
+      0x4000000000000505ul, 0x4000000000000511ul, 0x4000000000000517ul, 0x400000000000053bul, 0x4000000000000555ul,
+      0x4000000000000561ul, 0x4000000000000573ul, 0x400000000000058bul, 0x40000000000005d7ul, 0x40000000000005eful,
+      0x4000000000000645ul, 0x4000000000000657ul, 0x4000000000000681ul, 0x40000000000006c1ul, 0x40000000000006cful,
+      0x40000000000006d3ul, 0x400000000000071bul, 0x400000000000074dul, 0x4000000000000771ul, 0x4000000000000799ul,
+      0x400000000000079bul, 0x40000000000007ddul, 0x4000000000000825ul, 0x400000000000089bul, 0x40000000000008bful,
+      0x400000000000091ful, 0x4000000000000931ul, 0x4000000000000945ul, 0x4000000000000973ul};
+  const ulong* end = above_2_62 + sizeof above_2_62 / sizeof above_2_62[0];
+  if (p >= (UWORD(1) << 62) && p < end[-1]) return *std::upper_bound(above_2_62, end, p);
+  if (p == (UWORD(1) << 61)) return 0x200000000000000ful;
+  return n_nextprime(p, 1);
+}
+
 ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const QuadraticField& K, ResultantStats* stats,
                       int threads) {
   const bool rational = K.is_rational();
@@ -469,7 +491,7 @@ ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const QuadraticF
     const long missing = (bound_bits - long(fmpz_bits(modulus.get()))) / 62 + 1;
     std::vector<PrimeImage> batch;
     while (long(batch.size()) < missing) {
-      p = n_nextprime(p, 1);
+      p = next_prime_above(p);
       ulong root = 0;
       if (!rational) {
         const ulong Dp = mpz_fdiv_ui(K.D().get_mpz_t(), p);
@@ -498,8 +520,8 @@ ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const QuadraticF
     b_images.push_back(&im.b);
   }
   ZwPoly R;
-  crt_combine(&R.a, a_images, moduli);
-  if (!rational) crt_combine(&R.b, b_images, moduli);
+  parallel_for(threads, rational ? 1 : 2,
+               [&](size_t part) { crt_combine(part == 0 ? &R.a : &R.b, part == 0 ? a_images : b_images, moduli); });
   if (stats) {
     stats->primes = primes;
     stats->points = int(N + 1);

@@ -30,6 +30,11 @@ struct ResultantStats {
 ZwPoly resultant_in_t(const ZwPoly2& f, const ZwPoly2& g, const QuadraticField& K, ResultantStats* stats = nullptr,
                       int threads = 1);
 
+// The smallest prime above p, as n_nextprime(p, 1). The primes the engine uses, those just above
+// 2^62 (the resultants) and 2^61 (division counts), come from a table: the primality tests were
+// 1.6 M instructions of a slice.
+ulong next_prime_above(ulong p);
+
 // Hadamard bound (bits) for the coefficients of Res_t(f, g) in either real embedding.
 long resultant_bound_bits(const ZwPoly2& f, const ZwPoly2& g, const QuadraticField& K);
 

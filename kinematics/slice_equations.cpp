@@ -108,10 +108,17 @@ PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c, 
                                const std::function<void(const PaperEquations&)>& alongside) {
   SliceForms forms(s);
   const HalfAngleAlgebra& A = forms.algebra;
-  const std::array<F, 6> k = k_forms(forms, c);
+  // The k_i and Eq. 6: seven independent evaluations.
+  std::array<F, 6> k;
   PaperEquations e;
-  e.eq6 = finish(A, forms.evaluate(c.eq6_times_L1L2L3), content);
-  for (int i = 0; i < 6; ++i) e.k[i] = finish(A, k[i], content);
+  parallel_for(threads, 7, [&](size_t i) {
+    if (i < 6) {
+      k[i] = forms.evaluate(c.k[i]);
+      e.k[i] = finish(A, k[i], content);
+    } else {
+      e.eq6 = finish(A, forms.evaluate(c.eq6_times_L1L2L3), content);
+    }
+  });
   // Two independent parts: Eq. 11 writes e.eq11 only, `alongside` reads eq6 and k only.
   parallel_for(alongside ? threads : 1, alongside ? 2 : 1, [&](size_t part) {
     if (part == 0) e.eq11 = eq11_with(forms, c, k, 0, 0, content);

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <flint/nmod_poly.h>
+#include <flint/ulong_extras.h>
 
 #include <random>
 
@@ -51,4 +52,20 @@ TEST_CASE("modular resultant: the lockstep Euclidean algorithm equals FLINT's re
       }
     }
   }
+}
+
+TEST_CASE("next_prime_above: the table of the engine's primes is FLINT's n_nextprime", "[elimination]") {
+  // From 2^62 and 2^61 onwards, prime by prime past the end of the table, and between primes.
+  for (ulong start : {UWORD(1) << 62, UWORD(1) << 61}) {
+    ulong p = start;
+    for (int i = 0; i < 80; ++i) {
+      const ulong q = next_prime_above(p);
+      REQUIRE(q == n_nextprime(p, 1));
+      CHECK(n_is_prime(q));
+      CHECK(next_prime_above(q - 1) == q);
+      if (q - p > 2) CHECK(next_prime_above(p + 1) == q);
+      p = q;
+    }
+  }
+  CHECK(next_prime_above(1000) == 1009);
 }
