@@ -67,7 +67,10 @@ void parallel_for(int threads, size_t n, const std::function<void(size_t)>& item
 }
 
 WorkerPool::WorkerPool(int threads) : outer_(this_thread_pool) {
-  for (int t = 1; t < threads; ++t) {
+  // Busy-waiting threads beyond the machine's CPUs would take turns with the caller's: no more
+  // workers than CPUs (parallel_for's results do not depend on how many there are).
+  const int cpus = std::max(1, int(std::thread::hardware_concurrency()));
+  for (int t = 1; t < std::min(threads, cpus); ++t) {
     try {
       workers_.emplace_back([this] { worker_loop(); });
     } catch (const std::system_error&) {

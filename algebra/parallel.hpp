@@ -29,7 +29,7 @@ void parallel_for(int threads, size_t n, const std::function<void(size_t)>& item
 class WorkerPool {
  public:
   static constexpr int kSpinMillis = 50;
-  explicit WorkerPool(int threads);  // threads - 1 workers (none for threads <= 1)
+  explicit WorkerPool(int threads);  // threads - 1 workers, at most one fewer than the CPUs
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
