@@ -45,11 +45,17 @@ RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys, in
   RouteEquations r;
   r.route = Route::Paper;
   r.loci.push_back(half_angle_locus());
-  // The loci need only the k_i: they are built beside Eq. 11, the largest part of the build.
-  const PaperEquations e = paper_equations(s, sys, Content::Primitive, threads, [&](const PaperEquations& early) {
-    for (const auto& p : paper_locus_pairs())
-      r.loci.push_back(locus_from(p.name, p.reason, early.k[p.a], early.k[p.b], s));
-  });
+  // The loci need only the k_i: each is built beside Eq. 11, the largest part of the build.
+  const auto& pairs = paper_locus_pairs();
+  std::vector<Locus> loci(pairs.size());
+  std::vector<AlongsideTask> tasks;
+  for (size_t n = 0; n < pairs.size(); ++n)
+    tasks.push_back([&, n](const PaperEquations& early) {
+      const KPairLocus& p = pairs[n];
+      loci[n] = locus_from(p.name, p.reason, early.k[p.a], early.k[p.b], s);
+    });
+  const PaperEquations e = paper_equations(s, sys, Content::Primitive, threads, tasks);
+  for (auto& l : loci) r.loci.push_back(std::move(l));
   r.curve2 = e.eq6;
   r.condition2 = e.eq11;
   r.curve = SlicePolynomial::from(r.curve2);

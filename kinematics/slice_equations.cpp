@@ -105,7 +105,7 @@ ZwPoly2 eq11_form(const SliceForms& forms, const ConstraintSystem& c, int row, i
 }
 
 PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c, Content content, int threads,
-                               const std::function<void(const PaperEquations&)>& alongside) {
+                               const std::vector<AlongsideTask>& alongside) {
   SliceForms forms(s);
   const HalfAngleAlgebra& A = forms.algebra;
   // The k_i and Eq. 6: seven independent evaluations.
@@ -119,10 +119,10 @@ PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c, 
       e.eq6 = finish(A, forms.evaluate(c.eq6_times_L1L2L3), content);
     }
   });
-  // Two independent parts: Eq. 11 writes e.eq11 only, `alongside` reads eq6 and k only.
-  parallel_for(alongside ? threads : 1, alongside ? 2 : 1, [&](size_t part) {
+  // Independent parts: Eq. 11 (first, the largest) writes e.eq11 only; the tasks read eq6 and k.
+  parallel_for(threads, 1 + alongside.size(), [&](size_t part) {
     if (part == 0) e.eq11 = eq11_with(forms, c, k, 0, 0, content);
-    else alongside(e);
+    else alongside[part - 1](e);
   });
   return e;
 }

@@ -7,6 +7,7 @@
 #pragma once
 #include <array>
 #include <functional>
+#include <vector>
 
 #include "algebra/half_angle.hpp"
 #include "kinematics/constraints.hpp"
@@ -34,11 +35,13 @@ struct PaperEquations {
 ZwPoly2 eq11_form(const SliceForms& forms, const ConstraintSystem& c, int row, int col,
                   Content content = Content::Primitive);
 
-// Eq. 6 and the k_i first, then Eq. 11. `alongside`, if given, runs beside Eq. 11's construction
-// (on a second thread when threads >= 2) with the equations so far: eq6 and k, not eq11.
+// Eq. 6 and the k_i first, then Eq. 11. The `alongside` tasks run beside Eq. 11's construction
+// (on the other threads when threads >= 2, each task taken as a thread becomes free) with the
+// equations so far: eq6 and k, not eq11.
+using AlongsideTask = std::function<void(const PaperEquations&)>;
 PaperEquations paper_equations(const ScaledSlice& s, const ConstraintSystem& c,
                                Content content = Content::Primitive, int threads = 1,
-                               const std::function<void(const PaperEquations&)>& alongside = {});
+                               const std::vector<AlongsideTask>& alongside = {});
 
 // Whitney's route on the pose map F(theta1, alpha) = (L2^2, L3^2):
 //   g  = det dF (singular curve),

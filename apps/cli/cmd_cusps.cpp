@@ -1,3 +1,4 @@
+#include <cstdlib>
 #include <iostream>
 
 #include "algebra/parallel.hpp"
@@ -7,8 +8,29 @@
 #include "apps/engine/cusp_report.hpp"
 
 namespace cuspidal {
+namespace {
+
+// The --threads value as typed, before the flags are parsed (a bad one is refused by the parser
+// right after), else the default.
+int threads_asked(const std::vector<std::string>& argv, int fallback) {
+  for (size_t i = 0; i < argv.size(); ++i) {
+    std::string v;
+    if (argv[i] == "--threads" && i + 1 < argv.size()) v = argv[i + 1];
+    else if (argv[i].rfind("--threads=", 0) == 0) v = argv[i].substr(10);
+    else continue;
+    char* end = nullptr;
+    const long n = std::strtol(v.c_str(), &end, 10);
+    return !v.empty() && *end == '\0' && n >= 1 && n <= 64 ? int(n) : fallback;
+  }
+  return fallback;
+}
+
+}  // namespace
 
 int run_cusps(const std::vector<std::string>& argv) {
+  // The engine's threads start first of all: a CPU that was idle takes 1-4 ms to run a new
+  // thread here, and that time then overlaps the parsing of the flags and the input.
+  WorkerPool workers(threads_asked(argv, 2));
   FlagSet flags("cusps");
   std::string geometry, L1_text, digits, route, threads;
   bool json = false, explain = false;
@@ -22,8 +44,6 @@ int run_cusps(const std::vector<std::string>& argv) {
   if (!flags.parse_args(argv)) return kExitOk;
   CuspOptions opt;
   opt.threads = int_flag(flags, "--threads", threads, 2, 1, 64);
-  // The engine's threads start now: a CPU that was idle wakes up while the input is read.
-  WorkerPool workers(opt.threads);
   const Geometry g = resolve_geometry(geometry, "--geometry");
   const mpq_class L1 = parse_leg_length(L1_text, "--L1");
   opt.digits = int_flag(flags, "--digits", digits, 15, 1, 1000);
