@@ -74,6 +74,17 @@ expect_bad "broken JSON" cusps --geometry "$tmp/broken.json" --L1 5
 expect_bad "missing --L1" cusps --geometry zein2006
 expect_bad "unknown flag" cusps --geometry zein2006 --L1 5 --frobnicate
 expect_bad "bad digits" cusps --geometry zein2006 --L1 5 --digits many
+# --threads is read ahead of the parser (the engine's threads start first): its bad values are
+# still the parser's exit 2, in both spellings, and any valid count gives the same report.
+for bad in 0 65 x -1 ""; do
+  expect_bad "--threads '$bad'" cusps --geometry zein2006 --L1 5 --threads "$bad"
+  expect_bad "--threads='$bad'" cusps --geometry zein2006 --L1 5 "--threads=$bad"
+done
+ref=$("$bin" cusps --geometry zein2006 --L1 5 --json --threads 1 | python3 -c 'import json,sys; o=json.load(sys.stdin); o.pop("timings_ms"); print(json.dumps(o, sort_keys=True))')
+for t in "--threads=2" "--threads 3" "--threads 64"; do
+  got=$("$bin" cusps --geometry zein2006 --L1 5 --json $t | python3 -c 'import json,sys; o=json.load(sys.stdin); o.pop("timings_ms"); print(json.dumps(o, sort_keys=True))')
+  [ -n "$ref" ] && [ "$got" = "$ref" ] || { echo "FAIL: $t changed the report"; fail=1; }
+done
 expect_bad "unknown command" frobnicate
 err=$("$bin" cusps --geometry zein2006 --L1 abc 2>&1 >/dev/null)
 printf '%s' "$err" | grep -q "L1" || { echo "FAIL: message does not name L1: $err"; fail=1; }
