@@ -29,7 +29,9 @@ void parallel_for(int threads, size_t n, const std::function<void(size_t)>& item
 class WorkerPool {
  public:
   static constexpr int kSpinMillis = 50;
-  explicit WorkerPool(int threads);  // threads - 1 workers, at most one fewer than the CPUs
+  // threads - 1 workers, at most one fewer than the CPUs the process may use; they run on
+  // those CPUs other than the caller's (the caller itself is not pinned).
+  explicit WorkerPool(int threads);
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
