@@ -36,22 +36,13 @@ void accumulate(IntPoly2* r, const IntPoly2& o, int sign) {
     }
 }
 
-// x + sign * y, without the temporaries of a negation and a zero-filled copy.
-IntPoly2 combine(const IntPoly2& x, const IntPoly2& y, int sign) {
-  if (x.deg1() >= y.deg1() && x.deg2() >= y.deg2()) {
-    IntPoly2 r = x;
-    accumulate(&r, y, sign);
-    return r;
-  }
-  IntPoly2 r(std::max(x.deg1(), y.deg1()), std::max(x.deg2(), y.deg2()));
-  accumulate(&r, x, 1);
-  accumulate(&r, y, sign);
-  return r;
-}
-
 }  // namespace
 
-IntPoly2 IntPoly2::operator+(const IntPoly2& o) const { return combine(*this, o, 1); }
+IntPoly2 IntPoly2::operator+(const IntPoly2& o) const {
+  IntPoly2 r = *this;
+  r.add_in_place(o, 1);
+  return r;
+}
 
 IntPoly2 IntPoly2::operator-() const {
   IntPoly2 r = *this;
@@ -59,7 +50,11 @@ IntPoly2 IntPoly2::operator-() const {
   return r;
 }
 
-IntPoly2 IntPoly2::operator-(const IntPoly2& o) const { return combine(*this, o, -1); }
+IntPoly2 IntPoly2::operator-(const IntPoly2& o) const {
+  IntPoly2 r = *this;
+  r.add_in_place(o, -1);
+  return r;
+}
 
 IntPoly2 IntPoly2::operator*(const IntPoly2& o) const {
   if (deg1_ < 0 || o.deg1_ < 0) return IntPoly2();

@@ -3,11 +3,10 @@
 #include <flint/fmpz_poly_factor.h>
 
 #include <algorithm>
-#include <atomic>
-#include <thread>
 #include <set>
 #include <stdexcept>
 
+#include "algebra/parallel.hpp"
 #include "roots/arb_util.hpp"
 #include "roots/precision.hpp"
 #include "roots/univariate_kernel.hpp"
@@ -190,19 +189,7 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
       }
       redo[b] = 0;
     };
-    const int T = std::max(1, std::min<int>(threads, int(todo.size())));
-    if (T == 1) {
-      for (size_t b : todo) isolate_one(b);
-    } else {
-      std::atomic<size_t> next{0};
-      std::vector<std::thread> pool;
-      for (int t = 0; t < T; ++t)
-        pool.emplace_back([&] {
-          for (size_t k; (k = next++) < todo.size();) isolate_one(todo[k]);
-          flint_cleanup();  // this thread's FLINT caches
-        });
-      for (auto& th : pool) th.join();
-    }
+    parallel_for(threads, todo.size(), [&](size_t k) { isolate_one(todo[k]); });
     std::vector<Interval> all;
     for (const auto& v : per) all.insert(all.end(), v.begin(), v.end());
     std::sort(all.begin(), all.end(), [](const Interval& x, const Interval& y) { return x.lo < y.lo; });

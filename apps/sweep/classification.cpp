@@ -8,6 +8,7 @@
 
 #include <flint/flint.h>
 
+#include "algebra/parallel.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "apps/io/json.hpp"
 #include "roots/real_roots.hpp"
@@ -140,22 +141,12 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   const PositiveRoots roots = positive_real_roots(norms, opt.digits, opt.threads);
   // Which labels of each root are this platform's: P_i(root) = 0, not only conj(P_i)(root) = 0.
   std::vector<std::vector<int>> labels(roots.roots.size());
-  {
-    std::atomic<size_t> next{0};
-    auto work = [&] {
-      for (size_t k; (k = next++) < roots.roots.size();) {
-        const LabelledRoot& r = roots.roots[k];
-        for (int i : r.of)
-          if (!mirror_only(polys[size_t(i)].poly, roots.basis[size_t(r.basis)], r.ball, family.equations.field))
-            labels[k].push_back(i);
-      }
-    };
-    const int T = std::max(1, std::min<int>(opt.threads, int(roots.roots.size())));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < T; ++t) pool.emplace_back([&] { work(); flint_cleanup(); });
-    work();
-    for (auto& th : pool) th.join();
-  }
+  parallel_for(opt.threads, roots.roots.size(), [&](size_t k) {
+    const LabelledRoot& r = roots.roots[k];
+    for (int i : r.of)
+      if (!mirror_only(polys[size_t(i)].poly, roots.basis[size_t(r.basis)], r.ball, family.equations.field))
+        labels[k].push_back(i);
+  });
   long mirror_dropped = 0;
   for (size_t k = 0; k < roots.roots.size(); ++k) {
     const LabelledRoot& r = roots.roots[k];
