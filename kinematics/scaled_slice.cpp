@@ -48,6 +48,20 @@ void check_length_ratio(const Geometry& g, const mpq_class& L1, const char* L1_n
                                           " of each other (the input limits, docs/architecture.md)");
 }
 
+AdmissibleL1 admissible_L1(const Geometry& g) {
+  const mpq_class values[6] = {g.a2(), g.a3x(), g.a3y(), g.d1(), g.d2(), g.d3()};
+  mpq_class largest = 0, smallest = 0;
+  for (const auto& x : values) {
+    const mpq_class v = abs(x);
+    if (v == 0) continue;
+    if (v > largest) largest = v;
+    if (smallest == 0 || v < smallest) smallest = v;
+  }
+  mpz_class limit;
+  mpz_ui_pow_ui(limit.get_mpz_t(), 10, (unsigned long)kMaxLengthRatioExponent);
+  return {largest / limit, smallest * limit};
+}
+
 IntegerLengths IntegerLengths::make(const Geometry& g, const mpq_class& L1, const mpz_class& extra) {
   const mpq_class values[7] = {g.a2(), g.a3x(), g.a3y(), g.d1(), g.d2(), g.d3(), L1};
   IntegerLengths n;

@@ -35,6 +35,14 @@ ScaledSlice turned_theta1(const ScaledSlice& s);
 // L1 family interpolates at L1 = 1, 2, ... whatever the design's scale).
 void check_length_ratio(const Geometry& g, const mpq_class& L1, const char* L1_name = "L1");
 
+// The L1 that check_length_ratio accepts for g (an accepted geometry): [lo, hi], the largest
+// length over 10^12 to the smallest nonzero one times 10^12. The engine's own sample slices
+// (design, sweep) are chosen inside it.
+struct AdmissibleL1 {
+  mpq_class lo, hi;
+};
+AdmissibleL1 admissible_L1(const Geometry& g);
+
 struct IntegerLengths {
   mpz_class lambda;
   mpz_class a2, a3x, a3y, d1, d2, d3, L1;

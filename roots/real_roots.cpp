@@ -1,11 +1,15 @@
 #include "roots/real_roots.hpp"
 
+#include <flint/fmpq.h>
 #include <flint/fmpz_poly_factor.h>
+#include <flint/nmod_poly.h>
+#include <flint/ulong_extras.h>
 
 #include <algorithm>
 #include <set>
 #include <stdexcept>
 
+#include "algebra/owners.hpp"
 #include "algebra/parallel.hpp"
 #include "roots/arb_util.hpp"
 #include "roots/precision.hpp"
@@ -107,8 +111,71 @@ struct Interval {
   Arb ball;
 };
 
+// False when f certainly has no rational root: f mod l has no root in F_l for a prime l that
+// does not divide its leading coefficient (a rational root p/q would reduce to one). True means
+// "maybe": then each real root is tested exactly (rational_root_at).
+bool may_have_rational_root(const ZPoly& f) {
+  if (f.degree() <= 1) return true;
+  mp_limb_t l = 1000003;
+  for (int tried = 0; tried < 12; ++tried) {
+    l = n_nextprime(l, 1);
+    if (fmpz_fdiv_ui(f.get()->coeffs + f.degree(), l) == 0) continue;
+    nmod_poly_t fl, xl, g;
+    nmod_poly_init(fl, l);
+    nmod_poly_init(xl, l);
+    nmod_poly_init(g, l);
+    fmpz_poly_get_nmod_poly(fl, f.get());
+    // gcd(f, x^l - x): the product of f's linear factors over F_l.
+    nmod_poly_t finv;
+    nmod_poly_init(finv, l);
+    nmod_poly_reverse(finv, fl, fl->length);
+    nmod_poly_inv_series(finv, finv, fl->length);
+    nmod_poly_powmod_x_ui_preinv(xl, l, fl, finv);
+    nmod_poly_t x;
+    nmod_poly_init(x, l);
+    nmod_poly_set_coeff_ui(x, 1, 1);
+    nmod_poly_sub(xl, xl, x);
+    nmod_poly_gcd(g, xl, fl);
+    const bool none = nmod_poly_degree(g) <= 0;
+    nmod_poly_clear(x);
+    nmod_poly_clear(finv);
+    nmod_poly_clear(g);
+    nmod_poly_clear(xl);
+    nmod_poly_clear(fl);
+    if (none) return false;
+  }
+  return true;
+}
+
+// The real root of f (square-free, degree >= 2) in the ball x, exactly, if it is rational. A
+// rational root p/q in lowest terms has q | lc(f), so q <= |lc|; two rationals with denominators
+// at most |lc| differ by at least 1/lc^2. Once the enclosure is narrower than that, the simplest
+// rational inside it is the only candidate, and an exact evaluation decides.
+bool rational_root_at(const ZPoly& f, const Arb& x, mpq_class* root) {
+  const mpz_class lc = f.coeff(f.degree());
+  Arb r;
+  arb_set(r.get(), x.get());
+  mpq_class lo, hi;
+  ball_endpoints(r, &lo, &hi);
+  const long magnitude = long(mpz_sizeinbase(ceil_q(abs(hi) + 1).get_mpz_t(), 2));
+  const slong bits = slong(2 * mpz_sizeinbase(lc.get_mpz_t(), 2) + magnitude + 8);
+  if (!refine_simple_root(f, &r, bits)) return false;  // not a simple root in x: not ours to decide
+  ball_endpoints(r, &lo, &hi);
+  Fmpq l, h, mid;
+  fmpq_set_mpq(l.get(), lo.get_mpq_t());
+  fmpq_set_mpq(h.get(), hi.get_mpq_t());
+  if (lo == hi) fmpq_set(mid.get(), l.get());
+  else fmpq_simplest_between(mid.get(), l.get(), h.get());
+  Fmpq v;
+  fmpz_poly_evaluate_fmpq(v.get(), f.get(), mid.get());
+  if (!fmpq_is_zero(v.get())) return false;
+  fmpq_get_mpq(root->get_mpq_t(), mid.get());
+  return true;
+}
+
 // The positive real roots of one square-free element at `prec` bits; false when a real ball
-// still contains 0 (more precision needed).
+// still contains 0 (more precision needed). Rational roots come out exact (lo == hi), whatever
+// the degree of the element: a count at a critical value needs an exact L1.
 bool isolate_positive(const ZPoly& f, slong prec, std::vector<Interval>* out, int index) {
   if (f.degree() == 1) {
     const mpq_class r(-f.coeff(0), f.coeff(1));
@@ -117,12 +184,18 @@ bool isolate_positive(const ZPoly& f, slong prec, std::vector<Interval>* out, in
   }
   const Isolation iso = isolate_squarefree(f, prec);
   if (!iso.ok()) throw std::logic_error("real roots: " + iso.why);
+  const bool maybe_rational = may_have_rational_root(f);
   for (size_t k = 0; k < iso.roots.size(); ++k) {
     if (!iso.real[k]) continue;
     mpq_class lo, hi;
     ball_endpoints(real_part(iso.roots[k]), &lo, &hi);
     if (hi <= 0) continue;
     if (lo <= 0) return false;
+    mpq_class exact;
+    if (maybe_rational && rational_root_at(f, real_part(iso.roots[k]), &exact)) {
+      out->push_back({exact, exact, index, ball(exact, 64)});
+      continue;
+    }
     out->push_back({lo, hi, index, real_part(iso.roots[k])});
   }
   return true;
@@ -229,7 +302,7 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
         r.hi = x.hi;
         r.basis = x.basis;
         arb_set(r.ball.get(), x.ball.get());
-        r.degree = basis[size_t(x.basis)].f.degree();
+        r.degree = x.lo == x.hi ? 1 : basis[size_t(x.basis)].f.degree();  // a rational root: L1 - r
         r.of.assign(basis[size_t(x.basis)].of.begin(), basis[size_t(x.basis)].of.end());
         out.roots.push_back(std::move(r));
       }

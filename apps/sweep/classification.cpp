@@ -11,6 +11,7 @@
 #include "algebra/parallel.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "apps/io/json.hpp"
+#include "kinematics/scaled_slice.hpp"
 #include "roots/real_roots.hpp"
 
 namespace cuspidal {
@@ -37,18 +38,29 @@ void separate_from(CriticalValue* c, const ZPoly& f, const mpq_class& x) {
   else c->lo = x;
 }
 
-// Points to try in a gap: its shortest decimal, then the shortest decimals of its thirds.
-std::vector<mpq_class> gap_points(const Gap& g) {
+// Points to try in a gap, inside the L1 the engine accepts: the shortest decimal of the gap,
+// then the shortest decimals of its thirds. Empty when the gap lies outside that window.
+std::vector<mpq_class> gap_points(const Gap& g, const AdmissibleL1& window) {
   std::vector<mpq_class> pts;
+  const mpq_class lo = std::max(g.lo, window.lo);
   if (!g.hi) {
-    pts.push_back(shortest_decimal_above(g.lo));
-    pts.push_back(shortest_decimal_above(pts.back()));
+    for (mpq_class x = lo; pts.size() < 2;) {
+      x = shortest_decimal_above(x);
+      if (x > window.hi) break;
+      pts.push_back(x);
+    }
+    if (!pts.empty()) return pts;
+  }
+  const mpq_class hi = g.hi ? std::min(*g.hi, window.hi) : window.hi;
+  // The window is closed, the gap open: a window end inside the gap is a valid point too.
+  if (!(lo < hi)) {
+    if (lo == hi && g.lo < lo && (!g.hi || lo < *g.hi)) pts.push_back(lo);
     return pts;
   }
-  pts.push_back(shortest_decimal_between(g.lo, *g.hi));
-  const mpq_class w = (*g.hi - g.lo) / 3;
-  pts.push_back(shortest_decimal_between(g.lo, g.lo + w));
-  pts.push_back(shortest_decimal_between(*g.hi - w, *g.hi));
+  pts.push_back(shortest_decimal_between(lo, hi));
+  const mpq_class w = (hi - lo) / 3;
+  pts.push_back(shortest_decimal_between(lo, lo + w));
+  pts.push_back(shortest_decimal_between(hi - w, hi));
   return pts;
 }
 
@@ -70,12 +82,89 @@ bool mirror_only(const ZwPoly& P, const ZPoly& f, const Arb& x0, const Quadratic
   return false;  // undecided: kept (a candidate too many costs one count, never a wrong one)
 }
 
+// Intervals: the gaps and critical values in order, runs with the same certified count joined
+// (an undecided critical value between two such gaps is kept inside, listed as undecided); a
+// rational critical value whose certified count differs from a side is an interval [c, c] of
+// its own; transitions where the count of the gaps changes.
+void build_intervals(Classification* out, const ClassificationOptions& opt) {
+  (void)opt;
+  out->certified = true;
+  out->events_undecided = 0;
+  for (const auto& cv : out->critical) {
+    if (!cv.evaluated) out->certified = false;
+    if (cv.exact() && !cv.certified) out->certified = false;
+    if (!cv.certified) ++out->events_undecided;
+  }
+  for (size_t i = 0; i < out->gaps.size(); ++i) {
+    const Gap& gap = out->gaps[i];
+    if (!gap.done || !gap.certified) out->certified = false;
+    // The critical value just below this gap, if any: its own interval when its certified count
+    // differs from either side.
+    bool point_apart = false;
+    if (i > 0) {
+      const CriticalValue& cv = out->critical[i - 1];
+      const Gap& below = out->gaps[i - 1];
+      const bool sides_equal = below.done && gap.done && below.certified && gap.certified && below.count == gap.count;
+      if (cv.evaluated && cv.certified && cv.exact() && !(sides_equal && cv.count == gap.count)) {
+        ClassInterval iv;
+        iv.lo = cv.lo;
+        iv.hi = cv.hi;
+        iv.count = cv.count;
+        iv.certified = true;
+        out->intervals.push_back(iv);
+        point_apart = true;
+      }
+      // Two uncertified sides say nothing about a change of count: no transition.
+      if (below.done && gap.done && (below.certified || gap.certified) &&
+          (below.count != gap.count || below.certified != gap.certified)) {
+        ClassTransition t;
+        t.critical = i - 1;
+        t.count_below = below.count;
+        t.count_above = gap.count;
+        t.below_certified = below.certified;
+        t.above_certified = gap.certified;
+        t.certified = below.certified && gap.certified;
+        out->transitions.push_back(t);
+      }
+    }
+    if (!gap.done) continue;
+    ClassInterval* last = out->intervals.empty() ? nullptr : &out->intervals.back();
+    // A run of certified gaps with one count, or a run of uncertified gaps (one undecided stretch).
+    const bool extend = !point_apart && last && !last->gaps.empty() && last->gaps.back() + 1 == i &&
+                        last->certified == gap.certified && (!gap.certified || last->count == gap.count);
+    if (extend) {
+      const CriticalValue& cv = out->critical[i - 1];
+      last->inside.push_back(i - 1);
+      if (!cv.certified) last->undecided.push_back(i - 1);
+      last->gaps.push_back(i);
+      last->hi = gap.hi;
+    } else {
+      ClassInterval iv;
+      iv.lo = gap.lo;
+      iv.hi = gap.hi;
+      iv.count = gap.count;
+      iv.certified = gap.certified;
+      iv.gaps.push_back(i);
+      out->intervals.push_back(iv);
+    }
+    // An end that is itself an exact critical value (or L1 = 0) is not part of the gap.
+    ClassInterval& iv = out->intervals.back();
+    if (iv.gaps.size() == 1 && iv.gaps.front() == i)
+      iv.lo_included = i == 0 ? (gap.lo > 0 && !out->from_is_critical) : !out->critical[i - 1].exact();
+    iv.hi_included = !gap.hi ? false
+                     : i + 1 < out->gaps.size() ? !out->critical[i].exact()
+                                                : !out->to_is_critical;
+  }
+}
+
 }  // namespace
 
 int Classification::max_count() const {
   int m = -1;
   for (const auto& g : gaps)
     if (g.certified) m = std::max(m, g.count);
+  for (const auto& c : critical)  // a single L1 can have more cusps than both sides (two cusps touching)
+    if (c.certified) m = std::max(m, c.count);
   return m;
 }
 
@@ -162,8 +251,17 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
     const ZPoly& f = roots.basis[size_t(r.basis)];
     separate_from(&c, f, opt.from);
     if (opt.to) separate_from(&c, f, *opt.to);
-    // Keep the critical values inside the range (from, to).
-    if (c.hi <= opt.from && !(c.lo == c.hi && c.lo > opt.from)) continue;
+    // Keep the critical values inside the range (from, to); one exactly at an end is noted (the
+    // end is then excluded from the first or last interval).
+    if (c.exact() && c.lo == opt.from) {
+      out.from_is_critical = true;
+      continue;
+    }
+    if (c.exact() && opt.to && c.lo == *opt.to) {
+      out.to_is_critical = true;
+      continue;
+    }
+    if (c.hi <= opt.from && !(c.exact() && c.lo > opt.from)) continue;
     if (opt.to && c.lo >= *opt.to) continue;
     for (int i : labels[k]) ++out.polynomials[size_t(i)].roots_in_range;
     out.critical.push_back(std::move(c));
@@ -184,117 +282,75 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
     out.gaps.push_back(gap);
   }
 
-  // The count in every gap, and at the rational critical values when asked.
+  // The count in every gap and at every critical value. The engine runs at the rational ones
+  // (its count there may differ from both sides); an irrational one is undecided.
   t0 = Clock::now();
   struct Job { bool gap; size_t index; };
   std::vector<Job> jobs;
   for (size_t i = 0; i < out.gaps.size(); ++i) jobs.push_back({true, i});
-  if (opt.at_events)
-    for (size_t i = 0; i < out.critical.size(); ++i) jobs.push_back({false, i});
-  std::atomic<size_t> next{0};
+  for (size_t i = 0; i < out.critical.size(); ++i) jobs.push_back({false, i});
+  const AdmissibleL1 window = admissible_L1(g);
   std::atomic<long> calls{0};
   std::atomic<int> done{0};
   std::mutex progress_mutex;
-  auto work = [&] {
-    for (;;) {
-      const size_t k = next++;
-      if (k >= jobs.size()) return;
-      if (opt.stop && opt.stop->load()) return;
-      const Job& job = jobs[k];
-      if (job.gap) {
-        Gap& gap = out.gaps[job.index];
-        for (const auto& x : gap_points(gap)) {
-          const SliceCount c = counter(x);
-          ++calls;
-          gap.sample = x;
-          gap.count = c.count;
-          gap.certified = c.certified;
-          gap.reasons = c.reasons;
-          if (c.certified) break;
-        }
-        gap.done = true;
-      } else {
-        CriticalValue& c = out.critical[job.index];
-        c.evaluated = true;
-        if (c.lo == c.hi) {
-          const SliceCount s = counter(c.lo);
-          ++calls;
-          c.count = s.count;
-          c.certified = s.certified;
-          if (!s.certified && !s.reasons.empty()) c.reason = s.reasons.front();
-        } else {
-          c.reason = "an irrational critical value (a root of a degree-" + std::to_string(c.degree) +
-                     " polynomial): the slice engine needs an exact rational L1";
-        }
-      }
-      const int d = ++done;
-      if (opt.progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        opt.progress("counts", d, int(jobs.size()));
-      }
+  // The engine at one L1; a failure (an exception) is an uncertified count with its message.
+  auto count_at = [&](const mpq_class& x) {
+    ++calls;
+    try {
+      return counter(x);
+    } catch (const std::exception& e) {
+      SliceCount failed;
+      failed.count = -1;
+      failed.reasons.push_back(std::string("the slice engine failed at L1 = ") + number(x) + ": " + e.what());
+      return failed;
     }
   };
-  const int T = std::max(1, std::min<int>(opt.threads, int(jobs.size())));
-  if (T == 1) work();
-  else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < T; ++t) pool.emplace_back([&] {
-      work();
-      flint_cleanup();  // this thread's FLINT/Arb caches
-    });
-    for (auto& th : pool) th.join();
-  }
+  parallel_for(opt.threads, jobs.size(), [&](size_t k) {
+    if (opt.stop && opt.stop->load()) return;
+    const Job& job = jobs[k];
+    if (job.gap) {
+      Gap& gap = out.gaps[job.index];
+      const std::vector<mpq_class> points = gap_points(gap, window);
+      if (points.empty()) {
+        gap.reasons.push_back("the gap lies outside the L1 the slice engine accepts for this design ([" +
+                              number(window.lo) + ", " + number(window.hi) +
+                              "], the lengths within a factor 10^12 of each other)");
+      }
+      for (const auto& x : points) {
+        const SliceCount c = count_at(x);
+        gap.sample = x;
+        gap.count = c.count;
+        gap.certified = c.certified;
+        gap.reasons = c.reasons;
+        if (c.certified) break;
+      }
+      gap.done = true;
+    } else {
+      CriticalValue& c = out.critical[job.index];
+      if (!c.exact()) {
+        c.reason = "an irrational critical value (a root of a degree-" + std::to_string(c.degree) +
+                   " polynomial): the count at this single L1 is not decided (the slice engine needs an exact "
+                   "rational L1)";
+      } else if (c.lo < window.lo || c.lo > window.hi) {
+        c.reason = "outside the L1 the slice engine accepts for this design (the lengths within a factor 10^12)";
+      } else {
+        const SliceCount s = count_at(c.lo);
+        c.count = s.count;
+        c.certified = s.certified;
+        if (!s.certified && !s.reasons.empty()) c.reason = s.reasons.front();
+      }
+      c.evaluated = true;
+    }
+    const int d = ++done;
+    if (opt.progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      opt.progress("counts", d, int(jobs.size()));
+    }
+  });
   out.engine_calls = calls;
   out.timings_ms.counts = ms_since(t0);
   out.interrupted = opt.stop && opt.stop->load();
-
-  // Intervals: runs of gaps with the same certified count; transitions where it changes.
-  out.certified = true;
-  for (size_t i = 0; i < out.gaps.size(); ++i) {
-    const Gap& gap = out.gaps[i];
-    if (!gap.done || !gap.certified) out.certified = false;
-    if (!gap.done) continue;
-    // A critical value whose own count was certified (--at-events, a rational one) and differs
-    // from the gaps beside it is an interval of its own, [c, c].
-    bool point_apart = false;
-    if (i > 0) {
-      const CriticalValue& cv = out.critical[i - 1];
-      if (cv.evaluated && cv.certified && cv.lo == cv.hi &&
-          (cv.count != gap.count || !out.gaps[i - 1].done || cv.count != out.gaps[i - 1].count)) {
-        ClassInterval iv;
-        iv.lo = cv.lo;
-        iv.hi = cv.hi;
-        iv.count = cv.count;
-        iv.certified = true;
-        out.intervals.push_back(iv);
-        point_apart = true;
-      }
-    }
-    const bool extend = !point_apart && !out.intervals.empty() && out.intervals.back().certified && gap.certified &&
-                        !out.intervals.back().gaps.empty() && out.intervals.back().count == gap.count &&
-                        out.intervals.back().gaps.back() + 1 == i;
-    if (extend) {
-      out.intervals.back().inside.push_back(i - 1);
-      out.intervals.back().gaps.push_back(i);
-      out.intervals.back().hi = gap.hi;
-    } else {
-      ClassInterval iv;
-      iv.lo = gap.lo;
-      iv.hi = gap.hi;
-      iv.count = gap.count;
-      iv.certified = gap.certified;
-      iv.gaps.push_back(i);
-      out.intervals.push_back(iv);
-    }
-    if (i > 0 && out.gaps[i - 1].done && out.gaps[i - 1].count != gap.count) {
-      ClassTransition t;
-      t.critical = i - 1;
-      t.count_below = out.gaps[i - 1].count;
-      t.count_above = gap.count;
-      t.certified = out.gaps[i - 1].certified && gap.certified;
-      out.transitions.push_back(t);
-    }
-  }
+  build_intervals(&out, opt);
   out.timings_ms.total = ms_since(t_all);
   return out;
 }
@@ -310,13 +366,12 @@ void write_critical(json::Writer& w, const CriticalValue& c) {
   w.key("kinds").begin_array();
   for (const auto& k : c.kinds) w.value(k);
   w.end_array();
-  if (c.evaluated) {
-    w.key("count_at_event");
-    if (c.count >= 0 && c.lo == c.hi) w.value(c.count);
-    else w.raw("null");
-    w.key("certified_at_event").value(c.certified);
-    if (!c.reason.empty()) w.key("reason_at_event").value(c.reason);
-  }
+  w.key("count_at_event");
+  if (c.evaluated && c.certified) w.value(c.count);
+  else w.raw("null");
+  w.key("certified_at_event").value(c.evaluated && c.certified);
+  if (!c.evaluated) w.key("reason_at_event").value("not computed (the run was stopped)");
+  else if (!c.reason.empty()) w.key("reason_at_event").value(c.reason);
 }
 
 // The kind of a transition, from the counts and the polynomials it is a root of.
@@ -349,6 +404,7 @@ void write_classification_json(std::string* out, const Classification& c, const 
   w.key("method").value("critical-values");
   w.key("certified").value(c.certified);
   w.key("interrupted").value(c.interrupted);
+  w.key("events_undecided").value(c.events_undecided);
   if (!c.failure.empty()) w.key("uncertified_reason").value(c.failure);
   // Gaps not computed (a run stopped by SIGINT): exactly what is undecided.
   w.key("undecided").begin_array();
@@ -365,8 +421,21 @@ void write_classification_json(std::string* out, const Classification& c, const 
     w.begin_object();
     w.key("L1_low").value(number(iv.lo));
     w.key("L1_high").value(upper_text(iv.hi));
+    w.key("L1_low_included").value(iv.lo_included);
+    w.key("L1_high_included").value(iv.hi_included);
     w.key("count").value(iv.count);
     w.key("certified").value(iv.certified);
+    // The count holds at every L1 of the interval but the critical values listed here.
+    w.key("count_holds_everywhere").value(iv.certified && iv.undecided.empty());
+    w.key("undecided_at").begin_array();
+    for (size_t k : iv.undecided) {
+      w.begin_object();
+      w.key("L1_low").value(number(c.critical[k].lo));
+      w.key("L1_high").value(number(c.critical[k].hi));
+      w.key("reason").value(c.critical[k].reason.empty() ? "not computed" : c.critical[k].reason);
+      w.end_object();
+    }
+    w.end_array();
     w.key("method").value("critical-values");
     w.key("samples").begin_array();
     for (size_t k : iv.gaps) w.value(number(c.gaps[k].sample));
@@ -459,15 +528,37 @@ void write_classification_text(std::string* out, const Classification& c, const 
        " in L1 over " + c.field + "; discriminant degree " + std::to_string(c.critical_polynomial_degree) + "\n";
   if (!c.failure.empty()) s += "NOT certified: " + c.failure + "\n";
   s += std::to_string(c.critical.size()) + " critical values, " + std::to_string(c.transitions.size()) +
-       " transitions; " + (c.certified ? "every gap certified" : "NOT every gap certified") + "\n\n";
+       " transitions; " + (c.certified ? "every gap certified" : "NOT every gap certified") + "\n";
+  if (c.events_undecided > 0)
+    s += std::to_string(c.events_undecided) +
+         " critical values are irrational or uncertified: the count at each such single L1 is undecided\n";
+  s += "\n";
   for (const auto& iv : c.intervals) {
-    s += "  L1 in [" + number(iv.lo) + ", " + upper_text(iv.hi) + "]: " + std::to_string(iv.count) + " cusps" +
-         (iv.certified ? "" : " (not certified)") + "\n";
+    const bool point = iv.gaps.empty();
+    if (point) s += "  L1 = " + number(iv.lo) + ": ";
+    else
+      s += std::string("  L1 in ") + (iv.lo_included ? "[" : "(") + number(iv.lo) + ", " + upper_text(iv.hi) +
+           (iv.hi_included ? "]" : ")") + ": ";
+    if (iv.certified) s += std::to_string(iv.count) + (iv.count == 1 ? " cusp" : " cusps");
+    else {
+      std::string why;
+      for (size_t k : iv.gaps)
+        if (!c.gaps[k].reasons.empty()) {
+          why = c.gaps[k].reasons.front();
+          break;
+        }
+      s += "count not certified" + (why.empty() ? std::string() : " (" + why + ")");
+    }
+    if (!iv.undecided.empty())
+      s += " (undecided at " + std::to_string(iv.undecided.size()) + " single critical value" +
+           (iv.undecided.size() == 1 ? "" : "s") + " inside)";
+    s += "\n";
   }
   s += "\ntransitions:\n";
   for (const auto& t : c.transitions) {
     const CriticalValue& cv = c.critical[t.critical];
-    s += "  " + std::to_string(t.count_below) + " -> " + std::to_string(t.count_above) + " in [" + number(cv.lo) +
+    const auto side = [](int n, bool certified) { return certified ? std::to_string(n) : std::string("?"); };
+    s += "  " + side(t.count_below, t.below_certified) + " -> " + side(t.count_above, t.above_certified) + " in [" + number(cv.lo) +
          ", " + number(cv.hi) + "]: " + transition_kind(t, cv) + "\n";
   }
 }

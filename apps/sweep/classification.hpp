@@ -24,7 +24,8 @@ struct ClassificationOptions {
   std::optional<mpq_class> to;    // none: infinity
   int digits = 12;                // relative width of the critical values' isolating intervals
   int threads = 1;
-  bool at_events = false;         // also the count at each critical value (rational ones only)
+  bool at_events = false;         // kept for the command line: every critical value is now counted
+                                  // (the rational ones by the engine; the irrational ones undecided)
   RouteChoice route = RouteChoice::Auto;
   const std::atomic<bool>* stop = nullptr;
   std::function<void(const std::string& phase, int done, int total)> progress;
@@ -33,9 +34,12 @@ struct ClassificationOptions {
 struct CriticalValue {
   mpq_class lo, hi;                 // the isolating interval (lo == hi: exactly this rational)
   std::vector<std::string> kinds;   // the critical polynomials it is a root of
-  long degree = 0;                  // of the square-free polynomial over Q it is a root of
-  // With at_events:
-  bool evaluated = false;
+  long degree = 0;                  // of the square-free polynomial over Q it is a root of (1: rational)
+  bool exact() const { return lo == hi; }
+  // The count at this single L1: computed by the engine at a rational one; an irrational one is
+  // undecided (certified false, with the reason). The count there may differ from both sides
+  // (a cusp reaching L2 = 0 exists on both sides but not at the event).
+  bool evaluated = false;           // false when stopped before it was computed
   int count = -1;
   bool certified = false;
   std::string reason;
@@ -51,19 +55,26 @@ struct Gap {
   std::vector<std::string> reasons;
 };
 
+// A run of gaps with the same certified count, joined across the critical values between them;
+// or one rational critical value whose certified count differs from a side (gaps empty). The
+// count is proved at every L1 of the interval except at the critical values inside whose own
+// count is undecided (`undecided`: irrational ones, or the engine could not certify there).
 struct ClassInterval {
   mpq_class lo;
   std::optional<mpq_class> hi;
+  bool lo_included = true, hi_included = true;  // false where the end is itself a critical value
   int count = -1;
   bool certified = false;
   std::vector<size_t> gaps;         // indices into Classification::gaps
-  std::vector<size_t> inside;       // critical values inside it (the count is that of the gaps on both sides)
+  std::vector<size_t> inside;       // critical values inside it (their count equals `count` or is undecided)
+  std::vector<size_t> undecided;    // of them, those whose own count is not decided
 };
 
 struct ClassTransition {
   size_t critical = 0;              // index into Classification::critical
   int count_below = 0, count_above = 0;
-  bool certified = false;
+  bool below_certified = false, above_certified = false;
+  bool certified = false;  // both sides
 };
 
 struct Classification {
@@ -81,7 +92,9 @@ struct Classification {
   long engine_calls = 0;
   long mirror_values = 0;               // roots of the norms that are the mirror platform's only
   bool interrupted = false;
-  bool certified = false;               // every gap certified
+  bool certified = false;               // every gap and every rational critical value certified
+  long events_undecided = 0;            // critical values whose own count is not decided (irrational ones)
+  bool from_is_critical = false, to_is_critical = false;
   std::string failure;                  // when the family route could not be completed: why
   std::vector<std::string> notes;
   struct { double family = 0, polynomials = 0, roots = 0, counts = 0, total = 0; } timings_ms;
