@@ -1,5 +1,7 @@
 #include "algebra/parallel.hpp"
 
+#include "algebra/stop.hpp"
+
 #include <flint/flint.h>
 #include <pthread.h>
 #include <sched.h>
@@ -40,9 +42,16 @@ void in_order(size_t n, const std::function<void(size_t)>& item) {
 
 }  // namespace
 
-void parallel_for(int threads, size_t n, const std::function<void(size_t)>& item) {
+void parallel_for(int threads, size_t n, const std::function<void(size_t)>& caller_item) {
   const size_t T = std::min(n, size_t(std::max(1, threads)));
-  if (T <= 1) return in_order(n, item);
+  if (T <= 1) return in_order(n, caller_item);
+  // The caller's stop request (algebra/stop.hpp) holds on every thread that runs an item.
+  const StopToken* token = current_stop_token();
+  const std::function<void(size_t)> with_token = [&](size_t k) {
+    StopScope scope(token);
+    caller_item(k);
+  };
+  const std::function<void(size_t)>& item = token ? with_token : caller_item;
   if (WorkerPool* pool = WorkerPool::of_this_thread()) {
     pool->run(int(T), n, item);
     return;

@@ -8,8 +8,9 @@
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
-#include <thread>
 
+#include "algebra/parallel.hpp"
+#include "algebra/stop.hpp"
 #include "elimination/common_component.hpp"
 #include "elimination/cusp_routes.hpp"
 #include "elimination/exact_fiber.hpp"
@@ -338,6 +339,7 @@ EmbeddedQ embedded_Q(const FamilyImage& im, long points_needed) {
   long n_good = 0;
   for (ulong c = 1; n_good < points_needed; ++c) {
     if (c >= p || long(c) > 4 * points_needed + 100) return out;
+    stop_point();
     PointValue v;
     if (!point_value(im, c, &v)) continue;
     if (v.deg_R > max_R || long(v.G.size()) - 1 > max_G) {
@@ -555,17 +557,8 @@ CuspFamily cusp_family(const Geometry& g, Route route, int threads) {
       q.root = root;
       batch.push_back(std::move(q));
     }
-    if (batch.size() == 1) {
-      prime_Q(eq, points, full_points, &batch[0]);
-    } else {
-      std::vector<std::thread> pool;
-      for (auto& q : batch)
-        pool.emplace_back([&eq, points, full_points, &q] {
-          prime_Q(eq, points, full_points, &q);
-          flint_cleanup();  // this thread's FLINT caches
-        });
-      for (auto& th : pool) th.join();
-    }
+    stop_point();
+    parallel_for(threads, batch.size(), [&](size_t k) { prime_Q(eq, points, full_points, &batch[k]); });
     bool done = false;
     for (auto& q : batch) {
       if (!q.ok) continue;

@@ -1,5 +1,7 @@
 #include "elimination/resultant.hpp"
 
+#include "algebra/stop.hpp"
+
 #include <flint/fmpz_poly.h>
 #include <flint/nmod_poly.h>
 #include <flint/nmod_vec.h>
@@ -504,6 +506,7 @@ ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const QuadraticF
       im.root = root;
       batch.push_back(std::move(im));
     }
+    stop_point();
     parallel_for(threads, batch.size(), [&](size_t k) { image_of_resultant(f, g, N, rational, &batch[k]); });
     for (auto& im : batch) {
       if (!im.ok) continue;

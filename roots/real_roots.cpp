@@ -11,6 +11,7 @@
 
 #include "algebra/owners.hpp"
 #include "algebra/parallel.hpp"
+#include "algebra/stop.hpp"
 #include "roots/arb_util.hpp"
 #include "roots/precision.hpp"
 #include "roots/univariate_kernel.hpp"
@@ -256,6 +257,7 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
               [&](size_t x, size_t y) { return basis[x].f.degree() > basis[y].f.degree(); });
     auto isolate_one = [&](size_t b) {
       for (;;) {
+        stop_point();
         per[b].clear();
         if (isolate_positive(basis[b].f, prec[b], &per[b], int(b))) break;
         prec[b] *= 2;

@@ -69,6 +69,16 @@ int int_flag(const FlagSet& flags, const std::string& flag, const std::string& v
   return n;
 }
 
+double timeout_flag(const FlagSet& flags, const std::string& flag, const std::string& text) {
+  if (!flags.given(flag)) return 0;
+  const mpq_class s = parse_exact_number(text, flag);
+  if (s < 0) throw InputError(flag, "must be >= 0 seconds (0: no limit), got " + shown(text));
+  if (s > 1000000000) throw InputError(flag, "more than 10^9 seconds, got " + shown(text));
+  const double seconds = s.get_d();
+  if (s > 0 && seconds < 0.001) throw InputError(flag, "below a millisecond, got " + shown(text));
+  return seconds;
+}
+
 void check_figure_path(const std::string& path, const std::string& flag) {
   const std::string format = plot::format_of(path);
   if (format.empty()) throw InputError(flag, "expected a file name ending in .svg or .png, got '" + shown(path) + "'");

@@ -37,6 +37,9 @@ class FlagSet : public CLI::App {
 // A flag's integer in [lo, hi] (fallback when the flag is absent); InputError(flag) otherwise.
 int int_flag(const FlagSet& flags, const std::string& flag, const std::string& text, int fallback, int lo, int hi);
 
+// --timeout S: seconds (an exact number, 0: no limit, at most 10^9); InputError(flag) otherwise.
+double timeout_flag(const FlagSet& flags, const std::string& flag, const std::string& text);
+
 // A figure's output path: .svg or .png (PNG only with Cairo), writable (apps/files): checked
 // before any computation. InputError(flag) otherwise.
 void check_figure_path(const std::string& path, const std::string& flag);

@@ -14,7 +14,7 @@ namespace cuspidal {
 
 int run_design(const std::vector<std::string>& argv) {
   FlagSet flags("design");
-  std::string spec, digits_s, threads_s, route_s, plot_path;
+  std::string spec, digits_s, threads_s, route_s, plot_path, timeout_s;
   bool json = false, at_events = false, no_progress = false;
   std::string progress_flag;
   flags.text("--geometry", spec, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
@@ -22,6 +22,7 @@ int run_design(const std::vector<std::string>& argv) {
   flags.text("--threads", threads_s, "threads, 1 to 256", "1");
   flags.text("--route", route_s, "elimination route: auto, paper or whitney", "auto");
   flags.text("--plot", plot_path, "the count chart on a warped axis (every window visible), a .svg or .png file");
+  flags.text("--timeout", timeout_s, "seconds before the run stops and reports what is undecided, 0: no limit", "0");
   flags.boolean("--json", json, "write the result as JSON");
   flags.boolean("--at-events", at_events, "also the count at each critical value (certified only at rational ones)");
   flags.boolean("--no-progress", no_progress, "no progress report (as --progress none)");
@@ -33,6 +34,7 @@ int run_design(const std::vector<std::string>& argv) {
   opt.threads = int_flag(flags, "--threads", threads_s, 1, 1, 256);
   opt.route = route_flag(route_s);
   opt.at_events = at_events;
+  opt.timeout_s = timeout_flag(flags, "--timeout", timeout_s);
   if (flags.given("--plot")) check_figure_path(plot_path, "--plot");
   CuspOptions copt;
   copt.route = opt.route;
@@ -43,7 +45,7 @@ int run_design(const std::vector<std::string>& argv) {
     };
   Classification c;
   {
-    InterruptGuard sigint({SIGINT});
+    InterruptGuard sigint({SIGINT, SIGTERM});
     opt.stop = sigint.stop_flag();
     c = classify_over_L1(g, opt, engine_counter(g, copt));
   }
@@ -64,6 +66,7 @@ int run_design(const std::vector<std::string>& argv) {
     std::cerr << "cuspidal design: interrupted; the output holds what was done\n";
     return 130;
   }
+  if (c.stopped_by_time) std::cerr << "cuspidal design: stopped by --timeout; the output says what is undecided\n";
   return kExitOk;
 }
 

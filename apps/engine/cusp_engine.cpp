@@ -1,5 +1,7 @@
 #include "apps/engine/cusp_engine.hpp"
 
+#include "algebra/stop.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <functional>
@@ -47,13 +49,19 @@ class SliceRun {
 
   CuspReport run() {
     const auto t_start = Clock::now();
+    // Stop points between the steps (algebra/stop.hpp); the loops inside poll too.
     build_route();
+    stop_point();
     take_out_special_lines();
+    stop_point();
     if (eliminate()) {
+      stop_point();
       split();
       examine_theta1_pi();
+      stop_point();
       const auto t0 = Clock::now();
       const double isolate_ms = removed_factors_and_q();
+      stop_point();
       report_cusps_at_pi();
       add_cusps_on_removed_factors();
       add_special_line_cusps();

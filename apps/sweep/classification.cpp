@@ -9,6 +9,7 @@
 #include <flint/flint.h>
 
 #include "algebra/parallel.hpp"
+#include "algebra/stop.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "apps/io/json.hpp"
 #include "kinematics/scaled_slice.hpp"
@@ -174,11 +175,24 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   const bool whitney = opt.route == RouteChoice::Whitney || (opt.route == RouteChoice::Auto && g.flat_platform());
   out.route = whitney ? Route::Whitney : Route::Paper;
 
+  // Ctrl-C and --timeout reach every step below through this thread's stop token.
+  const StopToken token(opt.stop, opt.timeout_s);
+  StopScope stop_scope(&token);
+  const auto stopped_before_counts = [&](const Stopped& s, const char* step) {
+    out.interrupted = s.why == StopToken::Why::Signal;
+    out.stopped_by_time = s.why == StopToken::Why::Time;
+    out.failure = std::string(s.what()) + " while " + step + ": no L1 is decided";
+    out.timings_ms.total = ms_since(t_all);
+    return out;
+  };
+
   auto t0 = Clock::now();
   if (opt.progress) opt.progress("Q(t1, L1)", 0, 1);
   CuspFamily family;
   try {
     family = cusp_family(g, out.route, opt.threads);
+  } catch (const Stopped& s) {
+    return stopped_before_counts(s, "building Q(t1, L1)");
   } catch (const std::exception& e) {
     // Not decidable by this route (e.g. a design whose cusp polynomial degenerates): say so.
     out.failure = std::string("the cusp polynomial Q(t1, L1) could not be built: ") + e.what();
@@ -196,6 +210,8 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   std::vector<CriticalPolynomial> polys;
   try {
     polys = critical_polynomials(family, opt.threads);
+  } catch (const Stopped& s) {
+    return stopped_before_counts(s, "forming the critical polynomials");
   } catch (const std::exception& e) {
     // E.g. a special line contracted to one joint point (a congruent design): nothing is claimed.
     out.failure = std::string("the critical polynomials could not be formed: ") + e.what();
@@ -227,15 +243,22 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
 
   t0 = Clock::now();
   if (opt.progress) opt.progress("critical values", 0, 1);
-  const PositiveRoots roots = positive_real_roots(norms, opt.digits, opt.threads);
+  PositiveRoots roots;
+  try {
+    roots = positive_real_roots(norms, opt.digits, opt.threads);
+  } catch (const Stopped& s) {
+    return stopped_before_counts(s, "isolating the critical values");
+  }
   // Which labels of each root are this platform's: P_i(root) = 0, not only conj(P_i)(root) = 0.
   std::vector<std::vector<int>> labels(roots.roots.size());
   parallel_for(opt.threads, roots.roots.size(), [&](size_t k) {
+    if (stop_requested()) return;
     const LabelledRoot& r = roots.roots[k];
     for (int i : r.of)
       if (!mirror_only(polys[size_t(i)].poly, roots.basis[size_t(r.basis)], r.ball, family.equations.field))
         labels[k].push_back(i);
   });
+  if (token.requested()) return stopped_before_counts(Stopped(token.why()), "telling the mirror platform's values apart");
   long mirror_dropped = 0;
   for (size_t k = 0; k < roots.roots.size(); ++k) {
     const LabelledRoot& r = roots.roots[k];
@@ -298,6 +321,8 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
     ++calls;
     try {
       return counter(x);
+    } catch (const Stopped&) {
+      throw;  // the job stays undone
     } catch (const std::exception& e) {
       SliceCount failed;
       failed.count = -1;
@@ -305,9 +330,7 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
       return failed;
     }
   };
-  parallel_for(opt.threads, jobs.size(), [&](size_t k) {
-    if (opt.stop && opt.stop->load()) return;
-    const Job& job = jobs[k];
+  auto run_job = [&](const Job& job) {
     if (job.gap) {
       Gap& gap = out.gaps[job.index];
       const std::vector<mpq_class> points = gap_points(gap, window);
@@ -341,6 +364,14 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
       }
       c.evaluated = true;
     }
+  };
+  parallel_for(opt.threads, jobs.size(), [&](size_t k) {
+    if (stop_requested()) return;
+    try {
+      run_job(jobs[k]);
+    } catch (const Stopped&) {
+      return;  // not done: reported as undecided
+    }
     const int d = ++done;
     if (opt.progress) {
       std::lock_guard<std::mutex> lock(progress_mutex);
@@ -349,7 +380,8 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   });
   out.engine_calls = calls;
   out.timings_ms.counts = ms_since(t0);
-  out.interrupted = opt.stop && opt.stop->load();
+  out.interrupted = token.why() == StopToken::Why::Signal;
+  out.stopped_by_time = token.why() == StopToken::Why::Time;
   build_intervals(&out, opt);
   out.timings_ms.total = ms_since(t_all);
   return out;
@@ -404,15 +436,34 @@ void write_classification_json(std::string* out, const Classification& c, const 
   w.key("method").value("critical-values");
   w.key("certified").value(c.certified);
   w.key("interrupted").value(c.interrupted);
+  w.key("stopped_by_time").value(c.stopped_by_time);
   w.key("events_undecided").value(c.events_undecided);
   if (!c.failure.empty()) w.key("uncertified_reason").value(c.failure);
   // Gaps not computed (a run stopped by SIGINT): exactly what is undecided.
+  // (Stopped before the gaps were known: the whole range.) Critical values whose own count was
+  // not computed are listed with `what: "critical value"`.
   w.key("undecided").begin_array();
+  if (c.gaps.empty() && !c.failure.empty()) {
+    w.begin_object();
+    w.key("L1_low").value(number(opt.from));
+    w.key("L1_high").value(upper_text(opt.to));
+    w.key("what").value("range");
+    w.end_object();
+  }
   for (const auto& gap : c.gaps)
     if (!gap.done) {
       w.begin_object();
       w.key("L1_low").value(number(gap.lo));
       w.key("L1_high").value(upper_text(gap.hi));
+      w.key("what").value("gap");
+      w.end_object();
+    }
+  for (const auto& cv : c.critical)
+    if (!cv.evaluated) {
+      w.begin_object();
+      w.key("L1_low").value(number(cv.lo));
+      w.key("L1_high").value(number(cv.hi));
+      w.key("what").value("critical value");
       w.end_object();
     }
   w.end_array();
@@ -527,6 +578,13 @@ void write_classification_text(std::string* out, const Classification& c, const 
   s += "Q(t1, L1): degree " + std::to_string(c.q_degree_t1) + " in t1, " + std::to_string(c.q_degree_L1) +
        " in L1 over " + c.field + "; discriminant degree " + std::to_string(c.critical_polynomial_degree) + "\n";
   if (!c.failure.empty()) s += "NOT certified: " + c.failure + "\n";
+  if ((c.interrupted || c.stopped_by_time) && c.failure.empty()) {
+    long gaps = 0, events = 0;
+    for (const auto& gap : c.gaps) gaps += !gap.done;
+    for (const auto& cv : c.critical) events += !cv.evaluated;
+    s += std::string(c.stopped_by_time ? "STOPPED by the time limit" : "INTERRUPTED") + ": " + std::to_string(gaps) +
+         " gaps and " + std::to_string(events) + " critical values undecided (not listed below)\n";
+  }
   s += std::to_string(c.critical.size()) + " critical values, " + std::to_string(c.transitions.size()) +
        " transitions; " + (c.certified ? "every gap certified" : "NOT every gap certified") + "\n";
   if (c.events_undecided > 0)

@@ -27,7 +27,8 @@ struct ClassificationOptions {
   bool at_events = false;         // kept for the command line: every critical value is now counted
                                   // (the rational ones by the engine; the irrational ones undecided)
   RouteChoice route = RouteChoice::Auto;
-  const std::atomic<bool>* stop = nullptr;
+  const std::atomic<bool>* stop = nullptr;  // a signal's flag
+  double timeout_s = 0;                     // > 0: stop after this many seconds (what is left is undecided)
   std::function<void(const std::string& phase, int done, int total)> progress;
 };
 
@@ -91,7 +92,8 @@ struct Classification {
   CuspFamilyStats family;
   long engine_calls = 0;
   long mirror_values = 0;               // roots of the norms that are the mirror platform's only
-  bool interrupted = false;
+  bool interrupted = false;             // stopped by a signal
+  bool stopped_by_time = false;         // stopped by timeout_s
   bool certified = false;               // every gap and every rational critical value certified
   long events_undecided = 0;            // critical values whose own count is not decided (irrational ones)
   bool from_is_critical = false, to_is_critical = false;
