@@ -512,7 +512,7 @@ std::string check_at(const Geometry& g, Route route, const ZwPoly2& Q, const mpq
 
 }  // namespace
 
-CuspFamily cusp_family(const Geometry& g, Route route, int threads) {
+CuspFamily cusp_family(const Geometry& g, Route route, int threads, const StepProgress& progress) {
   CuspFamily fam;
   auto t0 = std::chrono::steady_clock::now();
   fam.equations = l1_family_equations(g, route);
@@ -558,6 +558,7 @@ CuspFamily cusp_family(const Geometry& g, Route route, int threads) {
       batch.push_back(std::move(q));
     }
     stop_point();
+    if (progress) progress("Q(t1, L1): primes", int(used.size()), 0);
     parallel_for(threads, batch.size(), [&](size_t k) { prime_Q(eq, points, full_points, &batch[k]); });
     bool done = false;
     for (auto& q : batch) {
@@ -670,14 +671,17 @@ CuspFamily cusp_family(const Geometry& g, Route route, int threads) {
   return fam;
 }
 
-std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, int threads) {
+std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, int threads,
+                                                     const StepProgress& progress) {
   std::vector<CriticalPolynomial> out;
+  const int total = 2 + int(family.equations.loci.size() + family.equations.lines.size());
   const ZwPoly2& Q = family.Q;
   const QuadraticField& K = family.equations.field;
   // Res_t1 of two polynomials in (L1, t1); one that vanishes identically is named, not a crash.
   auto resultant_of = [&](const std::string& kind, const ZwPoly2& f, const ZwPoly2& g) {
     if (f.is_zero() || g.is_zero())
       throw std::runtime_error(kind + ": a polynomial of the family vanishes identically (a degenerate design)");
+    if (progress) progress("critical polynomials: " + kind, int(out.size()), total);
     return resultant_in_t(f, g, K, nullptr, threads);
   };
   if (Q.deg2() <= 0) throw std::runtime_error("Q(t1, L1) has no root in t1 (a degenerate design)");

@@ -11,6 +11,7 @@
 //    cusps can change (the discriminant of Q in t1, its leading coefficient, its resultants with
 //    the loci, the content), each exact over Z[w].
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -72,7 +73,9 @@ struct CuspFamily {
 
 // Q(t1, L1) for the route. threads > 1 computes primes in parallel (the result does not depend
 // on it). Throws std::runtime_error when the exact check at a rational L1 fails.
-CuspFamily cusp_family(const Geometry& g, Route route, int threads = 1);
+// progress(phase, done, total), when given, is called as the work goes on (total 0: not known).
+using StepProgress = std::function<void(const std::string& phase, int done, int total)>;
+CuspFamily cusp_family(const Geometry& g, Route route, int threads = 1, const StepProgress& progress = {});
 
 // A polynomial in L1 whose real roots are candidate events, with its meaning.
 struct CriticalPolynomial {
@@ -82,7 +85,8 @@ struct CriticalPolynomial {
   double ms = 0;
 };
 
-std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, int threads = 1);
+std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, int threads = 1,
+                                                     const StepProgress& progress = {});
 
 // A collinear base with a flat platform: its aligned configurations (theta1, alpha in {0, pi})
 // are rank-0 cusp points for every L1 except where one of their legs has length 0, i.e. at

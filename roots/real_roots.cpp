@@ -6,6 +6,8 @@
 #include <flint/ulong_extras.h>
 
 #include <algorithm>
+#include <atomic>
+#include <mutex>
 #include <set>
 #include <stdexcept>
 
@@ -242,7 +244,10 @@ bool refine_simple_root(const ZPoly& f, Arb* x, slong prec) {
   }
 }
 
-PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, int threads) {
+PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, int threads,
+                                  const std::function<void(int done, int total)>& progress) {
+  std::mutex progress_lock;
+  std::atomic<int> isolated{0};
   PositiveRoots out;
   const std::vector<Element> basis = coprime_basis(polys);
   std::vector<slong> prec(basis.size(), precision::bits_for_digits(digits, 16));
@@ -263,6 +268,10 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
         prec[b] *= 2;
       }
       redo[b] = 0;
+      if (progress) {
+        std::lock_guard<std::mutex> hold(progress_lock);
+        progress(++isolated, int(basis.size()));
+      }
     };
     parallel_for(threads, todo.size(), [&](size_t k) { isolate_one(todo[k]); });
     std::vector<Interval> all;

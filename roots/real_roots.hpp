@@ -7,6 +7,7 @@
 #pragma once
 #include <gmpxx.h>
 
+#include <functional>
 #include <vector>
 
 #include "algebra/zw_poly.hpp"
@@ -31,7 +32,9 @@ struct PositiveRoots {
 
 // Relative width of each interval about 10^-digits (wider only to reach short decimals).
 // threads > 1 isolates basis elements in parallel (the result does not depend on it).
-PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, int threads = 1);
+// progress(done, total), when given, after each basis element is isolated (from any thread, serialised).
+PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, int threads = 1,
+                                  const std::function<void(int done, int total)>& progress = {});
 
 // Interval Newton on a simple real root of f: an enclosure of at least `prec` bits inside x
 // (false when the iteration does not contract, e.g. x holds no simple root).

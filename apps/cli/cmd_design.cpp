@@ -41,7 +41,8 @@ int run_design(const std::vector<std::string>& argv) {
   ProgressBar bar(progress_mode(progress_flag, no_progress));
   if (bar.enabled())
     opt.progress = [&](const std::string& phase, int done, int total) {
-      bar.update(total ? double(done) / total : 0, phase + " " + std::to_string(done) + "/" + std::to_string(total));
+      bar.update(total ? double(done) / total : 0,
+                 phase + " " + std::to_string(done) + (total ? "/" + std::to_string(total) : std::string()));
     };
   Classification c;
   {

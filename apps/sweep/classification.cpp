@@ -190,7 +190,7 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   if (opt.progress) opt.progress("Q(t1, L1)", 0, 1);
   CuspFamily family;
   try {
-    family = cusp_family(g, out.route, opt.threads);
+    family = cusp_family(g, out.route, opt.threads, opt.progress);
   } catch (const Stopped& s) {
     return stopped_before_counts(s, "building Q(t1, L1)");
   } catch (const std::exception& e) {
@@ -209,7 +209,7 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   if (opt.progress) opt.progress("critical polynomials", 0, 1);
   std::vector<CriticalPolynomial> polys;
   try {
-    polys = critical_polynomials(family, opt.threads);
+    polys = critical_polynomials(family, opt.threads, opt.progress);
   } catch (const Stopped& s) {
     return stopped_before_counts(s, "forming the critical polynomials");
   } catch (const std::exception& e) {
@@ -245,7 +245,9 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   if (opt.progress) opt.progress("critical values", 0, 1);
   PositiveRoots roots;
   try {
-    roots = positive_real_roots(norms, opt.digits, opt.threads);
+    std::function<void(int, int)> on_element;
+    if (opt.progress) on_element = [&](int done, int total) { opt.progress("critical values", done, total); };
+    roots = positive_real_roots(norms, opt.digits, opt.threads, on_element);
   } catch (const Stopped& s) {
     return stopped_before_counts(s, "isolating the critical values");
   }
@@ -585,11 +587,23 @@ void write_classification_text(std::string* out, const Classification& c, const 
     s += std::string(c.stopped_by_time ? "STOPPED by the time limit" : "INTERRUPTED") + ": " + std::to_string(gaps) +
          " gaps and " + std::to_string(events) + " critical values undecided (not listed below)\n";
   }
+  long gaps_uncertified = 0, irrational = 0, rational_uncertified = 0;
+  for (const auto& gap : c.gaps) gaps_uncertified += gap.done && !gap.certified;
+  for (const auto& cv : c.critical) {
+    if (!cv.evaluated) continue;
+    if (!cv.exact()) ++irrational;
+    else if (!cv.certified) ++rational_uncertified;
+  }
   s += std::to_string(c.critical.size()) + " critical values, " + std::to_string(c.transitions.size()) +
-       " transitions; " + (c.certified ? "every gap certified" : "NOT every gap certified") + "\n";
-  if (c.events_undecided > 0)
-    s += std::to_string(c.events_undecided) +
-         " critical values are irrational or uncertified: the count at each such single L1 is undecided\n";
+       " transitions; " +
+       (gaps_uncertified ? "NOT every gap certified (" + std::to_string(gaps_uncertified) + " not)"
+                         : std::string("every gap certified")) +
+       (rational_uncertified ? ", " + std::to_string(rational_uncertified) + " rational critical values NOT certified"
+                             : std::string(c.gaps.empty() ? "" : ", every rational critical value counted")) +
+       "\n";
+  if (irrational > 0)
+    s += std::to_string(irrational) +
+         " critical values are irrational: the count at each such single L1 is undecided (listed in the JSON)\n";
   s += "\n";
   for (const auto& iv : c.intervals) {
     const bool point = iv.gaps.empty();
