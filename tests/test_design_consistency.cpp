@@ -257,3 +257,24 @@ TEST_CASE("design consistency: a time limit stops the run and says what is undec
   CHECK_FALSE(c.certified);
   check_consistency(g, c);
 }
+
+TEST_CASE("design consistency: a gap outside the L1 the engine accepts (lengths within 10^12) is uncertified with the "
+          "reason, never refused as bad input", "[design]") {
+  const Geometry g = resolve_geometry("12,6,8,6,5,5");
+  const AdmissibleL1 window = admissible_L1(g);
+  CHECK(window.hi == mpq_class(5) * mpq_class("1000000000000"));
+  CHECK(window.lo == mpq_class(12) / mpq_class("1000000000000"));
+  for (int threads : {1, 2}) {
+    const Classification c = classify(g, window.hi + 1, mpq_class(window.hi * 2), threads);
+    REQUIRE(c.failure.empty());
+    REQUIRE(c.gaps.size() == 1);
+    CHECK_FALSE(c.gaps[0].certified);
+    REQUIRE_FALSE(c.gaps[0].reasons.empty());
+    CHECK(c.gaps[0].reasons[0].find("outside the L1 the slice engine accepts") != std::string::npos);
+    // Just below the window's top the gap is counted, at a point inside the window.
+    const Classification inside = classify(g, window.hi / 2, mpq_class(window.hi * 2), threads);
+    REQUIRE(inside.gaps.size() == 1);
+    CHECK(inside.gaps[0].certified);
+    CHECK(inside.gaps[0].sample <= window.hi);
+  }
+}
