@@ -113,6 +113,7 @@ WorkerPool::~WorkerPool() {
 }
 
 WorkerPool* WorkerPool::of_this_thread() { return this_thread_pool; }
+void WorkerPool::forget_in_child() { this_thread_pool = nullptr; }
 
 void WorkerPool::worker_loop() {
   using Clock = std::chrono::steady_clock;

@@ -41,6 +41,9 @@ class WorkerPool {
   void run(int threads, size_t n, const std::function<void(size_t)>& item);
   // The pool of the calling thread, if it made one (nullptr otherwise).
   static WorkerPool* of_this_thread();
+  // In a forked child (algebra/child_process): the pool's threads were not copied, so the
+  // calling thread forgets it (parallel_for then starts threads of its own).
+  static void forget_in_child();
 
  private:
   struct Job {

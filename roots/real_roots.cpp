@@ -6,6 +6,7 @@
 #include <flint/ulong_extras.h>
 
 #include <algorithm>
+#include <sstream>
 #include <atomic>
 #include <mutex>
 #include <set>
@@ -17,6 +18,8 @@
 #include "roots/arb_util.hpp"
 #include "roots/precision.hpp"
 #include "roots/univariate_kernel.hpp"
+
+#include <arb.h>
 
 namespace cuspidal {
 namespace {
@@ -331,6 +334,80 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
   }
   for (slong p : prec) out.max_prec = std::max<long>(out.max_prec, p);
   return out;
+}
+
+namespace {
+
+std::string z32(const mpz_class& z) { return z.get_str(32); }
+mpz_class from32(const std::string& t) { return mpz_class(t, 32); }
+
+}  // namespace
+
+std::string serialize(const PositiveRoots& r) {
+  std::ostringstream o;
+  o << r.basis.size() << "\n";
+  for (size_t b = 0; b < r.basis.size(); ++b) {
+    const ZPoly& f = r.basis[b];
+    o << f.degree() + 1;
+    for (long i = 0; i <= f.degree(); ++i) o << ' ' << z32(f.coeff(i));
+    o << "\n" << r.basis_of[b].size();
+    for (int i : r.basis_of[b]) o << ' ' << i;
+    o << "\n";
+  }
+  o << r.roots.size() << "\n";
+  for (const auto& x : r.roots) {
+    o << z32(x.lo.get_num()) << ' ' << z32(x.lo.get_den()) << ' ' << z32(x.hi.get_num()) << ' ' << z32(x.hi.get_den())
+      << ' ' << x.degree << ' ' << x.basis << ' ' << x.of.size();
+    for (int i : x.of) o << ' ' << i;
+    char* dump = arb_dump_str(x.ball.get());
+    o << "\n" << dump << "\n";
+    flint_free(dump);
+  }
+  o << r.max_prec << "\n";
+  return o.str();
+}
+
+PositiveRoots deserialize_positive_roots(const std::string& text) {
+  std::istringstream in(text);
+  PositiveRoots r;
+  size_t nb = 0;
+  if (!(in >> nb)) throw std::runtime_error("positive roots: malformed text");
+  for (size_t b = 0; b < nb; ++b) {
+    long len = 0;
+    in >> len;
+    ZPoly f;
+    for (long i = 0; i < len; ++i) {
+      std::string c;
+      in >> c;
+      f.set_coeff(i, from32(c));
+    }
+    r.basis.push_back(std::move(f));
+    size_t k = 0;
+    in >> k;
+    std::vector<int> of(k);
+    for (auto& i : of) in >> i;
+    r.basis_of.push_back(std::move(of));
+  }
+  size_t nr = 0;
+  in >> nr;
+  for (size_t j = 0; j < nr; ++j) {
+    LabelledRoot x;
+    std::string a, b, c, d;
+    size_t k = 0;
+    in >> a >> b >> c >> d >> x.degree >> x.basis >> k;
+    x.lo = mpq_class(from32(a), from32(b));
+    x.hi = mpq_class(from32(c), from32(d));
+    x.of.resize(k);
+    for (auto& i : x.of) in >> i;
+    std::string line;
+    std::getline(in, line);  // the rest of the root's line
+    std::getline(in, line);  // the ball
+    if (arb_load_str(x.ball.get(), line.c_str()) != 0) throw std::runtime_error("positive roots: malformed ball");
+    r.roots.push_back(std::move(x));
+  }
+  in >> r.max_prec;
+  if (!in) throw std::runtime_error("positive roots: truncated text");
+  return r;
 }
 
 }  // namespace cuspidal

@@ -8,6 +8,7 @@
 #include <gmpxx.h>
 
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "algebra/zw_poly.hpp"
@@ -35,6 +36,12 @@ struct PositiveRoots {
 // progress(done, total), when given, after each basis element is isolated (from any thread, serialised).
 PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, int threads = 1,
                                   const std::function<void(int done, int total)>& progress = {});
+
+// A text form of PositiveRoots and back, exact (base-32 integers, Arb's own dump of the balls):
+// lets positive_real_roots run in a child process that a stop request can kill
+// (algebra/child_process.hpp).
+std::string serialize(const PositiveRoots& r);
+PositiveRoots deserialize_positive_roots(const std::string& text);
 
 // Interval Newton on a simple real root of f: an enclosure of at least `prec` bits inside x
 // (false when the iteration does not contract, e.g. x holds no simple root).

@@ -3,11 +3,13 @@
 #include <flint/fmpz_poly.h>
 
 #include <chrono>
+#include <cstdio>
 #include <mutex>
 #include <thread>
 
 #include <flint/flint.h>
 
+#include "algebra/child_process.hpp"
 #include "algebra/parallel.hpp"
 #include "algebra/stop.hpp"
 #include "apps/io/geometry_input.hpp"
@@ -247,7 +249,23 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   try {
     std::function<void(int, int)> on_element;
     if (opt.progress) on_element = [&](int done, int total) { opt.progress("critical values", done, total); };
-    roots = positive_real_roots(norms, opt.digits, opt.threads, on_element);
+    // A run that may be stopped isolates in a child process: one FLINT gcd or Arb isolation of
+    // a nearly special design's norms can take minutes, and only a process can be cut short.
+    if (opt.stop || opt.timeout_s > 0)
+      roots = deserialize_positive_roots(run_in_child(
+          [&](const ChildReport& report) {
+            std::function<void(int, int)> in_child;
+            if (opt.progress)
+              in_child = [&](int done, int total) { report(std::to_string(done) + " " + std::to_string(total)); };
+            return serialize(positive_real_roots(norms, opt.digits, opt.threads, in_child));
+          },
+          [&](const std::string& text) {
+            int done = 0, total = 0;
+            if (opt.progress && std::sscanf(text.c_str(), "%d %d", &done, &total) == 2)
+              opt.progress("critical values", done, total);
+          }));
+    else
+      roots = positive_real_roots(norms, opt.digits, opt.threads, on_element);
   } catch (const Stopped& s) {
     return stopped_before_counts(s, "isolating the critical values");
   }
