@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# The command contract of `cuspidal design` (issues 9 and 24), checked from outside: the counts
+# it claims at rational critical values and inside its intervals against `cuspidal cusps`, the
+# included/excluded ends, --timeout (stopped_by_time, what is undecided), SIGINT and SIGTERM
+# within a second, and exit status 2 for bad flags.
+set -u
+bin="$1"; src="$2"
+fail=0
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+
+# The isosceles design: a cusp reaches a zero leg at L1 = 15 and 18, where the count is 1.
+"$bin" design --geometry 12,6,8,6,5,5 --json --no-progress >"$tmp/d.json" || { echo "FAIL: design exited $?"; exit 1; }
+python3 - "$tmp/d.json" "$bin" <<'EOF' || { echo "FAIL: design against cusps"; fail=1; }
+import json, subprocess, sys
+from fractions import Fraction as F
+o = json.load(open(sys.argv[1])); exe = sys.argv[2]
+for k in ["certified", "interrupted", "stopped_by_time", "events_undecided", "undecided", "intervals", "transitions"]:
+    assert k in o, "missing key " + k
+assert o["stopped_by_time"] is False and o["interrupted"] is False
+def cusps(x):
+    r = json.loads(subprocess.run([exe, "cusps", "--geometry", "12,6,8,6,5,5", "--L1", x, "--json"],
+                                  capture_output=True, text=True, check=True).stdout)
+    assert r["certified"], x
+    return r["count"]
+def claimed(x):
+    x = F(x)
+    for iv in o["intervals"]:
+        lo = F(iv["L1_low"]); hi = None if iv["L1_high"] == "inf" else F(iv["L1_high"])
+        if (lo < x or (lo == x and iv["L1_low_included"])) and (hi is None or x < hi or (x == hi and iv["L1_high_included"])):
+            return iv["count"]
+    return None
+for x in ["15", "18", "14.9", "15.1", "17.5", "18.5", "10", "30"]:
+    assert claimed(x) == cusps(x), (x, claimed(x), cusps(x))
+assert claimed("15") == 1 and claimed("18") == 1
+for iv in o["intervals"]:
+    for k in ["L1_low_included", "L1_high_included", "count_holds_everywhere", "undecided_at"]:
+        assert k in iv, "missing interval key " + k
+EOF
+
+# --timeout: the run stops and says what is undecided (exit 0, stopped_by_time).
+"$bin" design --geometry zein2006 --json --no-progress --timeout 1 >"$tmp/t.json" 2>"$tmp/t.err"; rc=$?
+[ $rc -eq 0 ] || { echo "FAIL: --timeout 1 exited $rc"; fail=1; }
+python3 - "$tmp/t.json" <<'EOF' || { echo "FAIL: --timeout output"; fail=1; }
+import json, sys
+o = json.load(open(sys.argv[1]))
+assert o["stopped_by_time"] is True and o["certified"] is False
+assert o["undecided"], "nothing listed as undecided"
+EOF
+
+# SIGINT and SIGTERM: the run stops within a second and reports what it did.
+for sig in INT TERM; do
+  "$bin" design --geometry zein2006 --json --no-progress >"$tmp/s.json" 2>/dev/null &
+  pid=$!
+  sleep 2
+  t0=$(date +%s%N)
+  kill -$sig $pid
+  wait $pid; rc=$?
+  t1=$(date +%s%N)
+  ms=$(( (t1 - t0) / 1000000 ))
+  [ $rc -eq 130 ] || { echo "FAIL: SIG$sig: exit $rc, expected 130"; fail=1; }
+  [ $ms -lt 1500 ] || { echo "FAIL: SIG$sig: took $ms ms to stop"; fail=1; }
+  python3 -c "import json,sys; o=json.load(open(sys.argv[1])); assert o['interrupted'] is True and o['certified'] is False" \
+    "$tmp/s.json" || { echo "FAIL: SIG$sig: JSON"; fail=1; }
+  echo "SIG$sig stopped design in $ms ms"
+done
+
+# Bad flags: exit 2 naming the flag.
+for args in "--timeout -1" "--timeout x" "--timeout 1e9999" "--threads 0" "--digits 0"; do
+  # shellcheck disable=SC2086
+  "$bin" design --geometry 12,6,8,6,5,5 $args >/dev/null 2>"$tmp/e"; rc=$?
+  flag=${args%% *}
+  [ $rc -eq 2 ] || { echo "FAIL: design $args exited $rc"; fail=1; }
+  grep -q -- "$flag" "$tmp/e" || { echo "FAIL: design $args: message does not name $flag"; cat "$tmp/e"; fail=1; }
+done
+exit $fail
