@@ -48,6 +48,7 @@ std::string progress_text(const SweepProgress& p) {
 
 int run_sweep(const std::vector<std::string>& argv) {
   FlagSet flags("sweep");
+  std::string timeout_s;
   std::string spec, from_s, to_s, slices_s, step_s, plot_path, threads_s, at_s, grid_path, route_s, tol_s, budget_s,
       boxes_s, method_s, digits_s;
   bool json = false, csv = false, no_certify = false, no_progress = false, at_events = false;
@@ -66,6 +67,8 @@ int run_sweep(const std::vector<std::string>& argv) {
   flags.text("--step", step_s, "grid step over [from, to] instead of --slices");
   flags.text("--at", at_s, "extra slices L1,L1,... (also the slices of --grid)");
   flags.text("--threads", threads_s, "threads, 1 to 256", "1");
+  flags.text("--timeout", timeout_s,
+             "critical-values: seconds before the run stops and reports what is undecided, 0: no limit", "0");
   flags.text("--route", route_s, "elimination route: auto, paper or whitney", "auto");
   flags.text("--tolerance", tol_s, "transition brackets: (hi - lo) <= tolerance * lo, in (0, 1)", "1e-10");
   flags.text("--certify-budget", budget_s, "seconds for the interval proofs, 0: none", "30");
@@ -119,6 +122,7 @@ int run_sweep(const std::vector<std::string>& argv) {
     copt2.threads = int_flag(flags, "--threads", threads_s, 1, 1, 256);
     copt2.route = route_flag(route_s);
     copt2.at_events = at_events;
+    copt2.timeout_s = timeout_flag(flags, "--timeout", timeout_s);
     CuspOptions eopt;
     eopt.route = copt2.route;
     ProgressBar cbar(progress_mode(progress_flag, no_progress));
@@ -128,7 +132,7 @@ int run_sweep(const std::vector<std::string>& argv) {
       };
     Classification c;
     {
-      InterruptGuard sigint({SIGINT});
+      InterruptGuard sigint({SIGINT, SIGTERM});
       copt2.stop = sigint.stop_flag();
       c = classify_over_L1(g, copt2, engine_counter(g, eopt));
     }
@@ -152,6 +156,7 @@ int run_sweep(const std::vector<std::string>& argv) {
     return kExitOk;
   }
   if (at_events) throw InputError("--at-events", "needs --method critical-values");
+  if (flags.given("--timeout")) throw InputError("--timeout", "needs --method critical-values (the sampled route has --certify-budget)");
   if (flags.given("--digits")) throw InputError("--digits", "needs --method critical-values");
 
   SweepRequest req;
