@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -144,8 +145,8 @@ std::string read_input_file(const std::string& path, const std::string& field, s
   return text;
 }
 
-LineReader::LineReader(Fd fd, std::string field, size_t max_line, size_t max_total)
-    : fd_(std::move(fd)), field_(std::move(field)), max_line_(max_line), max_total_(max_total) {}
+LineReader::LineReader(Fd fd, std::string field, size_t max_line, size_t max_total, bool strip_cr)
+    : fd_(std::move(fd)), field_(std::move(field)), max_line_(max_line), max_total_(max_total), strip_cr_(strip_cr) {}
 
 bool LineReader::fill() {
   if (eof_) return false;
@@ -175,33 +176,41 @@ bool LineReader::fill() {
 
 bool LineReader::next(std::string& line, bool* complete, bool* too_long) {
   line.clear();
-  *too_long = false;
+  // The line's bytes are taken as they come, block by block: the first max_line + 1 kept (one
+  // more: a '\r' to strip), the rest only counted.
+  const size_t keep = max_line_ + 1;
+  size_t bytes = 0;
+  char last = 0;
+  bool any = false;
   for (;;) {
     const size_t nl = buf_.find('\n', at_);
+    const size_t end = nl == std::string::npos ? buf_.size() : nl;
+    if (end > at_) {
+      if (line.size() < keep) line.append(buf_, at_, std::min(end - at_, keep - line.size()));
+      bytes += end - at_;
+      last = buf_[end - 1];
+      any = true;
+    }
+    at_ = end;
     if (nl != std::string::npos) {
-      const size_t n = nl - at_;
-      if (!*too_long) line.assign(buf_, at_, n);
-      if (line.size() > max_line_) {
-        line.resize(max_line_);
-        *too_long = true;
-      }
-      at_ = nl + 1;
+      ++at_;
       *complete = true;
-      return true;
+      break;
     }
-    // No newline yet: a line longer than the limit keeps only its head, the rest is skipped.
-    if (!*too_long && buf_.size() - at_ > max_line_) {
-      line.assign(buf_, at_, max_line_);
-      *too_long = true;
-    }
-    if (*too_long) at_ = buf_.size();
     if (!fill()) {
-      if (!*too_long) line.assign(buf_, at_, std::string::npos);
-      at_ = buf_.size();
       *complete = false;
-      return !line.empty() || *too_long;
+      if (!any) return false;
+      break;
     }
   }
+  if (strip_cr_ && last == '\r') {
+    --bytes;
+    if (line.size() > bytes) line.pop_back();
+  }
+  line_bytes_ = bytes;
+  *too_long = bytes > max_line_;
+  if (*too_long) line.resize(max_line_);
+  return true;
 }
 
 // ---------------------------------------------------------------- writing

@@ -66,14 +66,18 @@ Fd open_input(const std::string& path, const std::string& field);
 std::string read_input_file(const std::string& path, const std::string& field, size_t max_bytes);
 
 // Lines of a descriptor, each at most max_line bytes (a longer one is reported, not stored),
-// at most max_total bytes in all (InputError(field) beyond).
+// at most max_total bytes in all (InputError(field) beyond). The memory is one line and one
+// block of the file, however many lines there are.
 class LineReader {
  public:
-  LineReader(Fd fd, std::string field, size_t max_line, size_t max_total);
+  // strip_cr: one '\r' before the '\n' (or at the end) is not part of the line (CRLF files).
+  LineReader(Fd fd, std::string field, size_t max_line, size_t max_total, bool strip_cr = false);
   // The next line without its '\n'. False at the end. *complete is false for a last line
   // without '\n' (a torn tail); *too_long is true when the line was longer than max_line (its
   // text is then its first max_line bytes).
   bool next(std::string& line, bool* complete, bool* too_long);
+  // The length of the line next() gave last, a too-long one's whole length too.
+  size_t line_bytes() const { return line_bytes_; }
   size_t bytes_read() const { return total_; }
 
  private:
@@ -81,8 +85,10 @@ class LineReader {
   Fd fd_;
   std::string field_;
   size_t max_line_, max_total_, total_ = 0;
+  bool strip_cr_;
   std::string buf_;
   size_t at_ = 0;
+  size_t line_bytes_ = 0;
   bool eof_ = false;
 };
 
