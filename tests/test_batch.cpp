@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "apps/batch/batch.hpp"
+#include "apps/files/files.hpp"
 #include "test_seed.hpp"
 
 using namespace cuspidal;
@@ -147,6 +148,65 @@ TEST_CASE("input files: JSON Lines and CSV, blank lines ignored, line numbers ke
   CHECK(c.records[1].slices[1].L1_text == "1.5");
   CHECK_FALSE(c.records[2].ok());
   CHECK_THROWS_AS(parse_input("id,a2\n1,2\n", Format::Csv), InputError);
+}
+
+TEST_CASE("an input file read a line at a time gives the records of the whole text", "[batch]") {
+  // BOM, CRLF, blank and whitespace lines, a line beyond the limit (CRLF: its length without
+  // the '\r'), no final newline; JSON Lines and CSV, whole and by shards.
+  const std::string zein = "{\"id\":1," + kZein + ",\"L1\":\"1\"}";
+  const std::string long_line = "{\"id\":\"long\",\"pad\":\"" + std::string(files::kMaxLineBytes, 'x') + "\"}";
+  const std::vector<std::pair<std::string, std::string>> inputs = {
+      {"a.jsonl", "\xEF\xBB\xBF" + zein + "\r\n\n \t\r\ngarbage\r\n" + long_line + "\r\n" + zein},
+      {"b.txt", "\n\n" + zein + "\n" + long_line},
+      {"c.csv", "\xEF\xBB\xBF\r\nid,a2,a3x,a3y,d1,d2,d3,L1\r\n1,15.91,0,10,17.04,16.54,20.84,1;2\r\n\r\n1,2\r\n2,15.91,0,10,17.04,16.54,20.84,3"},
+      {"d.jsonl", ""},
+      {"e.jsonl", "\xEF\xBB\xBF"},
+      {"f.jsonl", "\n\n\n"},
+  };
+  const std::string dir = temp_dir();
+  for (const auto& [name, text] : inputs) {
+    const std::string path = dir + "/" + name;
+    std::ofstream(path, std::ios::binary) << text;
+    for (const Shard sh : {Shard{1, 1}, Shard{1, 2}, Shard{2, 2}, Shard{3, 4}}) {
+      INFO(name << " shard " << sh.k << "/" << sh.n);
+      const Input a = parse_input(text, Format::Auto, name, nullptr, &sh);
+      const Input b = read_input(path, Format::Auto, nullptr, &sh);
+      CHECK(a.format == b.format);
+      CHECK(a.blank_lines == b.blank_lines);
+      CHECK(a.slices == b.slices);
+      REQUIRE(a.records.size() == b.records.size());
+      for (size_t i = 0; i < a.records.size(); ++i) {
+        CHECK(a.records[i].line == b.records[i].line);
+        CHECK(a.records[i].id_json == b.records[i].id_json);
+        CHECK(a.records[i].error == b.records[i].error);
+        CHECK(a.records[i].slices.size() == b.records[i].slices.size());
+      }
+    }
+    std::filesystem::remove(path);
+  }
+  CHECK_THROWS_AS(read_input(dir + "/none", Format::Auto), RunInputError);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("too many records for one run are refused before any is parsed", "[batch]") {
+  const std::string dir = temp_dir();
+  const std::string path = dir + "/many.jsonl";
+  {
+    std::ofstream f(path);
+    for (size_t i = 0; i <= kMaxRecordsPerRun; ++i) f << "x\n\n";
+  }
+  try {
+    read_input(path, Format::Auto);
+    FAIL("not refused");
+  } catch (const RunInputError& e) {
+    CHECK(e.which() == RunInput::InputFile);
+    CHECK(std::string(e.what()).find("about " + std::to_string(kMaxRecordsPerRun + 1) + " records") != std::string::npos);
+  }
+  const Shard half{2, 2};  // the even lines: blank, so nothing to refuse
+  const Input in = read_input(path, Format::Auto, nullptr, &half);
+  CHECK(in.records.empty());
+  CHECK(in.blank_lines == long(kMaxRecordsPerRun) + 1);
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("output lines round-trip through their keys", "[batch]") {

@@ -57,7 +57,8 @@ struct Input {
 // stop (optional) is polled while the records are parsed: once set, parsing ends early with
 // Input::interrupted (a SIGTERM while a large input is read). shard (optional): only the lines
 // of that shard become records (the others are not parsed: a shard of a big input costs its
-// share of the memory and the time, not the whole).
+// share of the memory and the time, not the whole). read_input reads a line at a time and keeps
+// only the records' text: its memory is the records', however many blank lines there are.
 struct Shard;
 // The records one run (one shard) may hold: about 650 MB of them.
 constexpr size_t kMaxRecordsPerRun = 500000;

@@ -1,5 +1,8 @@
 // Batch records: input lines -> Record (never throws for a bad line), output lines and their
 // keys, shards, the scan of an existing output for a resumed run, and the seeded generator.
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <cstring>
@@ -354,146 +357,151 @@ Record record_from_json_line(const std::string& text, long line) {
   return record_from_value(v, line);
 }
 
-Input parse_input(const std::string& raw, Format format, const std::string& name, const std::atomic<bool>* stop,
-                  const Shard* shard) {
-  Input in;
-  const auto stopped = [&](long n) {
-    if (!stop || n % 1024 != 0 || !stop->load()) return false;
-    in.interrupted = true;
-    return true;
-  };
-  size_t start = 0;
-  if (raw.compare(0, 3, "\xEF\xBB\xBF") == 0) start = 3;  // a UTF-8 byte order mark
-  // Lines: split on '\n', one trailing '\r' stripped; the last line needs no newline. Kept as
-  // places in raw (a line's text is made when it is read), so that memory is the input's once.
-  struct Span {
-    long number;
-    size_t at, size;
-  };
-  std::vector<Span> spans;
-  long ln = 0;
-  while (start < raw.size()) {
-    size_t e = raw.find('\n', start);
-    if (e == std::string::npos) e = raw.size();
-    size_t size = e - start;
-    if (size > 0 && raw[start + size - 1] == '\r') --size;
-    spans.push_back(Span{++ln, start, size});
-    start = e + 1;
+namespace {
+
+// A run's input, a line at a time: the records of its shard are kept (their text, in one
+// block), a blank line or another shard's line only counted, so that the memory is the
+// records', not the lines'. Once every line is in, the kept texts become records.
+class InputReader {
+ public:
+  InputReader(Format format, const std::string& name, const std::atomic<bool>* stop, const Shard* shard)
+      : stop_(stop), shard_(shard) {
+    in_.format = format;
+    if (format == Format::Auto) {
+      const std::string ext = ends_with_ext(name);
+      if (ext == "csv") in_.format = Format::Csv;
+      else if (ext == "jsonl" || ext == "ndjson" || ext == "json") in_.format = Format::JsonLines;
+    }
   }
-  const auto text_of = [&](const Span& sp) { return raw.substr(sp.at, sp.size); };
-  {  // Too many records for one run: said at once, before any is parsed (+1: a CSV header).
-    size_t filled = 0;
-    for (const Span& sp : spans) filled += sp.size > 0 && (!shard || shard->contains(sp.number));
-    if (filled > kMaxRecordsPerRun + 1)
-      throw RunInputError(RunInput::InputFile, "about " + std::to_string(filled) + " records, more than " +
+
+  // The next line (without '\n' and a '\r' before it), its length in the file (a line beyond
+  // files::kMaxLineBytes comes cut, its text is not used) and whether a '\n' ended it. False:
+  // stopped by the stop flag.
+  bool line(std::string& text, size_t bytes, bool complete) {
+    if (line_ == 0 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) {  // a UTF-8 byte order mark
+      text.erase(0, 3);
+      bytes -= 3;
+      if (!complete && bytes == 0) return true;  // the mark alone: no line
+    }
+    const long n = ++line_;
+    if (stop_ && n % 1024 == 0 && stop_->load()) {
+      in_.interrupted = true;
+      return false;
+    }
+    const bool is_blank = bytes <= files::kMaxLineBytes && blank(text);
+    // auto: JSON Lines if the first non-blank line (of any shard) starts with '{', else CSV.
+    if (in_.format == Format::Auto && !is_blank) in_.format = trim(text)[0] == '{' ? Format::JsonLines : Format::Csv;
+    // CSV: the first non-blank line is the header, read in every shard.
+    if (in_.format == Format::Csv && !have_header_) {
+      if (is_blank) ++in_.blank_lines;
+      else read_header(text, bytes, n);
+      return true;
+    }
+    if (shard_ && !shard_->contains(n)) return true;
+    if (is_blank) {
+      ++in_.blank_lines;
+      return true;
+    }
+    // Too many records for one run: said before any is parsed (the rest only counted).
+    if (++filled_ > kMaxRecordsPerRun) {
+      std::string().swap(texts_);
+      std::vector<Kept>().swap(kept_);
+      return true;
+    }
+    if (bytes > files::kMaxLineBytes) {
+      kept_.push_back(Kept{n, 0, 0, bytes});
+      return true;
+    }
+    kept_.push_back(Kept{n, texts_.size(), text.size(), bytes});
+    texts_ += text;
+    return true;
+  }
+
+  Input finish() {
+    if (filled_ > kMaxRecordsPerRun)
+      throw RunInputError(RunInput::InputFile, "about " + std::to_string(filled_) + " records, more than " +
                                                    std::to_string(kMaxRecordsPerRun) +
                                                    " for one run: split it with --shard K/N (docs/batch.md)");
-  }
-  if (format == Format::Auto) {
-    const std::string ext = ends_with_ext(name);
-    if (ext == "csv") format = Format::Csv;
-    else if (ext == "jsonl" || ext == "ndjson" || ext == "json") format = Format::JsonLines;
-    else {
-      format = Format::JsonLines;
-      for (const Span& sp : spans) {
-        const std::string l = text_of(sp);
-        if (!blank(l)) {
-          format = trim(l)[0] == '{' ? Format::JsonLines : Format::Csv;
-          break;
-        }
+    if (in_.format == Format::Auto) in_.format = Format::JsonLines;  // nothing but blank lines
+    for (size_t i = 0; i < kept_.size() && !in_.interrupted; ++i) {
+      if (stop_ && i % 1024 == 1023 && stop_->load()) {
+        in_.interrupted = true;
+        break;
       }
-    }
-  }
-  in.format = format;
-  if (format == Format::JsonLines) {
-    for (const Span& sp : spans) {
-      const long n = sp.number;
-      if (stopped(n)) break;
-      if (shard && !shard->contains(n)) continue;
-      const std::string l = text_of(sp);
-      if (blank(l)) {
-        ++in.blank_lines;
+      const Kept& k = kept_[i];
+      check_record_count(in_);
+      if (k.bytes > files::kMaxLineBytes) {
+        in_.records.push_back(too_long_record(k.line, k.bytes));
         continue;
       }
-      check_record_count(in);
-      if (l.size() > files::kMaxLineBytes) {
-        in.records.push_back(too_long_record(n, l.size()));
-        continue;
-      }
-      add_record(in, record_from_json_line(l, n));
+      const std::string l = texts_.substr(k.at, k.size);
+      add_record(in_, in_.format == Format::JsonLines ? record_from_json_line(l, k.line) : csv_record(l, k.line));
     }
-    return in;
+    std::string().swap(texts_);
+    std::vector<Kept>().swap(kept_);
+    return std::move(in_);
   }
-  // CSV: the first non-blank line is the header.
-  std::vector<std::string> header;
-  bool have_header = false;
-  for (const Span& sp : spans) {
-    const long n = sp.number;
-    if (stopped(n)) break;
-    // The header is read in every shard; the rows only in their own.
-    if (have_header && shard && !shard->contains(n)) continue;
-    const std::string l = text_of(sp);
-    if (blank(l)) {
-      ++in.blank_lines;
-      continue;
+
+ private:
+  struct Kept {
+    long line;
+    size_t at, size;  // in texts_
+    size_t bytes;     // in the file (beyond files::kMaxLineBytes: not kept)
+  };
+
+  void read_header(const std::string& l, size_t bytes, long n) {
+    const std::string where = "the CSV header (line " + std::to_string(n) + ")";
+    if (bytes > files::kMaxLineBytes)
+      throw RunInputError(RunInput::InputFile, where + " is longer than " + files::bytes_text(files::kMaxLineBytes));
+    if (!valid_utf8(l)) throw RunInputError(RunInput::InputFile, where + " is not valid UTF-8");
+    try {
+      header_ = split_csv_line(l);
+    } catch (const InputError& e) {
+      throw RunInputError(RunInput::InputFile, "CSV header (line " + std::to_string(n) + "): " + e.what());
     }
-    if (!have_header) {
-      if (!valid_utf8(l)) throw RunInputError(RunInput::InputFile, "the CSV header (line " + std::to_string(n) + ") is not valid UTF-8");
-      try {
-        header = split_csv_line(l);
-      } catch (const InputError& e) {
-        throw RunInputError(RunInput::InputFile, "CSV header (line " + std::to_string(n) + "): " + e.what());
-      }
-      std::set<std::string> names;
-      for (const auto& h : header)
-        if (!names.insert(h).second) throw RunInputError(RunInput::InputFile, "CSV header repeats the column '" + h + "'");
-      for (const char* c : kRequiredColumns)
-        if (!names.count(c))
-          throw RunInputError(RunInput::InputFile, std::string("CSV header lacks the column '") + c +
-                                          "' (expected id,a2,a3x,a3y,d1,d2,d3,L1 in any order)");
-      have_header = true;
-      continue;
-    }
-    check_record_count(in);
-    if (l.size() > files::kMaxLineBytes) {
-      in.records.push_back(too_long_record(n, l.size()));
-      continue;
-    }
+    std::set<std::string> names;
+    for (const auto& h : header_)
+      if (!names.insert(h).second) throw RunInputError(RunInput::InputFile, "CSV header repeats the column '" + h + "'");
+    for (const char* c : kRequiredColumns)
+      if (!names.count(c))
+        throw RunInputError(RunInput::InputFile, std::string("CSV header lacks the column '") + c +
+                                                     "' (expected id,a2,a3x,a3y,d1,d2,d3,L1 in any order)");
+    have_header_ = true;
+  }
+
+  // One CSV row (under the header) as a record; never throws.
+  Record csv_record(const std::string& l, long n) const {
     Record r;
     r.line = n;
     size_t bad = 0;
     if (!valid_utf8(l, &bad)) {
       r.error = "invalid UTF-8 at byte " + std::to_string(bad + 1) + " of the line";
-      add_record(in, r);
-      continue;
+      return r;
     }
     std::vector<std::string> cells;
     try {
       cells = split_csv_line(l);
     } catch (const InputError& e) {
       r.error = sanitize(e.what());
-      add_record(in, r);
-      continue;
+      return r;
     }
-    if (cells.size() != header.size()) {
-      r.error = "csv: expected " + std::to_string(header.size()) + " fields as in the header, got " +
+    if (cells.size() != header_.size()) {
+      r.error = "csv: expected " + std::to_string(header_.size()) + " fields as in the header, got " +
                 std::to_string(cells.size());
-      add_record(in, r);
-      continue;
+      return r;
     }
     json::Value obj;
     obj.type = json::Value::Object;
-    json::Value L1_cell;
     std::string L1_error;
-    for (size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == "L1") {
+    for (size_t i = 0; i < header_.size(); ++i) {
+      if (header_[i] == "L1") {
         try {
           obj.object.emplace_back("L1", csv_L1_value(cells[i]));
         } catch (const InputError& e) {
           L1_error = sanitize(e.what());
         }
       } else {
-        obj.object.emplace_back(header[i], string_value(cells[i]));
+        obj.object.emplace_back(header_[i], string_value(cells[i]));
       }
     }
     r = record_from_value(obj, n);
@@ -503,20 +511,63 @@ Input parse_input(const std::string& raw, Format format, const std::string& name
       r.geometry.reset();
       r.slices.clear();
     }
-    add_record(in, r);
+    return r;
   }
-  if (!have_header) in.format = Format::Csv;
-  return in;
+
+  Input in_;
+  const std::atomic<bool>* stop_;
+  const Shard* shard_;
+  long line_ = 0;
+  size_t filled_ = 0;
+  bool have_header_ = false;
+  std::vector<std::string> header_;
+  std::string texts_;
+  std::vector<Kept> kept_;
+};
+
+}  // namespace
+
+Input parse_input(const std::string& raw, Format format, const std::string& name, const std::atomic<bool>* stop,
+                  const Shard* shard) {
+  InputReader reader(format, name, stop, shard);
+  // Lines: split on '\n', one trailing '\r' stripped; the last line needs no newline.
+  size_t start = 0;
+  std::string text;
+  while (start < raw.size()) {
+    size_t e = raw.find('\n', start);
+    const bool complete = e != std::string::npos;
+    if (!complete) e = raw.size();
+    size_t size = e - start;
+    if (size > 0 && raw[start + size - 1] == '\r') --size;
+    text.assign(raw, start, std::min(size, files::kMaxLineBytes + 1));
+    if (!reader.line(text, size, complete)) break;
+    start = e + 1;
+  }
+  return reader.finish();
 }
 
 Input read_input(const std::string& path, Format format, const std::atomic<bool>* stop, const Shard* shard) {
-  std::string text;
+  InputReader reader(format, path, stop, shard);
   try {
-    text = files::read_input_file(path, "input file", files::kMaxRecordsFileBytes);
+    files::Fd fd = files::open_input(path, "input file");
+    struct stat st;
+    if (::fstat(fd.get(), &st) == 0 && S_ISREG(st.st_mode) && size_t(st.st_size) > files::kMaxRecordsFileBytes)
+      throw InputError("input file", "'" + shown(path) + "' is larger than the limit of " +
+                                         files::bytes_text(files::kMaxRecordsFileBytes) +
+                                         " (docs/architecture.md, input limits)");
+    // A line at a time (a pipe's too): the memory is the records', not the file's.
+    files::LineReader lines(std::move(fd), "'" + shown(path) + "'", files::kMaxLineBytes,
+                            files::kMaxRecordsFileBytes, true);
+    std::string text;
+    bool complete = true, too_long = false;
+    while (lines.next(text, &complete, &too_long))
+      if (!reader.line(text, lines.line_bytes(), complete)) break;
+  } catch (const RunInputError&) {
+    throw;
   } catch (const InputError& e) {
-    throw RunInputError(RunInput::InputFile, e.problem());
+    throw RunInputError(RunInput::InputFile, e.field() == "input file" ? e.problem() : e.what());
   }
-  return parse_input(text, format, path, stop, shard);
+  return reader.finish();
 }
 
 // ---------------------------------------------------------------- output lines
