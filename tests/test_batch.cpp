@@ -1,4 +1,6 @@
 // Issue 5: the pieces of `cuspidal batch`, `merge` and `generate` (apps/batch/batch.hpp).
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -9,6 +11,7 @@
 #include <sstream>
 
 #include "apps/batch/batch.hpp"
+#include "apps/cli/interrupt.hpp"
 #include "apps/files/files.hpp"
 #include "test_seed.hpp"
 
@@ -398,4 +401,74 @@ TEST_CASE("a run that fails names its bad input and leaks no descriptor", "[batc
   CHECK(open_fds() == before);
   std::remove(in.c_str());
   rmdir(dir.c_str());
+}
+
+namespace {
+
+bool exists(const std::string& path) { return ::access(path.c_str(), F_OK) == 0; }
+
+// A child that writes `target` through a ReplacementFile (as generate, merge, the figures and
+// path --animate do), says so on a pipe and waits; the parent signals it. Its exit status.
+int signalled_writer(const std::string& target, int sig) {
+  int ready[2];
+  REQUIRE(::pipe(ready) == 0);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::close(ready[0]);
+    for (int s : {SIGINT, SIGTERM, SIGHUP}) ::signal(s, SIG_DFL);  // whatever the test runner ignores
+    end_with_temporaries_removed({SIGINT, SIGTERM, SIGHUP});
+    files::ReplacementFile f(target, ".tmp-");
+    f.append(std::string(3 << 20, 'x'));  // past the buffer: on disk
+    if (::write(ready[1], "w", 1) != 1) ::_exit(3);
+    for (;;) ::pause();
+  }
+  ::close(ready[1]);
+  char c = 0;
+  CHECK(::read(ready[0], &c, 1) == 1);
+  ::close(ready[0]);
+  CHECK(exists(target + ".tmp-" + std::to_string(pid)));
+  ::kill(pid, sig);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  CHECK_FALSE(exists(target + ".tmp-" + std::to_string(pid)));
+  return status;
+}
+
+}  // namespace
+
+TEST_CASE("a signal during a write removes the temporary file and ends the process by itself", "[batch][files]") {
+  const std::string dir = temp_dir();
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    INFO("signal " << sig);
+    const int status = signalled_writer(dir + "/out.svg", sig);
+    CHECK(WIFSIGNALED(status));
+    CHECK(WTERMSIG(status) == sig);
+    CHECK_FALSE(exists(dir + "/out.svg"));
+  }
+  // In the process: the table of temporary files names the live ones only, and a child made by
+  // fork leaves its parent's alone.
+  {
+    files::ReplacementFile a(dir + "/a.jsonl", ".tmp-");
+    a.append("a\n");
+    {
+      files::ReplacementFile b(dir + "/b.jsonl", ".tmp-");
+      b.append("b\n");
+      b.commit();
+    }
+    const pid_t pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      files::remove_temporary_files();
+      ::_exit(0);
+    }
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    CHECK(exists(a.temporary_path()));
+    files::remove_temporary_files();
+    CHECK_FALSE(exists(a.temporary_path()));
+    CHECK(exists(dir + "/b.jsonl"));  // committed: not a temporary file any more
+  }
+  std::filesystem::remove_all(dir);
 }

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "apps/files/files.hpp"
+
 namespace cuspidal {
 namespace {
 
@@ -11,7 +13,32 @@ bool g_active = false;  // one guard at a time: there is one flag
 
 extern "C" void on_stop_signal(int) { g_stop.store(true); }
 
+// Async-signal-safe throughout: the table of temporary files, sigaction(2) and raise(3). The
+// signal is blocked while its handler runs, so raise() leaves it pending: it is delivered, with
+// its default action, the moment the handler returns.
+extern "C" void on_ending_signal(int sig) {
+  files::remove_temporary_files();
+  struct sigaction dfl {};
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  sigaction(sig, &dfl, nullptr);
+  raise(sig);
+}
+
 }  // namespace
+
+void end_with_temporaries_removed(std::initializer_list<int> signals) {
+  struct sigaction sa {};
+  sa.sa_handler = on_ending_signal;
+  sigemptyset(&sa.sa_mask);
+  for (int s : signals) sigaddset(&sa.sa_mask, s);  // one handler at a time
+  sa.sa_flags = SA_RESTART;
+  for (int s : signals) {
+    struct sigaction old {};
+    if (sigaction(s, nullptr, &old) != 0 || old.sa_handler == SIG_IGN) continue;
+    sigaction(s, &sa, nullptr);
+  }
+}
 
 InterruptGuard::InterruptGuard(std::initializer_list<int> signals) {
   if (g_active) throw std::logic_error("InterruptGuard: already active");

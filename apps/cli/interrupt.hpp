@@ -2,6 +2,8 @@
 // stop flag instead of killing the process; the long computations (sweep, batch) poll the flag,
 // finish or abandon their work and return what was done. The previous dispositions come back
 // when the guard ends (a second Ctrl-C after the computation returns behaves as usual).
+// Outside a guard, SIGINT, SIGTERM and SIGHUP end the process as usual, after removing the
+// temporary files it is writing (end_with_temporaries_removed).
 #pragma once
 #include <signal.h>
 
@@ -15,6 +17,14 @@ namespace cuspidal {
 // first thing in main() for the commands that handle them, so that one arriving while the
 // process starts, parses its flags or reads its input is not lost and does not kill it.
 void block_stop_signals(std::initializer_list<int> signals);
+
+// From now on the signals, when no guard holds them, remove the temporary files of the writes in
+// progress (files::ReplacementFile: the output of generate, path --animate, curves --out, the
+// figures, merge) and then end the process by the same signal, with its usual status (130 for
+// SIGINT, 143 for SIGTERM, 129 for SIGHUP): a Ctrl-C during a write leaves no FILE.tmp-PID
+// behind. A signal the process was started with ignored (nohup, a background job of a script)
+// stays ignored. Called first thing in main() for every command.
+void end_with_temporaries_removed(std::initializer_list<int> signals);
 
 class InterruptGuard {
  public:

@@ -30,6 +30,9 @@ __attribute__((constructor(101))) void hold_stop_signals_of_batch(int argc, char
 }
 
 int main(int argc, char** argv) {
+  // A Ctrl-C, a SIGTERM or a SIGHUP outside a command's own guard (batch, sweep, design) ends the
+  // process as usual, without leaving the temporary file of a write behind.
+  cuspidal::end_with_temporaries_removed({SIGINT, SIGTERM, SIGHUP});
   if (argc < 2) {
     usage(std::cerr);
     return cuspidal::kExitBadInput;

@@ -2,10 +2,12 @@
 
 #include <fcntl.h>
 #include <limits.h>
+#include <sched.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -279,19 +281,77 @@ std::string temporary_name(const std::string& target, const std::string& tag) {
   return target + tag + std::to_string(::getpid());
 }
 
+namespace {
+
+// The temporary files being written, for remove_temporary_files in a signal handler. A slot is
+// free (0), taken by one thread for a moment (1: being filled, or read by the handler) or a live
+// temporary file (2). A slot is filled before its file is created and freed after the file is
+// renamed or removed, so that the handler never misses a file (it may unlink a name already gone).
+constexpr int kSlotFree = 0, kSlotBusy = 1, kSlotLive = 2;
+constexpr size_t kTemporarySlots = 32;
+constexpr size_t kTemporaryPathBytes = kMaxPathBytes + 64;  // the path, the tag and a PID
+struct TemporarySlot {
+  std::atomic<int> state{kSlotFree};
+  pid_t owner = 0;
+  char path[kTemporaryPathBytes];
+};
+static_assert(std::atomic<int>::is_always_lock_free, "a signal handler needs lock-free atomics");
+TemporarySlot g_temporaries[kTemporarySlots];
+
+// -1 when the table is full or the path too long (the file is then removed on exceptions only).
+int register_temporary(const std::string& path) {
+  if (path.size() >= kTemporaryPathBytes) return -1;
+  for (size_t i = 0; i < kTemporarySlots; ++i) {
+    TemporarySlot& s = g_temporaries[i];
+    int expected = kSlotFree;
+    if (!s.state.compare_exchange_strong(expected, kSlotBusy)) continue;
+    std::memcpy(s.path, path.c_str(), path.size() + 1);
+    s.owner = ::getpid();
+    s.state.store(kSlotLive);
+    return int(i);
+  }
+  return -1;
+}
+
+void unregister_temporary(int slot) {
+  if (slot < 0) return;
+  std::atomic<int>& state = g_temporaries[slot].state;
+  // Busy: a handler on another thread is reading the slot (and will end the process).
+  for (int expected = kSlotLive; !state.compare_exchange_weak(expected, kSlotFree); expected = kSlotLive)
+    sched_yield();
+}
+
+}  // namespace
+
+void remove_temporary_files() noexcept {
+  const pid_t self = ::getpid();
+  for (TemporarySlot& s : g_temporaries) {
+    int expected = kSlotLive;
+    if (!s.state.compare_exchange_strong(expected, kSlotBusy)) continue;
+    if (s.owner == self) ::unlink(s.path);
+    s.state.store(kSlotLive);
+  }
+}
+
 ReplacementFile::ReplacementFile(const std::string& target, const std::string& tag)
     : target_(target), tmp_(temporary_name(target, tag)) {
+  slot_ = register_temporary(tmp_);
   // O_EXCL | O_NOFOLLOW: never through a link planted under the temporary name.
   const int flags = O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC;
   fd_ = Fd(::open(tmp_.c_str(), flags, 0644));
   if (!fd_ && errno == EEXIST && ::unlink(tmp_.c_str()) == 0) fd_ = Fd(::open(tmp_.c_str(), flags, 0644));
-  if (!fd_) throw std::runtime_error("cannot create '" + tmp_ + "': " + errno_text());
+  if (!fd_) {
+    const std::string why = errno_text();
+    unregister_temporary(slot_);
+    throw std::runtime_error("cannot create '" + tmp_ + "': " + why);
+  }
   struct stat st;  // the replacement keeps the permissions of the file it replaces
   if (::stat(target_.c_str(), &st) == 0 && S_ISREG(st.st_mode)) ::fchmod(fd_.get(), st.st_mode & 07777);
 }
 
 ReplacementFile::~ReplacementFile() {
   if (!committed_) ::unlink(tmp_.c_str());
+  unregister_temporary(slot_);
 }
 
 void ReplacementFile::append(const std::string& bytes) {
@@ -313,6 +373,8 @@ void ReplacementFile::commit(const std::function<void(const std::string&)>& befo
   if (::rename(tmp_.c_str(), target_.c_str()) != 0)
     throw std::runtime_error("cannot replace '" + target_ + "': " + errno_text());
   committed_ = true;
+  unregister_temporary(slot_);
+  slot_ = -1;
   fsync_dir_of(target_);
 }
 

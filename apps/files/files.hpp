@@ -109,7 +109,8 @@ void write_output_file(const std::string& path, const std::string& field, const 
 
 // A new version of a regular file `target`, written to a temporary file in the same folder and
 // renamed over it by commit(). Destroyed without commit (an exception, an early return), the
-// temporary file is removed. std::runtime_error when it cannot be created or written.
+// temporary file is removed; a signal that ends the process meanwhile removes it too (through
+// remove_temporary_files, below). std::runtime_error when it cannot be created or written.
 class ReplacementFile {
  public:
   ReplacementFile(const std::string& target, const std::string& tag);
@@ -128,6 +129,7 @@ class ReplacementFile {
   std::string target_, tmp_, buf_;
   Fd fd_;
   bool committed_ = false;
+  int slot_ = -1;  // in the table of temporary files being written
 };
 
 // A streamed output to a checked target: a regular file through a ReplacementFile (nothing
@@ -146,6 +148,12 @@ class OutputWriter {
 
 // The suffix of the temporary files ReplacementFile makes: tag + pid.
 std::string temporary_name(const std::string& target, const std::string& tag);
+
+// Removes the temporary files of this process's live ReplacementFiles: for the handler of a
+// signal that ends the process (apps/cli/interrupt.hpp). Async-signal-safe: a fixed table read
+// with atomics, unlink(2) and getpid(2) only, no allocation, no lock. (A child made by fork
+// leaves its parent's files alone.)
+void remove_temporary_files() noexcept;
 
 }  // namespace files
 }  // namespace cuspidal
