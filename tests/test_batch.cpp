@@ -472,3 +472,31 @@ TEST_CASE("a signal during a write removes the temporary file and ends the proce
   }
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("stale temporary files of dead processes are removed, those of live ones kept", "[batch][files]") {
+  const std::string dir = temp_dir();
+  const std::string target = dir + "/f.jsonl";
+  const pid_t dead = ::fork();  // a PID that was a process a moment ago
+  REQUIRE(dead >= 0);
+  if (dead == 0) ::_exit(0);
+  REQUIRE(::waitpid(dead, nullptr, 0) == dead);
+  REQUIRE(::kill(dead, 0) != 0);
+  const std::string live = std::to_string(::getppid());
+  const std::vector<std::string> gone = {".tmp-" + std::to_string(dead)};
+  const std::vector<std::string> kept = {".tmp-" + live, ".tmp-0" + std::to_string(dead), ".tmp-x",
+                                         ".tmp-", ".resume-" + std::to_string(dead), ".tmp-" + std::to_string(dead) + "x"};
+  for (const auto& suffix : gone) std::ofstream(target + suffix) << "stale";
+  for (const auto& suffix : kept) std::ofstream(target + suffix) << "keep";
+  std::filesystem::create_directory(dir + "/g.jsonl.tmp-" + std::to_string(dead));  // not a file
+  std::ofstream(dir + "/other.jsonl.tmp-" + std::to_string(dead)) << "another target's";
+  files::write_output_file(target, "--output", "new\n");
+  for (const auto& suffix : gone) CHECK_FALSE(exists(target + suffix));
+  for (const auto& suffix : kept) CHECK(exists(target + suffix));
+  CHECK(exists(dir + "/g.jsonl.tmp-" + std::to_string(dead)));
+  CHECK(exists(dir + "/other.jsonl.tmp-" + std::to_string(dead)));
+  CHECK(read_lines(target) == std::vector<std::string>{"new"});
+  // The tag is the writer's: a resume's rewrite removes dead runs' OUTPUT.resume-PID.
+  files::remove_stale_temporaries(target, ".resume-");
+  CHECK_FALSE(exists(target + ".resume-" + std::to_string(dead)));
+  std::filesystem::remove_all(dir);
+}

@@ -1,8 +1,10 @@
 #include "apps/files/files.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <limits.h>
 #include <sched.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -333,8 +335,30 @@ void remove_temporary_files() noexcept {
   }
 }
 
+void remove_stale_temporaries(const std::string& target, const std::string& tag) {
+  const std::string dir = dir_of(target);
+  const size_t slash = target.rfind('/');
+  const std::string prefix = (slash == std::string::npos ? target : target.substr(slash + 1)) + tag;
+  const std::unique_ptr<DIR, int (*)(DIR*)> d(::opendir(dir.c_str()), ::closedir);
+  if (!d) return;
+  const pid_t self = ::getpid();
+  while (const dirent* e = ::readdir(d.get())) {
+    const std::string name = e->d_name;
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    // A PID as getpid() spells it (no sign, no leading zero, at most 4194304 on Linux).
+    if (!all_digits(digits) || digits[0] == '0' || digits.size() > 9) continue;
+    const pid_t pid = pid_t(std::stol(digits));
+    if (pid == self || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+    const std::string path = (dir == "/" ? "" : dir) + "/" + name;
+    struct stat st;
+    if (::lstat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) ::unlink(path.c_str());
+  }
+}
+
 ReplacementFile::ReplacementFile(const std::string& target, const std::string& tag)
     : target_(target), tmp_(temporary_name(target, tag)) {
+  remove_stale_temporaries(target_, tag);
   slot_ = register_temporary(tmp_);
   // O_EXCL | O_NOFOLLOW: never through a link planted under the temporary name.
   const int flags = O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC;

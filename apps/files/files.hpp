@@ -110,7 +110,9 @@ void write_output_file(const std::string& path, const std::string& field, const 
 // A new version of a regular file `target`, written to a temporary file in the same folder and
 // renamed over it by commit(). Destroyed without commit (an exception, an early return), the
 // temporary file is removed; a signal that ends the process meanwhile removes it too (through
-// remove_temporary_files, below). std::runtime_error when it cannot be created or written.
+// remove_temporary_files, below). Made, it first removes the temporary files of the same target
+// and tag that processes no longer alive left behind (killed by SIGKILL, a crash: see
+// remove_stale_temporaries). std::runtime_error when it cannot be created or written.
 class ReplacementFile {
  public:
   ReplacementFile(const std::string& target, const std::string& tag);
@@ -154,6 +156,13 @@ std::string temporary_name(const std::string& target, const std::string& tag);
 // with atomics, unlink(2) and getpid(2) only, no allocation, no lock. (A child made by fork
 // leaves its parent's files alone.)
 void remove_temporary_files() noexcept;
+
+// Removes TARGET + tag + PID files whose process is gone (kill(PID, 0) fails with ESRCH): what a
+// run killed while writing TARGET left (SIGKILL, a crash, a power cut). The files of live
+// processes (or of processes this one may not signal) stay, and so does anything that is not a
+// regular file. A process of another machine sharing the folder is not seen: its PID is read as
+// this machine's. Best effort: an unreadable folder is left as it is.
+void remove_stale_temporaries(const std::string& target, const std::string& tag);
 
 }  // namespace files
 }  // namespace cuspidal
