@@ -14,6 +14,7 @@
 #include <istream>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -148,6 +149,18 @@ struct ExistingOutput {
   bool clean() const { return invalid_lines == 0 && duplicate_lines == 0; }
 };
 ExistingOutput scan_output(std::istream& in);
+
+// An ExistingOutput built a complete line at a time (scan_output is it over a stream; a resumed
+// CSV output gives it the JSON lines of its rows). The bytes are the caller's to count.
+class OutputScan {
+ public:
+  void add(const std::string& line);  // a complete line, without its newline
+  ExistingOutput& output() { return out_; }
+
+ private:
+  ExistingOutput out_;
+  std::set<Key> seen_;
+};
 
 // ---------------------------------------------------------------- generate
 

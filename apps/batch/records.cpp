@@ -717,9 +717,22 @@ Shard parse_shard(const std::string& text, const std::string& field) {
 
 // ---------------------------------------------------------------- existing output
 
+void OutputScan::add(const std::string& line) {
+  const auto p = parse_output_line(line);
+  if (!p) {
+    ++out_.invalid_lines;
+    return;
+  }
+  if (!seen_.insert(p->key).second) {
+    ++out_.duplicate_lines;
+    return;
+  }
+  out_.lines.push_back(ScannedLine{line, *p});
+}
+
 ExistingOutput scan_output(std::istream& in) {
-  ExistingOutput out;
-  std::set<Key> seen;
+  OutputScan scan;
+  ExistingOutput& out = scan.output();
   std::string line;
   while (std::getline(in, line)) {
     if (in.eof()) {  // the last bytes, without a newline: a torn (or never finished) line
@@ -728,18 +741,9 @@ ExistingOutput scan_output(std::istream& in) {
     }
     out.total_bytes += line.size() + 1;
     out.complete_bytes = out.total_bytes;
-    const auto p = parse_output_line(line);
-    if (!p) {
-      ++out.invalid_lines;
-      continue;
-    }
-    if (!seen.insert(p->key).second) {
-      ++out.duplicate_lines;
-      continue;
-    }
-    out.lines.push_back(ScannedLine{line, *p});
+    scan.add(line);
   }
-  return out;
+  return std::move(out);
 }
 
 // ---------------------------------------------------------------- generate

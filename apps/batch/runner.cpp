@@ -24,10 +24,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <memory>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "algebra/exact_number.hpp"
@@ -203,31 +201,38 @@ Fd rewrite_output(const std::string& output, const std::vector<const ScannedLine
 // invalid, not duplicates, not retried); may replace out.fd by a rewritten file.
 Resumed resume_output(const Options& opt, OpenedOutput& out, Stats& st) {
   ExistingOutput ex;
-  {
-    std::ifstream f(opt.output, std::ios::binary);
-    if (!f) throw RunInputError(RunInput::OutputFile, "cannot read '" + opt.output + "' to resume: " + errno_text());
-    if (is_csv_output(opt.output)) {
-      // The JSON lines the complete rows carry (a row that is not one of ours goes through as
-      // it is, and is counted invalid); the torn tail is the CSV file's own.
-      const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-      const size_t complete = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
-      std::string lines;
-      size_t at = 0;
-      while (at < complete) {
-        const size_t nl = text.find('\n', at);
-        const std::string row = text.substr(at, nl - at);
-        at = nl + 1;
+  if (is_csv_output(opt.output)) {
+    // A row at a time, the JSON line it carries (a row that is not one of ours goes through as
+    // it is, and is counted invalid); the torn tail is the CSV file's own.
+    OutputScan scan;
+    ExistingOutput& out = scan.output();
+    try {
+      LineReader rows(open_input(opt.output, "output file"), "output file", kMaxLineBytes, kMaxOutputFileBytes);
+      std::string row;
+      bool complete = true, too_long = false;
+      while (rows.next(row, &complete, &too_long)) {
+        if (!complete) {
+          out.total_bytes += rows.line_bytes();
+          break;
+        }
+        out.total_bytes += rows.line_bytes() + 1;
+        out.complete_bytes = out.total_bytes;
+        if (too_long) {
+          ++out.invalid_lines;
+          continue;
+        }
         if (row == kCsvOutputHeader) continue;
         const auto json_line = json_line_of_csv_row(row);
-        lines += (json_line ? *json_line : row) + '\n';
+        scan.add(json_line ? *json_line : row);
       }
-      std::istringstream in(lines);
-      ex = scan_output(in);
-      ex.complete_bytes = complete;
-      ex.total_bytes = text.size();
-    } else {
-      ex = scan_output(f);
+    } catch (const InputError& e) {
+      throw RunInputError(RunInput::OutputFile, "cannot read '" + opt.output + "' to resume: " + e.problem());
     }
+    ex = std::move(out);
+  } else {
+    std::ifstream f(opt.output, std::ios::binary);
+    if (!f) throw RunInputError(RunInput::OutputFile, "cannot read '" + opt.output + "' to resume: " + errno_text());
+    ex = scan_output(f);
   }
   const auto retried = [&](const OutputLine& o) {
     return (opt.retry_timeouts && o.kind == Kind::Timeout) || (opt.retry_errors && o.kind == Kind::Error);

@@ -3,8 +3,8 @@
 # blank lines around a few records (good, bad, whitespace-only lines) is read with a peak RSS
 # within 20 MB of the same records without the blank lines (the code that kept a place per line
 # used about 110 MB more); the output holds exactly the records' lines, at their line numbers;
-# shards of it merge into the unsplit run and a resume after a cut output loses and doubles
-# nothing. Usage: batch_memory.sh BIN SRC_DIR
+# shards of it merge into the unsplit run, a resume after a cut output loses and doubles
+# nothing, and a CSV output full of blank rows is resumed as flat. Usage: batch_memory.sh BIN SRC_DIR
 set -euo pipefail
 BIN=$1
 T=$(mktemp -d)
@@ -75,4 +75,15 @@ rss "$T/resume.rss" "$BIN" batch --input "$T/big.jsonl" --output "$T/resumed.out
 [ "$(cat "$T/resume.rss")" -le $((small + BOUND_KB)) ] || fail "resume used $(cat "$T/resume.rss") KB"
 same "$T/big.out" "$T/resumed.out" || fail "the resumed output differs from the unsplit run"
 echo "OK: resume"
+
+# A CSV output resumed a row at a time: 10 million blank rows (not batch lines: dropped) cost
+# nothing either (the whole file was read before: 45.6 MB for 10 million, 113 MB for 30 million).
+"$BIN" batch --input "$T/small.jsonl" --output "$T/small.csv" --threads 1 --quiet
+{ cat "$T/small.csv"; blanks 10000000; } > "$T/blank-rows.csv"
+rss "$T/csv.rss" "$BIN" batch --input "$T/small.jsonl" --output "$T/blank-rows.csv" --resume --threads 1 --quiet
+[ "$(cat "$T/csv.rss")" -le $((small + BOUND_KB)) ] || fail "a CSV resume over 10 million blank rows used $(cat "$T/csv.rss") KB"
+[ "$(wc -l < "$T/blank-rows.csv")" -eq 5 ] || fail "the CSV resume kept $(wc -l < "$T/blank-rows.csv") rows"
+"$BIN" merge --output "$T/from-csv.jsonl" --quiet "$T/blank-rows.csv"
+same "$T/small.out" "$T/from-csv.jsonl" || fail "the resumed CSV output differs"
+echo "OK: CSV resume"
 echo "batch_memory: all checks passed"
