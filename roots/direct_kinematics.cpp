@@ -679,6 +679,30 @@ void factor_into(const ZPoly& p, bool of_gcd, std::vector<std::unique_ptr<Factor
   }
 }
 
+// f = X^2 + Y^2 - Delta^2 vanishes identically and Delta does not: at every theta1 but the
+// finitely many roots of Delta, (ca, sa) = (X, Y) / Delta is a real point of the unit circle, a
+// pose. The poses form a curve on which the joint values are constant, so its tangent lies in
+// the kernel of the pose-to-joint map: every one of them is singular. Decided on the exact
+// polynomials, no ball involved.
+void self_motion(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, const mpq_class& L3sq,
+                 DkResult* res) {
+  res->self_motion = true;
+  res->on_singular_curve = true;
+  res->certified = true;
+  res->self_motion_reason =
+      "a self-motion point: the DK polynomial vanishes identically and Delta does not, so every theta1 but finitely "
+      "many carries a real pose; the assembly modes are infinitely many (a curve of poses over this one joint "
+      "point), and every one of them is singular (the joint values are constant along the curve)";
+  // The known case, named: a base congruent to the platform (A2 - A1 = B2 - B1 and A3 - A1 =
+  // B3 - B1 at alpha = 0) with L1 = L2 = L3, where B_i = A_i + v for every |v| = L1.
+  const mpq_class p = g.p();
+  const bool congruent = g.a2() == g.d1() && g.a3x() == p && g.a3y() > 0 && g.a3y() * g.a3y() == g.q_squared();
+  if (congruent && L2sq == L1 * L1 && L3sq == L1 * L1)
+    res->self_motion_reason += "; here the base is congruent to the platform and L1 = L2 = L3: at alpha = 0 the "
+                               "platform translates on a circle of radius L1, B_i = A_i + v with |v| = L1";
+  res->notes.push_back(res->self_motion_reason);
+}
+
 DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, const mpq_class& L3sq,
                const mpz_class& extra, int digits) {
   if (L1 < 0) throw InputError("L1", "leg length must be nonnegative");
@@ -726,13 +750,16 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
     ZwPoly f = C.P.f;
     const int removed = reduce_f(&f);
     if (f.is_zero()) {
-      res.notes.push_back("the DK polynomial vanishes identically: a continuum of assembly modes (self-motion) or a "
-                          "degenerate design; the poses are not a finite set");
-      const bool real_continuum = !C.E.Delta.is_zero();
-      if (real_continuum)
-        res.notes.push_back("Delta is not identically zero, so every theta1 but finitely many carries a real pose");
-      res.certified = false;
       res.count = -1;  // not a finite set
+      if (C.E.Delta.is_zero()) {
+        // Both leg equations dependent at every theta1: whether any theta1 carries a pose, and
+        // how many, is not decided here.
+        res.notes.push_back("the DK polynomial and Delta vanish identically (a degenerate design): the poses are not "
+                            "decided");
+        res.certified = false;
+        return res;
+      }
+      self_motion(g, L1, L2sq, L3sq, &res);
       return res;
     }
     const int nominal = 8 - 2 * removed;

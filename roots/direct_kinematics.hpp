@@ -20,8 +20,14 @@ struct DkPose {
 
 struct DkResult {
   int count = 0;                 // distinct real assembly modes (-1: not a finite set, a self-motion)
-  bool on_singular_curve = false;  // some pose is a multiple solution
+  bool on_singular_curve = false;  // some pose is a multiple solution, or a self-motion
   bool certified = true;
+  // A self-motion point, decided exactly: the DK polynomial vanishes identically while Delta
+  // does not, so every theta1 but finitely many carries a real pose (a continuum of assembly
+  // modes, every one of them singular). Then count = -1, poses is empty, on_singular_curve and
+  // certified are true, and self_motion_reason says what was proved.
+  bool self_motion = false;
+  std::string self_motion_reason;
   std::vector<std::string> notes;  // degenerate cases named (degree drop, a leg of length 0, ...)
   std::vector<DkPose> poses;       // sorted by theta1
 };

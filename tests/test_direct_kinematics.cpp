@@ -464,8 +464,100 @@ TEST_CASE("dk: a self-motion (base congruent to the platform, equal legs) is rep
   const Geometry g = make_geometry({5, Q("1.8"), Q("2.4"), 5, 4, 3});
   const DkResult r = direct_kinematics(g, 2, 2, 2, 15);
   CHECK(r.count == -1);
-  CHECK_FALSE(r.certified);
+  CHECK(r.self_motion);
+  CHECK(r.on_singular_curve);
+  CHECK(r.certified);
+  CHECK(r.poses.empty());
   CHECK(has_note(r, "vanishes identically"));
+}
+
+// Congruent designs (the base is the platform at alpha = 0): at (L1, L1, L1) the translates
+// B_i = A_i + v, |v| = L1, are poses — infinitely many, checked here in exact rationals from the
+// geometry, with all legs parallel (so every one is singular). The engine must say self-motion
+// there (and on_singular_curve), name the same joint point as the cusps report's special line,
+// and answer every point near it normally: a finite, certified count that agrees with the
+// theta1-eliminated formulation.
+TEST_CASE("dk: self-motion points of congruent designs, and points near them", "[dk]") {
+  struct Design { std::array<mpq_class, 6> v; const char* L1s[2]; };
+  const Design designs[] = {
+      {{5, Q("16/5"), Q("12/5"), 5, 3, 4}, {"9", "5"}},
+      {{6, 3, 4, 6, 5, 5}, {"7", "15"}},
+      {{13, Q("144/13"), Q("60/13"), 13, 5, 12}, {"7", "9"}},
+      {{5, Q("1.8"), Q("2.4"), 5, 4, 3}, {"2", "11/3"}},
+  };
+  for (const auto& d : designs) {
+    const Geometry g = make_geometry(d.v);
+    for (const char* L1s : d.L1s) {
+      const mpq_class L1 = Q(L1s);
+      INFO("design " << exact_string(d.v[0]) << "," << exact_string(d.v[1]) << "," << exact_string(d.v[2]) << ","
+                     << exact_string(d.v[3]) << "," << exact_string(d.v[4]) << "," << exact_string(d.v[5])
+                     << ", L1 = " << L1s);
+      // The translates: six rational poses over (L1, L1, L1), the platform's side lengths kept
+      // and every leg along v.
+      const mpq_class A[3][2] = {{0, 0}, {g.a2(), 0}, {g.a3x(), g.a3y()}};
+      for (int m = 0; m < 6; ++m) {
+        mpq_class c, sn;
+        pythagorean(mpq_class(m, 3), &c, &sn);
+        const mpq_class v[2] = {L1 * c, L1 * sn};
+        mpq_class B[3][2];
+        for (int i = 0; i < 3; ++i)
+          for (int k = 0; k < 2; ++k) B[i][k] = A[i][k] + v[k];
+        auto d2 = [](const mpq_class* x, const mpq_class* y) -> mpq_class {
+          return (x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]);
+        };
+        for (int i = 0; i < 3; ++i) CHECK(d2(B[i], A[i]) == L1 * L1);
+        CHECK(d2(B[0], B[1]) == g.d1() * g.d1());
+        CHECK(d2(B[1], B[2]) == g.d2() * g.d2());
+        CHECK(d2(B[2], B[0]) == g.d3() * g.d3());
+        CHECK((B[1][0] - B[0][0]) * (B[2][1] - B[0][1]) - (B[1][1] - B[0][1]) * (B[2][0] - B[0][0]) > 0);
+      }
+      const DkResult r = direct_kinematics(g, L1, L1, L1, 15);
+      CHECK(r.self_motion);
+      CHECK(r.on_singular_curve);
+      CHECK(r.certified);
+      CHECK(r.count == -1);
+      CHECK(r.poses.empty());
+      CHECK(r.self_motion_reason.find("congruent") != std::string::npos);
+      // Near it, along each axis and off the diagonal (every diagonal point (L, L, L) is the
+      // self-motion point of its own slice): an ordinary finite answer.
+      const mpq_class e6(1, 1000000), e30("1/1000000000000000000000000000000");
+      const mpq_class near[][3] = {{L1, L1, L1 + e6}, {L1, L1 - e6, L1}, {L1 + e6, L1, L1},
+                                   {L1, L1, L1 + e30}, {L1 + e6, L1 + e6, L1}};
+      for (const auto& P : near) {
+        INFO("near point (" << P[0].get_str() << ", " << P[1].get_str() << ", " << P[2].get_str() << ")");
+        const DkResult n = direct_kinematics(g, P[0], P[1], P[2], 15);
+        CHECK_FALSE(n.self_motion);
+        CHECK(n.certified);
+        CHECK(n.count >= 0);
+        CHECK(n.count == int(n.poses.size()));
+        check_poses(g, P[0], P[1] * P[1], P[2] * P[2], n);
+        const AlphaRoots ar = alpha_formulation(g, P[0], P[1] * P[1], P[2] * P[2], 1024);
+        if (ar.ok && !n.on_singular_curve) CHECK(n.count == int(ar.alpha.size()));
+      }
+    }
+  }
+  // The cusps report's special line names the same joint point (its own route: Whitney's det dF
+  // along alpha = 0, elimination/special_lines).
+  for (const auto& d : {designs[0], designs[1]}) {
+    const Geometry g = make_geometry(d.v);
+    const CuspReport rep = compute_cusps(g, Q(d.L1s[0]), d.L1s[0], CuspOptions{});
+    std::string at;
+    for (const auto& c : rep.special_components)
+      if (!c.self_motion_L.empty()) at = c.self_motion_L;
+    REQUIRE(!at.empty());
+    const mpq_class L = Q(at.c_str());
+    CHECK(direct_kinematics(g, Q(d.L1s[0]), L, L, 15).self_motion);
+  }
+  // The diagonal: (L, L, L) is a self-motion point for every L.
+  for (const char* L : {"1/3", "9.000001", "20"}) CHECK(direct_kinematics(make_geometry(designs[1].v), Q(L), Q(L), Q(L), 15).self_motion);
+  // Not congruent: the mirror-congruent and a similar (not congruent) design at equal legs.
+  for (const auto& v : {std::array<mpq_class, 6>{5, Q("16/5"), Q("-12/5"), 5, 3, 4},
+                        std::array<mpq_class, 6>{10, Q("32/5"), Q("24/5"), 5, 3, 4}}) {
+    const DkResult r = direct_kinematics(make_geometry(v), 9, 9, 9, 15);
+    CHECK_FALSE(r.self_motion);
+    CHECK(r.certified);
+    CHECK(r.count >= 0);
+  }
 }
 
 TEST_CASE("dk: the flat platform zein2006b is solved over Q", "[dk]") {

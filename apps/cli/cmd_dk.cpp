@@ -52,6 +52,8 @@ int run_dk(const std::vector<std::string>& argv) {
     w.key("digits").value(digits);
     w.key("count").value(r.count);
     w.key("on_singular_curve").value(r.on_singular_curve);
+    w.key("self_motion").value(r.self_motion);
+    if (r.self_motion) w.key("self_motion_reason").value(r.self_motion_reason);
     w.key("certified").value(r.certified);
     w.key("poses").begin_array();
     for (const auto& p : r.poses) {
@@ -80,8 +82,10 @@ int run_dk(const std::vector<std::string>& argv) {
   std::cout << "geometry  a2=" << t[0] << " a3=(" << t[1] << ", " << t[2] << ") d=(" << t[3] << ", " << t[4] << ", "
             << t[5] << ")\n";
   std::cout << "joints    L = (" << point.text[0] << ", " << point.text[1] << ", " << point.text[2] << ")\n";
-  std::cout << "assembly modes: " << r.count << (r.on_singular_curve ? "   (on a singular curve)" : "")
-            << (r.certified ? "   certified" : "   NOT certified") << "\n";
+  std::cout << "assembly modes: "
+            << (r.self_motion ? "infinitely many (a self-motion)" : std::to_string(r.count))
+            << (r.on_singular_curve ? "   (on a singular curve)" : "") << (r.certified ? "   certified" : "   NOT certified")
+            << "\n";
   const int wid = std::max(14, digits + 10);  // a sign, a point and an exponent, then a space
   std::cout << std::left << std::setw(3) << "#" << std::setw(wid) << "theta1 (rad)" << std::setw(wid) << "alpha (rad)"
             << std::setw(5) << "mult"

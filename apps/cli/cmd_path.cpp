@@ -59,6 +59,10 @@ int run_path(const std::vector<std::string>& argv) {
 
   // The modes first: the flags are checked against them before anything else is computed.
   const DkResult dk = direct_kinematics(g, req.L1, req.L2, req.L3, 20);
+  if (dk.self_motion)
+    throw InputError("--L", "a self-motion point: the direct kinematics there has infinitely many assembly modes (a "
+                            "curve of poses over this one joint point, every one singular), so its modes cannot be "
+                            "numbered or joined");
   if (dk.on_singular_curve)
     throw InputError("--L", "the joint point lies on the singular curve (a multiple direct-kinematics solution): "
                             "its assembly modes are not well defined");

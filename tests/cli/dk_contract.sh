@@ -21,10 +21,11 @@ import json, sys, re
 from fractions import Fraction
 d = json.load(open(sys.argv[1]))
 errors = []
-for k in ("count", "on_singular_curve", "poses", "certified", "geometry", "L", "notes"):
+for k in ("count", "on_singular_curve", "self_motion", "poses", "certified", "geometry", "L", "notes"):
     if k not in d: errors.append("missing key " + k)
 if not errors:
     if d["count"] != 6: errors.append("count %r != 6" % d["count"])
+    if d["self_motion"] is not False or "self_motion_reason" in d: errors.append("self_motion should be false, no reason")
     if not isinstance(d["on_singular_curve"], bool) or d["on_singular_curve"]: errors.append("on_singular_curve should be false")
     if d["certified"] is not True: errors.append("certified should be true")
     if len(d["poses"]) != d["count"]: errors.append("poses length != count")
@@ -78,7 +79,35 @@ grep -q "assembly modes: 6" "$tmp/table" || bad "table does not report 6 assembl
 python3 -c "import json,sys; d=json.load(open('$tmp/flat.json')); sys.exit(0 if d['certified'] and d['count']==len(d['poses']) else 1)" ||
   bad "zein2006b output not certified/consistent"
 
-# 4. Bad input: exit status 2 and a message naming the field.
+# 4. Self-motion points (a base congruent to the platform, L1 = L2 = L3): self_motion true with its
+# reason, count -1, no poses, on_singular_curve true (every pose of a self-motion is singular),
+# certified (an exact decision); the points near them answered as usual.
+for args in "5,16/5,12/5,5,3,4 9,9,9 1" "6,3,4,6,5,5 7,7,7 1" "13,144/13,60/13,13,5,12 7,7,7 1" \
+            "5,16/5,12/5,5,3,4 9,9,9.000001 0" "5,16/5,12/5,5,3,4 9.001,9,9 0" "6,3,4,6,5,5 7,7.0001,7 0" \
+            "5,16/5,-12/5,5,3,4 9,9,9 0"; do
+  set -- $args
+  "$BIN" dk --geometry "$1" --L "$2" --json >"$tmp/sm.json" 2>"$tmp/err" || { bad "dk $1 at $2 exited non-zero"; continue; }
+  python3 - "$tmp/sm.json" "$3" "$1 at $2" <<'PY' || fail=1
+import json, sys
+d = json.load(open(sys.argv[1])); want = sys.argv[2] == "1"; where = sys.argv[3]
+err = []
+if d.get("self_motion") is not want: err.append("self_motion %r" % d.get("self_motion"))
+if d["certified"] is not True: err.append("not certified")
+if want:
+    if d["count"] != -1 or d["poses"]: err.append("count %r, %d poses" % (d["count"], len(d["poses"])))
+    if d["on_singular_curve"] is not True: err.append("on_singular_curve should be true")
+    if "infinitely many" not in d.get("self_motion_reason", ""): err.append("reason %r" % d.get("self_motion_reason"))
+else:
+    if d["count"] != len(d["poses"]) or d["count"] < 0: err.append("count %r" % d["count"])
+    if "self_motion_reason" in d: err.append("a reason without a self-motion")
+for e in err: print("dk_contract: FAIL: %s: %s" % (where, e))
+sys.exit(1 if err else 0)
+PY
+done
+"$BIN" dk --geometry 6,3,4,6,5,5 --L 7,7,7 | grep -q "assembly modes: infinitely many (a self-motion)" ||
+  bad "the table does not say self-motion"
+
+# 5. Bad input: exit status 2 and a message naming the field.
 expect_bad() {  # expect_bad <field regex> args...
   local field="$1"; shift
   "$BIN" dk "$@" >"$tmp/o" 2>"$tmp/e"

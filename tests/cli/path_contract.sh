@@ -105,5 +105,18 @@ check2 --plot --geometry zein2006 --L $P --from-mode 1 --plot out.pdf
 check2 --animate --geometry zein2006 --L $P --from-mode 1 --animate out.png
 # A joint point on the singular curve: legs 2 and 3 through A1 (concurrent leg lines), exact.
 check2 --L --geometry 10,0,-10,40,50,30 --L 50,20,30 --from-mode 1
+# Self-motion points of congruent designs (the base congruent to the platform, equal legs): a
+# continuum of assembly modes, so no mode numbers; exit 2 naming --L and saying why.
+for args in "5,16/5,12/5,5,3,4 9,9,9" "6,3,4,6,5,5 7,7,7" "13,144/13,60/13,13,5,12 7,7,7"; do
+  set -- $args
+  check2 --L --geometry "$1" --L "$2" --from-mode 1 --to-mode 2
+  "$BIN" path --geometry "$1" --L "$2" --from-mode 1 --to-mode 2 2>&1 >/dev/null | grep -q "self-motion" ||
+    bad "$1 at $2: the message does not say self-motion"
+done
+# Near the self-motion point: an ordinary answer (exit 0, the modes numbered).
+"$BIN" path --geometry 5,16/5,12/5,5,3,4 --L 9,9,9.001 --from-mode 1 --json >"$tmp/near.json" 2>"$tmp/err" ||
+  bad "near the self-motion point: exit non-zero: $(cat "$tmp/err")"
+python3 -c "import json,sys; d=json.load(open('$tmp/near.json')); sys.exit(0 if d['modes'] >= 2 else 1)" ||
+  bad "near the self-motion point: fewer than two modes"
 [ $fail -eq 0 ] && echo "path_contract: all checks passed"
 exit $fail
