@@ -18,6 +18,7 @@
 #include <string>
 
 #include "apps/io/geometry_input.hpp"
+#include "apps/path/path_figures.hpp"
 #include "apps/path/path_planner.hpp"
 #include "roots/direct_kinematics.hpp"
 
@@ -76,6 +77,29 @@ struct Kin {
     b[0][0] = L1 * std::cos(t1), b[0][1] = L1 * std::sin(t1);
     b[1][0] = b[0][0] + d1 * std::cos(al), b[1][1] = b[0][1] + d1 * std::sin(al);
     b[2][0] = b[0][0] + p * std::cos(al) - q * std::sin(al), b[2][1] = b[0][1] + p * std::sin(al) + q * std::cos(al);
+  }
+  // Hadamard's ratio |det J| / (|J_1| |J_2| |J_3|) of the distance Jacobian J = dGamma/dtheta
+  // (Gamma: |B2 - B1|^2, |B3 - B2|^2, |B1 - B3|^2 with B_i = A_i + L_i (cos theta_i, sin
+  // theta_i)), written here from the pose: row k is the gradient of one side in the leg angles.
+  double hadamard(double L1, double t1, double al) const {
+    double b[3][2];
+    B(L1, t1, al, b);
+    const double A[3][2] = {{0, 0}, {a2, 0}, {a3x, a3y}};
+    double d[3][2];  // dB_i/dtheta_i = J (B_i - A_i), J the quarter turn
+    for (int i = 0; i < 3; ++i) d[i][0] = -(b[i][1] - A[i][1]), d[i][1] = b[i][0] - A[i][0];
+    const int side[3][2] = {{0, 1}, {1, 2}, {2, 0}};
+    double J[3][3] = {};
+    for (int r = 0; r < 3; ++r) {
+      const int i = side[r][0], j = side[r][1];
+      const double ux = b[i][0] - b[j][0], uy = b[i][1] - b[j][1];
+      J[r][i] = 2 * (ux * d[i][0] + uy * d[i][1]);
+      J[r][j] = -2 * (ux * d[j][0] + uy * d[j][1]);
+    }
+    const double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+                       J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+    double prod = 1;
+    for (int r = 0; r < 3; ++r) prod *= std::sqrt(J[r][0] * J[r][0] + J[r][1] * J[r][1] + J[r][2] * J[r][2]);
+    return std::abs(det) / prod;
   }
   // Eq. 6 in the paper's form with the leg angles theta_i of A_i B_i.
   double eq6(double L1, double t1, double al) const {
@@ -156,6 +180,10 @@ void check_path(const Geometry& g, const mpq_class L[3], const DkResult& dk, int
   // dense resampling of every segment: Eq. 6 keeps the start's sign, and the tracker meets the
   // next vertex's pose
   const int sign = k.eq6(L[0].get_d(), mid_d(s.theta1), mid_d(s.alpha)) > 0 ? 1 : -1;
+  // the reported min |det J| (normalised) is a positive lower bound of Hadamard's ratio, which
+  // the test computes at every resampled pose
+  CHECK(p.min_abs_det_normalized > 0);
+  double ratio_min = 1;
   for (size_t i = 0; i + 1 < p.vertices.size(); ++i) {
     const auto& a = p.vertices[i];
     const auto& b = p.vertices[i + 1];
@@ -170,6 +198,7 @@ void check_path(const Geometry& g, const mpq_class L[3], const DkResult& dk, int
       double y[2] = {x[0], x[1]};
       ok = k.newton(L1, L2, L3, y) && std::abs(y[0] - x[0]) + std::abs(y[1] - x[1]) < 0.1;
       x[0] = y[0], x[1] = y[1];
+      if (ok) ratio_min = std::min(ratio_min, k.hadamard(L1, x[0], x[1]));
       const double v = k.eq6(L1, x[0], x[1]);
       if (ok && (v > 0 ? 1 : -1) != sign) {
         ok = false;
@@ -180,11 +209,13 @@ void check_path(const Geometry& g, const mpq_class L[3], const DkResult& dk, int
     CHECK(ok);
     CHECK(angle_gap(x[0], mid_d(b.theta1)) + angle_gap(x[1], mid_d(b.alpha)) < 1e-7);
   }
+  INFO("reported bound " << p.min_abs_det_normalized << ", resampled minimum " << ratio_min);
+  CHECK(p.min_abs_det_normalized <= ratio_min * (1 + 1e-9));
 }
 
-void check_point(const std::string& L2, const std::string& L3, int expected_modes) {
+void check_point(const std::string& L2, const std::string& L3, int expected_modes, const std::string& L1 = "14.98") {
   const Geometry g = resolve_geometry("zein2006");
-  const mpq_class L[3] = {mpq_class("749/50"), parse_exact_number(L2, "L2"), parse_exact_number(L3, "L3")};
+  const mpq_class L[3] = {parse_exact_number(L1, "L1"), parse_exact_number(L2, "L2"), parse_exact_number(L3, "L3")};
   const DkResult dk = direct_kinematics(g, L[0], L[1], L[2], 20);
   REQUIRE(dk.certified);
   REQUIRE(!dk.on_singular_curve);
@@ -195,7 +226,7 @@ void check_point(const std::string& L2, const std::string& L3, int expected_mode
   for (int I = 1; I <= expected_modes; ++I) {
     PathRequest req;
     req.L1 = L[0], req.L2 = L[1], req.L3 = L[2];
-    req.L1_text = "14.98";
+    req.L1_text = L1;
     req.from_mode = I;
     const PathResult r = plan_paths(g, req);
     INFO("from mode " << I);
@@ -234,6 +265,46 @@ TEST_CASE("path: zein2006 L1 = 14.98, a point with 6 assembly modes", "[path]") 
 TEST_CASE("path: zein2006 L1 = 14.98, points with 4 assembly modes", "[path]") {
   check_point("9.797", "6.99", 4);
   check_point("21.978", "23.832", 4);
+}
+
+// At (30, 30, 30) a step's row norm of J was the square root of a ball reaching below 0 (NaN),
+// and the certified path reported min |det J| (normalised) >= 0. Every mode of three points, the
+// paths' bounds checked against the resampled ratio (check_path).
+TEST_CASE("path: min |det J| (normalised) is a positive lower bound on every certified path", "[path]") {
+  check_point("30", "30", 4, "30");
+  check_point("22", "24", 4, "20");
+  check_point("25", "25", 4, "25");
+}
+
+TEST_CASE("path: the lower bound's text is an exact decimal at or below it, 4 digits, never 0 above 0", "[path]") {
+  CHECK(format_lower_bound(0) == "0");
+  CHECK(format_lower_bound(0.5) == "0.5");
+  CHECK(format_lower_bound(1) == "1");
+  CHECK(format_lower_bound(0.0089671234) == "0.008967");
+  CHECK(format_lower_bound(0.001) == "0.001");
+  CHECK(format_lower_bound(0.0001) == "0.0001");
+  CHECK(format_lower_bound(0.00009999) == "9.998e-5");  // the double is 9.99899...e-5
+  CHECK(format_lower_bound(2.35987e-7) == "2.359e-7");
+  CHECK(format_lower_bound(1e-12) == "9.999e-13");      // the double is 9.99999...e-13
+  CHECK(format_lower_bound(std::ldexp(1.0, -20)) == "9.536e-7");
+  CHECK(format_lower_bound(std::ldexp(1.0, -40)) == "9.094e-13");
+  for (double x : {0.7, 0.04643, 0.002359, 1.5e-5, 3.33e-9, 1e-100, 2.2250738585072014e-308, 4.9406564584124654e-324}) {
+    const std::string t = format_lower_bound(x);
+    INFO(x << " -> " << t);
+    // the text read back exactly: below x, within 1e-3 of it relatively
+    std::string num = t, exp = "0";
+    if (const size_t e = t.find('e'); e != std::string::npos) num = t.substr(0, e), exp = t.substr(e + 1);
+    const size_t dot = num.find('.');
+    const std::string digits = dot == std::string::npos ? num : num.substr(0, dot) + num.substr(dot + 1);
+    const int scale = int(dot == std::string::npos ? 0 : num.size() - dot - 1) - std::stoi(exp);
+    mpz_class p10;
+    mpz_ui_pow_ui(p10.get_mpz_t(), 10, (unsigned long)std::abs(scale));
+    const mpq_class value = scale >= 0 ? mpq_class(mpz_class(digits, 10), p10) : mpq_class(mpz_class(digits, 10) * p10);
+    const mpq_class exact(x);
+    CHECK(value > 0);
+    CHECK(value <= exact);
+    CHECK(value * mpq_class(1001, 1000) > exact);
+  }
 }
 
 TEST_CASE("path: the certifier refuses a polyline through a fold of the tracked solution", "[path]") {

@@ -207,12 +207,29 @@ std::string fmt(double v) {
 }  // namespace
 
 std::string format_lower_bound(double x) {
-  if (!(x > 0)) return "0";
-  const int e = int(std::floor(std::log10(x)));
-  long long m = (long long)std::floor(x / std::pow(10.0, e - 3) * (1 - 1e-12));  // 4 digits, rounded down
-  if (m >= 10000) m = 9999;
-  // m * 10^(e - 3) <= x, written as an exact decimal
-  std::string digits = std::to_string(m);
+  if (!(x > 0) || !std::isfinite(x)) return "0";
+  // Exactly: the double is a dyadic rational, 10^e <= x < 10^(e+1) and m = floor(x 10^(3-e)),
+  // so that m 10^(e-3) <= x with 1000 <= m <= 9999.
+  const mpq_class v(x);
+  auto pow10 = [](int k) {
+    mpz_class t;
+    mpz_ui_pow_ui(t.get_mpz_t(), 10, (unsigned long)std::abs(k));
+    return k >= 0 ? mpq_class(t) : mpq_class(mpz_class(1), t);
+  };
+  int e = int(std::floor(std::log10(x)));
+  while (v < pow10(e)) --e;
+  while (v >= pow10(e + 1)) ++e;
+  const mpq_class scaled = v / pow10(e - 3);
+  mpz_class m;
+  mpz_fdiv_q(m.get_mpz_t(), scaled.get_num_mpz_t(), scaled.get_den_mpz_t());
+  std::string digits = m.get_str();  // 4 digits
+  if (e < -4) {
+    // scientific below 1e-4: d.ddd e-k
+    std::string r = digits.substr(0, 1) + "." + digits.substr(1);
+    while (r.back() == '0') r.pop_back();
+    if (r.back() == '.') r.pop_back();
+    return r + "e" + std::to_string(e);
+  }
   const int point = e - 3;  // the exponent of the last digit
   if (point >= 0) return digits + std::string(point, '0');
   const int frac = -point;

@@ -8,7 +8,8 @@
 
 namespace cuspidal {
 
-// A certified lower bound as text: rounded down to 4 significant digits ("0" for 0).
+// A certified lower bound as text: rounded down to 4 significant digits, in scientific notation
+// below 1e-4 ("2.359e-7"), exact (a decimal that is <= x); "0" only for 0.
 std::string format_lower_bound(double x);
 
 void write_path_json(json::Writer& w, const Geometry& g, const PathRequest& req, const PathResult& r);

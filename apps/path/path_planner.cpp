@@ -41,20 +41,6 @@ R ball_around(double c, double rad) {
   mag_set_d(arb_radref(r.p()), rad);
   return r;
 }
-// Lower bound of |a| (0 when a contains 0), rounded down.
-double abs_lower(const R& a) {
-  Arb t;
-  arb_abs(t.get(), a.p());
-  Arf lo;
-  arb_get_lbound_arf(lo.get(), t.get(), 64);
-  const double d = arf_get_d(lo.get(), ARF_RND_DOWN);
-  return d > 0 ? d : 0;
-}
-double upper(const R& a) {
-  Arf hi;
-  arb_get_ubound_arf(hi.get(), a.p(), 64);
-  return arf_get_d(hi.get(), ARF_RND_UP);
-}
 int sign_of(const R& a) { return arb_is_positive(a.p()) ? 1 : arb_is_negative(a.p()) ? -1 : 0; }
 
 // ---------------------------------------------------------------- the kinematics on balls
@@ -127,16 +113,44 @@ struct DetJ {
       for (int j = 0; j < 3; ++j) J[i][j] = R(evaluate(sys.jacobian[i][j], c, kPrec));
     *det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
            J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
-    if (normalized_lower) {
-      double prod = 1;
-      for (int i = 0; i < 3; ++i) {
-        R n = sqr(J[i][0]) + sqr(J[i][1]) + sqr(J[i][2]);
-        arb_sqrt(n.p(), n.p(), kPrec);
-        prod *= upper(n) * (1 + 1e-15);
+    if (normalized_lower) *normalized_lower = hadamard_lower(*det, J);
+  }
+
+  // A lower bound of |det J| / (|J_1| |J_2| |J_3|), rounded down to a double (0 when none is
+  // shown). The row norms are bounded above from upper bounds of |J_ij| in mag arithmetic
+  // (every operation rounds up): the ball of J_ij^2 + ... itself may reach below 0 when an
+  // entry's ball is wide (midpoint-radius squaring), and its square root is then NaN.
+  static double hadamard_lower(const R& det, const R J[3][3]) {
+    Arb a;
+    arb_abs(a.get(), det.p());
+    Arf lo;
+    arb_get_lbound_arf(lo.get(), a.get(), 64);
+    if (arf_sgn(lo.get()) <= 0) return 0;
+    mag_t prod, row, e;
+    mag_init(prod);
+    mag_init(row);
+    mag_init(e);
+    mag_one(prod);
+    for (int i = 0; i < 3; ++i) {
+      mag_zero(row);
+      for (int j = 0; j < 3; ++j) {
+        arb_get_mag(e, J[i][j].p());
+        mag_addmul(row, e, e);
       }
-      const double lo = abs_lower(*det);
-      *normalized_lower = prod > 0 ? lo / prod * (1 - 1e-12) : 0;
+      mag_sqrt(row, row);
+      mag_mul(prod, prod, row);
     }
+    double out = 0;
+    if (!mag_is_zero(prod) && mag_is_finite(prod)) {
+      Arf den, q;
+      arf_set_mag(den.get(), prod);
+      arf_div(q.get(), lo.get(), den.get(), 64, ARF_RND_DOWN);
+      out = arf_get_d(q.get(), ARF_RND_DOWN);  // 0 if below the doubles' range
+    }
+    mag_clear(prod);
+    mag_clear(row);
+    mag_clear(e);
+    return std::isfinite(out) && out > 0 ? out : 0;
   }
 };
 
@@ -483,7 +497,9 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
         // det J over the whole box (K holds the branch, but X is the box proved)
         dj.at(fX.legs, &det, &nlow);
         const int sg = sign_of(det);
-        proved = sg != 0 && sg == start_sign;
+        // the reported bound must be a positive double too (it is, whenever det excludes 0 and
+        // the ratio is above 1e-308)
+        proved = sg != 0 && sg == start_sign && nlow > 0;
         if (sg != 0 && sg != start_sign) last_sign = sg;
       }
       if (!proved) {

@@ -87,6 +87,21 @@ for e in err: print("path_contract: FAIL:", e)
 sys.exit(1 if err else 0)
 PY
 
+# min |det J| (normalised) of a certified path is a positive number (it read 0 at (30, 30, 30), a
+# NaN row norm of J in one step), also in the text form.
+"$BIN" path --geometry zein2006 --L 30,30,30 --from-mode 1 --to-mode 3 --json >"$tmp/b.json" 2>"$tmp/err" ||
+  bad "path at (30, 30, 30) exited non-zero: $(cat "$tmp/err")"
+python3 - "$tmp/b.json" <<'PY' || fail=1
+import json, sys
+d = json.load(open(sys.argv[1]))
+ps = d["paths"]
+if len(ps) != 1 or not ps[0]["certified"]: print("path_contract: FAIL: (30, 30, 30) 1 -> 3 not one certified path"); sys.exit(1)
+m = ps[0]["min_abs_det_normalized"]
+if not (isinstance(m, (int, float)) and 0 < m <= 1): print("path_contract: FAIL: (30, 30, 30) min_abs_det_normalized %r" % m); sys.exit(1)
+PY
+"$BIN" path --geometry zein2006 --L 30,30,30 --from-mode 1 --to-mode 3 | grep -q "(normalised) >= 0," &&
+  bad "(30, 30, 30): the text form says >= 0"
+
 # Bad input: exit 2 and the flag named.
 check2() {
   local flag="$1"; shift
