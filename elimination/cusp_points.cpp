@@ -1,5 +1,7 @@
 #include "elimination/cusp_points.hpp"
 
+#include <optional>
+
 #include "elimination/exact_fiber.hpp"
 #include "roots/configuration.hpp"
 #include "roots/precision.hpp"
@@ -284,6 +286,38 @@ bool exact_fiber_points(const RouteEquations& eq, const ScaledSlice& s, const mp
   return true;
 }
 
+namespace {
+
+// Whether P (a polynomial in t1 over K) vanishes at the real root r of the irreducible f,
+// exactly: f divides both parts (P vanishes at every root of f), or f does not divide P's norm
+// (at none); otherwise exactly one of P(r) and conj(P)(r) vanishes, and the one certified
+// nonzero decides. Empty when that is undecided at prec.
+std::optional<bool> vanishes_at_root(const ZwPoly& P, const ZPoly& f, const Arb& r, const QuadraticField& K,
+                                     slong prec) {
+  if (P.is_zero()) return true;
+  if ((P.a.is_zero() || P.a.divisible_by(f)) && (P.b.is_zero() || P.b.divisible_by(f))) return true;
+  if (!norm(P, K).divisible_by(f)) return false;
+  const Arb w = K.generator(prec);
+  if (arb_is_nonzero(evaluate(conjugate(P), r, w, prec).get())) return true;
+  if (arb_is_nonzero(evaluate(P, r, w, prec).get())) return false;
+  return std::nullopt;
+}
+
+// The fiber point over a real root r of f at t = 0 of the fiber's chart (alpha = 0, or alpha =
+// pi when the fiber is rotated), when both the curve and the condition vanish there exactly:
+// the chart's constant coefficients in t, polynomials in t1, decided at r.
+bool exact_common_root_at_chart_zero(const RouteEquations& eq, const ScaledSlice& s, const ZPoly& f, const Arb& r,
+                                     bool rotated, slong prec) {
+  auto chart_zero = [&](const SlicePolynomial& P) -> const ZwPoly& {
+    return P.coeff_in_t[rotated ? P.degree_in_t() : 0];
+  };
+  const std::optional<bool> curve = vanishes_at_root(chart_zero(eq.curve), f, r, s.field, prec);
+  if (!curve.value_or(false)) return false;
+  return vanishes_at_root(chart_zero(eq.condition), f, r, s.field, prec).value_or(false);
+}
+
+}  // namespace
+
 // Over a real root of a removed factor: every real fiber point where the condition may vanish
 // must be shown not to be a cusp. Rational roots get the exact fiber; algebraic ones the
 // certified numerical fiber.
@@ -293,10 +327,20 @@ std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& 
   std::vector<std::string> out;
   for (slong prec = precision::kIsolationStart; prec <= precision::kIsolationCap; prec = precision::next(prec)) {
     std::vector<PointRef> points;
+    // A point may be confirmed as a cusp only where it is known to be a common root of the
+    // curve and the condition: on an exact fiber (decided exactly); over an irrational t1, at
+    // alpha = 0 or pi when both vanish there exactly (the special lines' crossings), or when it
+    // is the one fiber root (real or not) where the condition may vanish — t1 is a root of R, so
+    // the fiber holds a common root, and it can only be that one. Elsewhere a point the
+    // condition's ball does not exclude may lie 1e-12 from the common root without being one
+    // (12,6.001,8,6,5,5 at L1 = 5.000600031998080952754955893736 had such a "cusp" at 128 bits,
+    // refuted at 256): it is refuted at a higher precision or stays undecided.
+    std::vector<bool> may_confirm;
     if (factor->f.degree() == 1) {
       std::string why;
       // f = f1 t1 + f0: t1 = -f0 / f1.
       if (!exact_fiber_points(eq, s, -factor->f.coeff(0), factor->f.coeff(1), prec, &points, &why)) continue;
+      may_confirm.assign(points.size(), cusps != nullptr);
     } else {
       if (!refine_factor_roots(factor, prec)) break;
       const Arb t1 = real_part(factor->roots[root_index].value);
@@ -304,21 +348,34 @@ std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& 
       Fiber fiber = solve_fiber(eq.curve, t1, w, prec);
       if (!fiber.ok) continue;
       const FiberRestriction condition(eq.condition, t1, w, fiber.rotated, prec);
+      int candidates = 0;
       for (const auto& root : fiber.roots) {
-        if (!root.real) continue;
         if (!acb_contains_zero(condition.at(root.t).get())) continue;
+        ++candidates;
+        if (!root.real) continue;
         PointRef pt;  // a common root of the curve and the condition (or undecided)
         pt.t1 = t1;
         pt.rotated = fiber.rotated;
         pt.t = root.t;
+        bool exact_common = false;
+        if (acb_contains_zero(root.t.get()) &&
+            exact_common_root_at_chart_zero(eq, s, factor->f, t1, fiber.rotated, prec)) {
+          exact_common = true;  // t = 0 in the chart exactly: the box holding 0 holds that root
+          acb_zero(pt.t.get());
+        }
         points.push_back(pt);
+        may_confirm.push_back(exact_common);
       }
+      if (candidates == 1)
+        for (size_t k = 0; k < may_confirm.size(); ++k) may_confirm[k] = true;
+      for (size_t k = 0; k < may_confirm.size(); ++k) may_confirm[k] = may_confirm[k] && cusps != nullptr;
     }
     bool all_decided = true;
     out.clear();
     std::vector<PointRef> confirmed;
-    for (const auto& pt : points) {
-      const PointVerdict v = classify_fiber_point(eq, s, sys, pt, prec, cusps != nullptr);
+    for (size_t k = 0; k < points.size(); ++k) {
+      const PointRef& pt = points[k];
+      const PointVerdict v = classify_fiber_point(eq, s, sys, pt, prec, may_confirm[k]);
       out.push_back(v.line);
       if (v.kind == PointVerdict::kCusp) confirmed.push_back(pt);
       if (v.kind == PointVerdict::kUndecided) all_decided = false;

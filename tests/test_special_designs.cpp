@@ -274,6 +274,32 @@ TEST_CASE("special designs: a base similar to the mirrored platform has no speci
 namespace {
 
 
+// A fiber point of a removed factor over an irrational t1 whose condition's ball holds 0 is not
+// yet a common root: it was "confirmed" at 128 bits beside a second candidate 1e-12 away, and the
+// paper's route listed 7 cusps here. Whitney's route (its own curve and condition) and the paper's
+// route must now agree point for point: 6 cusps.
+TEST_CASE("special designs: a removed factor's fiber point is a cusp only where it is a common root for sure") {
+  const Geometry g = resolve_geometry("12,6.001,8,6,5,5");
+  const std::string L1_text = "5.000600031998080952754955893736";
+  const mpq_class L1 = parse_exact_number(L1_text, "L1");
+  CuspOptions paper, whitney;
+  paper.route = RouteChoice::Paper;
+  whitney.route = RouteChoice::Whitney;
+  const CuspReport a = compute_cusps(g, L1, L1_text, paper);
+  const CuspReport b = compute_cusps(g, L1, L1_text, whitney);
+  REQUIRE(a.certified);
+  REQUIRE(b.certified);
+  CHECK(a.count() == 6);
+  REQUIRE(a.count() == b.count());
+  for (const auto& c : a.cusps) {
+    bool found = false;
+    for (const auto& e : b.cusps)
+      found = found || (arb_overlaps(c.theta1.get(), e.theta1.get()) && arb_overlaps(c.alpha.get(), e.alpha.get()));
+    CAPTURE(mid(c.theta1), mid(c.alpha));
+    CHECK(found);
+  }
+}
+
 // The design moved 1e-6 off its class: a3y for a collinear base, a3x otherwise.
 Geometry nudged(const Geometry& g) {
   GeometryInput in = g.input();
