@@ -96,6 +96,66 @@ Acb evaluate_at(const ZwPoly2& P, const PointRef& pt, const Arb& w, slong prec) 
   return r;
 }
 
+namespace {
+
+// Among the boxes `fresh` (disjoint, one root each), the one that holds the root inside `old`
+// (a box holding exactly one root of the same polynomial): the only one inside `old`, or else the
+// only one that meets it. -1 when neither is unique.
+int follow_root(const std::vector<Acb>& fresh, const Acb& old) {
+  int inside = -1, meets = -1, n_inside = 0, n_meets = 0;
+  for (int i = 0; i < int(fresh.size()); ++i) {
+    if (acb_contains(old.get(), fresh[i].get())) inside = i, ++n_inside;
+    if (acb_overlaps(old.get(), fresh[i].get())) meets = i, ++n_meets;
+  }
+  if (n_inside == 1) return inside;
+  if (n_inside == 0 && n_meets == 1) return meets;
+  return -1;
+}
+
+}  // namespace
+
+bool refine_point(const RouteEquations& eq, const ScaledSlice& s, const PointRef& pt, slong prec, PointRef* out) {
+  *out = pt;
+  if (!pt.t1_infinite) {
+    if (pt.t1_rational) {
+      out->t1 = ball(pt.t1_value, prec);
+    } else {
+      if (pt.t1_poly.degree() < 1) return false;
+      const Isolation iso = isolate_squarefree(pt.t1_poly, prec);
+      if (!iso.ok()) return false;
+      Acb old;
+      acb_set_arb(old.get(), pt.t1.get());
+      const int k = follow_root(iso.roots, old);
+      if (k < 0 || !iso.real[k]) return false;
+      out->t1 = real_part(iso.roots[k]);
+    }
+  }
+  if (pt.t_infinite) return true;
+  if (pt.t_rational) {
+    const Arb t = ball(pt.t_value, prec);
+    acb_set_arb(out->t.get(), t.get());
+    return true;
+  }
+  Isolation iso;
+  if (pt.t_poly.degree() >= 1) {
+    iso = isolate_squarefree(pt.t_poly, prec);
+  } else {
+    // a root of the curve's fiber over the new t1, in the point's own variable
+    if (pt.t1_infinite) return false;  // the exact fibers at theta1 = pi carry t_poly
+    const Arb w = s.field.generator(prec);
+    const std::vector<Acb> c = fiber_coefficients(eq.curve, out->t1, w, pt.rotated, prec);
+    if (c.empty() || acb_contains_zero(c.back().get())) return false;
+    AcbPoly poly;
+    for (size_t k = 0; k < c.size(); ++k) acb_poly_set_coeff_acb(poly.get(), slong(k), c[k].get());
+    iso = isolate_once(poly, prec);
+  }
+  if (!iso.ok()) return false;
+  const int k = follow_root(iso.roots, pt.t);
+  if (k < 0) return false;
+  out->t = iso.roots[k];
+  return true;
+}
+
 void angles_of(const PointRef& pt, slong prec, Arb* theta1, Arb* alpha) {
   Arb pi;
   arb_const_pi(pi.get(), prec);
@@ -276,11 +336,14 @@ bool exact_fiber_points(const RouteEquations& eq, const ScaledSlice& s, const mp
       t1.canonicalize();
       pt.t1 = ball(t1, prec);
       pt.t1_value = t1;
+      pt.t1_rational = true;
     }
     pt.t_infinite = r.at_infinity;
     if (!r.at_infinity) acb_set(pt.t.get(), r.t.get());
     pt.exact = r.at_infinity || r.rational;
     if (r.rational) pt.t_value = r.value;
+    pt.t_rational = r.rational;
+    if (!r.at_infinity && !r.rational) pt.t_poly = r.poly;
     points->push_back(pt);
   }
   return true;
@@ -355,12 +418,15 @@ std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& 
         if (!root.real) continue;
         PointRef pt;  // a common root of the curve and the condition (or undecided)
         pt.t1 = t1;
+        pt.t1_poly = factor->f;
         pt.rotated = fiber.rotated;
         pt.t = root.t;
         bool exact_common = false;
         if (acb_contains_zero(root.t.get()) &&
             exact_common_root_at_chart_zero(eq, s, factor->f, t1, fiber.rotated, prec)) {
           exact_common = true;  // t = 0 in the chart exactly: the box holding 0 holds that root
+          pt.t_rational = true;
+          pt.t_value = 0;
           acb_zero(pt.t.get());
         }
         points.push_back(pt);

@@ -40,7 +40,20 @@ struct PointRef {
   // unless infinite.
   bool exact = false;
   mpq_class t1_value, t_value;
+  // The exact description the balls come from, so that the point can be recomputed to any
+  // precision (refine_point): t1 = t1_value when t1_rational, else (finite) a root of t1_poly
+  // (irreducible over Q) inside the ball t1; t = t_value when t_rational, else a root of t_poly
+  // (an irreducible factor over Q of an exact fiber's norm) inside the box t, else a root of the
+  // curve's fiber over t1 (in the rotated variable when `rotated`) inside the box t.
+  bool t1_rational = false, t_rational = false;
+  ZPoly t1_poly, t_poly;
 };
+
+// The point recomputed at `prec` bits from its exact description: each coordinate's new
+// enclosure is the one root of its polynomial whose box lies inside (or alone meets) the old
+// enclosure, which holds exactly one root. False when that cannot be decided at this precision
+// (the caller keeps the old balls).
+bool refine_point(const RouteEquations& eq, const ScaledSlice& s, const PointRef& pt, slong prec, PointRef* out);
 
 // A bivariate polynomial at the point, up to a nonzero factor (only its zero-ness counts).
 Acb evaluate_at(const ZwPoly2& P, const PointRef& pt, const Arb& w, slong prec);

@@ -80,6 +80,7 @@ bool exact_common_roots(const ZwPoly& g, int m, const ZwPoly& h, int n, const Qu
       ExactCommonRoot r;
       acb_set(r.t.get(), root.value.get());
       r.real = root.real;
+      r.poly = F.f;
       if (F.f.degree() == 1) {
         r.rational = true;
         r.value = mpq_class(-F.f.coeff(0), F.f.coeff(1));

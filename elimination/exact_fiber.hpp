@@ -22,6 +22,7 @@ struct ExactCommonRoot {
   bool at_infinity = false;  // t = infinity: alpha = pi
   bool rational = false;     // t is the exact rational `value` (a root of a linear factor)
   mpq_class value;
+  ZPoly poly;                // the irreducible factor over Q whose root t is (for a finite t)
 };
 
 // Distinct common roots (in P^1) of g and h over K, g and h with formal degrees m, n in t.

@@ -572,12 +572,16 @@ class SliceRun {
     for (const auto& pt : cusps_at_pi_) add_exact_cusp(pt, true, 0);
   }
 
-  // A cusp at an exact fiber point (theta1 = pi, or a rational t1): the angles and lengths to the
-  // digits asked.
+  // A cusp at an exact fiber point (theta1 = pi, a rational t1, or a root of a removed factor):
+  // the angles and lengths to the digits asked, the point recomputed at each precision from its
+  // exact description (refine_point; its old balls only if that fails).
   void add_exact_cusp(const PointRef& pt, bool t1_infinite, const mpq_class& t1) {
-    for (slong prec = 2 * precision::kIsolationStart;; prec = precision::next(prec)) {
+    for (slong prec = std::max(2 * precision::kIsolationStart, precision::bits_for_digits(options_.digits, 64));;
+         prec = precision::next(prec)) {
+      PointRef refined;
+      const PointRef& at = refine_point(eq_, s_, pt, prec, &refined) ? refined : pt;
       Arb theta1, alpha;
-      angles_of(pt, prec, &theta1, &alpha);
+      angles_of(at, prec, &theta1, &alpha);
       const Configuration c = configuration_at(s_, theta1, alpha, s_.field.generator(prec), prec);
       const Arb L2 = leg_length(s_, c, 2, prec), L3 = leg_length(s_, c, 3, prec);
       const bool enough = enough_digits(alpha, options_.digits) && enough_digits(L2, options_.digits) &&

@@ -37,6 +37,51 @@ import json, sys
 o = json.load(sys.stdin)
 assert all(len(c["L3"].replace(".", "").lstrip("0")) >= 30 for c in o["cusps"])' || { echo "FAIL: --digits 30"; fail=1; }
 
+# Cusps on exact fibers reach the digits asked: t1 = 1/7 and alpha = pi (15/2,0,10,3,5,4 at L1 =
+# 14, whose cusp is the rational pose L2 = 4.9, L3 = 16.8), the special lines' crossings of a
+# similar and a congruent design, the removed factors of a nearly special design. Certified,
+# every value with N significant digits (or 0), the 30- and 60-digit values the 200-digit ones
+# to one unit of their last digit; the nearly special slice has the count of Whitney's route.
+for args in "15/2,0,10,3,5,4 14" "12,6,8,6,5,5 5" "5,16/5,12/5,5,3,4 9" \
+            "12,6.001,8,6,5,5 5.000600031998080952754955893736"; do
+  set -- $args
+  for d in 30 60 200; do
+    "$bin" cusps --geometry "$1" --L1 "$2" --digits $d --json >"$tmp/d$d.json" || { echo "FAIL: $1 at $2 --digits $d exited $?"; fail=1; }
+  done
+  "$bin" cusps --geometry "$1" --L1 "$2" --route whitney --json >"$tmp/w.json" || { echo "FAIL: $1 at $2 --route whitney"; fail=1; }
+  python3 - "$tmp" "$1 at $2" <<'PY' || { echo "FAIL: exact-fiber digits, $1 at $2"; fail=1; }
+import json, sys
+from decimal import Decimal, getcontext
+getcontext().prec = 400
+tmp, where = sys.argv[1], sys.argv[2]
+runs = {d: json.load(open("%s/d%d.json" % (tmp, d))) for d in (30, 60, 200)}
+w = json.load(open(tmp + "/w.json"))
+err = []
+def sig(s): return len(s.lstrip("-").split("e")[0].replace(".", "").lstrip("0"))
+for d, o in runs.items():
+    if o["certified"] is not True or o["uncertified_reasons"]: err.append("--digits %d: %r" % (d, o["uncertified_reasons"]))
+    for c in o["cusps"]:
+        for k in ("theta1", "alpha", "L2", "L3"):
+            if c[k] != "0" and sig(c[k]) != d: err.append("--digits %d: %s = %s" % (d, k, c[k]))
+if w["certified"] and w["count"] != runs[30]["count"]: err.append("count %d, Whitney's route %d" % (runs[30]["count"], w["count"]))
+for d in (30, 60):
+    if len(runs[d]["cusps"]) != len(runs[200]["cusps"]): err.append("cusp counts differ"); break
+    for a, b in zip(runs[d]["cusps"], runs[200]["cusps"]):
+        for k in ("theta1", "alpha", "L2", "L3"):
+            x, y = Decimal(a[k]), Decimal(b[k])
+            if x == 0 or y == 0:
+                if x != y: err.append("%s: %s against %s" % (k, a[k], b[k]))
+                continue
+            ulp = Decimal(10) ** (x.copy_abs().adjusted() - d + 1)
+            if abs(x - y) > ulp * Decimal("1.01"): err.append("%s: %s against %s" % (k, a[k], b[k]))
+if where.startswith("15/2,"):
+    c = runs[200]["cusps"]
+    if len(c) != 1 or Decimal(c[0]["L2"]) != Decimal("4.9") or Decimal(c[0]["L3"]) != Decimal("16.8"): err.append("the cusp is not L = (4.9, 16.8)")
+for e in err: print("cusps_contract: %s: %s" % (where, e))
+sys.exit(1 if err else 0)
+PY
+done
+
 # Same slice from six numbers and from a JSON file.
 printf '{"a2": "15.91", "a3x": 0, "a3y": 10, "d1": 17.04, "d2": "16.54", "d3": "20.84"}' > "$tmp/g.json"
 c1=$("$bin" cusps --geometry 15.91,0,10,17.04,16.54,20.84 --L1 1498/100 --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["count"])')
