@@ -110,6 +110,29 @@ struct Kin {
     const double th3 = std::atan2(b[2][1] - a3y, b[2][0] - a3x);
     return a2 * std::sin(th2) * std::sin(th3 - th1) + (a3x * std::sin(th3) - a3y * std::cos(th3)) * std::sin(th1 - th2);
   }
+  // |det J| / (|J_1| |J_2| |J_3|) with J the distance Jacobian of Eq. 5 as printed (leg angles
+  // and lengths of the pose; tests/test_kinematics.cpp checks it against the derived one).
+  double normalized_det(double L1, double t1, double al) const {
+    double b[3][2];
+    B(L1, t1, al, b);
+    const double A[3][2] = {{0, 0}, {a2, 0}, {a3x, a3y}};
+    double L[3], c[3], sn[3];
+    for (int i = 0; i < 3; ++i) {
+      const double x = b[i][0] - A[i][0], y = b[i][1] - A[i][1];
+      L[i] = std::hypot(x, y), c[i] = x / L[i], sn[i] = y / L[i];
+    }
+    auto S = [&](int i, int j) { return sn[i] * c[j] - c[i] * sn[j]; };
+    const double J[3][3] = {
+        {L[0] * (a2 * sn[0] + L[1] * S(0, 1)), L[1] * (L[0] * S(1, 0) - a2 * sn[1]), 0},
+        {0, -L[1] * ((a2 - a3x) * sn[1] - L[2] * S(1, 2) + a3y * c[1]),
+         L[2] * ((a2 - a3x) * sn[2] - L[1] * S(1, 2) + a3y * c[2])},
+        {L[0] * (a3x * sn[0] - L[2] * S(2, 0) - a3y * c[0]), 0, -L[2] * (a3x * sn[2] - L[0] * S(2, 0) - a3y * c[2])}};
+    const double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
+                       J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) + J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+    double prod = 1;
+    for (const auto& row : J) prod *= std::sqrt(row[0] * row[0] + row[1] * row[1] + row[2] * row[2]);
+    return std::abs(det) / prod;
+  }
   // Newton on (|B2 - A2| - L2, |B3 - A3| - L3) with a finite-difference Jacobian.
   bool newton(double L1, double L2, double L3, double* x) const {
     auto F = [&](double t, double a, double* f) {
@@ -122,7 +145,8 @@ struct Kin {
       double f[2], ft[2], fa[2];
       const double h = 1e-7;
       F(x[0], x[1], f);
-      if (std::abs(f[0]) + std::abs(f[1]) < 1e-12) return true;
+      // (doubles resolve a length L to about 1e-16 L: the leg lengths of 10^4 need the L term)
+      if (std::abs(f[0]) + std::abs(f[1]) < 1e-12 + 1e-15 * (L2 + L3)) return true;
       F(x[0] + h, x[1], ft);
       F(x[0], x[1] + h, fa);
       const double j00 = (ft[0] - f[0]) / h, j10 = (ft[1] - f[1]) / h, j01 = (fa[0] - f[0]) / h, j11 = (fa[1] - f[1]) / h;
@@ -147,7 +171,8 @@ std::string angle_str(const Arb& a) {
   return r;
 }
 
-void check_path(const Geometry& g, const mpq_class L[3], const DkResult& dk, int from, const ModePath& p) {
+// Returns the least |det J| / (|J_1| |J_2| |J_3|) met by the dense resampling.
+double check_path(const Geometry& g, const mpq_class L[3], const DkResult& dk, int from, const ModePath& p) {
   const Kin k(g);
   INFO("path " << from << " -> " << p.to_mode);
   REQUIRE(p.certified);
@@ -179,11 +204,13 @@ void check_path(const Geometry& g, const mpq_class L[3], const DkResult& dk, int
   }
   // dense resampling of every segment: Eq. 6 keeps the start's sign, and the tracker meets the
   // next vertex's pose
+  // and the certified lower bound of the normalised |det J| is below every value met
   const int sign = k.eq6(L[0].get_d(), mid_d(s.theta1), mid_d(s.alpha)) > 0 ? 1 : -1;
   // the reported min |det J| (normalised) is a positive lower bound of Hadamard's ratio, which
   // the test computes at every resampled pose
   CHECK(p.min_abs_det_normalized > 0);
   double ratio_min = 1;
+  double least = 1;
   for (size_t i = 0; i + 1 < p.vertices.size(); ++i) {
     const auto& a = p.vertices[i];
     const auto& b = p.vertices[i + 1];
@@ -204,6 +231,7 @@ void check_path(const Geometry& g, const mpq_class L[3], const DkResult& dk, int
         ok = false;
         FAIL_CHECK("Eq. 6 changes sign on segment " << i + 1 << " at s = " << t);
       }
+      if (ok) least = std::min(least, k.normalized_det(L1, x[0], x[1]));
     }
     INFO("segment " << i + 1);
     CHECK(ok);
@@ -211,6 +239,8 @@ void check_path(const Geometry& g, const mpq_class L[3], const DkResult& dk, int
   }
   INFO("reported bound " << p.min_abs_det_normalized << ", resampled minimum " << ratio_min);
   CHECK(p.min_abs_det_normalized <= ratio_min * (1 + 1e-9));
+  CHECK(p.min_abs_det_normalized <= least * (1 + 1e-6));
+  return least;
 }
 
 void check_point(const std::string& L2, const std::string& L3, int expected_modes, const std::string& L1 = "14.98") {
@@ -374,4 +404,35 @@ TEST_CASE("path: --free-L1 joins two same-sign modes the slice L1 = 27 does not 
   CHECK(p.min_abs_det_normalized > 0);
   // MPFR vertices, dense double resampling with Eq. 6's sign kept (L1 interpolated too), the ends
   check_path(g, L, dk, 1, p);
+}
+
+TEST_CASE("path: the tracking's cost follows the conditioning, not the size of the leg lengths", "[path]") {
+  // zein2006 at L = (L, L, L), modes 1 -> 3: after scaling every length by 1/L, a nearly
+  // degenerate design (platform and base about 17/L). The pose-space picture hardly changes with
+  // L, and neither may the certified steps (112 444 steps at L = 1000 and more than 300 s at 10^4
+  // when the enclosures of J and det J carried the O(L) width of the legs); the normalised det J
+  // shrinks like 1/L, and its certified lower bound must follow it (within a factor 10 of the
+  // least value a dense resampling meets).
+  const Geometry g = resolve_geometry("zein2006");
+  for (const char* text : {"100", "1000", "10000"}) {
+    const mpq_class L[3] = {mpq_class(text), mpq_class(text), mpq_class(text)};
+    const DkResult dk = direct_kinematics(g, L[0], L[1], L[2], 20);
+    REQUIRE(dk.certified);
+    REQUIRE(dk.poses.size() == 4);
+    PathRequest req;
+    req.L1 = L[0], req.L2 = L[1], req.L3 = L[2];
+    req.L1_text = text;
+    req.from_mode = 1;
+    req.to_mode = 3;
+    const PathResult r = plan_paths(g, req);
+    INFO("L = " << text);
+    REQUIRE(r.paths.size() == 1);
+    const ModePath& p = r.paths[0];
+    CHECK(p.steps < 1000);
+    CHECK(p.vertices.size() < 100);
+    const double least = check_path(g, L, dk, 1, p);
+    CHECK(p.min_abs_det_normalized > least / 10);
+    CHECK(p.winding_certified);
+    CHECK(!p.cusps_encircled.empty());
+  }
 }

@@ -41,6 +41,31 @@ R ball_around(double c, double rad) {
   mag_set_d(arb_radref(r.p()), rad);
   return r;
 }
+// Lower bound of |a| (0 when a contains 0), rounded down.
+double abs_lower(const R& a) {
+  Arb t;
+  arb_abs(t.get(), a.p());
+  Arf lo;
+  arb_get_lbound_arf(lo.get(), t.get(), 64);
+  const double d = arf_get_d(lo.get(), ARF_RND_DOWN);
+  return d > 0 ? d : 0;
+}
+double upper(const R& a) {
+  Arf hi;
+  arb_get_ubound_arf(hi.get(), a.p(), 64);
+  return arf_get_d(hi.get(), ARF_RND_UP);
+}
+// An upper bound of |(a, b)| (from the bounds of |a| and |b|: the square of a ball holding 0 is
+// not one that the square root can take).
+double norm_upper(const R& a, const R& b) {
+  Arf ua, ub;
+  arb_get_abs_ubound_arf(ua.get(), a.p(), 64);
+  arb_get_abs_ubound_arf(ub.get(), b.p(), 64);
+  arf_mul(ua.get(), ua.get(), ua.get(), 64, ARF_RND_UP);
+  arf_addmul(ua.get(), ub.get(), ub.get(), 64, ARF_RND_UP);
+  arf_sqrt(ua.get(), ua.get(), 64, ARF_RND_UP);
+  return arf_get_d(ua.get(), ARF_RND_UP);
+}
 int sign_of(const R& a) { return arb_is_positive(a.p()) ? 1 : arb_is_negative(a.p()) ? -1 : 0; }
 
 // ---------------------------------------------------------------- the kinematics on balls
@@ -81,13 +106,18 @@ PoseBall eval_ball(const Consts& k, const R& t1, const R& al, const R& L1, const
   const R u3x = B1x + k.p * ca - k.q * sa - k.a3x, u3y = B1y + k.p * sa + k.q * ca - k.a3y;
   e.f[0] = sqr(u2x) + sqr(u2y) - sqr(L2);
   e.f[1] = sqr(u3x) + sqr(u3y) - sqr(L3);
-  const R dB1x = -B1y, dB1y = B1x;
   const R dB2x = -(k.d1 * sa), dB2y = k.d1 * ca;
   const R dB3x = -(k.p * sa) - k.q * ca, dB3y = k.p * ca - k.q * sa;
   const R two = R::exact(2);
-  e.J[0][0] = two * (u2x * dB1x + u2y * dB1y);
+  // df_i/dtheta1 = 2 u_i . perp(B1) = 2 B1 x (u_i - B1): the leg u_i = B1 + w_i is O(L) and w_i
+  // (the platform point less the base point) O(d). Formed from the legs, the two O(L^2)
+  // products cancel to O(L d) and a box of width r gives an O(L^2 r) enclosure; from w_i it is
+  // O(L d r), the width of the value itself (the certified step then does not shrink as L grows).
+  const R w2x = k.d1 * ca - k.a2, w2y = k.d1 * sa;
+  const R w3x = k.p * ca - k.q * sa - k.a3x, w3y = k.p * sa + k.q * ca - k.a3y;
+  e.J[0][0] = two * (B1x * w2y - B1y * w2x);
   e.J[0][1] = two * (u2x * dB2x + u2y * dB2y);
-  e.J[1][0] = two * (u3x * dB1x + u3y * dB1y);
+  e.J[1][0] = two * (B1x * w3y - B1y * w3x);
   e.J[1][1] = two * (u3x * dB3x + u3y * dB3y);
   e.dL[0][0] = two * (u2x * c1 + u2y * s1);
   e.dL[0][1] = -(two * L2);
@@ -153,6 +183,40 @@ struct DetJ {
     return std::isfinite(out) && out > 0 ? out : 0;
   }
 };
+
+// det J of the constraint system over a box of poses, and its Hadamard normalisation, formed
+// from the pose itself. On assembled configurations (every pose (theta1, alpha) is one: the
+// platform is rigid) det J = 8 d1 q (L1 L2 L3 Eq. 6) (tests/test_kinematics.cpp), and every cross
+// product below pairs a leg (O(L)) with a vector of the platform or the base (O(d)): no
+// difference of two legs, whose O(d) value would carry the O(L) width of the legs (DetJ::at on
+// the legs does: at L = 60 d its enclosure held 0 on most boxes the Krawczyk test had proved).
+// The rows of J are those of DetJ (Gamma_1 = |B2 - B1|^2 - d1^2, Gamma_2 = |B3 - B2|^2 - d2^2,
+// Gamma_3 = |B1 - B3|^2 - d3^2, derived in the leg angles), up to the common factor the
+// normalisation does not see.
+void det_on_box(const Consts& k, const R& t1, const R& al, const R& L1, R* det, double* normalized_lower) {
+  R c1, s1, ca, sa;
+  arb_sin_cos(s1.p(), c1.p(), t1.p(), kPrec);
+  arb_sin_cos(sa.p(), ca.p(), al.p(), kPrec);
+  auto cross = [](const R& ax, const R& ay, const R& bx, const R& by) { return ax * by - ay * bx; };
+  const R B1x = L1 * c1, B1y = L1 * s1;
+  const R v2x = k.d1 * ca, v2y = k.d1 * sa;                                  // B2 - B1
+  const R v3x = k.p * ca - k.q * sa, v3y = k.p * sa + k.q * ca;              // B3 - B1
+  const R l2x = B1x + v2x - k.a2, l2y = B1y + v2y;                          // leg 2
+  const R l3x = B1x + v3x - k.a3x, l3y = B1y + v3y - k.a3y;                 // leg 3
+  const R e = k.a2 * l2y * cross(B1x, B1y, v3x - k.a3x, v3y - k.a3y) -
+              cross(k.a3x, k.a3y, l3x, l3y) * cross(B1x, B1y, v2x - k.a2, v2y);
+  *det = R::exact(8) * k.d1 * k.q * e;
+  if (!normalized_lower) return;
+  // Rows (halved): (l1 x v2, l2 x v2, 0), (0, l2 x v23, l3 x v23), (l1 x v3, 0, l3 x v3).
+  const R v23x = v3x - v2x, v23y = v3y - v2y;
+  const R rows[3][2] = {{cross(B1x, B1y, v2x, v2y), cross(l2x, l2y, v2x, v2y)},
+                        {cross(l2x, l2y, v23x, v23y), cross(l3x, l3y, v23x, v23y)},
+                        {cross(B1x, B1y, v3x, v3y), cross(l3x, l3y, v3x, v3y)}};
+  double prod = 1;
+  for (const auto& row : rows) prod *= 2 * norm_upper(row[0], row[1]);
+  const double lo = abs_lower(*det);
+  *normalized_lower = prod > 0 ? lo / prod * (1 - 1e-12) : 0;
+}
 
 // ---------------------------------------------------------------- the same in doubles (guide)
 
@@ -393,8 +457,6 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
                         int start_sign, const DkResult& end_dk, int expect_end) {
   ModePath out;
   const Consts k = make_consts(g);
-  const ScaledSlice slice = ScaledSlice::make(g, joints.front()[0]);
-  const DetJ dj(slice);
   out.min_abs_det_normalized = 1;
   R E[2] = {R(start.theta1), R(start.alpha)};  // enclosure of the tracked pose at the current s
   double x[2] = {mid(E[0]), mid(E[1])};
@@ -436,9 +498,14 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
         continue;
       }
       // the box X around the midpoint, holding the enclosure E of the previous step's end
+      // Each side at least a quarter of the step's largest move: a box flat in one coordinate
+      // (the pose moving along theta1 only, say) cannot hold K, whose every side also takes a
+      // share of the other sides through the spread of J over the box.
       R X[2];
+      const double move[2] = {std::max(std::abs(x[0] - xm[0]), std::abs(x1[0] - xm[0])),
+                              std::max(std::abs(x[1] - xm[1]), std::abs(x1[1] - xm[1]))};
       for (int i = 0; i < 2; ++i) {
-        const double rad = 1.5 * std::max(std::abs(x[i] - xm[i]), std::abs(x1[i] - xm[i])) + 1e-9;
+        const double rad = 1.5 * move[i] + 0.25 * std::max(move[0], move[1]) + 1e-9;
         X[i] = hull(ball_around(xm[i], rad), E[i]);
         // inflate by 10 % so that K can fall strictly inside
         mag_t m;
@@ -495,7 +562,7 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
       double nlow = 0;
       if (proved) {
         // det J over the whole box (K holds the branch, but X is the box proved)
-        dj.at(fX.legs, &det, &nlow);
+        det_on_box(k, X[0], X[1], Ls[0], &det, &nlow);
         const int sg = sign_of(det);
         // the reported bound must be a positive double too (it is, whenever det excludes 0 and
         // the ratio is above 1e-308)
@@ -762,8 +829,12 @@ PathResult plan_paths(const Geometry& g, const PathRequest& req) {
     // denser: midpoints, so that the joint chords stay close to the image of the pose path
     std::vector<std::array<double, 2>> joint(pose.size());
     for (size_t i = 0; i < pose.size(); ++i) joint_of(k, pose[i][0], pose[i][1], L1d, &joint[i][0], &joint[i][1]);
-    double span = 0;
-    for (const auto& q : joint) span = std::max({span, q[0], q[1]});
+    // The tolerance is relative to the loop's own extent in the joint plane (about the design's
+    // size), not to the leg lengths: at L = 10^4 d a share of L would be wider than the loop.
+    double lo[2] = {joint[0][0], joint[0][1]}, hi[2] = {lo[0], lo[1]};
+    for (const auto& q : joint)
+      for (int i = 0; i < 2; ++i) lo[i] = std::min(lo[i], q[i]), hi[i] = std::max(hi[i], q[i]);
+    const double span = std::max(hi[0] - lo[0], hi[1] - lo[1]);
     ModePath best;
     bool done = false;
     for (double tol : {0.004, 0.0015, 0.0005, 0.0}) {
