@@ -1,5 +1,7 @@
 #include "elimination/quotient.hpp"
 
+#include "algebra/stop.hpp"
+
 #include <flint/fmpq.h>
 #include <flint/fmpq_poly.h>
 
@@ -92,8 +94,10 @@ void submul_shift(KPoly* x, const KNum& c, long k, const KPoly& y, const Quadrat
 KPoly rem(KPoly x, const KPoly& y, const QuadraticField& K) {
   const long dy = y.degree();
   const KNum inv = kinv(coeff(y, dy), K);
-  for (long dx = x.degree(); dx >= dy && !x.is_zero(); dx = x.degree())
+  for (long dx = x.degree(); dx >= dy && !x.is_zero(); dx = x.degree()) {
+    stop_point();  // a step of a Euclid over K can take seconds when the coefficients grow
     submul_shift(&x, kmul(coeff(x, dx), inv, K), dx - dy, y, K);
+  }
   return x;
 }
 
