@@ -13,9 +13,13 @@
 //  * a polyline through a fold of the tracked solution is refused by the certifier.
 #include <mpfr.h>
 
+#include <algorithm>
+#include <atomic>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
 #include <string>
+#include <thread>
 
 #include "apps/io/geometry_input.hpp"
 #include "apps/path/path_figures.hpp"
@@ -435,4 +439,96 @@ TEST_CASE("path: the tracking's cost follows the conditioning, not the size of t
     CHECK(p.winding_certified);
     CHECK(!p.cusps_encircled.empty());
   }
+}
+
+TEST_CASE("path: a stop request ends the run with the modes not answered undecided", "[path]") {
+  const Geometry g = resolve_geometry("zein2006");
+  const mpq_class L[3] = {mpq_class("749/50"), parse_exact_number("17.106", "L2"), parse_exact_number("18.792", "L3")};
+  const DkResult dk = direct_kinematics(g, L[0], L[1], L[2], 20);
+  REQUIRE(dk.poses.size() == 6);
+  PathRequest req;
+  req.L1 = L[0], req.L2 = L[1], req.L3 = L[2];
+  req.L1_text = "14.98";
+  req.from_mode = 1;
+  {
+    // A signal while the first path is tracked: what was answered before it stands (here the
+    // modes of the other sign before it in the order), the rest is undecided.
+    std::atomic<bool> flag{false};
+    const StopToken token(&flag, 0);
+    StopScope scope(&token);
+    std::string stopped_at;
+    req.progress = [&](const std::string& text, double) {
+      if (!flag && text.find("segment") != std::string::npos) flag = true, stopped_at = text;
+    };
+    const PathResult r = plan_paths(g, req, &dk);
+    REQUIRE(!stopped_at.empty());
+    CHECK(r.stopped == StopToken::Why::Signal);
+    CHECK(r.stopped_while.rfind("tracking the path for mode 1 -> ", 0) == 0);
+    CHECK(!r.certified());
+    REQUIRE(!r.undecided.empty());
+    CHECK(r.paths.empty());  // the path being tracked is not among them
+    // every mode is answered once: joined, unreachable or undecided
+    std::vector<int> seen;
+    for (const auto& u : r.unreachable) seen.push_back(u.mode);
+    for (const auto& u : r.undecided) {
+      seen.push_back(u.mode);
+      CHECK(u.reason.find("interrupted") != std::string::npos);
+    }
+    std::sort(seen.begin(), seen.end());
+    CHECK(seen == std::vector<int>({2, 3, 4, 5, 6}));
+    for (const auto& u : r.unreachable) CHECK(u.certified);  // only the opposite signs were answered
+  }
+  {
+    // A time limit already reached: stopped at the first stop point (the slice's cusps), every
+    // requested mode undecided; the calling thread is left as it was.
+    req.progress = nullptr;
+    req.to_mode = 3;
+    const StopToken token(nullptr, 0.001);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    PathResult r;
+    {
+      StopScope scope(&token);
+      r = plan_paths(g, req, &dk);
+    }
+    CHECK(r.stopped == StopToken::Why::Time);
+    CHECK(r.stopped_while == "computing the cusps of the slice");
+    REQUIRE(r.undecided.size() == 1);
+    CHECK(r.undecided[0].mode == 3);
+    CHECK(r.undecided[0].reason.find("time limit") != std::string::npos);
+    CHECK(!r.certified());
+    CHECK(current_stop_token() == nullptr);
+    // the same request without a stop answers it
+    const PathResult full = plan_paths(g, req, &dk);
+    CHECK(full.stopped == StopToken::Why::None);
+    CHECK(full.certified());
+    CHECK(full.undecided.empty());
+  }
+}
+
+TEST_CASE("path: the certified steps of one polyline are bounded", "[path]") {
+  const Geometry g = resolve_geometry("zein2006");
+  const mpq_class L1("749/50");
+  const std::vector<std::array<mpq_class, 3>> line = {{L1, mpq_class("17106/1000"), mpq_class("18792/1000")},
+                                                      {L1, mpq_class("17906/1000"), mpq_class("19592/1000")},
+                                                      {L1, mpq_class("17106/1000"), mpq_class("18792/1000")}};
+  const DkResult dk = direct_kinematics(g, L1, line[0][1], line[0][2], 20);
+  REQUIRE(dk.poses.size() == 6);
+  const int s = det_sign_at(g, L1, dk.poses[0]);
+  REQUIRE(s != 0);
+  const ModePath free_run = track_polyline(g, line, dk.poses[0], s, dk, 0);
+  REQUIRE(free_run.certified);
+  REQUIRE(free_run.steps > 4);
+  CHECK(free_run.samples.size() <= ModePath::kMaxSamples);
+  TrackOptions opt;
+  opt.max_steps = free_run.steps - 1;
+  long reported = 0;
+  opt.progress = [&](size_t, size_t segments, long steps) {
+    CHECK(segments == 2);
+    reported = steps;
+  };
+  const ModePath capped = track_polyline(g, line, dk.poses[0], s, dk, 0, opt);
+  CHECK(!capped.certified);
+  CHECK(capped.steps == opt.max_steps);
+  CHECK(reported == opt.max_steps);
+  CHECK(capped.why.find("more than " + std::to_string(opt.max_steps) + " certified steps") != std::string::npos);
 }

@@ -116,6 +116,8 @@ plot::Figure joint_panel(const Geometry& g, const PathRequest& req, const PathRe
       if (line.size() > 1) s.lines.push_back(std::move(line));
     }
     f.series.push_back(std::move(s));
+  } catch (const Stopped&) {
+    throw;  // asked to stop (algebra/stop.hpp): not a curve that cannot be traced
   } catch (const std::exception&) {
     // a slice whose curve cannot be traced: the figure shows the paths alone
   }
@@ -307,6 +309,29 @@ void write_path_json(json::Writer& w, const Geometry& g, const PathRequest& req,
     w.end_object();
   }
   w.end_array();
+  // What a stop request (a signal, --timeout) left undecided; certified: every mode decided.
+  w.key("undecided").begin_array();
+  for (const auto& u : r.undecided) {
+    w.begin_object();
+    w.key("mode").value(u.mode);
+    w.key("reason").value(u.reason);
+    w.end_object();
+  }
+  w.end_array();
+  w.key("certified").value(r.certified());
+  w.key("interrupted").value(r.stopped == StopToken::Why::Signal);
+  w.key("stopped_by_time").value(r.stopped == StopToken::Why::Time);
+  if (r.stopped != StopToken::Why::None) w.key("stopped_while").value(r.stopped_while);
+  if (r.stopped != StopToken::Why::None && !r.certified()) {
+    w.key("uncertified_reason").value(stop_reason(r.stopped) + " while " + r.stopped_while + ": " +
+                                      (r.det_sign.empty() ? std::string("no mode decided")
+                                                          : std::to_string(r.undecided.size()) + " mode(s) undecided"));
+  } else if (!r.certified()) {
+    std::string modes;
+    for (const auto& u : r.unreachable)
+      if (!u.certified) modes += (modes.empty() ? "" : ", ") + std::to_string(u.mode);
+    w.key("uncertified_reason").value("neither joined nor proved unreachable: mode(s) " + modes);
+  }
   w.key("aspects_on_planning_grid").value(r.aspects_on_grid);
   w.key("timings_ms").begin_object().key("total").number(r.elapsed_ms).end_object();
   w.end_object();

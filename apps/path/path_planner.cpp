@@ -332,8 +332,10 @@ Grid make_grid(const Consts& k, double L1, int n) {
   Grid g;
   g.n = n;
   g.v.resize(size_t(n) * n);
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < n; ++i) {
+    stop_point();  // a row: at most 1024 cells
     for (int j = 0; j < n; ++j) g.v[g.index(i, j)] = eq6_normalized(k, g.centre(i), g.centre(j), L1);
+  }
   g.label.assign(size_t(n) * n, -1);
   for (int start = 0; start < n * n; ++start) {
     if (g.label[start] >= 0) continue;
@@ -385,7 +387,8 @@ std::vector<int> grid_path(const Grid& g, int a, int b) {
   dist[a] = 0;
   pq.push({0, a});
   const int lab = g.label[a];
-  while (!pq.empty()) {
+  for (unsigned long pops = 1; !pq.empty(); ++pops) {
+    if ((pops & 4095) == 0) stop_point();
     auto [d, c] = pq.top();
     pq.pop();
     if (d > dist[c]) continue;
@@ -454,8 +457,9 @@ int det_sign_at(const Geometry& g, const mpq_class& L1, const DkPose& pose) {
 }
 
 ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_class, 3>>& joints, const DkPose& start,
-                        int start_sign, const DkResult& end_dk, int expect_end) {
+                        int start_sign, const DkResult& end_dk, int expect_end, const TrackOptions& options) {
   ModePath out;
+  long sample_every = 1;  // a sample every this many steps (doubled as the samples are thinned)
   const Consts k = make_consts(g);
   out.min_abs_det_normalized = 1;
   R E[2] = {R(start.theta1), R(start.alpha)};  // enclosure of the tracked pose at the current s
@@ -481,6 +485,13 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
     double s0 = 0, h = 0.125;
     int last_sign = start_sign;
     while (s0 < 1) {
+      stop_point();
+      if (out.steps >= options.max_steps) {
+        out.why = "more than " + std::to_string(options.max_steps) + " certified steps, stopped at " +
+                  describe_s(int(seg), s0) + " (the tracked pose stays close to a singularity all along: an "
+                  "ill-conditioned path; --max-steps raises the bound)";
+        return out;
+      }
       if (h < 1e-9) {
         out.why = "the certified step became too small at " + describe_s(int(seg), s0) +
                   " (the tracked pose comes too close to a singularity, or the guide lost the branch)";
@@ -609,7 +620,17 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
       (void)last_sign;
       out.min_abs_det_normalized = std::min(out.min_abs_det_normalized, nlow);
       ++out.steps;
-      out.samples.push_back({Ld(sm, 0), Ld(sm, 1), Ld(sm, 2), xm[0], xm[1]});
+      if (out.steps % sample_every == 0) {
+        out.samples.push_back({Ld(sm, 0), Ld(sm, 1), Ld(sm, 2), xm[0], xm[1]});
+        if (out.samples.size() >= ModePath::kMaxSamples) {
+          // every other one kept: still evenly spaced, half as dense
+          size_t kept = 0;
+          for (size_t i = 0; i < out.samples.size(); i += 2) out.samples[kept++] = out.samples[i];
+          out.samples.resize(kept);
+          sample_every *= 2;
+        }
+      }
+      if (options.progress) options.progress(seg, joints.size() - 1, out.steps);
       X_last[0] = X[0], X_last[1] = X[1];
       x[0] = x1[0], x[1] = x1[1];
       s0 = s1;
@@ -707,10 +728,19 @@ static void join_or_report(const Geometry& g, const PathRequest& req, PathResult
   }
   const int sI = res->det_sign[I];
   const std::array<mpq_class, 3> P = {req.L1, req.L2, req.L3};
+  TrackOptions track;
+  track.max_steps = req.max_steps;
   std::ostringstream tried;
+  int candidate = 0;
   for (const char* f : kL1Factors) {
+    stop_point();
     const mpq_class L1p = req.L1 * mpq_class(f);
     const std::string L1p_text = exact_text(L1p);
+    if (req.progress)
+      req.progress("mode " + std::to_string(I + 1) + " -> " + std::to_string(J + 1) + ": --free-L1, slice L1' = " +
+                       L1p_text + " (" + std::to_string(++candidate) + "/" +
+                       std::to_string(std::size(kL1Factors)) + ")",
+                   -1);
     tried << (tried.tellp() > 0 ? "; " : "") << "L1' = " << L1p_text << ": ";
     const DkResult dkp = direct_kinematics(g, L1p, req.L2, req.L3, 20);
     if (!dkp.certified || dkp.on_singular_curve || dkp.poses.size() < 2) {
@@ -718,8 +748,8 @@ static void join_or_report(const Geometry& g, const PathRequest& req, PathResult
       continue;
     }
     const std::vector<std::array<mpq_class, 3>> out = {P, {L1p, req.L2, req.L3}};
-    const ModePath tI = track_polyline(g, out, res->dk.poses[I], sI, dkp, -1);
-    const ModePath tJ = track_polyline(g, out, res->dk.poses[J], sI, dkp, -1);
+    const ModePath tI = track_polyline(g, out, res->dk.poses[I], sI, dkp, -1, track);
+    const ModePath tJ = track_polyline(g, out, res->dk.poses[J], sI, dkp, -1, track);
     if (!tI.certified || !tJ.certified) {
       tried << "mode " << (tI.certified ? J : I) + 1 << " not tracked to it";
       continue;
@@ -731,8 +761,9 @@ static void join_or_report(const Geometry& g, const PathRequest& req, PathResult
     }
     PathRequest sub;
     sub.L1 = L1p, sub.L2 = req.L2, sub.L3 = req.L3, sub.L1_text = L1p_text;
-    sub.from_mode = Ip + 1, sub.to_mode = Jp + 1, sub.grid = req.grid;
+    sub.from_mode = Ip + 1, sub.to_mode = Jp + 1, sub.grid = req.grid, sub.max_steps = req.max_steps;
     const PathResult sr = plan_paths(g, sub);
+    if (sr.stopped != StopToken::Why::None) throw Stopped(sr.stopped);
     if (sr.paths.empty()) {
       tried << "modes " << Ip + 1 << ", " << Jp + 1 << " of it not joined in its slice (" << sr.cusps.count()
             << " cusps)";
@@ -742,7 +773,7 @@ static void join_or_report(const Geometry& g, const PathRequest& req, PathResult
     std::vector<std::array<mpq_class, 3>> poly = {P};
     for (const auto& v : loop.vertices) poly.push_back({v.L1, v.L2, v.L3});
     poly.push_back(P);
-    ModePath mp = track_polyline(g, poly, res->dk.poses[I], sI, res->dk, J);
+    ModePath mp = track_polyline(g, poly, res->dk.poses[I], sI, res->dk, J, track);
     if (!mp.certified) {
       tried << "the whole path not certified (" << mp.why << ")";
       continue;
@@ -762,30 +793,53 @@ static void join_or_report(const Geometry& g, const PathRequest& req, PathResult
 
 // ---------------------------------------------------------------- planning
 
-PathResult plan_paths(const Geometry& g, const PathRequest& req) {
-  const auto t0 = std::chrono::steady_clock::now();
-  PathResult res;
-  res.dk = direct_kinematics(g, req.L1, req.L2, req.L3, 20);
+bool PathResult::certified() const {
+  if (!undecided.empty()) return false;
+  if (stopped != StopToken::Why::None && det_sign.empty()) return false;  // stopped before the modes were known
+  for (const auto& u : unreachable)
+    if (!u.certified) return false;
+  return true;
+}
+
+namespace {
+
+// The planning of plan_paths, which throws Stopped when asked to stop; `next` is the index in
+// `targets` of the first mode not answered yet, `step` what is being done.
+void plan(const Geometry& g, const PathRequest& req, const DkResult* given_dk, PathResult& res, std::vector<int>& targets,
+          size_t& next, std::string& step) {
+  auto report = [&](const std::string& text, double fraction) {
+    if (req.progress) req.progress(text, fraction);
+  };
+  step = "computing the direct kinematics";
+  report("direct kinematics", 0);
+  res.dk = given_dk ? *given_dk : direct_kinematics(g, req.L1, req.L2, req.L3, 20);
   const int modes = int(res.dk.poses.size());
+  const int I = req.from_mode - 1;
+  if (req.to_mode) targets.push_back(*req.to_mode - 1);
+  else
+    for (int m = 0; m < modes; ++m)
+      if (m != I) targets.push_back(m);
   for (const auto& p : res.dk.poses) res.det_sign.push_back(det_sign_at(g, req.L1, p));
+  step = "computing the cusps of the slice";
+  report("cusps of the slice", 0.02);
   res.cusps = compute_cusps(g, req.L1, req.L1_text, CuspOptions{});
+  step = "building the planning grid";
+  report("planning grid", 0.08);
   const Consts k = make_consts(g);
   const double L1d = req.L1.get_d();
   const Grid grid = make_grid(k, L1d, req.grid);
   res.aspects_on_grid = grid.components;
 
-  const int I = req.from_mode - 1;
-  std::vector<int> targets;
-  if (req.to_mode) targets.push_back(*req.to_mode - 1);
-  else
-    for (int m = 0; m < modes; ++m)
-      if (m != I) targets.push_back(m);
-
   const int sI = res.det_sign[I];
   const DkPose& pI = res.dk.poses[I];
   const double tI = mid(R(pI.theta1)), aI = mid(R(pI.alpha));
   const std::array<mpq_class, 3> Pq = {req.L1, req.L2, req.L3};
-  for (int J : targets) {
+  for (; next < targets.size(); ++next) {
+    const int J = targets[next];
+    const double base = 0.1 + 0.9 * double(next) / double(targets.size()), share = 0.9 / double(targets.size());
+    const std::string which = "mode " + std::to_string(I + 1) + " -> " + std::to_string(J + 1);
+    step = "answering " + which;
+    report(which, base);
     const int sJ = res.det_sign[J];
     const char* sgn[3] = {"-", "?", "+"};
     if (sI == 0 || sJ == 0) {
@@ -806,7 +860,9 @@ PathResult plan_paths(const Geometry& g, const PathRequest& req) {
     const int gs = eq6_normalized(k, tI, aI, L1d) > 0 ? 1 : -1;
     const int ca = start_cell(grid, tI, aI, gs), cb = start_cell(grid, tJ, aJ, gs);
     std::vector<int> cells;
+    step = "searching the planning grid for " + which;
     if (ca >= 0 && cb >= 0 && grid.label[ca] == grid.label[cb]) cells = grid_path(grid, ca, cb);
+    step = "answering " + which;
     if (cells.empty()) {
       const std::string why = "no non-singular path found on the pose grid of the slice (the modes seem to lie in "
                               "different connected components of det J != 0 with the same sign)";
@@ -837,7 +893,9 @@ PathResult plan_paths(const Geometry& g, const PathRequest& req) {
     const double span = std::max(hi[0] - lo[0], hi[1] - lo[1]);
     ModePath best;
     bool done = false;
-    for (double tol : {0.004, 0.0015, 0.0005, 0.0}) {
+    const double tolerances[] = {0.004, 0.0015, 0.0005, 0.0};
+    for (size_t attempt = 0; attempt < std::size(tolerances); ++attempt) {
+      const double tol = tolerances[attempt];
       std::vector<bool> keep(joint.size(), tol == 0.0);
       keep.front() = keep.back() = true;
       simplify(joint, 0, joint.size() - 1, tol * span, &keep);
@@ -849,7 +907,17 @@ PathResult plan_paths(const Geometry& g, const PathRequest& req) {
       }
       if (poly.size() < 3) continue;
       poly.push_back(Pq);
-      ModePath mp = track_polyline(g, poly, pI, sI, res.dk, J);
+      step = "tracking the path for " + which;
+      TrackOptions track;
+      track.max_steps = req.max_steps;
+      if (req.progress)
+        track.progress = [&](size_t seg, size_t segs, long steps) {
+          req.progress(which + ": attempt " + std::to_string(attempt + 1) + ", segment " + std::to_string(seg + 1) +
+                           "/" + std::to_string(segs) + ", " + std::to_string(steps) + " certified steps",
+                       base + share * (double(seg) + 1) / double(segs + 1));
+        };
+      ModePath mp = track_polyline(g, poly, pI, sI, res.dk, J, track);
+      step = "answering " + which;
       mp.to_mode = J + 1;
       if (mp.certified) {
         // winding numbers around the slice's cusps (exact vertices, certified cusp balls)
@@ -876,6 +944,25 @@ PathResult plan_paths(const Geometry& g, const PathRequest& req) {
       join_or_report(g, req, &res, I, J,
                      "a path was planned on the pose grid but its certification failed (" + best.why + ")");
     }
+  }
+}
+
+}  // namespace
+
+PathResult plan_paths(const Geometry& g, const PathRequest& req, const DkResult* dk) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PathResult res;
+  std::vector<int> targets;  // 0-based modes to answer, known once the modes are
+  size_t next = 0;
+  std::string step;
+  try {
+    plan(g, req, dk, res, targets, next, step);
+  } catch (const Stopped& s) {
+    // What was answered stands; every mode from the one being worked on is undecided.
+    res.stopped = s.why;
+    res.stopped_while = step;
+    for (size_t i = next; i < targets.size(); ++i)
+      res.undecided.push_back({targets[i] + 1, stop_reason(s.why) + " while " + step + ": not decided"});
   }
   res.elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return res;

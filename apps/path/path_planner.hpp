@@ -21,10 +21,12 @@
 #include <gmpxx.h>
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "algebra/stop.hpp"
 #include "apps/engine/cusp_engine.hpp"
 #include "kinematics/geometry.hpp"
 #include "roots/arb_util.hpp"
@@ -39,6 +41,12 @@ struct PathRequest {
   std::optional<int> to_mode;     // 1-based; none: every mode
   bool free_L1 = false;           // the polyline may also change L1
   int grid = 192;                 // pose grid (cells per side of the torus)
+  // Certified steps allowed to one tracked polyline: past them it is reported uncertified (a
+  // bound on the time of an ill-conditioned path; the memory does not grow with the steps).
+  long max_steps = 200000;
+  // Where the run is, for a progress report (called on the planning thread, often): a phase's
+  // text and the fraction of the run done (negative: as before).
+  std::function<void(const std::string& text, double fraction)> progress;
 };
 
 struct PathVertex {
@@ -66,13 +74,22 @@ struct ModePath {
   // stays in its slice) and the modes I', J' of (L1', L2, L3) at which modes I and J arrive.
   std::string via_L1;
   int via_from_mode = 0, via_to_mode = 0;
-  // Dense poses along the tracked path (the steps' midpoints, doubles), for figures.
+  // Poses along the tracked path (steps' midpoints, doubles, evenly spaced in the steps), for
+  // figures: at most kMaxSamples, thinned out as the steps grow.
+  static constexpr size_t kMaxSamples = 4096;
   std::vector<std::array<double, 5>> samples;  // L1, L2, L3, theta1, alpha
 };
 
 struct Unreachable {
   int mode = 0;                   // 1-based
   bool certified = false;
+  std::string reason;
+};
+
+// A mode the run did not answer because a stop request (algebra/stop.hpp: a signal, --timeout)
+// cut it short: neither joined nor unreachable, nothing claimed.
+struct UndecidedMode {
+  int mode = 0;                   // 1-based
   std::string reason;
 };
 
@@ -84,18 +101,36 @@ struct PathResult {
   std::vector<Unreachable> unreachable;
   int aspects_on_grid = 0;        // connected components of det J != 0 on the planning grid
   double elapsed_ms = 0;
+  // A stop request ended the run (None: it ran to the end): the modes it had not answered yet
+  // are `undecided`, and stopped_while says which step it interrupted.
+  StopToken::Why stopped = StopToken::Why::None;
+  std::string stopped_while;
+  std::vector<UndecidedMode> undecided;
+  // Every requested mode decided: joined by a certified path or certified unreachable (a run
+  // stopped after its last answer, while writing its figures say, is still certified).
+  bool certified() const;
 };
 
 // Throws std::invalid_argument-free: bad input is the caller's business (modes in range, point
-// not singular); see check_path_request.
-PathResult plan_paths(const Geometry& g, const PathRequest& req);
+// not singular); see check_path_request. `dk`: the direct kinematics at the joint point when the
+// caller has it already (else computed). A stop request of the calling thread
+// (algebra/stop.hpp) ends the run with what was decided and the rest `undecided`; it does not
+// throw.
+PathResult plan_paths(const Geometry& g, const PathRequest& req, const DkResult* dk = nullptr);
 
 // The certified tracker on its own: tracks mode `from` of dk(P) along the polyline `joints`
 // (joints.front() == joints.back() == P when it is a loop), with vertices' joint values exact.
 // Returns certified = true iff every step is proved and the end pose is certified to be the
 // direct-kinematics solution `expect_end` (0-based index into end_dk.poses; -1: not checked).
+// max_steps: certified steps allowed (past them: uncertified, with the reason); progress(segment,
+// segments, steps) after each certified step. Throws Stopped (algebra/stop.hpp) when asked to stop.
+struct TrackOptions {
+  long max_steps = 200000;
+  std::function<void(size_t segment, size_t segments, long steps)> progress;
+};
 ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_class, 3>>& joints,
-                        const DkPose& start, int start_sign, const DkResult& end_dk, int expect_end);
+                        const DkPose& start, int start_sign, const DkResult& end_dk, int expect_end,
+                        const TrackOptions& options = {});
 
 // The certified sign of det J at a direct-kinematics pose of the slice L1 (0 when undecided).
 int det_sign_at(const Geometry& g, const mpq_class& L1, const DkPose& pose);
