@@ -74,9 +74,9 @@ double timeout_flag(const FlagSet& flags, const std::string& flag, const std::st
   const mpq_class s = parse_exact_number(text, flag);
   if (s < 0) throw InputError(flag, "must be >= 0 seconds (0: no limit), got " + shown(text));
   if (s > 1000000000) throw InputError(flag, "more than 10^9 seconds, got " + shown(text));
-  const double seconds = s.get_d();
-  if (s > 0 && seconds < 0.001) throw InputError(flag, "below a millisecond, got " + shown(text));
-  return seconds;
+  // Compared exactly: get_d truncates, and 1/1000 would come out just below 0.001.
+  if (s > 0 && s < mpq_class(1, 1000)) throw InputError(flag, "below a millisecond, got " + shown(text));
+  return s.get_d();
 }
 
 void check_figure_path(const std::string& path, const std::string& flag) {
