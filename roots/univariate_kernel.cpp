@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "algebra/stop.hpp"
 #include "roots/precision.hpp"
 #include "roots/root_guide.hpp"
 
@@ -281,6 +282,7 @@ bool guided_squarefree_roots(const ZPoly& f, slong prec, Isolation* out) {
 }  // namespace
 
 Isolation isolate_squarefree(const ZPoly& f, slong prec) {
+  stop_point();  // each factor, at each precision, of the direct kinematics and the engine
   Isolation iso;
   iso.prec = prec;
   const slong n = f.degree();

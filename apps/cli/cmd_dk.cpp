@@ -1,4 +1,4 @@
-// cuspidal dk --geometry G --L L1,L2,L3 [--digits N] [--json]
+// cuspidal dk --geometry G --L L1,L2,L3 [--digits N] [--json] [--timeout S]
 // The certified direct kinematics at one joint point: every real assembly mode (pose) with
 // guaranteed digits, its exact isolating interval of t1 = tan(theta1/2) and its multiplicity
 // (2 on a fold, 3 at a cusp). See docs/direct-kinematics.md.
@@ -9,6 +9,7 @@
 
 #include "apps/cli/args.hpp"
 #include "apps/cli/commands.hpp"
+#include "apps/cli/interrupt.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "roots/direct_kinematics.hpp"
 
@@ -28,18 +29,51 @@ std::string coord(const Arb& x, int digits) {
 
 int run_dk(const std::vector<std::string>& argv) {
   FlagSet flags("dk");
-  std::string geometry, L_text, digits_text;
+  std::string geometry, L_text, digits_text, timeout_text;
   bool json = false;
   flags.text("--geometry", geometry, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
   flags.text("--L", L_text, "the joint point L1,L2,L3, exact numbers (14.98,15.38,12)")->required();
   flags.text("--digits", digits_text, "guaranteed significant digits, 1 to 1000", "15");
   flags.boolean("--json", json, "write the poses as JSON");
+  flags.text("--timeout", timeout_text, "seconds before the run stops and reports what is undecided, 0: no limit", "0");
   if (!flags.parse_args(argv)) return kExitOk;
   const Geometry g = resolve_geometry(geometry, "--geometry");
   const JointPoint point = parse_joint_point(L_text);
   const mpq_class* L = point.L;
   const int digits = int_flag(flags, "--digits", digits_text, 15, 1, 1000);
-  const DkResult r = direct_kinematics(g, L[0], L[1], L[2], digits);
+  const double timeout = timeout_flag(flags, "--timeout", timeout_text);
+  // A SIGINT/SIGTERM or the time limit stops the solver at its next stop point (algebra/stop.hpp):
+  // no pose is then decided, and the answer says so (never a count).
+  InterruptGuard guard({SIGINT, SIGTERM});
+  const StopToken token(guard.stop_flag(), timeout);
+  StopScope stop_scope(&token);
+  DkResult r;
+  try {
+    r = direct_kinematics(g, L[0], L[1], L[2], digits);
+  } catch (const Stopped& s) {
+    const std::string reason = std::string(s.what()) + ": the assembly modes are not decided";
+    if (json) {
+      json::Writer w;
+      w.begin_object();
+      w.key("geometry");
+      write_geometry(w, g);
+      w.key("L").begin_array();
+      for (int i = 0; i < 3; ++i) w.value(exact_decimal_or_fraction(L[i]));
+      w.end_array();
+      w.key("digits").value(digits);
+      w.key("count").raw("null");
+      w.key("certified").value(false);
+      w.key("interrupted").value(s.why == StopToken::Why::Signal);
+      w.key("stopped_by_time").value(s.why == StopToken::Why::Time);
+      w.key("uncertified_reason").value(reason);
+      w.key("poses").begin_array().end_array();
+      w.end_object();
+      std::cout << w.str() << "\n";
+    } else {
+      std::cout << "assembly modes: NOT decided: " << reason << "\n";
+    }
+    return stopped_status("dk", s.why);
+  }
 
   if (json) {
     json::Writer w;

@@ -74,13 +74,7 @@ int run_path(const std::vector<std::string>& argv) {
   StopScope stop_scope(&token);
   auto finish = [&](const PathResult& r) {
     bar.clear();
-    if (r.stopped == StopToken::Why::Signal) {
-      std::cerr << "cuspidal path: interrupted; the output says what is undecided\n";
-      return 130;
-    }
-    if (r.stopped == StopToken::Why::Time)
-      std::cerr << "cuspidal path: stopped by --timeout; the output says what is undecided\n";
-    return kExitOk;
+    return stopped_status("path", r.stopped);
   };
 
   // The modes first: the flags are checked against them before anything else is computed.

@@ -1,5 +1,6 @@
 #include "apps/cli/interrupt.hpp"
 
+#include <iostream>
 #include <stdexcept>
 
 #include "apps/files/files.hpp"
@@ -10,6 +11,7 @@ namespace {
 std::atomic<bool> g_stop{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "a signal handler needs a lock-free flag");
 bool g_active = false;  // one guard at a time: there is one flag
+thread_local const std::atomic<bool>* t_embedded = nullptr;  // EmbeddedStop's flag
 
 extern "C" void on_stop_signal(int) { g_stop.store(true); }
 
@@ -40,7 +42,13 @@ void end_with_temporaries_removed(std::initializer_list<int> signals) {
   }
 }
 
-InterruptGuard::InterruptGuard(std::initializer_list<int> signals) {
+InterruptGuard::InterruptGuard(std::initializer_list<int> signals) : flag_(&g_stop) {
+  if (t_embedded) {
+    // The embedding's flag; its signal handlers stay as they are.
+    flag_ = t_embedded;
+    embedded_ = true;
+    return;
+  }
   if (g_active) throw std::logic_error("InterruptGuard: already active");
   g_active = true;
   g_stop.store(false);
@@ -69,10 +77,22 @@ void block_stop_signals(std::initializer_list<int> signals) {
 }
 
 InterruptGuard::~InterruptGuard() {
+  if (embedded_) return;
   for (const auto& [s, old] : previous_) sigaction(s, &old, nullptr);
   g_active = false;
 }
 
-const std::atomic<bool>* InterruptGuard::stop_flag() const { return &g_stop; }
+EmbeddedStop::EmbeddedStop(const std::atomic<bool>* flag) : outer_(t_embedded) { t_embedded = flag; }
+EmbeddedStop::~EmbeddedStop() { t_embedded = outer_; }
+
+int stopped_status(const std::string& command, StopToken::Why why) {
+  if (why == StopToken::Why::Signal) {
+    std::cerr << "cuspidal " << command << ": interrupted; the output says what is undecided\n";
+    return 130;
+  }
+  if (why == StopToken::Why::Time)
+    std::cerr << "cuspidal " << command << ": stopped by --timeout; the output says what is undecided\n";
+  return 0;
+}
 
 }  // namespace cuspidal

@@ -9,7 +9,10 @@
 
 #include <atomic>
 #include <initializer_list>
+#include <string>
 #include <vector>
+
+#include "algebra/stop.hpp"
 
 namespace cuspidal {
 
@@ -26,6 +29,11 @@ void block_stop_signals(std::initializer_list<int> signals);
 // stays ignored. Called first thing in main() for every command.
 void end_with_temporaries_removed(std::initializer_list<int> signals);
 
+// The end of a run that a stop request cut short (why != None): the message on stderr, and the
+// exit status: 130 for a signal (as a shell reports one), 0 for the time limit (the output says
+// what is undecided). kExitOk when it was not stopped.
+int stopped_status(const std::string& command, StopToken::Why why);
+
 class InterruptGuard {
  public:
   explicit InterruptGuard(std::initializer_list<int> signals = {SIGINT});
@@ -33,11 +41,28 @@ class InterruptGuard {
   InterruptGuard(const InterruptGuard&) = delete;
   InterruptGuard& operator=(const InterruptGuard&) = delete;
 
-  const std::atomic<bool>* stop_flag() const;
+  const std::atomic<bool>* stop_flag() const { return flag_; }
   bool interrupted() const { return stop_flag()->load(); }
 
  private:
+  const std::atomic<bool>* flag_;
+  bool embedded_ = false;
   std::vector<std::pair<int, struct sigaction>> previous_;
+};
+
+// A program that embeds the commands and keeps its own signal handlers (the Python module):
+// while an EmbeddedStop lives on a thread, the InterruptGuards made on that thread install no
+// handler and hand out `flag` as their stop flag; the embedding sets it (Python's Ctrl-C, seen
+// by the interpreter's thread) and the command stops as on a signal.
+class EmbeddedStop {
+ public:
+  explicit EmbeddedStop(const std::atomic<bool>* flag);
+  ~EmbeddedStop();
+  EmbeddedStop(const EmbeddedStop&) = delete;
+  EmbeddedStop& operator=(const EmbeddedStop&) = delete;
+
+ private:
+  const std::atomic<bool>* outer_;
 };
 
 }  // namespace cuspidal

@@ -50,18 +50,24 @@ class SliceRun {
   CuspReport run() {
     const auto t_start = Clock::now();
     // Stop points between the steps (algebra/stop.hpp); the loops inside poll too.
+    step("equations", 0);
     build_route();
     stop_point();
+    step("special lines", 1);
     take_out_special_lines();
     stop_point();
+    step("resultant", 2);
     if (eliminate()) {
       stop_point();
+      step("factors of the resultant", 3);
       split();
       examine_theta1_pi();
       stop_point();
+      step("real roots", 4);
       const auto t0 = Clock::now();
       const double isolate_ms = removed_factors_and_q();
       stop_point();
+      step("back-substitution", 5);
       report_cusps_at_pi();
       add_cusps_on_removed_factors();
       add_special_line_cusps();
@@ -78,6 +84,10 @@ class SliceRun {
   }
 
  private:
+  void step(const char* name, int k) const {
+    if (options_.progress) options_.progress(name, k);
+  }
+
   // One entry per distinct reason, in first-seen order, with how many roots it applies to.
   void merge_repeated_reasons() {
     std::vector<std::string> order;

@@ -2,6 +2,7 @@
 // equations -> resultant in t -> split R = prod P_i^a_i Q with checked reasons ->
 // certified real roots of Q (this platform's, not the mirror's) -> back-substitution.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,10 @@ struct CuspOptions {
   // Threads inside one slice (the resultant's primes). Batch and sweep keep 1 and run slices
   // in parallel instead.
   int threads = 1;
+  // Called on the calling thread as each step of the pipeline starts (step of kSteps), for a
+  // progress report.
+  static constexpr int kSteps = 6;
+  std::function<void(const std::string& name, int step)> progress;
 };
 
 struct RemovedFactorReport {
