@@ -11,6 +11,8 @@
 #include "apps/cli/args.hpp"
 #include "apps/files/files.hpp"
 #include "apps/cli/commands.hpp"
+#include "apps/cli/interrupt.hpp"
+#include "apps/cli/progress.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "apps/engine/cusp_engine.hpp"
 #include "apps/curves/singular_curves.hpp"
@@ -30,8 +32,8 @@ double parse_double(const std::string& text, const std::string& field) {
 int run_curves(const std::vector<std::string>& argv) {
   FlagSet flags("curves");
   CurvesRequest req;
-  std::string space, formats, size, inset, view, grid;
-  bool no_regions = false, quiet = false;
+  std::string space, formats, size, inset, view, grid, timeout_text, progress_flag;
+  bool no_regions = false, quiet = false, no_progress = false;
   flags.text("--geometry", req.geometry_spec, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
   flags.text("--L1", req.L1_text, "the slice's leg length L1, an exact number")->required();
   flags.text("--out", req.out_dir, "output directory (created if missing)")->required();
@@ -44,6 +46,9 @@ int run_curves(const std::vector<std::string>& argv) {
   flags.text("--name", req.name, "file-name prefix of the outputs (default: none)");
   flags.boolean("--no-regions", no_regions, "no region labelling by direct kinematics");
   flags.boolean("--quiet", quiet, "no summary on standard output");
+  flags.text("--timeout", timeout_text, "seconds before the run stops and reports what is undecided, 0: no limit", "0");
+  flags.boolean("--no-progress", no_progress, "no progress report (as --progress none)");
+  flags.text("--progress", progress_flag, "auto (a bar on a terminal, else a line every 5 s), bar, lines or none", "auto");
   if (!flags.parse_args(argv)) return kExitOk;
   const Geometry g = resolve_geometry(req.geometry_spec, "--geometry");
   const mpq_class L1 = parse_leg_length(req.L1_text, "--L1");
@@ -91,6 +96,7 @@ int run_curves(const std::vector<std::string>& argv) {
     req.has_view = true;
   }
   req.grid = int_flag(flags, "--grid", grid, 400, 50, 2000);
+  const double timeout = timeout_flag(flags, "--timeout", timeout_text);
   req.regions = !no_regions;
   if (req.name.find('/') != std::string::npos) throw InputError("--name", "must be a file-name prefix without '/'");
   if (req.name.size() > 150) throw InputError("--name", "a prefix of " + std::to_string(req.name.size()) + " bytes is longer than the limit of 150");
@@ -107,12 +113,33 @@ int run_curves(const std::vector<std::string>& argv) {
     for (const char* ext : {".svg", ".png"}) files::check_output(req.out_dir + "/" + req.name + stem + ext, "--out");
   for (const char* file : {"curves.csv", "curves.json"}) files::check_output(req.out_dir + "/" + req.name + file, "--out");
 
+  ProgressBar bar(progress_mode(progress_flag, no_progress));
+  if (bar.enabled()) req.progress = [&](const std::string& step, double fraction) { bar.update(fraction, step); };
+  // A SIGINT/SIGTERM or the time limit stops the run at its next stop point (algebra/stop.hpp):
+  // the parts not done are undecided, curves.json says which, and no figure is written.
+  InterruptGuard guard({SIGINT, SIGTERM});
+  const StopToken token(guard.stop_flag(), timeout);
+  StopScope stop_scope(&token);
   CurvesProduct product = make_curves(g, L1, req);
   std::string error;
   std::vector<std::string> written;
-  if (!write_curves_outputs(g, req, product, &written, &error)) {
+  const bool ok = write_curves_outputs(g, req, product, &written, &error);
+  bar.clear();
+  if (!ok) {
     std::cerr << "cuspidal curves: " << error << "\n";
     return kExitInternal;
+  }
+  if (product.stopped != StopToken::Why::None) {
+    if (!quiet) {
+      std::string parts;
+      for (const auto& u : product.undecided(req)) parts += (parts.empty() ? "" : ", ") + u;
+      std::cout << "slice L1 = " << req.L1_text << " of " << req.geometry_spec << ": "
+                << (product.stopped == StopToken::Why::Time ? "STOPPED by the time limit" : "INTERRUPTED")
+                << " while " << product.stopped_while << "; undecided: " << (parts.empty() ? "nothing" : parts)
+                << "\n";
+      for (const auto& f : written) std::cout << "wrote " << f << "\n";
+    }
+    return stopped_status("curves", product.stopped);
   }
   if (!quiet) {
     const auto& c = product.curves;

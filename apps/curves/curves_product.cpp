@@ -81,16 +81,55 @@ bool write_file(const std::string& path, const std::function<void(std::ostream&)
 
 }  // namespace
 
+// The figure's window and the labelled regions (the last step of make_curves).
+static void fill_regions(const Geometry& g, const mpq_class& L1, const CurvesRequest& req, CurvesProduct* p);
+
+std::vector<std::string> CurvesProduct::undecided(const CurvesRequest& req) const {
+  std::vector<std::string> out;
+  if (!traced) out.push_back("curves");
+  if (!cusps_done) out.push_back("cusps");
+  if (req.regions && req.joint && !regions_done) out.push_back("regions");
+  return out;
+}
+
 CurvesProduct make_curves(const Geometry& g, const mpq_class& L1, const CurvesRequest& req) {
   CurvesProduct p;
-  auto t0 = Clock::now();
-  CurveOptions opt;
-  if (req.has_inset) opt.windows.push_back(req.inset);
-  p.curves = trace_singular_curves(g, L1, opt);
-  p.timings_ms.trace = ms_since(t0);
-  t0 = Clock::now();
-  p.cusps = compute_cusps(g, L1, req.L1_text, CuspOptions{});
-  p.timings_ms.cusps = ms_since(t0);
+  const char* step = "tracing the curves";
+  auto report = [&](const std::string& text, double fraction) {
+    if (req.progress) req.progress(text, fraction);
+  };
+  try {
+    auto t0 = Clock::now();
+    CurveOptions opt;
+    if (req.has_inset) opt.windows.push_back(req.inset);
+    opt.progress = [&](const std::string& text, double fraction) { report("curves: " + text, 0.6 * fraction); };
+    report("curves: equations", 0);
+    p.curves = trace_singular_curves(g, L1, opt);
+    p.traced = true;
+    p.timings_ms.trace = ms_since(t0);
+    t0 = Clock::now();
+    step = "computing the cusps";
+    report("cusps", 0.6);
+    p.cusps = compute_cusps(g, L1, req.L1_text, CuspOptions{});
+    p.cusps_done = true;
+    p.timings_ms.cusps = ms_since(t0);
+    step = "labelling the regions";
+    report("regions", 0.7);
+    fill_regions(g, L1, req, &p);
+    p.regions_done = true;
+  } catch (const Stopped& s) {
+    p.stopped = s.why;
+    p.stopped_while = step;
+    if (!p.traced) p.curves = SingularCurves{};  // nothing of a tracing cut short is kept
+    if (!p.cusps_done) p.cusps = CuspReport{};
+    p.regions.clear();
+    p.inset_regions.clear();
+  }
+  return p;
+}
+
+static void fill_regions(const Geometry& g, const mpq_class& L1, const CurvesRequest& req, CurvesProduct* pp) {
+  CurvesProduct& p = *pp;
   const auto& c = p.curves;
   if (req.has_view) {
     p.joint_view = req.view;
@@ -104,7 +143,7 @@ CurvesProduct make_curves(const Geometry& g, const mpq_class& L1, const CurvesRe
     range(c.L2_min, c.L2_max, &p.joint_view.L2_lo, &p.joint_view.L2_hi);
     range(c.L3_min, c.L3_max, &p.joint_view.L3_lo, &p.joint_view.L3_hi);
   }
-  t0 = Clock::now();
+  const auto t0 = Clock::now();
   if (req.regions && req.joint) {
     RegionOptions ro;
     ro.grid = req.grid;
@@ -115,7 +154,6 @@ CurvesProduct make_curves(const Geometry& g, const mpq_class& L1, const CurvesRe
     }
   }
   p.timings_ms.regions = ms_since(t0);
-  return p;
 }
 
 plot::Figure pose_figure(const Geometry& g, const CurvesRequest& req, const CurvesProduct& p) {
@@ -263,7 +301,20 @@ void write_curves_json(json::Writer& w, const Geometry& g, const CurvesRequest& 
   write_geometry(w, g);
   w.key("L1").value(req.L1_text);
   w.key("equation").value(c.equation);
-  w.key("certified").value(c.certified);
+  // A run stopped by a signal or --timeout: what it did not decide (its keys below are empty).
+  const std::vector<std::string> undecided = p.undecided(req);
+  w.key("certified").value(c.certified && undecided.empty());
+  w.key("interrupted").value(p.stopped == StopToken::Why::Signal);
+  w.key("stopped_by_time").value(p.stopped == StopToken::Why::Time);
+  w.key("undecided").begin_array();
+  for (const auto& u : undecided) w.value(u);
+  w.end_array();
+  if (p.stopped != StopToken::Why::None) w.key("stopped_while").value(p.stopped_while);
+  if (!undecided.empty()) {
+    std::string parts;
+    for (const auto& u : undecided) parts += (parts.empty() ? "" : ", ") + u;
+    w.key("uncertified_reason").value(stop_reason(p.stopped) + " while " + p.stopped_while + ": " + parts + " not decided");
+  }
   w.key("notes").begin_array();
   for (const auto& n : c.notes) w.value(n);
   w.end_array();
@@ -321,7 +372,7 @@ void write_curves_json(json::Writer& w, const Geometry& g, const CurvesRequest& 
     w.end_object();
   }
   w.end_array();
-  w.key("cusps_certified").value(p.cusps.certified);
+  w.key("cusps_certified").value(p.cusps.certified && p.cusps_done);
   w.key("cusps");
   write_cusp_points_json(w, p.cusps);  // the objects of `cusps --json`
   auto regions = [&](const char* key, const std::vector<RegionLabel>& rs) {
@@ -356,21 +407,34 @@ bool write_curves_outputs(const Geometry& g, const CurvesRequest& req, CurvesPro
   std::vector<std::string> formats;
   if (req.svg) formats.push_back("svg");
   if (req.png) formats.push_back("png");
+  const int figures = int(formats.size()) * ((req.pose ? 1 : 0) + (req.joint ? 1 : 0) + (req.joint && req.has_inset ? 1 : 0));
+  int drawn = 0;
   auto emit = [&](const plot::Figure& f, const std::string& stem) {
     for (const auto& fmt : formats) {
+      if (req.progress) req.progress("figures " + std::to_string(drawn) + "/" + std::to_string(figures),
+                                     0.9 + 0.1 * drawn / std::max(1, figures));
       const std::string path = base + stem + "." + fmt;
       if (!plot::render(f, path, fmt, error)) return false;
       written->push_back(path);
+      ++drawn;
     }
     return true;
   };
-  if (!formats.empty()) {
-    if (req.pose && !emit(pose_figure(g, req, p), "pose")) return false;
-    if (req.joint && !emit(joint_figure(g, req, p, false), "joint")) return false;
-    if (req.joint && req.has_inset && !emit(joint_figure(g, req, p, true), "joint-zoom")) return false;
+  // A stopped product has no figure; a stop while they are drawn ends the drawing (plot::render
+  // throws Stopped, the file it was drawing is not written) and the data files still follow.
+  if (!formats.empty() && p.stopped == StopToken::Why::None) {
+    try {
+      if (req.pose && !emit(pose_figure(g, req, p), "pose")) return false;
+      if (req.joint && !emit(joint_figure(g, req, p, false), "joint")) return false;
+      if (req.joint && req.has_inset && !emit(joint_figure(g, req, p, true), "joint-zoom")) return false;
+    } catch (const Stopped& s) {
+      p.stopped = s.why;
+      p.stopped_while = "drawing the figures (" + std::to_string(drawn) + " of " + std::to_string(figures) + " written)";
+    }
   }
   p.timings_ms.figures = ms_since(t0);
-  if (req.csv && !write_file(base + "curves.csv", [&](std::ostream& f) { write_curves_csv(f, p.curves); }, written, error))
+  if (req.csv && p.traced &&
+      !write_file(base + "curves.csv", [&](std::ostream& f) { write_curves_csv(f, p.curves); }, written, error))
     return false;
   if (req.json && !write_file(base + "curves.json",
                               [&](std::ostream& f) {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <deque>
 
+#include "algebra/stop.hpp"
 #include "apps/curves/singular_curves.hpp"
 #include "roots/direct_kinematics.hpp"
 
@@ -39,6 +40,7 @@ std::vector<RegionLabel> label_regions(const Geometry& g, const mpq_class& L1, c
   // diagonal step, so that two 4-adjacent free cells are never separated by a curve.
   for (const auto& arc : c.arcs)
     for (size_t v = 0; v + 1 < arc.vertices.size(); ++v) {
+      if ((v & 255) == 0) stop_point();  // algebra/stop.hpp
       const auto& a = arc.vertices[v];
       const auto& b = arc.vertices[v + 1];
       const int steps = 1 + int(4 * std::max(std::fabs(b.L2 - a.L2) / dx, std::fabs(b.L3 - a.L3) / dy));
@@ -74,7 +76,8 @@ std::vector<RegionLabel> label_regions(const Geometry& g, const mpq_class& L1, c
     const int i = k % N, j = k / N;
     if (!mark[k] && (i == 0 || j == 0 || i == N - 1 || j == N - 1)) { dist[k] = 1; q.push_back(k); }
   }
-  while (!q.empty()) {
+  for (unsigned long pops = 1; !q.empty(); ++pops) {
+    if ((pops & 65535) == 0) stop_point();
     const int k = q.front();
     q.pop_front();
     const int i = k % N, j = k / N;
@@ -90,6 +93,7 @@ std::vector<RegionLabel> label_regions(const Geometry& g, const mpq_class& L1, c
   std::vector<int> comp(size_t(N) * N, -1);
   std::vector<RegionLabel> out;
   for (int start = 0; start < N * N; ++start) {
+    if ((start & 65535) == 0) stop_point();
     if (mark[start] || comp[start] >= 0) continue;
     const int id = int(out.size());
     int size = 0, best = start;
@@ -126,6 +130,7 @@ std::vector<RegionLabel> label_regions(const Geometry& g, const mpq_class& L1, c
     r.L3_text = fixed_decimal(r.L3, digits);
     r.L2 = std::stod(r.L2_text);
     r.L3 = std::stod(r.L3_text);
+    stop_point();
     try {
       const DkResult dk = direct_kinematics(g, L1, parse_exact_number(r.L2_text, "L2"), parse_exact_number(r.L3_text, "L3"),
                                             opt.dk_digits);
@@ -133,6 +138,8 @@ std::vector<RegionLabel> label_regions(const Geometry& g, const mpq_class& L1, c
       r.certified = dk.certified && !dk.on_singular_curve;
       if (dk.on_singular_curve) r.note = "sample point lies on the singular curve";
       else if (!dk.certified) r.note = "direct kinematics not certified";
+    } catch (const Stopped&) {
+      throw;  // asked to stop: not a failure of the direct kinematics
     } catch (const std::exception& e) {
       r.count = -1;
       r.certified = false;

@@ -9,6 +9,7 @@
 
 #include <flint/fmpz.h>
 
+#include "algebra/stop.hpp"
 #include "algebra/zw_poly.hpp"
 #include "elimination/factors.hpp"
 #include "elimination/resultant.hpp"
@@ -455,6 +456,9 @@ Arb Tracer::theta_at(int k, double s, slong prec) const {
 }
 
 bool Tracer::make_sample(int k, double s, Sample* out) {
+  stop_point();  // every scan line (algebra/stop.hpp)
+  if (opt_.progress && (lines_ & 63) == 0)
+    opt_.progress("scan lines: " + std::to_string(lines_), std::min(0.95, 0.3 + 0.65 * lines_ / 3000.0));
   const CurveInterval& I = out_.intervals[k];
   std::string why;
   for (slong prec = opt_.prec; prec <= precision::kIsolationCap; prec = precision::next(prec)) {
@@ -530,6 +534,7 @@ void Tracer::find_events() {
 
 void Tracer::analyze_events() {
   for (auto& e : events_) {
+    stop_point();
     bool done = false;
     std::string why;
     for (slong prec = precision::kIsolationStart; prec <= precision::kIsolationCap && !done;
@@ -788,6 +793,7 @@ void Tracer::refine_interval(int k) {
   const int n = out_.intervals[k].branches;
   if (n == 0 || S.empty()) return;
   for (int pass = 0; pass < 80; ++pass) {
+    stop_point();
     const int m = int(S.size());
     std::vector<CurveVertex> first(n), last(n);
     for (int a = 0; a < n; ++a) {
@@ -884,6 +890,7 @@ void Tracer::run(const mpq_class& L1) {
     out_.equation = "eq6";
   }
   out_.G.trim();
+  if (opt_.progress) opt_.progress("events (the resultant)", 0.05);
   if (out_.G.is_zero() || out_.G.deg2() < 1)
     throw std::runtime_error("the singular-curve polynomial has no term in alpha (degenerate design)");
   P_[0] = SlicePolynomial::from(out_.G);
@@ -894,6 +901,7 @@ void Tracer::run(const mpq_class& L1) {
   find_events();
   out_.timings_ms.events = ms_since(t0);
   t0 = Clock::now();
+  if (opt_.progress) opt_.progress("fibers over the events", 0.25);
   analyze_events();
   out_.timings_ms.joints = ms_since(t0);
 

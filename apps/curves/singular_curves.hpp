@@ -14,6 +14,7 @@
 // are found by rasterising the curves' complement and labelled by the direct kinematics.
 #pragma once
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,9 @@ struct CurveOptions {
   double min_chord = 2e-5;          // ... down to chords of this (relative) length
   int max_scan_lines = 60000;       // over all intervals
   std::vector<JointWindow> windows; // refined with tolerances relative to each window
+  // Where the tracing is (a step and a rough fraction), for a progress report; called on the
+  // tracing thread. A stop request (algebra/stop.hpp) ends the tracing with Stopped.
+  std::function<void(const std::string& step, double fraction)> progress;
 };
 
 struct SingularCurves {

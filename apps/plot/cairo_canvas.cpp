@@ -1,6 +1,8 @@
 // plot's PNG canvas on Cairo, the only code of the project that calls Cairo.
 #include "apps/plot/canvas.hpp"
 
+#include "algebra/stop.hpp"
+
 #ifdef CUSPIDAL_HAVE_CAIRO
 #include <cairo.h>
 #include <dlfcn.h>
@@ -133,12 +135,16 @@ class CairoCanvas : public Canvas {
   bool encode(std::string* bytes, std::string* error) override {
     api_.cairo_surface_flush(surface_);
     bytes->clear();
+    // A stop request (algebra/stop.hpp) ends the encoding (most of a large PNG's time) at its
+    // next chunk: the callback refuses it, and the caller gets Stopped, not an error.
     const auto append = [](void* closure, const unsigned char* data, unsigned int length) {
+      if (stop_requested()) return CAIRO_STATUS_WRITE_ERROR;
       static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
       return CAIRO_STATUS_SUCCESS;
     };
     const cairo_status_t st = api_.cairo_surface_write_to_png_stream(surface_, append, bytes);
     if (st == CAIRO_STATUS_SUCCESS) return true;
+    stop_point();
     *error = std::string("cannot encode the PNG: ") + api_.cairo_status_to_string(st);
     return false;
   }

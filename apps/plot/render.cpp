@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "algebra/stop.hpp"
 #include "apps/files/files.hpp"
 #include "apps/plot/canvas.hpp"
 #include "apps/plot/plot.hpp"
@@ -291,6 +292,7 @@ bool render(const Figure& f, const std::string& path, const std::string& format,
   auto c = canvas(format, f.width, f.height, error);
   if (!c) return false;
   draw_figure(*c, f);
+  stop_point();  // algebra/stop.hpp: between the drawing and the encoding
   return write_canvas(*c, path, error);
 }
 
@@ -311,6 +313,7 @@ bool render_grid(const std::vector<Figure>& panels, int columns, const std::stri
     c->push_offset((i % cols) * cw, kHeader + (i / cols) * ch);
     draw_figure(*c, panels[i]);
     c->pop();
+    stop_point();
   }
   return write_canvas(*c, path, error);
 }
