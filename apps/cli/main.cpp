@@ -20,13 +20,19 @@ void usage(std::ostream& out) {
 
 }  // namespace
 
-// batch stops on SIGINT, SIGTERM (scancel) and SIGHUP with whole lines written and its summary.
-// The signals are held from the program's first own instruction (an ELF constructor, which glibc
-// calls with argc and argv, before the other static initialisers and main) until the handler
-// is installed; only the dynamic loader's few milliseconds come before.
-__attribute__((constructor(101))) void hold_stop_signals_of_batch(int argc, char** argv, char**) {
-  if (argc >= 2 && argv && argv[1] && std::strcmp(argv[1], "batch") == 0)
+// batch stops on SIGINT, SIGTERM (scancel) and SIGHUP with whole lines written and its summary;
+// design, path, cusps, dk and curves on SIGINT and SIGTERM with an answer that says what is
+// undecided. The signals are held from the program's first own instruction (an ELF constructor,
+// which glibc calls with argc and argv, before the other static initialisers and main) until the
+// command's handler is installed; only the dynamic loader's few milliseconds come before.
+__attribute__((constructor(101))) void hold_stop_signals(int argc, char** argv, char**) {
+  if (argc < 2 || !argv || !argv[1]) return;
+  if (std::strcmp(argv[1], "batch") == 0) {
     cuspidal::block_stop_signals({SIGINT, SIGTERM, SIGHUP});
+    return;
+  }
+  for (const char* cmd : {"design", "path", "cusps", "dk", "curves"})
+    if (std::strcmp(argv[1], cmd) == 0) cuspidal::block_stop_signals({SIGINT, SIGTERM});
 }
 
 int main(int argc, char** argv) {
