@@ -15,10 +15,18 @@ a2, a3x, a3y, d1, d2, d3 (ints, exact strings such as "15.91" or "1591/100", Fra
 floats, read from their shortest decimal text), or a dict with those six keys. Lengths such as
 L1 are taken the same way. Coordinates come back as floats, with the engine's exact decimal
 text beside them under the key + "_text"; exact intervals stay strings. Bad input raises
-ValueError with the command line's message, which names the field.
+ValueError (a bad value) or TypeError (a value of the wrong type) with a message that names the
+field.
+
+Ctrl-C stops a call within a fraction of a second and raises KeyboardInterrupt. ``timeout=S``
+stops it after S seconds: the answer then says ``stopped_by_time: True``, ``certified: False``
+and what is undecided (``sweep`` raises TimeoutError instead).
 """
 
+import decimal
 import json
+import math
+import numbers
 import os
 import tempfile
 from fractions import Fraction
@@ -38,23 +46,65 @@ class CuspidalError(RuntimeError):
     """The engine failed for a reason other than bad input (exit status 1, an internal error)."""
 
 
+# The command line takes numbers of at most 100 digits (docs/architecture.md, input limits).
+_MAX_INT = 10**100
+
+
+def _text(value, field):
+    """A text argument (a preset name, a route, a file name): a str without NUL characters."""
+    if isinstance(value, os.PathLike):
+        value = os.fspath(value)
+    if not isinstance(value, str):
+        raise TypeError(f"{field}: expected a str, got {type(value).__name__}")
+    if "\0" in value:
+        raise ValueError(f"{field}: contains a NUL character")
+    return value
+
+
 def _number_text(value, field):
-    if isinstance(value, bool):
-        raise ValueError(f"{field}: expected a number, got {value!r}")
-    if isinstance(value, Fraction):
-        return f"{value.numerator}/{value.denominator}"
-    if isinstance(value, (int, float, str)):
+    """An exact number's text for the command line (which checks its value and names the field)."""
+    if isinstance(value, bool) or value is None:
+        raise TypeError(f"{field}: expected a number, got {value!r}")
+    if isinstance(value, str):
+        return _text(value, field)
+    if isinstance(value, numbers.Integral):
+        value = int(value)
+        if abs(value) >= _MAX_INT:
+            raise ValueError(f"{field}: an integer of more than 100 digits (beyond the input limits)")
         return str(value)
-    try:  # Decimal, numpy scalars, ...
+    if isinstance(value, numbers.Rational):  # Fraction and the like
+        num, den = int(value.numerator), int(value.denominator)
+        if abs(num) >= _MAX_INT or den >= _MAX_INT:
+            raise ValueError(f"{field}: a fraction of more than 100 digits (beyond the input limits)")
+        return f"{num}/{den}"
+    if isinstance(value, (numbers.Real, decimal.Decimal)):  # float, numpy floats, Decimal
+        if isinstance(value, decimal.Decimal) and not value.is_finite() or \
+                not isinstance(value, decimal.Decimal) and not math.isfinite(value):
+            raise ValueError(f"{field}: expected a finite number, got {value!r}")
         return str(value)
-    except Exception as exc:  # pragma: no cover - str() of a number does not fail
-        raise ValueError(f"{field}: expected a number, got {value!r}") from exc
+    raise TypeError(f"{field}: expected a number (int, float, Fraction, Decimal or str), got {type(value).__name__}")
+
+
+def _int_text(value, field):
+    """An integer option (threads, digits, a mode): an int (not a bool) or its text."""
+    if isinstance(value, bool) or not isinstance(value, (numbers.Integral, str)):
+        raise TypeError(f"{field}: expected an integer, got {value!r}"[:200])
+    return _text(value, field) if isinstance(value, str) else str(int(value))
+
+
+def _switch(value, field):
+    """A yes/no option: a bool (or NumPy's)."""
+    if isinstance(value, bool) or type(value).__name__ == "bool_":
+        return bool(value)
+    raise TypeError(f"{field}: expected True or False, got {value!r}"[:200])
 
 
 def _geometry_spec(geometry):
     """The --geometry argument for a preset name, six numbers or a dict with the six keys."""
     if isinstance(geometry, str):
-        return geometry
+        return _text(geometry, "geometry")
+    if isinstance(geometry, (bytes, bytearray)):
+        raise TypeError("geometry: expected a preset name (str), six numbers or a dict, got bytes")
     if isinstance(geometry, dict):
         missing = [k for k in GEOMETRY_KEYS if k not in geometry]
         if missing:
@@ -64,7 +114,7 @@ def _geometry_spec(geometry):
         try:
             values = list(geometry)
         except TypeError:
-            raise ValueError(f"geometry: expected a preset name, six numbers or a dict, got {geometry!r}") from None
+            raise TypeError(f"geometry: expected a preset name, six numbers or a dict, got {type(geometry).__name__}") from None
         if len(values) != 6:
             raise ValueError(f"geometry: expected six numbers a2, a3x, a3y, d1, d2, d3, got {len(values)}")
     texts = [_number_text(v, k) for k, v in zip(GEOMETRY_KEYS, values)]
@@ -104,13 +154,30 @@ def _numbers(obj):
     return out
 
 
-def run(*argv):
+def run(*argv, timeout=None):
     """Runs ``cuspidal ARGV...`` in this process; returns its standard output (a str).
 
     Exit status 2 raises ValueError (bad input, the message names the field), 130 raises
-    KeyboardInterrupt, any other failure CuspidalError.
+    KeyboardInterrupt, any other failure CuspidalError. Ctrl-C stops the command within a
+    fraction of a second (KeyboardInterrupt); ``timeout`` (seconds) stops it at that time and
+    raises TimeoutError (the commands with a ``--timeout`` of their own answer instead).
     """
-    status, out, err = _cuspidal.run([str(a) for a in argv])
+    args = []
+    for i, a in enumerate(argv):
+        a = os.fspath(a) if isinstance(a, os.PathLike) else a
+        if isinstance(a, (bytes, bytearray)):
+            raise TypeError(f"argument {i + 1}: expected a str, got bytes")
+        a = str(a)
+        if "\0" in a:
+            raise ValueError(f"argument {i + 1} ({args[-1] if args else 'the command'}): contains a NUL character")
+        args.append(a)
+    seconds = 0.0
+    if timeout is not None:
+        if isinstance(timeout, bool) or not isinstance(timeout, numbers.Real) or not timeout >= 0:
+            raise (TypeError if not isinstance(timeout, numbers.Real) or isinstance(timeout, bool) else ValueError)(
+                f"timeout: expected a number of seconds >= 0, got {timeout!r}"[:200])
+        seconds = float(timeout)
+    status, out, err = _cuspidal.run(args, seconds)
     if status == 0:
         return out
     message = err.strip() or f"cuspidal {argv[0] if argv else ''}: exit status {status}"
@@ -125,65 +192,80 @@ def _json(*argv):
     return _numbers(json.loads(run(*argv)))
 
 
+# The options of each kind: integers, numbers, text, switches (a flag without a value).
+_INT_OPTIONS = {"threads", "digits", "grid", "slices"}
+_NUMBER_OPTIONS = {"timeout"}
+_SWITCHES = {"at_events", "no_progress", "no_regions", "free_L1"}
+
+
 def _options(**flags):
     args = []
     for name, value in flags.items():
-        if value is None or value is False:
+        if value is None:
             continue
         flag = "--" + name.replace("_", "-")
-        args += [flag] if value is True else [flag, _number_text(value, flag)]
+        if name in _SWITCHES:
+            if _switch(value, name):
+                args.append(flag)
+        elif name in _INT_OPTIONS:
+            args += [flag, _int_text(value, name)]
+        elif name in _NUMBER_OPTIONS:
+            args += [flag, _number_text(value, name)]
+        else:
+            args += [flag, _text(value, name)]
     return args
 
 
-def cusps(geometry, L1, digits=None, route=None, threads=None):
+def _lengths(L):
+    """The --L argument for a joint point (L1, L2, L3)."""
+    if isinstance(L, (str, bytes, bytearray, dict)):
+        raise TypeError(f"L: expected three leg lengths (L1, L2, L3), got {type(L).__name__}")
+    try:
+        L1, L2, L3 = L
+    except (TypeError, ValueError):
+        raise ValueError(f"L: expected three leg lengths (L1, L2, L3), got {L!r}"[:200]) from None
+    return ",".join(_number_text(v, n) for v, n in zip((L1, L2, L3), ("L1", "L2", "L3")))
+
+
+def cusps(geometry, L1, digits=None, route=None, threads=None, timeout=None):
     """The certified cusp points of the slice L1 = const (``cuspidal cusps --json``)."""
     return _json("cusps", "--geometry", _geometry_spec(geometry), "--L1", _number_text(L1, "L1"), "--json",
-                 *_options(digits=digits, route=route, threads=threads))
+                 *_options(digits=digits, route=route, threads=threads, timeout=timeout, no_progress=True))
 
 
-def dk(geometry, L, digits=None):
+def dk(geometry, L, digits=None, timeout=None):
     """The certified direct kinematics at the joint point L = (L1, L2, L3) (``cuspidal dk``)."""
-    try:
-        L1, L2, L3 = L
-    except (TypeError, ValueError):
-        raise ValueError(f"L: expected three leg lengths (L1, L2, L3), got {L!r}") from None
-    texts = [_number_text(v, n) for v, n in zip((L1, L2, L3), ("L1", "L2", "L3"))]
-    return _json("dk", "--geometry", _geometry_spec(geometry), "--L", ",".join(texts), "--json",
-                 *_options(digits=digits))
+    return _json("dk", "--geometry", _geometry_spec(geometry), "--L", _lengths(L), "--json",
+                 *_options(digits=digits, timeout=timeout))
 
 
-def path(geometry, L, from_mode, to_mode=None, free_L1=False, plot=None, animate=None):
+def path(geometry, L, from_mode, to_mode=None, free_L1=False, plot=None, animate=None, grid=None, timeout=None):
     """Certified non-singular paths from assembly mode ``from_mode`` of the joint point L
-    (``cuspidal path --json``, docs/paths.md): ``paths`` (each with its ``vertices``) and
-    ``unreachable``. Modes are numbered from 1 as the poses of ``dk``.
+    (``cuspidal path --json``, docs/paths.md): ``paths`` (each with its ``vertices``),
+    ``unreachable`` and, when stopped by Ctrl-C or ``timeout``, ``undecided``. Modes are
+    numbered from 1 as the poses of ``dk``.
     """
-    try:
-        L1, L2, L3 = L
-    except (TypeError, ValueError):
-        raise ValueError(f"L: expected three leg lengths (L1, L2, L3), got {L!r}") from None
-    texts = [_number_text(v, n) for v, n in zip((L1, L2, L3), ("L1", "L2", "L3"))]
-    args = ["path", "--geometry", _geometry_spec(geometry), "--L", ",".join(texts), "--from-mode", str(from_mode),
-            "--json"]
+    args = ["path", "--geometry", _geometry_spec(geometry), "--L", _lengths(L), "--from-mode",
+            _int_text(from_mode, "from_mode"), "--json"]
     if to_mode is not None:
-        args += ["--to-mode", str(to_mode)]
-    if free_L1:
-        args += ["--free-L1"]
+        args += ["--to-mode", _int_text(to_mode, "to_mode")]
     if plot is not None:
-        args += ["--plot", str(plot)]
+        args += ["--plot", _text(plot, "plot")]
     if animate is not None:
-        args += ["--animate", str(animate)]
-    return _json(*args)
+        args += ["--animate", _text(animate, "animate")]
+    return _json(*args, *_options(free_L1=free_L1, grid=grid, timeout=timeout, no_progress=True))
 
 
-def curves(geometry, L1, grid=None, regions=True):
+def curves(geometry, L1, grid=None, regions=True, timeout=None):
     """The singular curves of the slice L1 = const (``cuspidal curves``, its curves.json).
 
     Each branch's ``vertices`` is a NumPy array with the columns theta1, alpha, L2, L3 (when
     NumPy is installed; a list of rows otherwise).
     """
+    no_regions = not _switch(regions, "regions")
     with tempfile.TemporaryDirectory(prefix="cuspidal-") as out:
         run("curves", "--geometry", _geometry_spec(geometry), "--L1", _number_text(L1, "L1"), "--out", out,
-            "--format", "json", "--quiet", *_options(grid=grid, no_regions=not regions))
+            "--format", "json", "--quiet", *_options(grid=grid, no_regions=no_regions, timeout=timeout, no_progress=True))
         with open(os.path.join(out, "curves.json"), encoding="utf-8") as f:
             result = _numbers(json.load(f))
     try:
@@ -195,21 +277,35 @@ def curves(geometry, L1, grid=None, regions=True):
     return result
 
 
-def sweep(geometry, start, stop, method=None, slices=None, digits=None, at_events=False, threads=None, route=None):
-    """The cusp count over L1 in [start, stop] (``cuspidal sweep --json``); stop may be "inf"."""
-    return _json("sweep", "--geometry", _geometry_spec(geometry), "--from", _number_text(start, "from"), "--to",
-                 _number_text(stop, "to"), "--json",
-                 *_options(method=method, slices=slices, digits=digits, at_events=at_events, threads=threads,
-                           route=route, no_progress=True))
+def sweep(geometry, start, stop, method=None, slices=None, digits=None, at_events=False, threads=None, route=None,
+          timeout=None):
+    """The cusp count over L1 in [start, stop] (``cuspidal sweep --json``); stop may be "inf".
+
+    ``timeout`` (seconds) stops it and raises TimeoutError (the sweep has no time limit of its own
+    that would say what is undecided).
+    """
+    argv = ["sweep", "--geometry", _geometry_spec(geometry), "--from", _number_text(start, "start"), "--to",
+            _number_text(stop, "stop"), "--json",
+            *_options(method=method, slices=slices, digits=digits, at_events=at_events, threads=threads,
+                      route=route, no_progress=True)]
+    return _numbers(json.loads(run(*argv, timeout=timeout)))
 
 
-def design(geometry, digits=None, at_events=False, threads=None, route=None):
+def design(geometry, digits=None, at_events=False, threads=None, route=None, timeout=None):
     """The exact classification of the design over every L1 > 0 (``cuspidal design --json``)."""
     return _json("design", "--geometry", _geometry_spec(geometry), "--json",
-                 *_options(digits=digits, at_events=at_events, threads=threads, route=route, no_progress=True))
+                 *_options(digits=digits, at_events=at_events, threads=threads, route=route, timeout=timeout,
+                           no_progress=True))
 
 
 def _record_line(record, line):
+    try:
+        return _record_text(record, line)
+    except TypeError as exc:
+        raise TypeError(f"records[{line - 1}]: {exc}") from None
+
+
+def _record_text(record, line):
     if not isinstance(record, dict):
         raise ValueError(f"records[{line - 1}]: expected a dict with a geometry and L1")
     rec = {"id": record.get("id", line)}
