@@ -114,6 +114,7 @@ int run_curves(const std::vector<std::string>& argv) {
   for (const char* file : {"curves.csv", "curves.json"}) files::check_output(req.out_dir + "/" + req.name + file, "--out");
 
   ProgressBar bar(progress_mode(progress_flag, no_progress));
+  bar.keep_alive();
   if (bar.enabled()) req.progress = [&](const std::string& step, double fraction) { bar.update(fraction, step); };
   // A SIGINT/SIGTERM or the time limit stops the run at its next stop point (algebra/stop.hpp):
   // the parts not done are undecided, curves.json says which, and no figure is written.

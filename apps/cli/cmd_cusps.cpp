@@ -55,6 +55,7 @@ int run_cusps(const std::vector<std::string>& argv) {
   opt.route = route_flag(route);
   const double timeout = timeout_flag(flags, "--timeout", timeout_text);
   ProgressBar bar(progress_mode(progress_flag, no_progress));
+  bar.keep_alive();
   if (bar.enabled())
     opt.progress = [&](const std::string& step, int k) { bar.update(double(k) / CuspOptions::kSteps, step); };
   // A SIGINT/SIGTERM or the time limit stops the engine at its next stop point (algebra/stop.hpp):

@@ -39,6 +39,7 @@ int run_design(const std::vector<std::string>& argv) {
   CuspOptions copt;
   copt.route = opt.route;
   ProgressBar bar(progress_mode(progress_flag, no_progress));
+  bar.keep_alive();
   if (bar.enabled())
     opt.progress = [&](const std::string& phase, int done, int total) {
       bar.update(total ? double(done) / total : 0,

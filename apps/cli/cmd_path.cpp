@@ -60,6 +60,7 @@ int run_path(const std::vector<std::string>& argv) {
   req.max_steps = int_flag(flags, "--max-steps", steps_text, 200000, 1000, 100000000);
   const double timeout = timeout_flag(flags, "--timeout", timeout_text);
   ProgressBar bar(progress_mode(progress_flag, no_progress));
+  bar.keep_alive();
   if (flags.given("--plot")) check_figure_path(plot_file, "--plot");
   if (flags.given("--animate")) {
     if (plot::format_of(animate_file) != "svg")

@@ -25,11 +25,42 @@ ProgressMode resolve(ProgressMode m) {
 
 ProgressBar::ProgressBar(ProgressMode mode) : mode_(resolve(mode)) {}
 
-ProgressBar::~ProgressBar() { clear(); }
+ProgressBar::~ProgressBar() {
+  if (ticker_.joinable()) {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      ending_ = true;
+    }
+    wake_.notify_all();
+    ticker_.join();
+  }
+  clear();
+}
+
+void ProgressBar::keep_alive() {
+  if (mode_ == ProgressMode::None || ticker_.joinable()) return;
+  ticker_ = std::thread([this] {
+    std::unique_lock<std::mutex> l(m_);
+    while (!wake_.wait_for(l, std::chrono::seconds(1), [this] { return ending_; })) {
+      if (text_.empty()) continue;
+      const auto now = std::chrono::steady_clock::now();
+      const long s = long(std::chrono::duration<double>(now - since_).count());
+      if (s < 2) continue;  // updates come often: nothing to add
+      draw(fraction_, text_ + " (" + format_duration(double(s)) + ")", true);
+    }
+  });
+}
 
 void ProgressBar::update(double fraction, const std::string& text, bool force) {
   if (mode_ == ProgressMode::None) return;
   std::lock_guard<std::mutex> l(m_);
+  if (text != text_) since_ = std::chrono::steady_clock::now();
+  fraction_ = fraction;
+  text_ = text;
+  draw(fraction, text, force);
+}
+
+void ProgressBar::draw(double fraction, const std::string& text, bool force) {
   const auto now = std::chrono::steady_clock::now();
   if (mode_ == ProgressMode::Lines) {
     // A log line every 5 s, none for a run shorter than that (short commands stay quiet).
@@ -55,6 +86,7 @@ void ProgressBar::update(double fraction, const std::string& text, bool force) {
 
 void ProgressBar::clear() {
   std::lock_guard<std::mutex> l(m_);
+  text_.clear();  // keep_alive's thread draws nothing until the next update
   if (mode_ != ProgressMode::Bar) return;
   if (drawn_) std::fprintf(stderr, "\r\033[K");
   drawn_ = false;

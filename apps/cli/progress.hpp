@@ -4,8 +4,10 @@
 // workers).
 #pragma once
 #include <chrono>
+#include <condition_variable>
 #include <mutex>
 #include <string>
+#include <thread>
 
 namespace cuspidal {
 
@@ -28,13 +30,26 @@ class ProgressBar {
   // fraction in [0, 1]; text follows the bar. force: draw even if drawn an instant ago.
   void update(double fraction, const std::string& text, bool force = false);
   void clear();
+  // A step that runs long without an update (a root isolation, say) still moves: a thread
+  // draws the last text again with the seconds spent on it, every second (a bar) or with the
+  // lines' 5 s. Until the bar ends.
+  void keep_alive();
 
  private:
+  void draw(double fraction, const std::string& text, bool force);  // m_ held
+
   const ProgressMode mode_;  // Bar, Lines or None (Auto resolved)
   std::mutex m_;
   const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_{};
   bool drawn_ = false;
+  // The last update, for keep_alive.
+  double fraction_ = 0;
+  std::string text_;
+  std::chrono::steady_clock::time_point since_ = start_;
+  std::thread ticker_;
+  std::condition_variable wake_;
+  bool ending_ = false;
 };
 
 // "1:05" or "2:03:04"; "?" when unknown (negative or absurd).

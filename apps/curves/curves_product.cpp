@@ -110,7 +110,10 @@ CurvesProduct make_curves(const Geometry& g, const mpq_class& L1, const CurvesRe
     t0 = Clock::now();
     step = "computing the cusps";
     report("cusps", 0.6);
-    p.cusps = compute_cusps(g, L1, req.L1_text, CuspOptions{});
+    CuspOptions copt;
+    if (req.progress)
+      copt.progress = [&](const std::string& name, int k) { report("cusps: " + name, 0.6 + 0.1 * k / CuspOptions::kSteps); };
+    p.cusps = compute_cusps(g, L1, req.L1_text, copt);
     p.cusps_done = true;
     p.timings_ms.cusps = ms_since(t0);
     step = "labelling the regions";

@@ -822,7 +822,12 @@ void plan(const Geometry& g, const PathRequest& req, const DkResult* given_dk, P
   for (const auto& p : res.dk.poses) res.det_sign.push_back(det_sign_at(g, req.L1, p));
   step = "computing the cusps of the slice";
   report("cusps of the slice", 0.02);
-  res.cusps = compute_cusps(g, req.L1, req.L1_text, CuspOptions{});
+  CuspOptions copt;
+  if (req.progress)
+    copt.progress = [&](const std::string& name, int k) {
+      report("cusps of the slice: " + name, 0.02 + 0.06 * k / CuspOptions::kSteps);
+    };
+  res.cusps = compute_cusps(g, req.L1, req.L1_text, copt);
   step = "building the planning grid";
   report("planning grid", 0.08);
   const Consts k = make_consts(g);
