@@ -104,6 +104,9 @@ def test_timeout_answers_what_is_undecided():
     assert sorted(u["mode"] for u in p["undecided"]) == [2, 3, 4]
     d = cuspidal.design("zein2006", timeout=1, threads=2)
     assert d["stopped_by_time"] is True and d["certified"] is False and d["undecided"]
+    c = cuspidal.curves("zein2006", "14.98", timeout=0.001)
+    assert c["stopped_by_time"] is True and c["certified"] is False and c["branches"] == []
+    assert c["undecided"] == ["curves", "cusps", "regions"]
     with pytest.raises(TimeoutError, match="sweep"):
         cuspidal.sweep("zein2006", 1, 100, timeout=1)
     assert time.monotonic() - t0 < 4 * 3  # each within 3 s of its start
