@@ -8,8 +8,12 @@
 // sets the command's stop flag (apps/cli/interrupt.hpp: EmbeddedStop; the command keeps
 // Python's signal handlers, installs none) and the command stops at its next stop point
 // (algebra/stop.hpp), within a fraction of a second; the Python exception the signal raised
-// (KeyboardInterrupt) is then raised from here. A time limit (`timeout`) sets the same flag at
-// its deadline, for the commands that have no --timeout of their own, and raises TimeoutError.
+// (KeyboardInterrupt) is then raised from here. A command whose stop point is further away (one
+// call of Arb's root finder on a polynomial of high degree can take a second) is left to reach
+// it on its own thread after 0.3 s: the KeyboardInterrupt is raised at once, the next call
+// waits for it to end (one command at a time), and so does the interpreter's exit (wait_idle,
+// registered with atexit). A time limit (`timeout`) sets the same flag at its deadline, for the
+// commands that have no --timeout of their own, and raises TimeoutError.
 // Whatever the command throws, on whichever of its threads (parallel_for hands a worker's
 // exception to the command's thread), reaches Python as an exception: nothing ends the process.
 #include <pybind11/pybind11.h>
@@ -63,6 +67,28 @@ struct Outcome {
   std::exception_ptr failure;  // anything the command let out (run_guarded catches the rest)
 };
 
+// What the command's thread and its caller share; the thread holds it too, so that a caller
+// given its KeyboardInterrupt before the command stopped can return.
+struct Call {
+  std::atomic<bool> stop{false};
+  std::mutex m;
+  std::condition_variable cv;
+  bool done = false;
+  Outcome outcome;
+};
+
+// Commands still running (stopping) on their threads, for wait_idle.
+std::mutex g_live_lock;
+std::condition_variable g_live_cv;
+int g_live = 0;
+
+// Waits until no command runs (at most `seconds`); true when none does.
+bool wait_idle(double seconds) {
+  py::gil_scoped_release release;
+  std::unique_lock<std::mutex> hold(g_live_lock);
+  return g_live_cv.wait_for(hold, std::chrono::duration<double>(seconds), [] { return g_live == 0; });
+}
+
 std::tuple<int, std::string, std::string> run(const std::vector<std::string>& argv, double timeout) {
   if (argv.empty()) throw std::invalid_argument("cuspidal: no command given");
   const cuspidal::Command* command = nullptr;
@@ -72,19 +98,20 @@ std::tuple<int, std::string, std::string> run(const std::vector<std::string>& ar
   if (!(timeout >= 0)) throw std::invalid_argument("timeout: must be >= 0 seconds, got " + std::to_string(timeout));
   const std::vector<std::string> args(argv.begin() + 1, argv.end());
 
-  std::atomic<bool> stop{false};
-  Outcome outcome;
-  std::mutex m;
-  std::condition_variable cv;
-  bool done = false;
+  auto call = std::make_shared<Call>();
   std::optional<py::error_already_set> raised;  // the exception a signal's Python handler raised
   bool timed_out = false;
   {
     py::gil_scoped_release release;
-    std::thread worker([&] {
+    {
+      std::lock_guard<std::mutex> hold(g_live_lock);
+      ++g_live;
+    }
+    std::thread worker([call, command, args] {
+      Outcome& outcome = call->outcome;
       try {
         std::lock_guard<std::mutex> one(g_one_command);
-        cuspidal::EmbeddedStop embedded(&stop);
+        cuspidal::EmbeddedStop embedded(&call->stop);
         Capture capture;
         outcome.status = cuspidal::run_guarded(*command, args);
         outcome.out = capture.out();
@@ -92,31 +119,49 @@ std::tuple<int, std::string, std::string> run(const std::vector<std::string>& ar
       } catch (...) {
         outcome.failure = std::current_exception();
       }
-      std::lock_guard<std::mutex> hold(m);
-      done = true;
-      cv.notify_all();
+      {
+        std::lock_guard<std::mutex> hold(call->m);
+        call->done = true;
+        call->cv.notify_all();
+      }
+      std::lock_guard<std::mutex> hold(g_live_lock);
+      --g_live;
+      g_live_cv.notify_all();
     });
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+    std::chrono::steady_clock::time_point interrupted_at{};
+    bool finished = false;
     for (;;) {
       {
-        std::unique_lock<std::mutex> hold(m);
-        if (cv.wait_for(hold, std::chrono::milliseconds(50), [&] { return done; })) break;
+        std::unique_lock<std::mutex> hold(call->m);
+        if (call->cv.wait_for(hold, std::chrono::milliseconds(50), [&] { return call->done; })) {
+          finished = true;
+          break;
+        }
       }
-      if (stop.load()) continue;  // asked already: wait for the command to stop
+      if (raised) {
+        // Asked by a signal: the command has 0.3 s to stop, then the caller gets its exception.
+        if (std::chrono::steady_clock::now() - interrupted_at > std::chrono::milliseconds(300)) break;
+        continue;
+      }
+      if (call->stop.load()) continue;  // the time limit: wait for the command's answer
       if (timeout > 0 && std::chrono::steady_clock::now() >= deadline) {
         timed_out = true;
-        stop = true;
+        call->stop = true;
         continue;
       }
       py::gil_scoped_acquire acquire;
       if (PyErr_CheckSignals() != 0) {
         raised.emplace();  // fetches (and clears) the pending exception, KeyboardInterrupt for a Ctrl-C
-        stop = true;
+        call->stop = true;
+        interrupted_at = std::chrono::steady_clock::now();
       }
     }
-    worker.join();
+    if (finished) worker.join();
+    else worker.detach();  // still stopping: it ends on its own (wait_idle)
   }
   if (raised) throw std::move(*raised);
+  const Outcome& outcome = call->outcome;
   if (outcome.failure) {
     try {
       std::rethrow_exception(outcome.failure);
@@ -143,5 +188,7 @@ PYBIND11_MODULE(_cuspidal, m) {
         "Runs `cuspidal ARGV...` in this process: (exit status, standard output, standard error). "
         "Ctrl-C stops it within a fraction of a second (KeyboardInterrupt); timeout > 0 stops it "
         "after that many seconds (TimeoutError), for the commands without a --timeout of their own.");
+  m.def("wait_idle", &wait_idle, py::arg("seconds"),
+        "Waits (at most `seconds`) for a command still stopping after a KeyboardInterrupt; True when none runs.");
   m.attr("__version__") = CUSPIDAL_VERSION;
 }

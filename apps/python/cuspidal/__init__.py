@@ -23,6 +23,7 @@ stops it after S seconds: the answer then says ``stopped_by_time: True``, ``cert
 and what is undecided (``sweep`` raises TimeoutError instead).
 """
 
+import atexit
 import decimal
 import json
 import math
@@ -34,6 +35,9 @@ from fractions import Fraction
 from . import _cuspidal
 
 __version__ = _cuspidal.__version__
+
+# A command still stopping after a KeyboardInterrupt ends before the interpreter does.
+atexit.register(_cuspidal.wait_idle, 30.0)
 __all__ = ["cusps", "dk", "path", "curves", "sweep", "design", "batch", "run", "CuspidalError"]
 
 GEOMETRY_KEYS = ("a2", "a3x", "a3y", "d1", "d2", "d3")
