@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cstdio>
 #include <mutex>
-#include <thread>
 
 #include <flint/flint.h>
 
@@ -89,8 +88,7 @@ bool mirror_only(const ZwPoly& P, const ZPoly& f, const Arb& x0, const Quadratic
 // (an undecided critical value between two such gaps is kept inside, listed as undecided); a
 // rational critical value whose certified count differs from a side is an interval [c, c] of
 // its own; transitions where the count of the gaps changes.
-void build_intervals(Classification* out, const ClassificationOptions& opt) {
-  (void)opt;
+void build_intervals(Classification* out) {
   out->certified = true;
   out->events_undecided = 0;
   for (const auto& cv : out->critical) {
@@ -402,7 +400,7 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   out.timings_ms.counts = ms_since(t0);
   out.interrupted = token.why() == StopToken::Why::Signal;
   out.stopped_by_time = token.why() == StopToken::Why::Time;
-  build_intervals(&out, opt);
+  build_intervals(&out);
   out.timings_ms.total = ms_since(t_all);
   return out;
 }
