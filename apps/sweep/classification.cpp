@@ -558,6 +558,11 @@ void write_classification_json(std::string* out, const Classification& c, const 
   w.key("degree_L1").value(c.q_degree_L1);
   w.key("primes").value(c.family.primes);
   w.key("exact_checks").value(c.family.checks);
+  // What the certificate rests on (issue 24, item 7): Q(t1, L1) is not yet proved.
+  w.key("proved").value(false);
+  w.key("basis").value("reconstructed modulo primes until one more prime changed no coefficient, then checked "
+                       "exactly against the slice resultant at " + std::to_string(c.family.checks) +
+                       " rational L1; no proven bound on its coefficients or degree is used yet");
   w.end_object();
   w.key("critical_polynomials").begin_array();
   for (const auto& p : c.polynomials) {
