@@ -617,8 +617,9 @@ void write_classification_text(std::string* out, const Classification& c, const 
   }
   s += std::to_string(c.critical.size()) + " critical values, " + std::to_string(c.transitions.size()) +
        " transitions; " +
-       (gaps_uncertified ? "NOT every gap certified (" + std::to_string(gaps_uncertified) + " not)"
-                         : std::string("every gap certified")) +
+       (c.gaps.empty() ? std::string("no gap decided")
+        : gaps_uncertified ? "NOT every gap certified (" + std::to_string(gaps_uncertified) + " not)"
+                           : std::string("every gap certified")) +
        (rational_uncertified ? ", " + std::to_string(rational_uncertified) + " rational critical values NOT certified"
                              : std::string(c.gaps.empty() ? "" : ", every rational critical value counted")) +
        "\n";
