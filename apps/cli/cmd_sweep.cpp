@@ -4,9 +4,13 @@
 
 #include <cstdio>
 #include <fstream>
+#include <atomic>
+#include <chrono>
 #include <iostream>
+#include <thread>
 #include <sstream>
 
+#include "algebra/stop.hpp"
 #include "apps/cli/args.hpp"
 #include "apps/files/files.hpp"
 #include "apps/cli/commands.hpp"
@@ -68,7 +72,7 @@ int run_sweep(const std::vector<std::string>& argv) {
   flags.text("--at", at_s, "extra slices L1,L1,... (also the slices of --grid)");
   flags.text("--threads", threads_s, "threads, 1 to 256", "1");
   flags.text("--timeout", timeout_s,
-             "critical-values: seconds before the run stops and reports what is undecided, 0: no limit", "0");
+             "seconds before the run stops and reports what is undecided, 0: no limit", "0");
   flags.text("--route", route_s, "elimination route: auto, paper or whitney", "auto");
   flags.text("--tolerance", tol_s, "transition brackets: (hi - lo) <= tolerance * lo, in (0, 1)", "1e-10");
   flags.text("--certify-budget", budget_s, "seconds for the interval proofs, 0: none", "30");
@@ -156,7 +160,6 @@ int run_sweep(const std::vector<std::string>& argv) {
     return kExitOk;
   }
   if (at_events) throw InputError("--at-events", "needs --method critical-values");
-  if (flags.given("--timeout")) throw InputError("--timeout", "needs --method critical-values (the sampled route has --certify-budget)");
   if (flags.given("--digits")) throw InputError("--digits", "needs --method critical-values");
 
   SweepRequest req;
@@ -222,9 +225,24 @@ int run_sweep(const std::vector<std::string>& argv) {
     };
   SweepResult r;
   {
-    InterruptGuard sigint({SIGINT});
-    opt.stop = sigint.stop_flag();
+    // The sampled route polls one flag: a watcher sets it on a signal or at the time limit.
+    InterruptGuard sigint({SIGINT, SIGTERM});
+    const StopToken token(sigint.stop_flag(), timeout_flag(flags, "--timeout", timeout_s));
+    std::atomic<bool> stop_now{false}, finished{false};
+    std::thread watcher([&] {
+      while (!finished.load()) {
+        if (token.requested()) {
+          stop_now = true;
+          return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    });
+    opt.stop = &stop_now;
     r = sweep(req, engine_counter(g, copt), box_prover(g, bopt), opt);
+    finished = true;
+    watcher.join();
+    r.stopped_by_time = r.interrupted && token.why() == StopToken::Why::Time;
   }
   bar.clear();
 
@@ -273,6 +291,10 @@ int run_sweep(const std::vector<std::string>& argv) {
       std::cerr << "cuspidal sweep: --grid: " << why << "\n";
       return kExitInternal;
     }
+  }
+  if (r.stopped_by_time) {
+    std::cerr << "cuspidal sweep: stopped by --timeout; the output holds what was done\n";
+    return kExitOk;
   }
   if (r.interrupted) {
     std::cerr << "cuspidal sweep: interrupted; the output holds what was done\n";

@@ -149,6 +149,7 @@ struct SweepResult {
   std::vector<SweepInterval> intervals;
   std::vector<SamplePoint> samples;        // all points, increasing `at`
   bool interrupted = false;
+  bool stopped_by_time = false;  // set by the caller when its time limit (not a signal) stopped the run
   bool certify_budget_exhausted = false;
   std::vector<std::string> notes;
   long engine_calls = 0, prover_calls = 0;

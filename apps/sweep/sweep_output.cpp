@@ -50,7 +50,8 @@ void write_sweep_json(std::string* out, const SweepResult& r, const SweepOutputI
   w.key("tolerance").value(info.rel_tol);
   w.key("intervals").value(kIntervalMethod);
   w.end_object();
-  w.key("interrupted").value(r.interrupted);
+  w.key("interrupted").value(r.interrupted && !r.stopped_by_time);
+  w.key("stopped_by_time").value(r.stopped_by_time);
 
   w.key("slices").begin_array();
   for (const auto& s : r.slices) {
@@ -171,7 +172,7 @@ void write_sweep_text(std::string* out, const SweepResult& r, const SweepOutputI
     << ")";
   if (!info.from.empty()) o << "   L1 in [" << info.from << ", " << info.to << "]";
   o << "\n";
-  if (r.interrupted) o << "INTERRUPTED: partial results\n";
+  if (r.interrupted) o << (r.stopped_by_time ? "STOPPED by the time limit: partial results\n" : "INTERRUPTED: partial results\n");
   o << "slices    (count certified by the exact engine at each exact L1)\n";
   for (const auto& s : r.slices) {
     if (!s.done) continue;

@@ -47,6 +47,12 @@ assert o["stopped_by_time"] is True and o["certified"] is False
 assert o["undecided"], "nothing listed as undecided"
 EOF
 
+# The sampled sweep's --timeout the same way (a watcher sets the flag it polls).
+"$bin" sweep --geometry zein2006 --from 0.05 --to 40 --slices 400 --timeout 1 --json --no-progress >"$tmp/st.json" 2>/dev/null; rc=$?
+[ $rc -eq 0 ] || { echo "FAIL: sweep --slices --timeout 1 exited $rc"; fail=1; }
+python3 -c "import json,sys; o=json.load(open(sys.argv[1])); assert o['stopped_by_time'] is True and o['interrupted'] is False" \
+  "$tmp/st.json" || { echo "FAIL: sweep --slices --timeout: JSON"; fail=1; }
+
 # SIGINT and SIGTERM: the run stops within a second and reports what it did.
 for sig in INT TERM; do
   "$bin" design --geometry zein2006 --json --no-progress >"$tmp/s.json" 2>/dev/null &
