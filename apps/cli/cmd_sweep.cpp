@@ -238,10 +238,17 @@ int run_sweep(const std::vector<std::string>& argv) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
     });
+    // Joined on every way out, an exception (bad input found by the sweep) included.
+    struct Join {
+      std::atomic<bool>& finished;
+      std::thread& t;
+      ~Join() {
+        finished = true;
+        t.join();
+      }
+    } join{finished, watcher};
     opt.stop = &stop_now;
     r = sweep(req, engine_counter(g, copt), box_prover(g, bopt), opt);
-    finished = true;
-    watcher.join();
     r.stopped_by_time = r.interrupted && token.why() == StopToken::Why::Time;
   }
   bar.clear();
