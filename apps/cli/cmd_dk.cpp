@@ -47,6 +47,15 @@ int run_dk(const std::vector<std::string>& argv) {
   InterruptGuard guard({SIGINT, SIGTERM});
   const StopToken token(guard.stop_flag(), timeout);
   StopScope stop_scope(&token);
+  // The keys every answer starts with: the design, the joint point, the digits.
+  auto write_point = [&](json::Writer& w) {
+    w.key("geometry");
+    write_geometry(w, g);
+    w.key("L").begin_array();
+    for (int i = 0; i < 3; ++i) w.value(exact_decimal_or_fraction(L[i]));
+    w.end_array();
+    w.key("digits").value(digits);
+  };
   DkResult r;
   try {
     r = direct_kinematics(g, L[0], L[1], L[2], digits);
@@ -55,12 +64,7 @@ int run_dk(const std::vector<std::string>& argv) {
     if (json) {
       json::Writer w;
       w.begin_object();
-      w.key("geometry");
-      write_geometry(w, g);
-      w.key("L").begin_array();
-      for (int i = 0; i < 3; ++i) w.value(exact_decimal_or_fraction(L[i]));
-      w.end_array();
-      w.key("digits").value(digits);
+      write_point(w);
       w.key("count").raw("null");
       w.key("certified").value(false);
       w.key("interrupted").value(s.why == StopToken::Why::Signal);
@@ -78,12 +82,7 @@ int run_dk(const std::vector<std::string>& argv) {
   if (json) {
     json::Writer w;
     w.begin_object();
-    w.key("geometry");
-    write_geometry(w, g);
-    w.key("L").begin_array();
-    for (int i = 0; i < 3; ++i) w.value(exact_decimal_or_fraction(L[i]));
-    w.end_array();
-    w.key("digits").value(digits);
+    write_point(w);
     w.key("count").value(r.count);
     w.key("on_singular_curve").value(r.on_singular_curve);
     w.key("self_motion").value(r.self_motion);
