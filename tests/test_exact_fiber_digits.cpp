@@ -20,34 +20,15 @@
 
 #include "apps/engine/cusp_engine.hpp"
 #include "apps/io/geometry_input.hpp"
+#include "mpfr_real.hpp"
 #include "roots/arb_util.hpp"
 
 using namespace cuspidal;
+using namespace cuspidal_test;
 
 namespace {
 
-mpfr_prec_t g_bits = 256;
-
-struct M {
-  mpfr_t v;
-  M() { mpfr_init2(v, g_bits); mpfr_set_zero(v, 1); }
-  explicit M(const std::string& s) { mpfr_init2(v, g_bits); mpfr_set_str(v, s.c_str(), 10, MPFR_RNDN); }
-  explicit M(double d) { mpfr_init2(v, g_bits); mpfr_set_d(v, d, MPFR_RNDN); }
-  M(const M& o) { mpfr_init2(v, g_bits); mpfr_set(v, o.v, MPFR_RNDN); }
-  M& operator=(const M& o) { mpfr_set(v, o.v, MPFR_RNDN); return *this; }
-  ~M() { mpfr_clear(v); }
-};
-M operator+(const M& a, const M& b) { M r; mpfr_add(r.v, a.v, b.v, MPFR_RNDN); return r; }
-M operator-(const M& a, const M& b) { M r; mpfr_sub(r.v, a.v, b.v, MPFR_RNDN); return r; }
-M operator*(const M& a, const M& b) { M r; mpfr_mul(r.v, a.v, b.v, MPFR_RNDN); return r; }
-M operator/(const M& a, const M& b) { M r; mpfr_div(r.v, a.v, b.v, MPFR_RNDN); return r; }
-M msqrt(const M& a) { M r; mpfr_sqrt(r.v, a.v, MPFR_RNDN); return r; }
-M mcos(const M& a) { M r; mpfr_cos(r.v, a.v, MPFR_RNDN); return r; }
-M msin(const M& a) { M r; mpfr_sin(r.v, a.v, MPFR_RNDN); return r; }
-M mabs(const M& a) { M r; mpfr_abs(r.v, a.v, MPFR_RNDN); return r; }
-M pow10(long e) { M r, ten("10"); mpfr_pow_si(r.v, ten.v, e, MPFR_RNDN); return r; }
-bool operator<=(const M& a, const M& b) { return mpfr_lessequal_p(a.v, b.v); }
-double d(const M& a) { return mpfr_get_d(a.v, MPFR_RNDN); }
+double d(const M& a) { return a.d(); }
 
 // The design in MPFR, from its six numbers' text (platform B3 at (p, q) in the frame of B1B2).
 struct Design {
@@ -149,6 +130,7 @@ void check_slice(const char* spec, const char* L1_text) {
   const Geometry g = resolve_geometry(spec);
   const mpq_class L1 = parse_exact_number(L1_text, "L1");
   std::vector<std::vector<Printed>> runs;
+  MpfrBits bits(256);  // set per run below, restored for the other tests
   const int asked[] = {30, 60, 200};
   for (int digits : asked) {
     INFO("--digits " << digits);
@@ -159,7 +141,7 @@ void check_slice(const char* spec, const char* L1_text) {
     for (const auto& why : r.uncertified_reasons) FAIL_CHECK(why);
     REQUIRE(!r.cusps.empty());
     runs.push_back(printed(r, digits));
-    g_bits = mpfr_prec_t(4 * 3.33 * digits + 128);
+    bits.set(mpfr_prec_t(4 * 3.33 * digits + 128));
     const Design D(g, L1_text);
     const M scale(20.0);  // about the size of every design here (lengths up to ~30)
     const M tol_len = pow10(-(digits - 4)) * scale;
@@ -186,7 +168,7 @@ void check_slice(const char* spec, const char* L1_text) {
     }
   }
   // The shorter prints are the 200-digit values to one unit of their last digit.
-  g_bits = 2800;
+  bits.set(2800);
   REQUIRE(runs[0].size() == runs[2].size());
   REQUIRE(runs[1].size() == runs[2].size());
   for (int k = 0; k < 2; ++k)

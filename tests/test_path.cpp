@@ -25,34 +25,15 @@
 #include "apps/path/path_figures.hpp"
 #include "apps/path/path_planner.hpp"
 #include "roots/direct_kinematics.hpp"
+#include "mpfr_real.hpp"
 
 using namespace cuspidal;
+using namespace cuspidal_test;
 
 namespace {
 
 double mid_d(const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); }
 
-// 256-bit MPFR numbers, just enough arithmetic for the leg equations.
-struct M {
-  mpfr_t v;
-  M() { mpfr_init2(v, 256); mpfr_set_zero(v, 1); }
-  explicit M(const std::string& s) { mpfr_init2(v, 256); mpfr_set_str(v, s.c_str(), 10, MPFR_RNDN); }
-  M(const M& o) { mpfr_init2(v, 256); mpfr_set(v, o.v, MPFR_RNDN); }
-  M& operator=(const M& o) { mpfr_set(v, o.v, MPFR_RNDN); return *this; }
-  ~M() { mpfr_clear(v); }
-  double d() const { return mpfr_get_d(v, MPFR_RNDN); }
-};
-M operator+(const M& a, const M& b) { M r; mpfr_add(r.v, a.v, b.v, MPFR_RNDN); return r; }
-M operator-(const M& a, const M& b) { M r; mpfr_sub(r.v, a.v, b.v, MPFR_RNDN); return r; }
-M operator*(const M& a, const M& b) { M r; mpfr_mul(r.v, a.v, b.v, MPFR_RNDN); return r; }
-M operator/(const M& a, const M& b) { M r; mpfr_div(r.v, a.v, b.v, MPFR_RNDN); return r; }
-M msqrt(const M& a) { M r; mpfr_sqrt(r.v, a.v, MPFR_RNDN); return r; }
-M mcos(const M& a) { M r; mpfr_cos(r.v, a.v, MPFR_RNDN); return r; }
-M msin(const M& a) { M r; mpfr_sin(r.v, a.v, MPFR_RNDN); return r; }
-M of(const mpq_class& q) {
-  M n(q.get_num().get_str()), d(q.get_den().get_str());
-  return n / d;
-}
 
 // L2 and L3 of the pose (theta1, alpha) at leg length L1, from the six design numbers' text.
 void legs_mpfr(const Geometry& g, const mpq_class& L1, const std::string& t1, const std::string& al, M* L2, M* L3) {
