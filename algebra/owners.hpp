@@ -154,17 +154,33 @@ class FmpzMpolyCtx {
   fmpz_mpoly_ctx_t ctx_;
 };
 
+// Copies and moves stay in the context of the source (assignment needs the same context).
 class FmpzMpoly {
  public:
-  explicit FmpzMpoly(const FmpzMpolyCtx& ctx) : ctx_(ctx) { fmpz_mpoly_init(x_, ctx_.get()); }
-  FmpzMpoly(const FmpzMpoly&) = delete;
-  FmpzMpoly& operator=(const FmpzMpoly&) = delete;
-  ~FmpzMpoly() { fmpz_mpoly_clear(x_, ctx_.get()); }
+  explicit FmpzMpoly(const FmpzMpolyCtx& ctx) : ctx_(&ctx) { fmpz_mpoly_init(x_, ctx_->get()); }
+  FmpzMpoly(const FmpzMpoly& o) : ctx_(o.ctx_) {
+    fmpz_mpoly_init(x_, ctx_->get());
+    fmpz_mpoly_set(x_, o.x_, ctx_->get());
+  }
+  FmpzMpoly(FmpzMpoly&& o) noexcept : ctx_(o.ctx_) {
+    fmpz_mpoly_init(x_, ctx_->get());
+    fmpz_mpoly_swap(x_, o.x_, ctx_->get());
+  }
+  FmpzMpoly& operator=(const FmpzMpoly& o) {
+    if (this != &o) fmpz_mpoly_set(x_, o.x_, ctx_->get());
+    return *this;
+  }
+  FmpzMpoly& operator=(FmpzMpoly&& o) noexcept {
+    fmpz_mpoly_swap(x_, o.x_, ctx_->get());
+    return *this;
+  }
+  ~FmpzMpoly() { fmpz_mpoly_clear(x_, ctx_->get()); }
   fmpz_mpoly_struct* get() { return x_; }
   const fmpz_mpoly_struct* get() const { return x_; }
+  const FmpzMpolyCtx& context() const { return *ctx_; }
 
  private:
-  const FmpzMpolyCtx& ctx_;
+  const FmpzMpolyCtx* ctx_;
   fmpz_mpoly_t x_;
 };
 

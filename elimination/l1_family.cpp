@@ -12,6 +12,7 @@
 #include "algebra/parallel.hpp"
 #include "algebra/stop.hpp"
 #include "elimination/common_component.hpp"
+#include "elimination/cusp_polynomial_proof.hpp"
 #include "elimination/cusp_routes.hpp"
 #include "elimination/exact_fiber.hpp"
 #include "elimination/resultant.hpp"
@@ -120,6 +121,8 @@ bool interpolate_locus(const std::vector<ZwPoly>& at, ZwPoly2* out) {
 
 struct SliceRoute {
   ZwPoly2 curve, condition;
+  int raw_curve_t_degree = 0;  // Eq. 6 before its special lines are divided out
+  ZwPoly line_factor;          // what was divided out (zero: nothing)
   struct Pair { std::string name, reason; ZwPoly2 f1, f2; };
   std::vector<Pair> pairs;
 };
@@ -131,8 +134,10 @@ SliceRoute slice_route(const ScaledSlice& s, Route route, Content content) {
     const PaperEquations e = paper_equations(s, sys, content);
     r.curve = e.eq6;
     r.condition = e.eq11;
+    r.raw_curve_t_degree = r.curve.deg2();
     // The engine divides the special lines (a base similar to the platform) out of Eq. 6; so here.
     if (has_t_content(r.curve, s.field)) {
+      r.line_factor = t1_free_factor(r.curve, s.field);
       ZwPoly2 rest;
       if (!divide_out_t_content(r.curve, s.field, &rest))
         throw std::runtime_error("l1 family: the special lines could not be divided out of Eq. 6");
@@ -150,12 +155,98 @@ SliceRoute slice_route(const ScaledSlice& s, Route route, Content content) {
   return r;
 }
 
+// ---- degree bounds in L1 from the construction ------------------------------------------
+
+// d/dX1 + d/dX2 + d/dX3 (parity 0) or the same in the Y_i (parity 1).
+LegPolynomial along_all_legs(const LegPolynomial& p, int parity) {
+  LegPolynomial out;
+  for (const auto& [e, c] : p.terms())
+    for (int v = parity; v < LegPolynomial::kVars; v += 2) {
+      if (e[v] == 0) continue;
+      LegPolynomial term = LegPolynomial::constant(c * int(e[v]));
+      for (int u = 0; u < LegPolynomial::kVars; ++u)
+        for (int k = 0; k < int(e[u]) - (u == v ? 1 : 0); ++k) term = term * LegPolynomial::variable(u);
+      out = out + term;
+    }
+  return out;
+}
+
+// L1 enters the legs as X_i = x_i + L1 cos(theta1), Y_i = y_i + L1 sin(theta1) (x_i, y_i free of
+// L1, docs/method.md), so the degree in L1 of p(X, Y) is at most the largest a + b with
+// (sum_i d/dX_i)^a (sum_i d/dY_i)^b p != 0 (Taylor's formula in the direction of L1). -1 for 0.
+int l1_degree_bound(const LegPolynomial& p) {
+  if (p.is_zero()) return -1;
+  std::vector<LegPolynomial> level{p};
+  for (int d = 0;; ++d) {
+    std::vector<LegPolynomial> next;
+    for (const auto& f : level)
+      for (int parity : {0, 1}) {
+        LegPolynomial g = along_all_legs(f, parity);
+        if (g.is_zero()) continue;
+        bool seen = false;
+        for (const auto& h : next) seen = seen || h == g;
+        if (!seen) next.push_back(std::move(g));
+      }
+    if (next.empty()) return d;
+    level = std::move(next);
+  }
+}
+
+struct DegreeBounds {
+  int curve = 0, condition = 0;
+  std::vector<int> pair_first, pair_second;  // each locus pair's polynomials
+  int line_entries = 2;  // dL2^2/dtheta1 on a line: L2^2 has degree 2 in L1, d/dtheta1 keeps it
+};
+
+DegreeBounds degree_bounds(const ScaledSlice& s, Route route) {
+  DegreeBounds b;
+  if (route == Route::Paper) {
+    const ConstraintSystem c = derive_constraints(s);
+    b.curve = l1_degree_bound(c.eq6_times_L1L2L3);
+    // Eq. 11 as slice_equations assembles it: sum_m u_m (v^T H_m v), u = row 0 of adj(J),
+    // v = column 0 (the special lines divided out of Eq. 6 are free of L1: no degree added).
+    for (int m = 0; m < 3; ++m)
+      for (int i = 0; i < 3; ++i)
+        for (int j = i; j < 3; ++j) {
+          if (c.hessian[m][i][j].is_zero()) continue;
+          b.condition = std::max(b.condition, l1_degree_bound(c.adjugate[0][m]) + l1_degree_bound(c.adjugate[i][0]) +
+                                                  l1_degree_bound(c.adjugate[j][0]) +
+                                                  l1_degree_bound(c.hessian[m][i][j]));
+        }
+    for (const auto& p : engine::paper_locus_pairs()) {
+      b.pair_first.push_back(l1_degree_bound(c.k[p.a]));
+      b.pair_second.push_back(l1_degree_bound(c.k[p.b]));
+    }
+  } else {
+    // Whitney's equations from L2^2, L3^2 (degree 2 in L1) by derivatives in theta1 and alpha
+    // (degree kept) and products: g = det of the first derivatives, h2 = g's derivatives times
+    // L2^2's; the loci's pairs are first derivatives.
+    b.curve = 4;
+    b.condition = 6;
+    b.pair_first = {2, 2};
+    b.pair_second = {2, 2};
+  }
+  return b;
+}
+
 }  // namespace
 
 L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
-  for (int M = 12; M <= 48; M *= 2) {
+  // The bounds, and the shape every slice must share, from the slice L1 = 1.
+  const ScaledSlice first = ScaledSlice::make(g, mpq_class(1));
+  const DegreeBounds bounds = degree_bounds(first, route);
+  const SliceRoute shape = slice_route(first, route, Content::Keep);
+  int max_bound = std::max({bounds.curve, bounds.condition, bounds.line_entries});
+  for (size_t j = 0; j < shape.pairs.size(); ++j) {
+    // Sylvester: deg_L1 Res_t(f1, f2) <= deg_t f2 deg_L1 f1 + deg_t f1 deg_L1 f2.
+    const int bound = shape.pairs[j].f2.deg2() * bounds.pair_first[j] + shape.pairs[j].f1.deg2() * bounds.pair_second[j];
+    max_bound = std::max(max_bound, bound);
+  }
+  const int M0 = std::max(12, max_bound + 3);
+  for (int M = M0; M <= 4 * M0; M *= 2) {
     L1FamilyEquations fam;
     fam.route = route;
+    std::string inconsistent;  // the first slice that is not the same construction as L1 = 1
     std::vector<ZwPoly2> curve, condition;
     std::vector<std::vector<ZwPoly>> loci;
     std::vector<SliceRoute::Pair> names;
@@ -181,6 +272,14 @@ L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
       }
       if (s.field != fam.field) throw std::logic_error("l1 family: the field changes with L1");
       SliceRoute r = slice_route(s, route, Content::Keep);
+      if (inconsistent.empty()) {
+        bool same = s.lambda == first.lambda && r.raw_curve_t_degree == shape.raw_curve_t_degree &&
+                    r.line_factor.a == shape.line_factor.a && r.line_factor.b == shape.line_factor.b;
+        for (size_t j = 0; j < r.pairs.size() && same; ++j)
+          same = r.pairs[j].f1.deg2() == shape.pairs[j].f1.deg2() && r.pairs[j].f2.deg2() == shape.pairs[j].f2.deg2();
+        if (!same) inconsistent = "the slice L1 = " + std::to_string(c) + " is not built like L1 = 1 (scale, special " +
+                                  "lines or a degree in t differ)";
+      }
       curve.push_back(r.curve);
       condition.push_back(r.condition);
       loci.resize(r.pairs.size());
@@ -213,9 +312,14 @@ L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
       ok = interpolate_locus(line_a[l], &line.a) && interpolate_locus(line_c[l], &line.c);
       fam.lines.push_back(std::move(line));
     }
-    if (ok) return fam;
+    if (!ok) continue;
+    fam.degree_bound = max_bound;
+    fam.slices = M;
+    fam.proved = inconsistent.empty() && max_bound <= M - 1;
+    fam.unproved_reason = inconsistent;
+    return fam;
   }
-  throw std::runtime_error("l1 family: the equations are not polynomial in L1 of degree <= 45");
+  throw std::runtime_error("l1 family: the equations are not polynomial in L1 of degree <= " + std::to_string(4 * M0 - 3));
 }
 
 namespace {
@@ -656,6 +760,11 @@ CuspFamily cusp_family(const Geometry& g, Route route, int threads, const StepPr
     if (done) break;
   }
   if (fam.Q.is_zero()) throw std::runtime_error("l1 family: the reconstruction of Q(t1, L1) did not stabilise");
+  fam.stats.modular_ms = ms_since(t0) - fam.stats.check_ms;
+  // The reconstruction made a proved object (Q before a square-free reduction, which keeps it exact).
+  fam.proof = prove_cusp_polynomial(eq, fam.Q, threads, progress);
+  fam.Q_proved = fam.Q;
+  if (fam.proof.proved) fam.content = fam.proof.content;
   // A repeated factor (the crossings of a special line, counted twice by the resultant) would make
   // the discriminant vanish identically: keep the square-free part (same roots), a gcd over Z.
   if (fam.equations.field.is_rational()) {
@@ -667,7 +776,6 @@ CuspFamily cusp_family(const Geometry& g, Route route, int threads, const StepPr
       fam.stats.squarefree_reduced = true;
     }
   }
-  fam.stats.modular_ms = ms_since(t0) - fam.stats.check_ms;
   return fam;
 }
 

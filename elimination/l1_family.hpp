@@ -49,6 +49,13 @@ struct L1FamilyEquations {
   L1Polynomial curve, condition;  // in (t1, t, L1); the curve without its special lines
   std::vector<L1Locus> loci;
   std::vector<L1Line> lines;
+  // The interpolants are the slices' equations for every L1 (docs/sweep.md, "What is proved"):
+  // the degree in L1 of each is at most a bound read off its construction (degree_bound, the
+  // largest), the slices used (slices) exceed it, and every slice is the same construction (one
+  // scale factor, one special-line factor, the loci's pairs of one degree in t).
+  bool proved = false;
+  std::string unproved_reason;
+  int degree_bound = 0, slices = 0;
 };
 
 // Throws std::invalid_argument for a geometry the family route does not handle.
@@ -64,11 +71,28 @@ struct CuspFamilyStats {
   double equations_ms = 0, modular_ms = 0, check_ms = 0;
 };
 
+// What Q(t1, L1) rests on (elimination/cusp_polynomial_proof.hpp): the family's equations are the
+// slices' own (a degree bound in L1 from their construction, and more slices than it allows), and
+// the identity tying Q to their resultant holds identically.
+struct CuspPolynomialProof {
+  bool proved = false;
+  std::string reason;        // when not proved: the step that failed
+  long L1_degree_bound = 0;  // Sylvester's bound on deg_L1 Res_t: the slices needed are one more
+  int slices = 0;            // integer slices L1 = 0, 1, -1, 2, ... where R = Q Lambda was checked
+  int skipped = 0;           // slices left out: the curve or the condition drops degree in t
+  int locus_factors = 0;     // irreducible factors (over Q, of norms) of the loci found in Lambda
+  int equations_degree_bound = 0, equations_slices = 0;  // L1FamilyEquations::degree_bound, slices
+  ZwPoly content;            // lc_t1(Lambda), in L1 over Z[w]: proved when `proved`
+  double ms = 0;
+};
+
 struct CuspFamily {
   L1FamilyEquations equations;
   ZwPoly2 Q;        // first variable L1, second t1; primitive over Z
+  ZwPoly2 Q_proved; // Q as the proof takes it: before the square-free reduction (Q = its square-free part)
   ZwPoly content;   // in L1 over Z[w]: the content in L1 of the quotient (degenerate slices)
   CuspFamilyStats stats;
+  CuspPolynomialProof proof;
 };
 
 // Q(t1, L1) for the route. threads > 1 computes primes in parallel (the result does not depend

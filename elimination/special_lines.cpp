@@ -225,6 +225,25 @@ void decide_line(const ScaledSlice& chart, const mpq_class& t0, const Arb& alpha
 
 }  // namespace
 
+ZwPoly t1_free_factor(const ZwPoly2& f, const QuadraticField& K) {
+  ZwPoly c = t_content(f, K);
+  mpz_class g = 0;
+  for (long i = 0; i <= c.degree(); ++i) {
+    g = gcd(g, c.a.coeff(i));
+    g = gcd(g, c.b.coeff(i));
+  }
+  if (g == 0) return c;
+  const long top = c.degree();
+  const bool negative = c.a.coeff(top) < 0 || (c.a.coeff(top) == 0 && c.b.coeff(top) < 0);
+  if (negative) g = -g;
+  ZwPoly out;
+  for (long i = 0; i <= top; ++i) {
+    out.a.set_coeff(i, c.a.coeff(i) / g);
+    out.b.set_coeff(i, c.b.coeff(i) / g);
+  }
+  return out;
+}
+
 bool has_t_content(const ZwPoly2& f, const QuadraticField& K) {
   // Quick proof of "no": the gcd of the rows modulo a prime p where D is a square (w -> a root
   // of D mod p) has at least the degree of the true gcd when no leading coefficient vanishes

@@ -61,6 +61,10 @@ void kernel_entries_on_line(const ScaledSlice& s, const LineEquation& line, bool
 // The lines of the slice and their cusps (digits: the accuracy of the reported values).
 SpecialLines special_lines(const ScaledSlice& s, int digits);
 
+// The factor of f free of t1 (the gcd over K of its rows, polynomials in t), primitive over Z with
+// a positive leading coefficient; constant when there is none.
+ZwPoly t1_free_factor(const ZwPoly2& f, const QuadraticField& K);
+
 // Whether f has a factor free of t1 (a line t = const).
 bool has_t_content(const ZwPoly2& f, const QuadraticField& K);
 

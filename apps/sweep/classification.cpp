@@ -201,9 +201,16 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   }
   out.timings_ms.family = ms_since(t0);
   out.family = family.stats;
+  out.proof = family.proof;
   out.field = family.equations.field.describe();
   out.q_degree_L1 = family.Q.deg1();
   out.q_degree_t1 = family.Q.deg2();
+  if (!family.proof.proved) {
+    // Every interval would rest on Q: nothing is claimed (docs/sweep.md, "What is proved").
+    out.failure = "the cusp polynomial Q(t1, L1) is not proved: " + family.proof.reason;
+    out.timings_ms.total = ms_since(t_all);
+    return out;
+  }
 
   t0 = Clock::now();
   if (opt.progress) opt.progress("critical polynomials", 0, 1);
@@ -409,6 +416,12 @@ namespace {
 
 std::string upper_text(const std::optional<mpq_class>& x) { return x ? number(*x) : "inf"; }
 
+std::string proof_basis(const CuspPolynomialProof& p) {
+  return "reconstructed modulo primes, then proved: P_d R = R_d P (R = Res_t of the family's equations, P = Q "
+         "times the loci) checked exactly at " + std::to_string(p.slices) + " integer slices, one more than its "
+         "degree in L1 allows (" + std::to_string(p.L1_degree_bound) + ")";
+}
+
 void write_critical(json::Writer& w, const CriticalValue& c) {
   w.key("L1_low").value(number(c.lo));
   w.key("L1_high").value(number(c.hi));
@@ -558,11 +571,17 @@ void write_classification_json(std::string* out, const Classification& c, const 
   w.key("degree_L1").value(c.q_degree_L1);
   w.key("primes").value(c.family.primes);
   w.key("exact_checks").value(c.family.checks);
-  // What the certificate rests on (issue 24, item 7): Q(t1, L1) is not yet proved.
-  w.key("proved").value(false);
-  w.key("basis").value("reconstructed modulo primes until one more prime changed no coefficient, then checked "
-                       "exactly against the slice resultant at " + std::to_string(c.family.checks) +
-                       " rational L1; no proven bound on its coefficients or degree is used yet");
+  // What the certificate rests on (docs/sweep.md, "What is proved").
+  w.key("proved").value(c.proof.proved);
+  w.key("basis").value(c.proof.proved ? proof_basis(c.proof) : "not proved: " + c.proof.reason);
+  w.key("proof").begin_object();
+  w.key("slices").value(c.proof.slices);
+  w.key("L1_degree_bound").value(c.proof.L1_degree_bound);
+  w.key("skipped_slices").value(c.proof.skipped);
+  w.key("locus_factors").value(c.proof.locus_factors);
+  w.key("equations_degree_bound_L1").value(c.proof.equations_degree_bound);
+  w.key("equations_slices").value(c.proof.equations_slices);
+  w.end_object();
   w.end_object();
   w.key("critical_polynomials").begin_array();
   for (const auto& p : c.polynomials) {
@@ -584,6 +603,7 @@ void write_classification_json(std::string* out, const Classification& c, const 
   w.end_array();
   w.key("timings_ms").begin_object();
   w.key("family").number(c.timings_ms.family, 0);
+  w.key("family_proof").number(c.proof.ms, 0);
   w.key("critical_polynomials").number(c.timings_ms.polynomials, 0);
   w.key("critical_values").number(c.timings_ms.roots, 0);
   w.key("counts").number(c.timings_ms.counts, 0);
@@ -599,7 +619,8 @@ void write_classification_text(std::string* out, const Classification& c, const 
   std::string& s = *out;
   s += "Cusp count over L1 (critical values, route " + std::string(route_name(c.route)) + ")\n";
   s += "Q(t1, L1): degree " + std::to_string(c.q_degree_t1) + " in t1, " + std::to_string(c.q_degree_L1) +
-       " in L1 over " + c.field + "; discriminant degree " + std::to_string(c.critical_polynomial_degree) + "\n";
+       " in L1 over " + c.field + "; discriminant degree " + std::to_string(c.critical_polynomial_degree) +
+       (c.proof.proved ? "; proved at " + std::to_string(c.proof.slices) + " integer slices" : "") + "\n";
   if (!c.failure.empty()) s += "NOT certified: " + c.failure + "\n";
   if ((c.interrupted || c.stopped_by_time) && c.failure.empty()) {
     long gaps = 0, events = 0;

@@ -90,6 +90,7 @@ struct Classification {
   std::vector<ClassInterval> intervals;
   std::vector<ClassTransition> transitions;
   CuspFamilyStats family;
+  CuspPolynomialProof proof;            // what Q(t1, L1) rests on
   long engine_calls = 0;
   long mirror_values = 0;               // roots of the norms that are the mirror platform's only
   bool interrupted = false;             // stopped by a signal
