@@ -407,6 +407,13 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   out.timings_ms.counts = ms_since(t0);
   out.interrupted = token.why() == StopToken::Why::Signal;
   out.stopped_by_time = token.why() == StopToken::Why::Time;
+  // Every undecided critical value says why (a stopped run leaves some unevaluated).
+  for (auto& c : out.critical) {
+    if (c.certified || !c.reason.empty()) continue;
+    c.reason = c.evaluated ? "the slice engine did not certify the count at this L1"
+                           : std::string("not evaluated: the run was stopped by ") +
+                                 (out.stopped_by_time ? "the time limit" : "a signal") + " first";
+  }
   build_intervals(&out);
   out.timings_ms.total = ms_since(t_all);
   return out;
