@@ -11,6 +11,12 @@ enum class Route { Paper, Whitney };
 // What the user asks for: Auto is the paper's route unless the platform is flat.
 enum class RouteChoice { Auto, Paper, Whitney };
 
+// The route a choice leads to: a flat platform always takes Whitney's (Eq. 11 is void there),
+// for the slice engine and the classification over L1 alike.
+inline Route route_for(RouteChoice choice, bool flat_platform) {
+  return flat_platform || choice == RouteChoice::Whitney ? Route::Whitney : Route::Paper;
+}
+
 // The display name written in reports ("paper-eq6-eq11", "whitney-pose-map").
 inline const char* route_name(Route r) { return r == Route::Paper ? "paper-eq6-eq11" : "whitney-pose-map"; }
 inline const char* route_choice_name(RouteChoice r) {

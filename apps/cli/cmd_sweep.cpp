@@ -7,11 +7,13 @@
 #include <atomic>
 #include <chrono>
 #include <iostream>
+#include <optional>
 #include <thread>
 #include <sstream>
 
 #include "algebra/stop.hpp"
 #include "apps/cli/args.hpp"
+#include "apps/cli/classification_run.hpp"
 #include "apps/files/files.hpp"
 #include "apps/cli/commands.hpp"
 #include "apps/io/geometry_input.hpp"
@@ -115,49 +117,24 @@ int run_sweep(const std::vector<std::string>& argv) {
   if (method == "critical-values") {
     if (!implied_by.empty()) throw InputError(implied_by, "belongs to --method sample");
     if (!flags.given("--from")) throw InputError("--from", "is required (0 for the whole half-line)");
-    ClassificationOptions copt2;
-    copt2.from = parse_exact_number(from_s, "--from");
-    if (copt2.from < 0) throw InputError("--from", "L1 must be >= 0, got " + from_s);
+    const mpq_class from = parse_exact_number(from_s, "--from");
+    if (from < 0) throw InputError("--from", "L1 must be >= 0, got " + from_s);
+    std::optional<mpq_class> to;
     if (to_s != "inf") {
-      copt2.to = parse_exact_number(to_s, "--to");
-      if (*copt2.to <= copt2.from) throw InputError("--to", "must be greater than --from (" + from_s + " >= " + to_s + ")");
+      to = parse_exact_number(to_s, "--to");
+      if (*to <= from) throw InputError("--to", "must be greater than --from (" + from_s + " >= " + to_s + ")");
     }
-    copt2.digits = int_flag(flags, "--digits", digits_s, 12, 1, 1000);
-    copt2.threads = int_flag(flags, "--threads", threads_s, 1, 1, 256);
-    copt2.route = route_flag(route_s);
-    copt2.at_events = at_events;
-    copt2.timeout_s = timeout_flag(flags, "--timeout", timeout_s);
-    CuspOptions eopt;
-    eopt.route = copt2.route;
-    ProgressBar cbar(progress_mode(progress_flag, no_progress));
-    if (cbar.enabled())
-      copt2.progress = [&](const std::string& phase, int done, int total) {
-        cbar.update(total ? double(done) / total : 0, phase + " " + std::to_string(done) + "/" + std::to_string(total));
-      };
-    Classification c;
-    {
-      InterruptGuard sigint({SIGINT, SIGTERM});
-      copt2.stop = sigint.stop_flag();
-      c = classify_over_L1(g, copt2, engine_counter(g, eopt));
-    }
-    cbar.clear();
-    std::string text;
-    if (json) write_classification_json(&text, c, g, "sweep", copt2);
-    else write_classification_text(&text, c, g);
-    std::cout << text << std::flush;
-    if (!plot_path.empty()) {
-      std::string why;
-      const std::string name = preset_json(spec) ? spec : "custom geometry " + spec;
-      if (!plot_classification(c, "Cusp points against L1: " + name, plot_path, &why)) {
-        std::cerr << "cuspidal sweep: --plot: " << why << "\n";
-        return kExitInternal;
-      }
-    }
-    if (c.interrupted) {
-      std::cerr << "cuspidal sweep: interrupted; the output holds what was done\n";
-      return 130;
-    }
-    return kExitOk;
+    ClassificationOptions copt2 = classification_options(flags, {digits_s, threads_s, route_s, timeout_s, at_events});
+    copt2.from = from;
+    copt2.to = to;
+    ClassificationRun run;
+    run.command = "sweep";
+    run.spec = spec;
+    run.json = json;
+    run.plot_path = plot_path;
+    run.progress_flag = progress_flag;
+    run.no_progress = no_progress;
+    return run_classification(g, copt2, run);
   }
   if (at_events) throw InputError("--at-events", "needs --method critical-values");
   if (flags.given("--digits")) throw InputError("--digits", "needs --method critical-values");

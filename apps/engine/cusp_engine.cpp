@@ -124,17 +124,13 @@ class SliceRun {
 
   // The paper's route unless the platform is flat (then Eq. 11 is void) or the user asks.
   void build_route() {
-    route_ = options_.route == RouteChoice::Whitney ? Route::Whitney : Route::Paper;
-    if (options_.route == RouteChoice::Auto) {
-      route_ = s_.flat ? Route::Whitney : Route::Paper;
+    route_ = route_for(options_.route, s_.flat);
+    if (options_.route == RouteChoice::Auto)
       rep_.route_reason = s_.flat ? "flat platform (q = 0): dGamma/dtheta is singular everywhere and Eq. 11 carries "
                                     "no information; Whitney's condition on the pose map is used"
                                   : "the paper's Eqs. 6 and 11";
-    }
-    if (route_ == Route::Paper && s_.flat) {
-      route_ = Route::Whitney;
+    else if (options_.route == RouteChoice::Paper && s_.flat)
       rep_.route_reason = "flat platform: the paper's route is void, switched to Whitney's condition";
-    }
     const auto t0 = Clock::now();
     eq_ = route_ == Route::Paper ? paper_route(s_, sys_, options_.threads) : whitney_route(s_);
     rep_.timings_ms.build = ms_since(t0);

@@ -172,8 +172,7 @@ int Classification::max_count() const {
 Classification classify_over_L1(const Geometry& g, const ClassificationOptions& opt, const SliceCounter& counter) {
   const auto t_all = Clock::now();
   Classification out;
-  const bool whitney = opt.route == RouteChoice::Whitney || (opt.route == RouteChoice::Auto && g.flat_platform());
-  out.route = whitney ? Route::Whitney : Route::Paper;
+  out.route = route_for(opt.route, g.flat_platform());  // the slice engine's rule
 
   // Ctrl-C and --timeout reach every step below through this thread's stop token.
   const StopToken token(opt.stop, opt.timeout_s);
@@ -423,6 +422,12 @@ namespace {
 
 std::string upper_text(const std::optional<mpq_class>& x) { return x ? number(*x) : "inf"; }
 
+// Where the classification cannot run (a congruent design, an unproved Q), the sampled route
+// still certifies the count slice by slice.
+constexpr const char* kFallback =
+    "cuspidal sweep --method sample --from A --to B (certified slices, located transitions, interval proofs)";
+bool names_fallback(const Classification& c) { return !c.failure.empty() && !c.interrupted && !c.stopped_by_time; }
+
 std::string proof_basis(const CuspPolynomialProof& p) {
   return "reconstructed modulo primes, then proved: P_d R = R_d P (R = Res_t of the family's equations, P = Q "
          "times the loci) checked exactly at " + std::to_string(p.slices) + " integer slices, one more than its "
@@ -477,6 +482,7 @@ void write_classification_json(std::string* out, const Classification& c, const 
   w.key("stopped_by_time").value(c.stopped_by_time);
   w.key("events_undecided").value(c.events_undecided);
   if (!c.failure.empty()) w.key("uncertified_reason").value(c.failure);
+  if (names_fallback(c)) w.key("fallback").value(kFallback);
   // Gaps not computed (a run stopped by SIGINT): exactly what is undecided.
   // (Stopped before the gaps were known: the whole range.) Critical values whose own count was
   // not computed are listed with `what: "critical value"`.
@@ -629,6 +635,7 @@ void write_classification_text(std::string* out, const Classification& c, const 
        " in L1 over " + c.field + "; discriminant degree " + std::to_string(c.critical_polynomial_degree) +
        (c.proof.proved ? "; proved at " + std::to_string(c.proof.slices) + " integer slices" : "") + "\n";
   if (!c.failure.empty()) s += "NOT certified: " + c.failure + "\n";
+  if (names_fallback(c)) s += "Fallback: " + std::string(kFallback) + "\n";
   if ((c.interrupted || c.stopped_by_time) && c.failure.empty()) {
     long gaps = 0, events = 0;
     for (const auto& gap : c.gaps) gaps += !gap.done;
