@@ -70,6 +70,19 @@ for sig in INT TERM; do
   echo "SIG$sig stopped design in $ms ms"
 done
 
+# The route: a flat platform takes Whitney's route in design as in cusps, whatever --route says;
+# a design that cannot be classified (congruent) names the sampled route as its fallback.
+for cmd in "design --geometry 12,5,0,6,4,2 --route paper --json --no-progress" \
+           "cusps --geometry 12,5,0,6,4,2 --L1 10 --route paper --json"; do
+  # shellcheck disable=SC2086
+  "$bin" $cmd >"$tmp/r.json" 2>/dev/null
+  python3 -c "import json,sys; assert json.load(open(sys.argv[1]))['route'] == 'whitney-pose-map'" "$tmp/r.json" \
+    || { echo "FAIL: $cmd: not Whitney's route"; fail=1; }
+done
+"$bin" design --geometry 5,16/5,12/5,5,3,4 --json --no-progress >"$tmp/c.json" 2>/dev/null
+python3 -c "import json,sys; o=json.load(open(sys.argv[1])); assert not o['certified'] and 'method sample' in o['fallback']" \
+  "$tmp/c.json" || { echo "FAIL: a congruent design does not name the fallback"; fail=1; }
+
 # Bad flags: exit 2 naming the flag.
 for args in "--timeout -1" "--timeout x" "--timeout 1e9999" "--threads 0" "--digits 0"; do
   # shellcheck disable=SC2086
