@@ -29,6 +29,7 @@
 #include <stdexcept>
 
 #include "algebra/exact_number.hpp"
+#include "algebra/stopwatch.hpp"
 #include "apps/batch/batch.hpp"
 #include "apps/batch/csv_output.hpp"
 #include "apps/files/files.hpp"
@@ -45,9 +46,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
 
 const char* run_input_name(RunInput which) {
   switch (which) {

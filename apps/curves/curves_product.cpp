@@ -1,4 +1,5 @@
 #include "apps/curves/curves_product.hpp"
+#include "algebra/stopwatch.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -15,7 +16,6 @@ namespace cuspidal {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 constexpr double kPi = 3.14159265358979323846;
 
 std::string num(double v, int sig = 12) {

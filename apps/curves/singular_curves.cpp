@@ -1,4 +1,5 @@
 #include "apps/curves/singular_curves.hpp"
+#include "algebra/stopwatch.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -31,7 +32,6 @@ size_t SingularCurves::vertex_count() const {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 constexpr double kPi = 3.14159265358979323846;
 

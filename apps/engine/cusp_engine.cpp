@@ -1,4 +1,5 @@
 #include "apps/engine/cusp_engine.hpp"
+#include "algebra/stopwatch.hpp"
 
 #include "algebra/stop.hpp"
 
@@ -27,7 +28,6 @@ namespace {
 
 using namespace engine;
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 void fill_geometry(CuspReport* rep, const Geometry& g, const mpq_class& L1, const std::string& L1_text,
                    const ScaledSlice& s) {

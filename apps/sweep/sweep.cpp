@@ -12,6 +12,7 @@
 // the number of threads (only an exhausted wall-clock budget can make it do so, and that is
 // reported).
 #include "apps/sweep/sweep.hpp"
+#include "algebra/stopwatch.hpp"
 
 #include <flint/flint.h>
 
@@ -32,7 +33,6 @@ namespace cuspidal {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 // A pool that runs tasks which may push further tasks; run() returns when the queue is empty
 // and no task is running, or as soon as the in-flight tasks finish after `stop` is set.
