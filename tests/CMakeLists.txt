@@ -1,20 +1,36 @@
 find_package(Catch2 REQUIRED)
 include(Catch)
 
-# Unit and property tests: every tests/test_*.cpp goes into one Catch2 executable; each
-# TEST_CASE becomes its own ctest entry (so ctest -j runs them in parallel).
+# Unit and property tests, linked per layer: a test file that includes no apps/ header is a test
+# of the core (algebra, kinematics, roots, elimination) and links the core libraries only
+# (cuspidal_core_tests); the others link the command line (cuspidal_tests). Each TEST_CASE
+# becomes its own ctest entry (so ctest -j runs them in parallel).
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/independent/*.cpp)
-add_executable(cuspidal_tests catch_main.cpp ${TEST_SOURCES})
+set(CORE_TEST_SOURCES)
+set(APP_TEST_SOURCES)
+foreach(f ${TEST_SOURCES})
+  file(STRINGS ${f} app_includes REGEX "^#include \"apps/")
+  if(app_includes)
+    list(APPEND APP_TEST_SOURCES ${f})
+  else()
+    list(APPEND CORE_TEST_SOURCES ${f})
+  endif()
+endforeach()
+add_executable(cuspidal_core_tests catch_main.cpp ${CORE_TEST_SOURCES})
+target_link_libraries(cuspidal_core_tests cuspidal_elimination Catch2::Catch2)
+add_executable(cuspidal_tests catch_main.cpp ${APP_TEST_SOURCES})
 target_link_libraries(cuspidal_tests cuspidal_cli Catch2::Catch2)
-target_include_directories(cuspidal_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # CGAL (header-only here) is the independent implementation the resultant is checked against.
 find_package(CGAL QUIET)
-if(CGAL_FOUND)
-  target_link_libraries(cuspidal_tests CGAL::CGAL)
-  target_compile_definitions(cuspidal_tests PRIVATE CUSPIDAL_HAVE_CGAL=1)
-endif()
-catch_discover_tests(cuspidal_tests PROPERTIES ENVIRONMENT "CUSPIDAL_BIN=$<TARGET_FILE:cuspidal>")
+foreach(t cuspidal_core_tests cuspidal_tests)
+  target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(CGAL_FOUND)
+    target_link_libraries(${t} CGAL::CGAL)
+    target_compile_definitions(${t} PRIVATE CUSPIDAL_HAVE_CGAL=1)
+  endif()
+  catch_discover_tests(${t} PROPERTIES ENVIRONMENT "CUSPIDAL_BIN=$<TARGET_FILE:cuspidal>")
+endforeach()
 
 # The parsers' fuzz targets: replayed over their seed corpus everywhere, fuzzed with libFuzzer
 # in a -DCUSPIDAL_FUZZ=ON build (tests/fuzz/CMakeLists.txt).

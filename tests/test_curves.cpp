@@ -308,10 +308,6 @@ TEST_CASE("curves: the flat platform zein2006b (Fig. 5) is traced from det dF", 
 }
 
 TEST_CASE("curves: images have the requested size, PNG < 300 KB, SVG parses", "[curves]") {
-  if (!plot::available()) {
-    WARN("built without Cairo: image checks skipped");
-    return;
-  }
   const Geometry g = geometry(kZein2006);
   CurvesRequest req;
   req.geometry_spec = "zein2006";
@@ -325,9 +321,27 @@ TEST_CASE("curves: images have the requested size, PNG < 300 KB, SVG parses", "[
   std::string err;
   for (const auto& [name, fig] : {std::make_pair(std::string("joint"), joint_figure(g, req, p)),
                                   std::make_pair(std::string("pose"), pose_figure(g, req, p))}) {
-    const std::string png = dir + "/" + name + ".png", svg = dir + "/" + name + ".svg";
-    REQUIRE(plot::render(fig, png, "png", &err));
+    // SVG is the project's own writer: checked in every build.
+    const std::string svg = dir + "/" + name + ".svg";
     REQUIRE(plot::render(fig, svg, "svg", &err));
+    const std::string sd = slurp(svg);
+    std::string root;
+    CHECK(xml_well_formed(sd, &root));
+    CHECK(root.rfind("svg", 0) == 0);
+    CHECK(root.find("width=\"640") != std::string::npos);
+    CHECK(root.find("height=\"480") != std::string::npos);
+    CHECK(sd.size() < 300 * 1024);
+    CHECK(sd.find("<path") != std::string::npos);
+    // PNG needs Cairo; without it the request is refused with a reason, never a broken file.
+    const std::string png = dir + "/" + name + ".png";
+    if (!plot::available()) {
+      std::string why;
+      CHECK_FALSE(plot::render(fig, png, "png", &why));
+      CHECK_FALSE(why.empty());
+      CHECK_FALSE(std::filesystem::exists(png));
+      continue;
+    }
+    REQUIRE(plot::render(fig, png, "png", &err));
     const std::string pd = slurp(png);
     REQUIRE(pd.size() > 24);
     CHECK(pd.size() < 300 * 1024);
@@ -338,14 +352,6 @@ TEST_CASE("curves: images have the requested size, PNG < 300 KB, SVG parses", "[
     CHECK(be32(u + 20) == 480);
     // Not blank: many distinct bytes in the compressed stream is weak; check the size instead.
     CHECK(pd.size() > 5000);
-    const std::string sd = slurp(svg);
-    std::string root;
-    CHECK(xml_well_formed(sd, &root));
-    CHECK(root.rfind("svg", 0) == 0);
-    CHECK(root.find("width=\"640") != std::string::npos);
-    CHECK(root.find("height=\"480") != std::string::npos);
-    CHECK(sd.size() < 300 * 1024);
-    CHECK(sd.find("<path") != std::string::npos);
   }
   std::filesystem::remove_all(dir);
 }

@@ -5,11 +5,25 @@
 
 #include "elimination/cusp_polynomial_proof.hpp"
 #include "elimination/l1_family.hpp"
-#include "apps/io/geometry_input.hpp"
+#include "kinematics/geometry.hpp"
+#include "test_geometries.hpp"
 
 using namespace cuspidal;
 
 namespace {
+
+// "zein2006" or six comma-separated exact numbers.
+Geometry design(const std::string& spec) {
+  if (spec == "zein2006") return cuspidal_test::geometry(cuspidal_test::kZein2006);
+  std::array<std::string, 6> v;
+  size_t start = 0;
+  for (int i = 0; i < 6; ++i) {
+    const size_t comma = spec.find(',', start);
+    v[size_t(i)] = spec.substr(start, comma - start);
+    start = comma + 1;
+  }
+  return cuspidal_test::geometry(v);
+}
 
 ZwPoly2 times_t1_plus(const ZwPoly2& Q, long a, const QuadraticField& K) {
   ZwPoly2 f{IntPoly2(0, 1), IntPoly2(0, 0)};
@@ -26,7 +40,7 @@ TEST_CASE("cusp polynomial proof: proved on every class (a general design, simil
           "collinear with a flat platform), the same with 1 and 2 threads", "[family][proof]") {
   for (const char* spec : {"zein2006", "12,6,8,6,5,5", "28,18,-24,14,13,15", "12,5,0,6,4,5", "12,5,0,6,4,2"}) {
     CAPTURE(spec);
-    const Geometry g = resolve_geometry(spec);
+    const Geometry g = design(spec);
     const Route route = g.flat_platform() ? Route::Whitney : Route::Paper;
     const CuspFamily fam = cusp_family(g, route, 2);
     CAPTURE(fam.proof.reason);
@@ -47,7 +61,7 @@ TEST_CASE("cusp polynomial proof: a wrong Q, a Q with a factor too many, or with
           "[family][proof]") {
   for (const char* spec : {"zein2006", "20,64/5,48/5,5,3,4"}) {
     CAPTURE(spec);
-    const Geometry g = resolve_geometry(spec);
+    const Geometry g = design(spec);
     const CuspFamily fam = cusp_family(g, Route::Paper, 2);
     REQUIRE(fam.proof.proved);
     const QuadraticField& K = fam.equations.field;
@@ -76,7 +90,7 @@ TEST_CASE("cusp polynomial proof: a wrong Q, a Q with a factor too many, or with
 
 TEST_CASE("cusp polynomial proof: wrong equations, missing loci, the mirror platform's loci, or unproved equations "
           "are refused", "[family][proof]") {
-  const Geometry g = resolve_geometry("zein2006");
+  const Geometry g = design("zein2006");
   const CuspFamily fam = cusp_family(g, Route::Paper, 2);
   REQUIRE(fam.proof.proved);
   REQUIRE_FALSE(fam.equations.field.is_rational());
