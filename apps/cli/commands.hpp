@@ -25,7 +25,7 @@ const std::vector<Command>& commands();
 std::string summary_of(const std::string& name);
 int run_guarded(const Command& c, const std::vector<std::string>& args);
 
-// One per file apps/cmd_<name>.cpp.
+// One per file apps/cli/cmd_<name>.cpp (design and sweep share apps/cli/classification_run.cpp).
 int run_cusps(const std::vector<std::string>& args);
 int run_dk(const std::vector<std::string>& args);
 int run_curves(const std::vector<std::string>& args);
