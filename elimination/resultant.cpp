@@ -1,7 +1,5 @@
 #include "elimination/resultant.hpp"
 
-#include "algebra/stop.hpp"
-
 #include <flint/fmpz_poly.h>
 #include <flint/nmod_poly.h>
 #include <flint/nmod_vec.h>
@@ -13,6 +11,7 @@
 #include <vector>
 
 #include "algebra/parallel.hpp"
+#include "elimination/modular.hpp"
 
 namespace cuspidal {
 namespace {
@@ -34,28 +33,6 @@ mpz_class sum_of_squares(const std::vector<mpz_class>& v) {
   for (const auto& x : v) s += x * x;
   return s;
 }
-
-}  // namespace
-
-std::vector<NmodPoly> image_mod(const ZwPoly2& f, ulong p, ulong root) {
-  const int dt = f.deg2(), d1 = f.deg1();
-  std::vector<NmodPoly> out;
-  out.reserve(dt + 1);
-  nmod_t mod;
-  nmod_init(&mod, p);
-  for (int j = 0; j <= dt; ++j) {
-    out.emplace_back(p);
-    for (int i = 0; i <= d1; ++i) {
-      ulong a = mpz_fdiv_ui(f.a.get(i, j).get_mpz_t(), p);
-      ulong b = mpz_fdiv_ui(f.b.get(i, j).get_mpz_t(), p);
-      ulong v = nmod_add(a, nmod_mul(b, root, mod), mod);
-      if (v) nmod_poly_set_coeff_ui(out[j].get(), i, v);
-    }
-  }
-  return out;
-}
-
-namespace {
 
 // p(x) mod p by Horner with the inline reduction (FLINT's evaluation calls a double-word
 // reduction function per coefficient, which was a tenth of a slice).
@@ -230,10 +207,8 @@ long resultant_bound_bits(const ZwPoly2& f, const ZwPoly2& g, const QuadraticFie
 
 namespace {
 
-// The images of Res_t(f, g) (a and b parts) modulo one prime, or false for an unlucky prime.
+// The images of Res_t(f, g) (a and b parts) modulo one prime.
 struct PrimeImage {
-  ulong p = 0, root = 0;
-  bool ok = false;
   std::vector<ulong> a, b;  // coefficient vectors
 };
 
@@ -319,8 +294,10 @@ void coefficients_at_pm(const PartsMod& f, const PointPowers& pw, ulong root, bo
 
 // Points +-1, +-2, ... (a pair is skipped when a leading coefficient vanishes at either point in
 // either embedding, so no degree drop changes the Sylvester resultant), at least N + 1 of them.
-void image_of_resultant(const ZwPoly2& f, const ZwPoly2& g, long N, bool rational, PrimeImage* out) {
-  const ulong p = out->p, root = out->root;
+// False for an unlucky prime (too few such points).
+bool image_of_resultant(const SplitPrime& q, const ZwPoly2& f, const ZwPoly2& g, long N, bool rational,
+                        PrimeImage* out) {
+  const ulong p = q.p, root = q.root;
   if (p >= kDotPrimeLimit) throw std::logic_error("image_of_resultant: a prime beyond the range of dot()");
   nmod_t mod;
   nmod_init(&mod, p);
@@ -335,16 +312,15 @@ void image_of_resultant(const ZwPoly2& f, const ZwPoly2& g, long N, bool rationa
   std::vector<ulong> xs;
   std::vector<std::vector<ulong>> A[2], B[2];  // per embedding, per point
   std::array<std::vector<ulong>, 4> ca, cb;
-  bool ok = true;
   PointPowers pw;
-  const size_t half = std::max<size_t>(1, std::max(big.half, small.half));
-  pw.of_u2.resize(half);
+  const size_t powers = std::max<size_t>(1, std::max(big.half, small.half));
+  pw.of_u2.resize(powers);
   for (ulong u = 1; long(xs.size()) <= N; ++u) {
-    if (u > ulong(40 * (N + 10)) || 2 * u >= p) { ok = false; break; }
+    if (u > ulong(40 * (N + 10)) || 2 * u >= p) return false;
     pw.u = u;
     const ulong u2 = nmod_mul(u, u, mod);
     pw.of_u2[0] = 1;
-    for (size_t k = 1; k < half; ++k) pw.of_u2[k] = nmod_mul(pw.of_u2[k - 1], u2, mod);
+    for (size_t k = 1; k < powers; ++k) pw.of_u2[k] = nmod_mul(pw.of_u2[k - 1], u2, mod);
     coefficients_at_pm(big, pw, root, rational, mod, &ca);
     coefficients_at_pm(small, pw, root, rational, mod, &cb);
     bool good = true;
@@ -359,117 +335,69 @@ void image_of_resultant(const ZwPoly2& f, const ZwPoly2& g, long N, bool rationa
       }
   }
   std::vector<ulong> v[2];
-  if (ok) {
-    for (int e = 0; e < E; ++e) {
-      const int a = int(A[e][0].size()) - 1, b = int(B[e][0].size()) - 1;
-      if (b == 0) {
-        v[e].resize(xs.size());
-        for (size_t k = 0; k < xs.size(); ++k) v[e][k] = a == 0 ? 1 : nmod_pow_ui(B[e][k][0], ulong(a), mod);
-      } else {
-        lockstep_resultants(&A[e], &B[e], mod, &v[e]);
-      }
-      if (negate)
-        for (auto& x : v[e]) x = nmod_neg(x, mod);
-    }
-    // The a and b parts from the two embeddings, then each split into its even and odd parts
-    // from the values at +-u: R(t1) = E(t1^2) + t1 O(t1^2), interpolated at the M points u^2
-    // with one subproduct tree for the four interpolations.
-    const size_t M = xs.size() / 2;
-    std::vector<ulong> va(xs.size()), vb(rational ? 0 : xs.size());
-    if (rational) {
-      va = v[0];
+  for (int e = 0; e < E; ++e) {
+    const int a = int(A[e][0].size()) - 1, b = int(B[e][0].size()) - 1;
+    if (b == 0) {
+      v[e].resize(xs.size());
+      for (size_t k = 0; k < xs.size(); ++k) v[e][k] = a == 0 ? 1 : nmod_pow_ui(B[e][k][0], ulong(a), mod);
     } else {
-      const ulong half = n_invmod(2, p), inv2root = n_invmod(nmod_mul(2, root, mod), p);
-      for (size_t k = 0; k < xs.size(); ++k) {
-        va[k] = nmod_mul(nmod_add(v[0][k], v[1][k], mod), half, mod);
-        vb[k] = nmod_mul(nmod_sub(v[0][k], v[1][k], mod), inv2root, mod);
-      }
+      lockstep_resultants(&A[e], &B[e], mod, &v[e]);
     }
-    std::vector<ulong> squares(M), inv2u(M);
+    if (negate)
+      for (auto& x : v[e]) x = nmod_neg(x, mod);
+  }
+  // The a and b parts from the two embeddings, then each split into its even and odd parts
+  // from the values at +-u: R(t1) = E(t1^2) + t1 O(t1^2), interpolated at the M points u^2
+  // with one subproduct tree for the four interpolations.
+  const size_t M = xs.size() / 2;
+  std::vector<ulong> va(xs.size()), vb(rational ? 0 : xs.size());
+  if (rational) {
+    va = v[0];
+  } else {
+    const PartsFromEmbeddings parts(q);
+    for (size_t k = 0; k < xs.size(); ++k) {
+      va[k] = parts.a(v[0][k], v[1][k]);
+      vb[k] = parts.b(v[0][k], v[1][k]);
+    }
+  }
+  std::vector<ulong> squares(M), inv2u(M);
+  for (size_t k = 0; k < M; ++k) {
+    squares[k] = nmod_mul(xs[2 * k], xs[2 * k], mod);
+    inv2u[k] = nmod_add(xs[2 * k], xs[2 * k], mod);
+  }
+  batch_invert(&inv2u, mod);
+  const ulong half = n_invmod(2, p);
+  struct Tree {  // freed on every path, a bad_alloc included
+    mp_ptr* t;
+    slong n;
+    ~Tree() { _nmod_poly_tree_free(t, n); }
+  } owner{_nmod_poly_tree_alloc(slong(M)), slong(M)};
+  mp_ptr* tree = owner.t;
+  _nmod_poly_tree_build(tree, squares.data(), slong(M), mod);
+  std::vector<ulong> weights(M);
+  _nmod_poly_interpolation_weights(weights.data(), tree, slong(M), mod);
+  auto interpolate = [&](const std::vector<ulong>& vals, std::vector<ulong>* coeffs) {
+    std::vector<ulong> e(M), o(M), pe(M), po(M);
     for (size_t k = 0; k < M; ++k) {
-      squares[k] = nmod_mul(xs[2 * k], xs[2 * k], mod);
-      inv2u[k] = nmod_add(xs[2 * k], xs[2 * k], mod);
+      e[k] = nmod_mul(nmod_add(vals[2 * k], vals[2 * k + 1], mod), half, mod);
+      o[k] = nmod_mul(nmod_sub(vals[2 * k], vals[2 * k + 1], mod), inv2u[k], mod);
     }
-    batch_invert(&inv2u, mod);
-    const ulong half = n_invmod(2, p);
-    struct Tree {  // freed on every path, a bad_alloc included
-      mp_ptr* t;
-      slong n;
-      ~Tree() { _nmod_poly_tree_free(t, n); }
-    } owner{_nmod_poly_tree_alloc(slong(M)), slong(M)};
-    mp_ptr* tree = owner.t;
-    _nmod_poly_tree_build(tree, squares.data(), slong(M), mod);
-    std::vector<ulong> weights(M);
-    _nmod_poly_interpolation_weights(weights.data(), tree, slong(M), mod);
-    auto interpolate = [&](const std::vector<ulong>& vals, std::vector<ulong>* coeffs) {
-      std::vector<ulong> e(M), o(M), pe(M), po(M);
-      for (size_t k = 0; k < M; ++k) {
-        e[k] = nmod_mul(nmod_add(vals[2 * k], vals[2 * k + 1], mod), half, mod);
-        o[k] = nmod_mul(nmod_sub(vals[2 * k], vals[2 * k + 1], mod), inv2u[k], mod);
-      }
-      _nmod_poly_interpolate_nmod_vec_fast_precomp(pe.data(), e.data(), tree, weights.data(), slong(M), mod);
-      _nmod_poly_interpolate_nmod_vec_fast_precomp(po.data(), o.data(), tree, weights.data(), slong(M), mod);
-      coeffs->assign(2 * M, 0);
-      for (size_t k = 0; k < M; ++k) {
-        (*coeffs)[2 * k] = pe[k];
-        (*coeffs)[2 * k + 1] = po[k];
-      }
-      while (!coeffs->empty() && coeffs->back() == 0) coeffs->pop_back();
-    };
-    interpolate(va, &out->a);
-    if (!rational) interpolate(vb, &out->b);
-    else out->b.clear();
-  }
-  out->ok = ok;
-}
-
-// The polynomial whose coefficients are congruent to the images modulo their primes, with
-// symmetric residues: one product tree over all the primes, then each coefficient recombined
-// at once (folding the primes in one at a time costs quadratically in their count).
-void crt_combine(ZPoly* out, const std::vector<const std::vector<ulong>*>& images, const std::vector<ulong>& primes) {
-  size_t len = 0;
-  for (const auto* v : images) len = std::max(len, v->size());
-  fmpz_poly_zero(out->get());
-  if (len == 0) return;
-  fmpz_comb_t comb;
-  fmpz_comb_temp_t temp;
-  fmpz_comb_init(comb, primes.data(), slong(primes.size()));
-  fmpz_comb_temp_init(temp, comb);
-  std::vector<ulong> residues(primes.size());
-  fmpz_poly_fit_length(out->get(), slong(len));
-  for (size_t k = 0; k < len; ++k) {
-    for (size_t j = 0; j < images.size(); ++j) residues[j] = k < images[j]->size() ? (*images[j])[k] : 0;
-    fmpz_multi_CRT_ui(out->get()->coeffs + k, residues.data(), comb, temp, 1);
-  }
-  _fmpz_poly_set_length(out->get(), slong(len));
-  _fmpz_poly_normalise(out->get());
-  fmpz_comb_temp_clear(temp);
-  fmpz_comb_clear(comb);
+    _nmod_poly_interpolate_nmod_vec_fast_precomp(pe.data(), e.data(), tree, weights.data(), slong(M), mod);
+    _nmod_poly_interpolate_nmod_vec_fast_precomp(po.data(), o.data(), tree, weights.data(), slong(M), mod);
+    coeffs->assign(2 * M, 0);
+    for (size_t k = 0; k < M; ++k) {
+      (*coeffs)[2 * k] = pe[k];
+      (*coeffs)[2 * k + 1] = po[k];
+    }
+    while (!coeffs->empty() && coeffs->back() == 0) coeffs->pop_back();
+  };
+  interpolate(va, &out->a);
+  if (!rational) interpolate(vb, &out->b);
+  else out->b.clear();
+  return true;
 }
 
 }  // namespace
-
-ulong next_prime_above(ulong p) {
-  // n_nextprime from 2^62 onwards (tests/test_modular_resultant.cpp checks the table against it).
-  static const ulong above_2_62[] = {
-      0x4000000000000087ul, 0x40000000000000a9ul, 0x40000000000000b1ul, 0x40000000000000bbul, 0x40000000000000bdul,
-      0x40000000000000c1ul, 0x40000000000000fdul, 0x4000000000000115ul, 0x400000000000012ful, 0x4000000000000157ul,
-      0x4000000000000171ul, 0x4000000000000177ul, 0x4000000000000181ul, 0x4000000000000183ul, 0x400000000000019ful,
-      0x40000000000001abul, 0x40000000000001bdul, 0x40000000000001c9ul, 0x40000000000001e3ul, 0x400000000000020dul,
-      0x400000000000021ful, 0x400000000000022ful, 0x400000000000023dul, 0x4000000000000261ul, 0x4000000000000267ul,
-      0x40000000000002b9ul, 0x40000000000002c1ul, 0x400000000000031bul, 0x4000000000000331ul, 0x4000000000000373ul,
-      0x4000000000000379ul, 0x40000000000003b5ul, 0x40000000000003f7ul, 0x4000000000000423ul, 0x4000000000000487ul,
-      0x4000000000000505ul, 0x4000000000000511ul, 0x4000000000000517ul, 0x400000000000053bul, 0x4000000000000555ul,
-      0x4000000000000561ul, 0x4000000000000573ul, 0x400000000000058bul, 0x40000000000005d7ul, 0x40000000000005eful,
-      0x4000000000000645ul, 0x4000000000000657ul, 0x4000000000000681ul, 0x40000000000006c1ul, 0x40000000000006cful,
-      0x40000000000006d3ul, 0x400000000000071bul, 0x400000000000074dul, 0x4000000000000771ul, 0x4000000000000799ul,
-      0x400000000000079bul, 0x40000000000007ddul, 0x4000000000000825ul, 0x400000000000089bul, 0x40000000000008bful,
-      0x400000000000091ful, 0x4000000000000931ul, 0x4000000000000945ul, 0x4000000000000973ul};
-  const ulong* end = above_2_62 + sizeof above_2_62 / sizeof above_2_62[0];
-  if (p >= (UWORD(1) << 62) && p < end[-1]) return *std::upper_bound(above_2_62, end, p);
-  if (p == (UWORD(1) << 61)) return 0x200000000000000ful;
-  return n_nextprime(p, 1);
-}
 
 ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const QuadraticField& K, ResultantStats* stats,
                       int threads) {
@@ -483,50 +411,23 @@ ZwPoly resultant_in_t(const ZwPoly2& f_in, const ZwPoly2& g_in, const QuadraticF
   const long N = long(m) * g.deg1() + long(n) * f.deg1();  // degree bound in t1
   const long bound_bits = resultant_bound_bits(f, g, K) + 1;  // sign
 
-  std::vector<PrimeImage> good;  // the images of the primes used, in order
-  Fmpz modulus;
-  fmpz_one(modulus.get());
-  ulong p = (UWORD(1) << 62);
-  threads = std::max(1, threads);
-  while (long(fmpz_bits(modulus.get())) <= bound_bits) {
-    // The primes still needed (each adds 62 bits), computed in parallel, combined in order.
-    const long missing = (bound_bits - long(fmpz_bits(modulus.get()))) / 62 + 1;
-    std::vector<PrimeImage> batch;
-    while (long(batch.size()) < missing) {
-      p = next_prime_above(p);
-      ulong root = 0;
-      if (!rational) {
-        const ulong Dp = mpz_fdiv_ui(K.D().get_mpz_t(), p);
-        if (Dp == 0) continue;
-        root = n_sqrtmod(Dp, p);
-        if (root == 0) continue;  // D is not a square mod p
-      }
-      PrimeImage im;
-      im.p = p;
-      im.root = root;
-      batch.push_back(std::move(im));
-    }
-    stop_point();
-    parallel_for(threads, batch.size(), [&](size_t k) { image_of_resultant(f, g, N, rational, &batch[k]); });
-    for (auto& im : batch) {
-      if (!im.ok) continue;
-      fmpz_mul_ui(modulus.get(), modulus.get(), im.p);
-      good.push_back(std::move(im));
-    }
-  }
-  const int primes = int(good.size());
-  std::vector<ulong> moduli;
+  // The primes (those just above 2^62, within the range of dot()) computed in parallel,
+  // combined in order.
+  SplitPrimes primes(K, UWORD(1) << 62);
+  const BoundedImages<PrimeImage> good = images_for_bound<PrimeImage>(
+      bound_bits, &primes, threads,
+      [&](const SplitPrime& q, PrimeImage* im) { return image_of_resultant(q, f, g, N, rational, im); });
   std::vector<const std::vector<ulong>*> a_images, b_images;
-  for (const auto& im : good) {
-    moduli.push_back(im.p);
+  for (const auto& im : good.images) {
     a_images.push_back(&im.a);
     b_images.push_back(&im.b);
   }
   ZwPoly R;
-  parallel_for(threads, rational ? 1 : 2,
-               [&](size_t part) { crt_combine(part == 0 ? &R.a : &R.b, part == 0 ? a_images : b_images, moduli); });
+  parallel_for(threads, rational ? 1 : 2, [&](size_t part) {
+    (part == 0 ? R.a : R.b) = combine_images(part == 0 ? a_images : b_images, good.primes);
+  });
   if (stats) {
-    stats->primes = primes;
+    stats->primes = int(good.primes.size());
     stats->points = int(N + 1);
     stats->bound_bits = bound_bits;
   }

@@ -6,7 +6,8 @@
 // neither leading coefficient in t vanishes (so no degree drop changes the Sylvester
 // resultant); (R+ + R-)/2 and (R+ - R-)/(2 sqrt D) are the a and b parts mod p.
 // The number of primes comes from Hadamard's bound on the Sylvester determinant at |t1| = 1,
-// computed exactly in integers, so the result is exact, not "stable with high probability".
+// computed exactly in integers, so the result is exact, not "stable with high probability"
+// (elimination/modular: images_for_bound, combine_images).
 #pragma once
 #include <flint/nmod_poly.h>
 
@@ -14,6 +15,7 @@
 
 #include "algebra/owners.hpp"
 #include "algebra/zw_poly.hpp"
+#include "elimination/modular.hpp"  // the primes, images, Chinese remaindering (next_prime_above)
 
 namespace cuspidal {
 
@@ -30,21 +32,15 @@ struct ResultantStats {
 ZwPoly resultant_in_t(const ZwPoly2& f, const ZwPoly2& g, const QuadraticField& K, ResultantStats* stats = nullptr,
                       int threads = 1);
 
-// The smallest prime above p, as n_nextprime(p, 1). The primes the engine uses, those just above
-// 2^62 (the resultants) and 2^61 (division counts), come from a table: the primality tests were
-// 1.6 M instructions of a slice.
-ulong next_prime_above(ulong p);
-
 // Hadamard bound (bits) for the coefficients of Res_t(f, g) in either real embedding.
 long resultant_bound_bits(const ZwPoly2& f, const ZwPoly2& g, const QuadraticField& K);
 
 // The modular kernel of the above, for other evaluation/interpolation schemes (the family over
-// L1 of elimination/l1_family.hpp):
-// the image of f mod p with w -> root, one polynomial in t1 per power of t (index = power);
-std::vector<NmodPoly> image_mod(const ZwPoly2& f, ulong p, ulong root);
-// Res_t of two such images (their last entries are the formal leading coefficients in t, which
-// must be nonzero) as a polynomial in t1 of degree <= N, interpolated from N + 1 points where
-// neither leading coefficient vanishes. False when they vanish identically or too few points exist.
+// L1 of elimination/l1_family.hpp): Res_t of two images modulo p (image_mod of
+// elimination/modular: one polynomial in t1 per power of t; their last entries are the formal
+// leading coefficients in t, which must be nonzero) as a polynomial in t1 of degree <= N,
+// interpolated from N + 1 points where neither leading coefficient vanishes. False when they
+// vanish identically or too few points exist.
 bool resultant_image(const std::vector<NmodPoly>& f, const std::vector<NmodPoly>& g, long N, NmodPoly* out);
 
 // The kernel of resultant_image: Res(A[k], B[k]) mod p for every k, the coefficient vectors
