@@ -2,10 +2,10 @@
 
 #include <flint/fmpz_poly_factor.h>
 #include <flint/nmod_poly.h>
-#include <flint/ulong_extras.h>
 
 #include "algebra/owners.hpp"
 
+#include "elimination/modular.hpp"
 #include "elimination/quotient.hpp"
 #include "kinematics/slice_equations.hpp"
 #include "roots/configuration.hpp"
@@ -248,33 +248,24 @@ bool has_t_content(const ZwPoly2& f, const QuadraticField& K) {
   // Quick proof of "no": the gcd of the rows modulo a prime p where D is a square (w -> a root
   // of D mod p) has at least the degree of the true gcd when no leading coefficient vanishes
   // mod p, so a constant gcd there settles it. Otherwise the exact gcd over K decides.
-  for (ulong p = (UWORD(1) << 61) + 1;; ++p) {
-    p = n_nextprime(p, 1);
-    ulong root = 0;
-    if (!K.is_rational()) {
-      const ulong Dp = mpz_fdiv_ui(K.D().get_mpz_t(), p);
-      if (Dp == 0 || (root = n_sqrtmod(Dp, p)) == 0) continue;
+  const SplitPrime q = SplitPrimes(K, UWORD(1) << 61).next();
+  nmod_t mod;
+  nmod_init(&mod, q.p);
+  NmodPoly g(q.p), row(q.p);
+  bool degree_kept = true;
+  for (int i = 0; i <= f.deg1() && degree_kept; ++i) {
+    nmod_poly_zero(row.get());
+    int top = -1;
+    for (int j = 0; j <= f.deg2(); ++j) {
+      if (f.a.get(i, j) != 0 || f.b.get(i, j) != 0) top = j;
+      const ulong v = image_mod(f.a.get(i, j), f.b.get(i, j), q.root, mod);
+      if (v) nmod_poly_set_coeff_ui(row.get(), j, v);
     }
-    nmod_t mod;
-    nmod_init(&mod, p);
-    NmodPoly g(p), row(p);
-    bool degree_kept = true;
-    for (int i = 0; i <= f.deg1() && degree_kept; ++i) {
-      nmod_poly_zero(row.get());
-      int top = -1;
-      for (int j = 0; j <= f.deg2(); ++j) {
-        const ulong a = mpz_fdiv_ui(f.a.get(i, j).get_mpz_t(), p), b = mpz_fdiv_ui(f.b.get(i, j).get_mpz_t(), p);
-        if (f.a.get(i, j) != 0 || f.b.get(i, j) != 0) top = j;
-        const ulong v = nmod_add(a, nmod_mul(b, root, mod), mod);
-        if (v) nmod_poly_set_coeff_ui(row.get(), j, v);
-      }
-      if (top < 0) continue;
-      degree_kept = nmod_poly_degree(row.get()) == top;
-      nmod_poly_gcd(g.get(), g.get(), row.get());
-    }
-    if (degree_kept && nmod_poly_degree(g.get()) == 0) return false;
-    break;
+    if (top < 0) continue;
+    degree_kept = nmod_poly_degree(row.get()) == top;
+    nmod_poly_gcd(g.get(), g.get(), row.get());
   }
+  if (degree_kept && nmod_poly_degree(g.get()) == 0) return false;
   return t_content(f, K).degree() > 0;
 }
 
