@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
+#include <tuple>
 
 #include "algebra/parallel.hpp"
 #include "algebra/stop.hpp"
@@ -15,6 +16,7 @@
 #include "elimination/cusp_polynomial_proof.hpp"
 #include "elimination/cusp_routes.hpp"
 #include "elimination/exact_fiber.hpp"
+#include "elimination/modular.hpp"
 #include "elimination/resultant.hpp"
 #include "elimination/special_lines.hpp"
 #include "kinematics/constraints.hpp"
@@ -494,20 +496,20 @@ EmbeddedQ embedded_Q(const FamilyImage& im, long points_needed) {
   return out;
 }
 
-// Both embeddings combined: the a and b parts of Q / lead and of the monic content, mod p.
+// Q modulo one prime, both embeddings combined (the a and b parts of Q / lead and of the monic
+// content).
 struct PrimeQ {
-  ulong p = 0, root = 0;
   bool ok = false;
   long deg_R = -1, deg_G = -1, deg_L1_hat = -1;
-  std::vector<long> shape;  // degree in L1 of each t1-coefficient, then of the content
-  std::vector<ulong> a, b;  // flattened in shape order
+  std::vector<long> shape;      // the length in L1 of each t1-coefficient, then of the content
+  std::vector<ulong> residues;  // the a parts in shape order, then the b parts
 };
 
 // points_needed: from the degree found on an earlier prime; full_points: from Sylvester's bound,
 // the fallback when the fewer points do not reproduce the check point.
-void prime_Q(const L1FamilyEquations& eq, long points_needed, long full_points, PrimeQ* out) {
+void prime_Q(const L1FamilyEquations& eq, const SplitPrime& q, long points_needed, long full_points, PrimeQ* out) {
   const bool rational = eq.field.is_rational();
-  const FamilyImage im = image_of(eq, out->p, out->root);
+  const FamilyImage im = image_of(eq, q.p, q.plus());
   EmbeddedQ plus = embedded_Q(im, points_needed);
   if (!plus.ok && points_needed < full_points) {
     points_needed = full_points;
@@ -516,23 +518,16 @@ void prime_Q(const L1FamilyEquations& eq, long points_needed, long full_points, 
   if (!plus.ok) return;
   EmbeddedQ minus;
   if (!rational) {
-    minus = embedded_Q(image_of(eq, out->p, out->p - out->root), points_needed);
+    minus = embedded_Q(image_of(eq, q.p, q.minus()), points_needed);
     if (!minus.ok || minus.coeffs.size() != plus.coeffs.size() || minus.content.size() != plus.content.size()) return;
     for (size_t i = 0; i < plus.coeffs.size(); ++i)
       if (plus.coeffs[i].size() != minus.coeffs[i].size()) return;
   }
-  nmod_t mod;
-  nmod_init(&mod, out->p);
-  const ulong half = n_invmod(2, out->p);
-  const ulong inv2root = rational ? 0 : n_invmod(nmod_mul(2, out->root, mod), out->p);
+  const PartsFromEmbeddings parts(q);
+  std::vector<ulong> b;
   auto push = [&](ulong vp, ulong vm) {
-    if (rational) {
-      out->a.push_back(vp);
-      out->b.push_back(0);
-    } else {
-      out->a.push_back(nmod_mul(nmod_add(vp, vm, mod), half, mod));
-      out->b.push_back(nmod_mul(nmod_sub(vp, vm, mod), inv2root, mod));
-    }
+    out->residues.push_back(parts.a(vp, vm));
+    b.push_back(parts.b(vp, vm));
   };
   for (size_t i = 0; i < plus.coeffs.size(); ++i) {
     out->shape.push_back(long(plus.coeffs[i].size()));
@@ -540,22 +535,58 @@ void prime_Q(const L1FamilyEquations& eq, long points_needed, long full_points, 
   }
   out->shape.push_back(long(plus.content.size()));
   for (size_t k = 0; k < plus.content.size(); ++k) push(plus.content[k], rational ? 0 : minus.content[k]);
+  out->residues.insert(out->residues.end(), b.begin(), b.end());
   out->deg_R = plus.deg_R;
   out->deg_G = plus.deg_G;
   out->deg_L1_hat = plus.deg_L1_hat;
   out->ok = true;
 }
 
-// Luckier primes give larger degrees and a smaller content: compare shapes.
-int compare_shape(const PrimeQ& x, const PrimeQ& y) {
+// Luckier primes give larger degrees and a smaller content; the same sizes in another shape mean
+// that one of the two is unlucky (the new one is left out).
+Luck compare_luck(const PrimeQ& x, const PrimeQ& first) {
   auto key = [](const PrimeQ& q) {
     long qsum = 0;
     for (size_t i = 0; i + 1 < q.shape.size(); ++i) qsum += q.shape[i];
     return std::make_tuple(q.deg_R, q.deg_G, qsum, -q.shape.back());
   };
-  const auto kx = key(x), ky = key(y);
-  if (kx != ky) return kx < ky ? -1 : 1;
-  return x.shape == y.shape ? 0 : 2;  // 2: same size, different shape (unlucky one of them)
+  const auto kx = key(x), kf = key(first);
+  if (kx != kf) return kx < kf ? Luck::Unlucky : Luck::Luckier;
+  return x.shape == first.shape ? Luck::Alike : Luck::Unlucky;
+}
+
+// Q (primitive over Z) and the content from the reconstructed coefficients, laid out as the
+// first prime's shape says, with their denominators cleared.
+void assemble_Q(const std::vector<Fmpq>& values, const PrimeQ& layout, ZwPoly2* Q, ZwPoly* content) {
+  Fmpz den;
+  fmpz_one(den.get());
+  for (const auto& x : values) fmpz_lcm(den.get(), den.get(), fmpq_denref(x.get()));
+  auto integral = [&](size_t k) {
+    Fmpz v;
+    fmpz_divexact(v.get(), den.get(), fmpq_denref(values[k].get()));
+    fmpz_mul(v.get(), v.get(), fmpq_numref(values[k].get()));
+    mpz_class out;
+    fmpz_get_mpz(out.get_mpz_t(), v.get());
+    return out;
+  };
+  const size_t half = values.size() / 2;  // the a parts, then the b parts
+  const long DG = long(layout.shape.size()) - 2;
+  long EL = 0;
+  for (long i = 0; i <= DG; ++i) EL = std::max(EL, layout.shape[i] - 1);
+  *Q = ZwPoly2{IntPoly2(int(EL), int(DG)), IntPoly2(int(EL), int(DG))};
+  size_t k = 0;
+  for (long i = 0; i <= DG; ++i)
+    for (long e = 0; e < layout.shape[i]; ++e, ++k) {
+      Q->a.at(int(e), int(i)) = integral(k);
+      Q->b.at(int(e), int(i)) = integral(half + k);
+    }
+  *content = ZwPoly();
+  for (long e = 0; e < layout.shape.back(); ++e, ++k) {
+    content->a.set_coeff(e, integral(k));
+    content->b.set_coeff(e, integral(half + k));
+  }
+  Q->trim();
+  make_primitive(Q);
 }
 
 // ---- the exact check at a rational L1 ---------------------------------------------------
@@ -614,6 +645,80 @@ std::string check_at(const Geometry& g, Route route, const ZwPoly2& Q, const mpq
   return "";
 }
 
+// The slices where a candidate Q is checked exactly.
+const mpq_class kCheckSlices[] = {mpq_class(37, 7), mpq_class(113, 9), mpq_class(7, 11)};
+
+// Every exact check of Q: "" when they pass, else why not; *passed: how many passed.
+std::string check_exactly(const Geometry& g, Route route, const ZwPoly2& Q, int* passed) {
+  *passed = 0;
+  for (const auto& c : kCheckSlices) {
+    const std::string why = check_at(g, route, Q, c);
+    if (!why.empty()) return why + " (L1 = " + c.get_str() + ")";
+    ++*passed;
+  }
+  return "";
+}
+
+// Q(t1, L1) and the content, from primes (elimination/modular: lift_until_accepted) until a
+// reconstruction unchanged by one more prime passes the exact checks. False when none does
+// within the search's primes; *why then says what was not decided.
+bool reconstruct_Q(const Geometry& g, Route route, int threads, const StepProgress& progress, CuspFamily* fam,
+                   std::string* why) {
+  const L1FamilyEquations& eq = fam->equations;
+  // Points per prime: the degree in L1 of Res_t (Sylvester's bound) + 1, and one check.
+  const long full_points =
+      long(t_degree(eq.curve)) * eq.condition.degree() + long(t_degree(eq.condition)) * eq.curve.degree() + 2;
+  LiftSearch<PrimeQ> search;
+  search.image = [&](const SplitPrime& q, const PrimeQ* first, PrimeQ* out) {
+    // Later primes need only the degree in L1 found on the first one (+1 point, +1 check).
+    prime_Q(eq, q, first ? first->deg_L1_hat + 2 : full_points, full_points, out);
+  };
+  search.compare = compare_luck;
+  std::string refused;
+  search.accept = [&](const std::vector<Fmpq>& values, const PrimeQ& first) {
+    ZwPoly2 Q;
+    ZwPoly content;
+    assemble_Q(values, first, &Q, &content);
+    const auto tc = std::chrono::steady_clock::now();
+    int passed = 0;
+    refused = check_exactly(g, route, Q, &passed);
+    fam->stats.check_ms += ms_since(tc);
+    if (!refused.empty()) return false;  // not yet the true Q: more primes
+    fam->Q = std::move(Q);
+    fam->content = std::move(content);  // its integer scale does not matter (only its roots do)
+    fam->stats.checks = passed;
+    return true;
+  };
+  if (progress) search.progress = [&](int kept) { progress("Q(t1, L1): primes", kept, 0); };
+  SplitPrimes primes(eq.field, UWORD(1) << 62);
+  const LiftOutcome<PrimeQ> lift = lift_until_accepted(&primes, threads, search);
+  if (!lift.accepted) {
+    *why = "Q(t1, L1) is not decided: " +
+           (lift.candidates == 0 ? "its reconstruction did not stabilise within " + std::to_string(lift.tried) + " primes"
+                                 : "no reconstruction within " + std::to_string(lift.tried) +
+                                       " primes passed the exact checks at rational slices (the last: " + refused + ")");
+    return false;
+  }
+  fam->stats.primes = lift.primes;
+  fam->stats.points_per_prime = int(lift.first.deg_L1_hat + 2);
+  fam->stats.resultant_degree = lift.first.deg_R;
+  fam->stats.resultant_L1_degree = lift.first.deg_L1_hat;
+  return true;
+}
+
+// A repeated factor (the crossings of a special line, counted twice by the resultant) would make
+// the discriminant vanish identically: keep the square-free part (same roots), a gcd over Z.
+void keep_squarefree_part(CuspFamily* fam) {
+  if (!fam->equations.field.is_rational()) return;
+  const ZwPoly2 dQ{fam->Q.a.derivative(2), fam->Q.b.derivative(2)};
+  ZwPoly2 g, Q1, dQ1;
+  if (common_component(fam->Q, dQ, &g, &Q1, &dQ1) && g.deg2() > 0) {
+    make_primitive(&Q1);
+    fam->Q = Q1;
+    fam->stats.squarefree_reduced = true;
+  }
+}
+
 }  // namespace
 
 CuspFamily cusp_family(const Geometry& g, Route route, int threads, const StepProgress& progress) {
@@ -621,161 +726,15 @@ CuspFamily cusp_family(const Geometry& g, Route route, int threads, const StepPr
   auto t0 = std::chrono::steady_clock::now();
   fam.equations = l1_family_equations(g, route);
   fam.stats.equations_ms = ms_since(t0);
-  const L1FamilyEquations& eq = fam.equations;
-  const bool rational = eq.field.is_rational();
   t0 = std::chrono::steady_clock::now();
-
-  // Points per prime: the degree in L1 of Res_t (Sylvester's bound) + 1, and one check.
-  long bound_L1 = 0;
-  {
-    const long m = t_degree(eq.curve), n = t_degree(eq.condition);
-    bound_L1 = m * eq.condition.degree() + n * eq.curve.degree();
-  }
-  const long full_points = bound_L1 + 2;
-  long points = full_points;
-
-  std::vector<PrimeQ> used;
-  std::vector<Fmpz> residues;
-  Fmpz modulus;
-  std::vector<Fmpq> previous;
-  ulong p = UWORD(1) << 62;
-  threads = std::max(1, threads);
-  const int kMaxPrimes = 4000;
-  int stable = 0;
-  std::vector<Fmpq> result;
-  const mpq_class checks[] = {mpq_class(37, 7), mpq_class(113, 9), mpq_class(7, 11)};
-  int checks_passed = 0;
-  while (int(used.size()) < kMaxPrimes) {
-    std::vector<PrimeQ> batch;
-    while (int(batch.size()) < threads) {
-      p = n_nextprime(p, 1);
-      ulong root = 0;
-      if (!rational) {
-        const ulong Dp = mpz_fdiv_ui(eq.field.D().get_mpz_t(), p);
-        if (Dp == 0) continue;
-        root = n_sqrtmod(Dp, p);
-        if (root == 0) continue;
-      }
-      PrimeQ q;
-      q.p = p;
-      q.root = root;
-      batch.push_back(std::move(q));
-    }
-    stop_point();
-    if (progress) progress("Q(t1, L1): primes", int(used.size()), 0);
-    parallel_for(threads, batch.size(), [&](size_t k) { prime_Q(eq, points, full_points, &batch[k]); });
-    bool done = false;
-    for (auto& q : batch) {
-      if (!q.ok) continue;
-      if (!used.empty()) {
-        const int cmp = compare_shape(q, used[0]);
-        if (cmp == -1 || cmp == 2) continue;  // an unlucky prime
-        if (cmp == 1) used.clear(), stable = 0;  // the earlier ones were unlucky
-      }
-      const bool first = used.empty();
-      if (first) {
-        residues.assign(q.a.size() + q.b.size(), Fmpz());
-        fmpz_one(modulus.get());
-        previous.clear();
-        // Later primes need only the degree in L1 found here (+1 point, +1 check).
-        points = q.deg_L1_hat + 2;
-      }
-      for (size_t k = 0; k < q.a.size(); ++k) {
-        fmpz_t r;
-        fmpz_init_set_ui(r, q.a[k]);
-        if (first) fmpz_set(residues[k].get(), r);
-        else fmpz_CRT_ui(residues[k].get(), residues[k].get(), modulus.get(), q.a[k], q.p, 0);
-        fmpz_set_ui(r, q.b[k]);
-        if (first) fmpz_set(residues[q.a.size() + k].get(), r);
-        else fmpz_CRT_ui(residues[q.a.size() + k].get(), residues[q.a.size() + k].get(), modulus.get(), q.b[k], q.p, 0);
-        fmpz_clear(r);
-      }
-      fmpz_mul_ui(modulus.get(), modulus.get(), q.p);
-      used.push_back(q);
-      // Rational reconstruction of every coefficient; stable when a new prime changes none.
-      std::vector<Fmpq> now(residues.size());
-      bool all = true;
-      for (size_t k = 0; k < residues.size() && all; ++k)
-        all = fmpq_reconstruct_fmpz(now[k].get(), residues[k].get(), modulus.get());
-      bool same = all && previous.size() == now.size();
-      for (size_t k = 0; k < now.size() && same; ++k) same = fmpq_equal(now[k].get(), previous[k].get());
-      previous = std::move(now);
-      stable = same ? stable + 1 : 0;
-      if (stable < 1) continue;
-      // Candidate: Q with denominators cleared, checked exactly at rational L1.
-      const PrimeQ& shape = used[0];
-      Fmpz den;
-      fmpz_one(den.get());
-      for (const auto& x : previous) fmpz_lcm(den.get(), den.get(), fmpq_denref(x.get()));
-      auto integral = [&](size_t k) {
-        Fmpz v;
-        fmpz_divexact(v.get(), den.get(), fmpq_denref(previous[k].get()));
-        fmpz_mul(v.get(), v.get(), fmpq_numref(previous[k].get()));
-        mpz_class out;
-        fmpz_get_mpz(out.get_mpz_t(), v.get());
-        return out;
-      };
-      const size_t half = shape.a.size();
-      const long DG = long(shape.shape.size()) - 2;
-      long EL = 0;
-      for (long i = 0; i <= DG; ++i) EL = std::max(EL, shape.shape[i] - 1);
-      ZwPoly2 Q{IntPoly2(int(EL), int(DG)), IntPoly2(int(EL), int(DG))};
-      size_t k = 0;
-      for (long i = 0; i <= DG; ++i)
-        for (long e = 0; e < shape.shape[i]; ++e, ++k) {
-          Q.a.at(int(e), int(i)) = integral(k);
-          Q.b.at(int(e), int(i)) = integral(half + k);
-        }
-      ZwPoly content;
-      for (long e = 0; e < shape.shape.back(); ++e, ++k) {
-        content.a.set_coeff(e, integral(k));
-        content.b.set_coeff(e, integral(half + k));
-      }
-      Q.trim();
-      make_primitive(&Q);
-      const auto tc = std::chrono::steady_clock::now();
-      std::string why;
-      checks_passed = 0;
-      for (const auto& c : checks) {
-        why = check_at(g, route, Q, c);
-        if (!why.empty()) break;
-        ++checks_passed;
-      }
-      fam.stats.check_ms += ms_since(tc);
-      if (!why.empty()) {
-        stable = 0;  // not yet the true Q: more primes
-        continue;
-      }
-      fam.Q = std::move(Q);
-      // The content's integer scale does not matter (only its roots do).
-      fam.content = std::move(content);
-      fam.stats.primes = int(used.size());
-      fam.stats.points_per_prime = int(points);
-      fam.stats.resultant_degree = shape.deg_R;
-      fam.stats.resultant_L1_degree = shape.deg_L1_hat;
-      fam.stats.checks = checks_passed;
-      done = true;
-      break;
-    }
-    if (done) break;
-  }
-  if (fam.Q.is_zero()) throw std::runtime_error("l1 family: the reconstruction of Q(t1, L1) did not stabilise");
+  std::string why;
+  if (!reconstruct_Q(g, route, threads, progress, &fam, &why)) throw std::runtime_error("l1 family: " + why);
   fam.stats.modular_ms = ms_since(t0) - fam.stats.check_ms;
   // The reconstruction made a proved object (Q before a square-free reduction, which keeps it exact).
-  fam.proof = prove_cusp_polynomial(eq, fam.Q, threads, progress);
+  fam.proof = prove_cusp_polynomial(fam.equations, fam.Q, threads, progress);
   fam.Q_proved = fam.Q;
   if (fam.proof.proved) fam.content = fam.proof.content;
-  // A repeated factor (the crossings of a special line, counted twice by the resultant) would make
-  // the discriminant vanish identically: keep the square-free part (same roots), a gcd over Z.
-  if (fam.equations.field.is_rational()) {
-    const ZwPoly2 dQ{fam.Q.a.derivative(2), fam.Q.b.derivative(2)};
-    ZwPoly2 g, Q1, dQ1;
-    if (common_component(fam.Q, dQ, &g, &Q1, &dQ1) && g.deg2() > 0) {
-      make_primitive(&Q1);
-      fam.Q = Q1;
-      fam.stats.squarefree_reduced = true;
-    }
-  }
+  keep_squarefree_part(&fam);
   return fam;
 }
 

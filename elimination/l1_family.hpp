@@ -5,8 +5,9 @@
 //  - the cusp polynomial Q(t1, L1): the part of Res_t(curve, condition) that is prime to every
 //    locus of the route, computed modulo primes at many L1 (resultant, then the locus part
 //    divided out by gcds), interpolated in L1, stripped of its content in L1, normalised, and
-//    lifted by Chinese remaindering and rational reconstruction until it is stable; then checked
-//    exactly against the slice resultant at fixed rational L1;
+//    lifted by Chinese remaindering and rational reconstruction (elimination/modular) until a
+//    reconstruction unchanged by one more prime passes the exact checks against the slice
+//    resultant at fixed rational L1; then proved (elimination/cusp_polynomial_proof);
 //  - the critical polynomials in L1 whose real roots are the only L1 where the number of valid
 //    cusps can change (the discriminant of Q in t1, its leading coefficient, its resultants with
 //    the loci, the content), each exact over Z[w].
@@ -95,8 +96,10 @@ struct CuspFamily {
   CuspPolynomialProof proof;
 };
 
-// Q(t1, L1) for the route. threads > 1 computes primes in parallel (the result does not depend
-// on it). Throws std::runtime_error when the exact check at a rational L1 fails.
+// Q(t1, L1) for the route: the equations, the modular reconstruction, the exact checks, the proof
+// (CuspFamily::proof; an unproved Q claims nothing). threads > 1 computes primes in parallel (the
+// result does not depend on it). Throws std::runtime_error when no reconstruction passes the
+// exact checks.
 // progress(phase, done, total), when given, is called as the work goes on (total 0: not known).
 using StepProgress = std::function<void(const std::string& phase, int done, int total)>;
 CuspFamily cusp_family(const Geometry& g, Route route, int threads = 1, const StepProgress& progress = {});
