@@ -142,7 +142,8 @@ SliceRoute slice_route(const ScaledSlice& s, Route route, Content content) {
       r.line_factor = t1_free_factor(r.curve, s.field);
       ZwPoly2 rest;
       if (!divide_out_t_content(r.curve, s.field, &rest))
-        throw std::runtime_error("l1 family: the special lines could not be divided out of Eq. 6");
+        throw FamilyUndecided("l1 family: the equations are not decided: the special lines (a factor of Eq. 6 free of "
+                              "t1) could not be divided out of Eq. 6 over " + s.field.describe());
       r.curve = rest;
     }
     // The loci of engine::paper_route, by the same pairs of k_i.
@@ -261,7 +262,7 @@ L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
         if (route == Route::Paper) {
           std::vector<std::string> unhandled;
           lines = find_special_lines(s, &unhandled);
-          if (!unhandled.empty()) throw std::runtime_error("l1 family: " + unhandled.front());
+          if (!unhandled.empty()) throw FamilyUndecided("l1 family: " + unhandled.front());  // says what is not decided
           line_a.resize(lines.size());
           line_c.resize(lines.size());
         }
@@ -321,7 +322,8 @@ L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
     fam.unproved_reason = inconsistent;
     return fam;
   }
-  throw std::runtime_error("l1 family: the equations are not polynomial in L1 of degree <= " + std::to_string(4 * M0 - 3));
+  throw FamilyUndecided("l1 family: the equations are not decided: their values at the integer slices are not those "
+                        "of polynomials in L1 of degree <= " + std::to_string(4 * M0 - 3));
 }
 
 namespace {
@@ -728,7 +730,7 @@ CuspFamily cusp_family(const Geometry& g, Route route, int threads, const StepPr
   fam.stats.equations_ms = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
   std::string why;
-  if (!reconstruct_Q(g, route, threads, progress, &fam, &why)) throw std::runtime_error("l1 family: " + why);
+  if (!reconstruct_Q(g, route, threads, progress, &fam, &why)) throw FamilyUndecided("l1 family: " + why);
   fam.stats.modular_ms = ms_since(t0) - fam.stats.check_ms;
   // The reconstruction made a proved object (Q before a square-free reduction, which keeps it exact).
   fam.proof = prove_cusp_polynomial(fam.equations, fam.Q, threads, progress);
@@ -747,11 +749,12 @@ std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, i
   // Res_t1 of two polynomials in (L1, t1); one that vanishes identically is named, not a crash.
   auto resultant_of = [&](const std::string& kind, const ZwPoly2& f, const ZwPoly2& g) {
     if (f.is_zero() || g.is_zero())
-      throw std::runtime_error(kind + ": a polynomial of the family vanishes identically (a degenerate design)");
+      throw FamilyUndecided("the critical polynomial " + kind +
+                            " is not decided: a polynomial of the family vanishes identically (a degenerate design)");
     if (progress) progress("critical polynomials: " + kind, int(out.size()), total);
     return resultant_in_t(f, g, K, nullptr, threads);
   };
-  if (Q.deg2() <= 0) throw std::runtime_error("Q(t1, L1) has no root in t1 (a degenerate design)");
+  if (Q.deg2() <= 0) throw FamilyUndecided("Q(t1, L1) has no root in t1 (a degenerate design)");
   {
     auto t0 = std::chrono::steady_clock::now();
     CriticalPolynomial c;
@@ -786,14 +789,15 @@ std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, i
     // for every L1 (or vanish: a line contracted to a point), the cusps on the line move with
     // L1, which this list does not follow.
     if (line.a.is_zero() || line.c.is_zero())
-      throw std::runtime_error("the special line " + line.equation + " is contracted to one joint point for every L1");
+      throw FamilyUndecided("the special line " + line.equation +
+                            " is contracted to one joint point for every L1: its cusps are not decided");
     auto t0 = std::chrono::steady_clock::now();
     CriticalPolynomial c;
     c.kind = "line-cusp:" + line.equation;
     c.meaning = "a cusp of the special line " + line.equation + " (the kernel of dF along the line) appears there";
     c.poly = resultant_of(c.kind, line.a, line.c);
     if (c.poly.is_zero())
-      throw std::runtime_error("the special line " + line.equation + " carries cusps over a range of L1: not followed");
+      throw FamilyUndecided("the special line " + line.equation + " carries cusps over a range of L1: not followed");
     c.ms = ms_since(t0);
     out.push_back(std::move(c));
   }

@@ -13,6 +13,7 @@
 //    the loci, the content), each exact over Z[w].
 #pragma once
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -59,7 +60,15 @@ struct L1FamilyEquations {
   int degree_bound = 0, slices = 0;
 };
 
-// Throws std::invalid_argument for a geometry the family route does not handle.
+// Where the mathematics of the family is not decided for a design (special lines this route does
+// not handle, Q(t1, L1) not reconstructed, a polynomial of the family vanishing identically): not
+// a bug. The message says what is not decided; the callers report it as `certified: false` with
+// it. Internal errors are std::logic_error.
+struct FamilyUndecided : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Throws FamilyUndecided for a geometry the family route does not handle.
 L1FamilyEquations l1_family_equations(const Geometry& g, Route route);
 
 struct CuspFamilyStats {
@@ -98,8 +107,8 @@ struct CuspFamily {
 
 // Q(t1, L1) for the route: the equations, the modular reconstruction, the exact checks, the proof
 // (CuspFamily::proof; an unproved Q claims nothing). threads > 1 computes primes in parallel (the
-// result does not depend on it). Throws std::runtime_error when no reconstruction passes the
-// exact checks.
+// result does not depend on it). Throws FamilyUndecided when no reconstruction passes the exact
+// checks (or the equations are undecided).
 // progress(phase, done, total), when given, is called as the work goes on (total 0: not known).
 using StepProgress = std::function<void(const std::string& phase, int done, int total)>;
 CuspFamily cusp_family(const Geometry& g, Route route, int threads = 1, const StepProgress& progress = {});
@@ -112,6 +121,8 @@ struct CriticalPolynomial {
   double ms = 0;
 };
 
+// Throws FamilyUndecided for a degenerate design (a polynomial of the family vanishing
+// identically, a special line contracted to a point or carrying cusps over a range of L1).
 std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, int threads = 1,
                                                      const StepProgress& progress = {});
 
