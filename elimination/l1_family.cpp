@@ -12,6 +12,7 @@
 
 #include "algebra/parallel.hpp"
 #include "algebra/stop.hpp"
+#include "algebra/stopwatch.hpp"
 #include "elimination/common_component.hpp"
 #include "elimination/cusp_polynomial_proof.hpp"
 #include "elimination/cusp_routes.hpp"
@@ -25,10 +26,6 @@
 
 namespace cuspidal {
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // ---- exact interpolation in L1 at the integers 1..M -------------------------------------
 
@@ -681,7 +678,7 @@ bool reconstruct_Q(const Geometry& g, Route route, int threads, const StepProgre
     ZwPoly2 Q;
     ZwPoly content;
     assemble_Q(values, first, &Q, &content);
-    const auto tc = std::chrono::steady_clock::now();
+    const auto tc = SteadyClock::now();
     int passed = 0;
     refused = check_exactly(g, route, Q, &passed);
     fam->stats.check_ms += ms_since(tc);
@@ -725,10 +722,10 @@ void keep_squarefree_part(CuspFamily* fam) {
 
 CuspFamily cusp_family(const Geometry& g, Route route, int threads, const StepProgress& progress) {
   CuspFamily fam;
-  auto t0 = std::chrono::steady_clock::now();
+  auto t0 = SteadyClock::now();
   fam.equations = l1_family_equations(g, route);
   fam.stats.equations_ms = ms_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  t0 = SteadyClock::now();
   std::string why;
   if (!reconstruct_Q(g, route, threads, progress, &fam, &why)) throw FamilyUndecided("l1 family: " + why);
   fam.stats.modular_ms = ms_since(t0) - fam.stats.check_ms;
@@ -756,7 +753,7 @@ std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, i
   };
   if (Q.deg2() <= 0) throw FamilyUndecided("Q(t1, L1) has no root in t1 (a degenerate design)");
   {
-    auto t0 = std::chrono::steady_clock::now();
+    auto t0 = SteadyClock::now();
     CriticalPolynomial c;
     c.kind = "seam-theta1-pi";
     c.meaning = "the leading coefficient of Q in t1: a cusp passes through theta1 = pi";
@@ -765,7 +762,7 @@ std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, i
     out.push_back(std::move(c));
   }
   {
-    auto t0 = std::chrono::steady_clock::now();
+    auto t0 = SteadyClock::now();
     CriticalPolynomial c;
     c.kind = "discriminant";
     c.meaning = "the discriminant of Q in t1: two cusps are born or die together, or two cusps share theta1";
@@ -776,7 +773,7 @@ std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, i
   }
   for (const auto& l : family.equations.loci) {
     if (!l.has_real_points) continue;
-    auto t0 = std::chrono::steady_clock::now();
+    auto t0 = SteadyClock::now();
     CriticalPolynomial c;
     c.kind = "locus:" + l.name;
     c.meaning = "a cusp meets the locus " + l.name + " (" + l.reason + ")";
@@ -791,7 +788,7 @@ std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, i
     if (line.a.is_zero() || line.c.is_zero())
       throw FamilyUndecided("the special line " + line.equation +
                             " is contracted to one joint point for every L1: its cusps are not decided");
-    auto t0 = std::chrono::steady_clock::now();
+    auto t0 = SteadyClock::now();
     CriticalPolynomial c;
     c.kind = "line-cusp:" + line.equation;
     c.meaning = "a cusp of the special line " + line.equation + " (the kernel of dF along the line) appears there";
