@@ -218,7 +218,7 @@ TEST_CASE("factors: the mirror platform conj(R) has the same pieces with the sid
   }
 }
 
-TEST_CASE("factors: a factor that divides a locus is removed with the locus (and its reason); one that does not, "
+TEST_CASE("factors: a factor that divides a locus is removed with the locus (and its reason), one that does not, "
           "or divides only the mirror's locus, is kept", "[factors][loci]") {
   SECTION("over Q, with the half-angle locus") {
     const ZPoly lin = zpoly({-2, 1}), quad = zpoly({-3, 0, 1}), one_plus = zpoly({1, 0, 1});
@@ -288,7 +288,7 @@ TEST_CASE("factors: a factor that divides a locus is removed with the locus (and
   }
 }
 
-TEST_CASE("factors: the lazy forms (kept part unfactored, then factor_kept; roots left to ensure_platform_roots) "
+TEST_CASE("factors: the lazy forms (kept part unfactored, then factor_kept, roots left to ensure_platform_roots) "
           "and two threads give the same split", "[factors]") {
   const QuadraticField K = QuadraticField::adjoin_sqrt(3);
   const ZwPoly g = zw({-1, 1}, {-1}), h = zw({1, 1, 1}, {}), q = zw({0, 0, 1}, {-1}), l = zw({-3, 1}, {});

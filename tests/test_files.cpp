@@ -201,7 +201,7 @@ TEST_CASE("files: a directory, a device, a socket, a missing file and an empty n
   ::close(sfd);
 }
 
-TEST_CASE("files: a FIFO nobody writes reads as empty at once; a pipe's bytes are read to its end, bounded",
+TEST_CASE("files: a FIFO nobody writes reads as empty at once, a pipe's bytes are read to its end, bounded",
           "[files][read]") {
   TempDir dir;
   const std::string fifo = dir / "in.fifo";
@@ -296,7 +296,7 @@ TEST_CASE("files: LineReader gives the lines of a plain split, CRLF stripped, to
   }
 }
 
-TEST_CASE("files: LineReader refuses a file over its total limit naming the field; exactly the limit is read",
+TEST_CASE("files: LineReader refuses a file over its total limit naming the field, exactly the limit is read",
           "[files][read][lines]") {
   TempDir dir;
   const std::string path = dir / "out.jsonl";
@@ -385,6 +385,12 @@ TEST_CASE("files: check_output on an unwritable folder or file is refused (as an
       return 2;
     }
   };
+  const int dropped = unprivileged([] { return true; });
+  if (dropped == 90) {
+    WARN("cannot drop root's privileges here (setuid refused): the unwritable cases are not run");
+    return;
+  }
+  REQUIRE(dropped == 0);
   CHECK(unprivileged([&] { return verdict(locked + "/fig.svg") == 0; }) == 0);
   CHECK(unprivileged([&] { return verdict(dir / "readonly.json") == 0; }) == 0);
   // The control: the same user may write into a folder open to all.
@@ -392,7 +398,7 @@ TEST_CASE("files: check_output on an unwritable folder or file is refused (as an
   CHECK(get(dir / "readonly.json") == "old");
 }
 
-TEST_CASE("files: check_output follows a symlink to its target; devices and FIFOs are written in place, or refused "
+TEST_CASE("files: check_output follows a symlink to its target, devices and FIFOs are written in place, or refused "
           "when a regular file is required", "[files][write]") {
   TempDir dir;
   put(dir / "real.json", "old");

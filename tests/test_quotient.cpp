@@ -90,7 +90,7 @@ const QuadraticField kQ = QuadraticField::rationals();
 
 }  // namespace
 
-TEST_CASE("quotient: gcd over Q of planted common factors; coprime inputs give a constant", "[quotient]") {
+TEST_CASE("quotient: gcd over Q of planted common factors, coprime inputs give a constant", "[quotient]") {
   const mpz_class D = 1;
   // g = (2x - 3)(x^2 + x + 5), a = x^3 - 2, b = (x + 7)^2 (x - 1): coprime by Euclid over Q.
   const ZwPoly g = zw({-15, 7, -1, 2}, {});  // (2x - 3)(x^2 + x + 5) = 2x^3 - x^2 + 7x - 15
@@ -114,7 +114,7 @@ TEST_CASE("quotient: gcd over Q of planted common factors; coprime inputs give a
   CHECK(k_associate(from_zw(gcd_over_K(ZwPoly{}, y, kQ)), from_zw(y), D));
 }
 
-TEST_CASE("quotient: gcd over Q(sqrt D) of planted factors with a w part; the mirror's factor is not common",
+TEST_CASE("quotient: gcd over Q(sqrt D) of planted factors with a w part, the mirror's factor is not common",
           "[quotient]") {
   for (const long d : {2L, 3L, 5L, 1155L}) {
     CAPTURE(d);
@@ -162,7 +162,7 @@ TEST_CASE("quotient: gcd over K of random planted products agrees with an indepe
   }
 }
 
-TEST_CASE("quotient: R / prod P_i^a_i over Q, small and large factors; kept factors stay", "[quotient]") {
+TEST_CASE("quotient: R / prod P_i^a_i over Q, small and large factors, kept factors stay", "[quotient]") {
   const mpz_class D = 1;
   const ZPoly lin = zpoly({-2, 1}), quad = zpoly({1, 0, 1}), big = zpoly({1, 1, 0, 0, 0, 0, 0, 0, 0, 1});  // x^9 + x + 1
   const ZPoly kept_f = zpoly({-3, 0, 1});

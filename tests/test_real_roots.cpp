@@ -120,8 +120,8 @@ TEST_CASE("real roots: planted rational roots come back exactly, whatever the de
   CHECK(irrational >= 2);
 }
 
-TEST_CASE("real roots: irrational roots in disjoint intervals with exactly one root each; shared roots labelled "
-          "with every input; complex, negative and zero roots ignored", "[real_roots]") {
+TEST_CASE("real roots: irrational roots in disjoint intervals with exactly one root each, shared roots labelled "
+          "with every input, complex, negative and zero roots ignored", "[real_roots]") {
   // A = (x - 3)(x^2 - 5), B = (x^2 - 5)(x - 7)(x^2 + 1), C = x^3 - 2, D = (x + 1)(x^2 + x + 1), E = 5.
   const ZPoly x2m5 = zpoly({-5, 0, 1});
   const std::vector<ZPoly> inputs = {root_at(3, 1) * x2m5, x2m5 * root_at(7, 1) * zpoly({1, 0, 1}), zpoly({-2, 0, 0, 1}),
