@@ -138,7 +138,7 @@ void nearby_design_agrees(const CuspReport& exact, const CuspReport& near, doubl
 }  // namespace
 
 TEST_CASE("special designs: a congruent base: the line alpha = 0 is a self-motion at the joint point (L1, L1, L1), "
-          "named and not counted; the other cusps are certified and are the limits of a nearby design's") {
+          "named and not counted, and the other cusps are certified and are the limits of a nearby design's") {
   const std::pair<const char*, const char*> designs[] = {{"5,16/5,12/5,5,3,4", "5.000001,3.2,2.4,5,3,4"},
                                                          {"6,3,4,6,5,5", "6,3,4.000001,6,5,5"},
                                                          {"13,144/13,60/13,13,5,12", "13,11.076924,4.615385,13,5,12"}};
