@@ -30,6 +30,8 @@ foreach(t cuspidal_core_tests cuspidal_tests)
     target_compile_definitions(${t} PRIVATE CUSPIDAL_HAVE_CGAL=1)
   endif()
   catch_discover_tests(${t} PROPERTIES ENVIRONMENT "CUSPIDAL_BIN=$<TARGET_FILE:cuspidal>")
+  # ctest's discovery splits a name at ';' into entries that match nothing and pass: none allowed.
+  add_test(NAME ${t}_names COMMAND bash -c "! $<TARGET_FILE:${t}> --list-test-names-only | grep -n ';'")
 endforeach()
 
 # The parsers' fuzz targets: replayed over their seed corpus everywhere, fuzzed with libFuzzer
