@@ -11,6 +11,7 @@
 #include "apps/files/files.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "apps/plot/plot.hpp"
+#include "kinematics/pose_map.hpp"
 
 namespace cuspidal {
 namespace {
@@ -45,14 +46,14 @@ struct Pts {
 };
 
 Pts platform(const Geometry& g, double L1, double t1, double al) {
-  const double d1 = g.d1().get_d(), p = g.p().get_d(), q = std::sqrt(g.q_squared().get_d());
+  const PoseShape<double> k = midpoints(pose_shape(g, kPrec));
+  const Pose<double> x = pose_at(k, t1, al, L1);
   Pts P;
-  P.A[0][0] = 0, P.A[0][1] = 0, P.A[1][0] = g.a2().get_d(), P.A[1][1] = 0;
-  P.A[2][0] = g.a3x().get_d(), P.A[2][1] = g.a3y().get_d();
-  const double ca = std::cos(al), sa = std::sin(al);
-  P.B[0][0] = L1 * std::cos(t1), P.B[0][1] = L1 * std::sin(t1);
-  P.B[1][0] = P.B[0][0] + d1 * ca, P.B[1][1] = P.B[0][1] + d1 * sa;
-  P.B[2][0] = P.B[0][0] + p * ca - q * sa, P.B[2][1] = P.B[0][1] + p * sa + q * ca;
+  P.A[0][0] = 0, P.A[0][1] = 0, P.A[1][0] = k.a2, P.A[1][1] = 0;
+  P.A[2][0] = k.a3x, P.A[2][1] = k.a3y;
+  P.B[0][0] = x.B1x, P.B[0][1] = x.B1y;
+  P.B[1][0] = x.B2x, P.B[1][1] = x.B2y;
+  P.B[2][0] = x.B3x, P.B[2][1] = x.B3y;
   return P;
 }
 

@@ -8,210 +8,66 @@
 #include <queue>
 #include <sstream>
 
-#include "kinematics/constraints.hpp"
-#include "roots/configuration.hpp"
-#include "kinematics/scaled_slice.hpp"
+#include "kinematics/pose_map.hpp"
 
 namespace cuspidal {
 namespace {
 
 constexpr slong kPrec = 128;
 
-// ---------------------------------------------------------------- balls with operators
+// ---------------------------------------------------------------- ball bounds
 
-struct R {
-  Arb v;
-  R() = default;
-  R(const Arb& a) : v(a) {}
-  static R exact(double d) { R r; arb_set_d(r.v.get(), d); return r; }
-  static R of(const mpq_class& q) { return R(ball(q, kPrec)); }
-  arb_ptr p() { return v.get(); }
-  arb_srcptr p() const { return v.get(); }
-};
-R operator+(const R& a, const R& b) { R r; arb_add(r.p(), a.p(), b.p(), kPrec); return r; }
-R operator-(const R& a, const R& b) { R r; arb_sub(r.p(), a.p(), b.p(), kPrec); return r; }
-R operator*(const R& a, const R& b) { R r; arb_mul(r.p(), a.p(), b.p(), kPrec); return r; }
-R operator-(const R& a) { R r; arb_neg(r.p(), a.p()); return r; }
-R sqr(const R& a) { R r; arb_sqr(r.p(), a.p(), kPrec); return r; }
-R hull(const R& a, const R& b) { R r; arb_union(r.p(), a.p(), b.p(), kPrec); return r; }
-double mid(const R& a) { return arf_get_d(arb_midref(a.p()), ARF_RND_NEAR); }
-R ball_around(double c, double rad) {
-  R r;
-  arb_set_d(r.p(), c);
-  mag_set_d(arb_radref(r.p()), rad);
-  return r;
-}
+using R = RealBall;
+
 // Lower bound of |a| (0 when a contains 0), rounded down.
 double abs_lower(const R& a) {
   Arb t;
-  arb_abs(t.get(), a.p());
+  arb_abs(t.get(), a.get());
   Arf lo;
   arb_get_lbound_arf(lo.get(), t.get(), 64);
   const double d = arf_get_d(lo.get(), ARF_RND_DOWN);
   return d > 0 ? d : 0;
 }
-double upper(const R& a) {
-  Arf hi;
-  arb_get_ubound_arf(hi.get(), a.p(), 64);
-  return arf_get_d(hi.get(), ARF_RND_UP);
-}
 // An upper bound of |(a, b)| (from the bounds of |a| and |b|: the square of a ball holding 0 is
 // not one that the square root can take).
 double norm_upper(const R& a, const R& b) {
   Arf ua, ub;
-  arb_get_abs_ubound_arf(ua.get(), a.p(), 64);
-  arb_get_abs_ubound_arf(ub.get(), b.p(), 64);
+  arb_get_abs_ubound_arf(ua.get(), a.get(), 64);
+  arb_get_abs_ubound_arf(ub.get(), b.get(), 64);
   arf_mul(ua.get(), ua.get(), ua.get(), 64, ARF_RND_UP);
   arf_addmul(ua.get(), ub.get(), ub.get(), 64, ARF_RND_UP);
   arf_sqrt(ua.get(), ua.get(), 64, ARF_RND_UP);
   return arf_get_d(ua.get(), ARF_RND_UP);
 }
-int sign_of(const R& a) { return arb_is_positive(a.p()) ? 1 : arb_is_negative(a.p()) ? -1 : 0; }
+int sign_of(const R& a) { return arb_is_positive(a.get()) ? 1 : arb_is_negative(a.get()) ? -1 : 0; }
+double mid(const Arb& a) { return arf_get_d(arb_midref(a.get()), ARF_RND_NEAR); }
 
-// ---------------------------------------------------------------- the kinematics on balls
+// ---------------------------------------------------------------- the kinematics (kinematics/pose_map)
 
 struct Consts {
-  R a2, a3x, a3y, d1, p, q;
-  double da2, da3x, da3y, dd1, dp, dq;
+  PoseShape<R> b;       // balls
+  PoseShape<double> d;  // their midpoints (the guide)
 };
 
 Consts make_consts(const Geometry& g) {
   Consts k;
-  k.a2 = R::of(g.a2());
-  k.a3x = R::of(g.a3x());
-  k.a3y = R::of(g.a3y());
-  k.d1 = R::of(g.d1());
-  k.p = R::of(g.p());
-  arb_sqrt(k.q.p(), ball(g.q_squared(), kPrec).get(), kPrec);
-  k.da2 = mid(k.a2), k.da3x = mid(k.a3x), k.da3y = mid(k.a3y), k.dd1 = mid(k.d1), k.dp = mid(k.p), k.dq = mid(k.q);
+  k.b = pose_shape(g, kPrec);
+  k.d = midpoints(k.b);
   return k;
 }
 
-// f = (|B2 - A2|^2 - L2^2, |B3 - A3|^2 - L3^2) and its Jacobian in (theta1, alpha); the legs
-// B1 - A1, B2 - A2, B3 - A3 (user units) for det J.
-struct PoseBall {
-  R f[2];
-  R J[2][2];
-  R dL[2][3];  // df_i / dL_j
-  std::array<R, 6> legs;
-};
-
-PoseBall eval_ball(const Consts& k, const R& t1, const R& al, const R& L1, const R& L2, const R& L3) {
-  R c1, s1, ca, sa;
-  arb_sin_cos(s1.p(), c1.p(), t1.p(), kPrec);
-  arb_sin_cos(sa.p(), ca.p(), al.p(), kPrec);
-  PoseBall e;
-  const R B1x = L1 * c1, B1y = L1 * s1;
-  const R u2x = B1x + k.d1 * ca - k.a2, u2y = B1y + k.d1 * sa;
-  const R u3x = B1x + k.p * ca - k.q * sa - k.a3x, u3y = B1y + k.p * sa + k.q * ca - k.a3y;
-  e.f[0] = sqr(u2x) + sqr(u2y) - sqr(L2);
-  e.f[1] = sqr(u3x) + sqr(u3y) - sqr(L3);
-  const R dB2x = -(k.d1 * sa), dB2y = k.d1 * ca;
-  const R dB3x = -(k.p * sa) - k.q * ca, dB3y = k.p * ca - k.q * sa;
-  const R two = R::exact(2);
-  // df_i/dtheta1 = 2 u_i . perp(B1) = 2 B1 x (u_i - B1): the leg u_i = B1 + w_i is O(L) and w_i
-  // (the platform point less the base point) O(d). Formed from the legs, the two O(L^2)
-  // products cancel to O(L d) and a box of width r gives an O(L^2 r) enclosure; from w_i it is
-  // O(L d r), the width of the value itself (the certified step then does not shrink as L grows).
-  const R w2x = k.d1 * ca - k.a2, w2y = k.d1 * sa;
-  const R w3x = k.p * ca - k.q * sa - k.a3x, w3y = k.p * sa + k.q * ca - k.a3y;
-  e.J[0][0] = two * (B1x * w2y - B1y * w2x);
-  e.J[0][1] = two * (u2x * dB2x + u2y * dB2y);
-  e.J[1][0] = two * (B1x * w3y - B1y * w3x);
-  e.J[1][1] = two * (u3x * dB3x + u3y * dB3y);
-  e.dL[0][0] = two * (u2x * c1 + u2y * s1);
-  e.dL[0][1] = -(two * L2);
-  e.dL[0][2] = R::exact(0);
-  e.dL[1][0] = two * (u3x * c1 + u3y * s1);
-  e.dL[1][1] = R::exact(0);
-  e.dL[1][2] = -(two * L3);
-  e.legs = {B1x, B1y, u2x, u2y, u3x, u3y};
-  return e;
-}
-
-// det J of the constraint system (kinematics/constraints.hpp, dGamma/dtheta) at the legs, and
-// its Hadamard normalisation |det J| / (|J_1| |J_2| |J_3|) (rows), a number in [0, 1].
-struct DetJ {
-  const ConstraintSystem sys;
-  explicit DetJ(const ScaledSlice& s) : sys(derive_constraints(s)), lambda(ball(s.lambda, kPrec)) {}
-  Arb lambda;
-  void at(const std::array<R, 6>& legs_user, R* det, double* normalized_lower) const {
-    Configuration c;
-    for (int i = 0; i < 6; ++i) arb_mul(c.legs[i].get(), legs_user[i].p(), lambda.get(), kPrec);
-    R J[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) J[i][j] = R(evaluate(sys.jacobian[i][j], c, kPrec));
-    *det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
-           J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
-    if (normalized_lower) *normalized_lower = hadamard_lower(*det, J);
-  }
-
-  // A lower bound of |det J| / (|J_1| |J_2| |J_3|), rounded down to a double (0 when none is
-  // shown). The row norms are bounded above from upper bounds of |J_ij| in mag arithmetic
-  // (every operation rounds up): the ball of J_ij^2 + ... itself may reach below 0 when an
-  // entry's ball is wide (midpoint-radius squaring), and its square root is then NaN.
-  static double hadamard_lower(const R& det, const R J[3][3]) {
-    Arb a;
-    arb_abs(a.get(), det.p());
-    Arf lo;
-    arb_get_lbound_arf(lo.get(), a.get(), 64);
-    if (arf_sgn(lo.get()) <= 0) return 0;
-    mag_t prod, row, e;
-    mag_init(prod);
-    mag_init(row);
-    mag_init(e);
-    mag_one(prod);
-    for (int i = 0; i < 3; ++i) {
-      mag_zero(row);
-      for (int j = 0; j < 3; ++j) {
-        arb_get_mag(e, J[i][j].p());
-        mag_addmul(row, e, e);
-      }
-      mag_sqrt(row, row);
-      mag_mul(prod, prod, row);
-    }
-    double out = 0;
-    if (!mag_is_zero(prod) && mag_is_finite(prod)) {
-      Arf den, q;
-      arf_set_mag(den.get(), prod);
-      arf_div(q.get(), lo.get(), den.get(), 64, ARF_RND_DOWN);
-      out = arf_get_d(q.get(), ARF_RND_DOWN);  // 0 if below the doubles' range
-    }
-    mag_clear(prod);
-    mag_clear(row);
-    mag_clear(e);
-    return std::isfinite(out) && out > 0 ? out : 0;
-  }
-};
-
-// det J of the constraint system over a box of poses, and its Hadamard normalisation, formed
-// from the pose itself. On assembled configurations (every pose (theta1, alpha) is one: the
-// platform is rigid) det J = 8 d1 q (L1 L2 L3 Eq. 6) (tests/test_kinematics.cpp), and every cross
-// product below pairs a leg (O(L)) with a vector of the platform or the base (O(d)): no
-// difference of two legs, whose O(d) value would carry the O(L) width of the legs (DetJ::at on
-// the legs does: at L = 60 d its enclosure held 0 on most boxes the Krawczyk test had proved).
-// The rows of J are those of DetJ (Gamma_1 = |B2 - B1|^2 - d1^2, Gamma_2 = |B3 - B2|^2 - d2^2,
-// Gamma_3 = |B1 - B3|^2 - d3^2, derived in the leg angles), up to the common factor the
-// normalisation does not see.
+// det J of the constraint system over a box of poses (kinematics/pose_map: 8 d1 q L1 L2 L3 Eq. 6,
+// every cross product pairing a leg with an O(d) vector), and a lower bound of its Hadamard
+// normalisation |det J| / (|J_1| |J_2| |J_3|), rounded down to a double (0 when none is shown).
+// The row norms are bounded from upper bounds of the entries: the ball of J_i1^2 + ... itself may
+// reach below 0 when an entry's ball is wide (midpoint-radius squaring), and its square root is
+// then NaN.
 void det_on_box(const Consts& k, const R& t1, const R& al, const R& L1, R* det, double* normalized_lower) {
-  R c1, s1, ca, sa;
-  arb_sin_cos(s1.p(), c1.p(), t1.p(), kPrec);
-  arb_sin_cos(sa.p(), ca.p(), al.p(), kPrec);
-  auto cross = [](const R& ax, const R& ay, const R& bx, const R& by) { return ax * by - ay * bx; };
-  const R B1x = L1 * c1, B1y = L1 * s1;
-  const R v2x = k.d1 * ca, v2y = k.d1 * sa;                                  // B2 - B1
-  const R v3x = k.p * ca - k.q * sa, v3y = k.p * sa + k.q * ca;              // B3 - B1
-  const R l2x = B1x + v2x - k.a2, l2y = B1y + v2y;                          // leg 2
-  const R l3x = B1x + v3x - k.a3x, l3y = B1y + v3y - k.a3y;                 // leg 3
-  const R e = k.a2 * l2y * cross(B1x, B1y, v3x - k.a3x, v3y - k.a3y) -
-              cross(k.a3x, k.a3y, l3x, l3y) * cross(B1x, B1y, v2x - k.a2, v2y);
-  *det = R::exact(8) * k.d1 * k.q * e;
+  const Pose<R> x = pose_at(k.b, t1, al, L1);
+  *det = det_J(k.b, x);
   if (!normalized_lower) return;
-  // Rows (halved): (l1 x v2, l2 x v2, 0), (0, l2 x v23, l3 x v23), (l1 x v3, 0, l3 x v3).
-  const R v23x = v3x - v2x, v23y = v3y - v2y;
-  const R rows[3][2] = {{cross(B1x, B1y, v2x, v2y), cross(l2x, l2y, v2x, v2y)},
-                        {cross(l2x, l2y, v23x, v23y), cross(l3x, l3y, v23x, v23y)},
-                        {cross(B1x, B1y, v3x, v3y), cross(l3x, l3y, v3x, v3y)}};
+  R rows[3][2];
+  jacobian_rows(x, rows);
   double prod = 1;
   for (const auto& row : rows) prod *= 2 * norm_upper(row[0], row[1]);
   const double lo = abs_lower(*det);
@@ -220,50 +76,26 @@ void det_on_box(const Consts& k, const R& t1, const R& al, const R& L1, R* det, 
 
 // ---------------------------------------------------------------- the same in doubles (guide)
 
-struct Pose2 {
-  double f[2], J[2][2];
-};
-
-Pose2 eval_d(const Consts& k, double t1, double al, double L1, double L2, double L3) {
-  const double c1 = std::cos(t1), s1 = std::sin(t1), ca = std::cos(al), sa = std::sin(al);
-  const double B1x = L1 * c1, B1y = L1 * s1;
-  const double u2x = B1x + k.dd1 * ca - k.da2, u2y = B1y + k.dd1 * sa;
-  const double u3x = B1x + k.dp * ca - k.dq * sa - k.da3x, u3y = B1y + k.dp * sa + k.dq * ca - k.da3y;
-  Pose2 e;
-  e.f[0] = u2x * u2x + u2y * u2y - L2 * L2;
-  e.f[1] = u3x * u3x + u3y * u3y - L3 * L3;
-  e.J[0][0] = 2 * (u2x * -B1y + u2y * B1x);
-  e.J[0][1] = 2 * (u2x * -k.dd1 * sa + u2y * k.dd1 * ca);
-  e.J[1][0] = 2 * (u3x * -B1y + u3y * B1x);
-  e.J[1][1] = 2 * (u3x * (-k.dp * sa - k.dq * ca) + u3y * (k.dp * ca - k.dq * sa));
-  return e;
-}
-
 void joint_of(const Consts& k, double t1, double al, double L1, double* L2, double* L3) {
-  const double c1 = std::cos(t1), s1 = std::sin(t1), ca = std::cos(al), sa = std::sin(al);
-  const double B1x = L1 * c1, B1y = L1 * s1;
-  const double u2x = B1x + k.dd1 * ca - k.da2, u2y = B1y + k.dd1 * sa;
-  const double u3x = B1x + k.dp * ca - k.dq * sa - k.da3x, u3y = B1y + k.dp * sa + k.dq * ca - k.da3y;
-  *L2 = std::hypot(u2x, u2y);
-  *L3 = std::hypot(u3x, u3y);
+  const Pose<double> x = pose_at(k.d, t1, al, L1);
+  *L2 = std::hypot(x.l2x, x.l2y);
+  *L3 = std::hypot(x.l3x, x.l3y);
 }
 
 // Eq. 6 / (L2 L3) scaled by the base: the guide's measure of distance to the singular set (it
 // has the sign of det J up to a constant factor on assembled poses).
 double eq6_normalized(const Consts& k, double t1, double al, double L1) {
-  const double c1 = std::cos(t1), s1 = std::sin(t1), ca = std::cos(al), sa = std::sin(al);
-  const double X1 = L1 * c1, Y1 = L1 * s1;
-  const double X2 = X1 + k.dd1 * ca - k.da2, Y2 = Y1 + k.dd1 * sa;
-  const double X3 = X1 + k.dp * ca - k.dq * sa - k.da3x, Y3 = Y1 + k.dp * sa + k.dq * ca - k.da3y;
-  const double e = k.da2 * Y2 * (Y3 * X1 - X3 * Y1) + (k.da3x * Y3 - k.da3y * X3) * (Y1 * X2 - X1 * Y2);
-  const double n = L1 * std::hypot(X2, Y2) * std::hypot(X3, Y3) * std::max(k.da2, std::hypot(k.da3x, k.da3y));
+  const Pose<double> x = pose_at(k.d, t1, al, L1);
+  const double e = eq6_legs(k.d, x);
+  const double n =
+      L1 * std::hypot(x.l2x, x.l2y) * std::hypot(x.l3x, x.l3y) * std::max(k.d.a2, std::hypot(k.d.a3x, k.d.a3y));
   return n > 0 ? e / n : 0;
 }
 
 // Newton in doubles at joint L: a guide only. False when it does not converge.
 bool newton_d(const Consts& k, double* x, double L1, double L2, double L3) {
   for (int it = 0; it < 30; ++it) {
-    const Pose2 e = eval_d(k, x[0], x[1], L1, L2, L3);
+    const LegEquations<double> e = leg_equations(pose_at(k.d, x[0], x[1], L1), L2, L3);
     const double det = e.J[0][0] * e.J[1][1] - e.J[0][1] * e.J[1][0];
     if (!std::isfinite(det) || det == 0) return false;
     const double dx = (e.J[1][1] * e.f[0] - e.J[0][1] * e.f[1]) / det;
@@ -273,7 +105,7 @@ bool newton_d(const Consts& k, double* x, double L1, double L2, double L3) {
     if (std::abs(dx) + std::abs(dy) > 0.5) return false;  // jumped: not the branch we follow
     if (std::abs(dx) + std::abs(dy) < 1e-14) return true;
   }
-  const Pose2 e = eval_d(k, x[0], x[1], L1, L2, L3);
+  const LegEquations<double> e = leg_equations(pose_at(k.d, x[0], x[1], L1), L2, L3);
   return std::abs(e.f[0]) + std::abs(e.f[1]) < 1e-9 * (1 + L2 * L2 + L3 * L3);
 }
 
@@ -281,13 +113,11 @@ const double kTwoPi = 2 * M_PI;
 double wrap(double a) { return a - kTwoPi * std::floor((a + M_PI) / kTwoPi); }  // into [-pi, pi)
 
 R shift_2pi(const Arb& a, long k) {
-  R r(a);
+  R r(a, kPrec);
   if (k == 0) return r;
-  R pi;
-  arb_const_pi(pi.p(), kPrec);
-  R m;
-  arb_set_si(m.p(), 2 * k);
-  return r + m * pi;
+  R pi(Arb(), kPrec);
+  arb_const_pi(pi.get(), kPrec);
+  return r + R(double(2 * k), kPrec) * pi;
 }
 
 std::string describe_s(int segment, double s) {
@@ -303,8 +133,9 @@ std::string describe_s(int segment, double s) {
 bool winding_number(const std::vector<std::array<mpq_class, 3>>& v, const Arb& cx, const Arb& cy, int* wn) {
   *wn = 0;
   for (size_t i = 0; i + 1 < v.size(); ++i) {
-    const R ax = R::of(v[i][1]), ay = R::of(v[i][2]), bx = R::of(v[i + 1][1]), by = R::of(v[i + 1][2]);
-    const R X(cx), Y(cy);
+    const R ax = R::of(v[i][1], kPrec), ay = R::of(v[i][2], kPrec), bx = R::of(v[i + 1][1], kPrec),
+            by = R::of(v[i + 1][2], kPrec);
+    const R X(cx, kPrec), Y(cy, kPrec);
     const int sa = sign_of(ay - Y), sb = sign_of(by - Y);
     if (sa == 0 || sb == 0) return false;
     if (sa == sb) continue;
@@ -448,11 +279,8 @@ mpq_class decimal6(double x) {
 
 int det_sign_at(const Geometry& g, const mpq_class& L1, const DkPose& pose) {
   const Consts k = make_consts(g);
-  const ScaledSlice s = ScaledSlice::make(g, L1);
-  const DetJ dj(s);
-  const PoseBall e = eval_ball(k, R(pose.theta1), R(pose.alpha), R::of(L1), R::exact(0), R::exact(0));
   R det;
-  dj.at(e.legs, &det, nullptr);
+  det_on_box(k, R(pose.theta1, kPrec), R(pose.alpha, kPrec), R::of(L1, kPrec), &det, nullptr);
   return sign_of(det);
 }
 
@@ -462,12 +290,12 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
   long sample_every = 1;  // a sample every this many steps (doubled as the samples are thinned)
   const Consts k = make_consts(g);
   out.min_abs_det_normalized = 1;
-  R E[2] = {R(start.theta1), R(start.alpha)};  // enclosure of the tracked pose at the current s
-  double x[2] = {mid(E[0]), mid(E[1])};
+  R E[2] = {R(start.theta1, kPrec), R(start.alpha, kPrec)};  // enclosure of the tracked pose at the current s
+  double x[2] = {E[0].mid(), E[1].mid()};
   R X_last[2];
   PathVertex v0;
   v0.L1 = joints[0][0], v0.L2 = joints[0][1], v0.L3 = joints[0][2];
-  v0.theta1 = E[0].v, v0.alpha = E[1].v;
+  v0.theta1 = E[0].arb(), v0.alpha = E[1].arb();
   out.vertices.push_back(v0);
   for (size_t seg = 0; seg + 1 < joints.size(); ++seg) {
     const auto& P = joints[seg];
@@ -475,8 +303,8 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
     double Pd[3], Dd[3];
     R Pr[3], Dr[3];
     for (int i = 0; i < 3; ++i) {
-      Pr[i] = R::of(P[i]);
-      Dr[i] = R::of(Q[i] - P[i]);
+      Pr[i] = R::of(P[i], kPrec);
+      Dr[i] = R::of(Q[i] - P[i], kPrec);
       Pd[i] = P[i].get_d();
       Dd[i] = mpq_class(Q[i] - P[i]).get_d();
     }
@@ -517,34 +345,37 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
                               std::max(std::abs(x[1] - xm[1]), std::abs(x1[1] - xm[1]))};
       for (int i = 0; i < 2; ++i) {
         const double rad = 1.5 * move[i] + 0.25 * std::max(move[0], move[1]) + 1e-9;
-        X[i] = hull(ball_around(xm[i], rad), E[i]);
+        X[i] = hull(R::around(xm[i], rad, kPrec), E[i]);
         // inflate by 10 % so that K can fall strictly inside
         mag_t m;
         mag_init(m);
         mag_set_d(m, 1.1);
-        mag_mul(arb_radref(X[i].p()), arb_radref(X[i].p()), m);
+        mag_mul(arb_radref(X[i].get()), arb_radref(X[i].get()), m);
         mag_clear(m);
       }
-      const R S = hull(R::exact(s0), R::exact(s1));  // contains [s0, s1] (s0, s1 exact doubles)
+      const R S = hull(R(s0, kPrec), R(s1, kPrec));  // contains [s0, s1] (s0, s1 exact doubles)
       R Ls[3];
       for (int i = 0; i < 3; ++i) Ls[i] = Pr[i] + S * Dr[i];
       // Krawczyk: K = c - Y f(c, S) + (I - Y J(X, S)) (X - c)
-      const R c[2] = {R::exact(mid(X[0])), R::exact(mid(X[1]))};
+      const R c[2] = {R(X[0].mid(), kPrec), R(X[1].mid(), kPrec)};
       // f(c, S) enclosed by the mean value form in s around sm: f(c, sm) + f_s(c, S) (S - sm), so
       // that Y f keeps the correlation of the two equations' variations over S
       R Lm[3];
       {
         mpq_class smq;
         smq = sm;
-        for (int i = 0; i < 3; ++i) Lm[i] = R::of(P[i] + smq * (Q[i] - P[i]));
+        for (int i = 0; i < 3; ++i) Lm[i] = R::of(P[i] + smq * (Q[i] - P[i]), kPrec);
       }
-      PoseBall fc = eval_ball(k, c[0], c[1], Lm[0], Lm[1], Lm[2]);
-      const PoseBall fcS = eval_ball(k, c[0], c[1], Ls[0], Ls[1], Ls[2]);
+      const LegEquations<R> fc = leg_equations(pose_at(k.b, c[0], c[1], Lm[0]), Lm[1], Lm[2]);
+      const LegEquations<R> fcS = leg_equations(pose_at(k.b, c[0], c[1], Ls[0]), Ls[1], Ls[2]);
+      // f_s = df/dL . dL/ds, with df_i/dL_{i+1} = -2 L_{i+1}
       R fs[2];
-      for (int i = 0; i < 2; ++i) fs[i] = fcS.dL[i][0] * Dr[0] + fcS.dL[i][1] * Dr[1] + fcS.dL[i][2] * Dr[2];
-      const R Sd = S - R::exact(sm);  // S - sm, sm the exact double at which Lm was taken
-      const PoseBall fX = eval_ball(k, X[0], X[1], Ls[0], Ls[1], Ls[2]);
-      const Pose2 ed = eval_d(k, mid(c[0]), mid(c[1]), Ld(sm, 0), Ld(sm, 1), Ld(sm, 2));
+      fs[0] = fcS.dL1[0] * Dr[0] + -(2.0 * Ls[1]) * Dr[1];
+      fs[1] = fcS.dL1[1] * Dr[0] + -(2.0 * Ls[2]) * Dr[2];
+      const R Sd = S - R(sm, kPrec);  // S - sm, sm the exact double at which Lm was taken
+      const LegEquations<R> fX = leg_equations(pose_at(k.b, X[0], X[1], Ls[0]), Ls[1], Ls[2]);
+      const LegEquations<double> ed =
+          leg_equations(pose_at(k.d, c[0].mid(), c[1].mid(), Ld(sm, 0)), Ld(sm, 1), Ld(sm, 2));
       const double dd = ed.J[0][0] * ed.J[1][1] - ed.J[0][1] * ed.J[1][0];
       if (dd == 0 || !std::isfinite(dd)) {
         h *= 0.5;
@@ -553,14 +384,14 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
       const double Yd[2][2] = {{ed.J[1][1] / dd, -ed.J[0][1] / dd}, {-ed.J[1][0] / dd, ed.J[0][0] / dd}};
       R Y[2][2];
       for (int i = 0; i < 2; ++i)
-        for (int j = 0; j < 2; ++j) Y[i][j] = R::exact(Yd[i][j]);
-      auto krawczyk = [&](const PoseBall& at_c, const PoseBall& on_box, const R* box, const R* centre, R* K,
+        for (int j = 0; j < 2; ++j) Y[i][j] = R(Yd[i][j], kPrec);
+      auto krawczyk = [&](const LegEquations<R>& at_c, const LegEquations<R>& on_box, const R* box, const R* centre, R* K,
                           const R* f_s) {
         for (int i = 0; i < 2; ++i) {
           R acc = centre[i] - (Y[i][0] * at_c.f[0] + Y[i][1] * at_c.f[1]);
           if (f_s) acc = acc - (Y[i][0] * f_s[0] + Y[i][1] * f_s[1]) * Sd;
           for (int j = 0; j < 2; ++j) {
-            R m = (i == j ? R::exact(1) : R::exact(0)) - (Y[i][0] * on_box.J[0][j] + Y[i][1] * on_box.J[1][j]);
+            R m = R(i == j ? 1.0 : 0.0, kPrec) - (Y[i][0] * on_box.J[0][j] + Y[i][1] * on_box.J[1][j]);
             acc = acc + m * (box[j] - centre[j]);
           }
           K[i] = acc;
@@ -568,7 +399,7 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
       };
       R K[2];
       krawczyk(fc, fX, X, c, K, fs);
-      bool proved = arb_contains_interior(X[0].p(), K[0].p()) && arb_contains_interior(X[1].p(), K[1].p());
+      bool proved = arb_contains_interior(X[0].get(), K[0].get()) && arb_contains_interior(X[1].get(), K[1].get());
       R det;
       double nlow = 0;
       if (proved) {
@@ -589,32 +420,33 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
       {
         mpq_class s1q;
         s1q = s1;  // s1 is a dyadic double: exact
-        for (int i = 0; i < 3; ++i) L1b[i] = R::of(P[i] + s1q * (Q[i] - P[i]));
-        const R c1[2] = {R::exact(x1[0]), R::exact(x1[1])};
-        const PoseBall f1c = eval_ball(k, c1[0], c1[1], L1b[0], L1b[1], L1b[2]);
-        const PoseBall f1X = eval_ball(k, X[0], X[1], L1b[0], L1b[1], L1b[2]);
+        for (int i = 0; i < 3; ++i) L1b[i] = R::of(P[i] + s1q * (Q[i] - P[i]), kPrec);
+        const R c1[2] = {R(x1[0], kPrec), R(x1[1], kPrec)};
+        const LegEquations<R> f1c = leg_equations(pose_at(k.b, c1[0], c1[1], L1b[0]), L1b[1], L1b[2]);
+        const LegEquations<R> f1X = leg_equations(pose_at(k.b, X[0], X[1], L1b[0]), L1b[1], L1b[2]);
         R K1[2];
         krawczyk(f1c, f1X, X, c1, K1, nullptr);
         for (int i = 0; i < 2; ++i) {
-          if (!arb_contains(X[i].p(), K1[i].p())) arb_intersection(K1[i].p(), K1[i].p(), X[i].p(), kPrec);
+          if (!arb_contains(X[i].get(), K1[i].get())) arb_intersection(K1[i].get(), K1[i].get(), X[i].get(), kPrec);
           E[i] = K1[i];
         }
         // contractions on the small box (more at a vertex, whose pose is reported)
         for (int it = 0; it < (s1 == 1.0 ? 8 : 1); ++it) {
-          const R c2[2] = {R::exact(mid(E[0])), R::exact(mid(E[1]))};
-          const PoseBall f2c = eval_ball(k, c2[0], c2[1], L1b[0], L1b[1], L1b[2]);
-          const PoseBall f2X = eval_ball(k, E[0], E[1], L1b[0], L1b[1], L1b[2]);
+          const R c2[2] = {R(E[0].mid(), kPrec), R(E[1].mid(), kPrec)};
+          const LegEquations<R> f2c = leg_equations(pose_at(k.b, c2[0], c2[1], L1b[0]), L1b[1], L1b[2]);
+          const LegEquations<R> f2X = leg_equations(pose_at(k.b, E[0], E[1], L1b[0]), L1b[1], L1b[2]);
           R K2[2];
           // a preconditioner at this point: the contraction is then quadratic
-          const Pose2 ev = eval_d(k, mid(c2[0]), mid(c2[1]), Ld(s1, 0), Ld(s1, 1), Ld(s1, 2));
+          const LegEquations<double> ev =
+              leg_equations(pose_at(k.d, c2[0].mid(), c2[1].mid(), Ld(s1, 0)), Ld(s1, 1), Ld(s1, 2));
           const double dv = ev.J[0][0] * ev.J[1][1] - ev.J[0][1] * ev.J[1][0];
           if (dv != 0 && std::isfinite(dv)) {
-            Y[0][0] = R::exact(ev.J[1][1] / dv), Y[0][1] = R::exact(-ev.J[0][1] / dv);
-            Y[1][0] = R::exact(-ev.J[1][0] / dv), Y[1][1] = R::exact(ev.J[0][0] / dv);
+            Y[0][0] = R(ev.J[1][1] / dv, kPrec), Y[0][1] = R(-ev.J[0][1] / dv, kPrec);
+            Y[1][0] = R(-ev.J[1][0] / dv, kPrec), Y[1][1] = R(ev.J[0][0] / dv, kPrec);
           }
           krawczyk(f2c, f2X, E, c2, K2, nullptr);
-          for (int i = 0; i < 2; ++i) arb_intersection(E[i].p(), E[i].p(), K2[i].p(), kPrec);
-          if (mag_cmp_2exp_si(arb_radref(E[0].p()), -60) < 0 && mag_cmp_2exp_si(arb_radref(E[1].p()), -60) < 0) break;
+          for (int i = 0; i < 2; ++i) arb_intersection(E[i].get(), E[i].get(), K2[i].get(), kPrec);
+          if (mag_cmp_2exp_si(arb_radref(E[0].get()), -60) < 0 && mag_cmp_2exp_si(arb_radref(E[1].get()), -60) < 0) break;
         }
       }
       (void)last_sign;
@@ -638,7 +470,7 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
     }
     PathVertex v;
     v.L1 = Q[0], v.L2 = Q[1], v.L3 = Q[2];
-    v.theta1 = E[0].v, v.alpha = E[1].v;
+    v.theta1 = E[0].arb(), v.alpha = E[1].arb();
     out.vertices.push_back(v);
   }
   if (expect_end < 0) {
@@ -649,10 +481,10 @@ ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_clas
   // proved box, where the solution is unique, is the tracked one.
   auto inside = [&](int m) {
     const DkPose& p = end_dk.poses[m];
-    const long kt = std::lround((mid(E[0]) - mid(R(p.theta1))) / kTwoPi);
-    const long ka = std::lround((mid(E[1]) - mid(R(p.alpha))) / kTwoPi);
+    const long kt = std::lround((E[0].mid() - mid(p.theta1)) / kTwoPi);
+    const long ka = std::lround((E[1].mid() - mid(p.alpha)) / kTwoPi);
     const R t = shift_2pi(p.theta1, kt), a = shift_2pi(p.alpha, ka);
-    return arb_contains(X_last[0].p(), t.p()) && arb_contains(X_last[1].p(), a.p());
+    return arb_contains(X_last[0].get(), t.get()) && arb_contains(X_last[1].get(), a.get());
   };
   if (inside(expect_end)) {
     out.certified = true;
@@ -702,12 +534,12 @@ const char* const kL1Factors[] = {"49/50", "51/50", "24/25", "26/25", "19/20", "
 // path is certified afterwards from its start to the requested end mode). -1 when none is close.
 int arrival_mode(const ModePath& p, const DkResult& dk) {
   const auto& v = p.vertices.back();
-  const double t = mid(R(v.theta1)), a = mid(R(v.alpha));
+  const double t = mid(v.theta1), a = mid(v.alpha);
   int best = -1;
   double gap = 1e-6;
   for (int m = 0; m < int(dk.poses.size()); ++m) {
-    const double d = std::abs(std::remainder(t - mid(R(dk.poses[m].theta1)), kTwoPi)) +
-                     std::abs(std::remainder(a - mid(R(dk.poses[m].alpha)), kTwoPi));
+    const double d = std::abs(std::remainder(t - mid(dk.poses[m].theta1), kTwoPi)) +
+                     std::abs(std::remainder(a - mid(dk.poses[m].alpha), kTwoPi));
     if (d < gap) gap = d, best = m;
   }
   return best;
@@ -837,7 +669,7 @@ void plan(const Geometry& g, const PathRequest& req, const DkResult* given_dk, P
 
   const int sI = res.det_sign[I];
   const DkPose& pI = res.dk.poses[I];
-  const double tI = mid(R(pI.theta1)), aI = mid(R(pI.alpha));
+  const double tI = mid(pI.theta1), aI = mid(pI.alpha);
   const std::array<mpq_class, 3> Pq = {req.L1, req.L2, req.L3};
   for (; next < targets.size(); ++next) {
     const int J = targets[next];
@@ -860,7 +692,7 @@ void plan(const Geometry& g, const PathRequest& req, const DkResult* given_dk, P
       continue;
     }
     const DkPose& pJ = res.dk.poses[J];
-    const double tJ = mid(R(pJ.theta1)), aJ = mid(R(pJ.alpha));
+    const double tJ = mid(pJ.theta1), aJ = mid(pJ.alpha);
     // the guide's sign at the modes (eq6 has the sign of det J times a fixed constant)
     const int gs = eq6_normalized(k, tI, aI, L1d) > 0 ? 1 : -1;
     const int ca = start_cell(grid, tI, aI, gs), cb = start_cell(grid, tJ, aJ, gs);
@@ -935,7 +767,7 @@ void plan(const Geometry& g, const PathRequest& req, const DkResult* given_dk, P
           }
           if (wn != 0)
             mp.cusps_encircled.push_back(
-                {int(ci) + 1, wn, mid(R(res.cusps.cusps[ci].L2)), mid(R(res.cusps.cusps[ci].L3))});
+                {int(ci) + 1, wn, mid(res.cusps.cusps[ci].L2), mid(res.cusps.cusps[ci].L3)});
         }
         best = std::move(mp);
         done = true;
