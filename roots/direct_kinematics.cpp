@@ -31,6 +31,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "kinematics/pose_map.hpp"
 #include "kinematics/scaled_slice.hpp"
 #include "roots/precision.hpp"
 #include "roots/univariate_kernel.hpp"
@@ -413,22 +414,12 @@ struct Context {
     pose.multiplicity = multiplicity;
     Arb c1, s1;
     trig_at(s, prec, &c1, &s1);
-    const Arb L1b = ball(L1, prec), d1b = ball(g.d1(), prec);
-    Arb p = ball(g.p(), prec), q;
-    Arb qq = ball(g.q_squared(), prec);
-    arb_sqrt(q.get(), qq.get(), prec);
-    arb_mul(pose.B[0][0].get(), L1b.get(), c1.get(), prec);
-    arb_mul(pose.B[0][1].get(), L1b.get(), s1.get(), prec);
-    arb_set(pose.B[1][0].get(), pose.B[0][0].get());
-    arb_addmul(pose.B[1][0].get(), d1b.get(), ca.get(), prec);
-    arb_set(pose.B[1][1].get(), pose.B[0][1].get());
-    arb_addmul(pose.B[1][1].get(), d1b.get(), sa.get(), prec);
-    arb_set(pose.B[2][0].get(), pose.B[0][0].get());
-    arb_addmul(pose.B[2][0].get(), p.get(), ca.get(), prec);
-    arb_submul(pose.B[2][0].get(), q.get(), sa.get(), prec);
-    arb_set(pose.B[2][1].get(), pose.B[0][1].get());
-    arb_addmul(pose.B[2][1].get(), p.get(), sa.get(), prec);
-    arb_addmul(pose.B[2][1].get(), q.get(), ca.get(), prec);
+    // the platform's vertices in user units (kinematics/pose_map)
+    const Pose<RealBall> x = pose_of_trig(pose_shape(g, prec), RealBall(c1, prec), RealBall(s1, prec),
+                                          RealBall(ca, prec), RealBall(sa, prec), RealBall::of(L1, prec));
+    const RealBall* B[3][2] = {{&x.B1x, &x.B1y}, {&x.B2x, &x.B2y}, {&x.B3x, &x.B3y}};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 2; ++j) pose.B[i][j] = B[i][j]->arb();
     *ok = accurate(pose.theta1, digits, 1) && accurate(pose.alpha, digits, 1);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 2; ++j) *ok = *ok && accurate(pose.B[i][j], digits, scale);
