@@ -19,6 +19,8 @@ PoseShape<double> midpoints(const PoseShape<RealBall>& k) {
   return {k.a2.mid(), k.a3x.mid(), k.a3y.mid(), k.d1.mid(), k.p.mid(), k.q.mid()};
 }
 
+PoseShape<double> guide_shape(const Geometry& g) { return midpoints(pose_shape(g, 128)); }
+
 template <class T>
 Pose<T> pose_of_trig(const PoseShape<T>& k, const T& c1, const T& s1, const T& ca, const T& sa, const T& L1) {
   Pose<T> x;

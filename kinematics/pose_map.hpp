@@ -26,6 +26,9 @@ struct PoseShape {
 PoseShape<RealBall> pose_shape(const Geometry& g, slong prec);
 // The balls' midpoints, for the doubles of a guide.
 PoseShape<double> midpoints(const PoseShape<RealBall>& k);
+// The guide's doubles of g: the midpoints of its balls at 128 bits (a double's 53 and guard
+// bits), the same for the planner, the tracker's predictor and the figures.
+PoseShape<double> guide_shape(const Geometry& g);
 
 template <class T>
 struct Pose {

@@ -73,6 +73,8 @@ double accurate_digits(const Arb& x) {
   return double(bits) * std::log10(2.0);
 }
 
+double mid_double(const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); }
+
 void ball_endpoints(const Arb& x, mpq_class* lo, mpq_class* hi) {
   Arf l, h;
   arb_get_lbound_arf(l.get(), x.get(), ARF_PREC_EXACT);

@@ -31,6 +31,9 @@ std::string decimal_string(const Arb& x, int digits);
 // Relative accuracy in decimal digits (the number of digits that the radius guarantees).
 double accurate_digits(const Arb& x);
 
+// The midpoint as the nearest double: for a guide or a drawing, never a decision.
+double mid_double(const Arb& x);
+
 // The exact rational endpoints of a real ball [mid - rad, mid + rad].
 void ball_endpoints(const Arb& x, mpq_class* lo, mpq_class* hi);
 

@@ -1,6 +1,7 @@
 // Internal: the jet machinery shared by roots/box_cusps.cpp and roots/box_transitions.cpp (balls,
-// order-4 bivariate Taylor jets, the pose map of a 3-RPR with L1 in a ball, Taylor forms).
-// Not a public interface. Moved verbatim from box_cusps.cpp.
+// order-4 bivariate Taylor jets, the pose map of a 3-RPR with L1 in a ball, Taylor forms); its
+// ball bounds serve roots/path_tracker.cpp too. Not a public interface. Moved verbatim from
+// box_cusps.cpp.
 #pragma once
 #include <arb.h>
 #include <flint/fmpq.h>

@@ -513,3 +513,38 @@ TEST_CASE("path: the certified steps of one polyline are bounded", "[path]") {
   CHECK(reported == opt.max_steps);
   CHECK(capped.why.find("more than " + std::to_string(opt.max_steps) + " certified steps") != std::string::npos);
 }
+
+TEST_CASE("path: the tracker works under the precision policy (raised while the rounding shows)", "[path]") {
+  // The loop 2 -> 3 of the 6-mode point tracked again from a precision far too low for it: the
+  // tracker must raise its precision (roots/precision.hpp: doubling, up to the cap) and prove the
+  // same path, to the same end, with enclosures that meet the ones of the policy's start.
+  const Geometry g = resolve_geometry("zein2006");
+  PathRequest req;
+  req.L1 = parse_exact_number("14.98", "L1"), req.L2 = parse_exact_number("17.106", "L2");
+  req.L3 = parse_exact_number("18.792", "L3"), req.L1_text = "14.98";
+  req.from_mode = 2, req.to_mode = 3;
+  const PathResult r = plan_paths(g, req);
+  REQUIRE(r.paths.size() == 1);
+  const ModePath& planned = r.paths[0];
+  CHECK(planned.max_prec == precision::kIsolationStart);  // the start suffices: nothing raised
+  std::vector<std::array<mpq_class, 3>> line;
+  for (const auto& v : planned.vertices) line.push_back({v.L1, v.L2, v.L3});
+  const int s = det_sign_at(g, req.L1, r.dk.poses[1]);
+  REQUIRE(s == r.det_sign[1]);
+  for (slong start : {8, 40}) {  // 8: steps and vertices raise it; 40: the vertices' digits
+    TrackOptions opt;
+    opt.start_prec = start;
+    const TrackedPath low = track_polyline(g, line, r.dk.poses[1], s, r.dk, 2, opt);
+    INFO("start " << start << " bits: " << low.why);
+    REQUIRE(low.certified);
+    CHECK(low.max_prec > start);
+    CHECK(low.max_prec <= precision::cap_from(start));
+    REQUIRE(low.vertices.size() == planned.vertices.size());
+    for (size_t i = 0; i < low.vertices.size(); ++i) {
+      CHECK(arb_overlaps(low.vertices[i].theta1.get(), planned.vertices[i].theta1.get()));
+      CHECK(arb_overlaps(low.vertices[i].alpha.get(), planned.vertices[i].alpha.get()));
+      // as tight as at the start's precision: the reported digits do not depend on the start
+      if (i > 0) CHECK(mag_cmp_2exp_si(arb_radref(low.vertices[i].theta1.get()), -60) < 0);
+    }
+  }
+}

@@ -12,11 +12,11 @@
 #include "apps/io/geometry_input.hpp"
 #include "apps/plot/plot.hpp"
 #include "kinematics/pose_map.hpp"
+#include "roots/precision.hpp"
 
 namespace cuspidal {
 namespace {
 
-constexpr slong kPrec = 128;
 const double kPi = 3.14159265358979323846;
 
 double mid_of(const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); }  // drawing only
@@ -26,9 +26,10 @@ Arb wrapped(const Arb& a) {
   const long k = std::lround(std::floor((mid_of(a) + kPi) / (2 * kPi)));
   if (k == 0 && mid_of(a) > -kPi) return a;
   Arb pi, r;
-  arb_const_pi(pi.get(), kPrec);
-  arb_mul_si(pi.get(), pi.get(), 2 * k, kPrec);
-  arb_sub(r.get(), a.get(), pi.get(), kPrec);
+  const slong prec = precision::kIsolationStart;
+  arb_const_pi(pi.get(), prec);
+  arb_mul_si(pi.get(), pi.get(), 2 * k, prec);
+  arb_sub(r.get(), a.get(), pi.get(), prec);
   return r;
 }
 
@@ -46,7 +47,7 @@ struct Pts {
 };
 
 Pts platform(const Geometry& g, double L1, double t1, double al) {
-  const PoseShape<double> k = midpoints(pose_shape(g, kPrec));
+  const PoseShape<double> k = guide_shape(g);
   const Pose<double> x = pose_at(k, t1, al, L1);
   Pts P;
   P.A[0][0] = 0, P.A[0][1] = 0, P.A[1][0] = k.a2, P.A[1][1] = 0;

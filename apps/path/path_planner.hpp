@@ -9,12 +9,8 @@
 // loop in joint space around a cusp; the loop is simplified to a polyline with exact rational
 // vertices.
 //
-// Certification (interval arithmetic, Arb): along every segment L(s) = (1 - s) P + s Q the pose
-// solving the two leg equations of legs 2 and 3 is tracked in steps [s0, s1]; on each step a
-// parametric Krawczyk test on the box [s0, s1] x X proves that for every s there is exactly one
-// solution in X, and det J over X (and the leg lengths) is enclosed away from 0 with the sign of
-// mode I. Consecutive boxes are chained (the enclosure at the end of a step lies in the next
-// box); the first box holds the direct-kinematics enclosure of mode I, the last one that of mode
+// Certification (roots/path_tracker): the joint polyline is tracked from mode I, every step a
+// parametric Krawczyk proof with det J kept away from 0 with mode I's sign, and must end at mode
 // J. Unreachability is certified when det J has opposite signs at the two modes (every path in
 // the whole joint space crosses det J = 0); otherwise a failure to join is reported uncertified.
 #pragma once
@@ -24,6 +20,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "algebra/stop.hpp"
@@ -31,6 +28,7 @@
 #include "kinematics/geometry.hpp"
 #include "roots/arb_util.hpp"
 #include "roots/direct_kinematics.hpp"
+#include "roots/path_tracker.hpp"
 
 namespace cuspidal {
 
@@ -49,10 +47,7 @@ struct PathRequest {
   std::function<void(const std::string& text, double fraction)> progress;
 };
 
-struct PathVertex {
-  mpq_class L1, L2, L3;           // exact joint values of the vertex
-  Arb theta1, alpha;              // certified enclosure of the tracked pose there
-};
+using PathVertex = TrackedVertex;  // exact joint values, certified enclosure of the pose
 
 struct EncircledCusp {
   int cusp = 0;                   // 1-based index into the slice's cusps (cusps --json order)
@@ -60,24 +55,18 @@ struct EncircledCusp {
   double L2 = 0, L3 = 0;
 };
 
-struct ModePath {
+// A tracked path (roots/path_tracker: certified, why, vertices, min |det J| normalised, steps,
+// changes_L1, samples for the figures) and what the planner adds to it.
+struct ModePath : TrackedPath {
+  ModePath() = default;
+  ModePath(TrackedPath tracked) : TrackedPath(std::move(tracked)) {}
   int to_mode = 0;                // 1-based
-  bool certified = false;
-  std::string why;                // when not certified
-  std::vector<PathVertex> vertices;
-  double min_abs_det_normalized = 0;  // certified lower bound of |det J| / (|J_1| |J_2| |J_3|)
   bool winding_certified = false;
   std::vector<EncircledCusp> cusps_encircled;  // nonzero winding numbers only
-  long steps = 0;                 // certified tracking steps
-  bool changes_L1 = false;
   // --free-L1 paths: the slice L1' where the two modes are joined (exact text; empty when the path
   // stays in its slice) and the modes I', J' of (L1', L2, L3) at which modes I and J arrive.
   std::string via_L1;
   int via_from_mode = 0, via_to_mode = 0;
-  // Poses along the tracked path (steps' midpoints, doubles, evenly spaced in the steps), for
-  // figures: at most kMaxSamples, thinned out as the steps grow.
-  static constexpr size_t kMaxSamples = 4096;
-  std::vector<std::array<double, 5>> samples;  // L1, L2, L3, theta1, alpha
 };
 
 struct Unreachable {
@@ -117,22 +106,5 @@ struct PathResult {
 // (algebra/stop.hpp) ends the run with what was decided and the rest `undecided`; it does not
 // throw.
 PathResult plan_paths(const Geometry& g, const PathRequest& req, const DkResult* dk = nullptr);
-
-// The certified tracker on its own: tracks mode `from` of dk(P) along the polyline `joints`
-// (joints.front() == joints.back() == P when it is a loop), with vertices' joint values exact.
-// Returns certified = true iff every step is proved and the end pose is certified to be the
-// direct-kinematics solution `expect_end` (0-based index into end_dk.poses; -1: not checked).
-// max_steps: certified steps allowed (past them: uncertified, with the reason); progress(segment,
-// segments, steps) after each certified step. Throws Stopped (algebra/stop.hpp) when asked to stop.
-struct TrackOptions {
-  long max_steps = 200000;
-  std::function<void(size_t segment, size_t segments, long steps)> progress;
-};
-ModePath track_polyline(const Geometry& g, const std::vector<std::array<mpq_class, 3>>& joints,
-                        const DkPose& start, int start_sign, const DkResult& end_dk, int expect_end,
-                        const TrackOptions& options = {});
-
-// The certified sign of det J at a direct-kinematics pose of the slice L1 (0 when undecided).
-int det_sign_at(const Geometry& g, const mpq_class& L1, const DkPose& pose);
 
 }  // namespace cuspidal
