@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -136,4 +137,19 @@ TEST_CASE("plot: a grid of panels in one file", "[plot]") {
   for (const char* text : {">the grid<", ">panel 0<", ">panel 2<"}) CHECK(s.find(text) != std::string::npos);
   std::remove(svg.c_str());
   CHECK_FALSE(plot::render_grid(panels, 2, "t", svg, "gif", &err));
+}
+
+TEST_CASE("plot: Douglas-Peucker keeps the ends and the points farther than the tolerance", "[plot]") {
+  // a zigzag whose teeth are 1 high on a line, one tooth 3 high
+  plot::Polyline p;
+  for (int i = 0; i <= 10; ++i) p.push_back({double(i), i == 5 ? 3.0 : (i % 2 ? 1.0 : 0.0)});
+  CHECK(plot::douglas_peucker(p, 5) == std::vector<size_t>{0, 10});
+  const std::vector<size_t> coarse = plot::douglas_peucker(p, 2.5);  // the teeth beside it are 2.06 from its chords
+  CHECK(coarse == std::vector<size_t>{0, 5, 10});
+  const std::vector<size_t> fine = plot::douglas_peucker(p, 0.5);
+  CHECK(fine.size() == p.size());  // every tooth is 1 from its neighbours' chord
+  CHECK(plot::douglas_peucker({{0, 0}, {1, 1}}, 0) == std::vector<size_t>{0, 1});
+  // collinear points go at any positive tolerance, and a closed stretch measures from its end
+  CHECK(plot::douglas_peucker({{0, 0}, {1, 1}, {2, 2}, {3, 3}}, 1e-9) == std::vector<size_t>{0, 3});
+  CHECK(plot::douglas_peucker({{0, 0}, {2, 0}, {0, 0}}, 1) == std::vector<size_t>{0, 1, 2});
 }

@@ -8,6 +8,7 @@
 #include <queue>
 #include <sstream>
 
+#include "apps/plot/plot.hpp"
 #include "kinematics/pose_map.hpp"
 #include "roots/precision.hpp"
 #include "roots/univariate_kernel.hpp"
@@ -163,25 +164,6 @@ std::vector<int> grid_path(const Grid& g, int a, int b) {
   return cells;
 }
 
-// Douglas-Peucker on a polyline of the plane; keeps the first and last point.
-void simplify(const std::vector<std::array<double, 2>>& pts, size_t a, size_t b, double tol, std::vector<bool>* keep) {
-  if (b <= a + 1) return;
-  const double dx = pts[b][0] - pts[a][0], dy = pts[b][1] - pts[a][1];
-  const double len = std::hypot(dx, dy);
-  double worst = -1;
-  size_t at = a;
-  for (size_t i = a + 1; i < b; ++i) {
-    const double ex = pts[i][0] - pts[a][0], ey = pts[i][1] - pts[a][1];
-    const double d = len > 0 ? std::abs(ex * dy - ey * dx) / len : std::hypot(ex, ey);
-    if (d > worst) worst = d, at = i;
-  }
-  if (worst > tol) {
-    (*keep)[at] = true;
-    simplify(pts, a, at, tol, keep);
-    simplify(pts, at, b, tol, keep);
-  }
-}
-
 // An exact decimal close to x (6 digits after the point).
 mpq_class decimal6(double x) {
   const long long m = std::llround(x * 1e6);
@@ -193,29 +175,6 @@ mpq_class decimal6(double x) {
 // ---------------------------------------------------------------- changing L1 (--free-L1)
 
 namespace {
-
-// An exact rational as text: a terminating decimal when it is one, num/den otherwise.
-std::string exact_text(const mpq_class& q) {
-  mpz_class den = q.get_den();
-  int k = 0;
-  while (k < 40) {
-    mpz_class p10;
-    mpz_ui_pow_ui(p10.get_mpz_t(), 10, k);
-    if (mpz_divisible_p(p10.get_mpz_t(), den.get_mpz_t())) {
-      mpz_class n = q.get_num() * (p10 / den);
-      const bool neg = n < 0;
-      if (neg) n = -n;
-      std::string d = n.get_str();
-      if (k > 0) {
-        if (int(d.size()) <= k) d = std::string(k - d.size() + 1, '0') + d;
-        d.insert(d.size() - k, ".");
-      }
-      return (neg ? "-" : "") + d;
-    }
-    ++k;
-  }
-  return q.get_str();
-}
 
 // The candidate slices L1' = f L1, tried in this order (a fixed list: no dependence on time or
 // threads). Near factors first: the shorter the L1 segment, the likelier both modes survive it.
@@ -259,7 +218,7 @@ static void join_or_report(const Geometry& g, const PathRequest& req, PathResult
   for (const char* f : kL1Factors) {
     stop_point();
     const mpq_class L1p = req.L1 * mpq_class(f);
-    const std::string L1p_text = exact_text(L1p);
+    const std::string L1p_text = exact_decimal_or_fraction(L1p);
     if (req.progress)
       req.progress("mode " + std::to_string(I + 1) + " -> " + std::to_string(J + 1) + ": --free-L1, slice L1' = " +
                        L1p_text + " (" + std::to_string(++candidate) + "/" +
@@ -412,26 +371,30 @@ void plan(const Geometry& g, const PathRequest& req, const DkResult* given_dk, P
       pose.push_back({t, a});
     }
     // denser: midpoints, so that the joint chords stay close to the image of the pose path
-    std::vector<std::array<double, 2>> joint(pose.size());
-    for (size_t i = 0; i < pose.size(); ++i) joint_of(k, pose[i][0], pose[i][1], L1d, &joint[i][0], &joint[i][1]);
+    plot::Polyline joint(pose.size());
+    for (size_t i = 0; i < pose.size(); ++i) joint_of(k, pose[i][0], pose[i][1], L1d, &joint[i].first, &joint[i].second);
     // The tolerance is relative to the loop's own extent in the joint plane (about the design's
     // size), not to the leg lengths: at L = 10^4 d a share of L would be wider than the loop.
-    double lo[2] = {joint[0][0], joint[0][1]}, hi[2] = {lo[0], lo[1]};
-    for (const auto& q : joint)
-      for (int i = 0; i < 2; ++i) lo[i] = std::min(lo[i], q[i]), hi[i] = std::max(hi[i], q[i]);
+    double lo[2] = {joint[0].first, joint[0].second}, hi[2] = {lo[0], lo[1]};
+    for (const auto& [x, y] : joint) {
+      lo[0] = std::min(lo[0], x), hi[0] = std::max(hi[0], x);
+      lo[1] = std::min(lo[1], y), hi[1] = std::max(hi[1], y);
+    }
     const double span = std::max(hi[0] - lo[0], hi[1] - lo[1]);
     ModePath best;
     bool done = false;
     const double tolerances[] = {0.004, 0.0015, 0.0005, 0.0};
     for (size_t attempt = 0; attempt < std::size(tolerances); ++attempt) {
       const double tol = tolerances[attempt];
-      std::vector<bool> keep(joint.size(), tol == 0.0);
-      keep.front() = keep.back() = true;
-      simplify(joint, 0, joint.size() - 1, tol * span, &keep);
+      // Douglas-Peucker (apps/plot's); none at the last attempt: every point kept
+      std::vector<size_t> kept;
+      if (tol > 0) kept = plot::douglas_peucker(joint, tol * span);
+      else
+        for (size_t i = 0; i < joint.size(); ++i) kept.push_back(i);
       std::vector<std::array<mpq_class, 3>> poly = {Pq};
-      for (size_t i = 1; i + 1 < joint.size(); ++i) {
-        if (!keep[i]) continue;
-        std::array<mpq_class, 3> v = {req.L1, decimal6(joint[i][0]), decimal6(joint[i][1])};
+      for (size_t i : kept) {
+        if (i == 0 || i + 1 == joint.size()) continue;  // the ends are the joint point itself
+        std::array<mpq_class, 3> v = {req.L1, decimal6(joint[i].first), decimal6(joint[i].second)};
         if (v != poly.back()) poly.push_back(v);
       }
       if (poly.size() < 3) continue;

@@ -104,6 +104,11 @@ std::string format_of(const std::string& path);
 // Whether this build has Cairo (PNG output; SVG is always available).
 bool available();
 
+// Douglas-Peucker: the indices, in order, of the points of p kept at tolerance tol: the first and
+// the last, and recursively the farthest point from the chord of a stretch (the first of equals)
+// when it lies farther than tol.
+std::vector<size_t> douglas_peucker(const Polyline& p, double tol);
+
 // The one tick rule: 1, 2, 2.5 or 5 times a power of ten (integer: 1, 2 or 5 times, at least
 // 1), about `target` ticks covering [lo, hi].
 std::vector<double> nice_ticks(double lo, double hi, int target, bool integer = false);

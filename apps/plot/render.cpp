@@ -26,33 +26,8 @@ struct Frame {
 
 // Douglas-Peucker in device space.
 std::vector<std::pair<double, double>> simplify(const std::vector<std::pair<double, double>>& p, double tol) {
-  const size_t n = p.size();
-  if (n <= 2) return p;
-  std::vector<char> keep(n, 0);
-  keep[0] = keep[n - 1] = 1;
-  std::vector<std::pair<size_t, size_t>> stack = {{0, n - 1}};
-  while (!stack.empty()) {
-    auto [a, b] = stack.back();
-    stack.pop_back();
-    if (b <= a + 1) continue;
-    const double ax = p[a].first, ay = p[a].second, bx = p[b].first, by = p[b].second;
-    const double dx = bx - ax, dy = by - ay, len = std::hypot(dx, dy);
-    double worst = -1;
-    size_t wi = a;
-    for (size_t i = a + 1; i < b; ++i) {
-      const double d = len > 0 ? std::fabs((p[i].first - ax) * dy - (p[i].second - ay) * dx) / len
-                               : std::hypot(p[i].first - ax, p[i].second - ay);
-      if (d > worst) { worst = d; wi = i; }
-    }
-    if (worst > tol) {
-      keep[wi] = 1;
-      stack.push_back({a, wi});
-      stack.push_back({wi, b});
-    }
-  }
   std::vector<std::pair<double, double>> out;
-  for (size_t i = 0; i < n; ++i)
-    if (keep[i]) out.push_back(p[i]);
+  for (size_t i : douglas_peucker(p, tol)) out.push_back(p[i]);
   return out;
 }
 
