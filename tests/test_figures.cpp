@@ -139,6 +139,39 @@ TEST_CASE("plot: a grid of panels in one file", "[plot]") {
   CHECK_FALSE(plot::render_grid(panels, 2, "t", svg, "gif", &err));
 }
 
+TEST_CASE("plot: a moving polyline is animated in SVG and drawn at its first frame in PNG", "[plot]") {
+  plot::Figure f;
+  f.width = 300, f.height = 300;
+  f.title = "motion";
+  f.view = {0, 10, 0, 10};
+  f.motion_seconds = 6;
+  plot::Motion m;
+  m.legend = "triangle";
+  m.fill = plot::Rgb{0, 0.5, 0};
+  m.fill_opacity = 0.35;
+  for (int k = 0; k < 3; ++k) m.frames.push_back({{1.0 + k, 1}, {5.0 + k, 1}, {3.0 + k, 4}});
+  f.motions.push_back(m);
+  const std::string svg = temp_path("motion.svg");
+  std::string err;
+  REQUIRE(plot::render(f, svg, "svg", &err));
+  const std::string s = slurp(svg);
+  std::remove(svg.c_str());
+  CHECK(s.find("<animate attributeName=\"d\" dur=\"6s\" repeatCount=\"indefinite\" values=\"") != std::string::npos);
+  CHECK(s.find("fill-opacity=\"0.35\"") != std::string::npos);
+  CHECK(s.find(">triangle<") != std::string::npos);  // in the legend
+  // three frames, each closed: "M... L... ...Z", separated by ';'
+  const size_t values = s.find("values=\"");
+  const std::string v = s.substr(values, s.find('"', values + 8) - values);
+  CHECK(std::count(v.begin(), v.end(), ';') == 2);
+  CHECK(std::count(v.begin(), v.end(), 'Z') == 3);
+  if (plot::available()) {
+    const std::string png = temp_path("motion.png");
+    REQUIRE(plot::render(f, png, "png", &err));
+    CHECK(slurp(png).substr(1, 3) == "PNG");
+    std::remove(png.c_str());
+  }
+}
+
 TEST_CASE("plot: Douglas-Peucker keeps the ends and the points farther than the tolerance", "[plot]") {
   // a zigzag whose teeth are 1 high on a line, one tooth 3 high
   plot::Polyline p;

@@ -2,13 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <functional>
-#include <sstream>
 
 #include "apps/curves/singular_curves.hpp"
 #include "apps/engine/cusp_report.hpp"
-#include "apps/files/files.hpp"
 #include "apps/io/geometry_input.hpp"
 #include "apps/plot/plot.hpp"
 #include "kinematics/pose_map.hpp"
@@ -202,12 +198,6 @@ plot::Figure motion_panel(const Geometry& g, const PathRequest& req, const PathR
   return f;
 }
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3f", v);
-  return b;
-}
-
 }  // namespace
 
 std::string format_lower_bound(double x) {
@@ -346,6 +336,9 @@ bool write_path_figure(const Geometry& g, const PathRequest& req, const PathResu
                            plot::format_of(path), error);
 }
 
+// The motion of the first path as an animated figure of the plot back end (apps/plot: SVG with
+// SMIL <animate>): the base, the start and end poses, and the legs and the platform moving through
+// 120 poses along the certified path.
 bool write_path_animation(const Geometry& g, const PathRequest& req, const PathResult& r, const std::string& path,
                           std::string* error) {
   const ModePath* p = shown_path(r);
@@ -362,53 +355,47 @@ bool write_path_animation(const Geometry& g, const PathRequest& req, const PathR
       y0 = std::min({y0, P.back().B[c][1], P.back().A[c][1]}), y1 = std::max({y1, P.back().B[c][1], P.back().A[c][1]});
     }
   }
-  const double m = 0.08 * std::max(x1 - x0, y1 - y0);
-  x0 -= m, x1 += m, y0 -= m, y1 += m;
-  std::ostringstream out;
-  const double W = 600, H = 600 * (y1 - y0) / (x1 - x0);
-  const double sw = (x1 - x0) / 300;
-  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << int(H) << "\" viewBox=\""
-      << fmt(x0) << " " << fmt(-y1) << " " << fmt(x1 - x0) << " " << fmt(y1 - y0) << "\">\n";
-  out << "<title>cuspidal path: mode " << req.from_mode;
-  if (p) out << " to mode " << p->to_mode << " without a singularity (certified)";
-  out << "</title>\n<rect x=\"" << fmt(x0) << "\" y=\"" << fmt(-y1) << "\" width=\"" << fmt(x1 - x0) << "\" height=\""
-      << fmt(y1 - y0) << "\" fill=\"white\"/>\n<g transform=\"scale(1,-1)\">\n";
-  const Pts& A = P.front();
-  out << "<polygon points=\"" << fmt(A.A[0][0]) << "," << fmt(A.A[0][1]) << " " << fmt(A.A[1][0]) << "," << fmt(A.A[1][1])
-      << " " << fmt(A.A[2][0]) << "," << fmt(A.A[2][1]) << "\" fill=\"none\" stroke=\"black\" stroke-width=\"" << fmt(sw)
-      << "\"/>\n";
-  const double dur = std::max(4.0, fr.size() / 15.0);
-  auto anim = [&](const std::string& attr, const std::function<std::string(const Pts&)>& val) {
-    std::ostringstream o;
-    o << "<animate attributeName=\"" << attr << "\" dur=\"" << fmt(dur) << "s\" repeatCount=\"indefinite\" values=\"";
-    for (size_t i = 0; i < P.size(); ++i) o << (i ? ";" : "") << val(P[i]);
-    o << "\"/>";
-    return o.str();
+  auto triangle = [](const Pts& q) {
+    return plot::Polyline{{q.B[0][0], q.B[0][1]}, {q.B[1][0], q.B[1][1]}, {q.B[2][0], q.B[2][1]}};
   };
+  plot::Figure f;
+  f.width = 760, f.height = 760;
+  f.title = p ? "Platform motion, mode " + std::to_string(req.from_mode) + " \u2192 " + std::to_string(p->to_mode) +
+                    " without a singularity (certified)"
+              : "Platform at mode " + std::to_string(req.from_mode) + " (no path)";
+  f.subtitle = title_line(g, req);
+  f.x = {"x", false};
+  f.y = {"y", false};
+  f.equal_aspect = true;
+  const double span = std::max(x1 - x0, y1 - y0), cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1), h = 0.58 * span;
+  f.view = {cx - h, cx + h, cy - h, cy + h};
+  plot::Series base, start, end;
+  base.color = {0, 0, 0}, base.width = 1.5, base.legend = "base A1 A2 A3";
+  base.lines.push_back({{P[0].A[0][0], P[0].A[0][1]}, {P[0].A[1][0], P[0].A[1][1]}, {P[0].A[2][0], P[0].A[2][1]},
+                        {P[0].A[0][0], P[0].A[0][1]}});
+  start.color = kStart, start.width = 1.2, start.dashed = true, start.legend = "mode " + std::to_string(req.from_mode);
+  end.color = kEnd, end.width = 1.2, end.dashed = true, end.legend = p ? "mode " + std::to_string(p->to_mode) : "";
+  for (plot::Series* s : {&start, &end}) {
+    plot::Polyline t = triangle(s == &start ? P.front() : P.back());
+    t.push_back(t.front());
+    s->lines.push_back(std::move(t));
+  }
+  f.series = {base, start};
+  if (p) f.series.push_back(end);
+  f.motion_seconds = std::max(4.0, fr.size() / 15.0);
   for (int c = 0; c < 3; ++c) {
-    out << "<line stroke=\"#999\" stroke-width=\"" << fmt(sw) << "\" x1=\"" << fmt(A.A[c][0]) << "\" y1=\"" << fmt(A.A[c][1])
-        << "\" x2=\"" << fmt(A.B[c][0]) << "\" y2=\"" << fmt(A.B[c][1]) << "\">"
-        << anim("x2", [&](const Pts& q) { return fmt(q.B[c][0]); })
-        << anim("y2", [&](const Pts& q) { return fmt(q.B[c][1]); }) << "</line>\n";
+    plot::Motion leg;
+    leg.color = {0.6, 0.6, 0.6}, leg.width = 1.2, leg.legend = c == 0 ? "legs" : "";
+    for (const Pts& q : P) leg.frames.push_back({{q.A[c][0], q.A[c][1]}, {q.B[c][0], q.B[c][1]}});
+    f.motions.push_back(std::move(leg));
   }
-  auto tri = [](const Pts& q) {
-    return fmt(q.B[0][0]) + "," + fmt(q.B[0][1]) + " " + fmt(q.B[1][0]) + "," + fmt(q.B[1][1]) + " " + fmt(q.B[2][0]) +
-           "," + fmt(q.B[2][1]);
-  };
-  out << "<polygon points=\"" << tri(A) << "\" fill=\"none\" stroke=\"#1a73d9\" stroke-dasharray=\"" << fmt(3 * sw)
-      << "\" stroke-width=\"" << fmt(sw) << "\"/>\n";
-  out << "<polygon points=\"" << tri(P.back()) << "\" fill=\"none\" stroke=\"#d9341a\" stroke-dasharray=\""
-      << fmt(3 * sw) << "\" stroke-width=\"" << fmt(sw) << "\"/>\n";
-  out << "<polygon points=\"" << tri(A) << "\" fill=\"#2a9d4a\" fill-opacity=\"0.35\" stroke=\"#1b6e33\" stroke-width=\""
-      << fmt(1.5 * sw) << "\">" << anim("points", tri) << "</polygon>\n";
-  out << "</g>\n</svg>\n";
-  try {
-    files::write_output_file(path, "--animate", out.str());
-  } catch (const std::exception& e) {
-    *error = e.what();
-    return false;
-  }
-  return true;
+  plot::Motion platform_motion;
+  platform_motion.legend = "platform B1 B2 B3";
+  platform_motion.color = {0.106, 0.431, 0.2}, platform_motion.width = 2;
+  platform_motion.fill = plot::Rgb{0.165, 0.616, 0.29}, platform_motion.fill_opacity = 0.35;
+  for (const Pts& q : P) platform_motion.frames.push_back(triangle(q));
+  f.motions.push_back(std::move(platform_motion));
+  return plot::render(f, path, plot::format_of(path), error);  // a PNG: the first frame
 }
 
 }  // namespace cuspidal

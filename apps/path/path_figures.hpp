@@ -1,5 +1,6 @@
 // The outputs of `path`: JSON, the figure (the joint loop over the singular curves of the slice,
-// the platform's motion in the plane) and the animated SVG of the motion.
+// the platform's motion in the plane) and the animated SVG of the motion, both drawn by the plot
+// back end (apps/plot).
 #pragma once
 #include <string>
 
@@ -17,6 +18,7 @@ void write_path_json(json::Writer& w, const Geometry& g, const PathRequest& req,
 // FILE.svg or FILE.png (plot::format_of); false with *error when it cannot be written.
 bool write_path_figure(const Geometry& g, const PathRequest& req, const PathResult& r, const std::string& path,
                        std::string* error);
+// FILE.svg animated (a FILE.png holds its first frame).
 bool write_path_animation(const Geometry& g, const PathRequest& req, const PathResult& r, const std::string& path,
                           std::string* error);
 

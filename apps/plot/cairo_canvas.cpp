@@ -20,6 +20,7 @@ namespace {
 #define CUSPIDAL_CAIRO_FUNCTIONS(X) \
   X(cairo_arc) \
   X(cairo_clip) \
+  X(cairo_close_path) \
   X(cairo_create) \
   X(cairo_destroy) \
   X(cairo_fill_preserve) \
@@ -39,6 +40,7 @@ namespace {
   X(cairo_set_line_join) \
   X(cairo_set_line_width) \
   X(cairo_set_source_rgb) \
+  X(cairo_set_source_rgba) \
   X(cairo_show_text) \
   X(cairo_status_to_string) \
   X(cairo_stroke) \
@@ -92,6 +94,19 @@ class CairoCanvas : public Canvas {
     if (p.empty()) return;
     api_.cairo_move_to(cr_, p[0].first, p[0].second);
     for (size_t i = 1; i < p.size(); ++i) api_.cairo_line_to(cr_, p[i].first, p[i].second);
+    stroke(s);
+  }
+  void moving_polyline(const std::vector<std::vector<std::pair<double, double>>>& frames, const Stroke& s,
+                       const Rgb* fill, double fill_opacity, double) override {
+    if (frames.empty() || frames[0].empty()) return;  // a still picture: the first frame
+    const auto& p = frames[0];
+    api_.cairo_move_to(cr_, p[0].first, p[0].second);
+    for (size_t i = 1; i < p.size(); ++i) api_.cairo_line_to(cr_, p[i].first, p[i].second);
+    if (fill) {
+      api_.cairo_close_path(cr_);
+      api_.cairo_set_source_rgba(cr_, fill->r, fill->g, fill->b, fill_opacity);
+      api_.cairo_fill_preserve(cr_);
+    }
     stroke(s);
   }
   void circle(double x, double y, double r, const Rgb* fill, const Stroke* s) override {

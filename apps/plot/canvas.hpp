@@ -30,6 +30,10 @@ class Canvas {
   // fill and stroke are optional (nullptr: not drawn).
   virtual void circle(double x, double y, double r, const Rgb* fill, const Stroke* stroke) = 0;
   virtual void rect(double x, double y, double w, double h, const Rgb* fill, const Stroke* stroke) = 0;
+  // A polyline through `frames` in turn (every frame the same number of points), looping over
+  // `seconds`; a fill (with its opacity) closes it. A still picture draws the first frame.
+  virtual void moving_polyline(const std::vector<std::vector<std::pair<double, double>>>& frames, const Stroke& s,
+                               const Rgb* fill, double fill_opacity, double seconds) = 0;
   // (ax, ay) is the anchor's place in the text's box: 0 left/top, 0.5 centre, 1 right/bottom.
   // upright = false: written upwards (rotated a quarter turn counter-clockwise about the anchor).
   virtual void text(double x, double y, const std::string& s, const Font& f, const Rgb& c, double ax, double ay,

@@ -4,7 +4,8 @@
 // markers, labelled vertical marks, text labels, a legend strip, a title, and zoomed insets that
 // repeat the content of a sub-window in a box of the plot; several figures can share one file
 // as the panels of a grid. Polylines are simplified in device space (Douglas-Peucker, a fraction
-// of a pixel) so that files stay small.
+// of a pixel) so that files stay small. A figure may also hold polylines that move (an SVG
+// animation, SMIL; a PNG shows their first frame).
 #pragma once
 #include <optional>
 #include <string>
@@ -31,6 +32,19 @@ struct Series {
   double width = 1.3;  // device pixels
   bool dashed = false;
   std::vector<Polyline> lines;
+};
+
+// A polyline that moves through its frames (every frame with the same number of points), in
+// `Figure::motion_seconds`, looping: SVG animates it (SMIL <animate>, played by browsers), PNG
+// draws its first frame. A fill closes it.
+struct Motion {
+  std::string legend;
+  Rgb color;
+  double width = 1.3;
+  bool dashed = false;
+  std::optional<Rgb> fill;
+  double fill_opacity = 1;
+  std::vector<Polyline> frames;
 };
 
 struct Markers {
@@ -82,6 +96,8 @@ struct Figure {
   Axis x, y;
   bool grid = false;  // light lines at the ticks
   std::vector<Series> series;
+  std::vector<Motion> motions;  // drawn over the series
+  double motion_seconds = 4;
   std::vector<Markers> markers;
   std::vector<VerticalMarks> vertical;
   std::vector<Text> labels;

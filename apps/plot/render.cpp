@@ -72,6 +72,15 @@ void draw_content(Canvas& c, const Figure& f, const Frame& fr, int layer) {
       for (const auto& [x, label] : vm.at) segment(c, fr.X(x), fr.py0, fr.X(x), fr.py0 + fr.ph, {vm.color, vm.width, vm.dashed});
   for (const auto& s : f.series)
     for (const auto& line : s.lines) draw_polyline(c, line, fr, {s.color, s.width, s.dashed});
+  for (const auto& m : f.motions) {
+    // every frame whole (the frames must keep their number of points), in device space
+    std::vector<std::vector<std::pair<double, double>>> dev;
+    for (const auto& frame : m.frames) {
+      dev.emplace_back();
+      for (const auto& [x, y] : frame) dev.back().push_back({fr.X(x), fr.Y(y)});
+    }
+    c.moving_polyline(dev, {m.color, m.width, m.dashed}, m.fill ? &*m.fill : nullptr, m.fill_opacity, f.motion_seconds);
+  }
   for (const auto& m : f.markers)
     for (const auto& p : m.points) draw_marker(c, fr.X(p.first), fr.Y(p.second), m.radius, m);
   for (const auto& t : f.labels) {
@@ -145,15 +154,18 @@ double draw_legend(Canvas& c, const Figure& f, double y, double font) {
     const std::string* text;
     const Series* s;
     const Markers* m;
+    const Motion* mo;
     double w;
   };
   const double sw = 2.2 * font, gap = 1.4 * font;
   const Font tf{font * 0.95};
   std::vector<Entry> entries;
   for (const auto& s : f.series)
-    if (!s.legend.empty()) entries.push_back({&s.legend, &s, nullptr, sw + 0.4 * font + c.text_width(s.legend, tf)});
+    if (!s.legend.empty()) entries.push_back({&s.legend, &s, nullptr, nullptr, sw + 0.4 * font + c.text_width(s.legend, tf)});
+  for (const auto& m : f.motions)
+    if (!m.legend.empty()) entries.push_back({&m.legend, nullptr, nullptr, &m, sw + 0.4 * font + c.text_width(m.legend, tf)});
   for (const auto& m : f.markers)
-    if (!m.legend.empty()) entries.push_back({&m.legend, nullptr, &m, sw + 0.4 * font + c.text_width(m.legend, tf)});
+    if (!m.legend.empty()) entries.push_back({&m.legend, nullptr, &m, nullptr, sw + 0.4 * font + c.text_width(m.legend, tf)});
   size_t first = 0;
   while (first < entries.size()) {
     size_t last = first + 1;
@@ -164,6 +176,7 @@ double draw_legend(Canvas& c, const Figure& f, double y, double font) {
     for (size_t i = first; i < last; ++i) {
       const Entry& e = entries[i];
       if (e.s) segment(c, x, cy, x + sw, cy, {e.s->color, e.s->width + 0.5, e.s->dashed});
+      else if (e.mo) segment(c, x, cy, x + sw, cy, {e.mo->color, e.mo->width + 0.5, e.mo->dashed});
       else draw_marker(c, x + sw / 2, cy, std::min(e.m->radius, 0.55 * font), *e.m);
       c.text(x + sw + 0.4 * font, cy, *e.text, tf, kBlack, 0, 0.5);
       x += e.w + gap;

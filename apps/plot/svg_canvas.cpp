@@ -61,6 +61,24 @@ class SvgCanvas : public Canvas {
     for (size_t i = 1; i < p.size(); ++i) o_ << (i == 1 ? "L" : " ") << num(p[i].first) << " " << num(p[i].second);
     o_ << "\" fill=\"none\"" << stroke_attrs(s) << "/>\n";
   }
+  void moving_polyline(const std::vector<std::vector<std::pair<double, double>>>& frames, const Stroke& s,
+                       const Rgb* fill, double fill_opacity, double seconds) override {
+    if (frames.empty() || frames[0].empty()) return;
+    auto d = [&](const std::vector<std::pair<double, double>>& p) {
+      std::string o = "M" + num(p[0].first) + " " + num(p[0].second);
+      for (size_t i = 1; i < p.size(); ++i) o += (i == 1 ? "L" : " ") + num(p[i].first) + " " + num(p[i].second);
+      return fill ? o + "Z" : o;
+    };
+    o_ << "<path d=\"" << d(frames[0]) << "\"" << paint_attrs(fill, &s);
+    if (fill && fill_opacity < 1) o_ << " fill-opacity=\"" << num(fill_opacity) << "\"";
+    if (frames.size() < 2) {
+      o_ << "/>\n";
+      return;
+    }
+    o_ << "><animate attributeName=\"d\" dur=\"" << num(seconds) << "s\" repeatCount=\"indefinite\" values=\"";
+    for (size_t i = 0; i < frames.size(); ++i) o_ << (i ? ";" : "") << d(frames[i]);
+    o_ << "\"/></path>\n";
+  }
   void circle(double x, double y, double r, const Rgb* fill, const Stroke* stroke) override {
     o_ << "<circle cx=\"" << num(x) << "\" cy=\"" << num(y) << "\" r=\"" << num(r) << "\"" << paint_attrs(fill, stroke)
        << "/>\n";
