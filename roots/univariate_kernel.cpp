@@ -3,6 +3,7 @@
 #include <flint/fmpq.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "algebra/stop.hpp"
 #include "roots/precision.hpp"
@@ -345,6 +346,41 @@ bool newton_tighten(const ArbPoly& f, const ArbPoly& df, Arb* x, slong prec) {
 
 }  // namespace
 
+bool tighten_real_root(const KPolynomial& P, const ArbPoly& f, const ArbPoly& df, Arb* x, slong prec) {
+  mpq_class lo, hi;
+  ball_endpoints(*x, &lo, &hi);
+  const Sign s_lo = P.sign_at(lo), s_hi = P.sign_at(hi);
+  if (s_lo == Sign::Zero || s_hi == Sign::Zero || s_lo == s_hi) return false;  // not a bracket
+  Arb y;
+  for (int it = 0; it < 400; ++it) {
+    y = ball_between(lo, hi, prec);
+    if (newton_tighten(f, df, &y, prec)) break;
+    const mpq_class mid = (lo + hi) / 2;
+    const Sign s_mid = P.sign_at(mid);
+    if (s_mid == Sign::Zero) {
+      y = ball(mid, prec);
+      break;
+    }
+    (s_mid == s_lo ? lo : hi) = mid;
+    y = ball_between(lo, hi, prec);
+  }
+  // Both the old box and y hold the root: their intersection does (y may stick out of the old
+  // box by a rounding of ball_between).
+  Arb cut;
+  if (arb_intersection(cut.get(), y.get(), x->get(), prec)) *x = std::move(cut);
+  return true;
+}
+
+bool refine_real_root(const ZPoly& f, Arb* x, slong prec) {
+  if (arb_rel_accuracy_bits(x->get()) >= prec) return true;
+  // Newton stops about 8 bits short of its working precision: a margin above what is asked.
+  const slong wp = prec + 32;
+  ArbPoly fb, dfb;
+  arb_poly_set_fmpz_poly(fb.get(), f.get(), wp);
+  arb_poly_derivative(dfb.get(), fb.get(), wp);
+  return tighten_real_root(KPolynomial(f), fb, dfb, x, wp) && arb_rel_accuracy_bits(x->get()) >= prec;
+}
+
 // A box from an isolation at high precision can still be wide (a cluster of roots). Each real
 // root's interval is bisected with exact signs until P' is nonzero on it, then cut by interval
 // Newton: as tight as the precision asks.
@@ -359,30 +395,7 @@ void KRoots::tighten_real_roots(slong target_prec) {
     Arb x;
     arb_set(x.get(), acb_realref(iso_.roots[k].get()));
     if (arb_rel_accuracy_bits(x.get()) >= target_prec - 8) continue;
-    mpq_class lo, hi;
-    ball_endpoints(x, &lo, &hi);
-    const Sign s_lo = P_.sign_at(lo), s_hi = P_.sign_at(hi);
-    if (s_lo == Sign::Zero || s_hi == Sign::Zero || s_lo == s_hi) continue;  // not a bracket: keep the box
-    for (int it = 0; it < 400; ++it) {
-      Arb y = ball_between(lo, hi, target_prec);
-      if (newton_tighten(f, df, &y, target_prec)) {
-        x = y;
-        break;
-      }
-      const mpq_class mid = (lo + hi) / 2;
-      const Sign s_mid = P_.sign_at(mid);
-      if (s_mid == Sign::Zero) {
-        x = ball(mid, target_prec);
-        break;
-      }
-      (s_mid == s_lo ? lo : hi) = mid;
-      x = ball_between(lo, hi, target_prec);
-    }
-    // Both the old box and x hold the root: their intersection does (x may stick out of the
-    // old box by a rounding of ball_between).
-    Arb cut;
-    if (arb_intersection(cut.get(), x.get(), acb_realref(iso_.roots[k].get()), target_prec))
-      arb_set(acb_realref(iso_.roots[k].get()), cut.get());
+    if (tighten_real_root(P_, f, df, &x, target_prec)) arb_set(acb_realref(iso_.roots[k].get()), x.get());
   }
 }
 
@@ -451,6 +464,269 @@ Sign KRoots::compare(size_t i, const mpq_class& x) const {
   if (x > hi) return Sign::Negative;
   // x in the box, which holds exactly one root: that root is x exactly when P(x) = 0.
   return P_.sign_at(x) == Sign::Zero ? Sign::Zero : Sign::Undecided;
+}
+
+// ---------------------------------------------------------------- signs at algebraic numbers
+
+RealRootOf::RealRootOf(ZPoly f, const Arb& enclosure, slong prec, slong cap)
+    : f_(std::move(f)), x_(enclosure), prec_(prec), cap_(std::max(cap, prec)) {}
+
+RealRootOf::RealRootOf(const mpq_class& value) : x_(ball(value, precision::kIsolationStart)),
+                                                 prec_(precision::kIsolationStart), cap_(precision::kIsolationStart) {
+  f_.set_coeff(0, -value.get_num());
+  f_.set_coeff(1, value.get_den());
+}
+
+Acb RealRootOf::box() const {
+  Acb z;
+  acb_set_arb(z.get(), x_.get());
+  return z;
+}
+
+bool RealRootOf::refine() {
+  const slong next = precision::next(prec_);
+  if (next > cap_ || f_.degree() <= 1) return false;  // a rational root is decided exactly
+  // An end of the interval at a root of f: that root is this one (the only one inside), and
+  // Newton, which needs a sign change, is not needed.
+  Arf ends[2];
+  arb_get_lbound_arf(ends[0].get(), x_.get(), ARF_PREC_EXACT);
+  arb_get_ubound_arf(ends[1].get(), x_.get(), ARF_PREC_EXACT);
+  const KPolynomial f(f_);
+  const Arf* root = nullptr;
+  for (const Arf& e : ends) {
+    Fmpq q;
+    arf_get_fmpq(q.get(), e.get());
+    mpq_class v;
+    fmpq_get_mpq(v.get_mpq_t(), q.get());
+    if (f.sign_at(v) == Sign::Zero) root = &e;
+  }
+  if (root) {
+    arb_set_arf(x_.get(), root->get());
+  } else if (!refine_real_root(f_, &x_, next)) {
+    return false;
+  }
+  prec_ = next;
+  return true;
+}
+
+bool real_roots_of(const ZPoly& f, std::vector<RealRootOf>* roots, std::string* why, slong prec) {
+  roots->clear();
+  const Isolation iso = isolate_squarefree(f, prec);
+  if (!iso.ok()) {
+    if (why) *why = iso.why;
+    return false;
+  }
+  // Arb's order: the real roots first, ascending.
+  for (size_t k = 0; k < iso.roots.size(); ++k)
+    if (iso.real[k]) roots->emplace_back(f, real_part(iso.roots[k]), prec);
+  return true;
+}
+
+bool rational_value(const IsolatedRoot& x, mpq_class* value) {
+  const ZPoly& f = x.polynomial();
+  if (f.degree() == 1) {
+    *value = mpq_class(-f.coeff(0), f.coeff(1));
+    value->canonicalize();
+    return true;
+  }
+  const Acb z = x.box();
+  if (!acb_is_exact(z.get()) || !arb_is_zero(acb_imagref(z.get()))) return false;
+  mpq_class lo, hi;
+  ball_endpoints(real_part(z), &lo, &hi);
+  if (KPolynomial(f).sign_at(lo) != Sign::Zero) return false;
+  *value = lo;
+  return true;
+}
+
+namespace {
+
+bool is_real(const Acb& z) { return arb_is_zero(acb_imagref(z.get())); }
+
+// P certainly nonzero at every point of the box (a real box is evaluated as a real ball).
+bool excludes_zero(const ZwPoly& P, const Acb& z, const Arb& w, slong prec) {
+  if (is_real(z)) return !arb_contains_zero(evaluate(P, real_part(z), w, prec).get());
+  return !acb_contains_zero(evaluate(P, z, w, prec).get());
+}
+bool excludes_zero(const ZPoly& f, const Acb& z, slong prec) {
+  if (is_real(z)) return !arb_contains_zero(evaluate(f, real_part(z), prec).get());
+  return !acb_contains_zero(evaluate(f, z, prec).get());
+}
+
+// p mod f and q mod f over Q, brought to Z by one common positive factor (so that the pair
+// keeps its ratio: a + w b vanishes where the reduced pair does).
+void reduce_pair(const ZPoly& p, const ZPoly& q, const ZPoly& f, ZPoly* rp, ZPoly* rq) {
+  FmpqPoly fq, pq, qq;
+  fmpq_poly_set_fmpz_poly(fq.get(), f.get());
+  fmpq_poly_set_fmpz_poly(pq.get(), p.get());
+  fmpq_poly_set_fmpz_poly(qq.get(), q.get());
+  fmpq_poly_rem(pq.get(), pq.get(), fq.get());
+  fmpq_poly_rem(qq.get(), qq.get(), fq.get());
+  Fmpz common;
+  fmpz_lcm(common.get(), fmpq_poly_denref(pq.get()), fmpq_poly_denref(qq.get()));
+  fmpq_poly_scalar_mul_fmpz(pq.get(), pq.get(), common.get());
+  fmpq_poly_scalar_mul_fmpz(qq.get(), qq.get(), common.get());
+  fmpq_poly_get_numerator(rp->get(), pq.get());
+  fmpq_poly_get_numerator(rq->get(), qq.get());
+}
+
+ZPoly gcd(const ZPoly& f, const ZPoly& g) {
+  ZPoly h;
+  fmpz_poly_gcd(h.get(), f.get(), g.get());
+  return h;
+}
+
+ZPoly quotient(const ZPoly& f, const ZPoly& d) {
+  ZPoly q;
+  if (!f.divisible_by(d, &q)) throw std::logic_error("univariate kernel: a gcd does not divide");
+  return q;
+}
+
+std::string undecided(const char* what, const IsolatedRoot& x) {
+  return std::string(what) + " at a root of a polynomial of degree " + std::to_string(x.polynomial().degree()) +
+         " is undecided at " + std::to_string(x.precision()) + " bits (the precision cap)";
+}
+
+}  // namespace
+
+PolynomialAtRoots::PolynomialAtRoots(KPolynomial Q, const ZPoly& f)
+    : Q_(std::move(Q)), conjugate_(conjugate(Q_.coefficients())), degree_(f.degree()) {
+  // Everything modulo f first: the same values at f's roots, and small polynomials.
+  ZPoly a, b;
+  reduce_pair(Q_.coefficients().a, Q_.coefficients().b, f, &a, &b);
+  ZPoly one;
+  one.set_coeff(0, 1);
+  if (Q_.field().is_rational()) {
+    // w = 1: Q = a + b.
+    vanishing_ = gcd(f, a + b);
+    one_conjugate_ = one;
+  } else {
+    vanishing_ = gcd(f, gcd(a, b));
+    one_conjugate_ = quotient(gcd(f, norm(ZwPoly{a, b}, Q_.field())), vanishing_);
+  }
+  nonzero_ = quotient(quotient(f, vanishing_), one_conjugate_);
+}
+
+RootSign PolynomialAtRoots::sign_at(IsolatedRoot& x) const {
+  if (!is_real(x.box())) throw std::logic_error("univariate kernel: the sign at a root that is not real");
+  return decide(x, Want::Sign);
+}
+
+RootZero PolynomialAtRoots::is_zero_at(IsolatedRoot& x) const {
+  const RootSign s = decide(x, Want::Zero);
+  RootZero z;
+  z.decided = s.sign != Sign::Undecided;
+  z.zero = s.sign == Sign::Zero;
+  z.why = s.why;
+  return z;
+}
+
+// Want::Zero answers Positive for "certainly nonzero" (at a root that need not be real).
+RootSign PolynomialAtRoots::decide(IsolatedRoot& x, Want want) const {
+  RootSign out;
+  auto answer = [&](Sign s) {
+    out.sign = s;
+    return out;
+  };
+  if (Q_.coefficients().is_zero()) return answer(Sign::Zero);
+  mpq_class r;
+  if (rational_value(x, &r)) {
+    const Sign s = Q_.sign_at(r);
+    return answer(want == Want::Zero && s != Sign::Zero ? Sign::Positive : s);
+  }
+  // The parts x may lie in: those of positive degree, until a ball rules one out.
+  bool in_vanishing = vanishing_.degree() > 0, in_one = one_conjugate_.degree() > 0, in_nonzero = nonzero_.degree() > 0;
+  auto parts_left = [&] { return int(in_vanishing) + int(in_one) + int(in_nonzero); };
+  for (;;) {
+    if (!in_one && !in_nonzero) return answer(Sign::Zero);
+    if (want == Want::Zero && !in_vanishing && !in_one) return answer(Sign::Positive);
+    const slong prec = x.precision();
+    const Acb z = x.box();
+    const Arb w = Q_.field().generator(prec);
+    // A ball that excludes 0 decides, whatever part x is in.
+    if (want == Want::Sign) {
+      const Sign s = sign_of(evaluate(Q_.coefficients(), real_part(z), w, prec));
+      if (s != Sign::Undecided) return answer(s);
+    } else if (excludes_zero(Q_.coefficients(), z, w, prec)) {
+      return answer(Sign::Positive);
+    }
+    // Where Q conj(Q) vanishes, a nonzero conj(Q) leaves Q = 0.
+    if (!in_nonzero && excludes_zero(conjugate_, z, w, prec)) return answer(Sign::Zero);
+    if (parts_left() > 1) {
+      if (in_vanishing && excludes_zero(vanishing_, z, prec)) in_vanishing = false;
+      if (in_one && excludes_zero(one_conjugate_, z, prec)) in_one = false;
+      if (in_nonzero && excludes_zero(nonzero_, z, prec)) in_nonzero = false;
+      if (parts_left() == 0) throw std::logic_error("univariate kernel: the box holds no root of its polynomial");
+      if (parts_left() == 1) continue;  // placed: decide again at this box
+    }
+    if (!x.refine()) {
+      out.why = undecided(want == Want::Sign ? "the sign of a polynomial" : "whether a polynomial vanishes", x);
+      return out;
+    }
+  }
+}
+
+RootSign sign_at(const KPolynomial& Q, IsolatedRoot& x) { return PolynomialAtRoots(Q, x.polynomial()).sign_at(x); }
+
+RootZero is_zero_at(const KPolynomial& Q, IsolatedRoot& x) {
+  return PolynomialAtRoots(Q, x.polynomial()).is_zero_at(x);
+}
+
+namespace {
+
+// Whether x is a root of the factor h of its polynomial f: 1 yes, 0 no, -1 not yet known.
+// x is a root of exactly one of h and f / h when f is square-free.
+int root_of_factor(const IsolatedRoot& x, const ZPoly& h, const ZPoly& rest) {
+  if (h.degree() <= 0) return 0;
+  if (rest.degree() <= 0) return 1;
+  const Acb z = x.box();
+  if (excludes_zero(h, z, x.precision())) return 0;
+  if (excludes_zero(rest, z, x.precision())) return 1;
+  return -1;
+}
+
+}  // namespace
+
+RootSign compare(IsolatedRoot& x, IsolatedRoot& y) {
+  if (!is_real(x.box()) || !is_real(y.box())) throw std::logic_error("univariate kernel: comparing roots that are not real");
+  RootSign out;
+  // Each root's interval with exact ends: a rational root is the point itself.
+  auto interval = [](const IsolatedRoot& r, mpq_class* lo, mpq_class* hi) {
+    if (rational_value(r, lo)) *hi = *lo;
+    else ball_endpoints(real_part(r.box()), lo, hi);
+  };
+  // Equal values are a common root: of h = gcd(f, g).
+  const ZPoly h = gcd(x.polynomial(), y.polynomial());
+  const ZPoly x_rest = h.degree() > 0 ? quotient(x.polynomial(), h) : ZPoly(),
+              y_rest = h.degree() > 0 ? quotient(y.polynomial(), h) : ZPoly();
+  const ZPoly dh = h.derivative();
+  for (;;) {
+    mpq_class xlo, xhi, ylo, yhi;
+    interval(x, &xlo, &xhi);
+    interval(y, &ylo, &yhi);
+    if (xhi < ylo || xlo > yhi) {
+      out.sign = xhi < ylo ? Sign::Negative : Sign::Positive;
+      return out;
+    }
+    // Both roots of h, and h' nonzero on an interval holding both: h is monotone there, so they
+    // are its one root there.
+    if (root_of_factor(x, h, x_rest) == 1 && root_of_factor(y, h, y_rest) == 1) {
+      const slong prec = std::max(x.precision(), y.precision());
+      const Arb both = ball_between(std::min(xlo, ylo), std::max(xhi, yhi), prec);
+      if (!arb_contains_zero(evaluate(dh, both, prec).get())) {
+        out.sign = Sign::Zero;
+        return out;
+      }
+    }
+    // Both refined (a rational root is exact already: only the other one moves).
+    const bool x_moved = x.refine(), y_moved = y.refine();
+    if (!x_moved && !y_moved) {
+      out.why = "the comparison of a root of a polynomial of degree " + std::to_string(x.polynomial().degree()) +
+                " with a root of a polynomial of degree " + std::to_string(y.polynomial().degree()) +
+                " is undecided at " + std::to_string(std::max(x.precision(), y.precision())) +
+                " bits (the precision cap)";
+      return out;
+    }
+  }
 }
 
 }  // namespace cuspidal

@@ -27,6 +27,8 @@ bool opposite_signs(Sign a, Sign b);
 class KPolynomial {
  public:
   KPolynomial(ZwPoly P, QuadraticField K) : P_(std::move(P)), K_(std::move(K)) {}
+  // An integer polynomial, over Q.
+  explicit KPolynomial(ZPoly f) : P_{std::move(f), ZPoly()}, K_(QuadraticField::rationals()) {}
   const ZwPoly& coefficients() const { return P_; }
   const QuadraticField& field() const { return K_; }
   long degree() const { return P_.degree(); }
@@ -41,6 +43,16 @@ class KPolynomial {
   ZwPoly P_;
   QuadraticField K_;
 };
+
+// Interval Newton where it contracts, exact bisection before: the enclosure *x of a simple
+// real root of P (real coefficients), with f and df the balls of P and P' at `prec` bits, cut
+// to about `prec` bits inside the old one. False, *x untouched, when the ends of *x do not
+// bracket the root (an end is a root of P, or P has the same sign at both).
+bool tighten_real_root(const KPolynomial& P, const ArbPoly& f, const ArbPoly& df, Arb* x, slong prec);
+
+// The same for a simple real root of an integer polynomial: true when *x then has at least
+// `prec` bits of relative accuracy.
+bool refine_real_root(const ZPoly& f, Arb* x, slong prec);
 
 // All roots of a polynomial at one precision: each box holds exactly one root, and real[i]
 // is decided (true: the root is real and its box's imaginary part is exactly 0; false: the
@@ -97,5 +109,96 @@ class KRoots {
   KPolynomial P_;
   Isolation iso_;
 };
+
+// ---------------------------------------------------------------- signs at algebraic numbers
+// After CGAL's Sign_at, Is_zero_at and Compare_1: decisions at a root of an integer
+// polynomial. What can be exact is (which roots of f a polynomial vanishes at: gcds over Q; a
+// rational root: exact arithmetic); the rest is certified by balls at the root's enclosure,
+// refined until they decide or the root's precision cap is reached, which is an answer
+// (Undecided, with the reason). A decision is certain for any f; a square-free f makes sure
+// one comes before the cap.
+
+// A root of an integer polynomial, known by a box that holds it, tightened on demand. The
+// kernel decides; the root's owner says how it is refined (the roots of a factor isolated
+// together are re-isolated together), a step to the next precision of roots/precision.hpp,
+// and where it stops.
+class IsolatedRoot {
+ public:
+  virtual ~IsolatedRoot() = default;
+  virtual const ZPoly& polynomial() const = 0;
+  // The enclosure: a real root's has an imaginary part exactly 0.
+  virtual Acb box() const = 0;
+  // The precision of the box: evaluations at the root are done at it.
+  virtual slong precision() const = 0;
+  // A tighter box at the next precision; false at the cap (or if the root cannot be refined).
+  virtual bool refine() = 0;
+};
+
+// A real root of f held by the kernel: an enclosure with no other real root of f in it,
+// refined by refine_real_root from `prec` bits up to `cap`.
+class RealRootOf final : public IsolatedRoot {
+ public:
+  RealRootOf(ZPoly f, const Arb& enclosure, slong prec = precision::kIsolationStart,
+             slong cap = precision::kMax);
+  // A rational number, as the root of den x - num (exact: never refined).
+  explicit RealRootOf(const mpq_class& value);
+  const ZPoly& polynomial() const override { return f_; }
+  Acb box() const override;
+  slong precision() const override { return prec_; }
+  bool refine() override;
+  const Arb& enclosure() const { return x_; }
+
+ private:
+  ZPoly f_;
+  Arb x_;
+  slong prec_, cap_;
+};
+
+// The real roots of a square-free integer polynomial, increasing; false (with *why) when f is
+// not square-free.
+bool real_roots_of(const ZPoly& f, std::vector<RealRootOf>* roots, std::string* why = nullptr,
+                   slong prec = precision::kIsolationStart);
+
+// The value of a root known to be rational: f linear, or an exact box at a root of f.
+bool rational_value(const IsolatedRoot& x, mpq_class* value);
+
+// A sign at (or comparison of) algebraic numbers; `why` says what is undecided, only then.
+struct RootSign {
+  Sign sign = Sign::Undecided;
+  std::string why;
+};
+struct RootZero {
+  bool decided = false;
+  bool zero = false;
+  std::string why;
+};
+
+// Q at the roots of one integer polynomial f. Which roots of f are roots of Q is settled
+// exactly, once for all of them: f splits (gcds over Q) into the part where Q vanishes (over
+// K: Q and its conjugate both), the part where exactly one of Q and conj(Q) does, and the part
+// where Q does not. A root lies in one of them; balls place it and decide the sign.
+class PolynomialAtRoots {
+ public:
+  PolynomialAtRoots(KPolynomial Q, const ZPoly& f);
+  // The sign of Q at a real root of f.
+  RootSign sign_at(IsolatedRoot& x) const;
+  // Whether Q vanishes at a root of f, real or not.
+  RootZero is_zero_at(IsolatedRoot& x) const;
+
+ private:
+  enum class Want { Sign, Zero };
+  RootSign decide(IsolatedRoot& x, Want want) const;
+  KPolynomial Q_;
+  ZwPoly conjugate_;
+  long degree_;
+  // f = vanishing * one_conjugate * nonzero (up to a constant).
+  ZPoly vanishing_, one_conjugate_, nonzero_;
+};
+
+RootSign sign_at(const KPolynomial& Q, IsolatedRoot& x);
+RootZero is_zero_at(const KPolynomial& Q, IsolatedRoot& x);
+// The sign of x - y for two real roots (of any two integer polynomials): Zero is proved (both
+// are roots of gcd(f, g), and its derivative does not vanish between them), never guessed.
+RootSign compare(IsolatedRoot& x, IsolatedRoot& y);
 
 }  // namespace cuspidal

@@ -362,3 +362,256 @@ TEST_CASE("kernel: guided isolation of integer polynomials agrees with Arb's sol
   }
   CHECK(compared >= 50);
 }
+
+// ---------------------------------------------------------------- signs at algebraic numbers
+// Every expected answer below is known by hand (the roots are sqrt 2, sqrt 3, 1/3, the
+// eighth roots of unity, convergents of sqrt 2): the kernel's route is exact gcds and
+// refined balls, the check is the arithmetic of those numbers.
+
+namespace {
+
+ZPoly zpoly(std::initializer_list<long> coeffs) {  // constant term first
+  ZPoly p;
+  long k = 0;
+  for (long c : coeffs) p.set_coeff(k++, c);
+  return p;
+}
+
+ZwPoly over_K(const ZPoly& a, const ZPoly& b) { return ZwPoly{a, b}; }
+
+std::vector<RealRootOf> real_roots(const ZPoly& f, slong prec = precision::kIsolationStart) {
+  std::vector<RealRootOf> r;
+  std::string why;
+  REQUIRE(real_roots_of(f, &r, &why, prec));
+  return r;
+}
+
+// p/q -> (p + 2q)/(p + q): the convergents of sqrt 2, |p/q - sqrt 2| < 1/q^2.
+mpq_class sqrt2_convergent(int steps) {
+  mpz_class p = 1, q = 1;
+  for (int i = 0; i < steps; ++i) {
+    const mpz_class np = p + 2 * q;
+    q = p + q;
+    p = np;
+  }
+  return mpq_class(p, q);
+}
+
+// A root of f that may be complex, refined as a resultant's factor is: all of f's roots
+// re-isolated at the next precision, this one followed by overlap.
+class ComplexRootOf final : public IsolatedRoot {
+ public:
+  ComplexRootOf(ZPoly f, const Acb& z, slong prec) : f_(std::move(f)), z_(z), prec_(prec) {}
+  const ZPoly& polynomial() const override { return f_; }
+  Acb box() const override { return z_; }
+  slong precision() const override { return prec_; }
+  bool refine() override {
+    const slong next = precision::next(prec_);
+    if (next > precision::kMax) return false;
+    const Isolation iso = isolate_squarefree(f_, next);
+    int hits = 0;
+    for (const Acb& r : iso.roots)
+      if (acb_overlaps(r.get(), z_.get())) {
+        z_ = r;
+        ++hits;
+      }
+    prec_ = next;
+    return hits == 1;
+  }
+
+ private:
+  ZPoly f_;
+  Acb z_;
+  slong prec_;
+};
+
+}  // namespace
+
+TEST_CASE("kernel: signs at the roots of x^2 - 3, over Q and over K, as known by hand", "[kernel][signs]") {
+  const ZPoly f = zpoly({-3, 0, 1});
+  std::vector<RealRootOf> r = real_roots(f);  // -sqrt 3, sqrt 3
+  REQUIRE(r.size() == 2);
+  CHECK(arb_is_negative(r[0].enclosure().get()));
+  CHECK(arb_is_positive(r[1].enclosure().get()));
+  for (RealRootOf& x : r) {
+    CHECK(sign_at(KPolynomial(zpoly({-2, 0, 1})), x).sign == Sign::Positive);  // 3 - 2
+    CHECK(sign_at(KPolynomial(zpoly({-7, 4})), x).sign == Sign::Negative);     // 4x - 7: sqrt 3 < 7/4
+    CHECK(sign_at(KPolynomial(f), x).sign == Sign::Zero);
+  }
+  CHECK(sign_at(KPolynomial(zpoly({-17, 10})), r[1]).sign == Sign::Positive);  // sqrt 3 > 1.7
+  CHECK(sign_at(KPolynomial(zpoly({-17, 10})), r[0]).sign == Sign::Negative);
+  // Over Q(sqrt 3): x - w vanishes at +sqrt 3 only, x + w at -sqrt 3 only.
+  const QuadraticField K3 = QuadraticField::adjoin_sqrt(3);
+  const KPolynomial minus_w(over_K(zpoly({0, 1}), zpoly({-1})), K3), plus_w(over_K(zpoly({0, 1}), zpoly({1})), K3);
+  CHECK(sign_at(minus_w, r[1]).sign == Sign::Zero);
+  CHECK(sign_at(minus_w, r[0]).sign == Sign::Negative);  // -2 sqrt 3
+  CHECK(sign_at(plus_w, r[1]).sign == Sign::Positive);
+  CHECK(sign_at(plus_w, r[0]).sign == Sign::Zero);
+  CHECK(is_zero_at(minus_w, r[1]).zero);
+  CHECK_FALSE(is_zero_at(minus_w, r[0]).zero);
+  CHECK(is_zero_at(minus_w, r[0]).decided);
+  // Over Q(sqrt 2): x - w is sqrt 3 - sqrt 2 > 0 and -sqrt 3 - sqrt 2 < 0.
+  const KPolynomial minus_w2(over_K(zpoly({0, 1}), zpoly({-1})), QuadraticField::adjoin_sqrt(2));
+  CHECK(sign_at(minus_w2, r[1]).sign == Sign::Positive);
+  CHECK(sign_at(minus_w2, r[0]).sign == Sign::Negative);
+}
+
+TEST_CASE("kernel: a polynomial sharing a factor with f is exactly zero at its roots, with no refinement allowed",
+          "[kernel][signs]") {
+  // f = (x^2 - 2)(x^2 - 3): roots -sqrt 3, -sqrt 2, sqrt 2, sqrt 3. Each root's cap is its start,
+  // so no ball can decide a zero: only the exact split of f can.
+  const ZPoly f = zpoly({-2, 0, 1}) * zpoly({-3, 0, 1});
+  const std::vector<RealRootOf> isolated = real_roots(f);
+  REQUIRE(isolated.size() == 4);
+  auto frozen = [&](size_t k) { return RealRootOf(f, isolated[k].enclosure(), 128, 128); };
+  const KPolynomial common(zpoly({-2, 0, 1}) * zpoly({5, 1}));  // (x^2 - 2)(x + 5)
+  const Sign over_Q[4] = {Sign::Positive, Sign::Zero, Sign::Zero, Sign::Positive};
+  for (size_t k = 0; k < 4; ++k) {
+    RealRootOf x = frozen(k);
+    const RootSign s = sign_at(common, x);
+    CHECK(s.sign == over_Q[k]);
+    CHECK(s.why.empty());
+    CHECK(x.precision() == 128);
+  }
+  // Over Q(sqrt 2): (x^2 - 3)(x - w) vanishes at +-sqrt 3 (both conjugates do) and at +sqrt 2
+  // (only x - w does); at -sqrt 2 it is (2 - 3)(-2 sqrt 2) > 0.
+  const ZPoly q3 = zpoly({-3, 0, 1});
+  const KPolynomial mixed(over_K(q3 * zpoly({0, 1}), q3 * zpoly({-1})), QuadraticField::adjoin_sqrt(2));
+  const Sign over_K2[4] = {Sign::Zero, Sign::Positive, Sign::Zero, Sign::Zero};
+  for (size_t k = 0; k < 4; ++k) {
+    RealRootOf x = frozen(k);
+    CHECK(sign_at(mixed, x).sign == over_K2[k]);
+    RealRootOf y = frozen(k);
+    const RootZero z = is_zero_at(mixed, y);
+    CHECK(z.decided);
+    CHECK(z.zero == (over_K2[k] == Sign::Zero));
+  }
+}
+
+TEST_CASE("kernel: zero at complex roots: x^2 + w x + 1 over Q(sqrt 2) at the roots of x^4 + 1", "[kernel][signs]") {
+  // x^4 + 1 = (x^2 + sqrt2 x + 1)(x^2 - sqrt2 x + 1): the first factor's roots are the two with
+  // a negative real part (exp(+-3 i pi / 4)), the second's the two others.
+  const ZPoly f = zpoly({1, 0, 0, 0, 1});
+  const Isolation iso = isolate_squarefree(f, 128);
+  REQUIRE(iso.ok());
+  REQUIRE(iso.roots.size() == 4);
+  const KPolynomial Q(over_K(zpoly({1, 0, 1}), zpoly({0, 1})), QuadraticField::adjoin_sqrt(2));
+  const PolynomialAtRoots at(Q, f);
+  int zeros = 0;
+  for (const Acb& z : iso.roots) {
+    CHECK_FALSE(arb_contains_zero(acb_realref(z.get())));
+    ComplexRootOf x(f, z, 128);
+    const RootZero v = at.is_zero_at(x);
+    REQUIRE(v.decided);
+    CHECK(v.zero == arb_is_negative(acb_realref(z.get())));
+    zeros += v.zero;
+  }
+  CHECK(zeros == 2);
+  // x^2 + 1 shares no root with x^4 + 1: certainly nonzero at all four.
+  for (const Acb& z : iso.roots) {
+    ComplexRootOf x(f, z, 128);
+    const RootZero v = is_zero_at(KPolynomial(zpoly({1, 0, 1})), x);
+    CHECK(v.decided);
+    CHECK_FALSE(v.zero);
+  }
+}
+
+TEST_CASE("kernel: at a rational root the sign is exact, where a ball could not decide", "[kernel][signs]") {
+  // Q = 2^300 (3x - 1) + 1 at x = 1/3: exactly 1. A 128-bit ball of 1/3 leaves Q's ball about
+  // 2^172 wide; the root may not be refined (cap = start), so only exact arithmetic answers.
+  ZPoly Q = zpoly({-1, 3}) * (mpz_class(1) << 300);
+  Q.set_coeff(0, Q.coeff(0) + 1);
+  RealRootOf third(zpoly({-1, 3}), ball(mpq_class(1, 3), 128), 128, 128);
+  CHECK(sign_at(KPolynomial(Q), third).sign == Sign::Positive);
+  CHECK(sign_at(KPolynomial(zpoly({-1, 0, 9})), third).sign == Sign::Zero);  // 9x^2 - 1
+  RealRootOf point(mpq_class(1, 3));
+  CHECK(sign_at(KPolynomial(zpoly({2, -6})), point).sign == Sign::Zero);  // 2 - 6x
+  // A rational root of a polynomial of higher degree: 1/2 of (2x - 1)(x^2 - 2), found by
+  // isolation, then known exactly.
+  const ZPoly g = zpoly({-1, 2}) * zpoly({-2, 0, 1});
+  std::vector<RealRootOf> r = real_roots(g);
+  REQUIRE(r.size() == 3);
+  CHECK(sign_at(KPolynomial(zpoly({-1, 2})), r[1]).sign == Sign::Zero);
+  CHECK(sign_at(KPolynomial(zpoly({-1, 2})), r[2]).sign == Sign::Positive);
+  CHECK(sign_at(KPolynomial(zpoly({-1, 2})), r[0]).sign == Sign::Negative);
+}
+
+TEST_CASE("kernel: roots of different polynomials compare in order, equal ones as equal", "[kernel][signs]") {
+  // f = (x^2 - 2)(x - 3): -sqrt 2, sqrt 2, 3; g = (x^2 - 2)(x + 1): -sqrt 2, -1, sqrt 2.
+  const ZPoly s2 = zpoly({-2, 0, 1});
+  std::vector<RealRootOf> a = real_roots(s2 * zpoly({-3, 1})), b = real_roots(s2 * zpoly({1, 1}));
+  REQUIRE(a.size() == 3);
+  REQUIRE(b.size() == 3);
+  const Sign expected[3][3] = {{Sign::Zero, Sign::Negative, Sign::Negative},
+                               {Sign::Positive, Sign::Positive, Sign::Zero},
+                               {Sign::Positive, Sign::Positive, Sign::Positive}};
+  for (size_t i = 0; i < 3; ++i)
+    for (size_t j = 0; j < 3; ++j) {
+      RealRootOf x = a[i], y = b[j];
+      const RootSign c = compare(x, y);
+      CHECK(c.sign == expected[i][j]);
+      CHECK(c.why.empty());
+    }
+  // sqrt 2 against the roots of x^4 - 10 x^2 + 1, +-sqrt 2 +- sqrt 3 (-3.15, -0.32, 0.32, 3.15).
+  std::vector<RealRootOf> c = real_roots(zpoly({1, 0, -10, 0, 1}));
+  REQUIRE(c.size() == 4);
+  const Sign sqrt2_vs[4] = {Sign::Positive, Sign::Positive, Sign::Positive, Sign::Negative};
+  for (size_t j = 0; j < 4; ++j) CHECK(compare(a[1], c[j]).sign == sqrt2_vs[j]);
+  // sqrt 2 as a root of x^4 - 4 = (x^2 - 2)(x^2 + 2): equal to sqrt 2 of f.
+  std::vector<RealRootOf> d = real_roots(zpoly({-4, 0, 0, 0, 1}));
+  REQUIRE(d.size() == 2);
+  CHECK(compare(a[1], d[1]).sign == Sign::Zero);
+  CHECK(compare(d[0], a[1]).sign == Sign::Negative);
+  // Against rationals: 7/5 < sqrt 2 < 3/2, and 3 = 3.
+  RealRootOf seven_fifths(mpq_class(7, 5)), three_halves(mpq_class(3, 2)), three(mpq_class(3));
+  CHECK(compare(seven_fifths, a[1]).sign == Sign::Negative);
+  CHECK(compare(a[1], three_halves).sign == Sign::Negative);
+  CHECK(compare(a[2], three).sign == Sign::Zero);
+  CHECK(compare(three, b[2]).sign == Sign::Positive);
+  // A convergent p/q within 2^-200 of sqrt 2: decided by refinement, in the order p^2 < 2 q^2 says.
+  const mpq_class p_q = sqrt2_convergent(120);
+  REQUIRE(abs(p_q * p_q - 2) < mpq_class(1, mpz_class(1) << 200));
+  RealRootOf close(p_q), root = a[1];
+  const Sign order = p_q * p_q < 2 ? Sign::Negative : Sign::Positive;
+  CHECK(compare(close, root).sign == order);
+}
+
+TEST_CASE("kernel: the precision cap gives Undecided with its reason, and the decision beyond it", "[kernel][signs]") {
+  // q x - p at sqrt 2, p/q within 2^-200 of it: nonzero, undecidable from a 128-bit box.
+  const mpq_class p_q = sqrt2_convergent(120);
+  ZPoly Q;
+  Q.set_coeff(0, -p_q.get_num());
+  Q.set_coeff(1, p_q.get_den());
+  const std::vector<RealRootOf> r = real_roots(zpoly({-2, 0, 1}));
+  RealRootOf capped(zpoly({-2, 0, 1}), r[1].enclosure(), 128, 128);
+  const RootSign undecided = sign_at(KPolynomial(Q), capped);
+  CHECK(undecided.sign == Sign::Undecided);
+  CHECK(undecided.why.find("128 bits") != std::string::npos);
+  CHECK(undecided.why.find("precision cap") != std::string::npos);
+  RealRootOf uncapped = r[1];
+  const RootSign decided = sign_at(KPolynomial(Q), uncapped);
+  // q sqrt 2 - p > 0 exactly when 2 q^2 > p^2.
+  CHECK(decided.sign == (p_q * p_q < 2 ? Sign::Positive : Sign::Negative));
+  CHECK(decided.why.empty());
+  CHECK(uncapped.precision() > 128);
+  // The comparison of the same two numbers, capped the same way.
+  RealRootOf capped_again(zpoly({-2, 0, 1}), r[1].enclosure(), 128, 128), point(p_q);
+  const RootSign c = compare(capped_again, point);
+  CHECK(c.sign == Sign::Undecided);
+  CHECK(c.why.find("precision cap") != std::string::npos);
+}
+
+TEST_CASE("kernel: refine_real_root tightens a simple root to the bits asked, inside its enclosure", "[kernel][signs]") {
+  const std::vector<RealRootOf> r = real_roots(zpoly({-2, 0, 1}));
+  Arb x = r[1].enclosure();
+  const Arb before = x;
+  REQUIRE(refine_real_root(zpoly({-2, 0, 1}), &x, 2000));
+  CHECK(arb_rel_accuracy_bits(x.get()) >= 2000);
+  CHECK(arb_contains(before.get(), x.get()));
+  Arb sqrt2;
+  arb_sqrt_ui(sqrt2.get(), 2, 4000);
+  CHECK(arb_overlaps(x.get(), sqrt2.get()));
+  // An interval with no sign change of f (no root inside) is not refined.
+  Arb off = ball(mpq_class(10, 3), 64);
+  CHECK_FALSE(refine_real_root(zpoly({-2, 0, 1}), &off, 200));
+}
