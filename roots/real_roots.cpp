@@ -165,7 +165,7 @@ bool rational_root_at(const ZPoly& f, const Arb& x, mpq_class* root) {
   ball_endpoints(r, &lo, &hi);
   const long magnitude = long(mpz_sizeinbase(ceil_q(abs(hi) + 1).get_mpz_t(), 2));
   const slong bits = slong(2 * mpz_sizeinbase(lc.get_mpz_t(), 2) + magnitude + 8);
-  if (!refine_simple_root(f, &r, bits)) return false;  // not a simple root in x: not ours to decide
+  if (!refine_real_root(f, &r, bits)) return false;  // not a simple root in x: not ours to decide
   ball_endpoints(r, &lo, &hi);
   Fmpq l, h, mid;
   fmpq_set_mpq(l.get(), lo.get_mpq_t());
@@ -228,25 +228,6 @@ mpq_class shortest_decimal_above(const mpq_class& x) {
   return shortest_decimal_between(x, base * 2 + 1);
 }
 
-bool refine_simple_root(const ZPoly& f, Arb* x, slong prec) {
-  const ZPoly df = f.derivative();
-  for (slong p = 64; ; p = std::min(2 * p, prec + 32)) {
-    if (arb_rel_accuracy_bits(x->get()) >= prec) return true;
-    Arb m;
-    arb_get_mid_arb(m.get(), x->get());
-    const Arb fm = evaluate(f, m, p), dfx = evaluate(df, *x, p);
-    if (arb_contains_zero(dfx.get())) return false;
-    Arb n;
-    arb_div(n.get(), fm.get(), dfx.get(), p);
-    arb_sub(n.get(), m.get(), n.get(), p);
-    if (!arb_overlaps(n.get(), x->get())) return false;
-    Arb both;
-    if (!arb_intersection(both.get(), n.get(), x->get(), p)) return false;
-    if (arb_rel_accuracy_bits(both.get()) <= arb_rel_accuracy_bits(x->get()) && p >= prec + 32) return false;
-    arb_swap(x->get(), both.get());
-  }
-}
-
 PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, int threads,
                                   const std::function<void(int done, int total)>& progress) {
   std::mutex progress_lock;
@@ -268,7 +249,8 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
         stop_point();
         per[b].clear();
         if (isolate_positive(basis[b].f, prec[b], &per[b], int(b))) break;
-        prec[b] *= 2;
+        prec[b] = precision::next(prec[b]);
+        if (prec[b] > precision::kMax) throw std::runtime_error("real roots: a root could not be told from 0");
       }
       redo[b] = 0;
       if (progress) {
@@ -324,7 +306,7 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
     }
     for (size_t b = 0; b < basis.size(); ++b)
       if (redo[b]) {
-        prec[b] *= 2;
+        prec[b] = precision::next(prec[b]);
         if (prec[b] > precision::kMax) throw std::runtime_error("real roots: two roots could not be separated");
       }
   }

@@ -43,10 +43,6 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
 std::string serialize(const PositiveRoots& r);
 PositiveRoots deserialize_positive_roots(const std::string& text);
 
-// Interval Newton on a simple real root of f: an enclosure of at least `prec` bits inside x
-// (false when the iteration does not contract, e.g. x holds no simple root).
-bool refine_simple_root(const ZPoly& f, Arb* x, slong prec);
-
 // The shortest terminating decimal in the open interval (lo, hi), lo < hi.
 mpq_class shortest_decimal_between(const mpq_class& lo, const mpq_class& hi);
 // The shortest terminating decimal greater than x (x >= 0).

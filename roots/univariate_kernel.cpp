@@ -373,12 +373,17 @@ bool tighten_real_root(const KPolynomial& P, const ArbPoly& f, const ArbPoly& df
 
 bool refine_real_root(const ZPoly& f, Arb* x, slong prec) {
   if (arb_rel_accuracy_bits(x->get()) >= prec) return true;
-  // Newton stops about 8 bits short of its working precision: a margin above what is asked.
-  const slong wp = prec + 32;
-  ArbPoly fb, dfb;
-  arb_poly_set_fmpz_poly(fb.get(), f.get(), wp);
-  arb_poly_derivative(dfb.get(), fb.get(), wp);
-  return tighten_real_root(KPolynomial(f), fb, dfb, x, wp) && arb_rel_accuracy_bits(x->get()) >= prec;
+  // Newton stops about 8 bits short of its working precision, and a polynomial of high degree
+  // loses more to cancellation in its evaluation: the working precision starts with a margin
+  // and grows by the policy until the enclosure has the bits asked.
+  for (slong wp = prec + 32; wp <= std::max(precision::kMax, prec + 32); wp = precision::next(wp)) {
+    ArbPoly fb, dfb;
+    arb_poly_set_fmpz_poly(fb.get(), f.get(), wp);
+    arb_poly_derivative(dfb.get(), fb.get(), wp);
+    if (!tighten_real_root(KPolynomial(f), fb, dfb, x, wp)) return false;
+    if (arb_rel_accuracy_bits(x->get()) >= prec) return true;
+  }
+  return false;
 }
 
 // A box from an isolation at high precision can still be wide (a cluster of roots). Each real

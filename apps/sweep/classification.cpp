@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <map>
+#include <memory>
 #include <mutex>
 
 #include <flint/flint.h>
@@ -15,6 +17,7 @@
 #include "apps/io/json.hpp"
 #include "kinematics/scaled_slice.hpp"
 #include "roots/real_roots.hpp"
+#include "roots/univariate_kernel.hpp"
 
 namespace cuspidal {
 namespace {
@@ -22,20 +25,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-int exact_sign(const ZPoly& f, const mpq_class& x) {
-  Fmpq q;
-  fmpq_set_mpq(q.get(), x.get_mpq_t());
-  Fmpq v;
-  fmpz_poly_evaluate_fmpq(v.get(), f.get(), q.get());
-  return fmpq_sgn(v.get());
-}
-
 // Shrinks the isolating interval of root r of f so that it lies on one side of x (or is x).
 void separate_from(CriticalValue* c, const ZPoly& f, const mpq_class& x) {
   if (!(c->lo < x && x < c->hi)) return;
-  const int sx = exact_sign(f, x), slo = exact_sign(f, c->lo);
-  if (sx == 0) c->lo = c->hi = x;
-  else if (slo == 0) c->hi = c->lo;
+  const KPolynomial F(f);
+  const Sign sx = F.sign_at(x), slo = F.sign_at(c->lo);
+  if (sx == Sign::Zero) c->lo = c->hi = x;
+  else if (slo == Sign::Zero) c->hi = c->lo;
   else if (slo != sx) c->hi = x;
   else c->lo = x;
 }
@@ -70,18 +66,11 @@ std::string number(const mpq_class& x) { return sweep_number(x); }
 
 // True when the root x of f (a square-free factor of N(P) = P conj(P)) is certainly not a root
 // of P itself: then it is one of the mirror platform's values (a root of conj(P)) only.
-bool mirror_only(const ZwPoly& P, const ZPoly& f, const Arb& x0, const QuadraticField& K) {
-  if (K.is_rational()) return false;
-  Arb x;
-  arb_set(x.get(), x0.get());
-  const ZwPoly conjP = conjugate(P);
-  for (slong prec = 128; prec <= 8192; prec *= 2) {
-    if (!refine_simple_root(f, &x, prec)) return false;
-    const Arb w = K.generator(prec + 64);
-    if (!arb_contains_zero(evaluate(P, x, w, prec + 64).get())) return true;
-    if (!arb_contains_zero(evaluate(conjP, x, w, prec + 64).get())) return false;
-  }
-  return false;  // undecided: kept (a candidate too many costs one count, never a wrong one)
+// Undecided: kept (a candidate too many costs one count, never a wrong one).
+bool mirror_only(const PolynomialAtRoots& P, const ZPoly& f, const Arb& x0) {
+  RealRootOf x(f, x0);
+  const RootZero z = P.is_zero_at(x);
+  return z.decided && !z.zero;
 }
 
 // Intervals: the gaps and critical values in order, runs with the same certified count joined
@@ -274,13 +263,29 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
     return stopped_before_counts(s, "isolating the critical values");
   }
   // Which labels of each root are this platform's: P_i(root) = 0, not only conj(P_i)(root) = 0.
+  // Over K != Q, P_i at the roots of each basis element it divides the norm of, split once.
+  const QuadraticField& K = family.equations.field;
+  std::map<std::pair<int, int>, size_t> pair_index;  // (basis element, label) -> its split
+  if (!K.is_rational())
+    for (const LabelledRoot& r : roots.roots)
+      for (int i : r.of) pair_index.emplace(std::make_pair(r.basis, i), pair_index.size());
+  std::vector<std::unique_ptr<PolynomialAtRoots>> splits(pair_index.size());
+  std::vector<std::pair<int, int>> pairs(pair_index.size());
+  for (const auto& [pair, k] : pair_index) pairs[k] = pair;
+  parallel_for(opt.threads, pairs.size(), [&](size_t k) {
+    if (stop_requested()) return;
+    const auto [b, i] = pairs[k];
+    splits[k] = std::make_unique<PolynomialAtRoots>(KPolynomial(polys[size_t(i)].poly, K), roots.basis[size_t(b)]);
+  });
   std::vector<std::vector<int>> labels(roots.roots.size());
   parallel_for(opt.threads, roots.roots.size(), [&](size_t k) {
     if (stop_requested()) return;
     const LabelledRoot& r = roots.roots[k];
-    for (int i : r.of)
-      if (!mirror_only(polys[size_t(i)].poly, roots.basis[size_t(r.basis)], r.ball, family.equations.field))
+    for (int i : r.of) {
+      const PolynomialAtRoots* split = K.is_rational() ? nullptr : splits[pair_index.at({r.basis, i})].get();
+      if (K.is_rational() || (split && !mirror_only(*split, roots.basis[size_t(r.basis)], r.ball)))
         labels[k].push_back(i);
+    }
   });
   if (token.requested()) return stopped_before_counts(Stopped(token.why()), "telling the mirror platform's values apart");
   long mirror_dropped = 0;
