@@ -58,17 +58,23 @@ std::vector<FactorRoot> complex_roots(const ZPoly& f, slong target_prec) {
   return out;
 }
 
-// Decides, for a root r of f with f | N(P) and f not dividing P, whether P(r) = 0:
-// exactly one of P(r), conj(P)(r) vanishes, so a certified nonzero value decides.
-// Returns +1 (P(r) = 0), -1 (conj(P)(r) = 0), 0 (undecided at this precision).
-int which_conjugate(const ZwPoly& P, const Acb& r, const QuadraticField& K, slong prec) {
-  const Arb w = K.generator(prec);
-  Acb v = evaluate(conjugate(P), r, w, prec);
-  if (!acb_contains_zero(v.get())) return +1;
-  v = evaluate(P, r, w, prec);
-  if (!acb_contains_zero(v.get())) return -1;
-  return 0;
-}
+// Root k of a factor, for the kernel's decisions: refined with the factor's other roots
+// (refine_factor_roots), a precision step at a time, up to precision::kMax.
+class FactorRootRef final : public IsolatedRoot {
+ public:
+  FactorRootRef(ResultantFactor* F, size_t k) : F_(F), k_(k) {}
+  const ZPoly& polynomial() const override { return F_->f; }
+  Acb box() const override { return F_->roots[k_].value; }
+  slong precision() const override { return F_->root_prec; }
+  bool refine() override {
+    const slong next = precision::next(F_->root_prec);
+    return next <= precision::kMax && refine_factor_roots(F_, next);
+  }
+
+ private:
+  ResultantFactor* F_;
+  size_t k_;
+};
 
 bool divides_exactly(const ZPoly& f, const ZwPoly& P) {
   return (P.a.is_zero() || P.a.divisible_by(f)) && (P.b.is_zero() || P.b.divisible_by(f));
@@ -142,24 +148,23 @@ bool ensure_platform_roots(ResultantFactor* F, const ZwPoly& R, const QuadraticF
   if (F->root_prec > 0) return true;
   F->roots = complex_roots(F->f, root_prec);
   F->root_prec = root_prec;
-  // This platform's roots: all of them when f | R; otherwise decided root by root, raising
-  // the precision of the whole factor's enclosures only while some root is undecided.
-  std::vector<int> side(F->roots.size(), F->divides_R ? 1 : 0);
-  // From the roots' own precision: more bits in the evaluation than in the roots buy nothing.
-  for (slong prec = root_prec; prec <= precision::kMax; prec = precision::next(prec)) {
-    bool undecided = false;
-    for (size_t k = 0; k < F->roots.size(); ++k)
-      if (side[k] == 0 && (side[k] = which_conjugate(R, F->roots[k].value, K, prec)) == 0) undecided = true;
-    if (!undecided) break;
-    refine_factor_roots(F, prec);
+  // This platform's roots: all of them when f | R; otherwise (f | N(R): R or conj(R) vanishes
+  // at each root) those where R does, decided by the kernel, which refines the whole factor's
+  // enclosures only while a root is undecided.
+  if (F->divides_R) {
+    for (auto& r : F->roots) r.this_platform = true;
+    return true;
   }
+  const PolynomialAtRoots R_at_roots(KPolynomial(R, K), F->f, PolynomialAtRoots::DividesNorm{});
   for (size_t k = 0; k < F->roots.size(); ++k) {
-    if (side[k] == 0) {
+    FactorRootRef root(F, k);
+    const RootZero on_R = R_at_roots.is_zero_at(root);
+    if (!on_R.decided) {
       *why = "could not decide whether a root of a factor of degree " + std::to_string(F->f.degree()) +
              " belongs to this platform or to the mirror platform";
       return false;
     }
-    F->roots[k].this_platform = side[k] > 0;
+    F->roots[k].this_platform = on_R.zero;
   }
   return true;
 }
@@ -249,14 +254,14 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
       }
       if (!L.norm.divisible_by(F.f)) continue;
       if (!(out.loci_ok = ensure_platform_roots(&F, R, K, opt.root_prec, &out.why))) break;
-      const FactorRoot* platform_root = nullptr;
-      for (const auto& r : F.roots)
-        if (r.this_platform) { platform_root = &r; break; }
-      if (!platform_root) continue;
-      int side = 0;
-      for (slong prec = 2 * opt.root_prec; prec <= precision::kMax && side == 0; prec = precision::next(prec))
-        side = which_conjugate(L.poly, platform_root->value, K, prec);
-      if (side > 0) F.loci.push_back(int(j));
+      // f | N(L): L vanishes at all of this platform's roots or at none (f is irreducible), so
+      // one of them decides; undecided, the factor stays (never a wrong removal).
+      size_t platform_root = 0;
+      while (platform_root < F.roots.size() && !F.roots[platform_root].this_platform) ++platform_root;
+      if (platform_root == F.roots.size()) continue;
+      FactorRootRef root(&F, platform_root);
+      const PolynomialAtRoots L_at_roots(KPolynomial(L.poly, K), F.f, PolynomialAtRoots::DividesNorm{});
+      if (L_at_roots.is_zero_at(root).zero) F.loci.push_back(int(j));
     }
     out.loci_ms = since(t);
     if (!out.loci_ok) return;

@@ -557,23 +557,6 @@ bool excludes_zero(const ZPoly& f, const Acb& z, slong prec) {
   return !acb_contains_zero(evaluate(f, z, prec).get());
 }
 
-// p mod f and q mod f over Q, brought to Z by one common positive factor (so that the pair
-// keeps its ratio: a + w b vanishes where the reduced pair does).
-void reduce_pair(const ZPoly& p, const ZPoly& q, const ZPoly& f, ZPoly* rp, ZPoly* rq) {
-  FmpqPoly fq, pq, qq;
-  fmpq_poly_set_fmpz_poly(fq.get(), f.get());
-  fmpq_poly_set_fmpz_poly(pq.get(), p.get());
-  fmpq_poly_set_fmpz_poly(qq.get(), q.get());
-  fmpq_poly_rem(pq.get(), pq.get(), fq.get());
-  fmpq_poly_rem(qq.get(), qq.get(), fq.get());
-  Fmpz common;
-  fmpz_lcm(common.get(), fmpq_poly_denref(pq.get()), fmpq_poly_denref(qq.get()));
-  fmpq_poly_scalar_mul_fmpz(pq.get(), pq.get(), common.get());
-  fmpq_poly_scalar_mul_fmpz(qq.get(), qq.get(), common.get());
-  fmpq_poly_get_numerator(rp->get(), pq.get());
-  fmpq_poly_get_numerator(rq->get(), qq.get());
-}
-
 ZPoly gcd(const ZPoly& f, const ZPoly& g) {
   ZPoly h;
   fmpz_poly_gcd(h.get(), f.get(), g.get());
@@ -594,21 +577,29 @@ std::string undecided(const char* what, const IsolatedRoot& x) {
 }  // namespace
 
 PolynomialAtRoots::PolynomialAtRoots(KPolynomial Q, const ZPoly& f)
-    : Q_(std::move(Q)), conjugate_(conjugate(Q_.coefficients())), degree_(f.degree()) {
-  // Everything modulo f first: the same values at f's roots, and small polynomials.
-  ZPoly a, b;
-  reduce_pair(Q_.coefficients().a, Q_.coefficients().b, f, &a, &b);
-  ZPoly one;
-  one.set_coeff(0, 1);
+    : Q_(std::move(Q)), conjugate_(conjugate(Q_.coefficients())) {
+  const ZwPoly& P = Q_.coefficients();
+  // Over Q (w = 1) Q = a + b is its own norm.
+  split(f, gcd(f, Q_.field().is_rational() ? P.a + P.b : norm(P, Q_.field())));
+}
+
+PolynomialAtRoots::PolynomialAtRoots(KPolynomial Q, const ZPoly& f, DividesNorm)
+    : Q_(std::move(Q)), conjugate_(conjugate(Q_.coefficients())) {
+  split(f, f);
+}
+
+// on_norm = gcd(f, N(Q)): the part of f where Q or conj(Q) vanishes.
+void PolynomialAtRoots::split(const ZPoly& f, const ZPoly& on_norm) {
   if (Q_.field().is_rational()) {
-    // w = 1: Q = a + b.
-    vanishing_ = gcd(f, a + b);
-    one_conjugate_ = one;
+    vanishing_ = on_norm;
+    one_conjugate_.set_coeff(0, 1);
   } else {
-    vanishing_ = gcd(f, gcd(a, b));
-    one_conjugate_ = quotient(gcd(f, norm(ZwPoly{a, b}, Q_.field())), vanishing_);
+    // Both conjugates vanish where a and b do. The gcd with the small f first: FLINT's modular
+    // gcd answers 1 after a prime or two.
+    vanishing_ = gcd(gcd(f, Q_.coefficients().a), Q_.coefficients().b);
+    one_conjugate_ = quotient(on_norm, vanishing_);
   }
-  nonzero_ = quotient(quotient(f, vanishing_), one_conjugate_);
+  nonzero_ = quotient(f, on_norm);
 }
 
 RootSign PolynomialAtRoots::sign_at(IsolatedRoot& x) const {

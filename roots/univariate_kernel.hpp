@@ -180,6 +180,10 @@ struct RootZero {
 class PolynomialAtRoots {
  public:
   PolynomialAtRoots(KPolynomial Q, const ZPoly& f);
+  // The same when the caller has proved f | N(Q) = Q conj(Q) (f is a factor of the norm): the
+  // norm, often the largest polynomial in sight, is then not formed again.
+  struct DividesNorm {};
+  PolynomialAtRoots(KPolynomial Q, const ZPoly& f, DividesNorm);
   // The sign of Q at a real root of f.
   RootSign sign_at(IsolatedRoot& x) const;
   // Whether Q vanishes at a root of f, real or not.
@@ -187,10 +191,10 @@ class PolynomialAtRoots {
 
  private:
   enum class Want { Sign, Zero };
+  void split(const ZPoly& f, const ZPoly& on_norm);
   RootSign decide(IsolatedRoot& x, Want want) const;
   KPolynomial Q_;
   ZwPoly conjugate_;
-  long degree_;
   // f = vanishing * one_conjugate * nonzero (up to a constant).
   ZPoly vanishing_, one_conjugate_, nonzero_;
 };

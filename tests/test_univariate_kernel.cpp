@@ -496,17 +496,19 @@ TEST_CASE("kernel: zero at complex roots: x^2 + w x + 1 over Q(sqrt 2) at the ro
   REQUIRE(iso.ok());
   REQUIRE(iso.roots.size() == 4);
   const KPolynomial Q(over_K(zpoly({1, 0, 1}), zpoly({0, 1})), QuadraticField::adjoin_sqrt(2));
-  const PolynomialAtRoots at(Q, f);
+  // f is N(Q) here: the split computed, and the split told so, answer alike.
+  const PolynomialAtRoots computed(Q, f), told(Q, f, PolynomialAtRoots::DividesNorm{});
   int zeros = 0;
-  for (const Acb& z : iso.roots) {
-    CHECK_FALSE(arb_contains_zero(acb_realref(z.get())));
-    ComplexRootOf x(f, z, 128);
-    const RootZero v = at.is_zero_at(x);
-    REQUIRE(v.decided);
-    CHECK(v.zero == arb_is_negative(acb_realref(z.get())));
-    zeros += v.zero;
-  }
-  CHECK(zeros == 2);
+  for (const PolynomialAtRoots* at : {&computed, &told})
+    for (const Acb& z : iso.roots) {
+      CHECK_FALSE(arb_contains_zero(acb_realref(z.get())));
+      ComplexRootOf x(f, z, 128);
+      const RootZero v = at->is_zero_at(x);
+      REQUIRE(v.decided);
+      CHECK(v.zero == arb_is_negative(acb_realref(z.get())));
+      zeros += v.zero;
+    }
+  CHECK(zeros == 4);
   // x^2 + 1 shares no root with x^4 + 1: certainly nonzero at all four.
   for (const Acb& z : iso.roots) {
     ComplexRootOf x(f, z, 128);

@@ -275,7 +275,9 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   parallel_for(opt.threads, pairs.size(), [&](size_t k) {
     if (stop_requested()) return;
     const auto [b, i] = pairs[k];
-    splits[k] = std::make_unique<PolynomialAtRoots>(KPolynomial(polys[size_t(i)].poly, K), roots.basis[size_t(b)]);
+    // The basis element divides the norm it was found in.
+    splits[k] = std::make_unique<PolynomialAtRoots>(KPolynomial(polys[size_t(i)].poly, K), roots.basis[size_t(b)],
+                                                    PolynomialAtRoots::DividesNorm{});
   });
   std::vector<std::vector<int>> labels(roots.roots.size());
   parallel_for(opt.threads, roots.roots.size(), [&](size_t k) {
