@@ -45,8 +45,6 @@ struct Zw {
   mpz_class a, b;  // a + b w
 };
 
-bool divides(const ZPoly& h, const ZPoly& p) { return p.is_zero() || p.divisible_by(h); }  // h primitive
-
 // The coefficients' ring Z[w] of K: for K = Q (w = 1) a + b w is folded into a.
 struct Ring {
   QuadraticField K = QuadraticField::rationals();
@@ -257,10 +255,22 @@ Zw exact_value(const Site& s, const ZwPoly& V, int k) {
   return Zw{V.a.coeff(i), V.b.coeff(i)};
 }
 
-Arb ball_value(const Site& s, const ZwPoly& V, const Arb& w, slong prec) {
-  return evaluate(V, s.t1(), w, prec);  // sign = sign of the trig value
-}
+// A finite site as the kernel sees it: a real root of its factor, refined with the factor's
+// other roots (Site::refine), up to the site's cap.
+class SiteRoot final : public IsolatedRoot {
+ public:
+  explicit SiteRoot(Site& s) : s_(s) {}
+  const ZPoly& polynomial() const override { return s_.F->h; }
+  Acb box() const override { return s_.F->real_roots[size_t(s_.index)]; }
+  slong precision() const override { return s_.prec; }
+  bool refine() override { return s_.refine(); }
 
+ private:
+  Site& s_;
+};
+
+// Signs of trig values at sites: exact at the exact sites (theta1 = pi, theta1 = 0), the
+// kernel's at a root.
 class Certifier {
  public:
   explicit Certifier(const Ring& R) : R_(R) {}
@@ -272,19 +282,10 @@ class Certifier {
       const Zw v = exact_value(s, V, k);
       return v.a == 0 && v.b == 0;
     }
-    const ZPoly& h = s.F->h;
-    const bool ha = divides(h, V.a), hb = divides(h, V.b);
-    if (ha && hb) return true;
-    if (R_.K.is_rational()) return false;
-    if (!divides(h, norm(V, R_.K.D()))) return false;
-    // Exactly one of V(r), conj(V)(r) vanishes: refine until the other is seen nonzero.
-    const ZwPoly Vc = conjugate(V);
-    for (;;) {
-      const Arb w = R_.K.generator(s.prec);
-      if (!arb_contains_zero(ball_value(s, V, w, s.prec).get())) return false;
-      if (!arb_contains_zero(ball_value(s, Vc, w, s.prec).get())) return true;
-      if (!s.refine()) return std::nullopt;
-    }
+    SiteRoot root(s);
+    const RootZero z = cuspidal::is_zero_at(KPolynomial(V, R_.K), root);
+    if (!z.decided) return std::nullopt;
+    return z.zero;
   }
 
   // Exact sign of the trig value of V at the site (refines the site as needed); Undecided
@@ -297,15 +298,8 @@ class Certifier {
       c.b.set_coeff(0, v.b);
       return KPolynomial(c, R_.K).sign_at(mpq_class(0));
     }
-    const std::optional<bool> zero = is_zero(s, V, k);
-    if (!zero) return Sign::Undecided;
-    if (*zero) return Sign::Zero;
-    for (;;) {
-      const Arb w = R_.K.generator(s.prec);
-      const Sign sg = sign_of(ball_value(s, V, w, s.prec));
-      if (sg != Sign::Undecided) return sg;
-      if (!s.refine()) return Sign::Undecided;
-    }
+    SiteRoot root(s);
+    return cuspidal::sign_at(KPolynomial(V, R_.K), root).sign;
   }
 
  private:
