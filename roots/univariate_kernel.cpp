@@ -344,8 +344,10 @@ bool newton_tighten(const ArbPoly& f, const ArbPoly& df, Arb* x, slong prec) {
   return true;
 }
 
-}  // namespace
-
+// Interval Newton where it contracts, exact bisection before: the enclosure *x of a simple
+// real root of P (real coefficients), with f and df the balls of P and P' at `prec` bits, cut
+// to about `prec` bits inside the old one. False, *x untouched, when the ends of *x do not
+// bracket the root (an end is a root of P, or P has the same sign at both).
 bool tighten_real_root(const KPolynomial& P, const ArbPoly& f, const ArbPoly& df, Arb* x, slong prec) {
   mpq_class lo, hi;
   ball_endpoints(*x, &lo, &hi);
@@ -370,6 +372,8 @@ bool tighten_real_root(const KPolynomial& P, const ArbPoly& f, const ArbPoly& df
   if (arb_intersection(cut.get(), y.get(), x->get(), prec)) *x = std::move(cut);
   return true;
 }
+
+}  // namespace
 
 bool refine_real_root(const ZPoly& f, Arb* x, slong prec) {
   if (arb_rel_accuracy_bits(x->get()) >= prec) return true;
@@ -590,6 +594,7 @@ PolynomialAtRoots::PolynomialAtRoots(KPolynomial Q, const ZPoly& f, DividesNorm)
 
 // on_norm = gcd(f, N(Q)): the part of f where Q or conj(Q) vanishes.
 void PolynomialAtRoots::split(const ZPoly& f, const ZPoly& on_norm) {
+  if (f.degree() < 1) throw std::logic_error("univariate kernel: the roots of a constant polynomial");
   if (Q_.field().is_rational()) {
     vanishing_ = on_norm;
     one_conjugate_.set_coeff(0, 1);

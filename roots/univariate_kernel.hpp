@@ -44,14 +44,10 @@ class KPolynomial {
   QuadraticField K_;
 };
 
-// Interval Newton where it contracts, exact bisection before: the enclosure *x of a simple
-// real root of P (real coefficients), with f and df the balls of P and P' at `prec` bits, cut
-// to about `prec` bits inside the old one. False, *x untouched, when the ends of *x do not
-// bracket the root (an end is a root of P, or P has the same sign at both).
-bool tighten_real_root(const KPolynomial& P, const ArbPoly& f, const ArbPoly& df, Arb* x, slong prec);
-
-// The same for a simple real root of an integer polynomial: true when *x then has at least
-// `prec` bits of relative accuracy.
+// The kernel's one refinement of a simple real root of an integer polynomial in *x (the
+// interval Newton of KRoots, exact bisection until it contracts): true when *x then has at
+// least `prec` bits of relative accuracy, false when it cannot (the ends of *x are no bracket
+// of the root).
 bool refine_real_root(const ZPoly& f, Arb* x, slong prec);
 
 // All roots of a polynomial at one precision: each box holds exactly one root, and real[i]
@@ -112,11 +108,11 @@ class KRoots {
 
 // ---------------------------------------------------------------- signs at algebraic numbers
 // After CGAL's Sign_at, Is_zero_at and Compare_1: decisions at a root of an integer
-// polynomial. What can be exact is (which roots of f a polynomial vanishes at: gcds over Q; a
-// rational root: exact arithmetic); the rest is certified by balls at the root's enclosure,
-// refined until they decide or the root's precision cap is reached, which is an answer
-// (Undecided, with the reason). A decision is certain for any f; a square-free f makes sure
-// one comes before the cap.
+// polynomial. Exact where they can be: which roots of f a polynomial vanishes at (gcds over
+// Q), the value at a rational root. Otherwise certified by balls at the root's enclosure,
+// refined until they decide; the root's precision cap reached first is an answer, Undecided
+// with the reason. Every decision is certain whatever f; a square-free f makes sure that one
+// exists at some precision.
 
 // A root of an integer polynomial, known by a box that holds it, tightened on demand. The
 // kernel decides; the root's owner says how it is refined (the roots of a factor isolated
@@ -173,7 +169,8 @@ struct RootZero {
   std::string why;
 };
 
-// Q at the roots of one integer polynomial f. Which roots of f are roots of Q is settled
+// Q at the roots of one integer polynomial f (x.polynomial() may be another polynomial, x must
+// be a root of f). Which roots of f are roots of Q is settled
 // exactly, once for all of them: f splits (gcds over Q) into the part where Q vanishes (over
 // K: Q and its conjugate both), the part where exactly one of Q and conj(Q) does, and the part
 // where Q does not. A root lies in one of them; balls place it and decide the sign.
