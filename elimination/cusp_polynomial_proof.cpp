@@ -230,6 +230,7 @@ CuspPolynomialProof prove_cusp_polynomial(const L1FamilyEquations& eq, const ZwP
   // check it. Lambda with its denominators cleared, part by part.
   size_t width = 0;
   for (const auto& s : slices) width = std::max({width, s.lambda_a.size(), s.lambda_b.size()});
+  if (width == 0) return done("the resultant vanishes identically at every slice checked");
   const size_t fit = size_t(lambda_bound + 1);
   std::vector<long> nodes(usable.begin(), usable.begin() + long(fit));
   std::vector<std::vector<mpq_class>> part_a(width), part_b(width);  // [power of t1] -> in L1
