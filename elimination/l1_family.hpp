@@ -1,7 +1,8 @@
 // The cusp problem with L1 as a parameter (docs/sweep.md, "Critical values of L1"):
 //  - the route's equations as polynomials in (t1, t, L1), interpolated exactly from slices at
 //    integer L1 (the scale factor of an integer slice does not depend on L1, and the equations
-//    keep their content, so every coefficient is a polynomial in L1);
+//    keep their content, so every coefficient is a polynomial in L1), with more slices than the
+//    degree bound in L1 read off their construction (so the interpolants are proved);
 //  - the cusp polynomial Q(t1, L1): the part of Res_t(curve, condition) that is prime to every
 //    locus of the route, computed modulo primes at many L1 (resultant, then the locus part
 //    divided out by gcds), interpolated in L1, stripped of its content in L1, normalised, and
