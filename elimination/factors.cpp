@@ -91,24 +91,16 @@ long divide_out(ZPoly* rest, const ZPoly& c) {
   ulong p = UWORD(1) << 61;
   do p = next_prime_above(p);
   while (fmpz_fdiv_ui(fmpz_poly_lead(c.get()), p) == 0 || fmpz_fdiv_ui(fmpz_poly_lead(rest->get()), p) == 0);
-  nmod_poly_t r, d, q, rem;
-  nmod_poly_init(r, p);
-  nmod_poly_init(d, p);
-  nmod_poly_init(q, p);
-  nmod_poly_init(rem, p);
-  fmpz_poly_get_nmod_poly(r, rest->get());
-  fmpz_poly_get_nmod_poly(d, c.get());
+  NmodPoly r(p), d(p), q(p), rem(p);
+  fmpz_poly_get_nmod_poly(r.get(), rest->get());
+  fmpz_poly_get_nmod_poly(d.get(), c.get());
   long bound = 0;
-  while (nmod_poly_degree(r) >= nmod_poly_degree(d)) {
-    nmod_poly_divrem(q, rem, r, d);
-    if (!nmod_poly_is_zero(rem)) break;
-    nmod_poly_swap(r, q);
+  while (nmod_poly_degree(r.get()) >= nmod_poly_degree(d.get())) {
+    nmod_poly_divrem(q.get(), rem.get(), r.get(), d.get());
+    if (!nmod_poly_is_zero(rem.get())) break;
+    nmod_poly_swap(r.get(), q.get());
     ++bound;
   }
-  nmod_poly_clear(r);
-  nmod_poly_clear(d);
-  nmod_poly_clear(q);
-  nmod_poly_clear(rem);
   if (bound == 0) return 0;
   // A small factor: up to `bound` schoolbook divisions cost less than one by its power, and
   // the bound is never below the multiplicity, so they end with it.

@@ -58,17 +58,15 @@ ZPoly squarefree_without_zero(const ZPoly& f) {
     g = q;
   }
   if (g.degree() <= 0) return ZPoly();
-  fmpz_poly_factor_t fac;
-  fmpz_poly_factor_init(fac);
-  fmpz_poly_factor_squarefree(fac, g.get());
+  FmpzPolyFactor fac;
+  fmpz_poly_factor_squarefree(fac.get(), g.get());
   ZPoly out;
   out.set_coeff(0, 1);
-  for (slong i = 0; i < fac->num; ++i) {
+  for (slong i = 0; i < fac.get()->num; ++i) {
     ZPoly p;
-    fmpz_poly_set(p.get(), fac->p + i);
+    fmpz_poly_set(p.get(), fac.get()->p + i);
     out = out * p;
   }
-  fmpz_poly_factor_clear(fac);
   fmpz_poly_primitive_part(out.get(), out.get());
   return out;
 }
@@ -126,29 +124,17 @@ bool may_have_rational_root(const ZPoly& f) {
   for (int tried = 0; tried < 12; ++tried) {
     l = n_nextprime(l, 1);
     if (fmpz_fdiv_ui(f.get()->coeffs + f.degree(), l) == 0) continue;
-    nmod_poly_t fl, xl, g;
-    nmod_poly_init(fl, l);
-    nmod_poly_init(xl, l);
-    nmod_poly_init(g, l);
-    fmpz_poly_get_nmod_poly(fl, f.get());
+    NmodPoly fl(l), xl(l), g(l), finv(l), x(l);
+    fmpz_poly_get_nmod_poly(fl.get(), f.get());
     // gcd(f, x^l - x): the product of f's linear factors over F_l.
-    nmod_poly_t finv;
-    nmod_poly_init(finv, l);
-    nmod_poly_reverse(finv, fl, fl->length);
-    nmod_poly_inv_series(finv, finv, fl->length);
-    nmod_poly_powmod_x_ui_preinv(xl, l, fl, finv);
-    nmod_poly_t x;
-    nmod_poly_init(x, l);
-    nmod_poly_set_coeff_ui(x, 1, 1);
-    nmod_poly_sub(xl, xl, x);
-    nmod_poly_gcd(g, xl, fl);
-    const bool none = nmod_poly_degree(g) <= 0;
-    nmod_poly_clear(x);
-    nmod_poly_clear(finv);
-    nmod_poly_clear(g);
-    nmod_poly_clear(xl);
-    nmod_poly_clear(fl);
-    if (none) return false;
+    const slong n = fl.get()->length;
+    nmod_poly_reverse(finv.get(), fl.get(), n);
+    nmod_poly_inv_series(finv.get(), finv.get(), n);
+    nmod_poly_powmod_x_ui_preinv(xl.get(), l, fl.get(), finv.get());
+    nmod_poly_set_coeff_ui(x.get(), 1, 1);
+    nmod_poly_sub(xl.get(), xl.get(), x.get());
+    nmod_poly_gcd(g.get(), xl.get(), fl.get());
+    if (nmod_poly_degree(g.get()) <= 0) return false;
   }
   return true;
 }
