@@ -3,7 +3,7 @@ project(cuspidal VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-# The libraries also go into a shared object (the Python module, apps/python).
+# The libraries also go into a shared object (the Python module, apps/frontends/python).
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
@@ -104,8 +104,8 @@ endif()
 
 # ---------------------------------------------------------------- install
 # `cmake --install build --prefix P`: bin/cuspidal; lib/libcuspidal.so, the engine (the modules
-# algebra, kinematics, roots, elimination, apps/files, apps/io, apps/engine in one shared library); their
-# headers under include/cuspidal/ (as in the tree: #include "apps/engine/cusp_engine.hpp");
+# algebra, kinematics, roots, elimination, apps/edges/files, apps/edges/io, apps/analyses/engine in one shared library); their
+# headers under include/cuspidal/ (as in the tree: #include "apps/analyses/engine/cusp_engine.hpp");
 # a CMake package (find_package(cuspidal) -> cuspidal::cuspidal) and lib/pkgconfig/cuspidal.pc;
 # the Python module under lib/python3/dist-packages when it is built.
 include(GNUInstallDirs)
@@ -125,7 +125,7 @@ set_target_properties(cuspidal_shared PROPERTIES OUTPUT_NAME cuspidal VERSION ${
                       SOVERSION ${PROJECT_VERSION_MAJOR} LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 install(TARGETS cuspidal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS cuspidal_shared LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-foreach(dir algebra kinematics roots elimination apps/files apps/io apps/engine)
+foreach(dir algebra kinematics roots elimination apps/edges/files apps/edges/io apps/analyses/engine)
   install(DIRECTORY ${CMAKE_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cuspidal/${dir}
           FILES_MATCHING PATTERN "*.hpp")
 endforeach()
@@ -175,6 +175,6 @@ install(CODE "
 ")
 if(TARGET _cuspidal)
   install(TARGETS _cuspidal LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/cuspidal)
-  install(FILES ${CMAKE_SOURCE_DIR}/apps/python/cuspidal/__init__.py
+  install(FILES ${CMAKE_SOURCE_DIR}/apps/frontends/python/cuspidal/__init__.py
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/cuspidal)
 endif()

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <string>
 
-#include "apps/batch/batch.hpp"
+#include "apps/analyses/batch/batch.hpp"
 #include "harness.hpp"
 
 namespace {

@@ -7,8 +7,8 @@
 
 #include <unistd.h>
 
-#include "apps/io/geometry_input.hpp"
-#include "apps/curves/curves_product.hpp"
+#include "apps/edges/io/geometry_input.hpp"
+#include "apps/analyses/curves/curves_product.hpp"
 #include "harness.hpp"
 
 int main(int argc, char** argv) {

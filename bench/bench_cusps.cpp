@@ -7,9 +7,9 @@
 #include <cstring>
 
 #include "algebra/exact_number.hpp"
-#include "apps/batch/batch.hpp"
-#include "apps/io/geometry_input.hpp"
-#include "apps/engine/cusp_engine.hpp"
+#include "apps/analyses/batch/batch.hpp"
+#include "apps/edges/io/geometry_input.hpp"
+#include "apps/analyses/engine/cusp_engine.hpp"
 #include "harness.hpp"
 
 namespace {

@@ -10,9 +10,9 @@
 #include <cstdlib>
 #include <vector>
 
-#include "apps/batch/batch.hpp"
-#include "apps/io/geometry_input.hpp"
-#include "apps/sweep/classification.hpp"
+#include "apps/analyses/batch/batch.hpp"
+#include "apps/edges/io/geometry_input.hpp"
+#include "apps/analyses/sweep/classification.hpp"
 #include "harness.hpp"
 
 using namespace cuspidal;

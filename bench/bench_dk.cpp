@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <random>
 
-#include "apps/io/geometry_input.hpp"
+#include "apps/edges/io/geometry_input.hpp"
 #include "harness.hpp"
 #include "roots/direct_kinematics.hpp"
 

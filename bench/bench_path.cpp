@@ -5,8 +5,8 @@
 //   build/bin/bench_path [repetitions]
 #include <cstdlib>
 
-#include "apps/io/geometry_input.hpp"
-#include "apps/path/path_planner.hpp"
+#include "apps/edges/io/geometry_input.hpp"
+#include "apps/analyses/path/path_planner.hpp"
 #include "harness.hpp"
 
 namespace {

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "apps/io/geometry_input.hpp"
-#include "apps/sweep/sweep.hpp"
-#include "apps/sweep/sweep_output.hpp"
+#include "apps/edges/io/geometry_input.hpp"
+#include "apps/analyses/sweep/sweep.hpp"
+#include "apps/analyses/sweep/sweep_output.hpp"
 #include "harness.hpp"
 
 using namespace cuspidal;

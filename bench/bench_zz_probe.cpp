@@ -1,5 +1,5 @@
 #include <cstdio>
-#include "apps/io/geometry_input.hpp"
+#include "apps/edges/io/geometry_input.hpp"
 #include "elimination/quotient.hpp"
 #include "elimination/resultant.hpp"
 #include "kinematics/constraints.hpp"

@@ -8,7 +8,7 @@
 #include "roots/univariate_kernel.hpp"
 
 namespace cuspidal {
-namespace engine {
+namespace elimination {
 
 FiberVerdict back_substitute(const RouteEquations& eq, const ScaledSlice& s, const RootAt& root_at, int digits) {
   FiberVerdict v;
@@ -455,5 +455,5 @@ std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& 
   return out;
 }
 
-}  // namespace engine
+}  // namespace elimination
 }  // namespace cuspidal

@@ -12,7 +12,7 @@
 #include "roots/fiber.hpp"
 
 namespace cuspidal {
-namespace engine {
+namespace elimination {
 
 struct FiberVerdict {
   enum Kind { kCusp, kNoRealCusp, kUndecided } kind = kUndecided;
@@ -93,5 +93,5 @@ std::vector<std::string> reexamine(const RouteEquations& eq, const ScaledSlice& 
                                    ResultantFactor* factor, size_t root_index, bool* certified,
                                    std::vector<PointRef>* cusps = nullptr);
 
-}  // namespace engine
+}  // namespace elimination
 }  // namespace cuspidal

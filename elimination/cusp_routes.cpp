@@ -3,7 +3,7 @@
 #include "elimination/resultant.hpp"
 
 namespace cuspidal {
-namespace engine {
+namespace elimination {
 
 Locus locus_from(const std::string& name, const std::string& reason, const ZwPoly2& f1, const ZwPoly2& f2,
                  const ScaledSlice& s) {
@@ -79,5 +79,5 @@ RouteEquations whitney_route(const ScaledSlice& s) {
   return r;
 }
 
-}  // namespace engine
+}  // namespace elimination
 }  // namespace cuspidal

@@ -15,7 +15,7 @@
 #include "roots/fiber.hpp"
 
 namespace cuspidal {
-namespace engine {
+namespace elimination {
 
 // The equations of one route, as the back-substitution needs them.
 struct RouteEquations {
@@ -64,5 +64,5 @@ Locus locus_from(const std::string& name, const std::string& reason, const ZwPol
 RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys, int threads = 1);
 RouteEquations whitney_route(const ScaledSlice& s);
 
-}  // namespace engine
+}  // namespace elimination
 }  // namespace cuspidal

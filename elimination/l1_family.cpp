@@ -143,14 +143,14 @@ SliceRoute slice_route(const ScaledSlice& s, Route route, Content content) {
                               "t1) could not be divided out of Eq. 6 over " + s.field.describe());
       r.curve = rest;
     }
-    // The loci of engine::paper_route, by the same pairs of k_i.
-    for (const auto& p : engine::paper_locus_pairs()) r.pairs.push_back({p.name, p.reason, e.k[p.a], e.k[p.b]});
+    // The loci of elimination::paper_route, by the same pairs of k_i.
+    for (const auto& p : elimination::paper_locus_pairs()) r.pairs.push_back({p.name, p.reason, e.k[p.a], e.k[p.b]});
   } else {
     const WhitneyEquations w = whitney_equations(s, content);
     r.curve = w.g;
     r.condition = w.h2;
-    r.pairs.push_back({engine::kWhitneyLocusName, engine::kWhitneyLocusReason, w.dL2_dtheta1, w.dL2_dalpha});
-    r.pairs.push_back({engine::kWhitneyL3LocusName, engine::kWhitneyL3LocusReason, w.dL3_dtheta1, w.dL3_dalpha});
+    r.pairs.push_back({elimination::kWhitneyLocusName, elimination::kWhitneyLocusReason, w.dL2_dtheta1, w.dL2_dalpha});
+    r.pairs.push_back({elimination::kWhitneyL3LocusName, elimination::kWhitneyL3LocusReason, w.dL3_dtheta1, w.dL3_dalpha});
   }
   return r;
 }
@@ -213,7 +213,7 @@ DegreeBounds degree_bounds(const ScaledSlice& s, Route route) {
                                                   l1_degree_bound(c.adjugate[j][0]) +
                                                   l1_degree_bound(c.hessian[m][i][j]));
         }
-    for (const auto& p : engine::paper_locus_pairs()) {
+    for (const auto& p : elimination::paper_locus_pairs()) {
       b.pair_first.push_back(l1_degree_bound(c.k[p.a]));
       b.pair_second.push_back(l1_degree_bound(c.k[p.b]));
     }

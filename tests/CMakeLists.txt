@@ -57,7 +57,7 @@ endforeach()
 # The module layering (docs/architecture.md): includes point one way, nothing loose in apps/.
 add_test(NAME layout_layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layering.sh ${CMAKE_SOURCE_DIR})
 
-# The Python module (apps/python): its pytest suite and the docs' example, with the module built
+# The Python module (apps/frontends/python): its pytest suite and the docs' example, with the module built
 # into build/python. Only when the module is built (pybind11 present).
 if(TARGET _cuspidal)
   add_test(NAME python_module COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider

@@ -17,7 +17,7 @@
 #include "test_seed.hpp"
 
 using namespace cuspidal;
-using namespace cuspidal::engine;
+using namespace cuspidal::elimination;
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Issue 5: the pieces of `cuspidal batch`, `merge` and `generate` (apps/batch/batch.hpp).
+// Issue 5: the pieces of `cuspidal batch`, `merge` and `generate` (apps/analyses/batch/batch.hpp).
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,9 +10,9 @@
 #include <set>
 #include <sstream>
 
-#include "apps/batch/batch.hpp"
-#include "apps/cli/interrupt.hpp"
-#include "apps/files/files.hpp"
+#include "apps/analyses/batch/batch.hpp"
+#include "apps/frontends/cli/interrupt.hpp"
+#include "apps/edges/files/files.hpp"
 #include "test_seed.hpp"
 
 using namespace cuspidal;

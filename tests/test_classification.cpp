@@ -6,9 +6,9 @@
 
 #include <random>
 
-#include "apps/batch/batch.hpp"
-#include "apps/io/geometry_input.hpp"
-#include "apps/sweep/classification.hpp"
+#include "apps/analyses/batch/batch.hpp"
+#include "apps/edges/io/geometry_input.hpp"
+#include "apps/analyses/sweep/classification.hpp"
 #include "elimination/exact_fiber.hpp"
 #include "roots/real_roots.hpp"
 #include "roots/univariate_kernel.hpp"

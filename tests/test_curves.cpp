@@ -13,10 +13,10 @@
 
 #include <unistd.h>
 
-#include "apps/cli/commands.hpp"
-#include "apps/curves/singular_curves.hpp"
-#include "apps/curves/curves_product.hpp"
-#include "apps/plot/plot.hpp"
+#include "apps/frontends/cli/commands.hpp"
+#include "apps/analyses/curves/singular_curves.hpp"
+#include "apps/analyses/curves/curves_product.hpp"
+#include "apps/edges/plot/plot.hpp"
 
 #include "roots/univariate_kernel.hpp"
 #include "test_geometries.hpp"

@@ -5,11 +5,11 @@
 
 #include <random>
 
-#include "apps/batch/batch.hpp"
-#include "apps/engine/cusp_engine.hpp"
-#include "apps/engine/cusp_report.hpp"
-#include "apps/io/geometry_input.hpp"
-#include "apps/io/json.hpp"
+#include "apps/analyses/batch/batch.hpp"
+#include "apps/analyses/engine/cusp_engine.hpp"
+#include "apps/analyses/engine/cusp_report.hpp"
+#include "apps/edges/io/geometry_input.hpp"
+#include "apps/edges/io/json.hpp"
 #include "roots/direct_kinematics.hpp"
 #include "test_seed.hpp"
 

@@ -10,8 +10,8 @@
 #include <random>
 
 #include "algebra/stop.hpp"
-#include "apps/io/geometry_input.hpp"
-#include "apps/sweep/classification.hpp"
+#include "apps/edges/io/geometry_input.hpp"
+#include "apps/analyses/sweep/classification.hpp"
 #include "kinematics/scaled_slice.hpp"
 #include "special_catalogue.hpp"
 

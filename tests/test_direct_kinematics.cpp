@@ -15,8 +15,8 @@
 #include <map>
 #include <random>
 
-#include "apps/io/geometry_input.hpp"
-#include "apps/engine/cusp_engine.hpp"
+#include "apps/edges/io/geometry_input.hpp"
+#include "apps/analyses/engine/cusp_engine.hpp"
 #include "roots/direct_kinematics.hpp"
 #include "test_seed.hpp"
 

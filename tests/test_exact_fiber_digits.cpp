@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "apps/engine/cusp_engine.hpp"
-#include "apps/io/geometry_input.hpp"
+#include "apps/analyses/engine/cusp_engine.hpp"
+#include "apps/edges/io/geometry_input.hpp"
 #include "mpfr_real.hpp"
 #include "roots/arb_util.hpp"
 

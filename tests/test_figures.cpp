@@ -1,4 +1,4 @@
-// The figure back end (apps/plot) and the sweep's count chart built on it: the tick rule, the
+// The figure back end (apps/edges/plot) and the sweep's count chart built on it: the tick rule, the
 // chart's content as a plot::Figure, and the files rendered from it (SVG always, PNG with Cairo).
 #include <catch2/catch.hpp>
 
@@ -11,8 +11,8 @@
 #include <sstream>
 #include <tuple>
 
-#include "apps/plot/plot.hpp"
-#include "apps/sweep/sweep_figures.hpp"
+#include "apps/edges/plot/plot.hpp"
+#include "apps/analyses/sweep/sweep_figures.hpp"
 
 using namespace cuspidal;
 

@@ -1,4 +1,4 @@
-// apps/files on its own (apps/files/files.hpp): bounded reading (read_input_file, LineReader),
+// apps/edges/files on its own (apps/edges/files/files.hpp): bounded reading (read_input_file, LineReader),
 // the kinds of file refused, check_output's refusals, and the all-or-nothing replacement of a
 // file. Every expectation is the file system's own answer (stat, the bytes on disk, a plain
 // split of the same text), never the module's.
@@ -21,7 +21,7 @@
 #include <thread>
 
 #include "algebra/exact_number.hpp"
-#include "apps/files/files.hpp"
+#include "apps/edges/files/files.hpp"
 #include "test_seed.hpp"
 
 using namespace cuspidal;

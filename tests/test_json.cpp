@@ -1,8 +1,8 @@
-// apps/io/json: the strict parser on nlohmann's SAX interface and the writer.
+// apps/edges/io/json: the strict parser on nlohmann's SAX interface and the writer.
 #include <catch2/catch.hpp>
 
 #include "algebra/exact_number.hpp"
-#include "apps/io/json.hpp"
+#include "apps/edges/io/json.hpp"
 
 using namespace cuspidal;
 

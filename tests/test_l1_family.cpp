@@ -114,7 +114,7 @@ SliceOwn slice_own(const ScaledSlice& s, Route route) {
     const PaperEquations e = paper_equations(s, derive_constraints(s));
     o.curve = e.eq6;
     o.condition = e.eq11;
-    for (const auto& p : engine::paper_locus_pairs()) o.pairs.push_back({e.k[size_t(p.a)], e.k[size_t(p.b)]});
+    for (const auto& p : elimination::paper_locus_pairs()) o.pairs.push_back({e.k[size_t(p.a)], e.k[size_t(p.b)]});
   } else {
     const WhitneyEquations w = whitney_equations(s);
     o.curve = w.g;

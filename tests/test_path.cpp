@@ -1,4 +1,4 @@
-// Non-singular assembly-mode changing paths (apps/path), tag [path]. Every check is made by a
+// Non-singular assembly-mode changing paths (apps/analyses/path), tag [path]. Every check is made by a
 // route independent of the planner and its certified tracker:
 //  * each vertex's reported pose is put into the leg equations in 256-bit MPFR (the platform
 //    written here from the geometry's side lengths) and must give the vertex's L2, L3;
@@ -21,9 +21,9 @@
 #include <string>
 #include <thread>
 
-#include "apps/io/geometry_input.hpp"
-#include "apps/path/path_figures.hpp"
-#include "apps/path/path_planner.hpp"
+#include "apps/edges/io/geometry_input.hpp"
+#include "apps/analyses/path/path_figures.hpp"
+#include "apps/analyses/path/path_planner.hpp"
 #include "roots/direct_kinematics.hpp"
 #include "mpfr_real.hpp"
 

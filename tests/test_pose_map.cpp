@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "apps/io/geometry_input.hpp"
+#include "apps/edges/io/geometry_input.hpp"
 #include "kinematics/pose_map.hpp"
 #include "test_seed.hpp"
 

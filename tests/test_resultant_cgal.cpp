@@ -8,7 +8,7 @@
 #include <CGAL/Polynomial.h>
 #include <CGAL/Sqrt_extension.h>
 
-#include "apps/io/geometry_input.hpp"
+#include "apps/edges/io/geometry_input.hpp"
 #include "elimination/resultant.hpp"
 #include "kinematics/slice_equations.hpp"
 

@@ -9,8 +9,8 @@
 
 #include <cmath>
 
-#include "apps/engine/cusp_engine.hpp"
-#include "apps/io/geometry_input.hpp"
+#include "apps/analyses/engine/cusp_engine.hpp"
+#include "apps/edges/io/geometry_input.hpp"
 #include "roots/direct_kinematics.hpp"
 #include "special_catalogue.hpp"
 

@@ -2,8 +2,8 @@
 // with the engine's default one (Whitney's pose map, the interval box solver).
 #include <catch2/catch.hpp>
 
-#include "apps/engine/cusp_engine.hpp"
-#include "apps/io/geometry_input.hpp"
+#include "apps/analyses/engine/cusp_engine.hpp"
+#include "apps/edges/io/geometry_input.hpp"
 #include "roots/box_cusps.hpp"
 #include "roots/direct_kinematics.hpp"
 #include "special_catalogue.hpp"

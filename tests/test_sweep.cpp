@@ -9,9 +9,9 @@
 #include <mutex>
 #include <thread>
 
-#include "apps/engine/cusp_engine.hpp"
-#include "apps/sweep/sweep.hpp"
-#include "apps/sweep/sweep_output.hpp"
+#include "apps/analyses/engine/cusp_engine.hpp"
+#include "apps/analyses/sweep/sweep.hpp"
+#include "apps/analyses/sweep/sweep_output.hpp"
 #include "roots/box_cusps.hpp"
 
 #include "test_geometries.hpp"

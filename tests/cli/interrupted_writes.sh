@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Writes leave no temporary file behind (issue 24, item 5; apps/files, apps/cli/interrupt.hpp):
+# Writes leave no temporary file behind (issue 24, item 5; apps/edges/files, apps/frontends/cli/interrupt.hpp):
 # generate --output F interrupted by SIGINT, SIGTERM or SIGHUP once it is writing F.tmp-PID ends
 # by that signal (status 130, 143, 129) with neither F nor F.tmp-PID left; one started with
 # SIGINT ignored (nohup, a background job of a script) goes on. The next write to a target

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Outputs are checked before any computation and written safely (apps/files/files.hpp):
+# Outputs are checked before any computation and written safely (apps/edges/files/files.hpp):
 # a symlinked output keeps its link and its target gets the new content; a folder, a missing
 # folder, a socket or a name too long is refused with exit 2 naming the flag, at once; a
 # character device is written in place and stays a device; batch --resume refuses a device;

@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "apps/io/geometry_input.hpp"
-#include "apps/io/json.hpp"
+#include "apps/edges/io/geometry_input.hpp"
+#include "apps/edges/io/json.hpp"
 #include "tests/fuzz/fuzz_targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

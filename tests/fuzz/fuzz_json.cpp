@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "apps/io/json.hpp"
+#include "apps/edges/io/json.hpp"
 #include "tests/fuzz/fuzz_targets.hpp"
 
 namespace {

@@ -3,8 +3,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "apps/batch/batch.hpp"
-#include "apps/batch/csv_output.hpp"
+#include "apps/analyses/batch/batch.hpp"
+#include "apps/analyses/batch/csv_output.hpp"
 #include "tests/fuzz/fuzz_targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "apps/batch/batch.hpp"
+#include "apps/analyses/batch/batch.hpp"
 #include "tests/fuzz/fuzz_targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "apps/engine/cusp_engine.hpp"
+#include "apps/analyses/engine/cusp_engine.hpp"
 #include "roots/box_cusps.hpp"
 #include "test_seed.hpp"
 

@@ -11,7 +11,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 
 cmake --install "$BUILD" --prefix "$T/prefix" > "$T/install.log"
 for f in bin/cuspidal lib/libcuspidal.so lib/cmake/cuspidal/cuspidalConfig.cmake lib/pkgconfig/cuspidal.pc \
-         include/cuspidal/apps/engine/cusp_engine.hpp include/cuspidal/algebra/exact_number.hpp; do
+         include/cuspidal/apps/analyses/engine/cusp_engine.hpp include/cuspidal/algebra/exact_number.hpp; do
   [ -e "$T/prefix/$f" ] || fail "not installed: $f"
 done
 [ "$("$T/prefix/bin/cuspidal" --version)" != "" ] || fail "installed binary"

@@ -2,8 +2,8 @@
 // their number and whether they are certified ("6 certified").
 #include <iostream>
 
-#include "apps/engine/cusp_engine.hpp"
-#include "apps/io/geometry_input.hpp"
+#include "apps/analyses/engine/cusp_engine.hpp"
+#include "apps/edges/io/geometry_input.hpp"
 
 int main() {
   const cuspidal::Geometry g = cuspidal::resolve_geometry("15.91,0,10,17.04,16.54,20.84");

@@ -1,0 +1,90 @@
+#include "apps/analyses/batch/csv_output.hpp"
+
+#include <cctype>
+#include <vector>
+
+#include "apps/analyses/batch/batch.hpp"
+#include "apps/edges/io/json.hpp"
+
+namespace cuspidal {
+namespace batch {
+
+const char* const kCsvOutputHeader =
+    "id,line,a2,a3x,a3y,d1,d2,d3,L1,count,certified,error,timeout,cusps_L2_L3,time_ms,json";
+
+bool is_csv_output(const std::string& path) {
+  if (path.size() < 4) return false;
+  std::string ext = path.substr(path.size() - 4);
+  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".csv";
+}
+
+namespace {
+
+std::string cell(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+// A scalar JSON value as cell text: strings unquoted (line breaks as spaces, so that every row
+// is one line of the file; the JSON column keeps the exact text), numbers and booleans as written.
+std::string scalar(const json::Value* v) {
+  if (!v) return "";
+  switch (v->type) {
+    case json::Value::String: {
+      std::string t = v->text;
+      for (auto& c : t)
+        if (c == '\n' || c == '\r') c = ' ';
+      return t;
+    }
+    case json::Value::Number: return v->text;
+    case json::Value::Bool: return v->boolean ? "true" : "false";
+    default: return "";
+  }
+}
+
+}  // namespace
+
+std::string csv_output_row(const std::string& json_line) {
+  json::Value v;
+  try {
+    v = json::parse(json_line);
+  } catch (const std::exception&) {
+    return std::string(",,,,,,,,,,,,,,,") + cell(json_line);  // kept whole: never lost
+  }
+  std::vector<std::string> c;
+  c.push_back(scalar(v.find("id")));
+  c.push_back(scalar(v.find("line")));
+  const json::Value* g = v.find("geometry");
+  for (const char* k : {"a2", "a3x", "a3y", "d1", "d2", "d3"}) c.push_back(g ? scalar(g->find(k)) : "");
+  c.push_back(scalar(v.find("L1")));
+  c.push_back(scalar(v.find("count")));
+  c.push_back(scalar(v.find("certified")));
+  c.push_back(scalar(v.find("error")));
+  c.push_back(scalar(v.find("timeout")));
+  std::string pts;
+  if (const json::Value* cusps = v.find("cusps"))
+    for (const auto& p : cusps->array) pts += (pts.empty() ? "" : ";") + scalar(p.find("L2")) + " " + scalar(p.find("L3"));
+  c.push_back(pts);
+  c.push_back(scalar(v.find("time_ms")));
+  c.push_back(json_line);
+  std::string row;
+  for (size_t i = 0; i < c.size(); ++i) row += (i ? "," : "") + cell(c[i]);
+  return row;
+}
+
+std::optional<std::string> json_line_of_csv_row(const std::string& row) {
+  if (row == kCsvOutputHeader) return std::nullopt;
+  try {
+    const std::vector<std::string> cells = split_csv_line(row);
+    if (cells.size() != 16 || cells.back().empty() || cells.back()[0] != '{') return std::nullopt;
+    return cells.back();
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace batch
+}  // namespace cuspidal

@@ -1,0 +1,114 @@
+// Every L1 decided (issue 9, `cuspidal design`, `cuspidal sweep --method critical-values`):
+// the critical values of L1 (the positive real roots of the critical polynomials of
+// elimination/l1_family.hpp, isolated by roots/real_roots.hpp) cut (0, inf) into open gaps on
+// which the number of valid cusps is constant; the slice engine certifies the count at one exact
+// rational point of each gap (the shortest decimal in it). Nothing here depends on wall-clock
+// time or the number of threads. See docs/sweep.md, "Critical values of L1".
+#pragma once
+#include <gmpxx.h>
+
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "apps/analyses/engine/cusp_engine.hpp"
+#include "apps/analyses/sweep/sweep.hpp"
+#include "elimination/l1_family.hpp"
+
+namespace cuspidal {
+
+struct ClassificationOptions {
+  mpq_class from = 0;             // the range: (from, to), from >= 0
+  std::optional<mpq_class> to;    // none: infinity
+  int digits = 12;                // relative width of the critical values' isolating intervals
+  int threads = 1;
+  bool at_events = false;         // kept for the command line: every critical value is now counted
+                                  // (the rational ones by the engine; the irrational ones undecided)
+  RouteChoice route = RouteChoice::Auto;
+  const std::atomic<bool>* stop = nullptr;  // a signal's flag
+  double timeout_s = 0;                     // > 0: stop after this many seconds (what is left is undecided)
+  std::function<void(const std::string& phase, int done, int total)> progress;
+};
+
+struct CriticalValue {
+  mpq_class lo, hi;                 // the isolating interval (lo == hi: exactly this rational)
+  std::vector<std::string> kinds;   // the critical polynomials it is a root of
+  long degree = 0;                  // of the square-free polynomial over Q it is a root of (1: rational)
+  bool exact() const { return lo == hi; }
+  // The count at this single L1: computed by the engine at a rational one; an irrational one is
+  // undecided (certified false, with the reason). The count there may differ from both sides
+  // (a cusp reaching L2 = 0 exists on both sides but not at the event).
+  bool evaluated = false;           // false when stopped before it was computed
+  int count = -1;
+  bool certified = false;
+  std::string reason;
+};
+
+struct Gap {
+  mpq_class lo;                     // open gap (lo, hi) between critical values (or the range's ends)
+  std::optional<mpq_class> hi;      // none: infinity
+  mpq_class sample;                 // where the count was computed
+  int count = -1;
+  bool certified = false;
+  bool done = false;                // false when stopped before it was computed
+  std::vector<std::string> reasons;
+};
+
+// A run of gaps with the same certified count, joined across the critical values between them;
+// or one rational critical value whose certified count differs from a side (gaps empty). The
+// count is proved at every L1 of the interval except at the critical values inside whose own
+// count is undecided (`undecided`: irrational ones, or the engine could not certify there).
+struct ClassInterval {
+  mpq_class lo;
+  std::optional<mpq_class> hi;
+  bool lo_included = true, hi_included = true;  // false where the end is itself a critical value
+  int count = -1;
+  bool certified = false;
+  std::vector<size_t> gaps;         // indices into Classification::gaps
+  std::vector<size_t> inside;       // critical values inside it (their count equals `count` or is undecided)
+  std::vector<size_t> undecided;    // of them, those whose own count is not decided
+};
+
+struct ClassTransition {
+  size_t critical = 0;              // index into Classification::critical
+  int count_below = 0, count_above = 0;
+  bool below_certified = false, above_certified = false;
+  bool certified = false;  // both sides
+};
+
+struct Classification {
+  Route route = Route::Paper;
+  std::string field;
+  long q_degree_t1 = 0, q_degree_L1 = 0;
+  struct Poly { std::string kind, meaning; long degree = 0, norm_degree = 0; int roots_in_range = 0; };
+  std::vector<Poly> polynomials;
+  long critical_polynomial_degree = 0;  // the discriminant's degree in L1
+  std::vector<CriticalValue> critical;  // increasing
+  std::vector<Gap> gaps;                // increasing; gaps[i] lies below critical[i]
+  std::vector<ClassInterval> intervals;
+  std::vector<ClassTransition> transitions;
+  CuspFamilyStats family;
+  CuspPolynomialProof proof;            // what Q(t1, L1) rests on
+  long engine_calls = 0;
+  long mirror_values = 0;               // roots of the norms that are the mirror platform's only
+  bool interrupted = false;             // stopped by a signal
+  bool stopped_by_time = false;         // stopped by timeout_s
+  bool certified = false;               // every gap and every rational critical value certified
+  long events_undecided = 0;            // critical values whose own count is not decided (irrational ones)
+  bool from_is_critical = false, to_is_critical = false;
+  std::string failure;                  // when the family route could not be completed: why
+  std::vector<std::string> notes;
+  struct { double family = 0, polynomials = 0, roots = 0, counts = 0, total = 0; } timings_ms;
+  int max_count() const;
+};
+
+Classification classify_over_L1(const Geometry& g, const ClassificationOptions& options, const SliceCounter& counter);
+
+// JSON of `cuspidal design` (command = "design") and of `cuspidal sweep --method critical-values`.
+void write_classification_json(std::string* out, const Classification& c, const Geometry& g, const std::string& command,
+                               const ClassificationOptions& options);
+void write_classification_text(std::string* out, const Classification& c, const Geometry& g);
+
+}  // namespace cuspidal

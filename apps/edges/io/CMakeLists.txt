@@ -1,0 +1,23 @@
+# JSON reading and writing, geometry and number input, the presets.
+# Presets are embedded from data/presets/*.json so the binary needs no data path at run time.
+file(GLOB PRESET_FILES ${CMAKE_SOURCE_DIR}/data/presets/*.json)
+set(PRESETS_HPP ${CMAKE_BINARY_DIR}/generated/presets.hpp)
+set(content "// Generated from data/presets/*.json by apps/edges/io/CMakeLists.txt.\n#pragma once\nnamespace cuspidal {\nstruct Preset { const char* name; const char* json; };\ninline constexpr Preset kPresets[] = {\n")
+foreach(f ${PRESET_FILES})
+  get_filename_component(name ${f} NAME_WE)
+  file(READ ${f} body)
+  string(REPLACE "\\" "\\\\" body "${body}")
+  string(REPLACE "\"" "\\\"" body "${body}")
+  string(REPLACE "\n" " " body "${body}")
+  string(APPEND content "  {\"${name}\", \"${body}\"},\n")
+endforeach()
+string(APPEND content "};\n}  // namespace cuspidal\n")
+file(WRITE ${PRESETS_HPP}.tmp "${content}")
+configure_file(${PRESETS_HPP}.tmp ${PRESETS_HPP} COPYONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PRESET_FILES})
+
+file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(cuspidal_io ${SOURCES})
+target_include_directories(cuspidal_io PRIVATE ${CMAKE_BINARY_DIR}/generated)
+find_package(nlohmann_json 3.11 REQUIRED)
+target_link_libraries(cuspidal_io PUBLIC cuspidal_kinematics cuspidal_files PRIVATE nlohmann_json::nlohmann_json)

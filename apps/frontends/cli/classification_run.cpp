@@ -1,0 +1,62 @@
+#include "apps/frontends/cli/classification_run.hpp"
+
+#include <iostream>
+
+#include "apps/frontends/cli/commands.hpp"
+#include "apps/frontends/cli/interrupt.hpp"
+#include "apps/frontends/cli/progress.hpp"
+#include "apps/edges/io/geometry_input.hpp"
+#include "apps/analyses/sweep/sweep.hpp"
+#include "apps/analyses/sweep/sweep_figures.hpp"
+
+namespace cuspidal {
+
+ClassificationOptions classification_options(const FlagSet& flags, const ClassificationFlags& f) {
+  ClassificationOptions opt;
+  opt.digits = int_flag(flags, "--digits", f.digits, 12, 1, 1000);
+  opt.threads = int_flag(flags, "--threads", f.threads, 1, 1, 256);
+  opt.route = route_flag(f.route);
+  opt.at_events = f.at_events;
+  opt.timeout_s = timeout_flag(flags, "--timeout", f.timeout);
+  return opt;
+}
+
+int run_classification(const Geometry& g, ClassificationOptions opt, const ClassificationRun& run) {
+  const std::string prefix = "cuspidal " + run.command + ": ";
+  CuspOptions engine_options;
+  engine_options.route = opt.route;
+  ProgressBar bar(progress_mode(run.progress_flag, run.no_progress));
+  bar.keep_alive();
+  if (bar.enabled())
+    opt.progress = [&](const std::string& phase, int done, int total) {
+      bar.update(total ? double(done) / total : 0,
+                 phase + " " + std::to_string(done) + (total ? "/" + std::to_string(total) : std::string()));
+    };
+  Classification c;
+  {
+    InterruptGuard sigint({SIGINT, SIGTERM});
+    opt.stop = sigint.stop_flag();
+    c = classify_over_L1(g, opt, engine_counter(g, engine_options));
+  }
+  bar.clear();
+  std::string out;
+  if (run.json) write_classification_json(&out, c, g, run.command, opt);
+  else write_classification_text(&out, c, g);
+  std::cout << out << std::flush;
+  if (!run.plot_path.empty()) {
+    std::string why;
+    const std::string name = preset_json(run.spec) ? run.spec : "custom geometry " + run.spec;
+    if (!plot_classification(c, "Cusp points against L1: " + name, run.plot_path, &why)) {
+      std::cerr << prefix << "--plot: " << why << "\n";
+      return kExitInternal;
+    }
+  }
+  if (c.interrupted) {
+    std::cerr << prefix << "interrupted; the output holds what was done\n";
+    return 130;
+  }
+  if (c.stopped_by_time) std::cerr << prefix << "stopped by --timeout; the output says what is undecided\n";
+  return kExitOk;
+}
+
+}  // namespace cuspidal

@@ -1,0 +1,33 @@
+// The one front end of the classification over L1 (apps/analyses/sweep/classification.hpp): `design`
+// (L1 in (0, inf)) and `sweep --method critical-values` (a range) are the same computation,
+// spelled two ways for users; both end here.
+#pragma once
+#include <string>
+
+#include "apps/frontends/cli/args.hpp"
+#include "apps/analyses/sweep/classification.hpp"
+#include "kinematics/geometry.hpp"
+
+namespace cuspidal {
+
+// The flags the two spellings share, read into options (range aside).
+struct ClassificationFlags {
+  std::string digits, threads, route, timeout;
+  bool at_events = false;
+};
+ClassificationOptions classification_options(const FlagSet& flags, const ClassificationFlags& f);
+
+struct ClassificationRun {
+  std::string command;  // "design" or "sweep": the JSON's "command" and the messages' prefix
+  std::string spec;     // --geometry as given: the chart's title
+  bool json = false;
+  std::string plot_path;  // empty: no chart
+  std::string progress_flag;
+  bool no_progress = false;
+};
+
+// Runs the classification (Ctrl-C and SIGTERM stop it), writes it to stdout (text or JSON) and
+// the chart; the exit status: 0, 130 when interrupted, kExitInternal when the chart fails.
+int run_classification(const Geometry& g, ClassificationOptions opt, const ClassificationRun& run);
+
+}  // namespace cuspidal
