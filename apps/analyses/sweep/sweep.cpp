@@ -1,12 +1,12 @@
 // The sweep algorithm (see apps/analyses/sweep/sweep.hpp and docs/sweep.md):
-//   1. certified counts on the requested slices (a thread pool, one task per slice); a slice the
+//   1. certified counts on the requested slices (one task per slice, in parallel); a slice the
 //      engine cannot certify is stepped around by a tiny exact perturbation, recorded;
 //   2. between neighbouring samples with different counts, bisection on certified counts at
 //      exact rational points until the bracket is <= rel_tol * L1;
 //   3. every run of equal counts is proved constant by the interval box solver, subdivided
 //      top-down when the solver is incomplete; a refinement point whose count differs reveals a
 //      transition the samples missed, which goes back to step 2.
-// Each concern owns its state behind its own mutex (the sample store, the transition locator,
+// The tasks run in rounds on parallel_for (TaskRounds below). Each concern owns its state behind its own mutex (the sample store, the transition locator,
 // the interval proofs; State holds what they share); the engine and the prover are called
 // outside every lock. Results are keyed by exact L1 values, so the output does not depend on
 // the number of threads (only an exhausted wall-clock budget can make it do so, and that is
@@ -14,18 +14,14 @@
 #include "apps/analyses/sweep/sweep.hpp"
 #include "algebra/stopwatch.hpp"
 
-#include <flint/flint.h>
-
 #include <algorithm>
 #include <chrono>
-#include <condition_variable>
-#include <deque>
 #include <exception>
 #include <mutex>
 #include <set>
-#include <thread>
 
 #include "algebra/exact_number.hpp"
+#include "algebra/parallel.hpp"
 #include "roots/box_cusps.hpp"
 #include "roots/box_transitions.hpp"
 
@@ -34,79 +30,49 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// A pool that runs tasks which may push further tasks; run() returns when the queue is empty
-// and no task is running, or as soon as the in-flight tasks finish after `stop` is set.
-class WorkQueue {
+// Tasks that may spawn further tasks, run by parallel_for in rounds: a round runs every pending
+// task, the tasks they spawn (each task's own list, kept in task order) make the next round, and
+// tasks spawned `later` (the proofs' slivers) wait until nothing else is left. So the order of
+// the work is the same for any thread count; a stop ends the run after the round in flight.
+class TaskRounds {
  public:
-  using Task = std::function<void()>;
-  explicit WorkQueue(const std::atomic<bool>* stop) : stop_(stop) {}
+  class Spawn;
+  using Task = std::function<void(Spawn&)>;
+  class Spawn {
+   public:
+    void push(Task t, bool later = false) { (later ? later_ : now_).push_back(std::move(t)); }
 
-  // front = true: depth first (a subdivision is finished before its siblings' parents), so an
-  // exhausted budget leaves whole certified stretches rather than a uniformly shallow tree.
-  void push(Task t, bool front = false) {
-    std::lock_guard<std::mutex> l(m_);
-    if (front)
-      q_.push_front(std::move(t));
-    else
-      q_.push_back(std::move(t));
-    cv_.notify_one();
-  }
+   private:
+    friend class TaskRounds;
+    std::vector<Task> now_, later_;
+  };
+
+  explicit TaskRounds(const std::atomic<bool>* stop) : stop_(stop) {}
+  void push(Task t) { initial_.push(std::move(t)); }
 
   void run(int threads) {
-    std::vector<std::thread> workers;
-    for (int i = 1; i < threads; ++i)
-      workers.emplace_back([this] {
-        loop();
-        flint_cleanup();  // this thread's FLINT/Arb caches
+    std::vector<Task> round = std::move(initial_.now_), later = std::move(initial_.later_);
+    while (!stopped()) {
+      if (round.empty()) {
+        if (later.empty()) break;
+        round.swap(later);
+      }
+      std::vector<Spawn> spawned(round.size());
+      parallel_for(threads, round.size(), [&](size_t i) {
+        if (!stopped()) round[i](spawned[i]);
       });
-    loop();
-    for (auto& w : workers) w.join();
-    if (error_) std::rethrow_exception(error_);
+      round.clear();
+      for (auto& sp : spawned) {
+        for (auto& t : sp.now_) round.push_back(std::move(t));
+        for (auto& t : sp.later_) later.push_back(std::move(t));
+      }
+    }
   }
 
  private:
   bool stopped() const { return stop_ && stop_->load(); }
-
-  void loop() {
-    std::unique_lock<std::mutex> l(m_);
-    for (;;) {
-      cv_.wait_for(l, std::chrono::milliseconds(100),
-                   [&] { return !q_.empty() || active_ == 0 || stopped() || error_; });
-      if (stopped() || error_) {
-        q_.clear();
-        cv_.notify_all();
-        return;
-      }
-      if (q_.empty()) {
-        if (active_ == 0) {
-          cv_.notify_all();
-          return;
-        }
-        continue;
-      }
-      Task t = std::move(q_.front());
-      q_.pop_front();
-      ++active_;
-      l.unlock();
-      std::exception_ptr e;
-      try {
-        t();
-      } catch (...) {
-        e = std::current_exception();
-      }
-      l.lock();
-      if (e && !error_) error_ = e;
-      --active_;
-      cv_.notify_all();
-    }
-  }
-
   const std::atomic<bool>* stop_;
-  std::mutex m_;
-  std::condition_variable cv_;
-  std::deque<Task> q_;
-  int active_ = 0;
-  std::exception_ptr error_;
+  Spawn initial_;
 };
 
 mpq_class pow10(int k) {
@@ -326,14 +292,14 @@ class TransitionLocator {
 
   // Every unlocated neighbouring pair with different counts, one task each.
   void locate_all(int threads) {
-    WorkQueue q(st_.opt.stop);
+    TaskRounds q(st_.opt.stop);
     const auto pts = store_.sorted();
     int n = 0;
     for (size_t i = 0; i + 1 < pts.size(); ++i) {
       const SamplePoint &a = pts[i], &b = pts[i + 1];
       if (a.count == b.count || st_.narrow(a.at, b.at) || given_up(a.at, b.at)) continue;
       ++n;
-      q.push([this, &q, a, b] { locate(&q, {a.at, a.count, a.certified}, {b.at, b.count, b.certified}); });
+      q.push([this, a, b](TaskRounds::Spawn& sp) { locate(&sp, {a.at, a.count, a.certified}, {b.at, b.count, b.certified}); });
     }
     st_.report([n](SweepProgress& s) {
       s.phase = "transitions";
@@ -345,7 +311,7 @@ class TransitionLocator {
  private:
   // Runs as one task; a third count in the middle (two transitions in the bracket) spawns a task
   // for the left part.
-  void locate(WorkQueue* q, End lo, End hi) {
+  void locate(TaskRounds::Spawn* q, End lo, End hi) {
     while (!st_.stopped() && !st_.narrow(lo.at, hi.at)) {
       if (bisect_once(q, &lo, &hi)) continue;
       if (!st_.stopped()) give_up(lo.at, hi.at);
@@ -356,7 +322,7 @@ class TransitionLocator {
 
   // The first usable point near the middle (or, when uncertified, near other fractions of the
   // bracket) replaces the end with its count; false when none is usable.
-  bool bisect_once(WorkQueue* q, End* lo, End* hi) {
+  bool bisect_once(TaskRounds::Spawn* q, End* lo, End* hi) {
     static const mpq_class fractions[] = {mpq_class(1, 2), mpq_class(3, 8), mpq_class(5, 8), mpq_class(1, 4),
                                           mpq_class(3, 4), mpq_class(1, 8), mpq_class(7, 8)};
     // With an uncertified end the transition is uncertified anyway: accept uncertified points.
@@ -378,14 +344,14 @@ class TransitionLocator {
     return false;
   }
 
-  void shrink(WorkQueue* q, const End& m, End* lo, End* hi) {
+  void shrink(TaskRounds::Spawn* q, const End& m, End* lo, End* hi) {
     if (m.count == lo->count) {
       *lo = m;
     } else if (m.count == hi->count) {
       *hi = m;
     } else {
       const End left = *lo;
-      q->push([this, q, left, m] { locate(q, left, m); });
+      q->push([this, left, m](TaskRounds::Spawn& sp) { locate(&sp, left, m); });
       st_.report([](SweepProgress& s) { ++s.transitions_total; });
       *lo = m;
     }
@@ -447,12 +413,12 @@ class IntervalProofs {
       s.pieces_done = 0;
       s.pieces_total = int(runs.size());
     });
-    WorkQueue q(st_.opt.stop);
+    TaskRounds q(st_.opt.stop);
     for (size_t r = 0; r < runs.size(); ++r) {
       const mpq_class lo = pts[runs[r].first].at, hi = pts[runs[r].last].at;
       const int c = pts[runs[r].first].count;
       const int run = int(r);
-      q.push([this, &q, run, lo, hi, c] { prove(&q, run, lo, hi, 0, c); });
+      q.push([this, run, lo, hi, c](TaskRounds::Spawn& sp) { prove(&sp, run, lo, hi, 0, c); });
     }
     q.run(threads);
     std::lock_guard<std::mutex> l(m_);
@@ -475,7 +441,7 @@ class IntervalProofs {
     int depth, count;
   };
 
-  void prove(WorkQueue* q, int run, const mpq_class& lo, const mpq_class& hi, int depth, int count) {
+  void prove(TaskRounds::Spawn* q, int run, const mpq_class& lo, const mpq_class& hi, int depth, int count) {
     const Piece pc{run, lo, hi, depth, count};
     if (st_.stopped()) return leaf(pc, false, "sampled", "interrupted");
     PieceProof pr;
@@ -484,13 +450,13 @@ class IntervalProofs {
     mpq_class split;
     if (!split_point(pc, pr, &split)) return;
     st_.report([](SweepProgress& s) { s.pieces_total += 1; });  // one leaf becomes two
-    // Depth first, except for slivers (< 1e-6 relative): those are where a run ends at a
+    // The next round, except for slivers (< 1e-6 relative): those are where a run ends at a
     // transition, and proving ever closer to it is left until everything wider has been tried.
     const mpq_class sliver = lo / 1000000;
-    q->push([this, q, run, split, hi, depth, count] { prove(q, run, split, hi, depth + 1, count); },
-            hi - split >= sliver);
-    q->push([this, q, run, lo, split, depth, count] { prove(q, run, lo, split, depth + 1, count); },
-            split - lo >= sliver);
+    q->push([this, run, split, hi, depth, count](TaskRounds::Spawn& sp) { prove(&sp, run, split, hi, depth + 1, count); },
+            hi - split < sliver);
+    q->push([this, run, lo, split, depth, count](TaskRounds::Spawn& sp) { prove(&sp, run, lo, split, depth + 1, count); },
+            split - lo < sliver);
   }
 
   // The cached proof of the piece, else a new one within the remaining budget; false when the
@@ -694,11 +660,11 @@ void count_slices(State& st, SampleStore& store, Evaluator& eval, int threads, s
     s.phase = "slices";
     s.slices_total = n;
   });
-  WorkQueue q(st.opt.stop);
+  TaskRounds q(st.opt.stop);
   std::vector<SamplePoint> got(n);
   std::vector<char> done(n, 0);
   for (int i = 0; i < n; ++i)
-    q.push([&, i] {
+    q.push([&, i](TaskRounds::Spawn&) {
       if (st.stopped()) return;
       const mpq_class lo = i > 0 ? L[i - 1] : mpq_class(0);
       const mpq_class hi = i + 1 < n ? L[i + 1] : mpq_class(L[i] * 2);
