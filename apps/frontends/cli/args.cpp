@@ -6,9 +6,18 @@
 #include "apps/frontends/cli/commands.hpp"
 #include "apps/edges/files/files.hpp"
 #include "apps/edges/io/geometry_input.hpp"
+#include "apps/edges/io/limits_input.hpp"
 #include "apps/edges/plot/plot.hpp"
 
 namespace cuspidal {
+
+const char* const kLimitsHelp =
+    "joint limits: A..B for the three legs, or L1=A..B,L2=C..D,L3=E..F (a leg left out is free, inf as an upper "
+    "bound); default: the geometry file's \"limits\", else none";
+
+JointLimits limits_flag(const std::string& text, const std::string& geometry_spec) {
+  return resolve_limits(text, geometry_spec, "--limits");
+}
 
 FlagSet::FlagSet(const std::string& name) : CLI::App(summary_of(name), "cuspidal " + name) {
   // A flag given twice is a mistake (which one did the user mean?), not "the last wins".

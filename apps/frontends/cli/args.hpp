@@ -10,6 +10,7 @@
 
 #include "algebra/exact_number.hpp"
 #include "elimination/route.hpp"
+#include "kinematics/joint_limits.hpp"
 
 namespace cuspidal {
 
@@ -50,6 +51,12 @@ struct JointPoint {
   std::string text[3];  // as the user wrote them
 };
 JointPoint parse_joint_point(const std::string& text);
+
+// --limits A..B | L1=A..B,L2=C..D,L3=E..F: the run's joint limits, the flag's, else the
+// geometry file's "limits", else none (apps/edges/io/limits_input.hpp); InputError naming
+// --limits (or the file's key) otherwise.
+extern const char* const kLimitsHelp;
+JointLimits limits_flag(const std::string& text, const std::string& geometry_spec);
 
 // --route auto|paper|whitney (default auto).
 RouteChoice route_flag(const std::string& text);
