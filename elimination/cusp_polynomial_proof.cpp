@@ -1,4 +1,5 @@
 #include "elimination/cusp_polynomial_proof.hpp"
+#include "algebra/stopwatch.hpp"
 
 #include <flint/fmpq_poly.h>
 #include <flint/fmpz_mpoly.h>
@@ -184,7 +185,7 @@ CuspPolynomialProof prove_cusp_polynomial(const L1FamilyEquations& eq, const ZwP
   auto done = [&](const std::string& why) {
     out.reason = why;
     out.proved = why.empty();
-    out.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    out.ms = ms_since(t0);
     return out;
   };
   if (m < 1 || n < 1) return done("the curve or the condition does not depend on t");

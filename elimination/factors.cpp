@@ -1,4 +1,5 @@
 #include "elimination/factors.hpp"
+#include "algebra/stopwatch.hpp"
 
 #include <flint/fmpz_poly_factor.h>
 #include <flint/nmod_poly.h>
@@ -164,8 +165,7 @@ bool ensure_platform_roots(ResultantFactor* F, const ZwPoly& R, const QuadraticF
 bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector<Locus>& loci,
                      std::vector<ResultantFactor>* factors, std::string* why, const FactorOptions& opt,
                      FactorStats* stats) {
-  using Clock = std::chrono::steady_clock;
-  auto since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
+  using Clock = SteadyClock;
   FactorStats local;
   FactorStats& st = stats ? *stats : local;
   factors->clear();
@@ -218,7 +218,7 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
       pieces.push_back({std::move(c), fac.get()->exp[i], -1});
     }
   }
-  st.factor_ms += since(t0);
+  st.factor_ms += ms_since(t0);
   // Each piece on its own (shared out when threads > 1): its factor, the loci it lies on, its
   // roots. The outcomes are then taken in order up to the first failure, as one thread would.
   struct Outcome {
@@ -255,7 +255,7 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
       const PolynomialAtRoots L_at_roots(KPolynomial(L.poly, K), F.f, PolynomialAtRoots::DividesNorm{});
       if (L_at_roots.is_zero_at(root).zero) F.loci.push_back(int(j));
     }
-    out.loci_ms = since(t);
+    out.loci_ms = ms_since(t);
     if (!out.loci_ok) return;
     if (F.removed()) {
       F.check = F.divides_R ? "exact division: the factor divides the locus polynomial"
@@ -267,7 +267,7 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
     if (F.removed() || !opt.lazy_kept_roots) {
       t = Clock::now();
       out.roots_ok = ensure_platform_roots(&F, R, K, opt.root_prec, &out.why);
-      out.isolate_ms = since(t);
+      out.isolate_ms = ms_since(t);
     }
   });
   for (auto& out : outcomes) {

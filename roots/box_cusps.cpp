@@ -2,6 +2,7 @@
 // docs/box-solver.md. Everything is evaluated on Arb balls; doubles only name box corners
 // (exactly representable) and the preconditioner of the Krawczyk operator (any matrix works).
 #include "roots/box_cusps.hpp"
+#include "algebra/stopwatch.hpp"
 #include "roots/box_jets.hpp"
 
 #include <arb.h>
@@ -237,7 +238,7 @@ bool Solver::record(const arb_t X0, const arb_t X1, int row, std::string* reason
 }
 
 BoxCuspResult Solver::run() {
-  using clock = std::chrono::steady_clock;
+  using clock = SteadyClock;
   const auto t0 = clock::now();
   BoxCuspResult res;
   const slong prec = prec_;
@@ -276,7 +277,7 @@ BoxCuspResult Solver::run() {
       break;
     }
     if ((res.boxes & 63) == 0) {
-      double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+      double ms = ms_since(t0);
       if (ms > opt_.time_budget_ms) {
         budget_hit = true;
         res.stopped_by_time = true;
@@ -392,7 +393,7 @@ BoxCuspResult Solver::run() {
   res.krawczyk_proofs = kraw_ok_;
   res.complete = !budget_hit && res.unresolved == 0 && !ambiguous_;
   res.why = res.complete ? "" : why_;
-  res.elapsed_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  res.elapsed_ms = ms_since(t0);
   return res;
 }
 

@@ -1,6 +1,7 @@
 // Certified exclusion of cusp events (births/deaths of cusp pairs, singular points of the
 // critical curve, contacts with L2 = 0 or L3 = 0) on an L1 interval; see box_transitions.hpp.
 #include "roots/box_transitions.hpp"
+#include "algebra/stopwatch.hpp"
 
 #include <arb.h>
 
@@ -93,7 +94,7 @@ class TransitionSolver {
 };
 
 TransitionProof TransitionSolver::run() {
-  using clock = std::chrono::steady_clock;
+  using clock = SteadyClock;
   const auto t0 = clock::now();
   TransitionProof res;
   const slong prec = prec_;
@@ -125,7 +126,7 @@ TransitionProof TransitionSolver::run() {
       break;
     }
     if ((res.boxes & 63) == 0) {
-      double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+      double ms = ms_since(t0);
       if (ms > opt_.time_budget_ms) {
         fail("time budget exhausted (" + std::to_string(opt_.time_budget_ms) + " ms)");
         res.stopped_by_time = true;
@@ -212,7 +213,7 @@ TransitionProof TransitionSolver::run() {
   if (res.proved) res.why.clear();
   res.l1_pieces = pieces_seen_;
   res.min_l1_width = depths_used.empty() ? wL : std::ldexp(wL, -depths_used.rbegin()->first);
-  res.elapsed_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  res.elapsed_ms = ms_since(t0);
   return res;
 }
 

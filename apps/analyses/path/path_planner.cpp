@@ -1,4 +1,5 @@
 #include "apps/analyses/path/path_planner.hpp"
+#include "algebra/stopwatch.hpp"
 
 #include <algorithm>
 #include <array>
@@ -456,7 +457,7 @@ PathResult plan_paths(const Geometry& g, const PathRequest& req, const DkResult*
     for (size_t i = next; i < targets.size(); ++i)
       res.undecided.push_back({targets[i] + 1, stop_reason(s.why) + " while " + step + ": not decided"});
   }
-  res.elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  res.elapsed_ms = ms_since(t0);
   return res;
 }
 

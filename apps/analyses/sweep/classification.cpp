@@ -1,4 +1,5 @@
 #include "apps/analyses/sweep/classification.hpp"
+#include "algebra/stopwatch.hpp"
 
 #include <flint/fmpz_poly.h>
 
@@ -22,8 +23,7 @@
 namespace cuspidal {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+using Clock = SteadyClock;
 
 // Shrinks the isolating interval of root r of f so that it lies on one side of x (or is x).
 void separate_from(CriticalValue* c, const ZPoly& f, const mpq_class& x) {
