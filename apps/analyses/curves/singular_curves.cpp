@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
-#include <stdexcept>
 
 #include <flint/fmpz.h>
 
@@ -29,6 +29,12 @@ size_t SingularCurves::vertex_count() const {
   return n;
 }
 
+std::string SingularCurves::uncertified_reason() const {
+  std::string r;
+  for (const auto& u : undecided) r += (r.empty() ? "" : "; ") + u.part + ": " + u.reason;
+  return r;
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -36,6 +42,13 @@ using Clock = std::chrono::steady_clock;
 constexpr double kPi = 3.14159265358979323846;
 
 double mid(const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); }
+
+// An angle in a part's name: enough digits to tell neighbouring events apart.
+std::string angle_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
 
 // Radius below 2^-40 (about 1e-12 rad): enough for any figure, and the vertex stays certified.
 bool tight(const Arb& x) {
@@ -338,7 +351,13 @@ class Tracer {
   bool make_sample(int interval, double s, Sample* out);
   Arb theta_at(int interval, double s, slong prec) const;
   CurveVertex vertex(const Arb& theta, const Arb& alpha, slong prec);
-  void find_events();
+  // Records what is not decided (the curve is then not certified).
+  void undecide(const std::string& part, const std::string& reason);
+  std::string event_part(int e) const;
+  bool interval_undecided(int k) const { return out_.intervals[k].branches < 0; }
+  bool find_events();
+  void separate_events(slong from_prec);
+  bool refine_event(EventData* e, slong prec);
   void analyze_events();
   void match_event(int e);
   Arb event_x(const EventData& E, int chart, slong prec) const;
@@ -368,7 +387,19 @@ class Tracer {
   std::vector<std::vector<int>> start_joint_, end_joint_;  // per interval, per rank
   double box_ = 1;  // joint-space scale
   int lines_ = 0;
+  std::string last_why_;  // why the last make_sample failed
 };
+
+void Tracer::undecide(const std::string& part, const std::string& reason) {
+  out_.certified = false;
+  out_.undecided.push_back({part, reason});
+}
+
+std::string Tracer::event_part(int e) const {
+  const CurveEvent& ev = events_[e].ev;
+  return ev.seam ? "fiber over theta1 = pi (event " + std::to_string(e) + ", the seam)"
+                 : "fiber over theta1 = " + angle_text(ev.theta1) + " (event " + std::to_string(e) + ")";
+}
 
 const Arb& Tracer::w(slong prec) {
   auto it = w_.find(prec);
@@ -461,7 +492,7 @@ bool Tracer::make_sample(int k, double s, Sample* out) {
     opt_.progress("scan lines: " + std::to_string(lines_), std::min(0.95, 0.3 + 0.65 * lines_ / 3000.0));
   const CurveInterval& I = out_.intervals[k];
   std::string why;
-  for (slong prec = opt_.prec; prec <= precision::kIsolationCap; prec = precision::next(prec)) {
+  for (slong prec = std::min(opt_.prec, opt_.max_prec); prec <= opt_.max_prec; prec = precision::next(prec)) {
     Arb theta = theta_at(k, s, 256);
     if (!strictly_inside(k, theta)) { why = "scan line not strictly inside its interval"; break; }
     std::vector<Arb> alphas;
@@ -474,20 +505,75 @@ bool Tracer::make_sample(int k, double s, Sample* out) {
     ++lines_;
     return true;
   }
+  last_why_ = why;
   out_.notes.push_back("scan line theta1 = " + std::to_string(mid(theta_at(k, s, 64))) + " skipped: " + why);
   return false;
 }
 
-void Tracer::find_events() {
+// The event's theta1 enclosure from its factor's root, refined to `prec` bits; false when the
+// root cannot be refined (the enclosure is then left as it was).
+bool Tracer::refine_event(EventData* e, slong prec) {
+  if (!e->factor) return false;
+  if (!refine_factor_roots(e->factor, prec)) return false;
+  Arb t1, theta;
+  arb_set(t1.get(), acb_realref(e->factor->roots[e->root_index].value.get()));
+  arb_atan(theta.get(), t1.get(), prec);
+  arb_mul_2exp_si(theta.get(), theta.get(), 1);
+  e->ev.theta1_ball = theta;
+  e->ev.theta1 = mid(theta);
+  return true;
+}
+
+// Consecutive critical values whose enclosures overlap are refined (their factors' roots, up to
+// the precision cap); two that still cannot be told apart become one event whose fiber is not
+// analysed, and the stretch between them is undecided. The intervals beside it are traced.
+void Tracer::separate_events(slong from_prec) {
+  for (size_t i = 1; i < events_.size(); ++i) {
+    EventData& a = events_[i - 1];
+    EventData& b = events_[i];
+    slong prec = from_prec;
+    while (arb_overlaps(a.ev.theta1_ball.get(), b.ev.theta1_ball.get()) && prec < opt_.max_prec) {
+      prec = std::min(opt_.max_prec, precision::next(prec));
+      stop_point();
+      const bool ra = refine_event(&a, prec), rb = refine_event(&b, prec);
+      if (!ra && !rb) break;
+    }
+    if (!arb_overlaps(a.ev.theta1_ball.get(), b.ev.theta1_ball.get())) {
+      if (a.ev.theta1 > b.ev.theta1) std::swap(a, b);  // told apart: in their true order
+      continue;
+    }
+    const std::string lo = angle_text(std::min(a.ev.theta1, b.ev.theta1)),
+                      hi = angle_text(std::max(a.ev.theta1, b.ev.theta1));
+    undecide("interval theta1 in (" + lo + ", " + hi + ")",
+             "between two critical values of theta1 that could not be separated at " + std::to_string(prec) +
+                 " bits: how many branches it has, and where they join, is not decided");
+    Arb hull;
+    arb_union(hull.get(), a.ev.theta1_ball.get(), b.ev.theta1_ball.get(), std::max<slong>(prec, 256));
+    a.ev.theta1_ball = hull;
+    a.ev.theta1 = mid(hull);
+    a.ev.leading_vanishes = a.ev.leading_vanishes || b.ev.leading_vanishes;
+    a.ev.undecided = "two critical values of theta1 (" + lo + " and " + hi + ") could not be separated at " +
+                     std::to_string(prec) + " bits";
+    a.factor = nullptr;  // no single root: its fiber is not analysed
+    events_.erase(events_.begin() + long(i));
+    --i;  // compare the merged event with the next one
+  }
+}
+
+bool Tracer::find_events() {
   const ZwPoly2& G = out_.G;
   const ZwPoly2 Gt = derivative_t(G);
   ResultantStats stats;
   ZwPoly R = resultant_in_t(G, Gt, s_.field, &stats);
-  if (R.is_zero())
-    throw std::runtime_error("Res_t(G, dG/dt) vanishes identically: the singular curve has a multiple component "
-                             "(a degenerate design); it cannot be traced by scan lines");
-  out_.resultant_degree = R.degree();
   out_.resultant_degree_bound = long(G.deg1()) * (Gt.deg2() + G.deg2());
+  if (R.is_zero()) {
+    undecide("curves",
+             "Res_t(G, dG/dt) vanishes identically: the singular curve has a multiple component (a degenerate "
+             "design, e.g. a collinear base congruent to a flat platform); its events, branches and joints are not "
+             "decided by scan lines, and no branch is reported");
+    return false;
+  }
+  out_.resultant_degree = R.degree();
   std::string why;
   if (!split_resultant(R, s_.field, {}, &factors_, &why)) {
     out_.certified = false;
@@ -515,9 +601,7 @@ void Tracer::find_events() {
   }
   std::sort(events_.begin(), events_.end(),
             [](const EventData& a, const EventData& b) { return a.ev.theta1 < b.ev.theta1; });
-  for (size_t i = 1; i < events_.size(); ++i)
-    if (arb_overlaps(events_[i - 1].ev.theta1_ball.get(), events_[i].ev.theta1_ball.get()))
-      throw std::runtime_error("two critical values of theta1 could not be separated");
+  separate_events(256);
   EventData seam;
   seam.ev.seam = true;
   seam.ev.theta1 = kPi;
@@ -530,15 +614,24 @@ void Tracer::find_events() {
     seam.ev.leading_vanishes = arb_contains_zero(v.get());
   }
   events_.push_back(std::move(seam));
+  return true;
 }
 
 void Tracer::analyze_events() {
-  for (auto& e : events_) {
+  for (size_t index = 0; index < events_.size(); ++index) {
+    EventData& e = events_[index];
     stop_point();
+    if (!e.ev.undecided.empty()) {  // a cluster of critical values (separate_events)
+      undecide(event_part(int(index)), e.ev.undecided + ": the fiber over them is not analysed, its joints are not "
+                                                       "decided, and the arcs beside it end at their last scan line");
+      continue;
+    }
     bool done = false;
     std::string why;
-    for (slong prec = precision::kIsolationStart; prec <= precision::kIsolationCap && !done;
+    slong tried = 0;
+    for (slong prec = std::min(precision::kIsolationStart, opt_.max_prec); prec <= opt_.max_prec && !done;
          prec = precision::next(prec)) {
+      tried = prec;
       Arb theta = e.ev.theta1_ball, x;
       int chart;
       if (e.ev.seam) {
@@ -567,8 +660,16 @@ void Tracer::analyze_events() {
         }
       }
     }
-    if (!done)
-      throw std::runtime_error("the fiber over theta1 = " + std::to_string(e.ev.theta1) + " could not be analysed: " + why);
+    if (!done) {
+      // Over an event the fiber's real points and their multiplicities decide the joints; without
+      // them the arcs beside it are reported open (their last scan lines), never joined by guess.
+      if (why.empty()) why = "its factor's root could not be refined";
+      e.points.clear();
+      e.ev.undecided = "its fiber could not be analysed up to " + std::to_string(tried) +
+                       " bits (" + why + ")";
+      undecide(event_part(int(index)), e.ev.undecided + ": its joints (folds, crossings, regular points) are not "
+                                                        "decided, and the arcs beside it end at their last scan line");
+    }
   }
 }
 
@@ -712,10 +813,13 @@ void Tracer::match_event(int e) {
   // Interval ending at e: k = e + 1 for the seam (the last), else e; starting at e: e + 1, or 0 for the seam.
   const int left_k = e == n_events - 1 ? n_events - 1 : e;
   const int right_k = e == n_events - 1 ? 0 : e + 1;
+  // A fiber not analysed has no joints: the arcs beside it stay open (joint -1).
+  if (!events_[e].ev.undecided.empty()) return;
   const Chart best = ordering_chart(events_[e]);
   make_joints(e);
   for (int side = 0; side < 2; ++side) {
     const int k = side == 0 ? left_k : right_k;
+    if (interval_undecided(k)) continue;  // no arc known there: its joints' kinds are undecided
     const std::vector<int> assign = assign_branches(e, k, side, best);
     for (size_t a = 0; a < assign.size(); ++a) {
       const int j = assign[a] >= 0 ? events_[e].joint_of_point[assign[a]] : -1;
@@ -848,9 +952,10 @@ void Tracer::finish_arcs() {
       arc.rank = a;
       arc.start_joint = start_joint_[k][a];
       arc.end_joint = end_joint_[k][a];
-      arc.vertices.push_back(endpoint_vertex(int(k), a, true));
+      // An open end (a fiber not analysed, or no joint found) is the arc's last scan line.
+      if (arc.start_joint >= 0) arc.vertices.push_back(endpoint_vertex(int(k), a, true));
       for (const auto& smp : samples_[k]) arc.vertices.push_back(smp.v[a]);
-      arc.vertices.push_back(endpoint_vertex(int(k), a, false));
+      if (arc.end_joint >= 0) arc.vertices.push_back(endpoint_vertex(int(k), a, false));
       out_.arcs.push_back(std::move(arc));
     }
   }
@@ -861,7 +966,16 @@ void Tracer::finish_arcs() {
       out_.L2_min = std::min(out_.L2_min, v.L2); out_.L2_max = std::max(out_.L2_max, v.L2);
       out_.L3_min = std::min(out_.L3_min, v.L3); out_.L3_max = std::max(out_.L3_max, v.L3);
     }
+  const int n_events = int(events_.size());
   for (auto& j : out_.joints) {
+    // Beside an interval without arcs (no scan line solved) the joint's arcs on that side are
+    // not known, so neither is its kind.
+    const int left_k = j.event == n_events - 1 ? n_events - 1 : j.event;
+    const int right_k = j.event == n_events - 1 ? 0 : j.event + 1;
+    if (interval_undecided(left_k) || interval_undecided(right_k)) {
+      j.kind = "undecided";
+      continue;
+    }
     if (j.multiplicity == 1) j.kind = (j.left == 1 && j.right == 1) ? "regular" : "inconsistent";
     else if ((j.left == 2 && j.right == 0) || (j.left == 0 && j.right == 2)) j.kind = "fold";
     else if (j.left == 2 && j.right == 2) j.kind = "node";
@@ -891,15 +1005,28 @@ void Tracer::run(const mpq_class& L1) {
   }
   out_.G.trim();
   if (opt_.progress) opt_.progress("events (the resultant)", 0.05);
-  if (out_.G.is_zero() || out_.G.deg2() < 1)
-    throw std::runtime_error("the singular-curve polynomial has no term in alpha (degenerate design)");
+  if (out_.G.is_zero() || out_.G.deg2() < 1) {
+    // Not bad input (the geometry is valid: Geometry::from_strings refuses impossible ones): the
+    // formulation degenerates, and the curve is not traced by scan lines in alpha.
+    const std::string what = out_.equation == "eq6" ? "L1 L2 L3 x Eq. 6" : "det dF of the pose map";
+    undecide("curves", "the singular-curve polynomial G (" + what + ") " +
+                           (out_.G.is_zero() ? "vanishes identically" : "has no term in alpha") +
+                           " (a degenerate design): its events, branches and joints are not decided, and no branch is "
+                           "reported");
+    out_.timings_ms.equations = out_.timings_ms.total = ms_since(t_start);
+    return;
+  }
   P_[0] = SlicePolynomial::from(out_.G);
   P_[1] = SlicePolynomial::from(rotate(out_.G, 1));
   out_.timings_ms.equations = ms_since(t0);
 
   t0 = Clock::now();
-  find_events();
+  const bool has_events = find_events();
   out_.timings_ms.events = ms_since(t0);
+  if (!has_events) {  // nothing of the structure is decided (a multiple component)
+    out_.timings_ms.total = ms_since(t_start);
+    return;
+  }
   t0 = Clock::now();
   if (opt_.progress) opt_.progress("fibers over the events", 0.25);
   analyze_events();
@@ -925,8 +1052,16 @@ void Tracer::run(const mpq_class& L1) {
       bool ok = false;
       for (double sv : {0.3, 0.7, 0.1, 0.9})
         if ((ok = make_sample(k, sv, &mid_sample))) break;
-      if (!ok) throw std::runtime_error("no scan line could be solved in the interval theta1 in (" +
-                                        std::to_string(I.theta_lo) + ", " + std::to_string(I.theta_hi) + ")");
+      if (!ok) {
+        // Its number of branches is not known: no arc over it, and the joints at its ends have
+        // an undecided kind. The other intervals are still traced.
+        I.undecided = "no scan line could be solved inside up to " + std::to_string(opt_.max_prec) + " bits (" +
+                      last_why_ + ")";
+        undecide("interval theta1 in (" + angle_text(I.theta_lo) + ", " + angle_text(I.theta_hi) + ") (interval " +
+                     std::to_string(k) + ")",
+                 I.undecided + ": its number of branches is not decided, and no arc is reported over it");
+        continue;
+      }
     }
     I.branches = int(mid_sample.v.size());
     start_joint_[k].assign(I.branches, -1);

@@ -22,6 +22,7 @@
 #include "kinematics/geometry.hpp"
 #include "kinematics/scaled_slice.hpp"
 #include "roots/arb_util.hpp"
+#include "roots/precision.hpp"
 
 namespace cuspidal {
 
@@ -39,6 +40,9 @@ struct CurveEvent {
   bool critical = false;        // a root of Res_t(G, dG/dt) (the seam may be one too)
   bool leading_vanishes = false;  // a branch crosses alpha = pi here (lc_t(G) = 0)
   int degree = 0;       // of the irreducible factor of the resultant's norm
+  // Why the fiber over this event was not analysed (empty: analysed). Its joints are then not
+  // known: the arcs of both neighbouring intervals end at their last scan line before it.
+  std::string undecided;
 };
 
 // A real point of the fiber over an event, with the arcs that end there.
@@ -62,8 +66,9 @@ struct CurveArc {
 struct CurveInterval {
   int start_event = 0, end_event = 0;  // indices into events
   double theta_lo = 0, theta_hi = 0;   // theta_lo = -pi for the first one
-  int branches = 0;                    // real roots on every scan line inside
+  int branches = 0;                    // real roots on every scan line inside (-1: undecided)
   int scan_lines = 0;
+  std::string undecided;               // why no scan line was solved inside (empty: traced)
 };
 
 // A window of the (L2, L3) plane inside which the tolerances are relative to the window (zooms).
@@ -74,6 +79,9 @@ struct JointWindow {
 
 struct CurveOptions {
   slong prec = 128;                 // starting precision (bits) of the scan lines
+  // Where the scan lines and the event fibers give up (bits): reaching it leaves that interval
+  // or that fiber undecided (the tests lower it to reach those answers).
+  slong max_prec = precision::kIsolationCap;
   int initial_lines = 96;           // scan lines over the whole theta1 circle before refinement
   double pose_tolerance = 1.0 / 300;   // chord length / 2 pi in (theta1, alpha)
   double joint_tolerance = 1.0 / 400;  // chord length / bounding-box size in (L2, L3)
@@ -97,13 +105,24 @@ struct SingularCurves {
   std::vector<CurveArc> arcs;
   bool certified = true;            // branch structure decided by exact/certified steps only
   std::vector<std::string> notes;
+  // What the tracing could not decide (docs/architecture.md, error policy: an answer, never an
+  // exception), each with its reason; certified is then false. `part` is "curves" when nothing of
+  // the branch structure is decided (no event, interval or arc is reported: a multiple
+  // component, a polynomial without a term in alpha), else "fiber over theta1 = X (event k)" (its
+  // joints unknown, the neighbouring arcs open there) or "interval theta1 in (a, b) (interval k)"
+  // (no arc reported over it).
+  struct Undecided { std::string part, reason; };
+  std::vector<Undecided> undecided;
+  bool complete() const { return undecided.empty(); }
+  std::string uncertified_reason() const;  // "part: reason; part: reason" ("" when complete)
   int scan_lines = 0;
   double L2_min = 0, L2_max = 0, L3_min = 0, L3_max = 0;
   struct Timings { double equations = 0, events = 0, joints = 0, tracing = 0, total = 0; } timings_ms;
   size_t vertex_count() const;
 };
 
-// Throws std::runtime_error when the curve cannot be traced (e.g. G not square-free).
+// What cannot be decided is reported in `undecided` (certified false), never thrown; a Stopped
+// request and bad input (check_length_ratio: InputError) are thrown.
 SingularCurves trace_singular_curves(const Geometry& g, const mpq_class& L1, const CurveOptions& options = {});
 
 // Chains of arcs joined at joints where exactly two arc ends meet (regular points, folds): the
