@@ -43,6 +43,14 @@ std::vector<std::pair<double, double>> cusp_points(const CuspReport& r, bool joi
   return p;
 }
 
+// The legend's note when the tracing left parts undecided (curves.json names them).
+std::string curves_undecided_legend(const SingularCurves& c) {
+  for (const auto& u : c.undecided)
+    if (u.part == "curves") return ": NOT decided, none drawn";
+  return " (" + std::to_string(c.undecided.size()) + " part" + (c.undecided.size() == 1 ? "" : "s") +
+         " NOT decided, open there)";
+}
+
 std::string cusp_legend(const CuspReport& r) {
   return std::to_string(r.count()) + " cusp" + (r.count() == 1 ? "" : "s") + (r.certified ? " (certified)" : " (uncertified)");
 }
@@ -87,9 +95,29 @@ static void fill_regions(const Geometry& g, const mpq_class& L1, const CurvesReq
 std::vector<std::string> CurvesProduct::undecided(const CurvesRequest& req) const {
   std::vector<std::string> out;
   if (!traced) out.push_back("curves");
+  else
+    for (const auto& u : curves.undecided) out.push_back(u.part);
   if (!cusps_done) out.push_back("cusps");
   if (req.regions && req.joint && !regions_done) out.push_back("regions");
   return out;
+}
+
+std::string CurvesProduct::uncertified_reason(const CurvesRequest& req) const {
+  std::vector<std::string> reasons;
+  // What a stop left undone (the curves, the cusps, the regions not reached).
+  std::string parts;
+  auto add = [&](const char* part) { parts += (parts.empty() ? "" : ", ") + std::string(part); };
+  if (!traced) add("curves");
+  if (!cusps_done) add("cusps");
+  if (req.regions && req.joint && !regions_done && regions_skipped.empty()) add("regions");
+  if (!parts.empty()) reasons.push_back(stop_reason(stopped) + " while " + stopped_while + ": " + parts + " not decided");
+  if (traced)
+    for (const auto& u : curves.undecided) reasons.push_back(u.part + ": " + u.reason);
+  if (req.regions && req.joint && !regions_done && !regions_skipped.empty())
+    reasons.push_back("regions: " + regions_skipped);
+  std::string r;
+  for (const auto& x : reasons) r += (r.empty() ? "" : "; ") + x;
+  return r;
 }
 
 CurvesProduct make_curves(const Geometry& g, const mpq_class& L1, const CurvesRequest& req) {
@@ -102,6 +130,7 @@ CurvesProduct make_curves(const Geometry& g, const mpq_class& L1, const CurvesRe
     auto t0 = Clock::now();
     CurveOptions opt;
     if (req.has_inset) opt.windows.push_back(req.inset);
+    opt.max_prec = req.max_prec;
     opt.progress = [&](const std::string& text, double fraction) { report("curves: " + text, 0.6 * fraction); };
     report("curves: equations", 0);
     p.curves = trace_singular_curves(g, L1, opt);
@@ -119,7 +148,7 @@ CurvesProduct make_curves(const Geometry& g, const mpq_class& L1, const CurvesRe
     step = "labelling the regions";
     report("regions", 0.7);
     fill_regions(g, L1, req, &p);
-    p.regions_done = true;
+    p.regions_done = p.regions_skipped.empty();
   } catch (const Stopped& s) {
     p.stopped = s.why;
     p.stopped_while = step;
@@ -136,6 +165,11 @@ static void fill_regions(const Geometry& g, const mpq_class& L1, const CurvesReq
   const auto& c = p.curves;
   if (req.has_view) {
     p.joint_view = req.view;
+  } else if (c.vertex_count() == 0) {
+    // No curve point to fit (nothing of the curve decided): the box holding every pose's leg
+    // lengths, |A_i B_i| <= |A_i A_1| + L1 + |B_1 B_i|.
+    const double l1 = L1.get_d(), a3 = std::hypot(g.a3x().get_d(), g.a3y().get_d());
+    p.joint_view = {0, g.a2().get_d() + l1 + g.d1().get_d(), 0, a3 + l1 + g.d3().get_d()};
   } else {
     // The curves' box; the axes L2 = 0 and L3 = 0 are included when the curves come near them.
     const double S = std::max({c.L2_max - c.L2_min, c.L3_max - c.L3_min, 1e-9});
@@ -147,6 +181,14 @@ static void fill_regions(const Geometry& g, const mpq_class& L1, const CurvesReq
     range(c.L3_min, c.L3_max, &p.joint_view.L3_lo, &p.joint_view.L3_hi);
   }
   const auto t0 = Clock::now();
+  if (req.regions && req.joint && !c.complete()) {
+    // Where the curves are not all known, neither are the components of their complement: no
+    // region is labelled (a label would name a region whose boundary may be missing).
+    p.regions_skipped = "not labelled, because the singular curves are not fully decided (the components of their "
+                        "complement are not known)";
+    p.timings_ms.regions = ms_since(t0);
+    return;
+  }
   if (req.regions && req.joint) {
     RegionOptions ro;
     ro.grid = req.grid;
@@ -171,6 +213,7 @@ plot::Figure pose_figure(const Geometry& g, const CurvesRequest& req, const Curv
   f.equal_aspect = true;
   plot::Series s;
   s.legend = p.curves.equation == "eq6" ? "singular curve (Eq. 6)" : "singular curve (det dF, flat platform)";
+  if (!p.curves.complete()) s.legend += curves_undecided_legend(p.curves);
   s.color = kCurve;
   for (const auto& chain : curve_chains(p.curves)) {
     plot::Polyline line;
@@ -207,6 +250,7 @@ plot::Figure joint_figure(const Geometry& g, const CurvesRequest& req, const Cur
   f.equal_aspect = true;
   plot::Series s;
   s.legend = "singular curves";
+  if (!p.curves.complete()) s.legend += curves_undecided_legend(p.curves);
   s.color = kCurve;
   for (const auto& chain : curve_chains(p.curves)) {
     plot::Polyline line;
@@ -304,7 +348,9 @@ void write_curves_json(json::Writer& w, const Geometry& g, const CurvesRequest& 
   write_geometry(w, g);
   w.key("L1").value(req.L1_text);
   w.key("equation").value(c.equation);
-  // A run stopped by a signal or --timeout: what it did not decide (its keys below are empty).
+  // What is not decided: a run stopped by a signal or --timeout (its keys below are empty), or a
+  // part of the curve the tracing could not decide (the parts decided are still listed), with the
+  // regions then not labelled.
   const std::vector<std::string> undecided = p.undecided(req);
   w.key("certified").value(c.certified && undecided.empty());
   w.key("interrupted").value(p.stopped == StopToken::Why::Signal);
@@ -313,11 +359,7 @@ void write_curves_json(json::Writer& w, const Geometry& g, const CurvesRequest& 
   for (const auto& u : undecided) w.value(u);
   w.end_array();
   if (p.stopped != StopToken::Why::None) w.key("stopped_while").value(p.stopped_while);
-  if (!undecided.empty()) {
-    std::string parts;
-    for (const auto& u : undecided) parts += (parts.empty() ? "" : ", ") + u;
-    w.key("uncertified_reason").value(stop_reason(p.stopped) + " while " + p.stopped_while + ": " + parts + " not decided");
-  }
+  if (!undecided.empty()) w.key("uncertified_reason").value(p.uncertified_reason(req));
   w.key("notes").begin_array();
   for (const auto& n : c.notes) w.value(n);
   w.end_array();
@@ -330,6 +372,7 @@ void write_curves_json(json::Writer& w, const Geometry& g, const CurvesRequest& 
     w.key("seam").value(e.seam);
     w.key("critical").value(e.critical);
     w.key("leading_coefficient_vanishes").value(e.leading_vanishes);
+    if (!e.undecided.empty()) w.key("undecided").value(e.undecided);  // its fiber not analysed
     w.end_object();
   }
   w.end_array();
@@ -340,6 +383,7 @@ void write_curves_json(json::Writer& w, const Geometry& g, const CurvesRequest& 
     w.key("theta1_hi").raw(num(I.theta_hi, 15));
     w.key("branches").value(I.branches);
     w.key("scan_lines").value(I.scan_lines);
+    if (!I.undecided.empty()) w.key("undecided").value(I.undecided);  // branches -1: not decided
     w.end_object();
   }
   w.end_array();

@@ -25,6 +25,7 @@ struct CurvesRequest {
   JointWindow view;        // the joint figure's window (default: fitted to the curves)
   int grid = 400;          // region raster
   bool regions = true;
+  slong max_prec = precision::kIsolationCap;  // the tracing's precision cap (CurveOptions::max_prec)
   // Where the run is (a step, the fraction done), for a progress report; called on the calling
   // thread.
   std::function<void(const std::string& step, double fraction)> progress;
@@ -42,7 +43,15 @@ struct CurvesProduct {
   StopToken::Why stopped = StopToken::Why::None;
   std::string stopped_while;
   bool traced = false, cusps_done = false, regions_done = false;
-  std::vector<std::string> undecided(const CurvesRequest& req) const;  // "curves", "cusps", "regions"
+  // Why the regions were not labelled although asked for (the curves are not fully decided:
+  // the components of their complement are not known); empty otherwise.
+  std::string regions_skipped;
+  // "curves" (not traced, or nothing of it decided), the curve's undecided parts (a fiber, an
+  // interval: SingularCurves::undecided), "cusps", "regions".
+  std::vector<std::string> undecided(const CurvesRequest& req) const;
+  // Why the answer is not certified beyond the curve's notes: the stop, each undecided part of
+  // the curve, the regions not labelled ("" when nothing is undecided).
+  std::string uncertified_reason(const CurvesRequest& req) const;
 };
 
 // Stops at a stop request of the calling thread with the parts done so far (see stopped).

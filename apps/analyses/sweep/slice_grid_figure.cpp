@@ -33,7 +33,8 @@ bool slice_panel(const Geometry& g, const std::string& geometry_spec, const mpq_
   }
   *f = joint_figure(g, req, p);
   f->title = "L1 = " + req.L1_text + ": " + std::to_string(p.cusps.count()) + " cusp" +
-             (p.cusps.count() == 1 ? "" : "s") + (p.cusps.certified ? "" : " (uncertified)");
+             (p.cusps.count() == 1 ? "" : "s") + (p.cusps.certified ? "" : " (uncertified)") +
+             (p.curves.complete() ? "" : "; curves NOT fully decided");
   f->subtitle = "";
   return true;
 }

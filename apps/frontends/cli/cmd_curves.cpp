@@ -142,6 +142,8 @@ int run_curves(const std::vector<std::string>& argv) {
     }
     return stopped_status("curves", product.stopped);
   }
+  // A curve not fully decided is an answer (exit 0): what is undecided is said below and in
+  // curves.json (certified false, undecided, uncertified_reason).
   if (!quiet) {
     const auto& c = product.curves;
     int folds = 0, nodes = 0, isolated = 0;
@@ -163,6 +165,14 @@ int run_curves(const std::vector<std::string>& argv) {
     std::cout << "\n";
     if (!c.certified)
       for (const auto& n : c.notes) std::cout << "  note: " << n << "\n";
+    if (!c.complete() || !product.regions_skipped.empty()) {
+      bool none = false;
+      for (const auto& u : c.undecided) none = none || u.part == "curves";
+      std::cout << (none ? "  NOT certified: the singular curves are not decided (none drawn)\n"
+                         : "  NOT certified: parts of the singular curves are not decided (drawn open there)\n");
+      for (const auto& u : c.undecided) std::cout << "  undecided: " << u.part << ": " << u.reason << "\n";
+      if (!product.regions_skipped.empty()) std::cout << "  undecided: regions: " << product.regions_skipped << "\n";
+    }
     for (const auto& f : written) std::cout << "wrote " << f << "\n";
   }
   return kExitOk;
