@@ -380,3 +380,220 @@ TEST_CASE("curves: bad input exits with status 2", "[curves]") {
   }
   std::filesystem::remove_all(out);
 }
+
+// ---- What the tracing cannot decide is an answer (docs/architecture.md, error policy) ----
+
+namespace {
+
+// det dF of the pose map F(theta1, alpha) = (L2^2, L3^2) in doubles, from the closed-form
+// platform (B1 = L1 (cos theta1, sin theta1), B2 = B1 + d1 u, B3 = B1 + p u + q u_perp,
+// u = (cos alpha, sin alpha)) by central differences: nothing of the engine's equations.
+double pose_map_det(const std::array<double, 6>& g, double L1, double th, double al) {
+  const double a2 = g[0], a3x = g[1], a3y = g[2], d1 = g[3], d2 = g[4], d3 = g[5];
+  const double p = (d1 * d1 + d3 * d3 - d2 * d2) / (2 * d1), q = std::sqrt(std::max(0.0, d3 * d3 - p * p));
+  auto F = [&](double t, double a, double* f2, double* f3) {
+    const double bx = L1 * std::cos(t), by = L1 * std::sin(t), ux = std::cos(a), uy = std::sin(a);
+    const double b2x = bx + d1 * ux, b2y = by + d1 * uy, b3x = bx + p * ux - q * uy, b3y = by + p * uy + q * ux;
+    *f2 = (b2x - a2) * (b2x - a2) + b2y * b2y;
+    *f3 = (b3x - a3x) * (b3x - a3x) + (b3y - a3y) * (b3y - a3y);
+  };
+  const double h = 1e-5;
+  double p2, p3, m2, m3, q2, q3, n2, n3;
+  F(th + h, al, &p2, &p3);
+  F(th - h, al, &m2, &m3);
+  F(th, al + h, &q2, &q3);
+  F(th, al - h, &n2, &n3);
+  return ((p2 - m2) * (q3 - n3) - (p3 - m3) * (q2 - n2)) / (4 * h * h);
+}
+
+const Command& curves_command() {
+  for (const auto& c : commands())
+    if (std::string(c.name) == "curves") return c;
+  FAIL("no curves command");
+  throw 0;
+}
+
+// The events of zein2006 at L1 = 14.98 as the paper's figure and docs/curves.md give them: the
+// folds at -2.97367 and -1.22668, the crossing of alpha = pi at 0, and the seam pi.
+const double kZeinEvents[] = {-2.97367, -1.22668, 0.0, kPi};
+
+bool names_a_zein_event(double theta1) {
+  for (double e : kZeinEvents)
+    if (std::fabs(theta1 - e) < 1e-4) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("curves: a multiple component (a collinear base congruent to a flat platform) is certified false, nothing traced", "[curves]") {
+  // A1 A2 A3 = (0, 0), (2, 0), (1, 0) and B1 B2 B3 with |B1B2| = 2, |B1B3| = |B2B3| = 1: the
+  // platform is the base itself. At alpha = 0 every leg is a translate of leg 1, and det dF
+  // vanishes there to the second order without changing sign: alpha = 0 is a double line of
+  // the singular curve, so Res_t(G, dG/dt) vanishes identically.
+  const std::array<double, 6> gd = {2, 1, 0, 2, 1, 1};
+  for (double th : {0.3, 1.1, 2.0, -2.5}) {
+    INFO("theta1 = " << th);
+    const double near = pose_map_det(gd, 5, th, 0.003), far = pose_map_det(gd, 5, th, 0.03);
+    CHECK(std::fabs(pose_map_det(gd, 5, th, 0)) < 1e-6);
+    CHECK(std::fabs(near) > 1e-5);
+    CHECK(near * pose_map_det(gd, 5, th, -0.003) > 0);  // no sign change across alpha = 0
+    CHECK(near / far == Approx(0.01).epsilon(0.05));     // quadratic in alpha
+  }
+  const Geometry g = geometry({"2", "1", "0", "2", "1", "1"});
+  const SingularCurves c = trace_singular_curves(g, mpq_class(5));
+  CHECK(c.equation == "pose-map-det");
+  CHECK_FALSE(c.certified);
+  CHECK_FALSE(c.complete());
+  REQUIRE(c.undecided.size() == 1);
+  CHECK(c.undecided[0].part == "curves");
+  CHECK(c.undecided[0].reason.find("multiple component") != std::string::npos);
+  CHECK(c.uncertified_reason().find("Res_t(G, dG/dt) vanishes identically") != std::string::npos);
+  CHECK(c.events.empty());
+  CHECK(c.intervals.empty());
+  CHECK(c.arcs.empty());
+  CHECK(curve_chains(c).empty());
+
+  // The product: the cusps are still computed, the regions are not labelled (their boundary is
+  // not known), and the JSON keeps every key and says what is undecided.
+  CurvesRequest req;
+  req.geometry_spec = "2,1,0,2,1,1";
+  req.L1_text = "5";
+  const CurvesProduct p = make_curves(g, mpq_class(5), req);
+  CHECK(p.traced);
+  CHECK(p.cusps_done);
+  CHECK_FALSE(p.regions_done);
+  CHECK(p.regions.empty());
+  CHECK(p.undecided(req) == std::vector<std::string>{"curves", "regions"});
+  json::Writer w;
+  write_curves_json(w, g, req, p);
+  const json::Value d = json::parse(w.str());
+  for (const char* key : {"geometry", "L1", "equation", "certified", "interrupted", "stopped_by_time", "undecided",
+                          "uncertified_reason", "notes", "resultant_degree", "resultant_degree_bound", "events",
+                          "intervals", "joints", "branches", "cusps_certified", "cusps", "regions", "timings_ms"}) {
+    INFO(key);
+    CHECK(d.find(key));
+  }
+  REQUIRE(d.find("certified"));
+  CHECK(d.find("certified")->type == json::Value::Bool);
+  CHECK_FALSE(d.find("certified")->boolean);
+  CHECK(d.find("uncertified_reason")->text.find("multiple component") != std::string::npos);
+  CHECK(d.find("uncertified_reason")->text.find("regions: not labelled") != std::string::npos);
+  CHECK(d.find("branches")->array.empty());
+  // The figures say it too, and show no curve.
+  const plot::Figure jf = joint_figure(g, req, p);
+  CHECK(jf.series[0].lines.empty());
+  CHECK(jf.series[0].legend.find("NOT decided") != std::string::npos);
+
+  // The command answers with exit status 0 (an uncertified answer, as `cusps` does), not 1.
+  const std::string out = (std::filesystem::temp_directory_path() / ("cuspidal_test_curves_multiple_" + std::to_string(getpid()))).string();
+  CHECK(run_guarded(curves_command(), {"--geometry", "2,1,0,2,1,1", "--L1", "5", "--out", out, "--format", "json,csv",
+                                      "--quiet", "--no-progress"}) == 0);
+  const json::Value f = json::parse(slurp(out + "/curves.json"));
+  CHECK_FALSE(f.find("certified")->boolean);
+  std::filesystem::remove_all(out);
+}
+
+TEST_CASE("curves: a fiber not analysed at the precision cap leaves that event undecided, the rest traced", "[curves]") {
+  // zein2006 at L1 = 14.98 with the tracing's precision capped at 48 bits: the scan lines still
+  // solve, the fiber over the fold at theta1 = -1.22668 (its double root) does not.
+  CurveOptions opt;
+  opt.max_prec = 48;
+  const SingularCurves c = trace_singular_curves(geometry(kZein2006), mpq_class(1498, 100), opt);
+  CHECK_FALSE(c.certified);
+  REQUIRE_FALSE(c.undecided.empty());
+  // Every interval is traced, with the branch counts of an independent sign count.
+  REQUIRE(c.intervals.size() == 4);
+  for (const auto& I : c.intervals) {
+    CHECK(I.undecided.empty());
+    CHECK(I.branches == sign_changes(c, 0.5 * (I.theta_lo + I.theta_hi), 4000));
+  }
+  std::set<int> open_events;
+  for (const auto& u : c.undecided) {
+    INFO(u.part << ": " << u.reason);
+    // Only fibers are undecided, each named by its theta1, one of the slice's events.
+    REQUIRE(u.part.rfind("fiber over theta1 = ", 0) == 0);
+    const size_t at = u.part.find("(event ");
+    REQUIRE(at != std::string::npos);
+    const int e = std::stoi(u.part.substr(at + 7));
+    REQUIRE(e >= 0);
+    REQUIRE(e < int(c.events.size()));
+    CHECK(names_a_zein_event(c.events[e].theta1));
+    CHECK(names_a_zein_event(std::stod(u.part.substr(20))));
+    CHECK_FALSE(c.events[e].undecided.empty());
+    CHECK(u.reason.find("48 bits") != std::string::npos);
+    open_events.insert(e);
+  }
+  // The fold at -1.22668 is one of them (a double root needs more bits than a simple one).
+  bool fold = false;
+  for (int e : open_events) fold = fold || std::fabs(c.events[e].theta1 + 1.22668) < 1e-4;
+  CHECK(fold);
+  // No joint over an undecided fiber; the arcs beside it are open there, ending at a scan line
+  // strictly inside their interval; every drawn vertex is still a root of G.
+  for (const auto& j : c.joints) CHECK(open_events.count(j.event) == 0);
+  size_t open_ends = 0, failed = 0, checked = 0;
+  for (const auto& a : c.arcs) {
+    const CurveInterval& I = c.intervals[a.interval];
+    if (open_events.count(I.end_event)) {
+      CHECK(a.end_joint == -1);
+      CHECK(a.vertices.back().theta1 < I.theta_hi);
+      ++open_ends;
+    }
+    if (open_events.count(I.start_event)) {
+      CHECK(a.start_joint == -1);
+      ++open_ends;
+    }
+    for (size_t i = 0; i < a.vertices.size(); i += 5, ++checked) failed += check_vertex(c, a.vertices[i]) == Check::kFailed;
+  }
+  CHECK(open_ends > 0);
+  CHECK(checked > 200);
+  CHECK(failed == 0);
+
+  // The product names the same parts, labels no region, and its JSON marks the event.
+  const Geometry g = geometry(kZein2006);
+  CurvesRequest req;
+  req.geometry_spec = "zein2006";
+  req.L1_text = "14.98";
+  req.max_prec = 48;
+  const CurvesProduct p = make_curves(g, mpq_class(1498, 100), req);
+  const auto undecided = p.undecided(req);
+  REQUIRE(undecided.size() == c.undecided.size() + 1);
+  CHECK(undecided.back() == "regions");
+  CHECK(p.regions.empty());
+  json::Writer w;
+  write_curves_json(w, g, req, p);
+  const json::Value d = json::parse(w.str());
+  CHECK_FALSE(d.find("certified")->boolean);
+  const std::string reason = d.find("uncertified_reason")->text;
+  for (const auto& u : c.undecided) CHECK(reason.find(u.part) != std::string::npos);
+  const auto& events = d.find("events")->array;
+  for (int e : open_events) CHECK(events.at(size_t(e)).find("undecided"));
+  CHECK(!d.find("branches")->array.empty());
+}
+
+TEST_CASE("curves: no scan line solved at the precision cap leaves the intervals undecided, named", "[curves]") {
+  // At 40 bits no root of zein2006's slice is tight enough (2^-40): neither the event fibers nor
+  // any scan line; every part is named, nothing is drawn, and nothing throws.
+  CurveOptions opt;
+  opt.max_prec = 40;
+  const SingularCurves c = trace_singular_curves(geometry(kZein2006), mpq_class(1498, 100), opt);
+  CHECK_FALSE(c.certified);
+  CHECK(c.arcs.empty());
+  CHECK(c.joints.empty());
+  REQUIRE(c.intervals.size() == 4);
+  int intervals = 0;
+  for (const auto& u : c.undecided) {
+    INFO(u.part << ": " << u.reason);
+    if (u.part.rfind("interval theta1 in (", 0) != 0) continue;
+    ++intervals;
+    // Its ends are consecutive events of the slice (or -pi).
+    const double lo = std::stod(u.part.substr(20)), hi = std::stod(u.part.substr(u.part.find(", ") + 2));
+    CHECK((lo == Approx(-kPi) || names_a_zein_event(lo)));
+    CHECK(names_a_zein_event(hi));
+    CHECK(u.reason.find("no scan line could be solved") != std::string::npos);
+  }
+  CHECK(intervals == 4);
+  for (const auto& I : c.intervals) {
+    CHECK(I.branches == -1);
+    CHECK_FALSE(I.undecided.empty());
+  }
+}

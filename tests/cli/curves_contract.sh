@@ -68,7 +68,35 @@ fi
 [ -s "$T/pose/fig2-pose.svg" ] && [ -s "$T/pose/fig2-curves.csv" ] || fail "prefixed files missing"
 [ ! -e "$T/pose/fig2-joint.svg" ] || fail "joint figure written with --space pose"
 
-# 4. Bad input: exit 2, the field named on stderr, nothing written.
+# 4. A curve that cannot be decided is an answer, not an internal error: a collinear base
+# congruent to its flat platform (the platform is the base: alpha = 0 is a double line of the
+# singular curve, Res_t(G, dG/dt) = 0) exits 0 with "certified": false, says what is undecided
+# (the curves, hence the regions) on stdout and in the JSON, and still writes its files.
+set +e
+"$BIN" curves --geometry 2,1,0,2,1,1 --L1 5 --out "$T/multiple" --format json,csv,svg --no-progress \
+  > "$T/multiple.out" 2> "$T/multiple.err"
+rc=$?
+set -e
+[ "$rc" -eq 0 ] || fail "an undecided curve must exit 0, got $rc: $(cat "$T/multiple.err")"
+grep -q '"certified": false' "$T/multiple/curves.json" || fail "curves.json should say \"certified\": false"
+grep -q 'multiple component' "$T/multiple/curves.json" || fail "curves.json should name the multiple component"
+grep -q 'NOT certified' "$T/multiple.out" || fail "stdout should say NOT certified: $(cat "$T/multiple.out")"
+grep -q 'undecided: curves' "$T/multiple.out" || fail "stdout should name the undecided curves"
+[ -s "$T/multiple/joint.svg" ] && [ -s "$T/multiple/pose.svg" ] || fail "the figures of an undecided curve are written"
+if command -v python3 > /dev/null; then
+  python3 - "$T/multiple/curves.json" "$T/all/curves.json" <<'PY' || fail "JSON of an undecided curve"
+import json, sys
+d = json.load(open(sys.argv[1]))
+full = json.load(open(sys.argv[2]))
+assert set(full) - {"inset_regions"} <= set(d), set(full) - set(d)  # every key of a certified answer
+assert d["certified"] is False and d["interrupted"] is False and d["stopped_by_time"] is False
+assert d["undecided"] == ["curves", "regions"], d["undecided"]
+assert "Res_t(G, dG/dt) vanishes identically" in d["uncertified_reason"], d["uncertified_reason"]
+assert d["branches"] == [] and d["regions"] == [] and d["cusps_certified"] is False
+PY
+fi
+
+# 5. Bad input: exit 2, the field named on stderr, nothing written.
 expect2() {
   local field=$1; shift
   set +e

@@ -66,6 +66,17 @@ def test_direct_kinematics_poses_satisfy_the_three_leg_lengths():
             assert B == pytest.approx(tuple(B_reported), rel=1e-9, abs=1e-9)
 
 
+def test_undecided_singular_curve_is_an_answer():
+    # A collinear base congruent to its flat platform: alpha = 0 is a double line of the singular
+    # curve, which the tracing does not decide. An answer (certified False, what is undecided),
+    # not CuspidalError (exit status 1).
+    r = cuspidal.curves("2,1,0,2,1,1", 5)
+    assert r["certified"] is False
+    assert r["undecided"] == ["curves", "regions"]
+    assert "multiple component" in r["uncertified_reason"]
+    assert r["branches"] == [] and r["regions"] == []
+
+
 def test_singular_curve_vertices_are_singular_poses():
     numpy = pytest.importorskip("numpy")
     r = cuspidal.curves("zein2006", "14.98", grid=60)
