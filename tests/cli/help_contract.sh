@@ -36,6 +36,15 @@ done
 version=$(sed -n 's/^project(cuspidal VERSION \([0-9.]*\).*/\1/p' "$src/CMakeLists.txt")
 out=$("$bin" --version); code=$?
 [ $code -eq 0 ] && [ "$out" = "cuspidal $version" ] || { echo "FAIL: --version: exit $code, '$out' (expected $version)"; fail=1; }
+for cmd in cusps design path; do
+  out=$("$bin" $cmd --version); code=$?
+  [ $code -eq 0 ] && [ "$out" = "cuspidal $version" ] || { echo "FAIL: $cmd --version: exit $code, '$out'"; fail=1; }
+done
+# A mistyped command: exit 2 and the nearest command suggested; a far one: no suggestion.
+err=$("$bin" desing 2>&1 >/dev/null); code=$?
+[ $code -eq 2 ] && printf '%s' "$err" | grep -q "did you mean 'design'" || { echo "FAIL: 'desing': exit $code, '$err'"; fail=1; }
+err=$("$bin" xyzzyq 2>&1 >/dev/null)
+printf '%s' "$err" | grep -q "did you mean" && { echo "FAIL: 'xyzzyq' got a suggestion: $err"; fail=1; }
 # Unknown flags and flags given a value they do not take: exit 2, the flag named.
 for args in "cusps --geometry zein2006 --L1 5 --frobnicate" "merge --outpt x a.jsonl" "cusps --geometry zein2006 --L1 5 --json=1"; do
   err=$("$bin" $args 2>&1 >/dev/null); code=$?

@@ -1,4 +1,5 @@
 // cuspidal: certified singularity analysis of planar 3-RPR parallel manipulators.
+#include <algorithm>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -16,6 +17,33 @@ void usage(std::ostream& out) {
          "commands:\n";
   for (const auto& c : cuspidal::commands()) out << "  " << c.name << "  " << c.summary << "\n";
   out << "presets: zein2006, zein2006b (data/presets)\n";
+}
+
+// Levenshtein distance: a mistyped command is answered with the nearest one.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean 'cusps'?)" when one command is within two edits, else "".
+std::string nearest_command(const std::string& typed) {
+  std::string best;
+  size_t best_d = 3;
+  for (const auto& c : cuspidal::commands()) {
+    const size_t d = edit_distance(typed, c.name);
+    if (d < best_d) best_d = d, best = c.name;
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
 }
 
 }  // namespace
@@ -61,9 +89,16 @@ int main(int argc, char** argv) {
     return cuspidal::kExitOk;
   }
   std::vector<std::string> args(argv + 2, argv + argc);
-  for (const auto& c : cuspidal::commands())
-    if (cmd == c.name) return cuspidal::run_guarded(c, args);
-  std::cerr << "cuspidal: unknown command '" << cmd << "'\n";
+  for (const auto& c : cuspidal::commands()) {
+    if (cmd != c.name) continue;
+    // `cuspidal cusps --version` as `cuspidal --version`.
+    if (args.size() == 1 && args[0] == "--version") {
+      std::cout << "cuspidal " << CUSPIDAL_VERSION << "\n";
+      return cuspidal::kExitOk;
+    }
+    return cuspidal::run_guarded(c, args);
+  }
+  std::cerr << "cuspidal: unknown command '" << cmd << "'" << nearest_command(cmd) << "\n";
   usage(std::cerr);
   return cuspidal::kExitBadInput;
 }
