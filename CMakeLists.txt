@@ -161,7 +161,7 @@ Name: cuspidal
 Description: certified cusp points and singular curves of planar 3-RPR parallel manipulators
 Version: @PROJECT_VERSION@
 Cflags: -I${includedir}/cuspidal -I@FLINT_INCLUDE_DIR@/flint -std=c++17
-Libs: -L${libdir} -lcuspidal -lflint-arb -lflint -lmpfr -lgmpxx -lgmp
+Libs: -L${libdir} -Wl,-rpath,${libdir} -lcuspidal -lflint-arb -lflint -lmpfr -lgmpxx -lgmp
 ]=])
 # The prefix is known only at install time: the .pc file is configured then.
 install(CODE "

@@ -28,7 +28,8 @@ export PKG_CONFIG_PATH="$T/prefix/lib/pkgconfig"
 # shellcheck disable=SC2046
 g++ -O1 -o "$T/pc-consumer" "$SRC/tests/install/consumer/main.cpp" $(pkg-config --cflags --libs cuspidal) \
   || fail "the pkg-config consumer does not build"
-out=$(LD_LIBRARY_PATH="$T/prefix/lib" "$T/pc-consumer")
+# No LD_LIBRARY_PATH: the .pc file gives the consumer an RPATH to the prefix.
+out=$("$T/pc-consumer")
 [ "$out" = "6 certified" ] || fail "pkg-config consumer printed '$out'"
 echo "OK: pkg-config consumer: $out"
 
