@@ -8,9 +8,10 @@ packages=(build-essential cmake pkg-config libgmp-dev libmpfr-dev libboost-dev
           nlohmann-json3-dev libcli11-dev
           pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib)
 # What only the tests use: a one-node Slurm and GNU parallel for the cluster recipes
-# (tests/cluster). demo.sh (CUSPIDAL_TARGETS set) does without them.
+# (tests/cluster), sympy to read the exported polynomials back (tests/cli/export_contract.sh).
+# demo.sh (CUSPIDAL_TARGETS set) does without them.
 if [ -z "${CUSPIDAL_TARGETS:-}" ]; then
-  packages+=(slurmctld slurmd slurm-client munge parallel)
+  packages+=(slurmctld slurmd slurm-client munge parallel python3-sympy)
 fi
 missing=()
 for p in "${packages[@]}"; do
