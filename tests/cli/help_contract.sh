@@ -6,7 +6,7 @@ set -u
 bin="$1"; src="$2"
 fail=0
 declare -A flags=(
-  [cusps]="--geometry --L1 --digits --route --threads --json --explain"
+  [cusps]="--geometry --L1 --digits --route --threads --json --explain --export"
   [dk]="--geometry --L --digits --json"
   [curves]="--geometry --L1 --out --space --format --size --inset --view --grid --name --no-regions --quiet"
   [sweep]="--geometry --from --to --method --digits --at-events --slices --step --plot --threads --at --grid --route --tolerance --certify-budget --box-max-boxes --json --csv --no-certify --no-progress"

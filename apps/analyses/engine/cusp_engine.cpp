@@ -80,12 +80,29 @@ class SliceRun {
     }
     rep_.timings_ms.total = ms_since(t_start);
     merge_repeated_reasons();
+    if (options_.keep_polynomials) keep_polynomials();
     return std::move(rep_);
   }
 
  private:
   void step(const char* name, int k) const {
     if (options_.progress) options_.progress(name, k);
+  }
+
+  void keep_polynomials() {
+    SlicePolynomials& p = rep_.polynomials;
+    p.kept = true;
+    p.lambda = s_.lambda;
+    p.curve = eq_.curve2;
+    p.condition = eq_.condition2;
+    p.R = R_;
+    p.Q = q_;
+    for (const auto& F : factors_) {
+      if (!F.removed()) continue;
+      std::string reason;
+      for (size_t k = 0; k < F.loci.size(); ++k) reason += (k ? "; " : "") + eq_.loci[F.loci[k]].reason;
+      p.removed.push_back({F.f, F.multiplicity, reason});
+    }
   }
 
   // One entry per distinct reason, in first-seen order, with how many roots it applies to.
@@ -469,6 +486,7 @@ class SliceRun {
     std::vector<const ZwPoly*> locus_polys;
     for (const auto& L : eq_.loci) locus_polys.push_back(&L.poly);
     if (quotient_by_removed(R_, factors_, s_.field, &q.Q, &q.why, locus_polys)) {
+      if (options_.keep_polynomials) q_ = q.Q;
       q.roots.reset(new KRoots(KPolynomial(q.Q, s_.field)));
       // A quick attempt first; a failure there is usually a repeated factor (a design with a
       // symmetry), which the exact gcd with Q' shows at once instead of raising the precision.
@@ -648,6 +666,7 @@ class SliceRun {
   Route route_ = Route::Paper;
   RouteEquations eq_;
   ZwPoly R_;
+  ZwPoly q_;  // Q, kept only for keep_polynomials
   std::vector<ResultantFactor> factors_;
   std::vector<PointRef> cusps_at_pi_;
   std::vector<RemovedCusp> cusps_on_removed_;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "algebra/quadratic_field.hpp"
+#include "algebra/zw_poly.hpp"
 #include "elimination/route.hpp"
 #include "kinematics/geometry.hpp"
 #include "roots/arb_util.hpp"
@@ -23,6 +24,23 @@ struct CuspOptions {
   // progress report.
   static constexpr int kSteps = 6;
   std::function<void(const std::string& name, int step)> progress;
+  // Keep the slice's exact polynomials in CuspReport::polynomials (`cusps --export`).
+  bool keep_polynomials = false;
+};
+
+// The exact objects of a slice, for export (CuspOptions::keep_polynomials): in the slice's
+// integer scaling (lengths times `lambda`), over Z[w], w^2 = the field's D.
+struct SlicePolynomials {
+  bool kept = false;
+  mpz_class lambda;
+  ZwPoly2 curve, condition;  // the route's curve (Eq. 6 without its special lines, or det dF) and condition, in (t1, t)
+  ZwPoly R, Q;               // Res_t(curve, condition) and its cusp part (empty when Q was not formed)
+  struct Removed {
+    ZPoly f;                 // irreducible over Q (a factor of the norm of R)
+    long multiplicity = 0;
+    std::string reason;
+  };
+  std::vector<Removed> removed;
 };
 
 struct RemovedFactorReport {
@@ -80,6 +98,7 @@ struct CuspReport {
   // a design with a symmetry (base congruent or mirror-congruent to the platform, a collinear
   // base with a flat platform) can share one joint point; count() is of poses.
   int joint_points = 0;
+  SlicePolynomials polynomials;  // only with CuspOptions::keep_polynomials
 };
 
 CuspReport compute_cusps(const Geometry& g, const mpq_class& L1, const std::string& L1_text,

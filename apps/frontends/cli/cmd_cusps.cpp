@@ -7,7 +7,9 @@
 #include "apps/frontends/cli/interrupt.hpp"
 #include "apps/frontends/cli/progress.hpp"
 #include "apps/edges/io/geometry_input.hpp"
+#include "apps/analyses/engine/cusp_export.hpp"
 #include "apps/analyses/engine/cusp_report.hpp"
+#include "apps/edges/files/files.hpp"
 
 namespace cuspidal {
 namespace {
@@ -34,7 +36,7 @@ int run_cusps(const std::vector<std::string>& argv) {
   // thread here, and that time then overlaps the parsing of the flags and the input.
   WorkerPool workers(threads_asked(argv, 2));
   FlagSet flags("cusps");
-  std::string geometry, L1_text, digits, route, threads, timeout_text, progress_flag;
+  std::string geometry, L1_text, digits, route, threads, timeout_text, progress_flag, export_path;
   bool json = false, explain = false, no_progress = false;
   flags.text("--geometry", geometry, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
   flags.text("--L1", L1_text, "the slice's leg length L1, an exact number (14.98, 1498/100)")->required();
@@ -46,8 +48,17 @@ int run_cusps(const std::vector<std::string>& argv) {
   flags.text("--timeout", timeout_text, "seconds before the run stops and reports what is undecided, 0: no limit", "0");
   flags.boolean("--no-progress", no_progress, "no progress report (as --progress none)");
   flags.text("--progress", progress_flag, "auto (a bar on a terminal, else a line every 5 s), bar, lines or none", "auto");
+  flags.text("--export", export_path,
+             "write the slice's exact polynomials (Q, Eq. 6, Eq. 11, R, the removed factors) to FILE: .json, .py "
+             "(sympy), .mpl (Maple) or .m (Mathematica)");
   if (!flags.parse_args(argv)) return kExitOk;
   CuspOptions opt;
+  ExportFormat export_as = ExportFormat::Json;
+  if (!export_path.empty()) {
+    export_as = export_format(export_path, "--export");
+    files::check_output(export_path, "--export");
+    opt.keep_polynomials = true;
+  }
   opt.threads = int_flag(flags, "--threads", threads, 2, 1, 64);
   const Geometry g = resolve_geometry(geometry, "--geometry");
   const mpq_class L1 = parse_leg_length(L1_text, "--L1");
@@ -90,6 +101,11 @@ int run_cusps(const std::vector<std::string>& argv) {
     return stopped_status("cusps", s.why);
   }
   bar.clear();
+  if (!export_path.empty()) {
+    std::string command = "cuspidal cusps";
+    for (const auto& a : argv) command += " " + a;
+    files::write_output_file(export_path, "--export", export_text(cusp_export_document(r, command), export_as));
+  }
   if (json) {
     json::Writer w;
     write_cusp_report_json(w, r, g);
