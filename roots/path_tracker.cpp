@@ -136,6 +136,23 @@ std::string describe_s(int segment, double s) {
   return o.str();
 }
 
+// The legs over the box K of poses (L1 the ball of L1(s) over the step), hulled into the path's
+// leg enclosures: |B1 - A1| = L1 exactly (B1 = L1 e(theta1)), |B2 - A2| and |B3 - A3| from the
+// pose map's legs on K.
+void hull_legs(const PoseShape<R>& k, const R K[2], const R& L1, TrackedPath* out) {
+  const Pose<R> x = pose_at(k, K[0], K[1], L1);
+  const slong prec = K[0].prec();
+  const R* legs[3][2] = {{nullptr, nullptr}, {&x.l2x, &x.l2y}, {&x.l3x, &x.l3y}};
+  for (int i = 0; i < 3; ++i) {
+    Arb len;
+    if (i == 0) arb_set(len.get(), L1.get());
+    else arb_hypot(len.get(), legs[i][0]->get(), legs[i][1]->get(), prec);
+    if (out->has_leg_enclosures) arb_union(out->leg_enclosures[i].get(), out->leg_enclosures[i].get(), len.get(), prec);
+    else out->leg_enclosures[i] = len;
+  }
+  out->has_leg_enclosures = true;
+}
+
 }  // namespace
 
 int det_sign_at(const Geometry& g, const mpq_class& L1, const DkPose& pose) {
@@ -313,6 +330,7 @@ TrackedPath track_polyline(const Geometry& g, const std::vector<std::array<mpq_c
         contract(8);
       }
       out.min_abs_det_normalized = std::min(out.min_abs_det_normalized, nlow);
+      hull_legs(kb, K, Ls[0], &out);
       ++out.steps;
       if (out.steps % sample_every == 0) {
         out.samples.push_back({Ld(sm, 0), Ld(sm, 1), Ld(sm, 2), xm[0], xm[1]});

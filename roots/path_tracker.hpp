@@ -42,6 +42,14 @@ struct TrackedPath {
   // figures: at most kMaxSamples, thinned out as the steps grow.
   static constexpr size_t kMaxSamples = 4096;
   std::vector<std::array<double, 5>> samples;  // L1, L2, L3, theta1, alpha
+  // Certified enclosures of the three legs along the tracked path: the hull over every step of
+  // |B_i - A_i| on the step's Krawczyk image (the box that holds the tracked pose for every s of
+  // the step), mapped through kinematics/pose_map with balls (leg 1: L1(s) over the step, since
+  // |B1 - A1| = L1 by the pose map's construction). They hold the leg lengths of the
+  // tracked motion at every point (which are the polyline's joint values L_i(s): the tracked pose
+  // solves the leg equations), wider than them by the boxes' widths (docs/limits.md).
+  std::array<Arb, 3> leg_enclosures;
+  bool has_leg_enclosures = false;  // false until a step is proved
 };
 
 struct TrackOptions {
