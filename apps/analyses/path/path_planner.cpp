@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <sstream>
 
@@ -69,24 +70,44 @@ bool winding_number(const std::vector<std::array<mpq_class, 3>>& v, const Arb& c
 struct Grid {
   int n = 0;
   std::vector<double> v;   // eq6_normalized at cell centres
-  std::vector<int> label;  // component of the cell's sign (4-neighbours, wrapping)
+  // component of the cell's sign (4-neighbours, wrapping); -1 for a cell outside the limits (a
+  // masked grid: its centre's legs beyond a bound, in doubles: a guide)
+  std::vector<int> label;
   int components = 0;
   double centre(int i) const { return -M_PI + kTwoPi * (i + 0.5) / n; }
   int index(int i, int j) const { return ((i % n + n) % n) * n + ((j % n + n) % n); }
   int cell_of(double a) const { return std::clamp(int(std::floor((wrap(a) + M_PI) / kTwoPi * n)), 0, n - 1); }
 };
 
-Grid make_grid(const PoseShape<double>& k, double L1, int n) {
+// Whether the legs 2 and 3 of a pose lie in their ranges (doubles: the planner's mask, a guide).
+bool legs_inside(const PoseShape<double>& k, double t1, double al, double L1, const JointLimits& limits) {
+  double L[3] = {L1, 0, 0};
+  joint_of(k, t1, al, L1, &L[1], &L[2]);
+  for (int i = 1; i < 3; ++i) {
+    if (!limits.leg[i]) continue;
+    const LegRange& r = *limits.leg[i];
+    if (L[i] < r.lo.get_d() || (r.hi && L[i] > r.hi->get_d())) return false;
+  }
+  return true;
+}
+
+// The pose grid of the slice; with `limits`, masked to the cells whose centre's legs lie inside
+// them (the cells outside belong to no component).
+Grid make_grid(const PoseShape<double>& k, double L1, int n, const JointLimits* limits = nullptr) {
   Grid g;
   g.n = n;
   g.v.resize(size_t(n) * n);
+  std::vector<char> outside(size_t(n) * n, 0);
   for (int i = 0; i < n; ++i) {
     stop_point();  // a row: at most 1024 cells
-    for (int j = 0; j < n; ++j) g.v[g.index(i, j)] = eq6_normalized(k, g.centre(i), g.centre(j), L1);
+    for (int j = 0; j < n; ++j) {
+      g.v[g.index(i, j)] = eq6_normalized(k, g.centre(i), g.centre(j), L1);
+      if (limits) outside[g.index(i, j)] = !legs_inside(k, g.centre(i), g.centre(j), L1, *limits);
+    }
   }
   g.label.assign(size_t(n) * n, -1);
   for (int start = 0; start < n * n; ++start) {
-    if (g.label[start] >= 0) continue;
+    if (g.label[start] >= 0 || outside[start]) continue;
     const bool pos = g.v[start] > 0;
     std::vector<int> stack = {start};
     g.label[start] = g.components;
@@ -96,7 +117,7 @@ Grid make_grid(const PoseShape<double>& k, double L1, int n) {
       const int i = c / n, j = c % n;
       const int nb[4] = {g.index(i + 1, j), g.index(i - 1, j), g.index(i, j + 1), g.index(i, j - 1)};
       for (int d : nb)
-        if (g.label[d] < 0 && (g.v[d] > 0) == pos) {
+        if (g.label[d] < 0 && !outside[d] && (g.v[d] > 0) == pos) {
           g.label[d] = g.components;
           stack.push_back(d);
         }
@@ -115,7 +136,7 @@ int start_cell(const Grid& g, double t1, double al, int sign) {
     for (int di = -r; di <= r; ++di)
       for (int dj = -r; dj <= r; ++dj) {
         const int c = g.index(i0 + di, j0 + dj);
-        if ((g.v[c] > 0 ? 1 : -1) != sign) continue;
+        if (g.label[c] < 0 || (g.v[c] > 0 ? 1 : -1) != sign) continue;
         const double d = di * di + dj * dj;
         if (d < best_d) best_d = d, best = c;
       }
@@ -171,7 +192,44 @@ mpq_class decimal6(double x) {
   return mpq_class(mpz_class(std::to_string(m)), mpz_class(1000000));
 }
 
+// The same, moved onto the range of leg i when the rounding (or the grid's double) put it just
+// beyond a bound: a vertex of a planned path lies in the closed ranges exactly.
+mpq_class decimal6_within(double x, const JointLimits& limits, int i) {
+  mpq_class v = decimal6(x);
+  if (limits.leg[i]) {
+    const LegRange& r = *limits.leg[i];
+    if (v < r.lo) v = r.lo;
+    if (r.hi && v > *r.hi) v = *r.hi;
+  }
+  return v;
+}
+
 }  // namespace
+
+// ---------------------------------------------------------------- the legs along a path
+
+void set_leg_ranges(ModePath* p, const JointLimits& limits, std::string* why) {
+  p->within_limits = true;
+  if (p->vertices.empty()) return;
+  for (int i = 0; i < 3; ++i) {
+    auto leg = [&](const TrackedVertex& v) -> const mpq_class& { return i == 0 ? v.L1 : i == 1 ? v.L2 : v.L3; };
+    p->leg_min[i] = p->leg_max[i] = leg(p->vertices.front());
+    for (const auto& v : p->vertices) {
+      if (leg(v) < p->leg_min[i]) p->leg_min[i] = leg(v);
+      if (leg(v) > p->leg_max[i]) p->leg_max[i] = leg(v);
+    }
+    if (!limits.leg[i]) continue;
+    const LegRange& r = *limits.leg[i];
+    const std::string name = JointLimits::kLegs[i];
+    std::string out;
+    if (p->leg_min[i] < r.lo) out = name + " down to " + exact_decimal_or_fraction(p->leg_min[i]) + " < " + r.lo_text;
+    if (r.hi && p->leg_max[i] > *r.hi)
+      out += (out.empty() ? "" : ", ") + name + " up to " + exact_decimal_or_fraction(p->leg_max[i]) + " > " + r.hi_text;
+    if (out.empty()) continue;
+    p->within_limits = false;
+    if (why) *why += (why->empty() ? "" : ", ") + out;
+  }
+}
 
 // ---------------------------------------------------------------- changing L1 (--free-L1)
 
@@ -204,10 +262,11 @@ int arrival_mode(const ModePath& p, const DkResult& dk) {
 // of the slice L1' between the arrival modes, back along L1), certified as one polyline from I to
 // J; otherwise, or when every candidate fails, an uncertified answer naming what was tried.
 static void join_or_report(const Geometry& g, const PathRequest& req, PathResult* res, int I, int J,
-                    const std::string& in_slice_why) {
+                    const std::string& in_slice_why, bool joined_without_limits = false) {
   if (!req.free_L1) {
     res->unreachable.push_back(
-        {J + 1, false, in_slice_why + "; not proved either way (L1 kept fixed: --free-L1 searches paths changing L1)"});
+        {J + 1, false, in_slice_why + "; not proved either way (L1 kept fixed: --free-L1 searches paths changing L1)",
+         joined_without_limits});
     return;
   }
   const int sI = res->det_sign[I];
@@ -226,6 +285,10 @@ static void join_or_report(const Geometry& g, const PathRequest& req, PathResult
                        std::to_string(std::size(kL1Factors)) + ")",
                    -1);
     tried << (tried.tellp() > 0 ? "; " : "") << "L1' = " << L1p_text << ": ";
+    if (!req.limits.contains(0, L1p)) {
+      tried << "outside the limits L1 in " << req.limits.leg[0]->describe();
+      continue;
+    }
     const DkResult dkp = direct_kinematics(g, L1p, req.L2, req.L3, 20);
     if (!dkp.certified || dkp.on_singular_curve || dkp.poses.size() < 2) {
       tried << dkp.poses.size() << " assembly mode(s)";
@@ -246,11 +309,12 @@ static void join_or_report(const Geometry& g, const PathRequest& req, PathResult
     PathRequest sub;
     sub.L1 = L1p, sub.L2 = req.L2, sub.L3 = req.L3, sub.L1_text = L1p_text;
     sub.from_mode = Ip + 1, sub.to_mode = Jp + 1, sub.grid = req.grid, sub.max_steps = req.max_steps;
+    sub.limits = req.limits;
     const PathResult sr = plan_paths(g, sub);
     if (sr.stopped != StopToken::Why::None) throw Stopped(sr.stopped);
     if (sr.paths.empty()) {
       tried << "modes " << Ip + 1 << ", " << Jp + 1 << " of it not joined in its slice (" << sr.cusps.count()
-            << " cusps)";
+            << " cusps" << (req.limits.any() ? ", within the limits" : "") << ")";
       continue;
     }
     const ModePath& loop = sr.paths.front();
@@ -260,6 +324,12 @@ static void join_or_report(const Geometry& g, const PathRequest& req, PathResult
     ModePath mp = track_polyline(g, poly, res->dk.poses[I], sI, res->dk, J, track);
     if (!mp.certified) {
       tried << "the whole path not certified (" << mp.why << ")";
+      continue;
+    }
+    std::string leaves;
+    set_leg_ranges(&mp, req.limits, &leaves);
+    if (!mp.within_limits) {  // not expected: each of its parts keeps the limits, which are convex
+      tried << "the whole path leaves the limits (" << leaves << ")";
       continue;
     }
     mp.to_mode = J + 1;
@@ -272,7 +342,8 @@ static void join_or_report(const Geometry& g, const PathRequest& req, PathResult
   }
   res->unreachable.push_back({J + 1, false,
                               in_slice_why + "; with --free-L1 tried (L1 -> L1' -> L1 at fixed L2, L3): " +
-                                  tried.str() + "; not proved either way"});
+                                  tried.str() + "; not proved either way",
+                              joined_without_limits});
 }
 
 // ---------------------------------------------------------------- planning
@@ -316,13 +387,19 @@ void plan(const Geometry& g, const PathRequest& req, const DkResult* given_dk, P
   report("planning grid", 0.08);
   const PoseShape<double> k = guide_shape(g);
   const double L1d = req.L1.get_d();
-  const Grid grid = make_grid(k, L1d, req.grid);
+  // With limits on L2 or L3 the grid is masked to the poses inside them (L1 is the slice's, inside
+  // its range); the slice's whole grid is made too when a pair is not joined inside the limits,
+  // to tell whether the limits are what keeps the modes apart.
+  const bool masked = req.limits.restricts(1) || req.limits.restricts(2);
+  const Grid grid = make_grid(k, L1d, req.grid, masked ? &req.limits : nullptr);
   res.aspects_on_grid = grid.components;
+  std::optional<Grid> whole;
 
   const int sI = res.det_sign[I];
   const DkPose& pI = res.dk.poses[I];
   const double tI = mid_double(pI.theta1), aI = mid_double(pI.alpha);
   const std::array<mpq_class, 3> Pq = {req.L1, req.L2, req.L3};
+  const JointLimits none;
   for (; next < targets.size(); ++next) {
     const int J = targets[next];
     const double base = 0.1 + 0.9 * double(next) / double(targets.size()), share = 0.9 / double(targets.size());
@@ -347,102 +424,146 @@ void plan(const Geometry& g, const PathRequest& req, const DkResult* given_dk, P
     const double tJ = mid_double(pJ.theta1), aJ = mid_double(pJ.alpha);
     // the guide's sign at the modes (eq6 has the sign of det J times a fixed constant)
     const int gs = eq6_normalized(k, tI, aI, L1d) > 0 ? 1 : -1;
-    const int ca = start_cell(grid, tI, aI, gs), cb = start_cell(grid, tJ, aJ, gs);
-    std::vector<int> cells;
-    step = "searching the planning grid for " + which;
-    if (ca >= 0 && cb >= 0 && grid.label[ca] == grid.label[cb]) cells = grid_path(grid, ca, cb);
-    step = "answering " + which;
-    if (cells.empty()) {
-      const std::string why = "no non-singular path found on the pose grid of the slice (the modes seem to lie in "
-                              "different connected components of det J != 0 with the same sign)";
+    // A path from mode I to mode J on the grid `gr`, its vertices kept in the ranges of `keep`,
+    // certified: true with *out, or false with *why.
+    auto search = [&](const Grid& gr, const JointLimits& keep, ModePath* out, std::string* why) {
+      const int ca = start_cell(gr, tI, aI, gs), cb = start_cell(gr, tJ, aJ, gs);
+      std::vector<int> cells;
+      step = "searching the planning grid for " + which;
+      if (ca >= 0 && cb >= 0 && gr.label[ca] == gr.label[cb]) cells = grid_path(gr, ca, cb);
+      step = "answering " + which;
+      if (cells.empty()) {
+        *why = &gr != &grid || !masked
+                   ? "no non-singular path found on the pose grid of the slice (the modes seem to lie in different "
+                     "connected components of det J != 0 with the same sign)"
+                   : "no non-singular path found on the pose grid of the slice inside the limits (the modes seem to "
+                     "lie in different connected components of the poses with det J of their sign and the legs "
+                     "inside the limits)";
+        return false;
+      }
+      // the pose path, unwrapped, from mode I to mode J
+      std::vector<std::array<double, 2>> pose = {{tI, aI}};
+      for (int c : cells) {
+        double t = gr.centre(c / gr.n), a = gr.centre(c % gr.n);
+        t += kTwoPi * std::round((pose.back()[0] - t) / kTwoPi);
+        a += kTwoPi * std::round((pose.back()[1] - a) / kTwoPi);
+        pose.push_back({t, a});
+      }
+      {
+        double t = tJ + kTwoPi * std::round((pose.back()[0] - tJ) / kTwoPi);
+        double a = aJ + kTwoPi * std::round((pose.back()[1] - aJ) / kTwoPi);
+        pose.push_back({t, a});
+      }
+      // denser: midpoints, so that the joint chords stay close to the image of the pose path
+      plot::Polyline joint(pose.size());
+      for (size_t i = 0; i < pose.size(); ++i)
+        joint_of(k, pose[i][0], pose[i][1], L1d, &joint[i].first, &joint[i].second);
+      // The tolerance is relative to the loop's own extent in the joint plane (about the design's
+      // size), not to the leg lengths: at L = 10^4 d a share of L would be wider than the loop.
+      double lo[2] = {joint[0].first, joint[0].second}, hi[2] = {lo[0], lo[1]};
+      for (const auto& [x, y] : joint) {
+        lo[0] = std::min(lo[0], x), hi[0] = std::max(hi[0], x);
+        lo[1] = std::min(lo[1], y), hi[1] = std::max(hi[1], y);
+      }
+      const double span = std::max(hi[0] - lo[0], hi[1] - lo[1]);
+      ModePath best;
+      const double tolerances[] = {0.004, 0.0015, 0.0005, 0.0};
+      for (size_t attempt = 0; attempt < std::size(tolerances); ++attempt) {
+        const double tol = tolerances[attempt];
+        // Douglas-Peucker (apps/edges/plot's); none at the last attempt: every point kept. The kept
+        // points are points of the masked path, so the polyline between them stays in the limits
+        // (a box: convex).
+        std::vector<size_t> kept;
+        if (tol > 0) kept = plot::douglas_peucker(joint, tol * span);
+        else
+          for (size_t i = 0; i < joint.size(); ++i) kept.push_back(i);
+        std::vector<std::array<mpq_class, 3>> poly = {Pq};
+        for (size_t i : kept) {
+          if (i == 0 || i + 1 == joint.size()) continue;  // the ends are the joint point itself
+          std::array<mpq_class, 3> v = {req.L1, decimal6_within(joint[i].first, keep, 1),
+                                        decimal6_within(joint[i].second, keep, 2)};
+          if (v != poly.back()) poly.push_back(v);
+        }
+        if (poly.size() < 3) continue;
+        poly.push_back(Pq);
+        step = "tracking the path for " + which;
+        TrackOptions track;
+        track.max_steps = req.max_steps;
+        if (req.progress)
+          track.progress = [&](size_t seg, size_t segs, long steps) {
+            req.progress(which + ": attempt " + std::to_string(attempt + 1) + ", segment " + std::to_string(seg + 1) +
+                             "/" + std::to_string(segs) + ", " + std::to_string(steps) + " certified steps",
+                         base + share * (double(seg) + 1) / double(segs + 1));
+          };
+        ModePath mp = track_polyline(g, poly, pI, sI, res.dk, J, track);
+        step = "answering " + which;
+        mp.to_mode = J + 1;
+        if (mp.certified) {
+          // winding numbers around the slice's cusps (exact vertices, certified cusp balls)
+          mp.winding_certified = res.cusps.certified;
+          for (size_t ci = 0; ci < res.cusps.cusps.size(); ++ci) {
+            int wn = 0;
+            if (!winding_number(poly, res.cusps.cusps[ci].L2, res.cusps.cusps[ci].L3, &wn)) {
+              mp.winding_certified = false;
+              continue;
+            }
+            if (wn != 0)
+              mp.cusps_encircled.push_back(
+                  {int(ci) + 1, wn, mid_double(res.cusps.cusps[ci].L2), mid_double(res.cusps.cusps[ci].L3)});
+          }
+          set_leg_ranges(&mp, req.limits);
+          *out = std::move(mp);
+          return true;
+        }
+        if (best.why.empty() || best.vertices.empty()) best = std::move(mp);
+      }
+      *why = "a path was planned on the pose grid but its certification failed (" + best.why + ")";
+      return false;
+    };
+    ModePath mp;
+    std::string why;
+    if (search(grid, req.limits, &mp, &why)) {
+      if (mp.within_limits) {
+        res.paths.push_back(std::move(mp));
+        continue;
+      }
+      std::string leaves;  // not expected: its vertices are kept in the limits
+      set_leg_ranges(&mp, req.limits, &leaves);
+      why = "the path certified on the masked grid leaves the limits (" + leaves + ")";
+    }
+    if (!masked) {
       join_or_report(g, req, &res, I, J, why);
       continue;
     }
-    // the pose path, unwrapped, from mode I to mode J
-    std::vector<std::array<double, 2>> pose = {{tI, aI}};
-    for (int c : cells) {
-      double t = grid.centre(c / grid.n), a = grid.centre(c % grid.n);
-      t += kTwoPi * std::round((pose.back()[0] - t) / kTwoPi);
-      a += kTwoPi * std::round((pose.back()[1] - a) / kTwoPi);
-      pose.push_back({t, a});
+    // Not joined inside the limits: is it the limits? The slice's whole grid, the vertices free.
+    if (!whole) {
+      step = "building the planning grid without the limits";
+      whole = make_grid(k, L1d, req.grid);
     }
-    {
-      double t = tJ + kTwoPi * std::round((pose.back()[0] - tJ) / kTwoPi);
-      double a = aJ + kTwoPi * std::round((pose.back()[1] - aJ) / kTwoPi);
-      pose.push_back({t, a});
+    ModePath free_path;
+    std::string free_why;
+    const bool joined_free = search(*whole, none, &free_path, &free_why);
+    std::string leaves;
+    if (joined_free) set_leg_ranges(&free_path, req.limits, &leaves);
+    if (joined_free && free_path.within_limits) {  // a path the mask missed, inside the limits after all
+      res.paths.push_back(std::move(free_path));
+      continue;
     }
-    // denser: midpoints, so that the joint chords stay close to the image of the pose path
-    plot::Polyline joint(pose.size());
-    for (size_t i = 0; i < pose.size(); ++i) joint_of(k, pose[i][0], pose[i][1], L1d, &joint[i].first, &joint[i].second);
-    // The tolerance is relative to the loop's own extent in the joint plane (about the design's
-    // size), not to the leg lengths: at L = 10^4 d a share of L would be wider than the loop.
-    double lo[2] = {joint[0].first, joint[0].second}, hi[2] = {lo[0], lo[1]};
-    for (const auto& [x, y] : joint) {
-      lo[0] = std::min(lo[0], x), hi[0] = std::max(hi[0], x);
-      lo[1] = std::min(lo[1], y), hi[1] = std::max(hi[1], y);
-    }
-    const double span = std::max(hi[0] - lo[0], hi[1] - lo[1]);
-    ModePath best;
-    bool done = false;
-    const double tolerances[] = {0.004, 0.0015, 0.0005, 0.0};
-    for (size_t attempt = 0; attempt < std::size(tolerances); ++attempt) {
-      const double tol = tolerances[attempt];
-      // Douglas-Peucker (apps/edges/plot's); none at the last attempt: every point kept
-      std::vector<size_t> kept;
-      if (tol > 0) kept = plot::douglas_peucker(joint, tol * span);
-      else
-        for (size_t i = 0; i < joint.size(); ++i) kept.push_back(i);
-      std::vector<std::array<mpq_class, 3>> poly = {Pq};
-      for (size_t i : kept) {
-        if (i == 0 || i + 1 == joint.size()) continue;  // the ends are the joint point itself
-        std::array<mpq_class, 3> v = {req.L1, decimal6(joint[i].first), decimal6(joint[i].second)};
-        if (v != poly.back()) poly.push_back(v);
-      }
-      if (poly.size() < 3) continue;
-      poly.push_back(Pq);
-      step = "tracking the path for " + which;
-      TrackOptions track;
-      track.max_steps = req.max_steps;
-      if (req.progress)
-        track.progress = [&](size_t seg, size_t segs, long steps) {
-          req.progress(which + ": attempt " + std::to_string(attempt + 1) + ", segment " + std::to_string(seg + 1) +
-                           "/" + std::to_string(segs) + ", " + std::to_string(steps) + " certified steps",
-                       base + share * (double(seg) + 1) / double(segs + 1));
-        };
-      ModePath mp = track_polyline(g, poly, pI, sI, res.dk, J, track);
-      step = "answering " + which;
-      mp.to_mode = J + 1;
-      if (mp.certified) {
-        // winding numbers around the slice's cusps (exact vertices, certified cusp balls)
-        mp.winding_certified = res.cusps.certified;
-        for (size_t ci = 0; ci < res.cusps.cusps.size(); ++ci) {
-          int wn = 0;
-          if (!winding_number(poly, res.cusps.cusps[ci].L2, res.cusps.cusps[ci].L3, &wn)) {
-            mp.winding_certified = false;
-            continue;
-          }
-          if (wn != 0)
-            mp.cusps_encircled.push_back(
-                {int(ci) + 1, wn, mid_double(res.cusps.cusps[ci].L2), mid_double(res.cusps.cusps[ci].L3)});
-        }
-        best = std::move(mp);
-        done = true;
-        break;
-      }
-      if (best.why.empty() || best.vertices.empty()) best = std::move(mp);
-    }
-    if (done) {
-      res.paths.push_back(std::move(best));
-    } else {
-      join_or_report(g, req, &res, I, J,
-                     "a path was planned on the pose grid but its certification failed (" + best.why + ")");
-    }
+    const std::string reason =
+        "inside the joint limits (" + req.limits.describe() + "): " + why + "; without the limits: " +
+        (joined_free ? "a certified path of the slice joins them (" + std::to_string(free_path.vertices.size()) +
+                           " vertices, " + std::to_string(free_path.steps) + " certified steps) but it leaves the limits (" +
+                           leaves + ")"
+                     : free_why);
+    join_or_report(g, req, &res, I, J, reason, joined_free);
   }
 }
 
 }  // namespace
 
 PathResult plan_paths(const Geometry& g, const PathRequest& req, const DkResult* dk) {
+  const mpq_class* point[3] = {&req.L1, &req.L2, &req.L3};
+  for (int i = 0; i < 3; ++i) require_within(req.limits, i, *point[i], exact_decimal_or_fraction(*point[i]), "L");
   const auto t0 = std::chrono::steady_clock::now();
   PathResult res;
   std::vector<int> targets;  // 0-based modes to answer, known once the modes are

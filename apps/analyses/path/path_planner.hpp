@@ -13,6 +13,11 @@
 // parametric Krawczyk proof with det J kept away from 0 with mode I's sign, and must end at mode
 // J. Unreachability is certified when det J has opposite signs at the two modes (every path in
 // the whole joint space crosses det J = 0); otherwise a failure to join is reported uncertified.
+//
+// Joint limits (docs/limits.md): the planning grid is masked to the poses whose legs lie inside
+// the limits, and a path is reported only when the exact joint values of its vertices lie in
+// the closed ranges: along a segment each leg is the affine interpolation of its ends (the
+// tracked pose solves the leg equations at every s), and the box of the limits is convex.
 #pragma once
 #include <gmpxx.h>
 
@@ -26,6 +31,7 @@
 #include "algebra/stop.hpp"
 #include "apps/analyses/engine/cusp_engine.hpp"
 #include "kinematics/geometry.hpp"
+#include "kinematics/joint_limits.hpp"
 #include "roots/arb_util.hpp"
 #include "roots/direct_kinematics.hpp"
 #include "roots/path_tracker.hpp"
@@ -42,6 +48,9 @@ struct PathRequest {
   // Certified steps allowed to one tracked polyline: past them it is reported uncertified (a
   // bound on the time of an ill-conditioned path; the memory does not grow with the steps).
   long max_steps = 200000;
+  // The legs' ranges a path must keep (none: every leg free). The joint point must lie inside
+  // them (plan_paths throws InputError("L") otherwise).
+  JointLimits limits;
   // Where the run is, for a progress report (called on the planning thread, often): a phase's
   // text and the fraction of the run done (negative: as before).
   std::function<void(const std::string& text, double fraction)> progress;
@@ -67,12 +76,20 @@ struct ModePath : TrackedPath {
   // stays in its slice) and the modes I', J' of (L1', L2, L3) at which modes I and J arrive.
   std::string via_L1;
   int via_from_mode = 0, via_to_mode = 0;
+  // The exact range of each leg along the path (L1, L2, L3): the least and the greatest joint
+  // value of its vertices, since along a segment every leg is the affine interpolation of the
+  // segment's ends; and whether every leg's range lies in the request's limits.
+  std::array<mpq_class, 3> leg_min, leg_max;
+  bool within_limits = true;
 };
 
 struct Unreachable {
   int mode = 0;                   // 1-based
   bool certified = false;
   std::string reason;
+  // With limits: a certified path of the slice joins the two modes when the limits are ignored
+  // (it leaves them; the reason says where).
+  bool joined_without_limits = false;
 };
 
 // A mode the run did not answer because a stop request (algebra/stop.hpp: a signal, --timeout)
@@ -100,8 +117,13 @@ struct PathResult {
   bool certified() const;
 };
 
+// The exact least and greatest value of each leg over the path's vertices (leg_min, leg_max)
+// and whether they lie within `limits` (within_limits); *why (when not within): the legs that
+// leave them, e.g. "L2 up to 40.014529 > 30".
+void set_leg_ranges(ModePath* p, const JointLimits& limits, std::string* why = nullptr);
+
 // Throws std::invalid_argument-free: bad input is the caller's business (modes in range, point
-// not singular); see check_path_request. `dk`: the direct kinematics at the joint point when the
+// not singular); see check_path_request. A joint point outside req.limits throws InputError("L"). `dk`: the direct kinematics at the joint point when the
 // caller has it already (else computed). A stop request of the calling thread
 // (algebra/stop.hpp) ends the run with what was decided and the rest `undecided`; it does not
 // throw.
