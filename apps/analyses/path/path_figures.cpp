@@ -6,6 +6,7 @@
 #include "apps/analyses/curves/singular_curves.hpp"
 #include "apps/analyses/engine/cusp_report.hpp"
 #include "apps/edges/io/geometry_input.hpp"
+#include "apps/edges/io/limits_input.hpp"
 #include "apps/edges/plot/plot.hpp"
 #include "kinematics/pose_map.hpp"
 #include "roots/precision.hpp"
@@ -119,6 +120,24 @@ plot::Figure joint_panel(const Geometry& g, const PathRequest& req, const PathRe
   } catch (const std::exception&) {
     // a slice whose curve cannot be traced: the figure shows the paths alone
   }
+  if (req.limits.restricts(1) || req.limits.restricts(2)) {
+    // the joint limits' box in (L2, L3) (an unbounded side drawn past the frame)
+    const double far = 10 * (f.view.x1 - f.view.x0);
+    auto side = [&](int i, bool upper, double open) {
+      if (!req.limits.leg[i]) return upper ? open + far : -far;
+      const LegRange& lr = *req.limits.leg[i];
+      return upper ? (lr.hi ? lr.hi->get_d() : open + far) : lr.lo.get_d();
+    };
+    const double a0 = side(1, false, 0), a1 = side(1, true, f.view.x1), b0 = side(2, false, 0),
+                 b1 = side(2, true, f.view.y1);
+    plot::Series box;
+    box.legend = "joint limits: " + req.limits.describe();
+    box.color = {0.2, 0.2, 0.2};
+    box.width = 1.6;
+    box.dashed = true;
+    box.lines.push_back({{a0, b0}, {a1, b0}, {a1, b1}, {a0, b1}, {a0, b0}});
+    f.series.push_back(std::move(box));
+  }
   int k = 0;
   for (const auto& p : r.paths) {
     plot::Series s;
@@ -198,6 +217,73 @@ plot::Figure motion_panel(const Geometry& g, const PathRequest& req, const PathR
   return f;
 }
 
+// An exact decimal of `sig` significant digits at or beyond v: at or below it (up = false) or at
+// or above it (up = true).
+std::string decimal_outward(const mpq_class& v, int sig, bool up) {
+  if (v == 0) return "0";
+  if (v < 0) {
+    const std::string t = decimal_outward(-v, sig, !up);
+    return "-" + t;
+  }
+  auto pow10 = [](long k) {
+    mpz_class t;
+    mpz_ui_pow_ui(t.get_mpz_t(), 10, (unsigned long)std::labs(k));
+    return k >= 0 ? mpq_class(t) : mpq_class(mpz_class(1), t);
+  };
+  long e = long(std::floor(std::log10(v.get_d())));
+  while (v < pow10(e)) --e;
+  while (v >= pow10(e + 1)) ++e;
+  const mpq_class unit = pow10(e - sig + 1), scaled = v / unit;
+  mpz_class m;
+  if (up) mpz_cdiv_q(m.get_mpz_t(), scaled.get_num_mpz_t(), scaled.get_den_mpz_t());
+  else mpz_fdiv_q(m.get_mpz_t(), scaled.get_num_mpz_t(), scaled.get_den_mpz_t());
+  return exact_decimal_or_fraction(mpq_class(m) * unit);
+}
+
+// The endpoints of a ball, rounded outward to 10 significant digits.
+std::pair<std::string, std::string> ball_bounds(const Arb& x) {
+  Arf lo, hi;
+  arb_get_lbound_arf(lo.get(), x.get(), 128);
+  arb_get_ubound_arf(hi.get(), x.get(), 128);
+  auto exact = [](const Arf& a) {
+    fmpz_t m, e;
+    fmpz_init(m), fmpz_init(e);
+    arf_get_fmpz_2exp(m, e, a.get());
+    mpz_class mm, ee;
+    fmpz_get_mpz(mm.get_mpz_t(), m);
+    fmpz_get_mpz(ee.get_mpz_t(), e);
+    fmpz_clear(m), fmpz_clear(e);
+    mpq_class q(mm);
+    const long k = ee.get_si();
+    mpz_class p2;
+    mpz_ui_pow_ui(p2.get_mpz_t(), 2, (unsigned long)std::labs(k));
+    if (k >= 0) q *= p2;
+    else q /= p2;
+    return q;
+  };
+  return {decimal_outward(exact(lo), 10, false), decimal_outward(exact(hi), 10, true)};
+}
+
+// A bounded robot's path: its legs' exact ranges and the tracker's enclosures of them.
+void write_leg_ranges(json::Writer& w, const ModePath& p) {
+  w.key("within_limits").value(p.within_limits);
+  w.key("leg_ranges").begin_object();
+  for (int i = 0; i < 3; ++i)
+    w.key(JointLimits::kLegs[i])
+        .begin_array()
+        .value(exact_decimal_or_fraction(p.leg_min[i]))
+        .value(exact_decimal_or_fraction(p.leg_max[i]))
+        .end_array();
+  w.end_object();
+  w.key("leg_enclosures").begin_object();
+  if (p.has_leg_enclosures)
+    for (int i = 0; i < 3; ++i) {
+      const auto [lo, hi] = ball_bounds(p.leg_enclosures[i]);
+      w.key(JointLimits::kLegs[i]).begin_array().value(lo).value(hi).end_array();
+    }
+  w.end_object();
+}
+
 }  // namespace
 
 std::string format_lower_bound(double x) {
@@ -244,6 +330,10 @@ void write_path_json(json::Writer& w, const Geometry& g, const PathRequest& req,
   w.key("from_mode").value(req.from_mode);
   if (req.to_mode) w.key("to_mode").value(*req.to_mode);
   w.key("free_L1").value(req.free_L1);
+  if (req.limits.any()) {
+    w.key("limits");
+    write_limits(w, req.limits);
+  }
   w.key("modes").value(int(r.dk.poses.size()));
   w.key("det_signs").begin_array();
   for (int s : r.det_sign) w.value(s);
@@ -278,6 +368,7 @@ void write_path_json(json::Writer& w, const Geometry& g, const PathRequest& req,
       w.value(p.via_to_mode);
       w.end_array();
     }
+    if (req.limits.any()) write_leg_ranges(w, p);
     w.key("vertices").begin_array();
     for (const auto& v : p.vertices) {
       w.begin_object();
@@ -298,6 +389,7 @@ void write_path_json(json::Writer& w, const Geometry& g, const PathRequest& req,
     w.key("mode").value(u.mode);
     w.key("certified").value(u.certified);
     w.key("reason").value(u.reason);
+    if (req.limits.any()) w.key("joined_without_limits").value(u.joined_without_limits);
     w.end_object();
   }
   w.end_array();

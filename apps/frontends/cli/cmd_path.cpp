@@ -1,4 +1,4 @@
-// cuspidal path --geometry G --L L1,L2,L3 --from-mode I [--to-mode J] [--free-L1] [--json]
+// cuspidal path --geometry G --L L1,L2,L3 --from-mode I [--to-mode J] [--free-L1] [--limits SPEC] [--json]
 //               [--plot FILE.svg|.png] [--animate FILE.svg] [--timeout S] [--max-steps N]
 // Non-singular assembly-mode changing motions: which modes of the joint point can be joined
 // without meeting the singular set, each with a certified path (a polyline in joint space along
@@ -32,13 +32,14 @@ int mode_flag(const std::string& flag, const std::string& text) {
 int run_path(const std::vector<std::string>& argv) {
   FlagSet flags("path");
   std::string geometry, L_text, from_text, to_text, plot_file, animate_file, grid_text, timeout_text, steps_text;
-  std::string progress_flag;
+  std::string progress_flag, limits_text;
   bool json = false, free_L1 = false, no_progress = false;
   flags.text("--geometry", geometry, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
   flags.text("--L", L_text, "the joint point L1,L2,L3, exact numbers (14.98,15.38,12)")->required();
   flags.text("--from-mode", from_text, "the starting assembly mode, numbered as dk's poses (1, 2, ...)")->required();
   flags.text("--to-mode", to_text, "the mode to reach (default: every mode)");
   flags.boolean("--free-L1", free_L1, "the path may also change L1 (3-D joint space)");
+  flags.text("--limits", limits_text, std::string(kLimitsHelp) + "; the path keeps every leg inside them");
   flags.boolean("--json", json, "write the paths as JSON");
   flags.text("--plot", plot_file, "figure FILE.svg or FILE.png: the path over the singular curves, the platform's motion");
   flags.text("--animate", animate_file, "animated SVG of the platform's motion along the (first) path");
@@ -56,6 +57,9 @@ int run_path(const std::vector<std::string>& argv) {
   req.from_mode = mode_flag("--from-mode", from_text);
   if (flags.given("--to-mode")) req.to_mode = mode_flag("--to-mode", to_text);
   req.free_L1 = free_L1;
+  if (flags.given("--limits") && limits_text.empty()) throw InputError("--limits", "empty (expected A..B or L1=A..B,L2=C..D,L3=E..F)");
+  req.limits = limits_flag(limits_text, geometry);
+  for (int i = 0; i < 3; ++i) require_within(req.limits, i, point.L[i], point.text[i], "--L");
   req.grid = int_flag(flags, "--grid", grid_text, 192, 32, 1024);
   req.max_steps = int_flag(flags, "--max-steps", steps_text, 200000, 1000, 100000000);
   const double timeout = timeout_flag(flags, "--timeout", timeout_text);
@@ -176,7 +180,9 @@ int run_path(const std::vector<std::string>& argv) {
             << " assembly modes, det J signs:";
   for (int s : r.det_sign) std::cout << " " << (s > 0 ? "+" : s < 0 ? "-" : "?");
   std::cout << "; slice L1 = " << point.text[0] << ": " << r.cusps.count() << " cusps"
-            << (r.cusps.certified ? "" : " (uncertified)") << "\n";
+            << (r.cusps.certified ? "" : " (uncertified)");
+  if (req.limits.any()) std::cout << "; limits: " << req.limits.describe();
+  std::cout << "\n";
   for (const auto& p : r.paths) {
     std::cout << "mode " << req.from_mode << " -> " << p.to_mode << ": certified path, " << p.vertices.size()
               << " vertices, " << p.steps << " certified steps, min |det J| (normalised) >= "
@@ -188,6 +194,13 @@ int run_path(const std::vector<std::string>& argv) {
     if (!p.via_L1.empty())
       std::cout << " of the slice L1' = " << p.via_L1 << " (changes L1: out to L1', mode " << p.via_from_mode
                 << " -> " << p.via_to_mode << " there, back)";
+    if (req.limits.any()) {
+      std::cout << "; legs along it:";
+      for (int i = 0; i < 3; ++i)
+        std::cout << (i ? "," : "") << " " << JointLimits::kLegs[i] << " in [" << exact_decimal_or_fraction(p.leg_min[i])
+                  << ", " << exact_decimal_or_fraction(p.leg_max[i]) << "]";
+      std::cout << (p.within_limits ? " (within the limits)" : " (OUTSIDE the limits)");
+    }
     std::cout << "\n";
   }
   for (const auto& u : r.unreachable)
