@@ -38,25 +38,32 @@ std::vector<RegionLabel> label_regions(const Geometry& g, const mpq_class& L1, c
   };
   // Supercover-like rasterisation: dense steps along each segment, and both cells of a
   // diagonal step, so that two 4-adjacent free cells are never separated by a curve.
+  struct Point {
+    double L2, L3;
+  };
+  std::vector<Point> wall_ends;  // the walls as two-vertex arcs
+  for (const auto& w : opt.walls) wall_ends.insert(wall_ends.end(), {{w[0], w[1]}, {w[2], w[3]}});
+  auto raster = [&](const auto& a, const auto& b) {
+    const int steps = 1 + int(4 * std::max(std::fabs(b.L2 - a.L2) / dx, std::fabs(b.L3 - a.L3) / dy));
+    int pi = 0, pj = 0;
+    cell(a.L2, a.L3, &pi, &pj);
+    set(pi, pj);
+    for (int s = 1; s <= steps; ++s) {
+      const double f = double(s) / steps;
+      int i, j;
+      cell(a.L2 + f * (b.L2 - a.L2), a.L3 + f * (b.L3 - a.L3), &i, &j);
+      if (i != pi && j != pj) { set(pi, j); set(i, pj); }
+      set(i, j);
+      pi = i;
+      pj = j;
+    }
+  };
   for (const auto& arc : c.arcs)
     for (size_t v = 0; v + 1 < arc.vertices.size(); ++v) {
       if ((v & 255) == 0) stop_point();  // algebra/stop.hpp
-      const auto& a = arc.vertices[v];
-      const auto& b = arc.vertices[v + 1];
-      const int steps = 1 + int(4 * std::max(std::fabs(b.L2 - a.L2) / dx, std::fabs(b.L3 - a.L3) / dy));
-      int pi = 0, pj = 0;
-      cell(a.L2, a.L3, &pi, &pj);
-      set(pi, pj);
-      for (int s = 1; s <= steps; ++s) {
-        const double f = double(s) / steps;
-        int i, j;
-        cell(a.L2 + f * (b.L2 - a.L2), a.L3 + f * (b.L3 - a.L3), &i, &j);
-        if (i != pi && j != pj) { set(pi, j); set(i, pj); }
-        set(i, j);
-        pi = i;
-        pj = j;
-      }
+      raster(arc.vertices[v], arc.vertices[v + 1]);
     }
+  for (size_t w = 0; w + 1 < wall_ends.size(); w += 2) raster(wall_ends[w], wall_ends[w + 1]);
   // The lines L2 = 0 and L3 = 0.
   if (x0 <= 0 && W.L2_hi >= 0) {
     const int i = int(std::floor(-x0 / dx));

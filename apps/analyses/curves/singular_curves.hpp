@@ -151,6 +151,9 @@ struct RegionOptions {
   int grid = 400;           // cells per side
   int min_cells = 12;       // smaller components are not labelled
   int dk_digits = 10;
+  // Segments (L2a, L3a, L2b, L3b) that cut the regions like the curves (the box of joint limits:
+  // apps/analyses/curves/curves_limits.hpp).
+  std::vector<std::array<double, 4>> walls;
 };
 
 // Connected components of the complement of the curves (and of L2 = 0, L3 = 0) in the window,
