@@ -8,6 +8,7 @@
 #include <sstream>
 #include <functional>
 
+#include "apps/analyses/curves/curves_limits.hpp"
 #include "apps/analyses/engine/cusp_report.hpp"
 #include "apps/edges/files/files.hpp"
 #include "apps/edges/io/geometry_input.hpp"
@@ -143,6 +144,7 @@ CurvesProduct make_curves(const Geometry& g, const mpq_class& L1, const CurvesRe
     if (req.progress)
       copt.progress = [&](const std::string& name, int k) { report("cusps: " + name, 0.6 + 0.1 * k / CuspOptions::kSteps); };
     p.cusps = compute_cusps(g, L1, req.L1_text, copt);
+    if (req.limits.any()) p.cusp_limits = judge_cusps_within(g, L1, req.L1_text, copt, req.limits, &p.cusps);
     p.cusps_done = true;
     p.timings_ms.cusps = ms_since(t0);
     step = "labelling the regions";
@@ -192,9 +194,11 @@ static void fill_regions(const Geometry& g, const mpq_class& L1, const CurvesReq
   if (req.regions && req.joint) {
     RegionOptions ro;
     ro.grid = req.grid;
+    ro.walls = limits_walls(req.limits, p.joint_view);
     p.regions = label_regions(g, L1, c, p.joint_view, ro);
     if (req.has_inset) {
       ro.grid = std::max(100, req.grid / 2);
+      ro.walls = limits_walls(req.limits, req.inset);
       p.inset_regions = label_regions(g, L1, c, req.inset, ro);
     }
   }
@@ -233,6 +237,7 @@ plot::Figure pose_figure(const Geometry& g, const CurvesRequest& req, const Curv
   m.color = kCusp;
   m.points = cusp_points(p.cusps, false);
   f.markers.push_back(std::move(m));
+  if (req.limits.any()) shade_pose_limits(f, g, parse_exact_number(req.L1_text, "L1"), req.limits);
   return f;
 }
 
@@ -329,6 +334,7 @@ plot::Figure joint_figure(const Geometry& g, const CurvesRequest& req, const Cur
       f.labels.insert(f.labels.end(), inset_labels.begin(), inset_labels.end());
     }
   }
+  if (req.limits.any()) draw_joint_limits(f, req.limits);
   return f;
 }
 
@@ -431,6 +437,7 @@ void write_curves_json(json::Writer& w, const Geometry& g, const CurvesRequest& 
       w.key("assembly_modes").value(r.count);
       w.key("certified").value(r.certified);
       w.key("cells").value(r.cells);
+      if (req.limits.any()) w.key("within_limits").value(region_within_limits(req.limits, r));
       if (!r.note.empty()) w.key("note").value(r.note);
       w.end_object();
     }
@@ -438,6 +445,7 @@ void write_curves_json(json::Writer& w, const Geometry& g, const CurvesRequest& 
   };
   regions("regions", p.regions);
   if (req.has_inset) regions("inset_regions", p.inset_regions);
+  if (req.limits.any()) write_cusps_limits_json(w, req.limits, p.cusp_limits, p.regions);
   w.key("timings_ms").begin_object();
   w.key("trace").raw(num(p.timings_ms.trace, 4));
   w.key("cusps").raw(num(p.timings_ms.cusps, 4));

@@ -8,9 +8,11 @@
 
 #include "algebra/stop.hpp"
 #include "apps/analyses/engine/cusp_engine.hpp"
+#include "apps/analyses/engine/cusp_limits.hpp"
 #include "apps/edges/io/json.hpp"
 #include "apps/analyses/curves/singular_curves.hpp"
 #include "apps/edges/plot/plot.hpp"
+#include "kinematics/joint_limits.hpp"
 
 namespace cuspidal {
 
@@ -26,6 +28,9 @@ struct CurvesRequest {
   int grid = 400;          // region raster
   bool regions = true;
   slong max_prec = precision::kIsolationCap;  // the tracing's precision cap (CurveOptions::max_prec)
+  // The legs' ranges (none: every leg free): the cusps and regions inside them, the box drawn
+  // (apps/analyses/curves/curves_limits.hpp). L1 must lie in its range (the front end checks).
+  JointLimits limits;
   // Where the run is (a step, the fraction done), for a progress report; called on the calling
   // thread.
   std::function<void(const std::string& step, double fraction)> progress;
@@ -35,6 +40,7 @@ struct CurvesProduct {
   SingularCurves curves;
   CuspReport cusps;
   std::vector<RegionLabel> regions, inset_regions;
+  LimitsJudgement cusp_limits;  // with limits: which cusps lie inside them
   JointWindow joint_view;
   struct Timings { double trace = 0, cusps = 0, regions = 0, figures = 0; } timings_ms;
   // A stop request (algebra/stop.hpp: a signal, --timeout) cut the run short while doing

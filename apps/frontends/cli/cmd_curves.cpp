@@ -16,6 +16,7 @@
 #include "apps/edges/io/geometry_input.hpp"
 #include "apps/analyses/engine/cusp_engine.hpp"
 #include "apps/analyses/curves/singular_curves.hpp"
+#include "apps/analyses/curves/curves_limits.hpp"
 #include "apps/analyses/curves/curves_product.hpp"
 #include "apps/edges/plot/plot.hpp"
 
@@ -32,7 +33,7 @@ double parse_double(const std::string& text, const std::string& field) {
 int run_curves(const std::vector<std::string>& argv) {
   FlagSet flags("curves");
   CurvesRequest req;
-  std::string space, formats, size, inset, view, grid, timeout_text, progress_flag;
+  std::string space, formats, size, inset, view, grid, timeout_text, progress_flag, limits_text;
   bool no_regions = false, quiet = false, no_progress = false;
   flags.text("--geometry", req.geometry_spec, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
   flags.text("--L1", req.L1_text, "the slice's leg length L1, an exact number")->required();
@@ -45,6 +46,7 @@ int run_curves(const std::vector<std::string>& argv) {
   flags.text("--grid", grid, "grid of the region labelling, 50 to 2000", "400");
   flags.text("--name", req.name, "file-name prefix of the outputs (default: none)");
   flags.boolean("--no-regions", no_regions, "no region labelling by direct kinematics");
+  flags.text("--limits", limits_text, std::string(kLimitsHelp) + "; the box drawn, the cusps and regions inside it");
   flags.boolean("--quiet", quiet, "no summary on standard output");
   flags.text("--timeout", timeout_text, "seconds before the run stops and reports what is undecided, 0: no limit", "0");
   flags.boolean("--no-progress", no_progress, "no progress report (as --progress none)");
@@ -52,6 +54,10 @@ int run_curves(const std::vector<std::string>& argv) {
   if (!flags.parse_args(argv)) return kExitOk;
   const Geometry g = resolve_geometry(req.geometry_spec, "--geometry");
   const mpq_class L1 = parse_leg_length(req.L1_text, "--L1");
+  if (flags.given("--limits") && limits_text.empty())
+    throw InputError("--limits", "empty (expected A..B or L1=A..B,L2=C..D,L3=E..F)");
+  req.limits = limits_flag(limits_text, req.geometry_spec);
+  require_within(req.limits, 0, L1, req.L1_text, "--L1");
   if (req.out_dir.empty()) throw InputError("--out", "empty directory name");
   if (space != "joint" && space != "pose" && space != "both")
     throw InputError("--space", "expected joint, pose or both, got '" + space + "'");
@@ -161,6 +167,14 @@ int run_curves(const std::vector<std::string>& argv) {
       std::cout << " (modes:";
       for (const auto& r : product.regions) std::cout << " " << (r.count >= 0 ? std::to_string(r.count) : "?");
       std::cout << ")";
+    }
+    if (req.limits.any()) {
+      int inside = 0;
+      for (const auto& r : product.regions) inside += region_within_limits(req.limits, r);
+      std::cout << "; limits " << req.limits.describe() << ": " << product.cusp_limits.count_within << " cusp(s) inside"
+                << (product.cusp_limits.decided() ? "" : " (" + std::to_string(product.cusp_limits.undecided) +
+                                                             " undecided)")
+                << ", " << inside << " region(s) inside";
     }
     std::cout << "\n";
     if (!c.certified)
