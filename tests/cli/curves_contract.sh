@@ -68,6 +68,43 @@ fi
 [ -s "$T/pose/fig2-pose.svg" ] && [ -s "$T/pose/fig2-curves.csv" ] || fail "prefixed files missing"
 [ ! -e "$T/pose/fig2-joint.svg" ] || fail "joint figure written with --space pose"
 
+# 3b. --limits (docs/limits.md): the box on the joint figure, the shading on the pose figure, the
+# cusps and regions inside the box in the JSON; a cusp inside exactly when its L2, L3 (the JSON's
+# own decimals, none near a bound here) lie in the box.
+"$BIN" curves --geometry zein2006 --L1 14.98 --out "$T/lim" --format svg,json --limits L2=5..30,L3=2..28 \
+  > "$T/lim.out" || fail "curves --limits exited $?"
+grep -q "joint limits: L2 in \[5, 30\], L3 in \[2, 28\]" "$T/lim/joint.svg" || fail "joint.svg does not draw the box"
+grep -q "legs outside the joint limits" "$T/lim/pose.svg" || fail "pose.svg does not shade the poses outside"
+grep -q "2 cusp(s) inside" "$T/lim.out" || fail "summary: $(cat "$T/lim.out")"
+python3 - "$T/lim/curves.json" <<'PY' || fail "curves --limits JSON"
+import json, sys
+d = json.load(open(sys.argv[1]))
+err = []
+for k in ("limits", "cusps_within_limits", "cusps_inside_limits", "cusps_within_limits_decided", "regions_inside_limits"):
+    if k not in d: err.append("missing key " + k)
+if not err:
+    if d["limits"] != {"L2": ["5", "30"], "L3": ["2", "28"]}: err.append("limits %r" % d["limits"])
+    inside = lambda x, y: 5 <= x <= 30 and 2 <= y <= 28
+    w = d["cusps_within_limits"]
+    if len(w) != len(d["cusps"]): err.append("one entry per cusp")
+    for c, j in zip(d["cusps"], w):
+        want = "inside" if inside(float(c["L2"]), float(c["L3"])) else "outside"
+        if j["within"] != want: err.append("cusp %d: %s, expected %s" % (j["cusp"], j["within"], want))
+    if d["cusps_inside_limits"] != sum(j["within"] == "inside" for j in w) or d["cusps_inside_limits"] != 2:
+        err.append("cusps_inside_limits %r" % d["cusps_inside_limits"])
+    if d["cusps_within_limits_decided"] is not True: err.append("undecided")
+    for r in d["regions"]:
+        if r.get("within_limits") is not inside(float(r["L2"]), float(r["L3"])): err.append("region %r" % r)
+    if d["regions_inside_limits"] != sum(r["within_limits"] for r in d["regions"]): err.append("regions_inside_limits")
+for e in err: print("FAIL:", e, file=sys.stderr)
+sys.exit(1 if err else 0)
+PY
+# without --limits: none of these keys
+"$BIN" curves --geometry zein2006 --L1 14.98 --out "$T/nolim" --format json --space joint --no-regions --quiet ||
+  fail "curves without limits"
+! grep -q '"limits"\|within_limits' "$T/nolim/curves.json" || fail "limits keys without --limits"
+
+
 # 4. A curve that cannot be decided is an answer, not an internal error: a collinear base
 # congruent to its flat platform (the platform is the base: alpha = 0 is a double line of the
 # singular curve, Res_t(G, dG/dt) = 0) exits 0 with "certified": false, says what is undecided
@@ -118,5 +155,9 @@ expect2 --format --geometry zein2006 --L1 14.98 --out "$T/bad" --format ''
 expect2 --size --geometry zein2006 --L1 14.98 --out "$T/bad" --size big
 expect2 --inset --geometry zein2006 --L1 14.98 --out "$T/bad" --inset 1,2,3
 expect2 --frobnicate --geometry zein2006 --L1 14.98 --out "$T/bad" --frobnicate 1
+for spec in 30..5 -1..5 L4=1..2 abc "L3=4..3" ""; do
+  expect2 --limits --geometry zein2006 --L1 14.98 --out "$T/bad" --limits "$spec"
+done
+expect2 --L1 --geometry zein2006 --L1 14.98 --out "$T/bad" --limits L1=15..20
 [ ! -e "$T/bad" ] || fail "bad input must not create the output directory"
 echo "curves contract: ok"

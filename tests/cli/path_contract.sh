@@ -133,5 +133,62 @@ done
   bad "near the self-motion point: exit non-zero: $(cat "$tmp/err")"
 python3 -c "import json,sys; d=json.load(open('$tmp/near.json')); sys.exit(0 if d['modes'] >= 2 else 1)" ||
   bad "near the self-motion point: fewer than two modes"
+
+# Joint limits (docs/limits.md): zein2006 at (14.98, 17.106, 18.792), mode 2 -> 3. Inside
+# L2 <= 35 a certified path, every vertex and the reported leg ranges inside the box, the
+# tracker's leg enclosures around the ranges; inside L2 <= 30 not joined, with the reason.
+Q=14.98,17.106,18.792
+"$BIN" path --geometry zein2006 --L $Q --from-mode 2 --to-mode 3 --limits L2=0..35 --json --plot "$tmp/lim.svg" \
+  >"$tmp/lim.json" 2>"$tmp/err" || bad "path --limits exited non-zero: $(cat "$tmp/err")"
+"$BIN" path --geometry zein2006 --L $Q --from-mode 2 --to-mode 3 --limits L2=0..30 --json >"$tmp/lim30.json" \
+  2>"$tmp/err" || bad "path --limits L2=0..30 exited non-zero: $(cat "$tmp/err")"
+"$BIN" path --geometry zein2006 --L $Q --from-mode 2 --to-mode 3 --json >"$tmp/nolim.json" 2>"$tmp/err" ||
+  bad "path without limits exited non-zero: $(cat "$tmp/err")"
+python3 - "$tmp/lim.json" "$tmp/lim30.json" "$tmp/nolim.json" <<'PY' || fail=1
+import json, sys
+from fractions import Fraction as F
+d, d30, free = (json.load(open(f)) for f in sys.argv[1:4])
+err = []
+if d.get("limits") != {"L2": ["0", "35"]}: err.append("limits %r" % d.get("limits"))
+if len(d["paths"]) != 1: err.append("L2 <= 35: %d paths" % len(d["paths"]))
+for p in d["paths"]:
+    for k in ("within_limits", "leg_ranges", "leg_enclosures"):
+        if k not in p: err.append("path lacks " + k)
+    if p.get("within_limits") is not True: err.append("within_limits %r" % p.get("within_limits"))
+    for x in p["vertices"]:
+        if not F(0) <= F(x["L2"]) <= F(35): err.append("vertex L2 = %s outside [0, 35]" % x["L2"])
+    for i, leg in enumerate(("L1", "L2", "L3")):
+        lo, hi = (F(t) for t in p["leg_ranges"][leg])
+        vs = [F(x[leg]) for x in p["vertices"]]
+        if (lo, hi) != (min(vs), max(vs)): err.append("leg_ranges %s %r, vertices [%s, %s]" % (leg, p["leg_ranges"][leg], min(vs), max(vs)))
+        elo, ehi = (F(t) for t in p["leg_enclosures"][leg])
+        if not (elo <= lo and hi <= ehi): err.append("leg_enclosures %s %r do not hold %r" % (leg, p["leg_enclosures"][leg], p["leg_ranges"][leg]))
+    if F(p["leg_ranges"]["L2"][1]) > 35: err.append("L2 range beyond 35")
+if d30["paths"]: err.append("L2 <= 30: a path")
+u = d30["unreachable"]
+if len(u) != 1 or u[0]["certified"] is not False or u[0].get("joined_without_limits") is not True or "L2 up to" not in u[0]["reason"]:
+    err.append("L2 <= 30: unreachable %r" % u)
+if d30["certified"] is not False: err.append("L2 <= 30: certified")
+# without limits: none of the keys of the bounded robot
+if "limits" in free or any(k in p for p in free["paths"] for k in ("within_limits", "leg_ranges", "leg_enclosures")):
+    err.append("keys of --limits without --limits")
+if free["paths"] and max(F(x["L2"]) for x in free["paths"][0]["vertices"]) <= 35:
+    err.append("the path without limits keeps L2 <= 35: the box does not test the mask")
+for e in err: print("path_contract: FAIL:", e)
+sys.exit(1 if err else 0)
+PY
+grep -q "joint limits: L2 in \[0, 35\]" "$tmp/lim.svg" || bad "the figure does not draw the joint limits"
+# The geometry file's "limits", and --limits overriding it.
+printf '{"a2": "15.91", "a3x": "0", "a3y": "10", "d1": "17.04", "d2": "16.54", "d3": "20.84", "limits": {"L2": ["0", "30"]}}' >"$tmp/g.json"
+"$BIN" path --geometry "$tmp/g.json" --L $Q --from-mode 2 --to-mode 3 | grep -q "limits: L2 in \[0, 30\]" ||
+  bad "the geometry file's limits are not used"
+"$BIN" path --geometry "$tmp/g.json" --L $Q --from-mode 2 --to-mode 3 --limits L2=0..35 | grep -q "mode 2 -> 3: certified path" ||
+  bad "--limits does not override the geometry file's"
+# Bad limits: exit 2 naming --limits; a joint point outside them: exit 2 naming --L.
+for spec in 30..5 -1..5 L4=1..2 abc "L2=1..2,L2=3..4" ""; do
+  check2 --limits --geometry zein2006 --L $Q --from-mode 2 --limits "$spec"
+done
+check2 --L --geometry zein2006 --L $Q --from-mode 2 --limits L2=0..17
+check2 --L --geometry zein2006 --L $Q --from-mode 2 --limits L1=15..20
 [ $fail -eq 0 ] && echo "path_contract: all checks passed"
 exit $fail
