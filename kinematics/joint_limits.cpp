@@ -15,6 +15,13 @@ std::string JointLimits::describe() const {
   return s.empty() ? "none" : s;
 }
 
+std::string JointLimits::spec() const {
+  std::string s;
+  for (int i = 0; i < 3; ++i)
+    if (leg[i]) s += (s.empty() ? "" : ",") + std::string(kLegs[i]) + "=" + leg[i]->lo_text + ".." + leg[i]->hi_text;
+  return s;
+}
+
 void require_within(const JointLimits& limits, int i, const mpq_class& x, const std::string& x_text,
                     const std::string& field) {
   if (limits.contains(i, x)) return;

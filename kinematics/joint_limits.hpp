@@ -30,6 +30,8 @@ struct JointLimits {
   bool contains(int i, const mpq_class& x) const { return !leg[i] || leg[i]->contains(x); }
   // "L1 in [5, 30], L2 in [0, 40]" (free legs left out; "none" when no leg is bounded).
   std::string describe() const;
+  // The --limits text that gives these limits back: "L1=5..30,L3=0..inf" ("" when none).
+  std::string spec() const;
 };
 
 // InputError(field) when x is outside leg i's range (a slice's L1 outside its range is refused).
