@@ -15,6 +15,7 @@
 #include <flint/fmpz_poly.h>
 #include <flint/fmpz_poly_factor.h>
 #include <flint/nmod_poly.h>
+#include <flint/nmod_poly_factor.h>
 #include <mag.h>
 
 #include <utility>
@@ -73,6 +74,7 @@ CUSPIDAL_OWNER_TRAITS(ArbPolyTraits, arb_poly_struct, arb_poly)
 CUSPIDAL_OWNER_TRAITS(AcbPolyTraits, acb_poly_struct, acb_poly)
 CUSPIDAL_OWNER_TRAITS(ArfTraits, arf_struct, arf)
 CUSPIDAL_OWNER_TRAITS(MagTraits, mag_struct, mag)
+CUSPIDAL_OWNER_TRAITS(NmodPolyFactorTraits, nmod_poly_factor_struct, nmod_poly_factor)
 
 // FLINT has no fmpz_poly_factor_swap. The struct holds its storage through pointers (and an
 // fmpz, itself a word that may point), so exchanging the structs exchanges the objects.
@@ -97,6 +99,7 @@ using AcbPoly = Owner<owner_traits::AcbPolyTraits>;
 using Arf = Owner<owner_traits::ArfTraits>;          // an arbitrary-precision float
 using Mag = Owner<owner_traits::MagTraits>;          // an upper bound (Arb's radius type)
 using FmpzPolyFactor = Owner<owner_traits::FmpzPolyFactorTraits>;
+using NmodPolyFactor = Owner<owner_traits::NmodPolyFactorTraits>;  // factors over Z/pZ, each with its modulus
 
 // Owners whose init takes a parameter, so Owner<Traits> cannot hold them. Same rule: init in
 // the constructor, clear in the destructor.

@@ -115,59 +115,118 @@ struct Interval {
   Arb ball;
 };
 
-// False when f certainly has no rational root: f mod l has no root in F_l for a prime l that
-// does not divide its leading coefficient (a rational root p/q would reduce to one). True means
-// "maybe": then each real root is tested exactly (rational_root_at).
-bool may_have_rational_root(const ZPoly& f) {
-  if (f.degree() <= 1) return true;
-  mp_limb_t l = 1000003;
-  for (int tried = 0; tried < 12; ++tried) {
-    l = n_nextprime(l, 1);
-    if (fmpz_fdiv_ui(f.get()->coeffs + f.degree(), l) == 0) continue;
-    NmodPoly fl(l), xl(l), g(l), finv(l), x(l);
-    fmpz_poly_get_nmod_poly(fl.get(), f.get());
-    // gcd(f, x^l - x): the product of f's linear factors over F_l.
-    const slong n = fl.get()->length;
-    nmod_poly_reverse(finv.get(), fl.get(), n);
-    nmod_poly_inv_series(finv.get(), finv.get(), n);
-    nmod_poly_powmod_x_ui_preinv(xl.get(), l, fl.get(), finv.get());
-    nmod_poly_set_coeff_ui(x.get(), 1, 1);
-    nmod_poly_sub(xl.get(), xl.get(), x.get());
-    nmod_poly_gcd(g.get(), xl.get(), fl.get());
-    if (nmod_poly_degree(g.get()) <= 0) return false;
-  }
-  return true;
+// gcd(f mod l, x^l - x): the product of the distinct linear factors of f over F_l (l prime, not
+// dividing the leading coefficient of f).
+NmodPoly linear_part_mod(const ZPoly& f, mp_limb_t l) {
+  NmodPoly fl(l), xl(l), g(l), finv(l), x(l);
+  fmpz_poly_get_nmod_poly(fl.get(), f.get());
+  const slong n = fl.get()->length;
+  nmod_poly_reverse(finv.get(), fl.get(), n);
+  nmod_poly_inv_series(finv.get(), finv.get(), n);
+  nmod_poly_powmod_x_ui_preinv(xl.get(), l, fl.get(), finv.get());
+  nmod_poly_set_coeff_ui(x.get(), 1, 1);
+  nmod_poly_sub(xl.get(), xl.get(), x.get());
+  nmod_poly_gcd(g.get(), xl.get(), fl.get());
+  return g;
 }
 
-// The real root of f (square-free, degree >= 2) in the ball x, exactly, if it is rational. A
-// rational root p/q in lowest terms has q | lc(f), so q <= |lc|; two rationals with denominators
-// at most |lc| differ by at least 1/lc^2. Once the enclosure is narrower than that, the simplest
-// rational inside it is the only candidate, and an exact evaluation decides.
-bool rational_root_at(const ZPoly& f, const Arb& x, mpq_class* root) {
-  const mpz_class lc = f.coeff(f.degree());
-  Arb r;
-  arb_set(r.get(), x.get());
-  mpq_class lo, hi;
-  ball_endpoints(r, &lo, &hi);
-  const long magnitude = long(mpz_sizeinbase(ceil_q(abs(hi) + 1).get_mpz_t(), 2));
-  const slong bits = slong(2 * mpz_sizeinbase(lc.get_mpz_t(), 2) + magnitude + 8);
-  if (!refine_real_root(f, &r, bits)) return false;  // not a simple root in x: not ours to decide
-  ball_endpoints(r, &lo, &hi);
-  Fmpq l, h, mid;
-  fmpq_set_mpq(l.get(), lo.get_mpq_t());
-  fmpq_set_mpq(h.get(), hi.get_mpq_t());
-  if (lo == hi) fmpq_set(mid.get(), l.get());
-  else fmpq_simplest_between(mid.get(), l.get(), h.get());
-  Fmpq v;
-  fmpz_poly_evaluate_fmpq(v.get(), f.get(), mid.get());
-  if (!fmpq_is_zero(v.get())) return false;
-  fmpq_get_mpq(root->get_mpq_t(), mid.get());
-  return true;
+// f at x modulo m (Horner, reduced at each step), into *out in [0, m).
+void evaluate_mod(fmpz_t out, const ZPoly& f, const fmpz_t x, const fmpz_t m) {
+  fmpz_zero(out);
+  for (slong i = f.degree(); i >= 0; --i) {
+    fmpz_mul(out, out, x);
+    fmpz_add(out, out, f.get()->coeffs + i);
+    fmpz_mod(out, out, m);
+  }
+}
+
+// The rational roots of f (square-free, degree >= 2, f(0) != 0), exactly, found by algebra
+// alone: how close they lie to each other or to other roots plays no part. A root p/q in lowest
+// terms has p | f(0) and q | lc(f), and reduces modulo a prime l not dividing lc(f) to a root of
+// f mod l. Modulo a prime where every root of f mod l is simple, Hensel's lifting carries each
+// root to the modulus l^(2^k) > 2 |f(0)| |lc(f)|, where rational reconstruction has at most one
+// answer with |p| <= |f(0)| and 0 < q <= |lc(f)|; an exact evaluation accepts it or not. A prime
+// where f mod l has no root at all proves that f has no rational root; of the first primes tried,
+// the one with the fewest roots is lifted (every rational root is among them).
+std::vector<mpq_class> rational_roots(const ZPoly& f) {
+  const fmpz* lc = f.get()->coeffs + f.degree();
+  const fmpz* c0 = f.get()->coeffs;
+  if (f.degree() < 2 || fmpz_is_zero(c0)) throw std::logic_error("real roots: rational roots of a polynomial with the root 0");
+  constexpr int kTries = 12;
+  const ZPoly df = f.derivative();
+  std::vector<mp_limb_t> best;  // the roots of f modulo best_l, each simple
+  mp_limb_t l = 1000003, best_l = 0;
+  // Ends: a prime with no root, or kTries primes tried and one of them fit to lift. Only the
+  // primes dividing lc(f) disc(f) are unfit (finitely many), so a fit one comes.
+  for (int tried = 0; tried < kTries || best_l == 0; ++tried) {
+    l = n_nextprime(l, 1);
+    if (fmpz_fdiv_ui(lc, l) == 0) continue;
+    const NmodPoly g = linear_part_mod(f, l);
+    if (nmod_poly_degree(g.get()) <= 0) return {};
+    if (best_l != 0 && nmod_poly_degree(g.get()) >= slong(best.size())) continue;
+    NmodPolyFactor linear;
+    nmod_poly_roots(linear.get(), g.get(), 0);
+    NmodPoly dfl(l);
+    fmpz_poly_get_nmod_poly(dfl.get(), df.get());
+    std::vector<mp_limb_t> roots;
+    bool simple = true;
+    for (slong k = 0; k < linear.get()->num && simple; ++k) {
+      // The monic factor x - r.
+      const mp_limb_t r = nmod_neg(nmod_poly_get_coeff_ui(linear.get()->p + k, 0), dfl.get()->mod);
+      simple = nmod_poly_evaluate_nmod(dfl.get(), r) != 0;
+      roots.push_back(r);
+    }
+    if (!simple) continue;  // l divides the discriminant: a root there cannot be lifted
+    best = std::move(roots);
+    best_l = l;
+  }
+  Fmpz N, D, bound;
+  fmpz_abs(N.get(), c0);
+  fmpz_abs(D.get(), lc);
+  fmpz_mul(bound.get(), N.get(), D.get());
+  fmpz_mul_2exp(bound.get(), bound.get(), 1);
+  std::vector<mpq_class> out;
+  for (const mp_limb_t r : best) {
+    Fmpz x, m, v, dv;
+    fmpz_set_ui(x.get(), r);
+    fmpz_set_ui(m.get(), best_l);
+    while (fmpz_cmp(m.get(), bound.get()) <= 0) {
+      // Newton's step modulo m^2: x - f(x) / f'(x), f'(x) a unit (it is one modulo l).
+      fmpz_mul(m.get(), m.get(), m.get());
+      evaluate_mod(v.get(), f, x.get(), m.get());
+      evaluate_mod(dv.get(), df, x.get(), m.get());
+      if (!fmpz_invmod(dv.get(), dv.get(), m.get())) throw std::logic_error("real roots: a simple root modulo l did not lift");
+      fmpz_mul(v.get(), v.get(), dv.get());
+      fmpz_sub(x.get(), x.get(), v.get());
+      fmpz_mod(x.get(), x.get(), m.get());
+    }
+    Fmpq q, value;
+    if (!fmpq_reconstruct_fmpz_2(q.get(), x.get(), m.get(), N.get(), D.get())) continue;
+    fmpz_poly_evaluate_fmpq(value.get(), f.get(), q.get());
+    if (!fmpq_is_zero(value.get())) continue;
+    mpq_class root;
+    fmpq_get_mpq(root.get_mpq_t(), q.get());
+    out.push_back(root);
+  }
+  return out;
+}
+
+// The ball handed out with a rational root r found in the enclosure `around` of f's root: r
+// itself, rounded at a precision where the ball still lies inside `around` (so that, like the
+// enclosure, it holds no other root of f), or `around` when no such rounding is found.
+Arb rational_ball(const mpq_class& r, const Arb& around) {
+  const slong start = std::max<slong>(64, arb_rel_accuracy_bits(around.get()) + 64);
+  for (slong prec = start; prec <= 4 * start; prec = precision::next(prec)) {
+    Arb b = ball(r, prec);
+    if (arb_contains(around.get(), b.get())) return b;
+  }
+  return around;
 }
 
 // The positive real roots of one square-free element at `prec` bits; false when a real ball
 // still contains 0 (more precision needed). Rational roots come out exact (lo == hi), whatever
-// the degree of the element: a count at a critical value needs an exact L1.
+// the degree of the element and however close its roots are: a count at a critical value
+// needs an exact L1.
 bool isolate_positive(const ZPoly& f, slong prec, std::vector<Interval>* out, int index) {
   if (f.degree() == 1) {
     const mpq_class r(-f.coeff(0), f.coeff(1));
@@ -176,20 +235,28 @@ bool isolate_positive(const ZPoly& f, slong prec, std::vector<Interval>* out, in
   }
   const Isolation iso = isolate_squarefree(f, prec);
   if (!iso.ok()) throw std::logic_error("real roots: " + iso.why);
-  const bool maybe_rational = may_have_rational_root(f);
+  std::vector<mpq_class> rational;
+  for (const mpq_class& r : rational_roots(f))
+    if (r > 0) rational.push_back(r);
+  size_t placed = 0;
   for (size_t k = 0; k < iso.roots.size(); ++k) {
     if (!iso.real[k]) continue;
+    const Arb x = real_part(iso.roots[k]);
     mpq_class lo, hi;
-    ball_endpoints(real_part(iso.roots[k]), &lo, &hi);
+    ball_endpoints(x, &lo, &hi);
     if (hi <= 0) continue;
     if (lo <= 0) return false;
-    mpq_class exact;
-    if (maybe_rational && rational_root_at(f, real_part(iso.roots[k]), &exact)) {
-      out->push_back({exact, exact, index, ball(exact, 64)});
+    // The ball holds exactly one root of f: a rational root inside it is that root.
+    const auto exact = std::find_if(rational.begin(), rational.end(),
+                                    [&](const mpq_class& r) { return lo <= r && r <= hi; });
+    if (exact != rational.end()) {
+      out->push_back({*exact, *exact, index, rational_ball(*exact, x)});
+      ++placed;
       continue;
     }
-    out->push_back({lo, hi, index, real_part(iso.roots[k])});
+    out->push_back({lo, hi, index, x});
   }
+  if (placed != rational.size()) throw std::logic_error("real roots: a rational root outside every real root's ball");
   return true;
 }
 

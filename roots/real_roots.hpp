@@ -3,7 +3,9 @@
 // isolated by Arb's certified complex root finder (all roots in disjoint balls, the real ones
 // exactly real), then widened to short decimal endpoints that still exclude every other real
 // root. Roots of distinct basis elements are distinct numbers, so their intervals are made
-// disjoint by raising the precision. Each root carries the input polynomials that vanish there.
+// disjoint by raising the precision. The rational roots are found by algebra (Hensel's lifting
+// modulo a prime, rational reconstruction, an exact check) and come back exact, however close
+// they lie to other roots. Each root carries the input polynomials that vanish there.
 #pragma once
 #include <gmpxx.h>
 
@@ -21,7 +23,8 @@ struct LabelledRoot {
   std::vector<int> of;   // indices of the input polynomials it is a root of
   long degree = 0;       // degree of the basis polynomial (square-free, over Q) it is a root of
   int basis = -1;
-  Arb ball;              // the root's certified enclosure (exact for a rational root)
+  Arb ball;              // the root's certified enclosure, with no other root of its basis element in it
+                         // (for a rational root: the value, rounded inside the isolation's enclosure)
 };
 
 struct PositiveRoots {

@@ -4,6 +4,7 @@
 // GMP rationals (tests/exact_poly.hpp) to hold exactly one root of each input it names and none
 // of the others, with no positive root left out.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <random>
 
 #include "exact_poly.hpp"
@@ -43,14 +44,23 @@ size_t check_exactly(const std::vector<ZPoly>& inputs, const PositiveRoots& r) {
     }
     CHECK(of == x.of);
     CHECK_FALSE(of.empty());
+    mpq_class blo, bhi;
+    ball_endpoints(x.ball, &blo, &bhi);
     if (x.lo < x.hi) {
       // The ball lies in the interval and holds the root.
-      mpq_class blo, bhi;
-      ball_endpoints(x.ball, &blo, &bhi);
       CHECK(blo >= x.lo);
       CHECK(bhi <= x.hi);
       if (!of.empty()) CHECK(sturm[size_t(of[0])].count_closed(blo, bhi) == 1);
+    } else {
+      // A rational root's ball holds the root itself.
+      CHECK(blo <= x.lo);
+      CHECK(x.hi <= bhi);
     }
+    // Whatever the root, its ball holds no other root of its basis element (what a caller that
+    // refines it needs, e.g. a RealRootOf).
+    REQUIRE(x.basis >= 0);
+    REQUIRE(size_t(x.basis) < r.basis.size());
+    CHECK(Sturm(squarefree(from_z(r.basis[size_t(x.basis)]))).count_closed(blo, bhi) == 1);
   }
   // No positive root left out: the square-free part of the product has as many roots in
   // (0, bound] as there are intervals.
@@ -173,14 +183,13 @@ TEST_CASE("real roots: roots very close together are separated, within one input
   }
 }
 
-// A known defect (reported with issue 25, item 7): the header promises that rational roots come
-// out exact whatever the degree of the element, but two rational roots close together in one
-// input come back as intervals. refine_simple_root evaluates f at no more than prec + 32 bits,
-// which the cancellation among large coefficients eats: on 10^10 x^2 - 20000000001 x + 10000000001
-// = (x - 1)(10^10 x - 10^10 - 1) the interval Newton step never contracts the isolation's ball
-// around 1 + 10^-10, so rational_root_at gives up. The intervals are still certified (the test
-// above checks them); only their exactness is lost. [!mayfail] until the module is fixed.
-TEST_CASE("real roots: two rational roots close together in one input both come back exact", "[real_roots][!mayfail]") {
+// Reported with issue 25, item 7: two rational roots close together in one input came back as
+// intervals. Their exactness hung on numerics: each real ball was refined (interval Newton, its
+// working precision then fixed at prec + 32 bits) until it was narrower than 1/lc^2, which the
+// cancellation among large coefficients prevented. Rational roots are now found by algebra alone
+// (Hensel's lifting modulo a prime and rational reconstruction, roots/real_roots.cpp), and how
+// close they are plays no part.
+TEST_CASE("real roots: two rational roots close together in one input both come back exact", "[real_roots]") {
   for (const unsigned k : {8u, 10u, 20u, 30u}) {
     CAPTURE(k);
     mpz_class e;
@@ -199,6 +208,65 @@ TEST_CASE("real roots: two rational roots close together in one input both come 
         CHECK(r.roots[i].lo == p);
         CHECK(r.roots[i].hi == p);
       }
+    }
+  }
+}
+
+// The same class by another route: the roots are planted (a fixed seed chooses them), spread
+// over several clusters and inputs, beside irrational roots; the answers are checked against
+// the planted values and by exact Sturm counts (check_exactly).
+TEST_CASE("real roots: clusters of rational roots within 1e-12 and rational roots beside irrational ones come back "
+          "exact", "[real_roots]") {
+  mpz_class e12, e30;
+  mpz_ui_pow_ui(e12.get_mpz_t(), 10, 12);
+  mpz_ui_pow_ui(e30.get_mpz_t(), 10, 30);
+  std::mt19937_64 rng(cuspidal_test::seed(4417));
+  for (int round = 0; round < 6; ++round) {
+    CAPTURE(round);
+    std::vector<ZPoly> inputs(1 + rng() % 2, zpoly({1}));
+    std::vector<mpq_class> planted;
+    auto plant = [&](const mpq_class& v, size_t input) {
+      mpq_class p = v;
+      p.canonicalize();
+      inputs[input] = inputs[input] * root_at(p.get_num(), p.get_den());
+      if (std::find(planted.begin(), planted.end(), p) == planted.end()) planted.push_back(p);
+    };
+    // Two clusters of three rational roots: within 1e-12 of each other at the scale of the
+    // centre, with denominators other than powers of ten, and one at a spacing of 1e-30.
+    for (int c = 0; c < 2; ++c) {
+      const mpq_class centre(long(1 + rng() % 40), long(1 + rng() % 9));
+      const mpz_class& scale = c == 0 ? e12 : e30;
+      for (long j : {0L, 1L, 3L}) plant(centre + mpq_class(j, 7 * scale), rng() % inputs.size());
+    }
+    // A rational root beside an irrational one: sqrt(n) and its decimal truncations at 12 and at
+    // 30 digits (the roots of x^2 - n and of 10^k x - floor(10^k sqrt n)), in one input.
+    const long n = 2 + long(rng() % 5) * 3;  // 2, 5, 8, 11, 14: not squares
+    const size_t with_sqrt = rng() % inputs.size();
+    inputs[with_sqrt] = inputs[with_sqrt] * zpoly({-n, 0, 1});
+    for (const mpz_class* scale : {&e12, &e30}) {
+      mpz_class t;
+      mpz_sqrt(t.get_mpz_t(), mpz_class(n * *scale * *scale).get_mpz_t());
+      plant(mpq_class(t, *scale), with_sqrt);
+    }
+    const PositiveRoots r = positive_real_roots(inputs, 10);
+    check_exactly(inputs, r);
+    for (const mpq_class& p : planted) {
+      CAPTURE(p.get_str());
+      int found = 0;
+      for (const auto& x : r.roots) found += x.lo == p && x.hi == p;
+      CHECK(found == 1);
+    }
+    // sqrt(n) itself is the one root that is not exact.
+    int intervals = 0;
+    for (const auto& x : r.roots) intervals += x.lo < x.hi;
+    CHECK(intervals == 1);
+    // Two threads: the same answer.
+    const PositiveRoots two = positive_real_roots(inputs, 10, 2);
+    REQUIRE(two.roots.size() == r.roots.size());
+    for (size_t k = 0; k < r.roots.size(); ++k) {
+      CHECK(two.roots[k].lo == r.roots[k].lo);
+      CHECK(two.roots[k].hi == r.roots[k].hi);
+      CHECK(two.roots[k].of == r.roots[k].of);
     }
   }
 }
