@@ -332,8 +332,12 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
         if (x.lo == x.hi) continue;
         const mpq_class left = k > 0 ? all[k - 1].hi : mpq_class(0);
         const mpq_class right = k + 1 < all.size() ? all[k + 1].lo : x.hi * 2 + 1;
-        // Granularity: 10^-digits relative, or the ball's own width when that is wider.
+        // Granularity: 10^-digits relative, or the ball's own width when that is wider; finer
+        // only as a neighbour requires. A step of at most a tenth of the gap to the nearer
+        // neighbour always fits (the ends move outwards by less than a step), however close
+        // the neighbour is.
         const long e0 = std::max(floor_log10(x.hi - x.lo), floor_log10(x.lo) - digits);
+        const long e_fits = floor_log10(std::min(x.lo - left, right - x.hi)) - 1;
         for (long e = e0;; --e) {
           const mpq_class step = pow10(e);
           const mpq_class lo = mpq_class(floor_q(x.lo / step)) * step, hi = mpq_class(ceil_q(x.hi / step)) * step;
@@ -342,7 +346,7 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
             x.hi = hi;
             break;
           }
-          if (e < e0 - 60) break;  // keep the ball's own endpoints
+          if (e <= e_fits) throw std::logic_error("real roots: a decimal step below the gap to a neighbour does not fit");
         }
       }
       for (const auto& x : all) {

@@ -271,6 +271,31 @@ TEST_CASE("real roots: clusters of rational roots within 1e-12 and rational root
   }
 }
 
+TEST_CASE("real roots: an interval next to a root far closer than the digits asked still has short decimal ends",
+          "[real_roots]") {
+  // sqrt 2 beside its decimal truncation at k digits: the interval of sqrt 2 must exclude a root
+  // 10^-k away. Its ends were once left at the ball's own dyadic ends (hundreds of digits) when
+  // the neighbour was more than 60 decimals finer than the digits asked.
+  for (const unsigned k : {40u, 80u, 150u}) {
+    CAPTURE(k);
+    mpz_class e, t;
+    mpz_ui_pow_ui(e.get_mpz_t(), 10, k);
+    mpz_sqrt(t.get_mpz_t(), mpz_class(2 * e * e).get_mpz_t());
+    const std::vector<ZPoly> inputs = {zpoly({-2, 0, 1}) * root_at(t, e)};
+    const PositiveRoots r = positive_real_roots(inputs, 10);
+    REQUIRE(check_exactly(inputs, r) == 2);
+    CHECK(r.roots[0].lo == r.roots[0].hi);
+    mpq_class truncation(t, e);
+    truncation.canonicalize();
+    CHECK(r.roots[0].lo == truncation);
+    const LabelledRoot& x = r.roots[1];
+    CAPTURE(x.lo.get_str(), x.hi.get_str());
+    REQUIRE(x.lo < x.hi);
+    CHECK(short_decimal(x.lo, long(k) + 4));
+    CHECK(short_decimal(x.hi, long(k) + 4));
+  }
+}
+
 TEST_CASE("real roots: the digits asked are honoured: relative width about 10^-digits, short decimal endpoints",
           "[real_roots]") {
   const std::vector<ZPoly> inputs = {zpoly({-2, 0, 1}), zpoly({-3, 0, 0, 1}), zpoly({-1, -1, 0, 0, 0, 1}),
