@@ -3,12 +3,15 @@
 
 #include <flint/fmpz_poly_factor.h>
 #include <flint/nmod_poly.h>
+#include <flint/nmod_poly_factor.h>
 #include <flint/ulong_extras.h>
 
 #include <chrono>
 #include <stdexcept>
 
 #include "algebra/parallel.hpp"
+#include "algebra/stop.hpp"
+#include "elimination/quotient.hpp"
 #include "elimination/resultant.hpp"
 #include "roots/precision.hpp"
 #include "roots/univariate_kernel.hpp"
@@ -134,6 +137,139 @@ long divide_out_of_parts(ZwPoly* P, const ZPoly& c) {
   return e2;
 }
 
+// How often f divides R over K (both parts), at most `at_most` times.
+long multiplicity_in(const ZwPoly& R, const ZPoly& f, long at_most) {
+  if (at_most <= 0) return 0;
+  ZwPoly q = R;
+  long m = at_most;
+  for (ZPoly* part : {&q.a, &q.b})
+    if (!part->is_zero()) m = part->divide_out(f, m);
+  return m;
+}
+
+// P(x + s w) over Z[w].
+ZwPoly shifted(const ZwPoly& P, long s, const QuadraticField& K) {
+  ZwPoly step;  // x + s w
+  step.a.set_coeff(1, 1);
+  step.b.set_coeff(0, s);
+  ZwPoly acc;
+  for (long i = P.degree(); i >= 0; --i) {
+    acc = mul(acc, step, K.D());
+    acc.a.set_coeff(0, acc.a.coeff(0) + P.a.coeff(i));
+    acc.b.set_coeff(0, acc.b.coeff(0) + P.b.coeff(i));
+  }
+  return acc;
+}
+
+// False when f (irreducible over Q, of even degree) certainly stays irreducible over K. Modulo a
+// prime p that is inert in K (D not a square modulo p) and keeps f square-free of its degree,
+// a split f = c g conj(g) has irreducible factors of even degree only: the Frobenius maps the
+// roots of g to those of conj(g) and back, so each of its orbits is of even length. A factor of
+// odd degree there proves that f does not split. True: none among the primes tried (f may split).
+bool may_split_over_K(const ZPoly& f, const QuadraticField& K) {
+  constexpr int kInertPrimes = 12;
+  const slong n = f.degree();
+  int inert = 0;
+  for (ulong p = UWORD(1) << 20; inert < kInertPrimes;) {
+    p = n_nextprime(p, 1);
+    const ulong d = mpz_fdiv_ui(K.D().get_mpz_t(), p);
+    if (d == 0 || n_jacobi_unsigned(d, p) != -1 || fmpz_fdiv_ui(fmpz_poly_lead(f.get()), p) == 0) continue;
+    NmodPoly fp(p);
+    fmpz_poly_get_nmod_poly(fp.get(), f.get());
+    nmod_poly_make_monic(fp.get(), fp.get());
+    if (!nmod_poly_is_squarefree(fp.get())) continue;
+    ++inert;
+    NmodPolyFactor by_degree;
+    std::vector<slong> degrees(size_t(n) + 1);
+    slong* degrees_ptr = degrees.data();
+    nmod_poly_factor_distinct_deg(by_degree.get(), fp.get(), &degrees_ptr);
+    for (slong i = 0; i < by_degree.get()->num; ++i)
+      if (degrees[size_t(i)] % 2 == 1) return false;
+  }
+  return true;
+}
+
+// The K-factor g of f (irreducible over Q) with f = c g conj(g) when f splits over K; zero when
+// f is irreducible over K. Trager's method: for a shift s with N(h) square-free, h = f(x + s w),
+// the irreducible factors of N(h) over Q are the norms of h's irreducible factors over K, one
+// each, and gcd_K(h, p) is the factor under p; g is that factor shifted back. The answer is
+// checked: N(g) is a rational multiple of f.
+ZwPoly split_over_K(const ZPoly& f, const QuadraticField& K) {
+  const long n = f.degree();
+  // N(f(x + s w)) = f(x + s sqrt D) f(x - s sqrt D) has a multiple root only where two roots of f
+  // differ by 2 s sqrt D: at most n (n - 1) / 2 values of s.
+  for (long s = 1; s <= n * n + 1; ++s) {
+    stop_point();
+    const ZwPoly h = shifted(ZwPoly{f, ZPoly()}, s, K);
+    const ZPoly N = norm(h, K);
+    if (!fmpz_poly_is_squarefree(N.get())) continue;
+    FmpzPolyFactor fac;
+    fmpz_poly_factor(fac.get(), N.get());
+    if (fac.get()->num == 1) return ZwPoly();
+    if (fac.get()->num != 2) throw std::logic_error("resultant factor: an irreducible factor with more than two factors over K");
+    ZwPoly p;
+    fmpz_poly_set(p.a.get(), fac.get()->p + 0);
+    const ZwPoly g = shifted(gcd_over_K(h, p, K), -s, K);
+    const ZPoly Ng = norm(g, K);
+    const mpz_class lf = f.coeff(n), lg = Ng.degree() == n ? Ng.coeff(n) : mpz_class(0);
+    if (2 * g.degree() != n || !(f * lg == Ng * lf))
+      throw std::logic_error("resultant factor: a K-factor found by Trager's method is no factor");
+    return g;
+  }
+  throw std::logic_error("resultant factor: no shift with a square-free norm");
+}
+
+// The K-factors of R above an irreducible factor f of N(R), exponent E there, with f^m | R
+// exactly (m < 0: found here), each as an entry with its numbers (no roots, no loci yet): see
+// the header for the cases.
+std::vector<ResultantFactor> k_factors_above(const ZPoly& f, long E, long m, const ZwPoly& R,
+                                             const QuadraticField& K) {
+  const long n = f.degree();
+  auto entry = [&](bool divides_R, long mult, ZwPoly g) {
+    ResultantFactor F;
+    F.f = f;
+    F.exponent_in_norm = E;
+    F.divides_R = divides_R;
+    F.degree_over_K = divides_R ? n : n / 2;
+    F.multiplicity = mult;
+    F.k_factor = std::move(g);
+    return F;
+  };
+  std::vector<ResultantFactor> out;
+  if (K.is_rational()) {
+    out.push_back(entry(true, E, ZwPoly()));
+    return out;
+  }
+  if (m < 0) m = multiplicity_in(R, f, E / 2);
+  if (2 * m > E) throw std::logic_error("resultant factor: f^m divides R but not N(R) to the power 2m");
+  if (m == 0) {
+    // R holds one of g, conj(g) alone (f irreducible over K would divide R).
+    out.push_back(entry(false, E, ZwPoly()));
+    return out;
+  }
+  ZwPoly g;
+  long a = m;
+  if (2 * m == E) {
+    // Irreducible over K (multiplicity m), or g and conj(g) both to the power m.
+    if (n % 2 == 0 && may_split_over_K(f, K)) g = split_over_K(f, K);
+    if (g.is_zero()) {
+      out.push_back(entry(true, m, ZwPoly()));
+      return out;
+    }
+  } else {
+    // f splits: after f^m, R still holds one of g, conj(g) (E - 2m more times).
+    ZwPoly rest = R;
+    for (ZPoly* part : {&rest.a, &rest.b})
+      if (!part->is_zero() && part->divide_out(f, m) != m) throw std::logic_error("resultant factor: f^m does not divide R");
+    g = gcd_with_rational(f, rest, K);
+    if (2 * g.degree() != n) throw std::logic_error("resultant factor: the K-factor left after f^m has the wrong degree");
+    a = E - m;
+  }
+  out.push_back(entry(false, a, g));
+  out.push_back(entry(false, m, conjugate(g)));
+  return out;
+}
+
 }  // namespace
 
 bool ensure_platform_roots(ResultantFactor* F, const ZwPoly& R, const QuadraticField& K, slong root_prec,
@@ -148,7 +284,9 @@ bool ensure_platform_roots(ResultantFactor* F, const ZwPoly& R, const QuadraticF
     for (auto& r : F->roots) r.this_platform = true;
     return true;
   }
-  const PolynomialAtRoots R_at_roots(KPolynomial(R, K), F->f, PolynomialAtRoots::DividesNorm{});
+  // R holds both K-factors of f: the entry's own K-factor decides (f | N(g) as well).
+  const ZwPoly& on = F->k_factor.is_zero() ? R : F->k_factor;
+  const PolynomialAtRoots R_at_roots(KPolynomial(on, K), F->f, PolynomialAtRoots::DividesNorm{});
   for (size_t k = 0; k < F->roots.size(); ++k) {
     FactorRootRef root(F, k);
     const RootZero on_R = R_at_roots.is_zero_at(root);
@@ -177,7 +315,7 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
   struct Piece {
     ZPoly f;
     long exponent;
-    int divides_R;
+    long in_R;  // f^in_R | R exactly, the highest such power (-1: not known yet)
   };
   std::vector<Piece> pieces;
   const bool rational = K.is_rational();
@@ -202,7 +340,7 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
     rest = norm(reduced, K);
     for (size_t i = 0; i < candidates.size(); ++i)
       if (const long e = (rational ? 1 : 2) * in_parts[i] + divide_out(&rest, candidates[i]))
-        pieces.push_back({candidates[i], e, in_parts[i] > 0 ? 1 : 0});
+        pieces.push_back({candidates[i], e, in_parts[i]});
   }
   if (rest.degree() > 0 && opt.lazy_kept_factors) {
     ResultantFactor F;
@@ -219,10 +357,10 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
     }
   }
   st.factor_ms += ms_since(t0);
-  // Each piece on its own (shared out when threads > 1): its factor, the loci it lies on, its
-  // roots. The outcomes are then taken in order up to the first failure, as one thread would.
+  // Each piece on its own (shared out when threads > 1): its K-factors, the loci each lies on,
+  // their roots. The outcomes are then taken in order up to the first failure, as one thread would.
   struct Outcome {
-    ResultantFactor F;
+    std::vector<ResultantFactor> Fs;
     bool loci_ok = true, roots_ok = true;
     std::string why;
     double loci_ms = 0, isolate_ms = 0;
@@ -230,54 +368,60 @@ bool split_resultant(const ZwPoly& R, const QuadraticField& K, const std::vector
   std::vector<Outcome> outcomes(pieces.size());
   parallel_for(opt.threads, pieces.size(), [&](size_t i) {
     Outcome& out = outcomes[i];
-    ResultantFactor& F = out.F;
-    F.f = pieces[i].f;
-    F.exponent_in_norm = pieces[i].exponent;
-    F.divides_R = rational || (pieces[i].divides_R >= 0 ? pieces[i].divides_R == 1 : divides_exactly(F.f, R));
-    F.degree_over_K = F.divides_R ? F.f.degree() : F.f.degree() / 2;
-    F.multiplicity = (F.divides_R && !rational) ? F.exponent_in_norm / 2 : F.exponent_in_norm;
-    auto t = Clock::now();
-    // Loci: f | L exactly when f divides R; otherwise f | N(L) and L(r) = 0 at a platform root.
-    for (size_t j = 0; j < loci.size(); ++j) {
-      const Locus& L = loci[j];
-      if (F.divides_R) {
-        if (divides_exactly(F.f, L.poly)) F.loci.push_back(int(j));
-        continue;
+    out.Fs = k_factors_above(pieces[i].f, pieces[i].exponent, pieces[i].in_R, R, K);
+    for (size_t e = 0; e < out.Fs.size(); ++e) {
+      ResultantFactor& F = out.Fs[e];
+      auto t = Clock::now();
+      // Loci: f | L exactly when the K-factor is f; otherwise f | N(L) and L(r) = 0 at a platform root.
+      for (size_t j = 0; j < loci.size(); ++j) {
+        const Locus& L = loci[j];
+        if (F.divides_R) {
+          if (divides_exactly(F.f, L.poly)) F.loci.push_back(int(j));
+          continue;
+        }
+        if (!L.norm.divisible_by(F.f)) continue;
+        if (!(out.loci_ok = ensure_platform_roots(&F, R, K, opt.root_prec, &out.why))) break;
+        // f | N(L): L vanishes at all of this platform's roots or at none (its K-factor is
+        // irreducible over K), so one of them decides; undecided, the factor stays (never a
+        // wrong removal).
+        size_t platform_root = 0;
+        while (platform_root < F.roots.size() && !F.roots[platform_root].this_platform) ++platform_root;
+        if (platform_root == F.roots.size()) continue;
+        FactorRootRef root(&F, platform_root);
+        const PolynomialAtRoots L_at_roots(KPolynomial(L.poly, K), F.f, PolynomialAtRoots::DividesNorm{});
+        if (L_at_roots.is_zero_at(root).zero) F.loci.push_back(int(j));
       }
-      if (!L.norm.divisible_by(F.f)) continue;
-      if (!(out.loci_ok = ensure_platform_roots(&F, R, K, opt.root_prec, &out.why))) break;
-      // f | N(L): L vanishes at all of this platform's roots or at none (f is irreducible), so
-      // one of them decides; undecided, the factor stays (never a wrong removal).
-      size_t platform_root = 0;
-      while (platform_root < F.roots.size() && !F.roots[platform_root].this_platform) ++platform_root;
-      if (platform_root == F.roots.size()) continue;
-      FactorRootRef root(&F, platform_root);
-      const PolynomialAtRoots L_at_roots(KPolynomial(L.poly, K), F.f, PolynomialAtRoots::DividesNorm{});
-      if (L_at_roots.is_zero_at(root).zero) F.loci.push_back(int(j));
-    }
-    out.loci_ms = ms_since(t);
-    if (!out.loci_ok) return;
-    if (F.removed()) {
-      F.check = F.divides_R ? "exact division: the factor divides the locus polynomial"
-                            : "the factor divides the locus's norm, and the locus vanishes at this platform's roots "
-                              "(certified nonzero conjugate)";
-    }
-    // Removed factors' real roots are re-examined; kept ones are isolated here unless the
-    // caller isolates Q over K itself.
-    if (F.removed() || !opt.lazy_kept_roots) {
-      t = Clock::now();
-      out.roots_ok = ensure_platform_roots(&F, R, K, opt.root_prec, &out.why);
-      out.isolate_ms = ms_since(t);
+      out.loci_ms += ms_since(t);
+      if (!out.loci_ok) {
+        out.Fs.resize(e);  // as one thread would leave them: the entries before the failure
+        return;
+      }
+      if (F.removed()) {
+        F.check = F.divides_R ? "exact division: the factor divides the locus polynomial"
+                              : "the factor divides the locus's norm, and the locus vanishes at this platform's roots "
+                                "(certified nonzero conjugate)";
+      }
+      // Removed factors' real roots are re-examined; kept ones are isolated here unless the
+      // caller isolates Q over K itself.
+      if (F.removed() || !opt.lazy_kept_roots) {
+        t = Clock::now();
+        out.roots_ok = ensure_platform_roots(&F, R, K, opt.root_prec, &out.why);
+        out.isolate_ms += ms_since(t);
+        if (!out.roots_ok) {
+          out.Fs.resize(e + 1);
+          return;
+        }
+      }
     }
   });
   for (auto& out : outcomes) {
     st.loci_ms += out.loci_ms;
     st.isolate_ms += out.isolate_ms;
+    for (auto& F : out.Fs) factors->push_back(std::move(F));
     if (!out.loci_ok) {
       *why = out.why;
       return false;
     }
-    factors->push_back(std::move(out.F));
     if (!out.roots_ok) {
       *why = out.why;
       return false;
@@ -296,16 +440,13 @@ bool factor_kept(const ZwPoly& R, const QuadraticField& K, std::vector<Resultant
     // were divided out), classified against R by the same code.
     FmpzPolyFactor fac;
     fmpz_poly_factor(fac.get(), rest.get());
-    const bool rational = K.is_rational();
     for (slong k = 0; k < fac.get()->num; ++k) {
-      ResultantFactor F;
-      fmpz_poly_set(F.f.get(), fac.get()->p + k);
-      F.exponent_in_norm = fac.get()->exp[k];
-      F.divides_R = rational || divides_exactly(F.f, R);
-      F.degree_over_K = F.divides_R ? F.f.degree() : F.f.degree() / 2;
-      F.multiplicity = (F.divides_R && !rational) ? F.exponent_in_norm / 2 : F.exponent_in_norm;
-      if (!opt.lazy_kept_roots && !ensure_platform_roots(&F, R, K, opt.root_prec, why)) return false;
-      factors->push_back(std::move(F));
+      ZPoly f;
+      fmpz_poly_set(f.get(), fac.get()->p + k);
+      for (ResultantFactor& F : k_factors_above(f, fac.get()->exp[k], -1, R, K)) {
+        if (!opt.lazy_kept_roots && !ensure_platform_roots(&F, R, K, opt.root_prec, why)) return false;
+        factors->push_back(std::move(F));
+      }
     }
     return true;
   }

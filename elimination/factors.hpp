@@ -1,12 +1,17 @@
 // The split R = prod P_i^a_i * Q of a resultant R in K[t1], K = Q(w), done over Q on the norm
-// N(R) = R conj(R) (FLINT's factoring), then brought back to K:
-//  - an irreducible factor f of N(R) either divides R itself (f is irreducible over K, and its
-//    multiplicity in R is half its exponent in N(R)), or f = g conj(g) with g | R irreducible
-//    over K of degree deg f / 2 (multiplicity = exponent); which roots of f are roots of R
-//    (this platform) and which of conj(R) (the mirror platform) is decided by certified
-//    evaluation of conj(R) at the roots;
-//  - a factor is removed only when the engine proves that it divides a locus: a polynomial
-//    whose roots are known not to be cusps of the equation pair (a named reason).
+// N(R) = R conj(R) (FLINT's factoring), then brought back to K. An irreducible factor f of
+// N(R), with exponent E there and f^m the highest power dividing R exactly, is either
+//  - irreducible over K: then f | R, E = 2m and f is one K-factor of multiplicity m; or
+//  - f = g conj(g) (up to a constant) with g irreducible over K of degree deg f / 2, R holding
+//    g^a conj(g)^b: E = a + b and m = min(a, b). With m = 0, R holds g alone (multiplicity E);
+//    with m > 0 both are K-factors of R, each its own entry with its multiplicity (E > 2m says
+//    so at once; E = 2m leaves "irreducible over K" or "a = b" to a test of whether f splits
+//    over K: an inert prime where f has a factor of odd degree proves it does not, Trager's
+//    norm factoring decides otherwise).
+//  Which roots of f are roots of R (this platform) and which of conj(R) (the mirror platform)
+//  is decided by certified evaluation at the roots (of R, or of the entry's own K-factor).
+//  A factor is removed only when the engine proves that it divides a locus: a polynomial whose
+//  roots are known not to be cusps of the equation pair (a named reason).
 #pragma once
 #include <string>
 #include <vector>
@@ -34,12 +39,18 @@ struct FactorRoot {
   bool this_platform = false;  // a root of R (not only of the mirror's conj(R))
 };
 
+// One K-factor of R, known by its norm f. Each K-factor of R is one entry; two entries share f
+// when f = g conj(g) and R holds both g and conj(g).
 struct ResultantFactor {
   ZPoly f;                      // irreducible over Q, divides N(R)
   long exponent_in_norm = 0;
-  bool divides_R = false;       // f | R in K[t1] (else f = g conj(g), g | R)
+  bool divides_R = false;       // the K-factor is f itself (irreducible over K, f | R); else it is
+                                // g of f = g conj(g)
   long degree_over_K = 0;
   long multiplicity = 0;        // of its K-factor in R
+  // The K-factor g when R holds both g and conj(g) (the entry's roots are g's, not all of R's);
+  // zero otherwise (f itself, or the one of g, conj(g) that divides R: gcd_K(f, R)).
+  ZwPoly k_factor;
   std::vector<FactorRoot> roots;
   slong root_prec = 0;          // target precision the enclosures were computed at
   std::vector<int> loci;        // indices of the loci it is proved to divide

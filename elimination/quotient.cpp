@@ -123,6 +123,17 @@ ZwPoly gcd_over_K(const ZwPoly& x, const ZwPoly& y, const QuadraticField& K) {
   return to_zw(kgcd(from_zw(x), from_zw(y), K));
 }
 
+ZwPoly gcd_with_rational(const ZPoly& f, const ZwPoly& P, const QuadraticField& K) {
+  const FmpqPoly fq = to_fmpq_poly(f);
+  KPoly r = from_zw(P), quotient;
+  fmpq_poly_divrem(quotient.a.get(), r.a.get(), r.a.get(), fq.get());
+  fmpq_poly_divrem(quotient.b.get(), r.b.get(), r.b.get(), fq.get());
+  ZwPoly f_zw;
+  f_zw.a = f;
+  // r made primitive over Z[w] first: the same gcd with smaller rationals in Euclid's steps.
+  return to_zw(kgcd(from_zw(f_zw), from_zw(to_zw(r)), K));
+}
+
 bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& factors, const QuadraticField& K,
                          ZwPoly* Q, std::string* why, const std::vector<const ZwPoly*>& loci) {
   auto locus_polys = [&](const ResultantFactor& F) {
@@ -155,23 +166,16 @@ bool quotient_by_removed(const ZwPoly& R, const std::vector<ResultantFactor>& fa
     fmpz_poly_pow(fm.get(), F.f.get(), ulong(F.multiplicity));
     den = den * fm;
     if (F.divides_R || K.is_rational()) continue;
-    // g = gcd_K(f, P) for a small P that g divides but conj(g) does not: the proved locus
+    // The K-factor g: known with the factor when R holds both g and conj(g); otherwise R holds
+    // g alone, and g = gcd_K(f, P) for a P that g divides but conj(g) does not: the proved locus
     // polynomial first (small coefficients), R itself (reduced mod f part by part) otherwise.
-    ZwPoly f_zw;
-    f_zw.a = F.f;
-    ZwPoly g;
-    auto k_factor = [&](const ZwPoly& P) {
-      const FmpqPoly f = to_fmpq_poly(F.f);
-      KPoly r = from_zw(P), quotient;
-      fmpq_poly_divrem(quotient.a.get(), r.a.get(), r.a.get(), f.get());
-      fmpq_poly_divrem(quotient.b.get(), r.b.get(), r.b.get(), f.get());
-      return to_zw(kgcd(from_zw(f_zw), from_zw(to_zw(r)), K));
-    };
-    for (const ZwPoly* P : locus_polys(F)) {
-      g = k_factor(*P);
-      if (g.degree() == F.degree_over_K) break;
-    }
-    if (g.degree() != F.degree_over_K) g = k_factor(R);
+    ZwPoly g = F.k_factor;
+    if (g.is_zero())
+      for (const ZwPoly* P : locus_polys(F)) {
+        g = gcd_with_rational(F.f, *P, K);
+        if (g.degree() == F.degree_over_K) break;
+      }
+    if (g.degree() != F.degree_over_K) g = gcd_with_rational(F.f, R, K);
     if (g.degree() != F.degree_over_K) {
       *why = "the K-factor of a removed factor has degree " + std::to_string(g.degree()) + ", expected " +
              std::to_string(F.degree_over_K);

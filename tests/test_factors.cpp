@@ -7,10 +7,13 @@
 // (conj(R)) must come out with the sides swapped.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 
 #include "elimination/factors.hpp"
+#include "elimination/quotient.hpp"
 #include "exact_poly.hpp"
 #include "roots/arb_util.hpp"
+#include "test_seed.hpp"
 
 using namespace cuspidal;
 using namespace exact_test;
@@ -334,14 +337,13 @@ TEST_CASE("factors: the lazy forms (kept part unfactored, then factor_kept, root
   }
 }
 
-// A known defect (reported with issue 25, item 7): the header's claim that a factor f of N(R) that
-// divides R is irreducible over K is false when R holds a K-factor g and its conjugate, f = g conj(g).
-// With different multiplicities (R = g^2 conj(g)) the module gives f the multiplicity
-// exponent / 2 = 3 / 2 = 1 (integer division): one degree of R is lost, the multiplicities times the
-// degrees no longer add up to deg R. And with any multiplicities, a locus that g divides (and
-// conj(g) does not) no longer removes g's part: f is tested for exact division of the locus.
-TEST_CASE("factors: R = g^2 conj(g) over K: the multiplicities account for every degree of R",
-          "[factors][!mayfail]") {
+// Reported with issue 25, item 7: a factor f of N(R) that divides R was taken to be irreducible
+// over K, which it is not when R holds a K-factor g and its conjugate, f = g conj(g). With
+// different multiplicities (R = g^2 conj(g)) f got the multiplicity exponent / 2 = 3 / 2 = 1 and
+// one degree of R was lost; with any multiplicities, a locus that g divides (and conj(g) does
+// not) did not remove g's part, f being tested for exact division of the locus. g and conj(g)
+// are now two entries with the same norm, each with its multiplicity and its roots.
+TEST_CASE("factors: R = g^2 conj(g) over K: the multiplicities account for every degree of R", "[factors]") {
   const QuadraticField K = QuadraticField::adjoin_sqrt(2);
   const ZwPoly g = zw({-1, 1}, {-1});
   const ZwPoly R = zmul(zpow(g, 2, K), conjugate(g), K);
@@ -350,14 +352,186 @@ TEST_CASE("factors: R = g^2 conj(g) over K: the multiplicities account for every
   REQUIRE(split_resultant(R, K, {}, &factors, &why));
   long total = 0;
   for (const auto& F : factors) total += F.multiplicity * F.degree_over_K;
-  CHECK(total == R.degree());  // 3; the module accounts for 2
+  CHECK(total == R.degree());
+  // g (multiplicity 2) and conj(g) (multiplicity 1), each with its own root.
+  REQUIRE(factors.size() == 2);
+  for (const auto& F : factors) {
+    CHECK(same_poly(F.f, norm(g, K)));
+    CHECK(F.exponent_in_norm == 3);
+    CHECK(F.degree_over_K == 1);
+    CHECK_FALSE(F.divides_R);
+    check_sides_against(F, F.multiplicity == 2 ? g : conjugate(g), K);
+  }
+  CHECK(factors[0].multiplicity + factors[1].multiplicity == 3);
   // With equal multiplicities too (R1 = g conj(g) (x - 5)): g lies on the locus g (x + 7), so its
-  // part of R1 should be removed, but f = g conj(g) divides R1 and not the locus exactly, and the
-  // module keeps all of it.
+  // part of R1 is removed, and conj(g)'s is kept.
   const ZwPoly R1 = zmul(zmul(g, conjugate(g), K), zw({-5, 1}, {}), K);
   const std::vector<Locus> loci = {locus("g", zmul(g, zw({7, 1}, {}), K), K)};
   REQUIRE(split_resultant(R1, K, loci, &factors, &why));
-  const ResultantFactor* F = find(factors, norm(g, K));
-  REQUIRE(F);
-  CHECK(F->removed());
+  int removed = 0, kept = 0;
+  for (const auto& F : factors) {
+    if (!same_poly(F.f, norm(g, K))) continue;
+    CHECK(F.multiplicity == 1);
+    CHECK(F.degree_over_K == 1);
+    if (F.removed()) {
+      ++removed;
+      CHECK(F.loci == std::vector<int>{0});
+      check_sides_against(F, g, K);
+    } else {
+      ++kept;
+      check_sides_against(F, conjugate(g), K);
+    }
+  }
+  CHECK(removed == 1);
+  CHECK(kept == 1);
+}
+
+namespace {
+
+// x * lc(y) == y * lc(x) over K, exactly (tests/exact_poly.hpp's arithmetic): x and y agree up
+// to a factor in K.
+bool proportional_over_K(const ZwPoly& x, const ZwPoly& y, const QuadraticField& K) {
+  const KPoly a = from_zw(x), b = from_zw(y);
+  if (a.empty() || b.empty() || a.size() != b.size()) return false;
+  const KPoly l = kmul(a, KPoly{b.back()}, K.D()), r = kmul(b, KPoly{a.back()}, K.D());
+  if (l.size() != r.size()) return false;
+  for (size_t i = 0; i < l.size(); ++i)
+    if (l[i].a != r[i].a || l[i].b != r[i].b) return false;
+  return true;
+}
+
+// True when every root of F is this platform's exactly where it is a root of g (Arb at 512 bits
+// tells g from conj(g) at each root).
+bool sides_are(const ResultantFactor& F, const ZwPoly& g, const QuadraticField& K) {
+  const Arb w = K.generator(512);
+  for (const auto& r : F.roots) {
+    const Acb on_g = evaluate(g, r.value, w, 512);
+    if (r.this_platform != bool(acb_contains_zero(on_g.get()))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+// The same class by an independent route: R is built from planted K-factors (a fixed seed
+// chooses them and their multiplicities, equal ones included) whose irreducibility is known by
+// hand: x - p - q w (q != 0), x^2 - c w (norm x^4 - c^2 D, irreducible by Capelli), rational ones
+// that stay irreducible over K (x^2 + 1, x^3 - 2, x^2 - p for a prime p not dividing D), and
+// rational ones that split over K although planted whole (x^2 - 4 D = (x - 2w)(x + 2w)). Every
+// planted K-factor must come back as one entry with its multiplicity and its roots; a locus
+// through one K-factor of a pair removes that one only, and the quotient is the planted product
+// without it.
+TEST_CASE("factors: planted products of K-factors and their conjugates with seeded multiplicities come back with "
+          "every multiplicity", "[factors]") {
+  const unsigned long seed = cuspidal_test::seed(3461);
+  INFO("seed " << seed);
+  std::mt19937_64 rng(seed);
+  for (int round = 0; round < 16; ++round) {
+    CAPTURE(round);
+    const long D = std::vector<long>{2, 3, 5, 7, 11}[rng() % 5];
+    CAPTURE(D);
+    const QuadraticField K = QuadraticField::adjoin_sqrt(D);
+    // The planted K-factors of R, each irreducible over K, with its multiplicity.
+    struct Planted {
+      ZwPoly g;
+      long mult;
+    };
+    std::vector<Planted> planted;
+    std::vector<ZPoly> norms;  // distinct norms only: a pair's two members share theirs
+    // g and conj(g) with multiplicities a, b (equal ones when `equal`), unless a planted pair
+    // has the same norm already.
+    auto plant_pair = [&](const ZwPoly& g, bool equal) {
+      const ZPoly n = norm(g, K);
+      for (const auto& m : norms)
+        if (same_poly(m, n)) return;
+      norms.push_back(n);
+      long a = 1 + long(rng() % 3), b = long(rng() % 4);
+      // Equal multiplicities: E = 2m, where only the test of whether f splits over K can tell
+      // g^m conj(g)^m from a rational factor irreducible over K.
+      if (equal || rng() % 3 == 0) b = a;
+      if (rng() % 2) std::swap(a, b);
+      if (a > 0) planted.push_back({g, a});
+      if (b > 0) planted.push_back({conjugate(g), b});
+    };
+    // The rational x^2 - 4D planted whole: its K-factors x -+ 2w, to the same power.
+    if (rng() % 2) plant_pair(zw({0, 1}, {-2}), true);
+    for (int k = 1 + int(rng() % 2); k > 0; --k) {
+      long q = long(rng() % 5) - 2;
+      if (q == 0) q = 1;
+      plant_pair(zw({-long(rng() % 7) + 3, 1}, {-q}), false);
+    }
+    if (rng() % 2) plant_pair(zw({0, 0, 1}, {-(1 + long(rng() % 3))}), false);
+    // Rational factors irreducible over K.
+    const long prime = D == 3 ? 5 : 3;
+    const std::vector<ZPoly> rational_irreducible = {zpoly({1, 0, 1}), zpoly({-2, 0, 0, 1}), zpoly({-prime, 0, 1})};
+    std::vector<std::pair<ZPoly, long>> whole;
+    for (const ZPoly& r : rational_irreducible)
+      if (rng() % 2) whole.push_back({r, 1 + long(rng() % 3)});
+    ZwPoly R = zw({3}, {});
+    for (const auto& p : planted) R = zmul(R, zpow(p.g, int(p.mult), K), K);
+    for (const auto& [r, m] : whole) R = zmul(R, zpow(rational(r), int(m), K), K);
+    if (R.degree() <= 0) continue;
+    // A locus through one member of a pair both of whose members divide R, if any.
+    std::vector<Locus> loci;
+    const Planted* on_locus = nullptr;
+    for (const auto& p : planted)
+      for (const auto& o : planted)
+        if (&p != &o && same_poly(norm(p.g, K), norm(o.g, K)) && !on_locus) on_locus = &p;
+    if (on_locus) loci.push_back(locus("one-of-a-pair", zmul(on_locus->g, zw({7, 1}, {}), K), K));
+
+    for (const bool lazy : {false, true}) {
+      CAPTURE(lazy);
+      std::vector<ResultantFactor> factors;
+      std::string why;
+      FactorOptions opt;
+      opt.lazy_kept_factors = lazy;
+      opt.threads = lazy ? 2 : 1;
+      REQUIRE(split_resultant(R, K, loci, &factors, &why, opt));
+      REQUIRE(factor_kept(R, K, &factors, &why));
+      long total = 0;
+      for (const auto& F : factors) total += F.multiplicity * F.degree_over_K;
+      CHECK(total == R.degree());
+      // Each planted K-factor: exactly one entry over its norm whose roots are its roots on
+      // this platform, with its multiplicity.
+      for (const auto& p : planted) {
+        CAPTURE(p.g.a.to_string(), p.g.b.to_string(), p.mult);
+        int hits = 0;
+        for (const auto& F : factors) {
+          if (!same_poly(F.f, norm(p.g, K)) || F.divides_R) continue;
+          REQUIRE(F.roots.size() == size_t(F.f.degree()));
+          if (!sides_are(F, p.g, K)) continue;
+          ++hits;
+          CHECK(F.multiplicity == p.mult);
+          CHECK(F.degree_over_K == p.g.degree());
+          CHECK(F.removed() == (&p == on_locus));
+        }
+        CHECK(hits == 1);
+      }
+      for (const auto& [r, m] : whole) {
+        CAPTURE(r.to_string());
+        int hits = 0;
+        for (const auto& F : factors)
+          if (same_poly(F.f, r)) {
+            ++hits;
+            CHECK(F.divides_R);
+            CHECK(F.multiplicity == m);
+            CHECK(F.degree_over_K == r.degree());
+            for (const auto& root : F.roots) CHECK(root.this_platform);
+          }
+        CHECK(hits == 1);
+      }
+      CHECK(factors.size() == planted.size() + whole.size());
+      // The quotient by the removed K-factor: the planted product without it.
+      if (on_locus) {
+        ZwPoly Q;
+        std::vector<const ZwPoly*> locus_polys = {&loci[0].poly};
+        REQUIRE(quotient_by_removed(R, factors, K, &Q, &why, locus_polys));
+        ZwPoly expected = zw({1}, {});
+        for (const auto& p : planted)
+          if (&p != on_locus) expected = zmul(expected, zpow(p.g, int(p.mult), K), K);
+        for (const auto& [r, m] : whole) expected = zmul(expected, zpow(rational(r), int(m), K), K);
+        CHECK(proportional_over_K(Q, expected, K));
+      }
+    }
+  }
 }
