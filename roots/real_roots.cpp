@@ -233,8 +233,10 @@ bool isolate_positive(const ZPoly& f, slong prec, std::vector<Interval>* out, in
     if (r > 0) out->push_back({r, r, index, ball(r, 64)});
     return true;
   }
+  // Not a precision cap: the basis is square-free by construction, and isolate_squarefree fails
+  // only on a polynomial that is not (Arb's solver raises its own precision until it isolates).
   const Isolation iso = isolate_squarefree(f, prec);
-  if (!iso.ok()) throw std::logic_error("real roots: " + iso.why);
+  if (!iso.ok()) throw std::logic_error("real roots: a basis element could not be isolated: " + iso.why);
   std::vector<mpq_class> rational;
   for (const mpq_class& r : rational_roots(f))
     if (r > 0) rational.push_back(r);
@@ -290,6 +292,16 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
   std::vector<slong> prec(basis.size(), precision::bits_for_digits(digits, 16));
   std::vector<std::vector<Interval>> per(basis.size());
   std::vector<char> redo(basis.size(), 1);  // char: written by worker threads
+  // Why an element could not be isolated (the precision cap), written by its own thread.
+  std::vector<std::string> undecided(basis.size());
+  auto finish = [&] {
+    for (const auto& e : basis) {
+      out.basis.push_back(e.f);
+      out.basis_of.emplace_back(e.of.begin(), e.of.end());
+    }
+    for (slong p : prec) out.max_prec = std::max<long>(out.max_prec, p);
+    return out;
+  };
   for (int round = 0;; ++round) {
     // The elements to (re)isolate, largest first, over the threads.
     std::vector<size_t> todo;
@@ -302,8 +314,12 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
         stop_point();
         per[b].clear();
         if (isolate_positive(basis[b].f, prec[b], &per[b], int(b))) break;
+        if (precision::next(prec[b]) > precision::kMax) {
+          undecided[b] = "a positive root of a polynomial of degree " + std::to_string(basis[b].f.degree()) +
+                         " could not be told from 0 at " + std::to_string(prec[b]) + " bits (the precision cap)";
+          return;
+        }
         prec[b] = precision::next(prec[b]);
-        if (prec[b] > precision::kMax) throw std::runtime_error("real roots: a root could not be told from 0");
       }
       redo[b] = 0;
       if (progress) {
@@ -312,16 +328,25 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
       }
     };
     parallel_for(threads, todo.size(), [&](size_t k) { isolate_one(todo[k]); });
+    // The lowest-numbered element's reason, whatever the thread count.
+    for (const std::string& why : undecided)
+      if (!why.empty()) {
+        out.why = why;
+        return finish();
+      }
     std::vector<Interval> all;
     for (const auto& v : per) all.insert(all.end(), v.begin(), v.end());
     std::sort(all.begin(), all.end(), [](const Interval& x, const Interval& y) { return x.lo < y.lo; });
     bool overlap = false;
+    std::vector<size_t> met(basis.size());  // for an element to redo: the element it met
     for (size_t k = 1; k < all.size(); ++k)
       if (all[k].lo <= all[k - 1].hi) {
         // Only roots of different elements can meet (one element's balls are disjoint).
-        for (int b : {all[k].basis, all[k - 1].basis}) {
+        for (const auto& [b, other] : {std::make_pair(all[k].basis, all[k - 1].basis),
+                                       std::make_pair(all[k - 1].basis, all[k].basis)}) {
           if (all[k].lo == all[k].hi && all[k - 1].lo == all[k - 1].hi) continue;
           redo[size_t(b)] = 1;
+          met[size_t(b)] = size_t(other);
         }
         overlap = true;
       }
@@ -363,16 +388,16 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
     }
     for (size_t b = 0; b < basis.size(); ++b)
       if (redo[b]) {
+        if (precision::next(prec[b]) > precision::kMax) {
+          out.why = "two positive roots, of polynomials of degrees " + std::to_string(basis[b].f.degree()) + " and " +
+                    std::to_string(basis[met[b]].f.degree()) + ", could not be separated at " +
+                    std::to_string(prec[b]) + " bits (the precision cap)";
+          return finish();
+        }
         prec[b] = precision::next(prec[b]);
-        if (prec[b] > precision::kMax) throw std::runtime_error("real roots: two roots could not be separated");
       }
   }
-  for (const auto& e : basis) {
-    out.basis.push_back(e.f);
-    out.basis_of.emplace_back(e.of.begin(), e.of.end());
-  }
-  for (slong p : prec) out.max_prec = std::max<long>(out.max_prec, p);
-  return out;
+  return finish();
 }
 
 namespace {
@@ -402,7 +427,7 @@ std::string serialize(const PositiveRoots& r) {
     o << "\n" << dump << "\n";
     flint_free(dump);
   }
-  o << r.max_prec << "\n";
+  o << r.max_prec << "\n" << r.why << "\n";  // why: one line (possibly empty)
   return o.str();
 }
 
@@ -446,6 +471,9 @@ PositiveRoots deserialize_positive_roots(const std::string& text) {
   }
   in >> r.max_prec;
   if (!in) throw std::runtime_error("positive roots: truncated text");
+  std::string rest;
+  std::getline(in, rest);  // the end of the max_prec line
+  if (!std::getline(in, r.why)) throw std::runtime_error("positive roots: truncated text");
   return r;
 }
 

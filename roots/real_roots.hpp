@@ -30,11 +30,17 @@ struct LabelledRoot {
 struct PositiveRoots {
   std::vector<ZPoly> basis;
   std::vector<std::vector<int>> basis_of;  // per basis element: the inputs it divides
-  std::vector<LabelledRoot> roots;         // increasing, pairwise disjoint
+  std::vector<LabelledRoot> roots;         // increasing, pairwise disjoint (none when !ok())
   long max_prec = 0;                       // the highest precision the isolation needed
+  // Non-empty when the roots are undecided: the precision cap (roots/precision.hpp) was
+  // reached before a root was told from 0 or two roots of different basis elements were told
+  // apart. An answer, not an error: the caller reports it as uncertified with this reason.
+  std::string why;
+  bool ok() const { return why.empty(); }
 };
 
 // Relative width of each interval about 10^-digits (wider only to reach short decimals).
+// Undecided (why set, no roots) at the precision cap.
 // threads > 1 isolates basis elements in parallel (the result does not depend on it).
 // progress(done, total), when given, after each basis element is isolated (from any thread, serialised).
 PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, int threads = 1,

@@ -9,6 +9,7 @@
 
 #include "exact_poly.hpp"
 #include "roots/arb_util.hpp"
+#include "roots/precision.hpp"
 #include "roots/real_roots.hpp"
 #include "test_seed.hpp"
 
@@ -294,6 +295,33 @@ TEST_CASE("real roots: an interval next to a root far closer than the digits ask
     CHECK(short_decimal(x.lo, long(k) + 4));
     CHECK(short_decimal(x.hi, long(k) + 4));
   }
+}
+
+TEST_CASE("real roots: two roots closer than the precision cap can tell apart are an undecided answer with its "
+          "reason, not an exception", "[real_roots]") {
+  // sqrt 2 and its decimal truncation at 12100 digits: about 10^-12100 < 2^-40000 apart, while
+  // the isolation stops at 2^15 bits (precision::kMax).
+  mpz_class e, t;
+  mpz_ui_pow_ui(e.get_mpz_t(), 10, 12100);
+  mpz_sqrt(t.get_mpz_t(), mpz_class(2 * e * e).get_mpz_t());
+  const std::vector<ZPoly> inputs = {zpoly({-2, 0, 1}), root_at(t, e)};
+  for (int threads : {1, 2}) {
+    CAPTURE(threads);
+    const PositiveRoots r = positive_real_roots(inputs, 10, threads);
+    CHECK_FALSE(r.ok());
+    CHECK(r.roots.empty());
+    CHECK(r.why.find("could not be separated") != std::string::npos);
+    CHECK(r.why.find("precision cap") != std::string::npos);
+    CHECK(r.max_prec <= precision::kMax);
+    // The reason survives the text form (the isolation may run in a child process).
+    const PositiveRoots back = deserialize_positive_roots(serialize(r));
+    CHECK(back.why == r.why);
+    CHECK(back.roots.empty());
+  }
+  // Decided answers keep an empty reason through the text form.
+  const PositiveRoots fine = positive_real_roots({zpoly({-2, 0, 1})}, 10);
+  CHECK(fine.ok());
+  CHECK(deserialize_positive_roots(serialize(fine)).ok());
 }
 
 TEST_CASE("real roots: the digits asked are honoured: relative width about 10^-digits, short decimal endpoints",

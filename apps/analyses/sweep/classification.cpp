@@ -262,6 +262,13 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   } catch (const Stopped& s) {
     return stopped_before_counts(s, "isolating the critical values");
   }
+  if (!roots.ok()) {
+    // Undecided (the precision cap): no gap between critical values is known.
+    out.failure = "the critical values could not be isolated: " + roots.why;
+    out.timings_ms.roots = ms_since(t0);
+    out.timings_ms.total = ms_since(t_all);
+    return out;
+  }
   // Which labels of each root are this platform's: P_i(root) = 0, not only conj(P_i)(root) = 0.
   // Over K != Q, P_i at the roots of each basis element it divides the norm of, split once.
   const QuadraticField& K = family.equations.field;
