@@ -26,8 +26,8 @@ struct Box {
 };
 
 struct Solution {
-  Ball T[2];  // tight enclosure (for every L1)
-  Ball U[2];  // uniqueness region of the zero of (g, h_row)
+  Arb T[2];  // tight enclosure (for every L1)
+  Arb U[2];  // uniqueness region of the zero of (g, h_row)
   int row;
 };
 
@@ -35,8 +35,8 @@ class Solver {
  public:
   Solver(const Geometry& geo, const mpq_class& L_lo, const mpq_class& L_hi, const BoxCuspOptions& opt)
       : opt_(opt), prec_(std::max<long>(opt.precision_bits, 53)), map_(geo, L_lo, L_hi, prec_) {
-    arb_const_pi(twopi_.p(), prec_);
-    arb_mul_2exp_si(twopi_.p(), twopi_.p(), 1);
+    arb_const_pi(twopi_.get(), prec_);
+    arb_mul_2exp_si(twopi_.get(), twopi_.get(), 1);
   }
 
   BoxCuspResult run();
@@ -45,22 +45,22 @@ class Solver {
   enum class Kraw { Success, Empty, Fail };
 
   // Krawczyk operator of (g, h_row) on the box (X0, X1); K receives the image.
-  Kraw krawczyk(const arb_t X0, const arb_t X1, int row, Ball K[2]);
+  Kraw krawczyk(const Arb& X0, const Arb& X1, int row, Arb K[2]);
   // Validates and records the zero proved unique in X by a Krawczyk success. Returns false with
   // `reason` when the zero cannot be shown to be a cusp (then the caller subdivides).
-  bool record(const arb_t X0, const arb_t X1, int row, std::string* reason);
+  bool record(const Arb& X0, const Arb& X1, int row, std::string* reason);
   // Is the ball box B (shifted by 2 pi k) inside a known uniqueness region?
-  bool inside_known(const arb_t B0, const arb_t B1);
+  bool inside_known(const Arb& B0, const Arb& B1);
   // vp_ at the midpoint and vb_ on the box (kept while the box does not change).
-  void eval_box(const arb_t X0, const arb_t X1) {
-    if (cache_valid_ && arb_equal(cache_[0].p(), X0) && arb_equal(cache_[1].p(), X1)) return;
-    Ball y0, y1;
-    arb_get_mid_arb(y0.p(), X0);
-    arb_get_mid_arb(y1.p(), X1);
-    map_.evaluate_tight(vp_, y0.p(), y1.p());
+  void eval_box(const Arb& X0, const Arb& X1) {
+    if (cache_valid_ && arb_equal(cache_[0].get(), X0.get()) && arb_equal(cache_[1].get(), X1.get())) return;
+    Arb y0, y1;
+    arb_get_mid_arb(y0.get(), X0.get());
+    arb_get_mid_arb(y1.get(), X1.get());
+    map_.evaluate_tight(vp_, y0, y1);
     map_.evaluate_tight(vb_, X0, X1);
-    arb_set(cache_[0].p(), X0);
-    arb_set(cache_[1].p(), X1);
+    arb_set(cache_[0].get(), X0.get());
+    arb_set(cache_[1].get(), X1.get());
     cache_valid_ = true;
   }
   void fail(const std::string& why) {
@@ -76,9 +76,9 @@ class Solver {
   const BoxCuspOptions& opt_;
   slong prec_;
   PoseMap map_;
-  Ball twopi_;
+  Arb twopi_;
   Values vp_, vb_;  // scratch: point and box evaluations
-  Ball cache_[2];   // the box vp_, vb_ belong to
+  Arb cache_[2];   // the box vp_, vb_ belong to
   bool cache_valid_ = false;
   std::vector<Solution> sols_;
   std::string why_;
@@ -87,11 +87,11 @@ class Solver {
   double last_spread_ = 0;  // radius of C G(y, [L1]) in the last Krawczyk call
 };
 
-Solver::Kraw Solver::krawczyk(const arb_t X0, const arb_t X1, int row, Ball K[2]) {
+Solver::Kraw Solver::krawczyk(const Arb& X0, const Arb& X1, int row, Arb K[2]) {
   const slong prec = prec_;
-  Ball y0, y1;
-  arb_get_mid_arb(y0.p(), X0);
-  arb_get_mid_arb(y1.p(), X1);
+  Arb y0, y1;
+  arb_get_mid_arb(y0.get(), X0.get());
+  arb_get_mid_arb(y1.get(), X1.get());
   eval_box(X0, X1);
   const Jet& hp = vp_.h[row - 1];
   double j11 = mid_d(vp_.g.at(1, 0)), j12 = mid_d(vp_.g.at(0, 1));
@@ -100,134 +100,134 @@ Solver::Kraw Solver::krawczyk(const arb_t X0, const arb_t X1, int row, Ball K[2]
   if (!std::isfinite(det) || det == 0) return Kraw::Fail;
   double C[2][2] = {{j22 / det, -j12 / det}, {-j21 / det, j11 / det}};
   if (!std::isfinite(C[0][0] + C[0][1] + C[1][0] + C[1][1])) return Kraw::Fail;
-  Ball G[2], CG;
-  arb_set(G[0].p(), vp_.g.at(0, 0));
-  arb_set(G[1].p(), hp.at(0, 0));
+  Arb G[2], CG;
+  arb_set(G[0].get(), vp_.g.at(0, 0).get());
+  arb_set(G[1].get(), hp.at(0, 0).get());
   const Jet& hb = vb_.h[row - 1];
-  Ball dx[2], m, Cij;
-  arb_sub(dx[0].p(), X0, y0.p(), prec);
-  arb_sub(dx[1].p(), X1, y1.p(), prec);
+  Arb dx[2], m, Cij;
+  arb_sub(dx[0].get(), X0.get(), y0.get(), prec);
+  arb_sub(dx[1].get(), X1.get(), y1.get(), prec);
   // Interval Jacobian of (g, h) on the box: naive, intersected with the centred form
   // grad(y) + Hessian(X) (X - y).
-  Ball Jb[2][2];
-  centred_gradient(Jb[0], vp_.g, vb_.g, dx[0].p(), dx[1].p(), prec);
-  centred_gradient(Jb[1], hp, hb, dx[0].p(), dx[1].p(), prec);
-  arb_srcptr J[2][2] = {{Jb[0][0].p(), Jb[0][1].p()}, {Jb[1][0].p(), Jb[1][1].p()}};
-  const arb_srcptr y[2] = {y0.p(), y1.p()};
-  const arb_srcptr X[2] = {X0, X1};
+  Arb Jb[2][2];
+  centred_gradient(Jb[0], vp_.g, vb_.g, dx[0], dx[1], prec);
+  centred_gradient(Jb[1], hp, hb, dx[0], dx[1], prec);
+  arb_srcptr J[2][2] = {{Jb[0][0].get(), Jb[0][1].get()}, {Jb[1][0].get(), Jb[1][1].get()}};
+  const arb_srcptr y[2] = {y0.get(), y1.get()};
+  const arb_srcptr X[2] = {X0.get(), X1.get()};
   bool empty = false;
   last_spread_ = 0;
   for (int i = 0; i < 2; ++i) {
-    arb_zero(CG.p());
+    arb_zero(CG.get());
     for (int j = 0; j < 2; ++j) {
-      arb_set_d(Cij.p(), C[i][j]);
-      arb_addmul(CG.p(), Cij.p(), G[j].p(), prec);
+      arb_set_d(Cij.get(), C[i][j]);
+      arb_addmul(CG.get(), Cij.get(), G[j].get(), prec);
     }
-    last_spread_ = std::max(last_spread_, mag_get_d(arb_radref(CG.p())));
-    arb_sub(K[i].p(), y[i], CG.p(), prec);
+    last_spread_ = std::max(last_spread_, mag_get_d(arb_radref(CG.get())));
+    arb_sub(K[i].get(), y[i], CG.get(), prec);
     for (int j = 0; j < 2; ++j) {
       // m = delta_ij - sum_k C_ik J_kj
-      arb_set_si(m.p(), i == j ? 1 : 0);
+      arb_set_si(m.get(), i == j ? 1 : 0);
       for (int k = 0; k < 2; ++k) {
-        arb_set_d(Cij.p(), C[i][k]);
-        arb_submul(m.p(), Cij.p(), J[k][j], prec);
+        arb_set_d(Cij.get(), C[i][k]);
+        arb_submul(m.get(), Cij.get(), J[k][j], prec);
       }
-      arb_addmul(K[i].p(), m.p(), dx[j].p(), prec);
+      arb_addmul(K[i].get(), m.get(), dx[j].get(), prec);
     }
-    if (!arb_overlaps(K[i].p(), X[i])) empty = true;
+    if (!arb_overlaps(K[i].get(), X[i])) empty = true;
   }
   if (empty) return Kraw::Empty;
-  if (strictly_inside(K[0].p(), X0) && strictly_inside(K[1].p(), X1)) return Kraw::Success;
+  if (strictly_inside(K[0], X0) && strictly_inside(K[1], X1)) return Kraw::Success;
   return Kraw::Fail;
 }
 
-bool Solver::inside_known(const arb_t B0, const arb_t B1) {
-  Ball s0, s1;
+bool Solver::inside_known(const Arb& B0, const Arb& B1) {
+  Arb s0, s1;
   for (const Solution& S : sols_)
     for (int k0 = -1; k0 <= 1; ++k0)
       for (int k1 = -1; k1 <= 1; ++k1) {
-        arb_mul_si(s0.p(), twopi_.p(), k0, prec_);
-        arb_add(s0.p(), s0.p(), B0, prec_);
-        arb_mul_si(s1.p(), twopi_.p(), k1, prec_);
-        arb_add(s1.p(), s1.p(), B1, prec_);
-        if (arb_contains(S.U[0].p(), s0.p()) && arb_contains(S.U[1].p(), s1.p())) return true;
+        arb_mul_si(s0.get(), twopi_.get(), k0, prec_);
+        arb_add(s0.get(), s0.get(), B0.get(), prec_);
+        arb_mul_si(s1.get(), twopi_.get(), k1, prec_);
+        arb_add(s1.get(), s1.get(), B1.get(), prec_);
+        if (arb_contains(S.U[0].get(), s0.get()) && arb_contains(S.U[1].get(), s1.get())) return true;
       }
   return false;
 }
 
-bool Solver::record(const arb_t X0, const arb_t X1, int row, std::string* reason) {
+bool Solver::record(const Arb& X0, const Arb& X1, int row, std::string* reason) {
   const slong prec = prec_;
   Solution S;
   S.row = row;
-  arb_set(S.T[0].p(), X0);
-  arb_set(S.T[1].p(), X1);
+  arb_set(S.T[0].get(), X0.get());
+  arb_set(S.T[1].get(), X1.get());
   // Tighten: T <- K(T) ∩ T (every zero in T stays in K(T)).
-  Ball K[2];
+  Arb K[2];
   for (int it = 0; it < 100; ++it) {
-    double w_before = mag_get_d(arb_radref(S.T[0].p())) + mag_get_d(arb_radref(S.T[1].p()));
-    Kraw k = krawczyk(S.T[0].p(), S.T[1].p(), row, K);
+    double w_before = mag_get_d(arb_radref(S.T[0].get())) + mag_get_d(arb_radref(S.T[1].get()));
+    Kraw k = krawczyk(S.T[0], S.T[1], row, K);
     if (k == Kraw::Empty) {  // cannot happen after a success on a superset; be safe
       *reason = "Krawczyk image left its box while tightening";
       return false;
     }
     for (int i = 0; i < 2; ++i)
-      if (!arb_intersection(S.T[i].p(), S.T[i].p(), K[i].p(), prec)) {
+      if (!arb_intersection(S.T[i].get(), S.T[i].get(), K[i].get(), prec)) {
         *reason = "empty intersection while tightening";
         return false;
       }
-    double w_after = mag_get_d(arb_radref(S.T[0].p())) + mag_get_d(arb_radref(S.T[1].p()));
+    double w_after = mag_get_d(arb_radref(S.T[0].get())) + mag_get_d(arb_radref(S.T[1].get()));
     if (w_after > 0.9 * w_before) break;  // converged (quadratically, once small)
   }
   // The zero is a cusp: kernel row nonzero, L2 > 0, L3 > 0 on T (for every L1).
   cache_valid_ = false;
-  map_.evaluate_tight(vb_, S.T[0].p(), S.T[1].p());
-  const bool row_ok = row == 1 ? !(arb_contains_zero(vb_.a.p()) && arb_contains_zero(vb_.b.p()))
-                               : !(arb_contains_zero(vb_.c.p()) && arb_contains_zero(vb_.d.p()));
+  map_.evaluate_tight(vb_, S.T[0], S.T[1]);
+  const bool row_ok = row == 1 ? !(arb_contains_zero(vb_.a.get()) && arb_contains_zero(vb_.b.get()))
+                               : !(arb_contains_zero(vb_.c.get()) && arb_contains_zero(vb_.d.get()));
   if (!row_ok) {
     *reason = "a zero of (g, h) where row " + std::to_string(row) + " of dF cannot be shown nonzero";
     return false;
   }
-  if (!arb_is_positive(vb_.f2.p()) || !arb_is_positive(vb_.f3.p())) {
+  if (!arb_is_positive(vb_.f2.get()) || !arb_is_positive(vb_.f3.get())) {
     *reason = "a solution box cannot be separated from a point with L2 = 0 or L3 = 0";
     return false;
   }
   // Uniqueness region centred on the zero (so that a neighbour's copy falls inside it).
-  double c0 = mid_d(S.T[0].p()), c1 = mid_d(S.T[1].p());
-  double tr = std::max(mag_get_d(arb_radref(S.T[0].p())), mag_get_d(arb_radref(S.T[1].p())));
-  double r = std::max(mag_get_d(arb_radref(X0)), mag_get_d(arb_radref(X1)));
+  double c0 = mid_d(S.T[0]), c1 = mid_d(S.T[1]);
+  double tr = std::max(mag_get_d(arb_radref(S.T[0].get())), mag_get_d(arb_radref(S.T[1].get())));
+  double r = std::max(mag_get_d(arb_radref(X0.get())), mag_get_d(arb_radref(X1.get())));
   bool have_u = false;
   for (int tries = 0; tries < 30 && r > 4 * tr; ++tries, r *= 0.5) {
-    set_interval(S.U[0].p(), c0 - r, c0 + r, prec);
-    set_interval(S.U[1].p(), c1 - r, c1 + r, prec);
-    if (!arb_contains(S.U[0].p(), S.T[0].p()) || !arb_contains(S.U[1].p(), S.T[1].p())) continue;
-    if (krawczyk(S.U[0].p(), S.U[1].p(), row, K) == Kraw::Success) {
+    set_interval(S.U[0], c0 - r, c0 + r, prec);
+    set_interval(S.U[1], c1 - r, c1 + r, prec);
+    if (!arb_contains(S.U[0].get(), S.T[0].get()) || !arb_contains(S.U[1].get(), S.T[1].get())) continue;
+    if (krawczyk(S.U[0], S.U[1], row, K) == Kraw::Success) {
       have_u = true;
       break;
     }
   }
   if (!have_u) {
-    arb_set(S.U[0].p(), X0);
-    arb_set(S.U[1].p(), X1);
+    arb_set(S.U[0].get(), X0.get());
+    arb_set(S.U[1].get(), X1.get());
   }
   // Merge with the known cusps (torus: compare modulo 2 pi in each coordinate).
-  Ball s0, s1;
+  Arb s0, s1;
   bool overlap = false;
   for (const Solution& E : sols_)
     for (int k0 = -1; k0 <= 1; ++k0)
       for (int k1 = -1; k1 <= 1; ++k1) {
-        arb_mul_si(s0.p(), twopi_.p(), k0, prec);
-        arb_add(s0.p(), s0.p(), S.T[0].p(), prec);
-        arb_mul_si(s1.p(), twopi_.p(), k1, prec);
-        arb_add(s1.p(), s1.p(), S.T[1].p(), prec);
+        arb_mul_si(s0.get(), twopi_.get(), k0, prec);
+        arb_add(s0.get(), s0.get(), S.T[0].get(), prec);
+        arb_mul_si(s1.get(), twopi_.get(), k1, prec);
+        arb_add(s1.get(), s1.get(), S.T[1].get(), prec);
         // Each cusp is a zero of both (g, h_1) and (g, h_2), so E's uniqueness applies.
-        if (arb_contains(E.U[0].p(), s0.p()) && arb_contains(E.U[1].p(), s1.p())) return true;
-        Ball f0, f1;  // E.T shifted by -2 pi k
-        arb_mul_si(f0.p(), twopi_.p(), -k0, prec);
-        arb_add(f0.p(), f0.p(), E.T[0].p(), prec);
-        arb_mul_si(f1.p(), twopi_.p(), -k1, prec);
-        arb_add(f1.p(), f1.p(), E.T[1].p(), prec);
-        if (arb_contains(S.U[0].p(), f0.p()) && arb_contains(S.U[1].p(), f1.p())) return true;
-        if (arb_overlaps(E.T[0].p(), s0.p()) && arb_overlaps(E.T[1].p(), s1.p())) overlap = true;
+        if (arb_contains(E.U[0].get(), s0.get()) && arb_contains(E.U[1].get(), s1.get())) return true;
+        Arb f0, f1;  // E.T shifted by -2 pi k
+        arb_mul_si(f0.get(), twopi_.get(), -k0, prec);
+        arb_add(f0.get(), f0.get(), E.T[0].get(), prec);
+        arb_mul_si(f1.get(), twopi_.get(), -k1, prec);
+        arb_add(f1.get(), f1.get(), E.T[1].get(), prec);
+        if (arb_contains(S.U[0].get(), f0.get()) && arb_contains(S.U[1].get(), f1.get())) return true;
+        if (arb_overlaps(E.T[0].get(), s0.get()) && arb_overlaps(E.T[1].get(), s1.get())) overlap = true;
       }
   if (overlap) {
     ambiguous_ = true;
@@ -247,10 +247,10 @@ BoxCuspResult Solver::run() {
   // duplicates this overlap can create are merged modulo 2 pi.
   const double P = std::nextafter(M_PI, 4.0);
   {
-    Ball pi, Pb;
-    arb_const_pi(pi.p(), prec);
-    arb_set_d(Pb.p(), P);
-    if (!arb_lt(pi.p(), Pb.p())) {
+    Arb pi, Pb;
+    arb_const_pi(pi.get(), prec);
+    arb_set_d(Pb.get(), P);
+    if (!arb_lt(pi.get(), Pb.get())) {
       res.why = "internal: the domain bound is not above pi";
       return res;
     }
@@ -264,7 +264,7 @@ BoxCuspResult Solver::run() {
   for (int i = N - 1; i >= 0; --i)
     for (int j = N - 1; j >= 0; --j) queue.push_back(Box{e[i], e[i + 1], e[j], e[j + 1], 0});
 
-  Ball X0, X1, y0, y1, dx0, dx1, t;
+  Arb X0, X1, y0, y1, dx0, dx1, t;
   bool budget_hit = false;
   while (!queue.empty()) {
     Box bx = queue.front();
@@ -285,17 +285,17 @@ BoxCuspResult Solver::run() {
         break;
       }
     }
-    set_interval(X0.p(), bx.t_lo, bx.t_hi, prec);
-    set_interval(X1.p(), bx.a_lo, bx.a_hi, prec);
-    if (inside_known(X0.p(), X1.p())) continue;  // its only possible cusp is already recorded
+    set_interval(X0, bx.t_lo, bx.t_hi, prec);
+    set_interval(X1, bx.a_lo, bx.a_hi, prec);
+    if (inside_known(X0, X1)) continue;  // its only possible cusp is already recorded
 
     // Exclusion: g, h_1 or h_2 certainly nonzero on the box (for every L1).
-    arb_get_mid_arb(y0.p(), X0.p());
-    arb_get_mid_arb(y1.p(), X1.p());
-    arb_sub(dx0.p(), X0.p(), y0.p(), prec);
-    arb_sub(dx1.p(), X1.p(), y1.p(), prec);
-    eval_box(X0.p(), X1.p());
-    const bool excluded = excludes_cusp_system(vp_, vb_, dx0.p(), dx1.p(), prec);
+    arb_get_mid_arb(y0.get(), X0.get());
+    arb_get_mid_arb(y1.get(), X1.get());
+    arb_sub(dx0.get(), X0.get(), y0.get(), prec);
+    arb_sub(dx1.get(), X1.get(), y1.get(), prec);
+    eval_box(X0, X1);
+    const bool excluded = excludes_cusp_system(vp_, vb_, dx0, dx1, prec);
     if (excluded) {
       ++res.excluded;
       continue;
@@ -310,21 +310,21 @@ BoxCuspResult Solver::run() {
     bool spread_set = false;
     if (std::max(wt, wa) <= opt_.krawczyk_width) {
       // Row order: a row certainly nonzero on the box first.
-      const bool r1 = !(arb_contains_zero(vb_.a.p()) && arb_contains_zero(vb_.b.p()));
-      const bool r2 = !(arb_contains_zero(vb_.c.p()) && arb_contains_zero(vb_.d.p()));
+      const bool r1 = !(arb_contains_zero(vb_.a.get()) && arb_contains_zero(vb_.b.get()));
+      const bool r2 = !(arb_contains_zero(vb_.c.get()) && arb_contains_zero(vb_.d.get()));
       int rows[2] = {1, 2};
       if (r2 && !r1) std::swap(rows[0], rows[1]);
-      Ball K[2], Z0, Z1;
+      Arb K[2], Z0, Z1;
       for (int inflate = 0; inflate < 2 && !resolved; ++inflate) {
         if (inflate == 0) {
-          arb_set(Z0.p(), X0.p());
-          arb_set(Z1.p(), X1.p());
+          arb_set(Z0.get(), X0.get());
+          arb_set(Z1.get(), X1.get());
         } else {  // the zero may sit on the box's edge: try a 1.5x box around it
-          set_interval(Z0.p(), bx.t_lo - 0.25 * wt, bx.t_hi + 0.25 * wt, prec);
-          set_interval(Z1.p(), bx.a_lo - 0.25 * wa, bx.a_hi + 0.25 * wa, prec);
+          set_interval(Z0, bx.t_lo - 0.25 * wt, bx.t_hi + 0.25 * wt, prec);
+          set_interval(Z1, bx.a_lo - 0.25 * wa, bx.a_hi + 0.25 * wa, prec);
         }
         for (int ri = 0; ri < 2 && !resolved; ++ri) {
-          Kraw k = krawczyk(Z0.p(), Z1.p(), rows[ri], K);
+          Kraw k = krawczyk(Z0, Z1, rows[ri], K);
           if (inflate == 0) {
             spread = spread_set ? std::min(spread, last_spread_) : last_spread_;
             spread_set = true;
@@ -335,7 +335,7 @@ BoxCuspResult Solver::run() {
           } else if (k == Kraw::Success) {
             ++kraw_ok_;
             // Z contains the box, so the box's only possible cusp is Z's zero.
-            if (record(Z0.p(), Z1.p(), rows[ri], &reason)) resolved = true;
+            if (record(Z0, Z1, rows[ri], &reason)) resolved = true;
           }
         }
       }
@@ -373,19 +373,19 @@ BoxCuspResult Solver::run() {
   for (const Solution& S : sols_) {
     BoxCusp c;
     c.kernel_row = S.row;
-    Ball s[2];
+    Arb s[2];
     for (int i = 0; i < 2; ++i) {
-      double m = mid_d(S.T[i].p());
+      double m = mid_d(S.T[i]);
       long k = 0;
       if (m > M_PI) k = -1;
       if (m < -M_PI) k = 1;
-      arb_mul_si(s[i].p(), twopi_.p(), k, prec);
-      arb_add(s[i].p(), s[i].p(), S.T[i].p(), prec);
+      arb_mul_si(s[i].get(), twopi_.get(), k, prec);
+      arb_add(s[i].get(), s[i].get(), S.T[i].get(), prec);
     }
-    c.theta1_lo = lower_d(s[0].p());
-    c.theta1_hi = upper_d(s[0].p());
-    c.alpha_lo = lower_d(s[1].p());
-    c.alpha_hi = upper_d(s[1].p());
+    c.theta1_lo = lower_d(s[0]);
+    c.theta1_hi = upper_d(s[0]);
+    c.alpha_lo = lower_d(s[1]);
+    c.alpha_hi = upper_d(s[1]);
     res.cusps.push_back(c);
   }
   std::sort(res.cusps.begin(), res.cusps.end(),

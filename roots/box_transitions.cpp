@@ -27,29 +27,29 @@ struct Box3 {
 
 // J_r = g_t h_a - g_a h_t over the box: naive (box jets) intersected with the mean-value form
 // J(y) + grad J(X) . (X - y).
-void jet_J(arb_t out, const Values& vp, const Values& vb, int r, const arb_t d0, const arb_t d1, slong prec) {
+void jet_J(Arb& out, const Values& vp, const Values& vb, int r, const Arb& d0, const Arb& d1, slong prec) {
   const Jet& gp = vp.g; const Jet& hp = vp.h[r];
   const Jet& gb = vb.g; const Jet& hb = vb.h[r];
-  Ball naive, c, Jt, Ja, u, two;
-  arb_mul(naive.p(), gb.at(1, 0), hb.at(0, 1), prec);
-  arb_submul(naive.p(), gb.at(0, 1), hb.at(1, 0), prec);
-  arb_mul(c.p(), gp.at(1, 0), hp.at(0, 1), prec);
-  arb_submul(c.p(), gp.at(0, 1), hp.at(1, 0), prec);
+  Arb naive, c, Jt, Ja;
+  arb_mul(naive.get(), gb.at(1, 0).get(), hb.at(0, 1).get(), prec);
+  arb_submul(naive.get(), gb.at(0, 1).get(), hb.at(1, 0).get(), prec);
+  arb_mul(c.get(), gp.at(1, 0).get(), hp.at(0, 1).get(), prec);
+  arb_submul(c.get(), gp.at(0, 1).get(), hp.at(1, 0).get(), prec);
   // dJ/dtheta = 2 g20 h01 + g10 h11 - g11 h10 - 2 g01 h20
-  arb_mul(Jt.p(), gb.at(2, 0), hb.at(0, 1), prec);
-  arb_submul(Jt.p(), gb.at(0, 1), hb.at(2, 0), prec);
-  arb_mul_2exp_si(Jt.p(), Jt.p(), 1);
-  arb_addmul(Jt.p(), gb.at(1, 0), hb.at(1, 1), prec);
-  arb_submul(Jt.p(), gb.at(1, 1), hb.at(1, 0), prec);
+  arb_mul(Jt.get(), gb.at(2, 0).get(), hb.at(0, 1).get(), prec);
+  arb_submul(Jt.get(), gb.at(0, 1).get(), hb.at(2, 0).get(), prec);
+  arb_mul_2exp_si(Jt.get(), Jt.get(), 1);
+  arb_addmul(Jt.get(), gb.at(1, 0).get(), hb.at(1, 1).get(), prec);
+  arb_submul(Jt.get(), gb.at(1, 1).get(), hb.at(1, 0).get(), prec);
   // dJ/dalpha = g11 h01 + 2 g10 h02 - 2 g02 h10 - g01 h11
-  arb_mul(Ja.p(), gb.at(1, 0), hb.at(0, 2), prec);
-  arb_submul(Ja.p(), gb.at(0, 2), hb.at(1, 0), prec);
-  arb_mul_2exp_si(Ja.p(), Ja.p(), 1);
-  arb_addmul(Ja.p(), gb.at(1, 1), hb.at(0, 1), prec);
-  arb_submul(Ja.p(), gb.at(0, 1), hb.at(1, 1), prec);
-  arb_addmul(c.p(), Jt.p(), d0, prec);
-  arb_addmul(c.p(), Ja.p(), d1, prec);
-  if (!arb_intersection(out, c.p(), naive.p(), prec)) arb_set(out, c.p());
+  arb_mul(Ja.get(), gb.at(1, 0).get(), hb.at(0, 2).get(), prec);
+  arb_submul(Ja.get(), gb.at(0, 2).get(), hb.at(1, 0).get(), prec);
+  arb_mul_2exp_si(Ja.get(), Ja.get(), 1);
+  arb_addmul(Ja.get(), gb.at(1, 1).get(), hb.at(0, 1).get(), prec);
+  arb_submul(Ja.get(), gb.at(0, 1).get(), hb.at(1, 1).get(), prec);
+  arb_addmul(c.get(), Jt.get(), d0.get(), prec);
+  arb_addmul(c.get(), Ja.get(), d1.get(), prec);
+  if (!arb_intersection(out.get(), c.get(), naive.get(), prec)) arb_set(out.get(), c.get());
 }
 
 class TransitionSolver {
@@ -110,7 +110,7 @@ TransitionProof TransitionSolver::run() {
     for (int j = N - 1; j >= 0; --j) stack.push_back(Box3{e[i], e[i + 1], e[j], e[j + 1], 0, 0, 0});
   std::map<int, bool> depths_used;
 
-  Ball X0, X1, y0, y1, dx0, dx1, t;
+  Arb X0, X1, y0, y1, dx0, dx1, t;
   auto fail = [&](const std::string& why) {
     if (res.why.empty()) res.why = why;
   };
@@ -136,17 +136,17 @@ TransitionProof TransitionSolver::run() {
     }
     depths_used[bx.ld] = true;
     PoseMap& map = map_for(bx.ld, bx.lk);
-    set_interval(X0.p(), bx.t_lo, bx.t_hi, prec);
-    set_interval(X1.p(), bx.a_lo, bx.a_hi, prec);
-    arb_get_mid_arb(y0.p(), X0.p());
-    arb_get_mid_arb(y1.p(), X1.p());
-    arb_sub(dx0.p(), X0.p(), y0.p(), prec);
-    arb_sub(dx1.p(), X1.p(), y1.p(), prec);
-    map.evaluate_tight(vp_, y0.p(), y1.p());
-    map.evaluate_tight(vb_, X0.p(), X1.p());
+    set_interval(X0, bx.t_lo, bx.t_hi, prec);
+    set_interval(X1, bx.a_lo, bx.a_hi, prec);
+    arb_get_mid_arb(y0.get(), X0.get());
+    arb_get_mid_arb(y1.get(), X1.get());
+    arb_sub(dx0.get(), X0.get(), y0.get(), prec);
+    arb_sub(dx1.get(), X1.get(), y1.get(), prec);
+    map.evaluate_tight(vp_, y0, y1);
+    map.evaluate_tight(vb_, X0, X1);
 
     // 1. No zero of (g, h_1, h_2) on the box (for every L1 of its piece): no point of C.
-    bool excluded = excludes_cusp_system(vp_, vb_, dx0.p(), dx1.p(), prec);
+    bool excluded = excludes_cusp_system(vp_, vb_, dx0, dx1, prec);
     if (excluded) {
       ++res.excluded_gh;
       continue;
@@ -154,22 +154,22 @@ TransitionProof TransitionSolver::run() {
     // 2. Away from L2 = 0 and L3 = 0, with row r of dF certainly nonzero: J_r != 0 on the box
     // means C (= {g = h_r = 0} there) has no turning point in L1 and no singular point in it.
     // f2, f3 > 0 on the box: naive, or by the mean-value form f(y) + grad f(X) . (X - y).
-    auto positive = [&](const Ball& fb, const Ball& fp, const Ball& ft, const Ball& fa) {
-      if (arb_is_positive(fb.p())) return true;
-      arb_set(t.p(), fp.p());
-      arb_addmul(t.p(), ft.p(), dx0.p(), prec);
-      arb_addmul(t.p(), fa.p(), dx1.p(), prec);
-      return bool(arb_is_positive(t.p()));
+    auto positive = [&](const Arb& fb, const Arb& fp, const Arb& ft, const Arb& fa) {
+      if (arb_is_positive(fb.get())) return true;
+      arb_set(t.get(), fp.get());
+      arb_addmul(t.get(), ft.get(), dx0.get(), prec);
+      arb_addmul(t.get(), fa.get(), dx1.get(), prec);
+      return bool(arb_is_positive(t.get()));
     };
     const bool legs_ok = positive(vb_.f2, vp_.f2, vb_.a, vb_.b) && positive(vb_.f3, vp_.f3, vb_.c, vb_.d);
     if (!legs_ok) ++res.near_leg_zero;
     if (legs_ok) {
-      const bool row_ok[2] = {!(arb_contains_zero(vb_.a.p()) && arb_contains_zero(vb_.b.p())),
-                              !(arb_contains_zero(vb_.c.p()) && arb_contains_zero(vb_.d.p()))};
+      const bool row_ok[2] = {!(arb_contains_zero(vb_.a.get()) && arb_contains_zero(vb_.b.get())),
+                              !(arb_contains_zero(vb_.c.get()) && arb_contains_zero(vb_.d.get()))};
       for (int r = 0; r < 2 && !excluded; ++r) {
         if (!row_ok[r]) continue;
-        jet_J(t.p(), vp_, vb_, r, dx0.p(), dx1.p(), prec);
-        if (!arb_contains_zero(t.p())) excluded = true;
+        jet_J(t, vp_, vb_, r, dx0, dx1, prec);
+        if (!arb_contains_zero(t.get())) excluded = true;
       }
     }
     if (excluded) {

@@ -50,7 +50,7 @@ R det_on_box(const PoseShape<R>& k, const R& t1, const R& al, const R& L1, doubl
   for (const auto& row : rows) prod *= 2 * norm_upper(row[0], row[1]);
   Arb a;
   arb_abs(a.get(), det.get());
-  const double lo = std::max(0.0, lower_d(a.get()));
+  const double lo = std::max(0.0, lower_d(a));
   *normalized_lower = prod > 0 ? lo / prod * (1 - 1e-12) : 0;
   return det;
 }
@@ -275,7 +275,7 @@ TrackedPath track_polyline(const Geometry& g, const std::vector<std::array<mpq_c
       }
       R K[2];
       krawczyk(Y, fc, fX, X, c, fs, Sd, K);
-      bool proved = boxjets::strictly_inside(K[0].get(), X[0].get()) && boxjets::strictly_inside(K[1].get(), X[1].get());
+      bool proved = boxjets::strictly_inside(K[0].arb(), X[0].arb()) && boxjets::strictly_inside(K[1].arb(), X[1].arb());
       if (!proved && prec < cap && rounding_visible(Y, fc, X, c)) {
         raise_precision();  // and the same step again
         continue;
