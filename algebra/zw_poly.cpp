@@ -156,28 +156,26 @@ ZwPoly derivative(const ZwPoly& x) { return ZwPoly{x.a.derivative(), x.b.derivat
 
 ZwPoly conjugate(const ZwPoly& x) { return ZwPoly{x.a, x.b * mpz_class(-1)}; }
 
-ZwPoly mul(const ZwPoly& x, const ZwPoly& y, const mpz_class& D) {
+ZwPoly mul(const ZwPoly& x, const ZwPoly& y, const QuadraticField& K) {
   ZwPoly r;
   r.a = x.a * y.a;
   if (!(x.b.is_zero() && y.b.is_zero())) {
-    r.a = r.a + (x.b * y.b) * D;
+    r.a = r.a + (x.b * y.b) * K.D();
     r.b = x.a * y.b + x.b * y.a;
   }
   return r;
 }
 
-ZPoly norm(const ZwPoly& P, const mpz_class& D) {
+ZPoly norm(const ZwPoly& P, const QuadraticField& K) {
+  if (K.is_rational()) {
+    if (!P.b.is_zero()) throw std::logic_error("norm: a w-part in Q (w does not exist there)");
+    return P.a;
+  }
   ZPoly aa = P.a * P.a, bb = P.b * P.b;
   Fmpz d;
-  fmpz_set_mpz(d.get(), D.get_mpz_t());
+  fmpz_set_mpz(d.get(), K.D().get_mpz_t());
   fmpz_poly_scalar_mul_fmpz(bb.get(), bb.get(), d.get());
   return aa - bb;
-}
-
-ZPoly norm(const ZwPoly& P, const QuadraticField& K) {
-  if (!K.is_rational()) return norm(P, K.D());
-  if (!P.b.is_zero()) throw std::logic_error("norm: a w-part in Q (w does not exist there)");
-  return P.a;
 }
 
 ZwPoly coefficient_in_t(const ZwPoly2& f, int j) {

@@ -44,10 +44,11 @@ struct ZwPoly {
   bool is_zero() const { return a.is_zero() && b.is_zero(); }
 };
 
-// Arithmetic in Z[w][x], w^2 = D (for K = Q every b-part is zero and D is not used).
+// Arithmetic in Z[w][x], w^2 = K.D() (for K = Q, D = 1: a polynomial over Q has no b-part, or
+// reads w = 1 as QuadraticField::generator does).
 ZwPoly add(const ZwPoly& x, const ZwPoly& y);
 ZwPoly sub(const ZwPoly& x, const ZwPoly& y);
-ZwPoly mul(const ZwPoly& x, const ZwPoly& y, const mpz_class& D);
+ZwPoly mul(const ZwPoly& x, const ZwPoly& y, const QuadraticField& K);
 ZwPoly scale(const ZwPoly& x, const mpz_class& c);
 // a - w b: the image under w -> -w (the mirror platform's polynomial).
 ZwPoly conjugate(const ZwPoly& x);
@@ -57,8 +58,6 @@ ZwPoly derivative(const ZwPoly& x);
 // N(P) = P * conj(P) = a^2 - D b^2 in Z[x]: its roots are this platform's and the mirror's.
 // For K = Q the norm is P itself (P must have no w-part).
 ZPoly norm(const ZwPoly& P, const QuadraticField& K);
-// The same with w^2 = D as a bare integer: roots/direct_kinematics, until it takes a QuadraticField.
-ZPoly norm(const ZwPoly& P, const mpz_class& D);
 
 // The coefficient of t^j of a bivariate polynomial, as a polynomial in t1.
 ZwPoly coefficient_in_t(const ZwPoly2& f, int j);

@@ -70,7 +70,7 @@ bool divide_over_K(const ZwPoly& R, const ZwPoly& Q, const QuadraticField& K, st
     b->clear();
     return divide_exactly(R.a, Q.a, a);
   }
-  const ZwPoly T = mul(R, conjugate(Q), K.D());
+  const ZwPoly T = mul(R, conjugate(Q), K);
   const ZPoly NQ = norm(Q, K);
   return divide_exactly(T.a, NQ, a) && divide_exactly(T.b, NQ, b);
 }

@@ -154,7 +154,7 @@ ZwPoly shifted(const ZwPoly& P, long s, const QuadraticField& K) {
   step.b.set_coeff(0, s);
   ZwPoly acc;
   for (long i = P.degree(); i >= 0; --i) {
-    acc = mul(acc, step, K.D());
+    acc = mul(acc, step, K);
     acc.a.set_coeff(0, acc.a.coeff(0) + P.a.coeff(i));
     acc.b.set_coeff(0, acc.b.coeff(0) + P.b.coeff(i));
   }

@@ -620,7 +620,7 @@ std::string check_at(const Geometry& g, Route route, const ZwPoly2& Q, const mpq
   if (s.field.is_rational()) {
     if (!pseudo_divides(R.a, Qc.a)) return "Q(t1, c) does not divide the slice resultant";
   } else {
-    const ZwPoly T = mul(R, conjugate(Qc), s.field.D());
+    const ZwPoly T = mul(R, conjugate(Qc), s.field);
     if (!pseudo_divides(T.a, NQ) || !pseudo_divides(T.b, NQ)) return "Q(t1, c) does not divide the slice resultant";
   }
   std::vector<ZPoly> loci;

@@ -74,7 +74,7 @@ bool divide_over_K(const ZwPoly& x, const ZwPoly& y, const QuadraticField& K, Zw
     if (!pseudo(x.a, y.a, &q->a)) return false;
     q->b = ZPoly();
   } else {
-    const ZwPoly T = mul(x, conjugate(y), K.D());
+    const ZwPoly T = mul(x, conjugate(y), K);
     const ZPoly N = norm(y, K);
     ZPoly qa, qb;
     if (!pseudo(T.a, N, &qa) || !pseudo(T.b, N, &qb)) return false;

@@ -53,7 +53,7 @@ struct Ring {
     if (K.is_rational()) return Zw{x + y, 0};
     return Zw{x, y};
   }
-  ZwPoly mul(const ZwPoly& x, const ZwPoly& y) const { return cuspidal::mul(x, y, K.D()); }
+  ZwPoly mul(const ZwPoly& x, const ZwPoly& y) const { return cuspidal::mul(x, y, K); }
 };
 
 // An affine form A + B c1 + C s1 in (c1, s1) = (cos theta1, sin theta1), and its half-angle
@@ -761,7 +761,7 @@ DkResult solve(const Geometry& g, const mpq_class& L1, const mpq_class& L2sq, co
         throw std::logic_error("direct kinematics: gcd does not divide");
     }
     factor_into(G, true, &factors);
-    if (!f.b.is_zero()) factor_into(norm(fr, R.K.D()), false, &factors);
+    if (!f.b.is_zero()) factor_into(norm(fr, R.K), false, &factors);
     int mirror = 0;
     for (auto& F : factors) {
       F->isolate(p0);

@@ -20,7 +20,7 @@ using namespace exact_test;
 
 namespace {
 
-ZwPoly zmul(const ZwPoly& x, const ZwPoly& y, const QuadraticField& K) { return mul(x, y, K.D()); }
+ZwPoly zmul(const ZwPoly& x, const ZwPoly& y, const QuadraticField& K) { return mul(x, y, K); }
 ZwPoly zpow(const ZwPoly& x, int e, const QuadraticField& K) {
   ZwPoly r = zw({1}, {});
   for (int i = 0; i < e; ++i) r = zmul(r, x, K);

@@ -40,7 +40,7 @@ KPoly kgcd(KPoly x, KPoly y, const mpz_class& D) {
   return x;
 }
 
-ZwPoly zmul(const ZwPoly& x, const ZwPoly& y, const QuadraticField& K) { return mul(x, y, K.D()); }
+ZwPoly zmul(const ZwPoly& x, const ZwPoly& y, const QuadraticField& K) { return mul(x, y, K); }
 ZwPoly zpow(const ZwPoly& x, int e, const QuadraticField& K) {
   ZwPoly r = zw({1}, {});
   for (int i = 0; i < e; ++i) r = zmul(r, x, K);
