@@ -6,12 +6,10 @@
 // a fresh worker. Workers die with the parent (PR_SET_PDEATHSIG).
 // Every descriptor and child process is owned by an object, so an exception leaks neither.
 #include <errno.h>
-#include <dirent.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <sched.h>
 #include <signal.h>
-#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -32,6 +30,7 @@
 #include "algebra/stopwatch.hpp"
 #include "apps/analyses/batch/batch.hpp"
 #include "apps/analyses/batch/csv_output.hpp"
+#include "apps/analyses/batch/lines_output.hpp"
 #include "apps/edges/files/files.hpp"
 
 #include <flint/flint.h>
@@ -56,88 +55,25 @@ const char* run_input_name(RunInput which) {
   return "?";
 }
 
-// Opens (creating) and locks the output. Worker processes of a run killed an instant ago may
-// still hold the descriptor for a moment (between fork and their close, or until the kernel
-// has delivered their PR_SET_PDEATHSIG), so wait up to a second.
-Fd open_locked(const std::string& path, bool create) {
-  Fd fd(::open(path.c_str(), O_RDWR | O_APPEND | O_CLOEXEC | (create ? O_CREAT : 0), 0644));
-  if (!fd) throw RunInputError(RunInput::OutputFile, "cannot open '" + path + "': " + errno_text());
-  for (int attempt = 0;; ++attempt) {
-    if (::flock(fd.get(), LOCK_EX | LOCK_NB) == 0) {
-      // Locked, but is it still the file the path names? A resume that rewrote the output
-      // renamed a new file over it (locked before the rename); that one must be locked instead,
-      // or this run would append to a file nobody sees.
-      struct stat by_fd, by_path;
-      if (::fstat(fd.get(), &by_fd) != 0) throw RunInputError(RunInput::OutputFile, "cannot stat '" + path + "': " + errno_text());
-      const bool regular = S_ISREG(by_fd.st_mode);
-      if (!regular || (::stat(path.c_str(), &by_path) == 0 && by_path.st_dev == by_fd.st_dev &&
-                       by_path.st_ino == by_fd.st_ino))
-        return fd;
-      fd = Fd(::open(path.c_str(), O_RDWR | O_APPEND | O_CLOEXEC | (create ? O_CREAT : 0), 0644));
-      if (!fd) throw RunInputError(RunInput::OutputFile, "cannot open '" + path + "': " + errno_text());
-      continue;
-    }
-    if (errno == EINTR) continue;
-    if ((errno != EWOULDBLOCK && errno != EAGAIN) || attempt >= 20) {
-      const std::string why = errno == EWOULDBLOCK || errno == EAGAIN ? "is in use by another running batch (locked)"
-                                                                      : "cannot be locked: " + errno_text();
-      throw RunInputError(RunInput::OutputFile, "'" + path + "' " + why);
-    }
-    ::usleep(50000);
-  }
-}
-
+// Each JSON line is written as its CSV row for a CSV output (csv_output.hpp); the file itself is
+// the shared appended output of lines_output.hpp.
 class OutputFile {
  public:
-  // csv: each JSON line is written as its CSV row (csv_output.hpp).
-  OutputFile(Fd fd, FsyncPolicy policy, bool regular, bool csv)
-      : fd_(std::move(fd)), policy_(policy), regular_(regular), csv_(csv) {}
-  int fd() const { return fd_.get(); }
+  OutputFile(Fd fd, FsyncPolicy policy, bool regular, bool csv) : file_(std::move(fd), policy, regular), csv_(csv) {}
+  int fd() const { return file_.fd(); }
   void append(std::string line) {
     if (csv_) line = csv_output_row(line);
-    append_raw(line);
+    file_.append(std::move(line));
   }
   // A line as it is (the CSV header).
-  void append_raw(std::string line) {
-    line += '\n';
-    if (!write_all(fd(), line.data(), line.size())) throw std::runtime_error("cannot write the output: " + errno_text());
-    dirty_ = true;
-    if (policy_ == FsyncPolicy::Always) sync();
-    else maybe_sync();
-  }
-  void maybe_sync() {
-    if (policy_ == FsyncPolicy::Periodic && dirty_ && Clock::now() - last_sync_ >= std::chrono::seconds(1)) sync();
-  }
-  void sync() {
-    if (dirty_ && regular_ && policy_ != FsyncPolicy::Never && ::fdatasync(fd()) != 0 && errno != EINVAL)
-      throw std::runtime_error("cannot sync the output: " + errno_text());
-    dirty_ = false;
-    last_sync_ = Clock::now();
-  }
+  void append_raw(std::string line) { file_.append(std::move(line)); }
+  void maybe_sync() { file_.maybe_sync(); }
+  void sync() { file_.sync(); }
 
  private:
-  Fd fd_;
-  FsyncPolicy policy_;
-  bool regular_;
+  LineAppender file_;
   bool csv_;
-  bool dirty_ = false;
-  Clock::time_point last_sync_ = Clock::now();
 };
-
-// OUTPUT.resume-PID files of runs killed while rewriting. Holding the lock on the output, no
-// live run can own one (a rewriting run holds the lock until its rename is done).
-void remove_stale_rewrites(const std::string& output) {
-  const size_t slash = output.rfind('/');
-  const std::string dir = dir_of(output);
-  const std::string prefix = (slash == std::string::npos ? output : output.substr(slash + 1)) + ".resume-";
-  const std::unique_ptr<DIR, int (*)(DIR*)> d(::opendir(dir.c_str()), ::closedir);
-  if (!d) return;
-  while (const dirent* e = ::readdir(d.get())) {
-    const std::string name = e->d_name;
-    if (name.compare(0, prefix.size(), prefix) == 0 && all_digits(name.substr(std::min(name.size(), prefix.size()))))
-      ::unlink((dir + "/" + name).c_str());
-  }
-}
 
 void tally(Stats& st, const OutputLine& o) {
   switch (o.kind) {
@@ -186,13 +122,11 @@ struct Resumed {
 // either the old file or the new one, never a mix). Returns the new file, locked before the
 // rename so that no other run can take it in between.
 Fd rewrite_output(const std::string& output, const std::vector<const ScannedLine*>& keep) {
-  ReplacementFile file(output, ".resume-");
   const bool csv = is_csv_output(output);
-  if (csv) file.append(std::string(kCsvOutputHeader) + '\n');
-  for (const ScannedLine* l : keep) file.append((csv ? csv_output_row(l->text) : l->text) + '\n');
-  Fd locked;
-  file.commit([&](const std::string& tmp) { locked = open_locked(tmp, false); });
-  return locked;
+  std::vector<std::string> lines;
+  if (csv) lines.push_back(kCsvOutputHeader);
+  for (const ScannedLine* l : keep) lines.push_back(csv ? csv_output_row(l->text) : l->text);
+  return rewrite_locked(output, lines);
 }
 
 // Reads the existing output and leaves in it only whole lines that are kept (not torn, not
