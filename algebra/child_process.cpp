@@ -54,6 +54,11 @@ std::string run_in_child(const std::function<std::string(const ChildReport& repo
     ::close(fds[0]);
     WorkerPool::forget_in_child();
     const int fd = fds[1];
+    // Descriptors of the caller's other threads are not the child's: the pipe of a child another
+    // thread forked at the same moment (whose reader would wait for this child's end as well as
+    // its own), an output a family run holds locked. Only stdio and this pipe stay.
+    if (fd > 3) ::close_range(3, unsigned(fd) - 1, 0);
+    ::close_range(unsigned(fd) + 1, ~0U, 0);
     const ChildReport report = [fd](const std::string& text) { write_frame(fd, 'P', text); };
     try {
       write_frame(fd, 'K', work(report));
