@@ -1,7 +1,7 @@
 // The one figure back end of the project: a small 2-D plot described as data (plot::Figure) and
 // rendered to SVG (written here, text kept as text, no library needed) or PNG (Cairo, when this
 // build has it). A figure is a data window with axes, ticks and labels, polylines, circled
-// markers, labelled vertical marks, text labels, a legend strip, a title, and zoomed insets that
+// markers, filled boxes, labelled vertical marks, text labels, a legend strip, a title, and zoomed insets that
 // repeat the content of a sub-window in a box of the plot; several figures can share one file
 // as the panels of a grid. Polylines are simplified in device space (Douglas-Peucker, a fraction
 // of a pixel) so that files stay small. A figure may also hold polylines that move (an SVG
@@ -65,6 +65,16 @@ struct VerticalMarks {
   std::vector<std::pair<double, std::string>> at;
 };
 
+// Filled rectangles in data coordinates, drawn under everything else of the plot, in order; each
+// at least min_px device pixels wide and high (grown about its centre), so that a window much
+// narrower than a pixel stays visible. In the legend as a filled swatch.
+struct Boxes {
+  std::string legend;  // empty: not in the legend
+  Rgb fill;
+  double min_px = 0;
+  std::vector<View> at;  // each box: x0 <= x1, y0 <= y1
+};
+
 struct Text {
   double x = 0, y = 0;    // data coordinates (centre of the text)
   std::string text;
@@ -95,6 +105,7 @@ struct Figure {
   View view;
   Axis x, y;
   bool grid = false;  // light lines at the ticks
+  std::vector<Boxes> boxes;     // drawn first
   std::vector<Series> series;
   std::vector<Motion> motions;  // drawn over the series
   double motion_seconds = 4;

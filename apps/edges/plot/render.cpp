@@ -59,6 +59,31 @@ void draw_polyline(Canvas& c, const Polyline& line, const Frame& fr, const Strok
   flush();
 }
 
+// Each box in device space, grown to min_px about its centre and cut to the (slightly enlarged)
+// frame, so that a box reaching far outside it stays a small rectangle in the file.
+void draw_boxes(Canvas& c, const Boxes& b, const Frame& fr) {
+  const double m = 2;
+  for (const View& v : b.at) {
+    double X0 = fr.X(v.x0), X1 = fr.X(v.x1), Y0 = fr.Y(v.y1), Y1 = fr.Y(v.y0);
+    if (X1 - X0 < b.min_px) {
+      const double cx = (X0 + X1) / 2;
+      X0 = cx - b.min_px / 2;
+      X1 = cx + b.min_px / 2;
+    }
+    if (Y1 - Y0 < b.min_px) {
+      const double cy = (Y0 + Y1) / 2;
+      Y0 = cy - b.min_px / 2;
+      Y1 = cy + b.min_px / 2;
+    }
+    X0 = std::max(X0, fr.px0 - m);
+    X1 = std::min(X1, fr.px0 + fr.pw + m);
+    Y0 = std::max(Y0, fr.py0 - m);
+    Y1 = std::min(Y1, fr.py0 + fr.ph + m);
+    if (X1 <= X0 || Y1 <= Y0) continue;
+    c.rect(X0, Y0, X1 - X0, Y1 - Y0, &b.fill, nullptr);
+  }
+}
+
 void draw_marker(Canvas& c, double x, double y, double r, const Markers& m) {
   const Stroke ring{m.color, m.width};
   c.circle(x, y, r, m.fill ? &*m.fill : nullptr, &ring);
@@ -67,6 +92,7 @@ void draw_marker(Canvas& c, double x, double y, double r, const Markers& m) {
 // Series, markers and the text labels of `layer`, clipped to the frame.
 void draw_content(Canvas& c, const Figure& f, const Frame& fr, int layer) {
   c.push_clip(fr.px0, fr.py0, fr.pw, fr.ph);
+  for (const auto& b : f.boxes) draw_boxes(c, b, fr);
   if (layer < 0)
     for (const auto& vm : f.vertical)
       for (const auto& [x, label] : vm.at) segment(c, fr.X(x), fr.py0, fr.X(x), fr.py0 + fr.ph, {vm.color, vm.width, vm.dashed});
@@ -156,10 +182,14 @@ double draw_legend(Canvas& c, const Figure& f, double y, double font) {
     const Markers* m;
     const Motion* mo;
     double w;
+    const Boxes* b = nullptr;
   };
   const double sw = 2.2 * font, gap = 1.4 * font;
   const Font tf{font * 0.95};
   std::vector<Entry> entries;
+  for (const auto& b : f.boxes)
+    if (!b.legend.empty())
+      entries.push_back({&b.legend, nullptr, nullptr, nullptr, sw + 0.4 * font + c.text_width(b.legend, tf), &b});
   for (const auto& s : f.series)
     if (!s.legend.empty()) entries.push_back({&s.legend, &s, nullptr, nullptr, sw + 0.4 * font + c.text_width(s.legend, tf)});
   for (const auto& m : f.motions)
@@ -175,7 +205,10 @@ double draw_legend(Canvas& c, const Figure& f, double y, double font) {
     const double cy = y + 0.6 * font;
     for (size_t i = first; i < last; ++i) {
       const Entry& e = entries[i];
-      if (e.s) segment(c, x, cy, x + sw, cy, {e.s->color, e.s->width + 0.5, e.s->dashed});
+      if (e.b) {
+        const Stroke edge{kFrameGrey, 0.6};
+        c.rect(x, cy - 0.45 * font, sw, 0.9 * font, &e.b->fill, &edge);
+      } else if (e.s) segment(c, x, cy, x + sw, cy, {e.s->color, e.s->width + 0.5, e.s->dashed});
       else if (e.mo) segment(c, x, cy, x + sw, cy, {e.mo->color, e.mo->width + 0.5, e.mo->dashed});
       else draw_marker(c, x + sw / 2, cy, std::min(e.m->radius, 0.55 * font), *e.m);
       c.text(x + sw + 0.4 * font, cy, *e.text, tf, kBlack, 0, 0.5);
