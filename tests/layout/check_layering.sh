@@ -20,7 +20,8 @@ declare -A allowed=(
   [apps/analyses/path]="algebra kinematics roots elimination apps/edges/io apps/edges/files apps/edges/plot apps/analyses/engine apps/analyses/curves apps/analyses/path"
   [apps/analyses/mode_change]="algebra kinematics roots elimination apps/edges/io apps/edges/files apps/analyses/engine apps/analyses/curves apps/analyses/path apps/analyses/mode_change"
   [apps/analyses/batch]="algebra kinematics roots elimination apps/edges/io apps/edges/files apps/analyses/engine apps/analyses/batch"
-  [apps/frontends/cli]="algebra kinematics roots elimination apps/edges/io apps/edges/files apps/edges/plot apps/analyses/engine apps/analyses/curves apps/analyses/sweep apps/analyses/path apps/analyses/batch apps/analyses/mode_change apps/frontends/cli"
+  [apps/analyses/family]="algebra kinematics roots elimination apps/edges/io apps/edges/files apps/edges/plot apps/analyses/engine apps/analyses/curves apps/analyses/sweep apps/analyses/batch apps/analyses/family"
+  [apps/frontends/cli]="algebra kinematics roots elimination apps/edges/io apps/edges/files apps/edges/plot apps/analyses/engine apps/analyses/curves apps/analyses/sweep apps/analyses/path apps/analyses/batch apps/analyses/mode_change apps/analyses/family apps/frontends/cli"
   [apps/frontends/python]="apps/frontends/cli"
 )
 status=0
