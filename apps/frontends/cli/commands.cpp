@@ -15,6 +15,8 @@ const std::vector<Command>& commands() {
       {"path", "certified non-singular paths between the assembly modes of a joint point (around cusps)", run_path},
       {"sweep", "certified cusp count as a function of L1, with located transitions", run_sweep},
       {"design", "the complete certified cusp classification of a design over every L1 > 0", run_design},
+      {"family", "one number of a design over exact values: each member classified over L1, resumable rows, a map",
+       run_family},
       {"batch", "batch verification of many geometries (JSON Lines/CSV), resumable, shardable", run_batch},
       {"merge", "join the outputs of batch shards", run_merge},
       {"generate", "seeded random valid geometries for screening and tests", run_generate},

@@ -32,6 +32,7 @@ int run_curves(const std::vector<std::string>& args);
 int run_path(const std::vector<std::string>& args);
 int run_sweep(const std::vector<std::string>& args);
 int run_design(const std::vector<std::string>& args);
+int run_family(const std::vector<std::string>& args);
 int run_batch(const std::vector<std::string>& args);
 int run_merge(const std::vector<std::string>& args);
 int run_generate(const std::vector<std::string>& args);

@@ -48,14 +48,15 @@ std::string nearest_command(const std::string& typed) {
 
 }  // namespace
 
-// batch stops on SIGINT, SIGTERM (scancel) and SIGHUP with whole lines written and its summary;
+// batch and family stop on SIGINT, SIGTERM (scancel) and SIGHUP with whole lines written and
+// their summary;
 // design, path, cusps, dk and curves on SIGINT and SIGTERM with an answer that says what is
 // undecided. The signals are held from the program's first own instruction (an ELF constructor,
 // which glibc calls with argc and argv, before the other static initialisers and main) until the
 // command's handler is installed; only the dynamic loader's few milliseconds come before.
 __attribute__((constructor(101))) void hold_stop_signals(int argc, char** argv, char**) {
   if (argc < 2 || !argv || !argv[1]) return;
-  if (std::strcmp(argv[1], "batch") == 0) {
+  if (std::strcmp(argv[1], "batch") == 0 || std::strcmp(argv[1], "family") == 0) {
     cuspidal::block_stop_signals({SIGINT, SIGTERM, SIGHUP});
     return;
   }
