@@ -109,7 +109,9 @@ std::vector<std::string> special_classes(const Geometry& g) {
   const mpq_class p = g.p(), q2 = g.q_squared();
   const mpq_class r = g.a2() / g.d1();  // the ratio of a similarity A_i - A1 = r R (B_i - B1)
   // A3 = r (p, +-q): a3x = r p and a3y^2 = r^2 q^2, the sign of a3y the orientation.
-  if (g.a3x() == r * p && g.a3y() * g.a3y() == r * r * q2) {
+  // (A flat platform, q = 0, is no triangle to be similar to: its base is then collinear, and the
+  // engine takes Whitney's route with no singular line.)
+  if (q2 > 0 && g.a3x() == r * p && g.a3y() * g.a3y() == r * r * q2) {
     const bool mirror = g.a3y() < 0;
     out.push_back(std::string(mirror ? "mirror-" : "") + (r == 1 ? "congruent" : "similar"));
   }
@@ -151,14 +153,22 @@ Result run(const Request& req) {
   std::vector<std::optional<Row>> rows(members.size());
   std::optional<batch::LineAppender> out;
   if (!req.output.empty()) {
+    // A row to compute again (stopped by the time limit, with retry_timeouts) is not kept: the
+    // repair drops it from the file like a line that is not a row.
+    long retried = 0;
     batch::AppendedOutput opened = batch::open_appended_output(
-        req.output, req.resume, req.fsync, [](const std::string& line) -> std::optional<std::string> {
+        req.output, req.resume, req.fsync, [&](const std::string& line) -> std::optional<std::string> {
           const auto r = parse_row(line);
           if (!r) return std::nullopt;
+          if (req.retry_timeouts && r->stopped_by_time) {
+            ++retried;
+            return std::nullopt;
+          }
           return r->key();
         });
+    res.retried_timeouts = retried;
     res.dropped_torn_bytes = opened.kept.dropped_torn_bytes;
-    res.dropped_invalid_lines = opened.kept.invalid_lines;
+    res.dropped_invalid_lines = opened.kept.invalid_lines - retried;
     res.dropped_duplicate_lines = opened.kept.duplicate_lines;
     for (const std::string& line : opened.kept.lines) {
       const auto r = parse_row(line);

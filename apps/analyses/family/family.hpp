@@ -56,8 +56,9 @@ Member make_member(const Geometry& base, Parameter p, const mpq_class& value);
 // The special classes a design belongs to, decided exactly from its numbers (the platform's B3 is
 // (p, q) with q = sqrt(q^2) >= 0 in its frame, the base's A3 = (a3x, a3y)): "similar" (the base
 // directly similar to the platform, A_i <-> B_i, ratio a2/d1 != 1: a3x d1 = a2 p and
-// a3y d1 = a2 q), "congruent" (the same with a2 = d1), "mirror-similar" / "mirror-congruent"
-// (a3y d1 = -a2 q, q != 0), "collinear-base" (a3y = 0), "flat-platform" (q = 0). Empty for a
+// a3y d1 = a2 q, q > 0), "congruent" (the same with a2 = d1), "mirror-similar" /
+// "mirror-congruent" (a3y d1 = -a2 q), "collinear-base" (a3y = 0), "flat-platform" (q = 0: no
+// triangle, so none of the four before). Empty for a
 // general design. The slice engine finds the singular lines alpha = 0, pi of a similar or
 // congruent design on its own (elimination/special_lines.hpp); the tests check the two agree.
 std::vector<std::string> special_classes(const Geometry& g);
@@ -120,6 +121,7 @@ struct Request {
   int threads = 1;               // rows side by side (a row alone on more threads uses them)
   std::string output;            // JSON Lines, one row per line; empty: no file
   bool resume = false;           // keep the rows the output holds, compute the others
+  bool retry_timeouts = false;   // resume: compute again the rows stopped by the time limit
   batch::FsyncPolicy fsync = batch::FsyncPolicy::Periodic;
   std::function<void(long done, long total)> progress;  // rows of this run, called under a lock
 };
@@ -131,6 +133,7 @@ struct Result {
   long already_done = 0;         // rows found in the output
   long missing = 0;              // members without a row (the run was stopped)
   long stale_rows = 0;           // rows in the output of values outside this family
+  long retried_timeouts = 0;     // rows stopped by the time limit, dropped to be computed again
   long dropped_torn_bytes = 0, dropped_invalid_lines = 0, dropped_duplicate_lines = 0;
   bool interrupted = false;
   double seconds = 0;

@@ -400,6 +400,7 @@ void write_summary_json(std::string* out, const Request& req, const Result& res)
   w.key("dropped_torn_bytes").value(res.dropped_torn_bytes);
   w.key("dropped_invalid_lines").value(res.dropped_invalid_lines);
   w.key("dropped_duplicate_lines").value(res.dropped_duplicate_lines);
+  w.key("retried_timeouts").value(res.retried_timeouts);
   w.end_object();
   w.key("threads").value(req.threads);
   w.key("timings_ms").begin_object();

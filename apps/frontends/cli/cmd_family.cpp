@@ -47,12 +47,13 @@ void parse_L1_range(const std::string& text, ClassificationOptions* opt) {
 int run_family(const std::vector<std::string>& argv) {
   FlagSet flags("family");
   std::string spec, vary, output, threads, timeout, digits, route, plot_path, L1 = "0..inf", progress_flag;
-  bool json = false, resume = false, no_progress = false;
+  bool json = false, resume = false, retry_timeouts = false, no_progress = false;
   flags.text("--geometry", spec, "the base design: preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
   flags.text("--vary", vary, "NAME=FROM..TO:N: N exact values of a2, a3x, a3y, d1, d2, d3 or scale (d1, d2, d3 times it)")
       ->required();
   flags.text("--output", output, "rows, one JSON line per member, written as each is done (JSON Lines)");
   flags.boolean("--resume", resume, "keep the rows already in --output and compute the others");
+  flags.boolean("--retry-timeouts", retry_timeouts, "with --resume: compute again the rows stopped by --timeout");
   flags.text("--threads", threads, "rows side by side, 1 to 256", "1");
   flags.text("--timeout", timeout, "seconds each row may take before it stops and says what is undecided, 0: no limit",
              "0");
@@ -81,6 +82,8 @@ int run_family(const std::vector<std::string>& argv) {
   req.output = output;
   req.resume = resume;
   if (resume && output.empty()) throw InputError("--resume", "needs --output (the rows to resume)");
+  if (retry_timeouts && !resume) throw InputError("--retry-timeouts", "only makes sense with --resume");
+  req.retry_timeouts = retry_timeouts;
   if (flags.given("--plot")) check_figure_path(plot_path, "--plot");
   ProgressBar bar(progress_mode(progress_flag, no_progress));
   bar.keep_alive();
