@@ -12,6 +12,7 @@ declare -A flags=(
   [sweep]="--geometry --from --to --method --digits --at-events --slices --step --plot --threads --at --grid --route --tolerance --certify-budget --box-max-boxes --json --csv --no-certify --no-progress"
   [batch]="--input --output --threads --timeout --shard --format --fsync --memory-limit --digits --route --resume --retry-timeouts --retry-errors --no-progress --quiet"
   [design]="--geometry --digits --threads --route --json --at-events --no-progress"
+  [family]="--geometry --vary --output --resume --retry-timeouts --threads --timeout --L1 --digits --route --plot --json --no-progress"
   [merge]="--output --quiet inputs"
   [generate]="--count --seed --output --L1 --format"
   [path]="--geometry --L --from-mode --to-mode --free-L1 --json --plot --animate --grid"
