@@ -38,7 +38,7 @@ __version__ = _cuspidal.__version__
 
 # A command still stopping after a KeyboardInterrupt ends before the interpreter does.
 atexit.register(_cuspidal.wait_idle, 30.0)
-__all__ = ["cusps", "dk", "path", "curves", "sweep", "design", "batch", "run", "CuspidalError"]
+__all__ = ["cusps", "dk", "path", "curves", "sweep", "design", "family", "batch", "run", "CuspidalError"]
 
 GEOMETRY_KEYS = ("a2", "a3x", "a3y", "d1", "d2", "d3")
 
@@ -199,7 +199,7 @@ def _json(*argv):
 # The options of each kind: integers, numbers, text, switches (a flag without a value).
 _INT_OPTIONS = {"threads", "digits", "grid", "slices"}
 _NUMBER_OPTIONS = {"timeout"}
-_SWITCHES = {"at_events", "no_progress", "no_regions", "free_L1"}
+_SWITCHES = {"at_events", "no_progress", "no_regions", "free_L1", "resume", "retry_timeouts"}
 
 
 def _options(**flags):
@@ -300,6 +300,54 @@ def design(geometry, digits=None, at_events=False, threads=None, route=None, tim
     return _json("design", "--geometry", _geometry_spec(geometry), "--json",
                  *_options(digits=digits, at_events=at_events, threads=threads, route=route, timeout=timeout,
                            no_progress=True))
+
+
+_VARY_NAMES = ("a2", "a3x", "a3y", "d1", "d2", "d3", "scale")
+
+
+def _vary_spec(vary):
+    """The --vary argument: "NAME=FROM..TO:N" as it is, or a tuple (NAME, FROM, TO, N)."""
+    if isinstance(vary, str):
+        return _text(vary, "vary")
+    try:
+        name, start, stop, members = vary
+    except (TypeError, ValueError):
+        raise TypeError(f"vary: expected 'NAME=FROM..TO:N' or (NAME, FROM, TO, N), got {vary!r}"[:200]) from None
+    name = _text(name, "vary")
+    if name not in _VARY_NAMES:
+        raise ValueError(f"vary: unknown parameter {name!r} (expected one of {', '.join(_VARY_NAMES)})")
+    return f"{name}={_number_text(start, 'vary')}..{_number_text(stop, 'vary')}:{_int_text(members, 'vary')}"
+
+
+def family(geometry, vary, output=None, resume=False, retry_timeouts=False, threads=None, L1=None, digits=None,
+           route=None, timeout=None, plot=None):
+    """One number of a design over exact values, each member classified over L1 (``cuspidal family``,
+    docs/families.md): the rows, one dict per member by increasing value.
+
+    ``vary`` is "NAME=FROM..TO:N" or a tuple (NAME, FROM, TO, N), NAME one of a2, a3x, a3y, d1, d2,
+    d3 or scale. Each row has ``vary``, ``value`` (exact text), ``geometry``, and either ``error``
+    (an invalid member) or ``special``, ``certified``, ``max_count``, ``counts`` and ``design`` (what
+    ``design()`` returns for that member). ``output`` keeps the rows in that JSON Lines file
+    (``resume=True`` continues it); ``L1`` is a range "FROM..TO" (default "0..inf"); ``timeout``
+    is per row; ``plot`` writes the map.
+    """
+    with tempfile.TemporaryDirectory(prefix="cuspidal-") as tmp:
+        dst = os.fspath(output) if output is not None else os.path.join(tmp, "rows.jsonl")
+        argv = ["family", "--geometry", _geometry_spec(geometry), "--vary", _vary_spec(vary), "--output",
+                _text(dst, "output"), "--json"]
+        if plot is not None:
+            argv += ["--plot", _text(plot, "plot")]
+        if L1 is not None:
+            argv += ["--L1", _text(L1, "L1")]
+        summary = json.loads(run(*argv, *_options(resume=resume, retry_timeouts=retry_timeouts, threads=threads,
+                                                  digits=digits, route=route, timeout=timeout, no_progress=True)))
+        wanted = {r["value"] for r in summary["row_summaries"]}
+        name = summary["vary"]["name"]
+        with open(dst, encoding="utf-8") as f:
+            rows = [json.loads(l) for l in f if l.strip()]
+    rows = [r for r in rows if r.get("vary") == name and r.get("value") in wanted]
+    rows.sort(key=lambda r: Fraction(r["value"]))
+    return [_numbers(r) for r in rows]
 
 
 def _record_line(record, line):
