@@ -143,7 +143,11 @@ TEST_CASE("family: each row equals classify_over_L1 run alone on its member, and
   req.base = resolve_geometry(req.base_spec);
   req.vary = parse_vary("a3y=9..10.2:3", "--vary");  // 9, 9.6 (similar to the platform), 10.2
   req.threads = 2;
+  req.output = temp_path("three.jsonl");
   const Result res = run(req);
+  const std::vector<std::string> lines = lines_of(req.output);
+  std::remove(req.output.c_str());
+  REQUIRE(lines.size() == 3);
   REQUIRE(res.rows.size() == 3);
   CHECK(res.computed == 3);
   CHECK(res.missing == 0);
@@ -175,8 +179,11 @@ TEST_CASE("family: each row equals classify_over_L1 run alone on its member, and
       CHECK(ri.count == iv.count);
       CHECK(ri.certified == iv.certified);
     }
-    // The row's payload is the design JSON of the member (its keys, its intervals' count).
-    CHECK(row.line.find("\"design\":{\"command\":\"design\",\"geometry\":{\"a2\":\"20\",\"a3x\":\"12.8\",\"a3y\":\"" +
+    // The row's payload is the design JSON of the member.
+    std::string line;
+    for (const auto& l : lines)
+      if (parse_row(l)->value == row.value) line = l;
+    CHECK(line.find("\"design\":{\"command\":\"design\",\"geometry\":{\"a2\":\"20\",\"a3x\":\"12.8\",\"a3y\":\"" +
                         std::string(a3y[k]) + "\"") != std::string::npos);
     // The slice engine, an independent route, at the middle of the wider intervals.
     int checked = 0;
@@ -242,10 +249,18 @@ TEST_CASE("family: invalid members are error rows, the resume keeps every row on
   }
   CHECK(keys == std::set<std::string>{"scale=0", "scale=1/2", "scale=1"});
   for (size_t k = 0; k < 3; ++k) CHECK(second.rows[k].counts() == first.rows[k].counts());
-  // Resumed again: nothing to compute.
+  // Resumed again: nothing to compute. A line that is no row and a row twice (a hand edit, an OS
+  // crash) are dropped: the file is rewritten with the good rows only.
+  {
+    std::ofstream f(out, std::ios::app);
+    f << "{\"not\": \"a row\"}\n" << lines[1] << "\n";
+  }
   const Result third = run(req);
   CHECK(third.computed == 0);
   CHECK(third.already_done == 3);
+  CHECK(third.dropped_invalid_lines == 1);
+  CHECK(third.dropped_duplicate_lines == 1);
+  CHECK(lines_of(out) == lines);
   // A finer family reuses the rows at its values and computes the new ones; the output's rows of
   // other values are counted stale.
   Request finer = req;

@@ -96,6 +96,7 @@ namespace {
 
 struct Scanned {
   KeptLines kept;
+  std::vector<std::pair<unsigned long long, size_t>> spans;  // of the kept lines: offset, length
   unsigned long long complete_bytes = 0;
   bool torn = false;
 };
@@ -113,19 +114,41 @@ Scanned scan(const std::string& path, const LineKey& key_of) {
         s.kept.dropped_torn_bytes = long(lines.line_bytes());
         break;
       }
+      const unsigned long long at = s.complete_bytes;
       s.complete_bytes += lines.line_bytes() + 1;
       const std::optional<std::string> key = too_long ? std::nullopt : key_of(line);
       if (!key) ++s.kept.invalid_lines;
       else if (!seen.insert(*key).second) ++s.kept.duplicate_lines;
       else {
-        s.kept.lines.push_back(line);
         s.kept.keys.push_back(*key);
+        s.spans.emplace_back(at, lines.line_bytes());
       }
     }
   } catch (const InputError& e) {
     throw RunInputError(RunInput::OutputFile, "cannot read '" + path + "' to resume: " + e.problem());
   }
   return s;
+}
+
+// The kept lines, read back from the old file a line at a time, into the file that replaces it.
+Fd rewrite_spans(const std::string& path, const std::vector<std::pair<unsigned long long, size_t>>& spans) {
+  ReplacementFile file(path, ".resume-");
+  Fd in = open_input(path, "output file");
+  std::string line;
+  for (const auto& [at, n] : spans) {
+    line.resize(n);
+    size_t done = 0;
+    while (done < n) {
+      const ssize_t k = ::pread(in.get(), &line[done], n - done, off_t(at + done));
+      if (k < 0 && errno == EINTR) continue;
+      if (k <= 0) throw std::runtime_error("cannot read back '" + path + "' to rewrite it: " + errno_text());
+      done += size_t(k);
+    }
+    file.append(line + '\n');
+  }
+  Fd locked;
+  file.commit([&](const std::string& tmp) { locked = open_locked(tmp, false); });
+  return locked;
 }
 
 }  // namespace
@@ -151,7 +174,7 @@ AppendedOutput open_appended_output(const std::string& given, bool resume, Fsync
     Scanned s = scan(path, key_of);
     kept = std::move(s.kept);
     if (kept.invalid_lines > 0 || kept.duplicate_lines > 0) {
-      fd = rewrite_locked(path, kept.lines);
+      fd = rewrite_spans(path, s.spans);
     } else if (s.torn) {
       if (::ftruncate(fd.get(), off_t(s.complete_bytes)) != 0 || ::fsync(fd.get()) != 0)
         throw std::runtime_error("cannot truncate the torn last line of '" + path + "': " + errno_text());

@@ -56,9 +56,10 @@ class LineAppender {
 using LineKey = std::function<std::optional<std::string>(const std::string& line)>;
 
 // What a resume kept of an existing output: its complete lines that have a key, the first of
-// each key, in file order.
+// each key, in file order, by their keys (the lines themselves stay in the file: an output of
+// 10^4 rows of 50 KB is not held in memory; key_of sees each line once and may keep what it needs).
 struct KeptLines {
-  std::vector<std::string> lines, keys;
+  std::vector<std::string> keys;
   long dropped_torn_bytes = 0;  // a last line without its newline
   long invalid_lines = 0;       // complete lines without a key (or longer than a line may be)
   long duplicate_lines = 0;     // complete lines whose key came earlier

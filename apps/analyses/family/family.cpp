@@ -156,24 +156,27 @@ Result run(const Request& req) {
     // A row to compute again (stopped by the time limit, with retry_timeouts) is not kept: the
     // repair drops it from the file like a line that is not a row.
     long retried = 0;
+    std::map<std::string, Row> found;  // the first row of each key, without its line
     batch::AppendedOutput opened = batch::open_appended_output(
         req.output, req.resume, req.fsync, [&](const std::string& line) -> std::optional<std::string> {
-          const auto r = parse_row(line);
+          std::optional<Row> r = parse_row(line);
           if (!r) return std::nullopt;
           if (req.retry_timeouts && r->stopped_by_time) {
             ++retried;
             return std::nullopt;
           }
-          return r->key();
+          std::string key = r->key();
+          r->line.clear();
+          found.emplace(key, std::move(*r));
+          return key;
         });
     res.retried_timeouts = retried;
     res.dropped_torn_bytes = opened.kept.dropped_torn_bytes;
     res.dropped_invalid_lines = opened.kept.invalid_lines - retried;
     res.dropped_duplicate_lines = opened.kept.duplicate_lines;
-    for (const std::string& line : opened.kept.lines) {
-      const auto r = parse_row(line);
-      if (!r) continue;
-      const auto at = index_of.find(r->key());
+    for (const std::string& key : opened.kept.keys) {
+      const Row* r = &found.at(key);
+      const auto at = index_of.find(key);
       if (at == index_of.end()) {
         ++res.stale_rows;
         continue;
@@ -199,6 +202,7 @@ Result run(const Request& req) {
   const auto emit = [&](size_t i, const std::string& line) {
     std::optional<Row> r = parse_row(line);
     if (!r) throw std::logic_error("family: a row that does not read back: " + line.substr(0, 200));
+    r->line.clear();  // the output has it; a family of 10^4 rows is not held twice
     std::lock_guard<std::mutex> g(lock);
     if (out) out->append(line);
     rows[i] = std::move(r);

@@ -74,7 +74,7 @@ struct RowInterval {
 
 // One row, as written (line) and as read back from it.
 struct Row {
-  std::string line;              // the JSON line, without its newline
+  std::string line;              // the JSON line, without its newline (parse_row; run's rows leave it empty)
   std::string vary;              // the parameter's name
   mpq_class value;
   std::string value_text;
