@@ -738,9 +738,11 @@ CuspFamily cusp_family(const Geometry& g, Route route, int threads, const StepPr
 }
 
 std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, int threads,
-                                                     const StepProgress& progress) {
+                                                     const StepProgress& progress,
+                                                     const std::vector<L1Crossing>& crossings) {
   std::vector<CriticalPolynomial> out;
-  const int total = 2 + int(family.equations.loci.size() + family.equations.lines.size());
+  const int total =
+      2 + int(family.equations.loci.size() + family.equations.lines.size() + crossings.size());
   const ZwPoly2& Q = family.Q;
   const QuadraticField& K = family.equations.field;
   // Res_t1 of two polynomials in (L1, t1); one that vanishes identically is named, not a crash.
@@ -795,6 +797,15 @@ std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, i
     c.poly = resultant_of(c.kind, line.a, line.c);
     if (c.poly.is_zero())
       throw FamilyUndecided("the special line " + line.equation + " carries cusps over a range of L1: not followed");
+    c.ms = ms_since(t0);
+    out.push_back(std::move(c));
+  }
+  for (const auto& x : crossings) {
+    auto t0 = SteadyClock::now();
+    CriticalPolynomial c;
+    c.kind = x.kind;
+    c.meaning = x.meaning;
+    c.poly = resultant_of(c.kind, Q, x.poly);
     c.ms = ms_since(t0);
     out.push_back(std::move(c));
   }

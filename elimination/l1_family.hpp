@@ -116,16 +116,31 @@ CuspFamily cusp_family(const Geometry& g, Route route, int threads = 1, const St
 
 // A polynomial in L1 whose real roots are candidate events, with its meaning.
 struct CriticalPolynomial {
-  std::string kind;    // "discriminant", "seam-theta1-pi", "locus:<name>", "content"
+  std::string kind;    // "discriminant", "seam-theta1-pi", "locus:<name>", "content", "limit:L2=<b>", ...
   std::string meaning;
   ZwPoly poly;         // in L1 over Z[w]
   double ms = 0;
+  // When set: a factor of N(poly) over Z that holds every root of this kind's events (the rest of
+  // N(poly) is proved to hold none: elimination/limit_crossings, crossing_factor); its roots are
+  // the ones isolated. poly still tells this platform's roots from the mirror platform's.
+  bool has_part = false;
+  ZPoly part;
+};
+
+// A polynomial in (L1, t1) whose common roots with Q are events of their own kind, beside the
+// loci's (a cusp's leg reaching a joint limit, elimination/limit_crossings.hpp): its critical
+// polynomial is Res_t1(Q, poly), formed exactly as a locus's.
+struct L1Crossing {
+  std::string kind, meaning;
+  ZwPoly2 poly;  // first variable L1, second t1
 };
 
 // Throws FamilyUndecided for a degenerate design (a polynomial of the family vanishing
 // identically, a special line contracted to a point or carrying cusps over a range of L1).
+// The crossings' critical polynomials come after the loci's and the lines', before the content.
 std::vector<CriticalPolynomial> critical_polynomials(const CuspFamily& family, int threads = 1,
-                                                     const StepProgress& progress = {});
+                                                     const StepProgress& progress = {},
+                                                     const std::vector<L1Crossing>& crossings = {});
 
 // A collinear base with a flat platform: its aligned configurations (theta1, alpha in {0, pi})
 // are rank-0 cusp points for every L1 except where one of their legs has length 0, i.e. at
