@@ -14,8 +14,10 @@
 #include "algebra/child_process.hpp"
 #include "algebra/parallel.hpp"
 #include "algebra/stop.hpp"
+#include "apps/analyses/engine/cusp_limits.hpp"
 #include "apps/edges/io/geometry_input.hpp"
 #include "apps/edges/io/json.hpp"
+#include "apps/edges/io/limits_input.hpp"
 #include "kinematics/scaled_slice.hpp"
 #include "roots/real_roots.hpp"
 #include "roots/univariate_kernel.hpp"
@@ -73,6 +75,101 @@ bool mirror_only(const PolynomialAtRoots& P, const ZPoly& f, const Arb& x0) {
   return z.decided && !z.zero;
 }
 
+// The bounds of L2 and L3 where a cusp can enter or leave the joint range: a lower bound > 0, a
+// finite upper bound (once when both are the same number).
+std::vector<LegBound> leg_bounds(const JointLimits& limits) {
+  std::vector<LegBound> out;
+  for (int leg = 2; leg <= 3; ++leg) {
+    const auto& r = limits.leg[size_t(leg - 1)];
+    if (!r) continue;
+    if (r->bounded_below()) out.push_back({leg, r->lo, r->lo_text});
+    if (r->hi && !(r->bounded_below() && *r->hi == r->lo)) out.push_back({leg, *r->hi, r->hi_text});
+  }
+  return out;
+}
+
+// The ends of L1's joint range, as linear critical polynomials (den L1 - num): exact critical values.
+std::vector<CriticalPolynomial> L1_end_polynomials(const JointLimits& limits) {
+  std::vector<CriticalPolynomial> out;
+  if (!limits.leg[0]) return out;
+  const LegRange& r = *limits.leg[0];
+  auto add = [&](const mpq_class& v, const std::string& text, const char* which) {
+    CriticalPolynomial c;
+    c.kind = "limit:L1=" + text;
+    c.meaning = std::string("the ") + which + " end of L1's joint range";
+    c.poly.a.set_coeff(0, -v.get_num());
+    c.poly.a.set_coeff(1, v.get_den());
+    out.push_back(std::move(c));
+  };
+  if (r.bounded_below()) add(r.lo, r.lo_text, "lower");
+  if (r.hi && !(r.bounded_below() && *r.hi == r.lo)) add(*r.hi, r.hi_text, "upper");
+  return out;
+}
+
+// Every critical value of the run: the inner ones, then the ends of L1's joint range.
+std::vector<CriticalValue*> all_critical(Classification* c) {
+  std::vector<CriticalValue*> out;
+  for (auto& cv : c->critical) out.push_back(&cv);
+  if (c->low_end) out.push_back(&*c->low_end);
+  if (c->high_end) out.push_back(&*c->high_end);
+  return out;
+}
+std::vector<const CriticalValue*> all_critical(const Classification& c) {
+  std::vector<const CriticalValue*> out;
+  for (auto* cv : all_critical(const_cast<Classification*>(&c))) out.push_back(cv);
+  return out;
+}
+
+// The critical values inside an interval (its own count equals the interval's or is undecided),
+// in order: the low end of L1's joint range, the inner ones, the high end.
+std::vector<const CriticalValue*> inside_of(const Classification& c, const ClassInterval& iv, bool undecided_only) {
+  std::vector<const CriticalValue*> out;
+  if (iv.low_end_inside && (!undecided_only || !c.low_end->certified)) out.push_back(&*c.low_end);
+  for (size_t k : undecided_only ? iv.undecided : iv.inside) out.push_back(&c.critical[k]);
+  if (iv.high_end_inside && (!undecided_only || !c.high_end->certified)) out.push_back(&*c.high_end);
+  return out;
+}
+
+// Where the robot has at least one cusp inside its limits: maximal runs of consecutive certified
+// intervals with a count >= 1 (the intervals tile the range but for the isolating brackets of the
+// transitions between them: the count on each side of the critical value holds up to it, and the
+// value itself is listed as undecided), and runs of uncertified intervals (certified false).
+void build_within(Classification* out) {
+  out->within.clear();
+  const ClassInterval* prev = nullptr;
+  for (const auto& iv : out->intervals) {
+    const bool positive = iv.certified && iv.count >= 1;
+    if (!positive && iv.certified) {  // no cusp inside the limits here: the run ends
+      prev = nullptr;
+      continue;
+    }
+    // Consecutive gaps (a critical value between them, with no count of its own), or an interval
+    // that starts where the previous one ends (a critical value counted on its own).
+    const bool consecutive_gaps =
+        prev && !prev->gaps.empty() && !iv.gaps.empty() && prev->gaps.back() + 1 == iv.gaps.front();
+    const bool adjacent = prev && (consecutive_gaps || (prev->hi && *prev->hi == iv.lo));
+    if (!adjacent || out->within.back().certified != iv.certified) {
+      WithinInterval w;
+      w.lo = iv.lo;
+      w.lo_included = iv.lo_included;
+      w.certified = iv.certified;
+      out->within.push_back(w);
+    } else if (consecutive_gaps) {
+      const CriticalValue& between = out->critical[prev->gaps.back()];
+      out->within.back().undecided.push_back({between.lo, between.hi});
+    }
+    WithinInterval& w = out->within.back();
+    w.hi = iv.hi;
+    w.hi_included = iv.hi_included;
+    if (iv.certified) {
+      w.min_count = w.min_count < 0 ? iv.count : std::min(w.min_count, iv.count);
+      w.max_count = std::max(w.max_count, iv.count);
+    }
+    for (const CriticalValue* cv : inside_of(*out, iv, true)) w.undecided.push_back({cv->lo, cv->hi});
+    prev = &iv;
+  }
+}
+
 // Intervals: the gaps and critical values in order, runs with the same certified count joined
 // (an undecided critical value between two such gaps is kept inside, listed as undecided); a
 // rational critical value whose certified count differs from a side is an interval [c, c] of
@@ -80,11 +177,28 @@ bool mirror_only(const PolynomialAtRoots& P, const ZPoly& f, const Arb& x0) {
 void build_intervals(Classification* out) {
   out->certified = true;
   out->events_undecided = 0;
-  for (const auto& cv : out->critical) {
-    if (!cv.evaluated) out->certified = false;
-    if (cv.exact() && !cv.certified) out->certified = false;
-    if (!cv.certified) ++out->events_undecided;
+  for (const CriticalValue* cv : all_critical(*out)) {
+    if (!cv->evaluated) out->certified = false;
+    if (cv->exact() && !cv->certified) out->certified = false;
+    if (!cv->certified) ++out->events_undecided;
   }
+  // An end of L1's joint range is an interval of its own when its certified count differs from
+  // the gap beside it; else it belongs to the gap's interval (undecided there when not certified).
+  const auto end_apart = [](const std::optional<CriticalValue>& end, const Gap& gap) {
+    if (!end || !end->evaluated || !end->certified) return false;
+    return !(gap.done && gap.certified && gap.count == end->count);
+  };
+  const auto point_interval = [](const CriticalValue& cv) {
+    ClassInterval iv;
+    iv.lo = cv.lo;
+    iv.hi = cv.hi;
+    iv.count = cv.count;
+    iv.certified = true;
+    return iv;
+  };
+  const bool low_apart = !out->gaps.empty() && end_apart(out->low_end, out->gaps.front());
+  const bool high_apart = !out->gaps.empty() && end_apart(out->high_end, out->gaps.back());
+  if (low_apart) out->intervals.push_back(point_interval(*out->low_end));
   for (size_t i = 0; i < out->gaps.size(); ++i) {
     const Gap& gap = out->gaps[i];
     if (!gap.done || !gap.certified) out->certified = false;
@@ -96,12 +210,7 @@ void build_intervals(Classification* out) {
       const Gap& below = out->gaps[i - 1];
       const bool sides_equal = below.done && gap.done && below.certified && gap.certified && below.count == gap.count;
       if (cv.evaluated && cv.certified && cv.exact() && !(sides_equal && cv.count == gap.count)) {
-        ClassInterval iv;
-        iv.lo = cv.lo;
-        iv.hi = cv.hi;
-        iv.count = cv.count;
-        iv.certified = true;
-        out->intervals.push_back(iv);
+        out->intervals.push_back(point_interval(cv));
         point_apart = true;
       }
       // Two uncertified sides say nothing about a change of count: no transition.
@@ -139,12 +248,19 @@ void build_intervals(Classification* out) {
     }
     // An end that is itself an exact critical value (or L1 = 0) is not part of the gap.
     ClassInterval& iv = out->intervals.back();
-    if (iv.gaps.size() == 1 && iv.gaps.front() == i)
-      iv.lo_included = i == 0 ? (gap.lo > 0 && !out->from_is_critical) : !out->critical[i - 1].exact();
+    if (iv.gaps.size() == 1 && iv.gaps.front() == i) {
+      iv.lo_included = i == 0 ? (out->low_end ? !low_apart : gap.lo > 0 && !out->from_is_critical)
+                              : !out->critical[i - 1].exact();
+      iv.low_end_inside = i == 0 && out->low_end && !low_apart;
+    }
     iv.hi_included = !gap.hi ? false
                      : i + 1 < out->gaps.size() ? !out->critical[i].exact()
+                     : out->high_end            ? !high_apart
                                                 : !out->to_is_critical;
+    iv.high_end_inside = i + 1 == out->gaps.size() && out->high_end && !high_apart;
   }
+  if (high_apart) out->intervals.push_back(point_interval(*out->high_end));
+  if (out->limits.any()) build_within(out);
 }
 
 }  // namespace
@@ -153,15 +269,54 @@ int Classification::max_count() const {
   int m = -1;
   for (const auto& g : gaps)
     if (g.certified) m = std::max(m, g.count);
-  for (const auto& c : critical)  // a single L1 can have more cusps than both sides (two cusps touching)
-    if (c.certified) m = std::max(m, c.count);
+  for (const CriticalValue* c : all_critical(*this))  // a single L1 can have more cusps than both sides
+    if (c->certified) m = std::max(m, c->count);
   return m;
+}
+
+ClassificationRange classification_range(const ClassificationOptions& opt, const std::string& field) {
+  ClassificationRange r;
+  r.from = opt.from;
+  r.to = opt.to;
+  if (!opt.limits.leg[0]) return r;
+  const LegRange& L1 = *opt.limits.leg[0];
+  if (L1.bounded_below() && L1.lo >= r.from) {
+    r.from = L1.lo;
+    r.low_end = true;
+  }
+  if (L1.hi && (!r.to || *L1.hi <= *r.to)) {
+    r.to = *L1.hi;
+    r.high_end = true;
+  }
+  if (r.to && !(r.from < *r.to))
+    throw InputError(field, "L1's joint range " + L1.describe() + " leaves no interval of L1 in the range [" +
+                                number(opt.from) + ", " + (opt.to ? number(*opt.to) : std::string("inf")) +
+                                "] (a single L1 is a slice: cusps --limits)");
+  return r;
+}
+
+SliceCounter limits_counter(const Geometry& g, const CuspOptions& options, const JointLimits& limits) {
+  return [g, options, limits](const mpq_class& L1) {
+    const BoundedCuspReport b = compute_cusps_within_limits(g, L1, exact_string(L1), options, limits);
+    SliceCount c;
+    c.count = b.limits.count_within;
+    c.certified = b.report.certified && b.limits.decided();
+    c.reasons = b.report.uncertified_reasons;
+    for (const auto& r : b.limits.reasons) c.reasons.push_back("joint limits: " + r);
+    return c;
+  };
 }
 
 Classification classify_over_L1(const Geometry& g, const ClassificationOptions& opt, const SliceCounter& counter) {
   const auto t_all = Clock::now();
   Classification out;
   out.route = route_for(opt.route, g.flat_platform());  // the slice engine's rule
+  out.limits = opt.limits;
+  const ClassificationRange range = classification_range(opt);
+  out.range_from = range.from;
+  out.range_to = range.to;
+  const mpq_class& from = range.from;
+  const std::optional<mpq_class>& to = range.to;
 
   // Ctrl-C and --timeout reach every step below through this thread's stop token.
   const StopToken token(opt.stop, opt.timeout_s);
@@ -203,8 +358,34 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   t0 = Clock::now();
   if (opt.progress) opt.progress("critical polynomials", 0, 1);
   std::vector<CriticalPolynomial> polys;
+  const std::vector<LegBound> bounds = leg_bounds(opt.limits);
   try {
-    polys = critical_polynomials(family, opt.threads, opt.progress);
+    std::vector<LimitCrossing> limit;
+    std::vector<L1Crossing> crossings;
+    if (!bounds.empty()) {
+      if (opt.progress) opt.progress("critical polynomials: joint limits", 0, 1);
+      limit = limit_crossings(g, family.equations, bounds, opt.threads, &out.crossings);
+      for (const auto& x : limit) crossings.push_back(x.crossing);
+    }
+    polys = critical_polynomials(family, opt.threads, opt.progress, crossings);
+    // Each limit polynomial's part that carries the cusps (the rest: other points of the curve).
+    std::vector<size_t> at;
+    for (size_t i = 0; i < polys.size(); ++i)
+      for (size_t j = 0; j < limit.size(); ++j)
+        if (polys[i].kind == limit[j].crossing.kind) at.push_back(i);
+    std::vector<CrossingFactor> parts(limit.size());
+    parallel_for(opt.threads, limit.size(),
+                 [&](size_t j) { parts[j] = crossing_factor(family, limit[j], polys[at[j]].poly); });
+    for (size_t j = 0; j < limit.size(); ++j) {
+      out.crossing_parts.push_back(parts[j]);
+      if (!parts[j].found) {
+        out.notes.push_back(limit[j].crossing.kind + ": the part of its critical polynomial that carries the cusps "
+                            "was not split off (" + parts[j].why + "): all its roots are critical values");
+        continue;
+      }
+      polys[at[j]].has_part = true;
+      polys[at[j]].part = parts[j].factor;
+    }
   } catch (const Stopped& s) {
     return stopped_before_counts(s, "forming the critical polynomials");
   } catch (const std::exception& e) {
@@ -214,14 +395,17 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
     return out;
   }
   for (auto& aligned : aligned_leg_zero_polynomials(g)) polys.push_back(std::move(aligned));
+  for (auto& aligned : aligned_limit_polynomials(g, bounds)) polys.push_back(std::move(aligned));
+  for (auto& end : L1_end_polynomials(opt.limits)) polys.push_back(std::move(end));
   std::vector<ZPoly> norms;
   for (const auto& p : polys) {
-    norms.push_back(norm(p.poly, family.equations.field));
+    norms.push_back(p.has_part ? p.part : norm(p.poly, family.equations.field));
     Classification::Poly d;
     d.kind = p.kind;
     d.meaning = p.meaning;
     d.degree = p.poly.degree();
-    d.norm_degree = norms.back().degree();
+    d.norm_degree = p.has_part ? norm(p.poly, family.equations.field).degree() : norms.back().degree();
+    d.part_degree = p.has_part ? p.part.degree() : -1;
     out.polynomials.push_back(d);
     if (p.kind == "discriminant") out.critical_polynomial_degree = d.degree;
   }
@@ -310,20 +494,30 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
     c.degree = r.degree;
     for (int i : labels[k]) c.kinds.push_back(polys[size_t(i)].kind);
     const ZPoly& f = roots.basis[size_t(r.basis)];
-    separate_from(&c, f, opt.from);
-    if (opt.to) separate_from(&c, f, *opt.to);
+    separate_from(&c, f, from);
+    if (to) separate_from(&c, f, *to);
     // Keep the critical values inside the range (from, to); one exactly at an end is noted (the
-    // end is then excluded from the first or last interval).
-    if (c.exact() && c.lo == opt.from) {
-      out.from_is_critical = true;
+    // end is then excluded from the first or last interval), unless the end is one of L1's joint
+    // range: then it is that end's critical value, counted on its own.
+    const auto at_end = [&](bool low) {
+      std::optional<CriticalValue>& end = low ? out.low_end : out.high_end;
+      if (!end) end = c;
+      else
+        for (const auto& kind : c.kinds) end->kinds.push_back(kind);
+      for (int i : labels[k]) ++out.polynomials[size_t(i)].roots_in_range;
+    };
+    if (c.exact() && c.lo == from) {
+      if (range.low_end) at_end(true);
+      else out.from_is_critical = true;
       continue;
     }
-    if (c.exact() && opt.to && c.lo == *opt.to) {
-      out.to_is_critical = true;
+    if (c.exact() && to && c.lo == *to) {
+      if (range.high_end) at_end(false);
+      else out.to_is_critical = true;
       continue;
     }
-    if (c.hi <= opt.from && !(c.exact() && c.lo > opt.from)) continue;
-    if (opt.to && c.lo >= *opt.to) continue;
+    if (c.hi <= from && !(c.exact() && c.lo > from)) continue;
+    if (to && c.lo >= *to) continue;
     for (int i : labels[k]) ++out.polynomials[size_t(i)].roots_in_range;
     out.critical.push_back(std::move(c));
   }
@@ -337,9 +531,9 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   // The gaps between consecutive critical values (and the range's ends).
   for (size_t i = 0; i <= out.critical.size(); ++i) {
     Gap gap;
-    gap.lo = i == 0 ? opt.from : out.critical[i - 1].hi;
+    gap.lo = i == 0 ? from : out.critical[i - 1].hi;
     if (i < out.critical.size()) gap.hi = out.critical[i].lo;
-    else gap.hi = opt.to;
+    else gap.hi = to;
     out.gaps.push_back(gap);
   }
 
@@ -350,6 +544,9 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   std::vector<Job> jobs;
   for (size_t i = 0; i < out.gaps.size(); ++i) jobs.push_back({true, i});
   for (size_t i = 0; i < out.critical.size(); ++i) jobs.push_back({false, i});
+  // The ends of L1's joint range: indices past the critical values (low, then high).
+  if (out.low_end) jobs.push_back({false, out.critical.size()});
+  if (out.high_end) jobs.push_back({false, out.critical.size() + 1});
   const AdmissibleL1 window = admissible_L1(g);
   std::atomic<long> calls{0};
   std::atomic<int> done{0};
@@ -387,7 +584,9 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
       }
       gap.done = true;
     } else {
-      CriticalValue& c = out.critical[job.index];
+      CriticalValue& c = job.index < out.critical.size()      ? out.critical[job.index]
+                         : job.index == out.critical.size() ? *out.low_end
+                                                             : *out.high_end;
       if (!c.exact()) {
         c.reason = "an irrational critical value (a root of a degree-" + std::to_string(c.degree) +
                    " polynomial): the count at this single L1 is not decided (the slice engine needs an exact "
@@ -421,11 +620,11 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
   out.interrupted = token.why() == StopToken::Why::Signal;
   out.stopped_by_time = token.why() == StopToken::Why::Time;
   // Every undecided critical value says why (a stopped run leaves some unevaluated).
-  for (auto& c : out.critical) {
-    if (c.certified || !c.reason.empty()) continue;
-    c.reason = c.evaluated ? "the slice engine did not certify the count at this L1"
-                           : std::string("not evaluated: the run was stopped by ") +
-                                 (out.stopped_by_time ? "the time limit" : "a signal") + " first";
+  for (CriticalValue* c : all_critical(&out)) {
+    if (c->certified || !c->reason.empty()) continue;
+    c->reason = c->evaluated ? "the slice engine did not certify the count at this L1"
+                             : std::string("not evaluated: the run was stopped by ") +
+                                   (out.stopped_by_time ? "the time limit" : "a signal") + " first";
   }
   build_intervals(&out);
   out.timings_ms.total = ms_since(t_all);
@@ -463,6 +662,8 @@ void write_critical(json::Writer& w, const CriticalValue& c) {
   else if (!c.reason.empty()) w.key("reason_at_event").value(c.reason);
 }
 
+bool is_limit_kind(const std::string& k) { return k.rfind("limit:L2=", 0) == 0 || k.rfind("limit:L3=", 0) == 0; }
+
 // The kind of a transition, from the counts and the polynomials it is a root of.
 std::string transition_kind(const ClassTransition& t, const CriticalValue& c) {
   const int d = t.count_above - t.count_below;
@@ -470,12 +671,62 @@ std::string transition_kind(const ClassTransition& t, const CriticalValue& c) {
   for (const auto& k : c.kinds) {
     if (!what.empty()) what += ", ";
     if (k == "discriminant") what += d > 0 ? "two cusps are born" : "two cusps die";
+    else if (is_limit_kind(k))
+      what += (std::abs(d) == 1 ? std::string("a cusp ") : std::to_string(std::abs(d)) + " cusps ") +
+              (d > 0 ? (std::abs(d) == 1 ? "enters" : "enter") : (std::abs(d) == 1 ? "leaves" : "leave")) +
+              " the joint range (" + k.substr(6) + ")";
     else if (k == "seam-theta1-pi") what += "a cusp crosses theta1 = pi";
     else if (k.rfind("locus:", 0) == 0) what += "a cusp meets " + k.substr(6);
     else if (k == "aligned-leg-zero") what += "an aligned (rank-0) cusp point has a leg of length 0";
     else what += k;
   }
   return what;
+}
+
+// With joint limits, a transition's category (JSON transition_kind): a cusp entering or leaving
+// the joint range (a limit:L2/L3 polynomial vanishes there), else cusps born or dying together
+// (the discriminant), else another event (a seam, a locus).
+std::string transition_category(const ClassTransition& t, const CriticalValue& c) {
+  const int d = t.count_above - t.count_below;
+  for (const auto& k : c.kinds)
+    if (is_limit_kind(k)) return d > 0 ? "enters-joint-range" : "leaves-joint-range";
+  for (const auto& k : c.kinds)
+    if (k == "discriminant") return d > 0 ? "cusps-born" : "cusps-die";
+  return "other";
+}
+
+std::string interval_text(const mpq_class& lo, const std::optional<mpq_class>& hi, bool lo_in, bool hi_in) {
+  if (hi && lo == *hi) return "L1 = " + number(lo);
+  return std::string("L1 in ") + (lo_in ? "[" : "(") + number(lo) + ", " + upper_text(hi) + (hi_in ? "]" : ")");
+}
+
+void write_within(json::Writer& w, const Classification& c) {
+  w.key("cusps_within_limits").begin_array();
+  for (const auto& x : c.within) {
+    w.begin_object();
+    w.key("L1_low").value(number(x.lo));
+    w.key("L1_high").value(upper_text(x.hi));
+    w.key("L1_low_included").value(x.lo_included);
+    w.key("L1_high_included").value(x.hi_included);
+    w.key("certified").value(x.certified);
+    w.key("holds_everywhere").value(x.certified && x.undecided.empty());
+    w.key("min_count");
+    if (x.certified) w.value(x.min_count);
+    else w.raw("null");
+    w.key("max_count");
+    if (x.certified) w.value(x.max_count);
+    else w.raw("null");
+    w.key("undecided_at").begin_array();
+    for (const auto& [lo, hi] : x.undecided) {
+      w.begin_object();
+      w.key("L1_low").value(number(lo));
+      w.key("L1_high").value(number(hi));
+      w.end_object();
+    }
+    w.end_array();
+    w.end_object();
+  }
+  w.end_array();
 }
 
 }  // namespace
@@ -487,10 +738,15 @@ void write_classification_json(std::string* out, const Classification& c, const 
   w.key("command").value(command);
   w.key("geometry");
   write_geometry(w, g);
-  w.key("from").value(number(opt.from));
-  w.key("to").value(upper_text(opt.to));
+  const bool limited = c.limits.any();
+  w.key("from").value(number(limited ? c.range_from : opt.from));
+  w.key("to").value(upper_text(limited ? c.range_to : opt.to));
   w.key("route").value(route_name(c.route));
   w.key("method").value("critical-values");
+  if (limited) {
+    w.key("limits");
+    write_limits(w, c.limits);
+  }
   w.key("certified").value(c.certified);
   w.key("interrupted").value(c.interrupted);
   w.key("stopped_by_time").value(c.stopped_by_time);
@@ -503,8 +759,8 @@ void write_classification_json(std::string* out, const Classification& c, const 
   w.key("undecided").begin_array();
   if (c.gaps.empty() && !c.failure.empty()) {
     w.begin_object();
-    w.key("L1_low").value(number(opt.from));
-    w.key("L1_high").value(upper_text(opt.to));
+    w.key("L1_low").value(number(limited ? c.range_from : opt.from));
+    w.key("L1_high").value(upper_text(limited ? c.range_to : opt.to));
     w.key("what").value("range");
     w.end_object();
   }
@@ -516,11 +772,11 @@ void write_classification_json(std::string* out, const Classification& c, const 
       w.key("what").value("gap");
       w.end_object();
     }
-  for (const auto& cv : c.critical)
-    if (!cv.evaluated) {
+  for (const CriticalValue* cv : all_critical(c))
+    if (!cv->evaluated) {
       w.begin_object();
-      w.key("L1_low").value(number(cv.lo));
-      w.key("L1_high").value(number(cv.hi));
+      w.key("L1_low").value(number(cv->lo));
+      w.key("L1_high").value(number(cv->hi));
       w.key("what").value("critical value");
       w.end_object();
     }
@@ -535,13 +791,14 @@ void write_classification_json(std::string* out, const Classification& c, const 
     w.key("count").value(iv.count);
     w.key("certified").value(iv.certified);
     // The count holds at every L1 of the interval but the critical values listed here.
-    w.key("count_holds_everywhere").value(iv.certified && iv.undecided.empty());
+    const std::vector<const CriticalValue*> undecided = inside_of(c, iv, true);
+    w.key("count_holds_everywhere").value(iv.certified && undecided.empty());
     w.key("undecided_at").begin_array();
-    for (size_t k : iv.undecided) {
+    for (const CriticalValue* cv : undecided) {
       w.begin_object();
-      w.key("L1_low").value(number(c.critical[k].lo));
-      w.key("L1_high").value(number(c.critical[k].hi));
-      w.key("reason").value(c.critical[k].reason.empty() ? "not computed" : c.critical[k].reason);
+      w.key("L1_low").value(number(cv->lo));
+      w.key("L1_high").value(number(cv->hi));
+      w.key("reason").value(cv->reason.empty() ? "not computed" : cv->reason);
       w.end_object();
     }
     w.end_array();
@@ -558,9 +815,9 @@ void write_classification_json(std::string* out, const Classification& c, const 
     }
     // Critical values inside the interval: the count is the same on both sides of each.
     w.key("critical_values_inside").begin_array();
-    for (size_t k : iv.inside) {
+    for (const CriticalValue* cv : inside_of(c, iv, false)) {
       w.begin_object();
-      write_critical(w, c.critical[k]);
+      write_critical(w, *cv);
       w.end_object();
     }
     w.end_array();
@@ -577,6 +834,7 @@ void write_classification_json(std::string* out, const Classification& c, const 
     w.key("certified").value(t.certified);
     w.key("located").value(true);
     w.key("kind").value(transition_kind(t, cv));
+    if (limited) w.key("transition_kind").value(transition_category(t, cv));
     w.key("method").value("critical-values");
     w.end_object();
   }
@@ -591,6 +849,7 @@ void write_classification_json(std::string* out, const Classification& c, const 
       w.end_object();
     }
   w.end_array();
+  if (limited) write_within(w, c);
   w.key("critical_polynomial_degree").value(c.critical_polynomial_degree);
   w.key("cusp_polynomial").begin_object();
   w.key("field").value(c.field);
@@ -617,11 +876,14 @@ void write_classification_json(std::string* out, const Classification& c, const 
     w.key("meaning").value(p.meaning);
     w.key("degree").value(p.degree);
     w.key("norm_degree").value(p.norm_degree);
+    // With joint limits: the factor of the norm whose roots were isolated (the rest proved to
+    // hold no crossing of a cusp).
+    if (p.part_degree >= 0) w.key("crossing_part_degree").value(p.part_degree);
     w.key("roots_in_range").value(p.roots_in_range);
     w.end_object();
   }
   w.end_array();
-  w.key("critical_values").value(long(c.critical.size()));
+  w.key("critical_values").value(long(all_critical(c).size()));
   w.key("gaps").value(long(c.gaps.size()));
   w.key("engine_calls").value(c.engine_calls);
   w.key("threads").value(opt.threads);
@@ -648,23 +910,28 @@ void write_classification_text(std::string* out, const Classification& c, const 
   s += "Q(t1, L1): degree " + std::to_string(c.q_degree_t1) + " in t1, " + std::to_string(c.q_degree_L1) +
        " in L1 over " + c.field + "; discriminant degree " + std::to_string(c.critical_polynomial_degree) +
        (c.proof.proved ? "; proved at " + std::to_string(c.proof.slices) + " integer slices" : "") + "\n";
+  if (c.limits.any())
+    s += "Joint limits: " + c.limits.describe() + "; the counts are of the cusps with L2 and L3 inside theirs, for " +
+         interval_text(c.range_from, c.range_to, c.low_end || (c.range_from > 0 && !c.from_is_critical),
+                       c.high_end || (c.range_to && !c.to_is_critical)) +
+         "\n";
   if (!c.failure.empty()) s += "NOT certified: " + c.failure + "\n";
   if (names_fallback(c)) s += "Fallback: " + std::string(kFallback) + "\n";
   if ((c.interrupted || c.stopped_by_time) && c.failure.empty()) {
     long gaps = 0, events = 0;
     for (const auto& gap : c.gaps) gaps += !gap.done;
-    for (const auto& cv : c.critical) events += !cv.evaluated;
+    for (const CriticalValue* cv : all_critical(c)) events += !cv->evaluated;
     s += std::string(c.stopped_by_time ? "STOPPED by the time limit" : "INTERRUPTED") + ": " + std::to_string(gaps) +
          " gaps and " + std::to_string(events) + " critical values undecided (not listed below)\n";
   }
   long gaps_uncertified = 0, irrational = 0, rational_uncertified = 0;
   for (const auto& gap : c.gaps) gaps_uncertified += gap.done && !gap.certified;
-  for (const auto& cv : c.critical) {
-    if (!cv.evaluated) continue;
-    if (!cv.exact()) ++irrational;
-    else if (!cv.certified) ++rational_uncertified;
+  for (const CriticalValue* cv : all_critical(c)) {
+    if (!cv->evaluated) continue;
+    if (!cv->exact()) ++irrational;
+    else if (!cv->certified) ++rational_uncertified;
   }
-  s += std::to_string(c.critical.size()) + " critical values, " + std::to_string(c.transitions.size()) +
+  s += std::to_string(all_critical(c).size()) + " critical values, " + std::to_string(c.transitions.size()) +
        " transitions; " +
        (c.gaps.empty() ? std::string("no gap decided")
         : gaps_uncertified ? "NOT every gap certified (" + std::to_string(gaps_uncertified) + " not)"
@@ -692,9 +959,10 @@ void write_classification_text(std::string* out, const Classification& c, const 
         }
       s += "count not certified" + (why.empty() ? std::string() : " (" + why + ")");
     }
-    if (!iv.undecided.empty())
-      s += " (undecided at " + std::to_string(iv.undecided.size()) + " single critical value" +
-           (iv.undecided.size() == 1 ? "" : "s") + " inside)";
+    const size_t undecided = inside_of(c, iv, true).size();
+    if (undecided > 0)
+      s += " (undecided at " + std::to_string(undecided) + " single critical value" + (undecided == 1 ? "" : "s") +
+           " inside)";
     s += "\n";
   }
   s += "\ntransitions:\n";
@@ -703,6 +971,23 @@ void write_classification_text(std::string* out, const Classification& c, const 
     const auto side = [](int n, bool certified) { return certified ? std::to_string(n) : std::string("?"); };
     s += "  " + side(t.count_below, t.below_certified) + " -> " + side(t.count_above, t.above_certified) + " in [" + number(cv.lo) +
          ", " + number(cv.hi) + "]: " + transition_kind(t, cv) + "\n";
+  }
+  if (c.limits.any()) {
+    s += "\ncusps within the limits:\n";
+    if (c.within.empty() && !c.intervals.empty()) s += "  none: no L1 of the range has a cusp inside the limits\n";
+    for (const auto& x : c.within) {
+      s += "  " + interval_text(x.lo, x.hi, x.lo_included, x.hi_included) + ": ";
+      if (!x.certified) s += "not decided (the count is not certified)";
+      else
+        s += "at least one cusp (" +
+             (x.min_count == x.max_count ? std::to_string(x.min_count) : std::to_string(x.min_count) + " to " +
+                                                                             std::to_string(x.max_count)) +
+             ")";
+      if (!x.undecided.empty())
+        s += " (undecided at " + std::to_string(x.undecided.size()) + " single critical value" +
+             (x.undecided.size() == 1 ? "" : "s") + " inside)";
+      s += "\n";
+    }
   }
 }
 

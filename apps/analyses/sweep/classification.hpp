@@ -16,6 +16,8 @@
 #include "apps/analyses/engine/cusp_engine.hpp"
 #include "apps/analyses/sweep/sweep.hpp"
 #include "elimination/l1_family.hpp"
+#include "elimination/limit_crossings.hpp"
+#include "kinematics/joint_limits.hpp"
 
 namespace cuspidal {
 
@@ -27,6 +29,12 @@ struct ClassificationOptions {
   bool at_events = false;         // kept for the command line: every critical value is now counted
                                   // (the rational ones by the engine; the irrational ones undecided)
   RouteChoice route = RouteChoice::Auto;
+  // Joint limits (docs/limits.md, "Over L1"): L1 restricted to its range (its ends are critical
+  // values of kind limit:L1=A / limit:L1=B), the count is of the cusps with L2 and L3 inside
+  // theirs (the counter must count those: limits_counter), and a cusp's L2 or L3 reaching a bound
+  // b is a critical value of kind limit:L2=b / limit:L3=b. None: every leg free (the output is
+  // then exactly that of a run without limits).
+  JointLimits limits;
   const std::atomic<bool>* stop = nullptr;  // a signal's flag
   double timeout_s = 0;                     // > 0: stop after this many seconds (what is left is undecided)
   std::function<void(const std::string& phase, int done, int total)> progress;
@@ -69,6 +77,22 @@ struct ClassInterval {
   std::vector<size_t> gaps;         // indices into Classification::gaps
   std::vector<size_t> inside;       // critical values inside it (their count equals `count` or is undecided)
   std::vector<size_t> undecided;    // of them, those whose own count is not decided
+  // With joint limits on L1: the range's end (Classification::low_end / high_end) belongs to the
+  // interval and its count equals `count` or is undecided.
+  bool low_end_inside = false, high_end_inside = false;
+};
+
+// With joint limits: a maximal run of intervals in which the robot has at least one cusp inside
+// its limits (certified), or a run of intervals whose count is not certified (certified false:
+// there may be one). The claim holds at every L1 of it but the single critical values listed in
+// `undecided` (whose own count is not decided).
+struct WithinInterval {
+  mpq_class lo;
+  std::optional<mpq_class> hi;
+  bool lo_included = true, hi_included = true;
+  bool certified = false;
+  int min_count = -1, max_count = -1;
+  std::vector<std::pair<mpq_class, mpq_class>> undecided;  // isolating brackets
 };
 
 struct ClassTransition {
@@ -82,11 +106,26 @@ struct Classification {
   Route route = Route::Paper;
   std::string field;
   long q_degree_t1 = 0, q_degree_L1 = 0;
-  struct Poly { std::string kind, meaning; long degree = 0, norm_degree = 0; int roots_in_range = 0; };
+  struct Poly {
+    std::string kind, meaning;
+    long degree = 0, norm_degree = 0;
+    long part_degree = -1;  // with a proved part of the norm isolated instead (CriticalPolynomial::part)
+    int roots_in_range = 0;
+  };
   std::vector<Poly> polynomials;
   long critical_polynomial_degree = 0;  // the discriminant's degree in L1
-  std::vector<CriticalValue> critical;  // increasing
+  std::vector<CriticalValue> critical;  // increasing, inside the open range (range_from, range_to)
   std::vector<Gap> gaps;                // increasing; gaps[i] lies below critical[i]
+  // The range classified: (from, to) of the options, within L1's joint range when it has one.
+  mpq_class range_from = 0;
+  std::optional<mpq_class> range_to;
+  JointLimits limits;                   // the options' (none: no limits)
+  // The ends of L1's joint range that close the range (exact; kinds limit:L1=A and any other
+  // critical polynomial with a root there), each counted at that L1.
+  std::optional<CriticalValue> low_end, high_end;
+  std::vector<WithinInterval> within;   // with limits: where at least one cusp is inside them
+  LimitCrossingStats crossings;         // with limits on L2 or L3: the polynomials R_b
+  std::vector<CrossingFactor> crossing_parts;  // per bound: the part of its critical polynomial isolated
   std::vector<ClassInterval> intervals;
   std::vector<ClassTransition> transitions;
   CuspFamilyStats family;
@@ -105,6 +144,21 @@ struct Classification {
 };
 
 Classification classify_over_L1(const Geometry& g, const ClassificationOptions& options, const SliceCounter& counter);
+
+// The range of L1 a classification covers: (from, to) of the options, restricted to L1's joint
+// range [A, B] when there is one (low_end / high_end: the end is A or B, a closed end). Throws
+// InputError(field) when the two meet in one L1 or none.
+struct ClassificationRange {
+  mpq_class from;
+  std::optional<mpq_class> to;
+  bool low_end = false, high_end = false;
+};
+ClassificationRange classification_range(const ClassificationOptions& options, const std::string& field = "limits");
+
+// The slice counter of a bounded robot: the engine's cusps with L2 and L3 inside the limits
+// (apps/analyses/engine/cusp_limits: compute_cusps_within_limits); a cusp whose side is not
+// decided makes the count uncertified, with the reason.
+SliceCounter limits_counter(const Geometry& g, const CuspOptions& options, const JointLimits& limits);
 
 // JSON of `cuspidal design` (command = "design") and of `cuspidal sweep --method critical-values`.
 void write_classification_json(std::string* out, const Classification& c, const Geometry& g, const std::string& command,
