@@ -18,11 +18,13 @@ ClassificationOptions classification_options(const FlagSet& flags, const Classif
   opt.route = route_flag(f.route);
   opt.at_events = f.at_events;
   opt.timeout_s = timeout_flag(flags, "--timeout", f.timeout);
+  opt.limits = limits_flag(f.limits, f.spec);
   return opt;
 }
 
 int run_classification(const Geometry& g, ClassificationOptions opt, const ClassificationRun& run) {
   const std::string prefix = "cuspidal " + run.command + ": ";
+  classification_range(opt, "--limits");  // bad input before any computation
   CuspOptions engine_options;
   engine_options.route = opt.route;
   ProgressBar bar(progress_mode(run.progress_flag, run.no_progress));
@@ -36,7 +38,9 @@ int run_classification(const Geometry& g, ClassificationOptions opt, const Class
   {
     InterruptGuard sigint({SIGINT, SIGTERM});
     opt.stop = sigint.stop_flag();
-    c = classify_over_L1(g, opt, engine_counter(g, engine_options));
+    c = classify_over_L1(g, opt,
+                         opt.limits.any() ? limits_counter(g, engine_options, opt.limits)
+                                          : engine_counter(g, engine_options));
   }
   bar.clear();
   std::string out;

@@ -14,6 +14,8 @@ namespace cuspidal {
 struct ClassificationFlags {
   std::string digits, threads, route, timeout;
   bool at_events = false;
+  std::string limits;  // --limits as given (empty: the geometry file's, else none)
+  std::string spec;    // --geometry as given (a file may carry "limits")
 };
 ClassificationOptions classification_options(const FlagSet& flags, const ClassificationFlags& f);
 
@@ -26,7 +28,8 @@ struct ClassificationRun {
   bool no_progress = false;
 };
 
-// Runs the classification (Ctrl-C and SIGTERM stop it), writes it to stdout (text or JSON) and
+// Runs the classification (Ctrl-C and SIGTERM stop it; InputError naming --limits when L1's joint
+// range leaves nothing of the range), writes it to stdout (text or JSON) and
 // the chart; the exit status: 0, 130 when interrupted, kExitInternal when the chart fails.
 int run_classification(const Geometry& g, ClassificationOptions opt, const ClassificationRun& run);
 

@@ -20,6 +20,7 @@ int run_design(const std::vector<std::string>& argv) {
   flags.text("--route", shared.route, "elimination route: auto, paper or whitney", "auto");
   flags.text("--plot", run.plot_path, "the count chart on a warped axis (every window visible), a .svg or .png file");
   flags.text("--timeout", shared.timeout, "seconds before the run stops and reports what is undecided, 0: no limit", "0");
+  flags.text("--limits", shared.limits, kLimitsHelp);
   flags.boolean("--json", run.json, "write the result as JSON");
   flags.boolean("--at-events", shared.at_events, "also the count at each critical value (certified only at rational ones)");
   flags.boolean("--no-progress", run.no_progress, "no progress report (as --progress none)");
@@ -27,6 +28,7 @@ int run_design(const std::vector<std::string>& argv) {
              "auto");
   if (!flags.parse_args(argv)) return kExitOk;
   const Geometry g = resolve_geometry(spec, "--geometry");
+  shared.spec = spec;
   const ClassificationOptions opt = classification_options(flags, shared);
   if (flags.given("--plot")) check_figure_path(run.plot_path, "--plot");
   run.spec = spec;

@@ -56,7 +56,7 @@ int run_sweep(const std::vector<std::string>& argv) {
   FlagSet flags("sweep");
   std::string timeout_s;
   std::string spec, from_s, to_s, slices_s, step_s, plot_path, threads_s, at_s, grid_path, route_s, tol_s, budget_s,
-      boxes_s, method_s, digits_s;
+      boxes_s, method_s, digits_s, limits_s;
   bool json = false, csv = false, no_certify = false, no_progress = false, at_events = false;
   std::string csv_prefix;
   std::string progress_flag;
@@ -76,6 +76,7 @@ int run_sweep(const std::vector<std::string>& argv) {
   flags.text("--timeout", timeout_s,
              "seconds before the run stops and reports what is undecided, 0: no limit", "0");
   flags.text("--route", route_s, "elimination route: auto, paper or whitney", "auto");
+  flags.text("--limits", limits_s, std::string(kLimitsHelp) + "; critical-values only");
   flags.text("--tolerance", tol_s, "transition brackets: (hi - lo) <= tolerance * lo, in (0, 1)", "1e-10");
   flags.text("--certify-budget", budget_s, "seconds for the interval proofs, 0: none", "30");
   flags.text("--box-max-boxes", boxes_s, "boxes per call of the box solver, 1 to 1000000000", "400000");
@@ -124,7 +125,8 @@ int run_sweep(const std::vector<std::string>& argv) {
       to = parse_exact_number(to_s, "--to");
       if (*to <= from) throw InputError("--to", "must be greater than --from (" + from_s + " >= " + to_s + ")");
     }
-    ClassificationOptions copt2 = classification_options(flags, {digits_s, threads_s, route_s, timeout_s, at_events});
+    ClassificationOptions copt2 =
+        classification_options(flags, {digits_s, threads_s, route_s, timeout_s, at_events, limits_s, spec});
     copt2.from = from;
     copt2.to = to;
     ClassificationRun run;
@@ -136,6 +138,11 @@ int run_sweep(const std::vector<std::string>& argv) {
     run.no_progress = no_progress;
     return run_classification(g, copt2, run);
   }
+  // The sampled route's interval prover counts every cusp: it cannot answer for a bounded robot.
+  if (limits_flag(limits_s, spec).any())
+    throw InputError("--limits", std::string(flags.given("--limits") ? "" : "(the geometry file's limits) ") +
+                                     "needs --method critical-values: the sampled route counts every cusp, inside "
+                                     "the joint limits or not");
   if (at_events) throw InputError("--at-events", "needs --method critical-values");
   if (flags.given("--digits")) throw InputError("--digits", "needs --method critical-values");
 
