@@ -91,4 +91,70 @@ for args in "--timeout -1" "--timeout x" "--timeout 1e9999" "--threads 0" "--dig
   [ $rc -eq 2 ] || { echo "FAIL: design $args exited $rc"; fail=1; }
   grep -q -- "$flag" "$tmp/e" || { echo "FAIL: design $args: message does not name $flag"; cat "$tmp/e"; fail=1; }
 done
+
+# Joint limits (docs/limits.md, "Over L1"): the counts are of the cusps inside the limits, against
+# `cuspidal cusps` filtered by the cusps' own L2 and L3; L1's range closes the run; the JSON keys.
+"$bin" design --geometry 12,6,8,6,5,5 --limits L1=1..30,L2=2..8,L3=3..9 --json --no-progress >"$tmp/l.json" \
+  || { echo "FAIL: design --limits exited $?"; fail=1; }
+python3 - "$tmp/l.json" "$bin" <<'EOF2' || { echo "FAIL: design --limits against cusps"; fail=1; }
+import json, subprocess, sys
+from fractions import Fraction as F
+o = json.load(open(sys.argv[1])); exe = sys.argv[2]
+for k in ["limits", "cusps_within_limits", "intervals", "transitions", "critical_polynomials"]:
+    assert k in o, "missing key " + k
+assert o["limits"] == {"L1": ["1", "30"], "L2": ["2", "8"], "L3": ["3", "9"]}, o["limits"]
+assert o["from"] == "1" and o["to"] == "30", (o["from"], o["to"])
+assert all("transition_kind" in t for t in o["transitions"])
+kinds = {p["kind"] for p in o["critical_polynomials"]}
+assert {"limit:L1=1", "limit:L1=30", "limit:L2=2", "limit:L2=8", "limit:L3=3", "limit:L3=9"} <= kinds, kinds
+def within(x):
+    r = json.loads(subprocess.run([exe, "cusps", "--geometry", "12,6,8,6,5,5", "--L1", x, "--json"],
+                                  capture_output=True, text=True, check=True).stdout)
+    assert r["certified"], x
+    return sum(1 for c in r["cusps"] if 2 < float(c["L2"]) < 8 and 3 < float(c["L3"]) < 9)
+def claimed(x):
+    x = F(x)
+    for iv in o["intervals"]:
+        lo = F(iv["L1_low"]); hi = F(iv["L1_high"])
+        if (lo < x or (lo == x and iv["L1_low_included"])) and (x < hi or (x == hi and iv["L1_high_included"])):
+            return iv["count"]
+    return None
+assert o["intervals"][0]["L1_low"] == "1" and o["intervals"][-1]["L1_high"] == "30"
+for iv in o["intervals"]:
+    if iv["L1_low"] == iv["L1_high"]:
+        continue
+    lo, hi = F(iv["L1_low"]), F(iv["L1_high"])
+    x = lo + (hi - lo) / 3
+    x = str(F(round(x * 10**9), 10**9))
+    assert claimed(x) == within(x), (x, claimed(x), within(x))
+EOF2
+# --limits 0..inf: the counts and critical values of a run without limits.
+"$bin" sweep --geometry zein2006b --from 2 --to 3 --json --no-progress >"$tmp/n.json"
+"$bin" sweep --geometry zein2006b --from 2 --to 3 --limits 0..inf --json --no-progress >"$tmp/z.json"
+python3 - "$tmp/n.json" "$tmp/z.json" <<'EOF2' || { echo "FAIL: --limits 0..inf differs from no limits"; fail=1; }
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert "limits" not in a and "cusps_within_limits" not in a
+for k in ["intervals", "critical_values", "critical_polynomials", "gaps", "certified"]:
+    assert a[k] == b[k], k
+assert [{k: v for k, v in t.items() if k != "transition_kind"} for t in b["transitions"]] == a["transitions"]
+EOF2
+# Bad limits exit 2 naming --limits; the sampled route refuses limits.
+for args in "design --geometry zein2006 --limits 3..1" "design --geometry zein2006 --limits L4=1..2" \
+            "design --geometry zein2006 --limits L2=x..3" "design --geometry zein2006 --limits L1=5..5" \
+            "sweep --geometry zein2006 --from 1 --to 4 --limits L1=5..30" \
+            "sweep --geometry zein2006 --from 1 --to 4 --method sample --limits L2=1..30" \
+            "sweep --geometry zein2006 --from 1 --to 4 --slices 3 --limits 0..inf"; do
+  # shellcheck disable=SC2086
+  "$bin" $args >/dev/null 2>"$tmp/e"; rc=$?
+  [ $rc -eq 2 ] || { echo "FAIL: $args exited $rc"; fail=1; }
+  grep -q -- "--limits" "$tmp/e" || { echo "FAIL: $args: message does not name --limits"; cat "$tmp/e"; fail=1; }
+done
+# A geometry file's limits are the run's when --limits is absent (and refused by the sampled route).
+printf '{"a2": "12", "a3x": "6", "a3y": "8", "d1": "6", "d2": "5", "d3": "5", "limits": {"L2": ["2", "8"]}}' >"$tmp/g.json"
+"$bin" design --geometry "$tmp/g.json" --json --no-progress >"$tmp/f.json" 2>/dev/null
+python3 -c "import json,sys; o=json.load(open(sys.argv[1])); assert o['limits'] == {'L2': ['2', '8']}" "$tmp/f.json" \
+  || { echo "FAIL: the geometry file's limits were not used"; fail=1; }
+"$bin" sweep --geometry "$tmp/g.json" --from 1 --to 4 --method sample >/dev/null 2>"$tmp/e"; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--limits" "$tmp/e" || { echo "FAIL: sample with the file's limits: exit $rc"; fail=1; }
 exit $fail
