@@ -5,26 +5,37 @@
 // Prints each run's step timings, then the medians.
 //
 //   build/bin/bench_design [designs=20] [threads=2] [repetitions of zein2006=3]
+//
+// Joint limits (issue 26: `design --limits` costs at most 1.5x `design`): zein2006 over (0, inf)
+// without limits and with a box, alternately, medians of the repetitions and their ratio.
+//
+//   build/bin/bench_design limits [threads=2] [repetitions=3] [box=L2=10..30,L3=10..30]
+#include <chrono>
 #include <cstdio>
 #include <algorithm>
+#include <string>
 #include <cstdlib>
 #include <vector>
 
 #include "apps/analyses/batch/batch.hpp"
 #include "apps/edges/io/geometry_input.hpp"
 #include "apps/analyses/sweep/classification.hpp"
+#include "apps/edges/io/limits_input.hpp"
 #include "harness.hpp"
 
 using namespace cuspidal;
 
 namespace {
 
-Classification run(const Geometry& g, const mpq_class& from, const std::optional<mpq_class>& to, int threads) {
+Classification run(const Geometry& g, const mpq_class& from, const std::optional<mpq_class>& to, int threads,
+                   const JointLimits& limits = {}) {
   ClassificationOptions opt;
   opt.from = from;
   opt.to = to;
   opt.threads = threads;
-  return classify_over_L1(g, opt, engine_counter(g, CuspOptions{}));
+  opt.limits = limits;
+  return classify_over_L1(g, opt, limits.any() ? limits_counter(g, CuspOptions{}, limits)
+                                               : engine_counter(g, CuspOptions{}));
 }
 
 void print(const char* name, const Classification& c) {
@@ -37,7 +48,43 @@ void print(const char* name, const Classification& c) {
 
 }  // namespace
 
+// zein2006 over (0, inf) without and with the box, alternately (the machine's load falls on both).
+int bench_limits(int threads, int reps, const std::string& box) {
+  const Geometry zein = resolve_geometry("zein2006");
+  const JointLimits limits = parse_limits(box);
+  std::vector<double> free_ms, box_ms;
+  for (int k = 0; k <= reps; ++k) {  // the first pair warms up
+    const auto t0 = std::chrono::steady_clock::now();
+    const Classification a = run(zein, 0, std::nullopt, threads);
+    const auto t1 = std::chrono::steady_clock::now();
+    const Classification b = run(zein, 0, std::nullopt, threads, limits);
+    const auto t2 = std::chrono::steady_clock::now();
+    print("  zein2006", a);
+    print(("  zein2006 --limits " + box).c_str(), b);
+    if (k == 0) continue;
+    free_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    box_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    if (k == reps) {
+      std::printf("  critical values %zu -> %zu, gaps %zu -> %zu, engine calls %ld -> %ld\n", a.critical.size(),
+                  b.critical.size(), a.gaps.size(), b.gaps.size(), a.engine_calls, b.engine_calls);
+      for (size_t i = 0; i < b.polynomials.size(); ++i)
+        if (b.polynomials[i].part_degree >= 0)
+          std::printf("  %-14s degree %ld over K, norm %ld, the part isolated %ld, roots in range %d\n",
+                      b.polynomials[i].kind.c_str(), b.polynomials[i].degree, b.polynomials[i].norm_degree,
+                      b.polynomials[i].part_degree, b.polynomials[i].roots_in_range);
+    }
+  }
+  const double f = cuspidal_bench::median(free_ms), l = cuspidal_bench::median(box_ms);
+  std::printf("design zein2006, threads %d, medians of %d: %.0f ms; with --limits %s: %.0f ms; ratio %.2f "
+              "(target <= 1.5); peak RSS %.1f MB\n",
+              threads, reps, f, box.c_str(), l, l / f, cuspidal_bench::peak_rss_kb() / 1024.0);
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "limits")
+    return bench_limits(argc > 2 ? std::atoi(argv[2]) : 2, argc > 3 ? std::atoi(argv[3]) : 3,
+                        argc > 4 ? argv[4] : "L2=10..30,L3=10..30");
   const int designs = argc > 1 ? std::atoi(argv[1]) : 20;
   const int threads = argc > 2 ? std::atoi(argv[2]) : 2;
   const int reps = argc > 3 ? std::atoi(argv[3]) : 3;
