@@ -1,5 +1,6 @@
 #include "apps/analyses/mode_change/mode_change.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "algebra/exact_number.hpp"
@@ -12,7 +13,7 @@ namespace {
 // Joint points tried around one cusp: the path planner is a search, these are its starts.
 constexpr int kDirections = 8;
 constexpr double kRadii[] = {0.01, 0.03, 0.1};  // relative to the cusp's mean leg length
-constexpr int kSlicesTried = 3;
+constexpr int kSlicesTried = 4;
 constexpr int kPlansPerCusp = 24;
 
 double mid(const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); }
@@ -55,11 +56,16 @@ std::optional<ModeChangeExample> try_slice(const Geometry& g, const JointLimits&
     return std::nullopt;
   }
   if (b.limits.count_within == 0) tried->push_back(at + ": no cusp of the slice is decided inside the limits");
-  for (size_t k = 0; k < b.report.cusps.size(); ++k) {
-    if (b.limits.cusps[k].within != Within::Yes) continue;
+  // The cusps inside, those with the most room to the bounds first.
+  std::vector<std::pair<double, size_t>> order;
+  for (size_t k = 0; k < b.report.cusps.size(); ++k)
+    if (b.limits.cusps[k].within == Within::Yes)
+      order.push_back({-room(limits, mid(b.report.cusps[k].L2), mid(b.report.cusps[k].L3)), k});
+  std::sort(order.begin(), order.end());
+  for (const auto& [neg_room, k] : order) {
     const CuspPointReport& c = b.report.cusps[k];
     const double L2c = mid(c.L2), L3c = mid(c.L3);
-    const double free_room = room(limits, L2c, L3c);
+    const double free_room = -neg_room;
     int plans = 0;
     for (double rel : kRadii) {
       const double r = std::min(rel * 0.5 * (L2c + L3c), 0.5 * free_room);

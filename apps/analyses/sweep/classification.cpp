@@ -732,7 +732,7 @@ void write_within(json::Writer& w, const Classification& c) {
 }  // namespace
 
 void write_classification_json(std::string* out, const Classification& c, const Geometry& g, const std::string& command,
-                               const ClassificationOptions& opt) {
+                               const ClassificationOptions& opt, const std::function<void(json::Writer&)>& extra) {
   json::Writer w;
   w.begin_object();
   w.key("command").value(command);
@@ -898,10 +898,25 @@ void write_classification_json(std::string* out, const Classification& c, const 
   w.key("counts").number(c.timings_ms.counts, 0);
   w.key("total").number(c.timings_ms.total, 0);
   w.end_object();
+  if (extra) extra(w);
   w.end_object();
   *out += w.str();
   *out += "\n";
 }
+
+std::vector<mpq_class> slices_with_cusps_inside(const Classification& c) {
+  // The widest gaps first: their cusps lie farthest from the events, where paths are easiest.
+  std::vector<const Gap*> gaps;
+  for (const auto& gap : c.gaps)
+    if (gap.done && gap.certified && gap.count >= 1) gaps.push_back(&gap);
+  auto width = [](const Gap* g) { return g->hi ? mpq_class(*g->hi - g->lo) : mpq_class(g->lo + 1000000); };
+  std::stable_sort(gaps.begin(), gaps.end(), [&](const Gap* a, const Gap* b) { return width(a) > width(b); });
+  std::vector<mpq_class> v;
+  for (const Gap* g : gaps) v.push_back(g->sample);
+  return v;
+}
+
+bool certified_no_cusp_inside(const Classification& c) { return c.certified && c.failure.empty() && c.within.empty(); }
 
 void write_classification_text(std::string* out, const Classification& c, const Geometry& g) {
   (void)g;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "apps/analyses/engine/cusp_engine.hpp"
+#include "apps/edges/io/json.hpp"
 #include "apps/analyses/sweep/sweep.hpp"
 #include "elimination/l1_family.hpp"
 #include "elimination/limit_crossings.hpp"
@@ -161,8 +162,14 @@ ClassificationRange classification_range(const ClassificationOptions& options, c
 SliceCounter limits_counter(const Geometry& g, const CuspOptions& options, const JointLimits& limits);
 
 // JSON of `cuspidal design` (command = "design") and of `cuspidal sweep --method critical-values`.
+// `extra`, when given, writes further keys at the end of the object (the front end's additions).
 void write_classification_json(std::string* out, const Classification& c, const Geometry& g, const std::string& command,
-                               const ClassificationOptions& options);
+                               const ClassificationOptions& options,
+                               const std::function<void(json::Writer&)>& extra = {});
+// The slices (gap samples, widest gap first) where the count within the limits is certified and >= 1;
+// and whether the whole range is certified to have no cusp inside them.
+std::vector<mpq_class> slices_with_cusps_inside(const Classification& c);
+bool certified_no_cusp_inside(const Classification& c);
 void write_classification_text(std::string* out, const Classification& c, const Geometry& g);
 
 }  // namespace cuspidal

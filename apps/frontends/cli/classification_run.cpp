@@ -1,6 +1,9 @@
 #include "apps/frontends/cli/classification_run.hpp"
 
 #include <iostream>
+#include <optional>
+
+#include "apps/analyses/mode_change/mode_change.hpp"
 
 #include "apps/frontends/cli/commands.hpp"
 #include "apps/frontends/cli/interrupt.hpp"
@@ -43,9 +46,23 @@ int run_classification(const Geometry& g, ClassificationOptions opt, const Class
                                           : engine_counter(g, engine_options));
   }
   bar.clear();
+  // With limits, the designer's question (apps/analyses/mode_change): a change of assembly mode
+  // around a cusp inside the limits, its certified example, or the certified fact that none is.
+  std::optional<ModeChangeVerdict> verdict;
+  if (opt.limits.any() && !c.interrupted) {
+    const std::string range = std::string("[") + exact_string(c.range_from) + ", " +
+                              (c.range_to ? exact_string(*c.range_to) + "]" : std::string("inf)"));
+    verdict = mode_change_within_limits(g, opt.limits, slices_with_cusps_inside(c), certified_no_cusp_inside(c), range);
+  }
   std::string out;
-  if (run.json) write_classification_json(&out, c, g, run.command, opt);
+  if (run.json)
+    write_classification_json(&out, c, g, run.command, opt, [&](json::Writer& w) {
+      if (!verdict) return;
+      w.key("mode_change_within_limits");
+      write_mode_change_json(w, *verdict);
+    });
   else write_classification_text(&out, c, g);
+  if (!run.json && verdict) out += mode_change_text(*verdict);
   std::cout << out << std::flush;
   if (!run.plot_path.empty()) {
     std::string why;
