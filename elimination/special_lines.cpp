@@ -198,6 +198,7 @@ void decide_line(const ScaledSlice& chart, const mpq_class& t0, const Arb& alpha
         return;
       }
       ball_endpoints(tau, &cusp.t1_lo, &cusp.t1_hi);
+      cusp.t1_poly = G;
       line->cusps.push_back(std::move(cusp));
     }
   }

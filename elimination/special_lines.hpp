@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "algebra/bivariate.hpp"
+#include "algebra/zw_poly.hpp"
 #include "kinematics/scaled_slice.hpp"
 #include "roots/arb_util.hpp"
 
@@ -26,6 +27,7 @@ struct LineCusp {
   Arb theta1, alpha, L2, L3;
   bool t1_infinite = false;  // theta1 = pi
   mpq_class t1_lo, t1_hi;    // else the isolating interval of t1
+  ZwPoly t1_poly;            // whose root t1 is (square-free over K), when finite
 };
 
 struct SpecialLine {

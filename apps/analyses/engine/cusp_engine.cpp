@@ -231,6 +231,16 @@ class SliceRun {
     }
     for (const auto& line : special_.lines) {
       if (!line.decided) continue;
+      // The line itself vanishes at its cusps: d t - n for t0 = n/d, or t = infinity (alpha = pi:
+      // the constant 1 homogenised with degree 1 in t).
+      IntPoly2 l(0, 1);
+      if (line.at_pi) {
+        l.at(0, 0) = 1;
+      } else {
+        l.at(0, 0) = -line.t0.get_num();
+        l.at(0, 1) = line.t0.get_den();
+      }
+      const auto on_line = std::make_shared<const std::vector<ZwPoly2>>(std::vector<ZwPoly2>{ZwPoly2{l, IntPoly2::constant(0)}});
       for (const auto& c : line.cusps) {
         CuspPointReport p;
         p.theta1 = c.theta1;
@@ -240,6 +250,7 @@ class SliceRun {
         p.t1_infinite = c.t1_infinite;
         p.t1_lo = c.t1_lo;
         p.t1_hi = c.t1_hi;
+        if (c.t1_infinite || c.t1_poly.degree() > 0) p.exact = description(c.t1_infinite, c.t1_poly, c.t1_lo, c.t1_hi, on_line);
         rep_.cusps.push_back(std::move(p));
       }
     }
@@ -391,7 +402,7 @@ class SliceRun {
     return q.isolate_ms;
   }
 
-  struct RemovedCusp { PointRef pt; mpq_class lo, hi; };
+  struct RemovedCusp { PointRef pt; mpq_class lo, hi; ZPoly f; };
   struct RemovedOutcome {
     RemovedFactorReport report;
     std::vector<RemovedCusp> cusps;
@@ -427,7 +438,7 @@ class SliceRun {
         } else {
           ball_endpoints(real_part(F.roots[i].value), &lo, &hi);
         }
-        out.cusps.push_back({pt, lo, hi});
+        out.cusps.push_back({pt, lo, hi, F.f});
       }
       r.reexamined.insert(r.reexamined.end(), lines.begin(), lines.end());
       if (!ok)
@@ -437,9 +448,29 @@ class SliceRun {
     return out;
   }
 
+  // The polynomials every cusp of the route vanishes on: the curve and the condition (shared by
+  // the cusps' descriptions).
+  std::shared_ptr<const std::vector<ZwPoly2>> route_polynomials() {
+    if (!route_polynomials_)
+      route_polynomials_ = std::make_shared<const std::vector<ZwPoly2>>(std::vector<ZwPoly2>{eq_.curve2, eq_.condition2});
+    return route_polynomials_;
+  }
+  std::shared_ptr<const CuspDescription> description(bool t1_infinite, const ZwPoly& t1_poly, const mpq_class& lo,
+                                                     const mpq_class& hi,
+                                                     std::shared_ptr<const std::vector<ZwPoly2>> vanishing = nullptr) {
+    auto d = std::make_shared<CuspDescription>();
+    d->t1_infinite = t1_infinite;
+    d->t1_poly = t1_poly;
+    d->t1_lo = lo;
+    d->t1_hi = hi;
+    d->vanishing = vanishing ? std::move(vanishing) : route_polynomials();
+    return d;
+  }
+
   void add_cusp(const FiberVerdict& v, long multiplicity, const mpq_class& lo, const mpq_class& hi,
-                bool interval_checked) {
+                bool interval_checked, const ZwPoly& t1_poly) {
     CuspPointReport c;
+    c.exact = description(false, t1_poly, lo, hi);
     c.theta1 = v.theta1;
     c.alpha = v.alpha;
     c.L2 = v.L2;
@@ -531,7 +562,7 @@ class SliceRun {
         // A root found exactly (a point interval, e.g. t1 = 0) is checked by Q(lo) = 0.
         const KPolynomial& P = roots.polynomial();
         add_cusp(v, 1, lo, hi,
-                 lo == hi ? P.sign_at(lo) == Sign::Zero : opposite_signs(P.sign_at(lo), P.sign_at(hi)));
+                 lo == hi ? P.sign_at(lo) == Sign::Zero : opposite_signs(P.sign_at(lo), P.sign_at(hi)), q->Q);
       }
       return;
     }
@@ -565,7 +596,9 @@ class SliceRun {
         ball_endpoints(real_part(F.roots[i].value), &lo, &hi);
         // An exact (rational) root has a point interval: f(lo) = 0 is the check.
         const bool exact_root = lo == hi && F.f.degree() == 1 && F.f.coeff(1) * lo + F.f.coeff(0) == 0;
-        add_cusp(v, F.multiplicity, lo, hi, exact_root || exact_sign_change(F.f, lo, hi));
+        ZwPoly f;
+        f.a = F.f;
+        add_cusp(v, F.multiplicity, lo, hi, exact_root || exact_sign_change(F.f, lo, hi), f);
       }
     }
   }
@@ -575,7 +608,9 @@ class SliceRun {
   void add_cusps_on_removed_factors() {
     for (const auto& c : cusps_on_removed_) {
       const size_t before = rep_.cusps.size();
-      add_exact_cusp(c.pt, false, c.lo);
+      ZwPoly f;
+      f.a = c.f;
+      add_exact_cusp(c.pt, false, c.lo, description(false, f, c.lo, c.hi));
       CuspPointReport& added = rep_.cusps.back();
       added.t1_lo = c.lo;
       added.t1_hi = c.hi;
@@ -593,13 +628,14 @@ class SliceRun {
   }
 
   void report_cusps_at_pi() {
-    for (const auto& pt : cusps_at_pi_) add_exact_cusp(pt, true, 0);
+    for (const auto& pt : cusps_at_pi_) add_exact_cusp(pt, true, 0, description(true, ZwPoly(), 0, 0));
   }
 
   // A cusp at an exact fiber point (theta1 = pi, a rational t1, or a root of a removed factor):
   // the angles and lengths to the digits asked, the point recomputed at each precision from its
   // exact description (refine_point; its old balls only if that fails).
-  void add_exact_cusp(const PointRef& pt, bool t1_infinite, const mpq_class& t1) {
+  void add_exact_cusp(const PointRef& pt, bool t1_infinite, const mpq_class& t1,
+                      std::shared_ptr<const CuspDescription> exact) {
     for (slong prec = std::max(2 * precision::kIsolationStart, precision::bits_for_digits(options_.digits, 64));;
          prec = precision::next(prec)) {
       PointRef refined;
@@ -620,6 +656,7 @@ class SliceRun {
       cp.t1_infinite = t1_infinite;
       cp.t1_lo = cp.t1_hi = t1;
       cp.rank_zero = rank_zero_at(s_, pt);
+      cp.exact = std::move(exact);
       rep_.cusps.push_back(std::move(cp));
       break;
     }
@@ -655,7 +692,10 @@ class SliceRun {
       if (v.kind == PointVerdict::kCusp) cusps.push_back(&pt);
     }
     rep_.notes.push_back("the fiber over the rational root t1 = " + t1.get_str() + " of Q was decided exactly");
-    for (const auto* pt : cusps) add_exact_cusp(*pt, false, t1);
+    ZwPoly f;  // den t1 - num
+    f.a.set_coeff(1, t1.get_den());
+    f.a.set_coeff(0, -t1.get_num());
+    for (const auto* pt : cusps) add_exact_cusp(*pt, false, t1, description(false, f, t1, t1));
     return true;
   }
 
@@ -670,6 +710,7 @@ class SliceRun {
   std::vector<ResultantFactor> factors_;
   std::vector<PointRef> cusps_at_pi_;
   std::vector<RemovedCusp> cusps_on_removed_;
+  std::shared_ptr<const std::vector<ZwPoly2>> route_polynomials_;
 };
 
 }  // namespace

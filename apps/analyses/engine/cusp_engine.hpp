@@ -3,11 +3,13 @@
 // certified real roots of Q (this platform's, not the mirror's) -> back-substitution.
 #pragma once
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "algebra/quadratic_field.hpp"
 #include "algebra/zw_poly.hpp"
+#include "elimination/leg_at_cusp.hpp"
 #include "elimination/route.hpp"
 #include "kinematics/geometry.hpp"
 #include "roots/arb_util.hpp"
@@ -60,6 +62,10 @@ struct CuspPointReport {
   mpq_class t1_lo, t1_hi;     // else the exact isolating interval of t1
   long multiplicity = 1;      // of the root's factor in R (1: transversal, ordinary cusp)
   bool rank_zero = false;     // dF = 0 (all joints aligned): at least four solutions meet
+  // What the engine knows exactly about the point (its t1's polynomial and interval, the
+  // polynomials vanishing there): for exact tests at it, such as a leg length equal to a joint
+  // limit's bound (elimination/leg_at_cusp.hpp). Null where there is none.
+  std::shared_ptr<const elimination::CuspDescription> exact;
 };
 
 // A component of the singular curve that is a whole line alpha = alpha0 (a base similar or
