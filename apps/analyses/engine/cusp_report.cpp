@@ -5,12 +5,16 @@
 
 #include "algebra/exact_number.hpp"
 #include "apps/edges/io/geometry_input.hpp"
+#include "apps/edges/io/limits_input.hpp"
 
 namespace cuspidal {
 
-void write_cusp_points_json(json::Writer& w, const CuspReport& r) {
+const char* within_name(Within w) { return w == Within::Yes ? "yes" : w == Within::No ? "no" : "undecided"; }
+
+void write_cusp_points_json(json::Writer& w, const CuspReport& r, const LimitsView& within) {
   w.begin_array();
-  for (const auto& c : r.cusps) {
+  for (size_t k = 0; k < r.cusps.size(); ++k) {
+    const CuspPointReport& c = r.cusps[k];
     w.begin_object();
     w.key("theta1").value(format_value(c.theta1, r.digits));
     w.key("alpha").value(format_value(c.alpha, r.digits));
@@ -21,16 +25,27 @@ void write_cusp_points_json(json::Writer& w, const CuspReport& r) {
     w.key("t1_interval").begin_array().value(lo).value(hi).end_array();
     w.key("multiplicity").value(c.multiplicity);
     w.key("rank_zero").value(c.rank_zero);
+    if (within.any()) {
+      const CuspWithin& j = within.judgement->cusps.at(k);
+      if (j.within == Within::Undecided) w.key("within_limits").raw("null");
+      else w.key("within_limits").value(j.within == Within::Yes);
+      if (j.within != Within::Yes) w.key("within_limits_reason").value(j.reason);
+    }
     w.end_object();
   }
   w.end_array();
 }
 
-void write_cusp_report_json(json::Writer& w, const CuspReport& r, const Geometry& g, bool with_timings) {
+void write_cusp_report_json(json::Writer& w, const CuspReport& r, const Geometry& g, bool with_timings,
+                            const LimitsView& within) {
   w.begin_object();
   w.key("geometry");
   write_geometry(w, g);
   w.key("L1").value(r.L1_text);
+  if (within.any()) {
+    w.key("limits");
+    write_limits(w, *within.limits);
+  }
   w.key("field").begin_object();
   w.key("D").value(r.D);
   w.key("rational").value(r.field.is_rational());
@@ -74,13 +89,16 @@ void write_cusp_report_json(json::Writer& w, const CuspReport& r, const Geometry
     w.end_array();
   }
   w.key("count").value(r.count());
+  if (within.any()) w.key("count_within_limits").value(within.judgement->count_within);
   w.key("joint_points").value(r.joint_points);
-  w.key("certified").value(r.certified);
+  w.key("certified").value(r.certified && (!within.any() || within.judgement->decided()));
   w.key("uncertified_reasons").begin_array();
   for (const auto& s : r.uncertified_reasons) w.value(s);
+  if (within.any())
+    for (const auto& s : within.judgement->reasons) w.value("joint limits: " + s);
   w.end_array();
   w.key("cusps");
-  write_cusp_points_json(w, r);
+  write_cusp_points_json(w, r, within);
   if (with_timings) {
     w.key("timings_ms").begin_object();
     w.key("build").number(r.timings_ms.build);
@@ -94,7 +112,7 @@ void write_cusp_report_json(json::Writer& w, const CuspReport& r, const Geometry
   w.end_object();
 }
 
-void print_cusp_table(std::ostream& out, const CuspReport& r, bool explain) {
+void print_cusp_table(std::ostream& out, const CuspReport& r, bool explain, const LimitsView& within) {
   out << "geometry  a2=" << r.geometry_text[0] << " a3=(" << r.geometry_text[1] << ", " << r.geometry_text[2]
       << ") d=(" << r.geometry_text[3] << ", " << r.geometry_text[4] << ", " << r.geometry_text[5] << ")"
       << "   slice L1 = " << r.L1_text << "\n";
@@ -115,16 +133,31 @@ void print_cusp_table(std::ostream& out, const CuspReport& r, bool explain) {
   if (r.joint_points < r.count()) out << ", over " << r.joint_points << " joint points (L2, L3) to the digits shown";
   out << "\n";
   for (const auto& s : r.uncertified_reasons) out << "  not certified: " << s << "\n";
+  if (within.any()) {
+    const LimitsJudgement& j = *within.judgement;
+    out << "limits    " << j.count_within << " of " << r.count() << " cusps within the limits "
+        << within.limits->describe();
+    if (j.undecided > 0) out << " (" << j.undecided << " undecided: NOT certified)";
+    out << "\n";
+    for (const auto& s : j.reasons) out << "  not certified: " << s << "\n";
+  }
   if (!r.cusps.empty()) {
     // Columns wide enough for the digits asked (a sign, a point, an exponent) plus a space.
     const int wid = std::max(24, r.digits + 10);
     out << "  " << std::left << std::setw(wid) << "theta1 (rad)" << std::setw(wid) << "alpha (rad)" << std::setw(wid)
-        << "L2" << std::setw(wid) << "L3" << "\n";
-    for (const auto& c : r.cusps)
+        << "L2" << std::setw(wid) << "L3" << (within.any() ? "inside" : "") << "\n";
+    for (size_t k = 0; k < r.cusps.size(); ++k) {
+      const CuspPointReport& c = r.cusps[k];
       out << "  " << std::left << std::setw(wid) << format_value(c.theta1, r.digits) << std::setw(wid)
           << format_value(c.alpha, r.digits) << std::setw(wid) << format_value(c.L2, r.digits) << std::setw(wid)
-          << format_value(c.L3, r.digits) << (c.rank_zero ? "  rank 0: all joints aligned, >= 4 solutions meet" : "")
-          << "\n";
+          << format_value(c.L3, r.digits);
+      if (within.any()) {
+        const CuspWithin& j = within.judgement->cusps.at(k);
+        if (j.within == Within::No) out << std::setw(10) << within_name(j.within) << j.reason;
+        else out << within_name(j.within);
+      }
+      out << (c.rank_zero ? "  rank 0: all joints aligned, >= 4 solutions meet" : "") << "\n";
+    }
   }
   out << std::fixed << std::setprecision(1) << "time      " << r.timings_ms.total << " ms (build "
       << r.timings_ms.build << ", resultant " << r.timings_ms.resultant << ", factor " << r.timings_ms.factor

@@ -8,6 +8,8 @@
 #include "apps/frontends/cli/progress.hpp"
 #include "apps/edges/io/geometry_input.hpp"
 #include "apps/analyses/engine/cusp_export.hpp"
+#include "apps/edges/io/limits_input.hpp"
+#include "apps/analyses/engine/cusp_limits.hpp"
 #include "apps/analyses/engine/cusp_report.hpp"
 #include "apps/edges/files/files.hpp"
 
@@ -36,12 +38,13 @@ int run_cusps(const std::vector<std::string>& argv) {
   // thread here, and that time then overlaps the parsing of the flags and the input.
   WorkerPool workers(threads_asked(argv, 2));
   FlagSet flags("cusps");
-  std::string geometry, L1_text, digits, route, threads, timeout_text, progress_flag, export_path;
+  std::string geometry, L1_text, digits, route, threads, timeout_text, progress_flag, export_path, limits_text;
   bool json = false, explain = false, no_progress = false;
   flags.text("--geometry", geometry, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
   flags.text("--L1", L1_text, "the slice's leg length L1, an exact number (14.98, 1498/100)")->required();
   flags.text("--digits", digits, "significant digits of the cusp coordinates, 1 to 1000", "15");
   flags.text("--route", route, "elimination route: auto, paper or whitney", "auto");
+  flags.text("--limits", limits_text, kLimitsHelp);
   flags.text("--threads", threads, "threads of the engine, 1 to 64", "2");
   flags.boolean("--json", json, "write the report as JSON");
   flags.boolean("--explain", explain, "explain the certification in the table");
@@ -62,6 +65,9 @@ int run_cusps(const std::vector<std::string>& argv) {
   opt.threads = int_flag(flags, "--threads", threads, 2, 1, 64);
   const Geometry g = resolve_geometry(geometry, "--geometry");
   const mpq_class L1 = parse_leg_length(L1_text, "--L1");
+  // The joint limits (the flag's, else the geometry file's): a slice outside L1's range is refused.
+  const JointLimits limits = limits_flag(limits_text, geometry);
+  require_within(limits, 0, L1, L1_text, "--L1");
   opt.digits = int_flag(flags, "--digits", digits, 15, 1, 1000);
   opt.route = route_flag(route);
   const double timeout = timeout_flag(flags, "--timeout", timeout_text);
@@ -75,8 +81,15 @@ int run_cusps(const std::vector<std::string>& argv) {
   const StopToken token(guard.stop_flag(), timeout);
   StopScope stop_scope(&token);
   CuspReport r;
+  LimitsJudgement judgement;
   try {
-    r = compute_cusps(g, L1, L1_text, opt);
+    if (limits.any()) {
+      BoundedCuspReport b = compute_cusps_within_limits(g, L1, L1_text, opt, limits);
+      r = std::move(b.report);
+      judgement = std::move(b.limits);
+    } else {
+      r = compute_cusps(g, L1, L1_text, opt);
+    }
   } catch (const Stopped& s) {
     bar.clear();
     const std::string reason = std::string(s.what()) + ": the cusps of the slice are not decided";
@@ -86,7 +99,12 @@ int run_cusps(const std::vector<std::string>& argv) {
       w.key("geometry");
       write_geometry(w, g);
       w.key("L1").value(L1_text);
+      if (limits.any()) {
+        w.key("limits");
+        write_limits(w, limits);
+      }
       w.key("count").raw("null");
+      if (limits.any()) w.key("count_within_limits").raw("null");
       w.key("certified").value(false);
       w.key("interrupted").value(s.why == StopToken::Why::Signal);
       w.key("stopped_by_time").value(s.why == StopToken::Why::Time);
@@ -106,12 +124,13 @@ int run_cusps(const std::vector<std::string>& argv) {
     for (const auto& a : argv) command += " " + a;
     files::write_output_file(export_path, "--export", export_text(cusp_export_document(r, command), export_as));
   }
+  const LimitsView within{limits.any() ? &limits : nullptr, limits.any() ? &judgement : nullptr};
   if (json) {
     json::Writer w;
-    write_cusp_report_json(w, r, g);
+    write_cusp_report_json(w, r, g, true, within);
     std::cout << w.str() << "\n";
   } else {
-    print_cusp_table(std::cout, r, explain);
+    print_cusp_table(std::cout, r, explain, within);
   }
   return kExitOk;
 }
