@@ -8,13 +8,19 @@
 namespace cuspidal {
 namespace {
 
-// -1: x < b certainly, +1: x > b certainly, 0: the enclosure contains b.
+// -1: x < b certainly, +1: x > b certainly, 0: the enclosure contains b. b's ball is made
+// finer until it is far below x's radius (an exact x, e.g. a length computed exactly on an
+// exact fiber, is compared up to 2^14 bits: b's rounding must not hide a difference).
 int compare_ball(const Arb& x, const mpq_class& b) {
-  const slong prec = std::max<slong>(64, arb_rel_accuracy_bits(x.get()) + 64);
-  Arb d;
-  arb_sub(d.get(), x.get(), ball(b, prec).get(), prec);
-  if (arb_is_positive(d.get())) return 1;
-  if (arb_is_negative(d.get())) return -1;
+  const bool exact = arb_is_exact(x.get());
+  const slong accuracy = exact ? 0 : std::max<slong>(0, arb_rel_accuracy_bits(x.get()));
+  for (slong prec = 64; prec <= 16384; prec *= 2) {
+    Arb d;
+    arb_sub(d.get(), x.get(), ball(b, prec).get(), prec);
+    if (arb_is_positive(d.get())) return 1;
+    if (arb_is_negative(d.get())) return -1;
+    if (!exact && prec > accuracy + 128) break;
+  }
   return 0;
 }
 
