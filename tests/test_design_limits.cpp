@@ -176,7 +176,7 @@ TEST_CASE("design limits: zein2006, L1 in [27.9, 28.3], L2 in [5, 20], L3 in [3.
   CHECK(c.certified);
 }
 
-TEST_CASE("design limits: two seeded random designs, boxes from their cusps' own legs (L3 only; L2 and L3), agree "
+TEST_CASE("design limits: two seeded random designs, boxes from their cusps' own legs (L3 only, then L2 and L3) agree "
           "with the engine's cusps filtered independently",
           "[design_limits]") {
   const mpq_class from = 9, to = 13;

@@ -73,7 +73,7 @@ TEST_CASE("family: --vary specs, their exact values and the bad ones naming the 
   }
 }
 
-TEST_CASE("family: members put the value in its place; a scaled platform; invalid members name the field",
+TEST_CASE("family: members put the value in its place, a scaled platform, invalid members name the field",
           "[family]") {
   const Geometry base = resolve_geometry("12,6,8,6,5,5");
   const Member m = make_member(base, Parameter::A3y, mpq_class(19, 2));

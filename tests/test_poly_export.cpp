@@ -62,7 +62,7 @@ TEST_CASE("export: the JSON form reads back exactly", "[export]") {
   }
 }
 
-TEST_CASE("export: every format carries every polynomial; the extension chooses it", "[export]") {
+TEST_CASE("export: every format carries every polynomial, the extension chooses it", "[export]") {
   ExportDocument doc;
   doc.command = "test";
   doc.d = 2;
