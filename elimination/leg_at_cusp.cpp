@@ -36,6 +36,14 @@ mpq_class get_coeff(const FmpqPoly& p, long i) {
   return r;
 }
 
+// Bits of the largest numerator plus those of the common denominator.
+ulong fmpq_poly_max_bits(const FmpqPoly& p) {
+  if (fmpq_poly_is_zero(p.get())) return 0;
+  const slong n = fmpq_poly_length(p.get());
+  const slong b = _fmpz_vec_max_bits(fmpq_poly_numref(p.get()), n);
+  return ulong(b < 0 ? -b : b) + fmpz_bits(fmpq_poly_denref(p.get()));
+}
+
 KNum coeff(const KPoly& x, long i) { return {get_coeff(x.a, i), get_coeff(x.b, i)}; }
 
 KPoly from_zw(const ZwPoly& z) {
@@ -66,6 +74,12 @@ class Field {
   }
 
   KPoly add(const KPoly& x, const KPoly& y) const {
+    KPoly r;
+    fmpq_poly_add(r.a.get(), x.a.get(), y.a.get());
+    fmpq_poly_add(r.b.get(), x.b.get(), y.b.get());
+    return r;
+  }
+  static KPoly add_to(const KPoly& x, const KPoly& y) {
     KPoly r;
     fmpq_poly_add(r.a.get(), x.a.get(), y.a.get());
     fmpq_poly_add(r.b.get(), x.b.get(), y.b.get());
@@ -218,48 +232,97 @@ class Field {
   mpz_class D_;
 };
 
-// ---------------------------------------------------------------- A = K[t1]/(f), split at t1*
+// ---------------------------------------------------------------- A = K[t1]/(f) at t1*
 
-// K[t1] modulo a square-free f with the real root t1* in [lo, hi] (no other real root of f
-// there; lo == hi: t1* = lo). f is replaced by a factor of itself (the one t1* is a root of)
-// whenever an element turns out to be a zero divisor, so that every element is either zero or
-// a unit modulo the current f.
+// The ring K[t1]/(F), F = N(f) = f conj(f) in Q[t1] (f itself when f is rational), where f is
+// square-free over K with the real root t1* in [lo, hi] (no other real root of f there; lo == hi:
+// t1* = lo). F(t1*) = 0, so t1 -> t1*, w -> +sqrt D is a ring homomorphism from K[t1]/(F) to R:
+// every value computed with ring operations (no inverses are used) maps to its value at t1*, and
+// reductions are divisions by a rational polynomial (fast, where f over K would need the
+// arithmetic of K at every step). The zero test at t1* that the computations below branch on:
+// x = 0 modulo F, or x(t1*) != 0 shown by a certified enclosure (t1* refined by bisection on the
+// exact sign of f), or f | x (x vanishes at every root of f: F divides x conj(f), a rational
+// test), or else g = gcd_K(x mod F, f): g = 1 means x(t1*) != 0; otherwise f splits
+// into the coprime factors g and f/g, and the one t1* is a root of (g changes sign on [lo, hi]
+// iff it is) replaces f, and F its norm.
 class Branch {
  public:
-  Branch(const Field& k, const KPoly& f, const mpq_class& lo, const mpq_class& hi)
-      : k_(k), f_(k.monic(f)), lo_(lo), hi_(hi) {}
+  Branch(const Field& k, const KPoly& f, const mpq_class& lo, const mpq_class& hi, const QuadraticField& K)
+      : k_(k), K_(K), lo_(lo), hi_(hi) {
+    set_modulus(f);
+  }
 
-  const KPoly& modulus() const { return f_; }
-  int splits() const { return splits_; }
-  KPoly reduce(const KPoly& x) const { return k_.rem(x, f_); }
+  long degree() const { return f_.degree(); }
+  KPoly reduce(const KPoly& x) const {
+    if (fmpq_poly_degree(x.a.get()) < fmpq_poly_degree(F_.get()) &&
+        fmpq_poly_degree(x.b.get()) < fmpq_poly_degree(F_.get()))
+      return x;
+    KPoly r;
+    fmpq_poly_rem(r.a.get(), x.a.get(), F_.get());
+    fmpq_poly_rem(r.b.get(), x.b.get(), F_.get());
+    return r;
+  }
   KPoly mul(const KPoly& x, const KPoly& y) const { return reduce(k_.mul(x, y)); }
   KPoly sub(const KPoly& x, const KPoly& y) const { return reduce(k_.sub(x, y)); }
 
-  // Whether x vanishes at t1* (f split when x is a zero divisor; afterwards x is zero or a unit
-  // modulo f).
+  // Narrows [lo, hi] by an enclosure of t1* when both its ends keep the sign change.
+  void narrow(const mpq_class& lo, const mpq_class& hi) {
+    if (lo_ == hi_ || lo <= lo_ || hi >= hi_ || lo >= hi) return;
+    if (k_.sign_at(f_, lo) == sign_lo_ && k_.sign_at(f_, hi) == -sign_lo_) {
+      lo_ = lo;
+      hi_ = hi;
+    }
+  }
+
+  // t1* as a ball of width below 2^-bits (relative to 1 + |t1*|): Newton steps guided by balls,
+  // each accepted only where the exact signs of f at the new ends keep the change (else one
+  // bisection step), so the interval always holds t1*.
+  Arb root_ball(slong bits) {
+    mpq_class tol = abs(lo_) + 1;
+    mpz_class two_k = 1;
+    two_k <<= bits;
+    tol /= two_k;
+    while (lo_ != hi_ && hi_ - lo_ > tol) {
+      stop_point();
+      if (newton_step()) continue;
+      const mpq_class mid = (lo_ + hi_) / 2;
+      const int sm = k_.sign_at(f_, mid);
+      if (sm == 0) lo_ = hi_ = mid;  // t1* = mid, f being square-free
+      else if (sm == sign_lo_) lo_ = mid;
+      else hi_ = mid;
+    }
+    const slong prec = bits + 64;
+    Arb l = ball(lo_, prec), h = ball(hi_, prec), u;
+    arb_union(u.get(), l.get(), h.get(), prec);
+    return u;
+  }
+
+  // Whether x vanishes at t1* (f may be split on the way).
   bool is_zero(const KPoly& x) {
     const KPoly r = reduce(x);
     if (r.is_zero()) return true;
+    // The enclosure's precision follows the size of r's coefficients (their cancellation).
+    const slong size = slong(std::max(fmpq_poly_max_bits(r.a), fmpq_poly_max_bits(r.b)));
+    auto nonzero_at = [&](slong bits) {
+      const slong prec = bits + size + 64;
+      return !arb_contains_zero(k_.evaluate(r, root_ball(bits + size), K_.generator(prec), prec).get());
+    };
+    if (nonzero_at(128)) return false;
+    // f | r (r vanishes at every root of f) iff F = f conj(f) divides r conj(f): a rational test.
+    if (!f_.rational() && reduce(k_.mul(r, conj_f_)).is_zero()) return true;
+    if (nonzero_at(1024) || nonzero_at(8192)) return false;
     const KPoly g = k_.gcd(r, f_);
-    if (g.degree() <= 0) return false;
-    ++splits_;
+    if (g.degree() <= 0) return false;  // coprime to f: nonzero at every root of f
     if (root_of(g)) {
-      f_ = g;  // g | r: x = 0 modulo g
+      set_modulus(g);  // x(t1*) = 0
       return true;
     }
     KPoly q, rest;
     k_.divrem(f_, g, &q, &rest);
-    f_ = k_.monic(q);  // gcd(r, f/g) = 1, f being square-free
+    set_modulus(q);  // gcd(r, f/g) = 1, f being square-free
     return false;
   }
-  // The inverse of x modulo f, x a unit (is_zero(x) was false).
-  KPoly inverse(const KPoly& x) const {
-    if (f_.degree() == 1 || reduce(x).degree() == 0) {
-      const KPoly r = reduce(x);
-      return constant_inverse(r);
-    }
-    return k_.inverse_mod(x, f_);
-  }
+
   // Exact: whether t1* is a root of g, a factor of f.
   bool root_of(const KPoly& g) const {
     if (lo_ == hi_) return k_.sign_at(g, lo_) == 0;
@@ -267,70 +330,159 @@ class Branch {
   }
 
  private:
-  KPoly constant_inverse(const KPoly& r) const {
-    // f linear: r reduced is a constant of K.
-    const KNum c = k_.inv(coeff(r, 0));
-    KPoly out;
-    Fmpq q;
-    fmpq_set_mpq(q.get(), c.a.get_mpq_t());
-    fmpq_poly_set_fmpq(out.a.get(), q.get());
-    fmpq_set_mpq(q.get(), c.b.get_mpq_t());
-    fmpq_poly_set_fmpq(out.b.get(), q.get());
-    return out;
+  // An interval Newton step on [lo, hi], guided by balls: N = m - f(m) / f'([lo, hi]) around the
+  // middle m; its ends, rounded outwards to dyadic rationals, are kept only where f changes sign
+  // between them (exactly), so the interval always holds t1*.
+  bool newton_step() {
+    const mpq_class width = hi_ - lo_;
+    const slong have = std::max<slong>(0, slong(mpz_sizeinbase(width.get_den().get_mpz_t(), 2)) -
+                                              slong(mpz_sizeinbase(width.get_num().get_mpz_t(), 2)));
+    const slong want = 2 * have + 8;
+    const slong prec = 2 * want + slong(std::max(fmpq_poly_max_bits(f_.a), fmpq_poly_max_bits(f_.b))) + 128;
+    const Arb m = ball((lo_ + hi_) / 2, prec), w = K_.generator(prec);
+    Arb X;
+    {
+      const Arb l = ball(lo_, prec), h = ball(hi_, prec);
+      arb_union(X.get(), l.get(), h.get(), prec);
+    }
+    KPoly df;
+    fmpq_poly_derivative(df.a.get(), f_.a.get());
+    fmpq_poly_derivative(df.b.get(), f_.b.get());
+    const Arb fv = k_.evaluate(f_, m, w, prec), dv = k_.evaluate(df, X, w, prec);
+    if (arb_contains_zero(dv.get())) return false;
+    Arb x;
+    arb_div(x.get(), fv.get(), dv.get(), prec);
+    arb_sub(x.get(), m.get(), x.get(), prec);
+    if (!arb_is_finite(x.get())) return false;
+    // The ends of N, outwards, with `want` bits after the point.
+    auto dyadic = [&](bool upper) {
+      Arf e;
+      if (upper) arb_get_ubound_arf(e.get(), x.get(), prec);
+      else arb_get_lbound_arf(e.get(), x.get(), prec);
+      arf_mul_2exp_si(e.get(), e.get(), want);
+      Fmpz n;
+      arf_get_fmpz(n.get(), e.get(), upper ? ARF_RND_CEIL : ARF_RND_FLOOR);
+      mpz_class num, den = 1;
+      fmpz_get_mpz(num.get_mpz_t(), n.get());
+      den <<= want;
+      mpq_class q(num, den);
+      q.canonicalize();
+      return q;
+    };
+    mpq_class lo = dyadic(false), hi = dyadic(true);
+    if (lo < lo_) lo = lo_;
+    if (hi > hi_) hi = hi_;
+    if (lo >= hi || (hi - lo) * 2 > width) return false;
+    const int sl = lo == lo_ ? sign_lo_ : k_.sign_at(f_, lo), sh = hi == hi_ ? -sign_lo_ : k_.sign_at(f_, hi);
+    if (sl == 0 || sh == 0) {  // an exact root: t1*, the only root of f in [lo_, hi_]
+      lo_ = hi_ = sl == 0 ? lo : hi;
+      return true;
+    }
+    if (sl != sign_lo_ || sh != -sign_lo_) return false;
+    lo_ = lo;
+    hi_ = hi;
+    return true;
   }
+
+  void set_modulus(const KPoly& f) {
+    f_ = f;
+    conj_f_ = f;
+    fmpq_poly_neg(conj_f_.b.get(), conj_f_.b.get());
+    if (f.rational()) {
+      F_ = f.a;
+    } else {  // a^2 - D b^2
+      FmpqPoly bb;
+      fmpq_poly_mul(F_.get(), f.a.get(), f.a.get());
+      fmpq_poly_mul(bb.get(), f.b.get(), f.b.get());
+      Fmpz d;
+      fmpz_set_mpz(d.get(), K_.D().get_mpz_t());
+      fmpq_poly_scalar_mul_fmpz(bb.get(), bb.get(), d.get());
+      fmpq_poly_sub(F_.get(), F_.get(), bb.get());
+    }
+    sign_lo_ = lo_ == hi_ ? 0 : k_.sign_at(f_, lo_);
+  }
+
   const Field& k_;
-  KPoly f_;
+  const QuadraticField& K_;
+  KPoly f_, conj_f_;
+  FmpqPoly F_;
   mpq_class lo_, hi_;
-  int splits_ = 0;
+  int sign_lo_ = 0;
 };
 
-// ---------------------------------------------------------------- A[t]
+// ---------------------------------------------------------------- A[t], fraction-free
 
 using TPoly = std::vector<KPoly>;  // coefficient j multiplies t^j
 
-// Leading coefficients that vanish at t1* dropped: afterwards the leading one is a unit.
+// Leading coefficients that vanish at t1* dropped: afterwards the leading one does not.
 void normalize(TPoly* p, Branch& B) {
   for (auto& c : *p) c = B.reduce(c);
   while (!p->empty() && B.is_zero(p->back())) p->pop_back();
 }
 
-TPoly monic(TPoly p, Branch& B) {
-  normalize(&p, B);
-  if (p.empty()) return p;
-  const KPoly inv = B.inverse(p.back());
-  for (size_t j = 0; j + 1 < p.size(); ++j) p[j] = B.mul(p[j], inv);
-  p.back() = constant(1);
-  return p;
+// p divided by the positive rational content of all its coefficients (keeps numbers small; a
+// nonzero rational factor changes no zero).
+void remove_content(TPoly* p) {
+  Fmpq g, c;
+  fmpq_zero(g.get());
+  for (const auto& x : *p)
+    for (const FmpqPoly* part : {&x.a, &x.b}) {
+      if (fmpq_poly_is_zero(part->get())) continue;
+      fmpq_poly_content(c.get(), part->get());
+      fmpq_gcd(g.get(), g.get(), c.get());
+    }
+  if (fmpq_is_zero(g.get()) || fmpq_is_one(g.get())) return;
+  for (auto& x : *p) {
+    fmpq_poly_scalar_div_fmpq(x.a.get(), x.a.get(), g.get());
+    fmpq_poly_scalar_div_fmpq(x.b.get(), x.b.get(), g.get());
+  }
 }
 
-// a mod b, b monic (and normalized).
-TPoly rem(TPoly a, const TPoly& b, Branch& B, TPoly* quotient = nullptr) {
+// The pseudo-remainder of a by b (b normalized: its leading coefficient is nonzero at t1*):
+// lc(b)^k a = q b + r, deg r < deg b; q too when asked. At t1* it is a nonzero multiple of the
+// remainder.
+TPoly prem(TPoly a, const TPoly& b, Branch& B, TPoly* quotient = nullptr) {
   normalize(&a, B);
-  if (quotient) quotient->assign(a.size() >= b.size() ? a.size() - b.size() + 1 : 0, KPoly());
+  const KPoly& lb = b.back();
+  if (quotient) quotient->clear();
   while (!a.empty() && a.size() >= b.size()) {
     stop_point();
-    const KPoly c = a.back();
+    const KPoly la = a.back();
     const size_t k = a.size() - b.size();
-    if (quotient) (*quotient)[k] = c;
-    for (size_t j = 0; j + 1 < b.size(); ++j) a[k + j] = B.sub(a[k + j], B.mul(c, b[j]));
-    a.pop_back();  // c - c * 1
+    for (size_t j = 0; j < a.size(); ++j) a[j] = B.mul(lb, a[j]);
+    for (size_t j = 0; j < b.size(); ++j) a[k + j] = B.sub(a[k + j], B.mul(la, b[j]));
+    a.pop_back();  // lb la - la lb
+    if (quotient) {
+      for (auto& q : *quotient) q = B.mul(lb, q);
+      if (quotient->size() <= k) quotient->resize(k + 1);
+      (*quotient)[k] = B.reduce(Field::add_to((*quotient)[k], la));
+    }
     normalize(&a, B);
   }
+  remove_content(&a);
   return a;
 }
 
-// The monic gcd (empty when both are zero).
+// A gcd at t1* (up to a factor nonzero there; empty when both are zero there), normalized.
 TPoly gcd(TPoly a, TPoly b, Branch& B) {
   normalize(&a, B);
   normalize(&b, B);
   if (a.size() < b.size()) std::swap(a, b);
   while (!b.empty()) {
-    TPoly bm = monic(std::move(b), B);
-    TPoly r = rem(std::move(a), bm, B);
-    a = std::move(bm);
+    TPoly r = prem(std::move(a), b, B);
+    a = std::move(b);
     b = std::move(r);
   }
-  return monic(std::move(a), B);
+  remove_content(&a);
+  return a;
+}
+
+// a / b at t1*, b dividing a there (up to a factor nonzero there); false when it does not.
+bool divide(const TPoly& a, const TPoly& b, Branch& B, TPoly* quotient) {
+  const TPoly r = prem(a, b, B, quotient);
+  normalize(quotient, B);
+  remove_content(quotient);
+  return r.empty();
 }
 
 TPoly derivative(const TPoly& p, const Field& k) {
@@ -442,7 +594,18 @@ EqualityTest leg_squared_equals(const ScaledSlice& s, const CuspDescription& cus
     out.why = "the isolating interval of t1 does not check (no sign change of its polynomial)";
     return out;
   }
-  Branch B(k, f, lo, hi);
+  Branch B(k, f, lo, hi, s.field);
+  if (!cusp.t1_infinite && lo != hi) {  // the engine's enclosure of theta1 narrows the interval
+    Arb x, half;
+    arb_set_d(half.get(), 0.5);
+    arb_mul(x.get(), theta1.get(), half.get(), prec);
+    arb_tan(x.get(), x.get(), prec);
+    if (arb_is_finite(x.get())) {
+      mpq_class l, h;
+      ball_endpoints(x, &l, &h);
+      B.narrow(l, h);
+    }
+  }
   // A polynomial of (t1, t) in the chart, as a polynomial in t over A.
   auto fiber = [&](const ZwPoly2& P, int deg1, int deg2) {
     ZwPoly2 X = P;
@@ -464,23 +627,19 @@ EqualityTest leg_squared_equals(const ScaledSlice& s, const CuspDescription& cus
     out.why = "internal: the singular curve has no point over the cusp's t1 in this chart";
     return out;
   }
-  C = monic(std::move(C), B);
+  remove_content(&C);
   {
     const TPoly g = gcd(C, derivative(C, k), B);
+    TPoly q;
     if (g.size() > 1) {
-      TPoly q;
-      rem(C, g, B, &q);
-      C = monic(std::move(q), B);
+      if (!divide(C, g, B, &q)) {
+        out.why = "internal: an exact division failed";
+        return out;
+      }
+      C = std::move(q);
     }
   }
-  // 2. The candidates: the common roots of every vanishing polynomial over t1*.
-  TPoly G = C;
-  for (size_t v = 1; v < V.size() && G.size() > 1; ++v) G = gcd(G, rem(fiber(V[v], V[v].deg1(), V[v].deg2()), G, B), B);
-  if (G.size() <= 1) {
-    out.why = "internal: the vanishing polynomials have no common point over the cusp's t1";
-    return out;
-  }
-  // 3. Where L_i^2 = c among them.
+  // 2. The points of the curve over t1* where L_i^2 = c.
   int deg1 = 0, deg2 = 0;
   const ZwPoly2 P = leg_squared_minus(s, leg, c, &deg1, &deg2);
   if (std::max(true_degree(P.a, 1), true_degree(P.b, 1)) > deg1 ||
@@ -488,37 +647,41 @@ EqualityTest leg_squared_equals(const ScaledSlice& s, const CuspDescription& cus
     out.why = "internal: the leg's polynomial exceeds its nominal degrees";
     return out;
   }
-  const TPoly H = gcd(G, rem(fiber(P, deg1, deg2), G, B), B);
-  const std::string over = B.modulus().degree() == 1 ? "over the exact t1" : "over t1 modulo its polynomial (degree " + std::to_string(B.modulus().degree()) + ")";
-  const std::string candidates = std::to_string(G.size() - 1) + " candidate point(s) of the fiber " + over;
+  const long deg_f = B.degree();
+  const std::string over =
+      deg_f == 1 ? "over the exact t1" : "over t1 modulo its polynomial (degree " + std::to_string(deg_f) + ")";
+  const std::string points = std::to_string(C.size() - 1) + " point(s) of the curve " + over;
+  TPoly H = gcd(C, fiber(P, deg1, deg2), B);
   if (H.size() <= 1) {
     out.verdict = Equality::Differs;
-    out.why = Li2 + " at none of the " + candidates + " (exact)";
+    out.why = Li2 + " at none of the " + points + " (exact)";
     return out;
   }
-  if (H.size() == G.size()) {
+  // 3. Those where the other vanishing polynomials vanish too (the cusp is one of the common
+  // points of them all).
+  for (size_t v = 1; v < V.size() && H.size() > 1; ++v) H = gcd(H, fiber(V[v], V[v].deg1(), V[v].deg2()), B);
+  if (H.size() <= 1) {
+    out.verdict = Equality::Differs;
+    out.why = Li2 + " at none of the common points of the curve and the condition " + over + " (exact)";
+    return out;
+  }
+  if (H.size() == C.size()) {
     out.verdict = Equality::Equal;
-    out.why = Li2 + " at every one of the " + candidates + " (exact)";
+    out.why = Li2 + " at every one of the " + points + " (exact)";
     return out;
   }
-  // Some candidates only: which one is the cusp, by its enclosures (H and G/H are coprime, so
-  // exactly one of them vanishes there).
+  // Some points only: which one is the cusp, by its enclosures (C = H (C/H) square-free at t1*,
+  // so exactly one of the two factors vanishes at the cusp).
+  const std::string candidates = std::to_string(H.size() - 1) + " of the " + points;
   TPoly Q;
-  rem(G, H, B, &Q);
-  Q = monic(std::move(Q), B);
+  if (!divide(C, H, B, &Q)) {
+    out.why = "internal: an exact division failed";
+    return out;
+  }
   Arb t1b, tb, half;
   arb_set_d(half.get(), 0.5);
-  if (cusp.t1_infinite) {
-    arb_zero(t1b.get());
-  } else {
-    Arb x;
-    arb_mul(x.get(), theta1.get(), half.get(), prec);
-    arb_tan(t1b.get(), x.get(), prec);
-    Arb interval;  // the isolating interval as a ball, when narrower
-    const Arb l = ball(lo, prec), h = ball(hi, prec);
-    arb_union(interval.get(), l.get(), h.get(), prec);
-    if (!arb_is_finite(t1b.get()) || mag_cmp(arb_radref(interval.get()), arb_radref(t1b.get())) < 0) t1b = interval;
-  }
+  if (cusp.t1_infinite) arb_zero(t1b.get());
+  else t1b = B.root_ball(prec);
   {
     Arb a = alpha;
     if (s_chart) {
@@ -529,19 +692,17 @@ EqualityTest leg_squared_equals(const ScaledSlice& s, const CuspDescription& cus
     arb_mul(a.get(), a.get(), half.get(), prec);
     arb_tan(tb.get(), a.get(), prec);
   }
-  const Arb w = s.field.generator(prec);
-  const Arb h_at = evaluate(H, k, t1b, tb, w, prec), q_at = evaluate(Q, k, t1b, tb, w, prec);
+  const slong wp = 2 * prec;
+  const Arb w = s.field.generator(wp);
+  const Arb h_at = evaluate(H, k, t1b, tb, w, wp), q_at = evaluate(Q, k, t1b, tb, w, wp);
   if (!arb_contains_zero(h_at.get())) {
     out.verdict = Equality::Differs;
-    out.why = Li2 + " at " + std::to_string(H.size() - 1) + " of the " + candidates +
-              ", and the cusp's enclosure excludes them (exact factors, certified values)";
+    out.why = Li2 + " at " + candidates + ", and the cusp's enclosure excludes them (exact factors, certified values)";
   } else if (!arb_contains_zero(q_at.get())) {
     out.verdict = Equality::Equal;
-    out.why = Li2 + " at " + std::to_string(H.size() - 1) + " of the " + candidates +
-              ", and the cusp's enclosure is one of them (exact factors, certified values)";
+    out.why = Li2 + " at " + candidates + ", and the cusp's enclosure is one of them (exact factors, certified values)";
   } else {
-    out.why = Li2 + " at " + std::to_string(H.size() - 1) + " of the " + candidates +
-              ", and the cusp's enclosure does not tell whether it is one of them";
+    out.why = Li2 + " at " + candidates + ", and the cusp's enclosure does not tell whether it is one of them";
   }
   return out;
 }

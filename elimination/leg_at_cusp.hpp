@@ -11,24 +11,28 @@
 // lambda), so L_i^2 = c at the cusp iff P_c = N - lambda^2 c (1 + t1^2)^m (1 + t^2)^n vanishes
 // there (the denominators are positive on the real torus).
 //
-// The method. Arithmetic in A = K[t1]/(f), with f split lazily (dynamic evaluation, "D5"): an
-// element x of A is tested by g = gcd_K(x mod f, f); g = 1: x is a unit (nonzero at every root
-// of f, t1* included); g = f: x = 0; otherwise f = g (f/g) with coprime factors (f is
-// square-free), and the factor having t1* as a root replaces f — decided exactly by the signs
-// of g at the rational ends of the isolating interval, which holds no other real root of f and
-// hence none of g (g(t1*) = 0 iff g changes sign there). Every pivot of the computations below
-// is then a unit at every root of the current f, so each result (a gcd, a quotient) maps to the
-// same result of the polynomials specialised at t1 = t1* (with w = +sqrt D).
-//   1. C = the curve's fiber over t1* (the first vanishing polynomial, as a polynomial in t over
-//      A, leading coefficient a unit), made square-free: C / gcd(C, C').
-//   2. G = gcd(C, V_2, ...): the common roots in t of every vanishing polynomial over t1*. The
-//      cusp's t* is one of them.
-//   3. H = gcd(G, P_c): the roots of G where L_i^2 = c.
-//      deg H = 0: L_i^2 != c at every candidate, so at the cusp (Differs);
-//      H = G: L_i^2 = c at every candidate, so at the cusp (Equal);
-//      otherwise G = H (G/H) with coprime factors, and exactly one of them vanishes at t*:
-//      certified enclosures of (t1*, t*) tell which when one of the two values excludes 0
-//      (Differs when H's does, Equal when G/H's does); else Undecided, with the reason.
+// The method. Arithmetic in A = K[t1]/(F), F = N(f) = f conj(f) in Q[t1] (f when f is rational):
+// F(t1*) = 0, so t1 -> t1*, w -> +sqrt D is a ring homomorphism from A to R, and every value
+// computed with ring operations maps to its value at t1*. No inverses are used: the gcds in t
+// are fraction-free (pseudo-remainders), and their only decisions are zero tests at t1*: x = 0
+// modulo F; or x(t1*) != 0 shown by a certified enclosure (t1* refined inside its interval by
+// Newton steps whose ends are kept only where f changes sign, exactly); or f | x (F divides
+// x conj(f)); or else g = gcd_K(x, f), and f splits into the coprime factors g and f/g (f is
+// square-free), of which the one t1* is a root of replaces f — decided exactly by the signs of
+// g at the rational ends of the interval, which holds no other real root of f and hence none of
+// g (g(t1*) = 0 iff g changes sign there). So each leading coefficient kept is nonzero at t1*,
+// each pseudo-remainder is there a nonzero multiple of the remainder, and each gcd computed is
+// there a nonzero multiple of the gcd of the specialised polynomials.
+//   1. C = the curve's fiber over t1* (the first vanishing polynomial, a polynomial in t), made
+//      square-free: C / gcd(C, C'). The cusp's t* is a root of it.
+//   2. H = gcd(C, P_c): the points of the curve over t1* where L_i^2 = c. deg H = 0: L_i^2 != c
+//      at the cusp (Differs).
+//   3. H = gcd(H, V_2, ...): those where the other vanishing polynomials vanish too. deg H = 0:
+//      Differs (the cusp is such a point); H = C: every point of the curve over t1* has
+//      L_i^2 = c, the cusp too (Equal).
+//   4. Otherwise C = H (C/H) with coprime factors, exactly one of which vanishes at t*: certified
+//      enclosures of (t1*, t*) tell which when one of the two values excludes 0 (Differs when
+//      H's does, Equal when C/H's does); else Undecided, with the reason.
 // The chart: t = tan(alpha/2) when alpha is certainly in (-2, 2), else s = -1/t =
 // tan((alpha - pi)/2) (alpha = pi is s = 0), each polynomial homogenised in t by its degree
 // (P_c by its nominal 2n, the vanishing ones by their stored deg2(), the convention the engine
