@@ -146,4 +146,62 @@ err=$("$bin" cusps --geometry "$tmp/dup.json" --L1 5 2>&1 >/dev/null); code=$?
 [ $code -eq 2 ] && printf '%s' "$err" | grep -q 'duplicate key "d3"' || { echo "FAIL: duplicate key: exit $code, '$err'"; fail=1; }
 err=$("$bin" cusps --geometry "$tmp/missing.json" --L1 5 2>&1 >/dev/null)
 printf '%s' "$err" | grep -q "d3" || { echo "FAIL: message does not name d3: $err"; fail=1; }
+# --limits (docs/limits.md): bad limits exit 2 naming --limits, an L1 outside its range exit 2
+# naming --L1; the JSON keys of a bounded slice; without --limits none of them.
+expect_flag() {
+  local what="$1" flag="$2"; shift 2
+  err=$("$bin" "$@" 2>&1 >/dev/null); code=$?
+  if [ $code -ne 2 ] || ! printf '%s' "$err" | grep -q -- "$flag"; then
+    echo "FAIL ($what): exit $code, message '$err' does not name $flag"; fail=1
+  fi
+}
+expect_flag "limits 30..5" --limits cusps --geometry zein2006 --L1 14.98 --limits 30..5
+expect_flag "limits -1..5" --limits cusps --geometry zein2006 --L1 14.98 --limits -1..5
+expect_flag "limits L2 twice" "--limits L2" cusps --geometry zein2006 --L1 14.98 --limits L2=1..5,L2=2..6
+expect_flag "limits malformed" --limits cusps --geometry zein2006 --L1 14.98 --limits 5-30
+expect_flag "limits unknown leg" --limits cusps --geometry zein2006 --L1 14.98 --limits L4=1..2
+expect_flag "limits inf lower" --limits cusps --geometry zein2006 --L1 14.98 --limits inf..5
+expect_flag "limits empty" --limits cusps --geometry zein2006 --L1 14.98 --limits ""
+expect_flag "L1 outside its range" --L1 cusps --geometry zein2006 --L1 14.98 --limits L1=15..30
+expect_flag "L1 outside the common range" --L1 cusps --geometry zein2006 --L1 4 --limits 5..30
+# The geometry file's "limits" applies without the flag; the flag overrides it.
+printf '{"a2": "15.91", "a3x": "0", "a3y": "10", "d1": "17.04", "d2": "16.54", "d3": "20.84", "limits": {"L1": ["15", "30"]}}' > "$tmp/lim.json"
+expect_flag "L1 outside the file's range" --L1 cusps --geometry "$tmp/lim.json" --L1 14.98
+"$bin" cusps --geometry "$tmp/lim.json" --L1 14.98 --limits L2=0..inf --json >/dev/null ||
+  { echo "FAIL: --limits does not override the file's limits"; fail=1; }
+"$bin" cusps --geometry zein2006 --L1 14.98 --limits L1=5..30,L2=0..2,L3=0..inf --json | python3 -c '
+import json, sys
+o = json.load(sys.stdin)
+assert o["limits"] == {"L1": ["5", "30"], "L2": ["0", "2"], "L3": ["0", "inf"]}, o["limits"]
+assert o["count"] == 6 and o["certified"] is True
+n = 0
+for c in o["cusps"]:
+    inside = float(c["L2"]) <= 2
+    assert c["within_limits"] is inside, c
+    assert ("within_limits_reason" in c) == (not inside)
+    n += inside
+assert o["count_within_limits"] == n and 0 < n < 6, n
+' || { echo "FAIL: --limits JSON keys"; fail=1; }
+"$bin" cusps --geometry zein2006 --L1 14.98 --json | python3 -c '
+import json, sys
+o = json.load(sys.stdin)
+assert "limits" not in o and "count_within_limits" not in o
+assert all("within_limits" not in c for c in o["cusps"])' || { echo "FAIL: keys of --limits without it"; fail=1; }
+# A cusp at a bound exactly (15/2,0,10,3,5,4 at L1 = 14: L2 = 4.9, L3 = 16.8): inside the closed
+# ranges ending there, outside those just beside; the values printed at the digits asked.
+for case in "L2=4.9..5 true" "L2=1..4.9 true" "L3=16.8..16.8 true" "L2=4.9000000000000000000000000000001..5 false" \
+            "L3=1..16.799999999999999999999999999999 false"; do
+  set -- $case
+  "$bin" cusps --geometry 15/2,0,10,3,5,4 --L1 14 --limits "$1" --json | python3 -c '
+import json, sys
+o = json.load(sys.stdin)
+c = o["cusps"][0]
+assert c["within_limits"] is (sys.argv[1] == "true"), c
+assert o["certified"] is True and c["L2"] == "4.90000000000000", c
+' "$2" || { echo "FAIL: a cusp at the bound, --limits $1"; fail=1; }
+done
+out=$("$bin" cusps --geometry zein2006 --L1 14.98 --limits L2=0..2)
+printf '%s' "$out" | grep -q "cusps within the limits L2 in \[0, 2\]" && printf '%s' "$out" | grep -q "inside" ||
+  { echo "FAIL: the table with --limits: $out"; fail=1; }
+"$bin" cusps --geometry zein2006 --L1 14.98 | grep -q "inside\|within the limits" && { echo "FAIL: the table without --limits mentions limits"; fail=1; }
 exit $fail

@@ -66,7 +66,9 @@ int run_cusps(const std::vector<std::string>& argv) {
   const Geometry g = resolve_geometry(geometry, "--geometry");
   const mpq_class L1 = parse_leg_length(L1_text, "--L1");
   // The joint limits (the flag's, else the geometry file's): a slice outside L1's range is refused.
-  const JointLimits limits = limits_flag(limits_text, geometry);
+  // (--limits "" is an empty range, not the absence of the flag.)
+  const JointLimits limits =
+      flags.given("--limits") && limits_text.empty() ? parse_limits("", "--limits") : limits_flag(limits_text, geometry);
   require_within(limits, 0, L1, L1_text, "--L1");
   opt.digits = int_flag(flags, "--digits", digits, 15, 1, 1000);
   opt.route = route_flag(route);
