@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "apps/analyses/batch/batch.hpp"
+#include "apps/analyses/batch/csv_output.hpp"
 #include "apps/frontends/cli/interrupt.hpp"
 #include "apps/edges/files/files.hpp"
 #include "test_seed.hpp"
@@ -499,4 +500,131 @@ TEST_CASE("stale temporary files of dead processes are removed, those of live on
   files::remove_stale_temporaries(target, ".resume-");
   CHECK_FALSE(exists(target + ".resume-" + std::to_string(dead)));
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("records with joint limits: count_within_limits, each cusp's within_limits, bad limits as error lines",
+          "[batch]") {
+  // The parsed record: the JSON form, one range for the three legs, the --limits spelling.
+  const Record a = record_from_json_line("{\"id\":1," + kZein + ",\"L1\":\"14.98\",\"limits\":{\"L2\":[\"0\",\"2\"]}}", 1);
+  REQUIRE(a.ok());
+  REQUIRE(a.limits);
+  CHECK(a.limits->describe() == "L2 in [0, 2]");
+  const Record b = record_from_json_line("{\"id\":2," + kZein + ",\"L1\":\"14.98\",\"limits\":[\"5\",\"30\"]}", 2);
+  REQUIRE(b.limits);
+  CHECK(b.limits->describe() == "L1 in [5, 30], L2 in [5, 30], L3 in [5, 30]");
+  const Record c = record_from_json_line("{\"id\":3," + kZein + ",\"L1\":\"14.98\",\"limits\":\"L3=1..inf\"}", 3);
+  REQUIRE(c.limits);
+  CHECK(c.limits->describe() == "L3 in [1, inf)");
+  CHECK_FALSE(record_from_json_line("{\"id\":4," + kZein + ",\"L1\":\"14.98\"}", 4).limits);
+  // Bad limits: an error record naming the field.
+  for (const std::string& bad : {std::string("{\"L2\":[\"30\",\"5\"]}"), std::string("[\"-1\",\"5\"]"),
+                                 std::string("{\"L4\":[\"1\",\"2\"]}"), std::string("5"), std::string("\"5-30\"")}) {
+    const Record r = record_from_json_line("{\"id\":5," + kZein + ",\"L1\":\"14.98\",\"limits\":" + bad + "}", 5);
+    INFO(bad << ": " << r.error);
+    CHECK_FALSE(r.ok());
+    CHECK(r.error.rfind("limits", 0) == 0);
+    CHECK_FALSE(r.limits);
+  }
+  // A run: the results judged against the limits, the L1 outside its range an error line.
+  const std::string dir = temp_dir();
+  const std::string in = dir + "/in.jsonl", out = dir + "/out.csv";
+  {
+    std::ofstream f(in);
+    f << "{\"id\":\"z\"," << kZein << ",\"L1\":[\"14.98\",\"3\"],\"limits\":{\"L1\":[\"5\",\"30\"],\"L2\":[\"0\",\"2\"]}}\n";
+    f << "{\"id\":\"bad\"," << kZein << ",\"L1\":\"14.98\",\"limits\":{\"L2\":[\"30\",\"5\"]}}\n";
+    f << "{\"id\":\"free\"," << kZein << ",\"L1\":\"14.98\"}\n";
+  }
+  Options opt;
+  opt.input = in;
+  opt.output = out;
+  opt.threads = 2;
+  const Stats s = run(opt);
+  CHECK(s.out_results == 2);
+  CHECK(s.out_errors == 2);
+  const auto rows = read_lines(out);
+  REQUIRE(rows.size() == 5);
+  CHECK(rows[0] == kCsvOutputHeaderLimits);
+  int judged = 0;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const auto line = json_line_of_csv_row(rows[i]);
+    REQUIRE(line);
+    CHECK(split_csv_line(rows[i]).size() == 17);
+    const json::Value v = json::parse(*line);
+    const std::string id = v.find("id")->text, L1 = v.find("L1") ? v.find("L1")->text : "";
+    if (id == "z" && L1 == "14.98") {
+      ++judged;
+      int inside = 0;
+      for (const auto& cusp : v.find("cusps")->array) {
+        const bool expected = std::stod(cusp.find("L2")->text) <= 2;  // the cusps' L2 are far from 2
+        CHECK(cusp.find("within_limits")->type == json::Value::Bool);
+        CHECK(cusp.find("within_limits")->boolean == expected);
+        CHECK((cusp.find("within_limits_reason") != nullptr) == !expected);
+        inside += expected;
+      }
+      CHECK(v.find("count_within_limits")->text == std::to_string(inside));
+      CHECK(inside == 1);
+      CHECK(v.find("limits") != nullptr);
+    } else if (id == "z") {
+      CHECK(L1 == "3");
+      CHECK(v.find("error")->text.find("L1: 3 is outside the joint limits L1 in [5, 30]") == 0);
+    } else if (id == "bad") {
+      CHECK(v.find("error")->text.rfind("limits L2: ", 0) == 0);
+    } else {
+      CHECK(id == "free");
+      CHECK(v.find("count_within_limits") == nullptr);
+      CHECK(v.find("cusps")->array.at(0).find("within_limits") == nullptr);
+    }
+  }
+  CHECK(judged == 1);
+  std::remove(in.c_str());
+  std::remove(out.c_str());
+  rmdir(dir.c_str());
+}
+
+TEST_CASE("CSV outputs: the count_within_limits column only when a record has limits, both forms read back", "[batch]") {
+  const std::string with = "{\"id\":\"z\",\"line\":1,\"L1\":\"14.98\",\"count\":6,\"count_within_limits\":2,\"certified\":true,\"cusps\":[]}";
+  const std::string without = "{\"id\":\"z\",\"line\":2,\"L1\":\"14.98\",\"count\":6,\"certified\":true,\"cusps\":[]}";
+  CHECK(has_count_within_limits(with));
+  CHECK_FALSE(has_count_within_limits(without));
+  CHECK_FALSE(has_count_within_limits("{\"id\":\"count_within_limits\",\"line\":3}"));
+  const auto plain = split_csv_line(csv_output_row(with));
+  const auto column = split_csv_line(csv_output_row(with, true));
+  CHECK(plain.size() == 16);
+  REQUIRE(column.size() == 17);
+  CHECK(column[9] == "6");
+  CHECK(column[10] == "2");
+  CHECK(split_csv_line(csv_output_row(without, true))[10].empty());
+  CHECK(json_line_of_csv_row(csv_output_row(with)) == with);
+  CHECK(json_line_of_csv_row(csv_output_row(with, true)) == with);
+  CHECK_FALSE(json_line_of_csv_row(kCsvOutputHeader));
+  CHECK_FALSE(json_line_of_csv_row(kCsvOutputHeaderLimits));
+  CHECK(split_csv_line(kCsvOutputHeaderLimits).size() == 17);
+  // A resumed CSV output written without the column gets it (rewritten) once a record has limits.
+  const std::string dir = temp_dir();
+  const std::string in = dir + "/in.jsonl", out = dir + "/out.csv";
+  {
+    std::ofstream f(in);
+    f << "{\"id\":\"free\"," << kZein << ",\"L1\":\"14.98\"}\n";
+  }
+  Options opt;
+  opt.input = in;
+  opt.output = out;
+  opt.threads = 1;
+  run(opt);
+  CHECK(read_lines(out).at(0) == kCsvOutputHeader);
+  {
+    std::ofstream f(in, std::ios::app);
+    f << "{\"id\":\"bounded\"," << kZein << ",\"L1\":\"14.98\",\"limits\":\"L2=0..2\"}\n";
+  }
+  opt.resume = true;
+  const Stats s = run(opt);
+  CHECK(s.already_done == 1);
+  CHECK(s.computed == 1);
+  const auto rows = read_lines(out);
+  REQUIRE(rows.size() == 3);
+  CHECK(rows[0] == kCsvOutputHeaderLimits);
+  for (size_t i = 1; i < rows.size(); ++i) CHECK(split_csv_line(rows[i]).size() == 17);
+  std::remove(in.c_str());
+  std::remove(out.c_str());
+  rmdir(dir.c_str());
 }

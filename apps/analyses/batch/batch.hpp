@@ -19,8 +19,10 @@
 #include <vector>
 
 #include "apps/analyses/engine/cusp_engine.hpp"
+#include "apps/analyses/engine/cusp_limits.hpp"
 #include "apps/edges/io/json.hpp"
 #include "kinematics/geometry.hpp"
+#include "kinematics/joint_limits.hpp"
 
 namespace cuspidal {
 namespace batch {
@@ -42,6 +44,9 @@ struct Record {
   std::string error;      // non-empty: a bad record (the reason, naming the field)
   std::optional<Geometry> geometry;
   std::vector<Slice> slices;
+  // The record's "limits" (the JSON form of limits_from_json, or the --limits spelling as a
+  // string; a CSV input's optional `limits` column): its results judge the cusps against them.
+  std::optional<JointLimits> limits;
   bool ok() const { return error.empty(); }
 };
 
@@ -114,8 +119,11 @@ std::optional<OutputLine> parse_output_line(const std::string& text);
 Key record_key(const Record& r);
 Key slice_key(const Record& r, const Slice& s);
 
-// One compact JSON object, no newline.
-std::string result_line(const Record& r, const Slice& s, const CuspReport& rep, double ms);
+// One compact JSON object, no newline. With the record's limits and the judgement of the cusps
+// against them: `limits`, `count_within_limits`, each cusp's `within_limits` (and its reason),
+// `certified` false when one is undecided (docs/batch.md).
+std::string result_line(const Record& r, const Slice& s, const CuspReport& rep, double ms,
+                        const LimitsJudgement* within = nullptr);
 std::string error_line(long line, const std::string& id_json, const std::string* L1, const std::string& error);
 std::string timeout_line(const Record& r, const Slice& s, double timeout_s, double ms);
 

@@ -11,6 +11,20 @@ namespace batch {
 
 const char* const kCsvOutputHeader =
     "id,line,a2,a3x,a3y,d1,d2,d3,L1,count,certified,error,timeout,cusps_L2_L3,time_ms,json";
+const char* const kCsvOutputHeaderLimits =
+    "id,line,a2,a3x,a3y,d1,d2,d3,L1,count,count_within_limits,certified,error,timeout,cusps_L2_L3,time_ms,json";
+
+bool is_csv_output_header(const std::string& row) { return row == kCsvOutputHeader || row == kCsvOutputHeaderLimits; }
+
+bool has_count_within_limits(const std::string& json_line) {
+  if (json_line.find("\"count_within_limits\"") == std::string::npos) return false;
+  try {
+    const json::Value v = json::parse(json_line);
+    return v.type == json::Value::Object && v.find("count_within_limits");
+  } catch (const std::exception&) {
+    return false;
+  }
+}
 
 bool is_csv_output(const std::string& path) {
   if (path.size() < 4) return false;
@@ -47,12 +61,12 @@ std::string scalar(const json::Value* v) {
 
 }  // namespace
 
-std::string csv_output_row(const std::string& json_line) {
+std::string csv_output_row(const std::string& json_line, bool limits_column) {
   json::Value v;
   try {
     v = json::parse(json_line);
   } catch (const std::exception&) {
-    return std::string(",,,,,,,,,,,,,,,") + cell(json_line);  // kept whole: never lost
+    return std::string(limits_column ? ",,,,,,,,,,,,,,,," : ",,,,,,,,,,,,,,,") + cell(json_line);  // kept whole: never lost
   }
   std::vector<std::string> c;
   c.push_back(scalar(v.find("id")));
@@ -61,6 +75,7 @@ std::string csv_output_row(const std::string& json_line) {
   for (const char* k : {"a2", "a3x", "a3y", "d1", "d2", "d3"}) c.push_back(g ? scalar(g->find(k)) : "");
   c.push_back(scalar(v.find("L1")));
   c.push_back(scalar(v.find("count")));
+  if (limits_column) c.push_back(scalar(v.find("count_within_limits")));
   c.push_back(scalar(v.find("certified")));
   c.push_back(scalar(v.find("error")));
   c.push_back(scalar(v.find("timeout")));
@@ -76,10 +91,11 @@ std::string csv_output_row(const std::string& json_line) {
 }
 
 std::optional<std::string> json_line_of_csv_row(const std::string& row) {
-  if (row == kCsvOutputHeader) return std::nullopt;
+  if (is_csv_output_header(row)) return std::nullopt;
   try {
     const std::vector<std::string> cells = split_csv_line(row);
-    if (cells.size() != 16 || cells.back().empty() || cells.back()[0] != '{') return std::nullopt;
+    if ((cells.size() != 16 && cells.size() != 17) || cells.back().empty() || cells.back()[0] != '{')
+      return std::nullopt;
     return cells.back();
   } catch (const std::exception&) {
     return std::nullopt;

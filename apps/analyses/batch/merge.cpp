@@ -66,7 +66,7 @@ MergeStats merge_outputs(const std::vector<std::string>& inputs, const std::stri
         warn(path + ":" + std::to_string(n) + ": a line longer than " + bytes_text(kMaxLineBytes) + ", skipped");
         continue;
       }
-      if (csv && line == kCsvOutputHeader) continue;
+      if (csv && is_csv_output_header(line)) continue;
       if (csv) {
         // The row's JSON line (a row that is not one of ours stays as it is: invalid below).
         if (const auto json_line = json_line_of_csv_row(line)) line = *json_line;
@@ -117,11 +117,15 @@ MergeStats merge_outputs(const std::vector<std::string>& inputs, const std::stri
   // One write: a regular file all or nothing (a temporary file in its folder, synced, renamed),
   // a device or a FIFO in place.
   const bool csv_out = is_csv_output(output);
+  // The count_within_limits column when some line has it (a record with joint limits).
+  bool limits_column = false;
+  if (csv_out)
+    for (const Entry* e : order) limits_column = limits_column || has_count_within_limits(e->text);
   std::string text;
-  if (csv_out) text += std::string(kCsvOutputHeader) + '\n';
+  if (csv_out) text += std::string(limits_column ? kCsvOutputHeaderLimits : kCsvOutputHeader) + '\n';
   long results = 0, errors = 0, timeouts = 0;
   for (const Entry* e : order) {
-    text += (csv_out ? csv_output_row(e->text) : e->text) + '\n';
+    text += (csv_out ? csv_output_row(e->text, limits_column) : e->text) + '\n';
     (e->kind == Kind::Result ? results : e->kind == Kind::Error ? errors : timeouts)++;
   }
   write_output(target, text);

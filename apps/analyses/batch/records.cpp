@@ -14,6 +14,7 @@
 
 #include "apps/edges/files/files.hpp"
 #include "apps/edges/io/geometry_input.hpp"
+#include "apps/edges/io/limits_input.hpp"
 #include "apps/analyses/engine/cusp_report.hpp"
 #include "apps/analyses/batch/batch.hpp"
 
@@ -327,6 +328,15 @@ Record record_from_value(const json::Value& v, long line) {
     const json::Value* L1 = v.find("L1");
     if (!L1) throw InputError("L1", "missing key");
     r.slices = parse_L1_spec(*L1, "L1");
+    // Joint limits: the JSON form ({"L2": ["5", "30"]} or one range ["5", "30"]) or the flag's
+    // spelling as a string ("5..30", "L2=5..30"); an empty string (an empty CSV cell) is none.
+    if (const json::Value* l = v.find("limits")) {
+      if (l->type == json::Value::String) {
+        if (!l->text.empty()) r.limits = parse_limits(l->text, "limits");
+      } else {
+        r.limits = limits_from_json(*l, "limits");
+      }
+    }
   } catch (const InputError& e) {
     r.error = sanitize(e.what());
   } catch (const std::exception& e) {
@@ -335,6 +345,7 @@ Record record_from_value(const json::Value& v, long line) {
   if (!r.error.empty()) {
     r.geometry.reset();
     r.slices.clear();
+    r.limits.reset();
   }
   return r;
 }
@@ -600,7 +611,9 @@ bool merge_order(const Key& a, const Key& b) {
 Key record_key(const Record& r) { return Key{r.line, r.id_json, false, ""}; }
 Key slice_key(const Record& r, const Slice& s) { return Key{r.line, r.id_json, true, s.L1_text}; }
 
-std::string result_line(const Record& r, const Slice& s, const CuspReport& rep, double ms) {
+std::string result_line(const Record& r, const Slice& s, const CuspReport& rep, double ms,
+                        const LimitsJudgement* within) {
+  const LimitsView view{within && r.limits ? &*r.limits : nullptr, within && r.limits ? within : nullptr};
   json::Writer w(false);
   w.begin_object();
   w.key("id").raw(r.id_json);
@@ -609,15 +622,23 @@ std::string result_line(const Record& r, const Slice& s, const CuspReport& rep, 
   w.key("geometry");
   write_geometry(w, *r.geometry);
   w.key("L1").value(s.L1_text);
+  if (view.any()) {
+    w.key("limits");
+    write_limits(w, *view.limits);
+  }
   w.key("count").value(long(rep.count()));
-  w.key("certified").value(rep.certified);
-  if (!rep.certified) {
+  if (view.any()) w.key("count_within_limits").value(long(view.judgement->count_within));
+  const bool certified = rep.certified && (!view.any() || view.judgement->decided());
+  w.key("certified").value(certified);
+  if (!certified) {
     w.key("uncertified_reasons").begin_array();
     for (const auto& u : rep.uncertified_reasons) w.value(sanitize(u));
+    if (view.any())
+      for (const auto& u : view.judgement->reasons) w.value(sanitize("joint limits: " + u));
     w.end_array();
   }
   w.key("cusps");
-  write_cusp_points_json(w, rep);
+  write_cusp_points_json(w, rep, view);
   w.key("time_ms").number(ms, 3);
   w.end_object();
   return w.str();

@@ -59,10 +59,13 @@ const char* run_input_name(RunInput which) {
 // the shared appended output of lines_output.hpp.
 class OutputFile {
  public:
-  OutputFile(Fd fd, FsyncPolicy policy, bool regular, bool csv) : file_(std::move(fd), policy, regular), csv_(csv) {}
+  // csv: each JSON line is written as its CSV row (csv_output.hpp), with the count_within_limits
+  // column when limits_column.
+  OutputFile(Fd fd, FsyncPolicy policy, bool regular, bool csv, bool limits_column)
+      : file_(std::move(fd), policy, regular), csv_(csv), limits_column_(limits_column) {}
   int fd() const { return file_.fd(); }
   void append(std::string line) {
-    if (csv_) line = csv_output_row(line);
+    if (csv_) line = csv_output_row(line, limits_column_);
     file_.append(std::move(line));
   }
   // A line as it is (the CSV header).
@@ -73,6 +76,7 @@ class OutputFile {
  private:
   LineAppender file_;
   bool csv_;
+  bool limits_column_;
 };
 
 void tally(Stats& st, const OutputLine& o) {
@@ -121,18 +125,21 @@ struct Resumed {
 // The kept lines into a new file, synced, then renamed over the old one (atomic: a crash leaves
 // either the old file or the new one, never a mix). Returns the new file, locked before the
 // rename so that no other run can take it in between.
-Fd rewrite_output(const std::string& output, const std::vector<const ScannedLine*>& keep) {
+Fd rewrite_output(const std::string& output, const std::vector<const ScannedLine*>& keep, bool limits_column) {
   const bool csv = is_csv_output(output);
   std::vector<std::string> lines;
-  if (csv) lines.push_back(kCsvOutputHeader);
-  for (const ScannedLine* l : keep) lines.push_back(csv ? csv_output_row(l->text) : l->text);
+  if (csv) lines.push_back(limits_column ? kCsvOutputHeaderLimits : kCsvOutputHeader);
+  for (const ScannedLine* l : keep) lines.push_back(csv ? csv_output_row(l->text, limits_column) : l->text);
   return rewrite_locked(output, lines);
 }
 
 // Reads the existing output and leaves in it only whole lines that are kept (not torn, not
-// invalid, not duplicates, not retried); may replace out.fd by a rewritten file.
-Resumed resume_output(const Options& opt, OpenedOutput& out, Stats& st) {
+// invalid, not duplicates, not retried); may replace out.fd by a rewritten file. A CSV output
+// keeps a count_within_limits column it has (*limits_column set), and gets it, rewritten, when
+// *limits_column asks for it (some record of this run has limits).
+Resumed resume_output(const Options& opt, OpenedOutput& out, Stats& st, bool* limits_column) {
   ExistingOutput ex;
+  bool header_without_limits = false;
   if (is_csv_output(opt.output)) {
     // A row at a time, the JSON line it carries (a row that is not one of ours goes through as
     // it is, and is counted invalid); the torn tail is the CSV file's own.
@@ -153,7 +160,9 @@ Resumed resume_output(const Options& opt, OpenedOutput& out, Stats& st) {
           ++out.invalid_lines;
           continue;
         }
-        if (row == kCsvOutputHeader) continue;
+        if (row == kCsvOutputHeaderLimits) *limits_column = true;
+        if (row == kCsvOutputHeader) header_without_limits = true;
+        if (is_csv_output_header(row)) continue;
         const auto json_line = json_line_of_csv_row(row);
         scan.add(json_line ? *json_line : row);
       }
@@ -180,8 +189,8 @@ Resumed resume_output(const Options& opt, OpenedOutput& out, Stats& st) {
   st.dropped_torn_bytes = long(ex.total_bytes - ex.complete_bytes);
   st.dropped_invalid_lines = ex.invalid_lines;
   st.dropped_duplicate_lines = ex.duplicate_lines;
-  if (!ex.clean() || keep.size() < ex.lines.size()) {
-    out.fd = rewrite_output(opt.output, keep);
+  if (!ex.clean() || keep.size() < ex.lines.size() || (*limits_column && header_without_limits)) {
+    out.fd = rewrite_output(opt.output, keep, *limits_column);
   } else if (ex.torn_tail()) {
     if (::ftruncate(out.fd.get(), off_t(ex.complete_bytes)) != 0 || ::fsync(out.fd.get()) != 0)
       throw std::runtime_error("cannot truncate the torn last line of '" + opt.output + "': " + errno_text());
@@ -325,6 +334,12 @@ std::string slice_answer(const Options& opt, const Task& task) {
   const Slice& s = *task.slice;
   const auto start = Clock::now();
   try {
+    if (r.limits) {
+      // A slice whose L1 is outside L1's range is an error line naming L1; the batch goes on.
+      require_within(*r.limits, 0, s.L1, s.L1_text, "L1");
+      const BoundedCuspReport b = compute_cusps_within_limits(*r.geometry, s.L1, s.L1_text, opt.cusp, *r.limits);
+      return result_line(r, s, b.report, ms_since(start), &b.limits);
+    }
     const CuspReport rep = compute_cusps(*r.geometry, s.L1, s.L1_text, opt.cusp);
     return result_line(r, s, rep, ms_since(start));
   } catch (const InputError& e) {
@@ -632,16 +647,20 @@ Stats run(const Options& given) {
     return st;
   }
   OpenedOutput opened = open_output(opt);
+  // A CSV output has the count_within_limits column when some record has joint limits.
+  bool limits_column = false;
+  for (const auto& r : input.records) limits_column = limits_column || r.limits.has_value();
   Resumed resumed;
-  if (opt.resume) resumed = resume_output(opt, opened, st);
+  if (opt.resume) resumed = resume_output(opt, opened, st, &limits_column);
   else if (opened.regular && ::ftruncate(opened.fd.get(), 0) != 0)
     throw RunInputError(RunInput::OutputFile, "cannot truncate '" + opt.output + "': " + errno_text());
   const bool csv = is_csv_output(opt.output);
-  OutputFile out(std::move(opened.fd), opt.fsync, opened.regular, csv);
+  OutputFile out(std::move(opened.fd), opt.fsync, opened.regular, csv, limits_column);
   // A CSV output starts with its header (a resumed one has it already, or was rewritten with it).
   if (csv) {
     struct stat st_out;
-    if (::fstat(out.fd(), &st_out) == 0 && st_out.st_size == 0) out.append_raw(kCsvOutputHeader);
+    if (::fstat(out.fd(), &st_out) == 0 && st_out.st_size == 0)
+      out.append_raw(limits_column ? kCsvOutputHeaderLimits : kCsvOutputHeader);
   }
   const std::vector<Task> tasks = plan_work(input, opt, resumed, st);
   const auto t0 = Clock::now();
