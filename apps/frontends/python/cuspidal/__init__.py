@@ -231,9 +231,78 @@ def _lengths(L):
     return ",".join(_number_text(v, n) for v, n in zip((L1, L2, L3), ("L1", "L2", "L3")))
 
 
-def cusps(geometry, L1, digits=None, route=None, threads=None, timeout=None):
-    """The certified cusp points of the slice L1 = const (``cuspidal cusps --json``)."""
+_LEGS = ("L1", "L2", "L3")
+
+
+def _range(value, field):
+    """(lower, upper) texts of one leg's range: a pair (upper "inf", float("inf") or None: no upper bound)."""
+    if isinstance(value, (str, bytes, bytearray, dict)):
+        raise TypeError(f"{field}: expected a range [lower, upper], got {type(value).__name__}")
+    try:
+        lo, hi = value
+    except (TypeError, ValueError):
+        raise ValueError(f"{field}: expected a range [lower, upper], got {value!r}"[:200]) from None
+    if hi is None or (isinstance(hi, str) and hi.strip() == "inf") or \
+            (isinstance(hi, float) and math.isinf(hi) and hi > 0):
+        hi_text = "inf"
+    else:
+        hi_text = _number_text(hi, field)
+    return _number_text(lo, field), hi_text
+
+
+def _limits_text(limits, field="limits"):
+    """The --limits argument of joint limits (docs/limits.md): a str as on the command line
+    ("5..30", "L2=5..30,L3=0..inf"), a dict {"L2": ["5", "30"], ...} (a leg left out is free), or
+    one pair (lower, upper) for the three legs."""
+    if isinstance(limits, str):
+        return _text(limits, field)
+    if isinstance(limits, dict):
+        if not limits:
+            raise ValueError(f"{field}: no leg given (expected e.g. {{'L2': ['5', '30']}})")
+        parts = []
+        for leg, value in limits.items():
+            if leg not in _LEGS:
+                raise ValueError(f"{field}: unknown leg {leg!r} (expected L1, L2 or L3)"[:200])
+            lo, hi = _range(value, f"{field} {leg}")
+            parts.append(f"{leg}={lo}..{hi}")
+        return ",".join(parts)
+    if isinstance(limits, (list, tuple)):
+        lo, hi = _range(limits, field)
+        return f"{lo}..{hi}"
+    raise TypeError(f"{field}: expected a str, a dict of ranges or one range, got {type(limits).__name__}")
+
+
+def _limits_json(limits, field="limits"):
+    """The same limits as the "limits" key of a batch record."""
+    if isinstance(limits, str):
+        return _text(limits, field)
+    if isinstance(limits, dict):
+        if not limits:
+            raise ValueError(f"{field}: no leg given (expected e.g. {{'L2': ['5', '30']}})")
+        out = {}
+        for leg, value in limits.items():
+            if leg not in _LEGS:
+                raise ValueError(f"{field}: unknown leg {leg!r} (expected L1, L2 or L3)"[:200])
+            out[leg] = list(_range(value, f"{field} {leg}"))
+        return out
+    if isinstance(limits, (list, tuple)):
+        return list(_range(limits, field))
+    raise TypeError(f"{field}: expected a str, a dict of ranges or one range, got {type(limits).__name__}")
+
+
+def _limits_args(limits):
+    return [] if limits is None else ["--limits", _limits_text(limits)]
+
+
+def cusps(geometry, L1, digits=None, route=None, threads=None, timeout=None, limits=None):
+    """The certified cusp points of the slice L1 = const (``cuspidal cusps --json``).
+
+    ``limits``: joint limits (a str "5..30" or "L2=5..30,L3=0..inf", a dict {"L2": ["5", "30"]},
+    or one pair for the three legs): the answer then has ``limits``, ``count_within_limits`` and
+    each cusp's ``within_limits`` (docs/limits.md).
+    """
     return _json("cusps", "--geometry", _geometry_spec(geometry), "--L1", _number_text(L1, "L1"), "--json",
+                 *_limits_args(limits),
                  *_options(digits=digits, route=route, threads=threads, timeout=timeout, no_progress=True))
 
 
@@ -243,7 +312,8 @@ def dk(geometry, L, digits=None, timeout=None):
                  *_options(digits=digits, timeout=timeout))
 
 
-def path(geometry, L, from_mode, to_mode=None, free_L1=False, plot=None, animate=None, grid=None, timeout=None):
+def path(geometry, L, from_mode, to_mode=None, free_L1=False, plot=None, animate=None, grid=None, timeout=None,
+         limits=None):
     """Certified non-singular paths from assembly mode ``from_mode`` of the joint point L
     (``cuspidal path --json``, docs/paths.md): ``paths`` (each with its ``vertices``),
     ``unreachable`` and, when stopped by Ctrl-C or ``timeout``, ``undecided``. Modes are
@@ -257,10 +327,10 @@ def path(geometry, L, from_mode, to_mode=None, free_L1=False, plot=None, animate
         args += ["--plot", _text(plot, "plot")]
     if animate is not None:
         args += ["--animate", _text(animate, "animate")]
-    return _json(*args, *_options(free_L1=free_L1, grid=grid, timeout=timeout, no_progress=True))
+    return _json(*args, *_limits_args(limits), *_options(free_L1=free_L1, grid=grid, timeout=timeout, no_progress=True))
 
 
-def curves(geometry, L1, grid=None, regions=True, timeout=None):
+def curves(geometry, L1, grid=None, regions=True, timeout=None, limits=None):
     """The singular curves of the slice L1 = const (``cuspidal curves``, its curves.json).
 
     Each branch's ``vertices`` is a NumPy array with the columns theta1, alpha, L2, L3 (when
@@ -269,7 +339,8 @@ def curves(geometry, L1, grid=None, regions=True, timeout=None):
     no_regions = not _switch(regions, "regions")
     with tempfile.TemporaryDirectory(prefix="cuspidal-") as out:
         run("curves", "--geometry", _geometry_spec(geometry), "--L1", _number_text(L1, "L1"), "--out", out,
-            "--format", "json", "--quiet", *_options(grid=grid, no_regions=no_regions, timeout=timeout, no_progress=True))
+            "--format", "json", "--quiet", *_limits_args(limits),
+            *_options(grid=grid, no_regions=no_regions, timeout=timeout, no_progress=True))
         with open(os.path.join(out, "curves.json"), encoding="utf-8") as f:
             result = _numbers(json.load(f))
     try:
@@ -295,9 +366,9 @@ def sweep(geometry, start, stop, method=None, slices=None, digits=None, at_event
     return _numbers(json.loads(run(*argv, timeout=timeout)))
 
 
-def design(geometry, digits=None, at_events=False, threads=None, route=None, timeout=None):
+def design(geometry, digits=None, at_events=False, threads=None, route=None, timeout=None, limits=None):
     """The exact classification of the design over every L1 > 0 (``cuspidal design --json``)."""
-    return _json("design", "--geometry", _geometry_spec(geometry), "--json",
+    return _json("design", "--geometry", _geometry_spec(geometry), "--json", *_limits_args(limits),
                  *_options(digits=digits, at_events=at_events, threads=threads, route=route, timeout=timeout,
                            no_progress=True))
 
@@ -380,6 +451,11 @@ def _record_text(record, line):
         rec["L1"] = L1
     else:
         rec["L1"] = _number_text(L1, "L1")
+    if record.get("limits") is not None:
+        try:
+            rec["limits"] = _limits_json(record["limits"])
+        except ValueError as exc:
+            raise ValueError(f"records[{line - 1}]: {exc}") from None
     return json.dumps(rec)
 
 
@@ -387,8 +463,10 @@ def batch(records, threads=None, timeout=None, digits=None, route=None):
     """Many slices at once (``cuspidal batch``): a list with one dict per slice or bad record.
 
     Each record is a dict with ``geometry`` (or the six keys), ``L1`` (a value, a list, or a
-    range {"from": A, "to": B, "slices": n}) and an optional ``id``. A bad record gives a dict
-    with ``error`` naming the field; the others are computed in worker processes.
+    range {"from": A, "to": B, "slices": n}), an optional ``id`` and optional ``limits`` (as for
+    ``cusps``: its results then have ``count_within_limits`` and each cusp's ``within_limits``).
+    A bad record gives a dict with ``error`` naming the field; the others are computed in worker
+    processes.
     """
     with tempfile.TemporaryDirectory(prefix="cuspidal-") as tmp:
         src, dst = os.path.join(tmp, "in.jsonl"), os.path.join(tmp, "out.jsonl")
