@@ -130,3 +130,12 @@ def test_batch_records_with_limits():
     assert "count_within_limits" not in by[("free", "14.98")]
     with pytest.raises(ValueError, match="records\\[0\\]: limits"):
         cuspidal.batch([{"geometry": "zein2006", "L1": "14.98", "limits": {"L9": [1, 2]}}])
+
+
+def test_limits_reach_curves_and_path():
+    r = cuspidal.curves("zein2006", "14.98", limits={"L2": [5, 30]})
+    assert r["limits"]["L2_text"] == ["5", "30"]
+    p = cuspidal.path("zein2006", ("14.98", "9.797", "6.99"), 2, limits="L2=5..30,L3=5..30")
+    assert p["limits"]["L3_text"] == ["5", "30"]
+    with pytest.raises(ValueError, match="--limits"):
+        cuspidal.curves("zein2006", "14.98", limits="30..5")
