@@ -20,26 +20,6 @@
 namespace cuspidal {
 namespace {
 
-// ---- the family at an integer slice ------------------------------------------------------
-
-// sum_k c^k by_power[k]: the family's polynomial in (t1, t) at L1 = c.
-ZwPoly2 at_slice(const L1Polynomial& f, long c) {
-  ZwPoly2 out;
-  mpz_class ck = 1;
-  for (const auto& part : f.by_power) {
-    out = add(out, scale(part, ck));
-    ck *= c;
-  }
-  out.trim();
-  return out;
-}
-
-int t_degree(const L1Polynomial& f) {
-  int d = 0;
-  for (const auto& p : f.by_power) d = std::max(d, p.deg2());
-  return d;
-}
-
 // ---- exact division over K at a slice ----------------------------------------------------
 
 std::vector<mpq_class> coefficients(const FmpqPoly& p) {
@@ -181,7 +161,7 @@ CuspPolynomialProof prove_cusp_polynomial(const L1FamilyEquations& eq, const ZwP
   CuspPolynomialProof out;
   const QuadraticField& K = eq.field;
   const mpz_class D = K.is_rational() ? mpz_class(0) : K.D();
-  const int m = t_degree(eq.curve), n = t_degree(eq.condition);
+  const int m = eq.curve.t_degree(), n = eq.condition.t_degree();
   auto done = [&](const std::string& why) {
     out.reason = why;
     out.proved = why.empty();
@@ -202,7 +182,7 @@ CuspPolynomialProof prove_cusp_polynomial(const L1FamilyEquations& eq, const ZwP
   std::vector<long> usable;
   for (long k = 0; long(usable.size()) < out.L1_degree_bound + 1; ++k) {
     const long c = (k % 2 ? 1 : -1) * ((k + 1) / 2);  // 0, 1, -1, 2, -2, ...
-    if (at_slice(eq.curve, c).deg2() == m && at_slice(eq.condition, c).deg2() == n) usable.push_back(c);
+    if (eq.curve.at(c).deg2() == m && eq.condition.at(c).deg2() == n) usable.push_back(c);
     else ++out.skipped;
     if (out.skipped > 1000) return done("too few slices where the equations keep their degree in t");
   }
@@ -212,7 +192,7 @@ CuspPolynomialProof prove_cusp_polynomial(const L1FamilyEquations& eq, const ZwP
     stop_point();
     Slice& s = slices[k];
     s.c = usable[k];
-    const ZwPoly R = resultant_in_t(at_slice(eq.curve, s.c), at_slice(eq.condition, s.c), K, nullptr, 1);
+    const ZwPoly R = resultant_in_t(eq.curve.at(s.c), eq.condition.at(s.c), K, nullptr, 1);
     const ZwPoly Qc = homogeneous_fiber(Q, mpz_class(s.c), mpz_class(1));
     s.exact = !Qc.is_zero() && divide_over_K(R, Qc, K, &s.lambda_a, &s.lambda_b);
   };

@@ -25,6 +25,23 @@
 #include "kinematics/slice_equations.hpp"
 
 namespace cuspidal {
+
+ZwPoly2 L1Polynomial::at(long c) const {
+  ZwPoly2 out{IntPoly2::constant(0), IntPoly2::constant(0)};
+  mpz_class ck = 1;
+  for (const auto& part : by_power) {
+    out = add(out, scale(part, ck));
+    ck *= c;
+  }
+  out.trim();
+  return out;
+}
+
+int L1Polynomial::t_degree() const {
+  int d = 0;
+  for (const auto& p : by_power) d = std::max(d, p.deg2());
+  return d;
+}
 namespace {
 
 // ---- exact interpolation in L1 at the integers 1..M -------------------------------------

@@ -28,6 +28,10 @@ namespace cuspidal {
 struct L1Polynomial {
   std::vector<ZwPoly2> by_power;
   int degree() const { return int(by_power.size()) - 1; }
+  // The polynomial in (t1, t) at the integer L1 = c: sum_k c^k by_power[k].
+  ZwPoly2 at(long c) const;
+  // Its degree in t, over every power of L1.
+  int t_degree() const;
 };
 
 // A locus of the route (elimination/cusp_routes.hpp) with L1 symbolic: Res_t of the pair, as a

@@ -20,24 +20,6 @@
 namespace cuspidal {
 namespace {
 
-// The family's polynomial at the integer L1 = c: sum_k c^k by_power[k](t1, t).
-ZwPoly2 at_integer(const L1Polynomial& f, long c) {
-  ZwPoly2 out{IntPoly2::constant(0), IntPoly2::constant(0)};
-  mpz_class ck = 1;
-  for (const auto& part : f.by_power) {
-    out = add(out, scale(part, ck));
-    ck *= c;
-  }
-  out.trim();
-  return out;
-}
-
-int t_degree(const L1Polynomial& f) {
-  int d = 0;
-  for (const auto& p : f.by_power) d = std::max(d, p.deg2());
-  return d;
-}
-
 // (1 + t1^2)(1 + t^2) den^2 (L_leg^2 - b^2) in the slice's scaled units (lengths times lambda),
 // den the denominator of lambda b: L_leg^2 has trigonometric degree (1, 1), so its reduced form
 // has at most these denominators, and the numerator over exactly them is, for every L1, the value
@@ -177,7 +159,7 @@ std::vector<LimitCrossing> limit_crossings(const Geometry& g, const L1FamilyEqua
   const auto t0 = SteadyClock::now();
   std::vector<LimitCrossing> out;
   if (bounds.empty()) return out;
-  const int curve_t = t_degree(family.curve);
+  const int curve_t = family.curve.t_degree();
   const int pb_t = 2, pb_L1 = 2;  // P_b: degree 2 in t, at most 2 in L1 (by construction)
   // Sylvester: deg_L1 Res_t(curve, P_b) <= deg_t P_b deg_L1 curve + deg_t curve deg_L1 P_b.
   const int bound = pb_t * family.curve.degree() + curve_t * pb_L1;
@@ -189,7 +171,7 @@ std::vector<LimitCrossing> limit_crossings(const Geometry& g, const L1FamilyEqua
   for (long c = 1; nodes.size() < nodes_needed; ++c) {
     if (c > long(4 * nodes_needed + 100))
       throw FamilyUndecided("limit crossings: too few integer slices where the curve keeps its degree in t");
-    ZwPoly2 f = at_integer(family.curve, c);
+    ZwPoly2 f = family.curve.at(c);
     if (f.deg2() != curve_t) continue;
     nodes.push_back(c);
     curves.push_back(std::move(f));
@@ -326,7 +308,7 @@ std::vector<NmodPoly> at_L1(const std::vector<std::vector<NmodPoly>>& f, ulong c
 // too few such c exist.
 bool condition_crossings_image(const CuspFamily& family, const LimitCrossing& x, ulong p, ulong root, NmodPoly* out) {
   const L1Polynomial& cond = family.equations.condition;
-  const int n_cond = t_degree(cond), n_leg = 2;
+  const int n_cond = cond.t_degree(), n_leg = 2;
   const long N = long(n_cond) * t1_degree(x.leg) + long(n_leg) * t1_degree(cond);
   const long L1_R = long(n_leg) * cond.degree() + long(n_cond) * x.leg.degree();
   const ZwPoly2& Q = family.Q;
