@@ -340,6 +340,35 @@ L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
                         "of polynomials in L1 of degree <= " + std::to_string(4 * M0 - 3));
 }
 
+std::vector<std::vector<NmodPoly>> image_family(const L1Polynomial& f, ulong p, ulong root, int t_degree) {
+  std::vector<std::vector<NmodPoly>> out;
+  for (const auto& part : f.by_power) {
+    auto im = image_mod(part, p, root);
+    while (int(im.size()) <= t_degree) im.emplace_back(p);
+    out.push_back(std::move(im));
+  }
+  return out;
+}
+
+// f(t1, t, c) mod p: one polynomial in t1 per power of t.
+std::vector<NmodPoly> at_L1(const std::vector<std::vector<NmodPoly>>& f, ulong c, ulong p) {
+  const size_t T = f[0].size();
+  std::vector<NmodPoly> out;
+  for (size_t j = 0; j < T; ++j) out.emplace_back(p);
+  nmod_t mod;
+  nmod_init(&mod, p);
+  ulong ck = 1;
+  NmodPoly term(p);
+  for (size_t k = 0; k < f.size(); ++k) {
+    for (size_t j = 0; j < T; ++j) {
+      nmod_poly_scalar_mul_nmod(term.get(), f[k][j].get(), ck);
+      nmod_poly_add(out[j].get(), out[j].get(), term.get());
+    }
+    ck = nmod_mul(ck, c, mod);
+  }
+  return out;
+}
+
 namespace {
 
 // ---- Q(t1, L1) modulo one prime -------------------------------------------------------
@@ -352,21 +381,7 @@ struct FamilyImage {
   long t1_bound = 0;                                    // deg_t1 Res_t <= t1_bound
 };
 
-std::vector<std::vector<NmodPoly>> image_family(const L1Polynomial& f, ulong p, ulong root, int t_degree) {
-  std::vector<std::vector<NmodPoly>> out;
-  for (const auto& part : f.by_power) {
-    auto im = image_mod(part, p, root);
-    while (int(im.size()) <= t_degree) im.emplace_back(p);
-    out.push_back(std::move(im));
-  }
-  return out;
-}
 
-int t_degree(const L1Polynomial& f) {
-  int d = 0;
-  for (const auto& p : f.by_power) d = std::max(d, p.deg2());
-  return d;
-}
 int t1_degree(const L1Polynomial& f) {
   int d = 0;
   for (const auto& p : f.by_power) d = std::max(d, p.deg1());
@@ -376,7 +391,7 @@ int t1_degree(const L1Polynomial& f) {
 FamilyImage image_of(const L1FamilyEquations& eq, ulong p, ulong root) {
   FamilyImage im;
   im.p = p;
-  const int m = t_degree(eq.curve), n = t_degree(eq.condition);
+  const int m = eq.curve.t_degree(), n = eq.condition.t_degree();
   im.curve = image_family(eq.curve, p, root, m);
   im.condition = image_family(eq.condition, p, root, n);
   for (const auto& l : eq.loci) im.loci.push_back(image_mod(l.poly, p, root));
@@ -384,24 +399,6 @@ FamilyImage image_of(const L1FamilyEquations& eq, ulong p, ulong root) {
   return im;
 }
 
-// f(t1, t, c) mod p: one polynomial in t1 per power of t.
-std::vector<NmodPoly> at_L1(const std::vector<std::vector<NmodPoly>>& f, ulong c, ulong p) {
-  const size_t T = f[0].size();
-  std::vector<NmodPoly> out;
-  for (size_t j = 0; j < T; ++j) out.emplace_back(p);
-  nmod_t mod;
-  nmod_init(&mod, p);
-  ulong ck = 1;
-  for (size_t k = 0; k < f.size(); ++k) {
-    for (size_t j = 0; j < T; ++j) {
-      NmodPoly term(p);
-      nmod_poly_scalar_mul_nmod(term.get(), f[k][j].get(), ck);
-      nmod_poly_add(out[j].get(), out[j].get(), term.get());
-    }
-    ck = nmod_mul(ck, c, mod);
-  }
-  return out;
-}
 
 // A locus at L1 = c: a polynomial in t1.
 void locus_at(const std::vector<NmodPoly>& l, ulong c, NmodPoly* out) {
@@ -683,7 +680,7 @@ bool reconstruct_Q(const Geometry& g, Route route, int threads, const StepProgre
   const L1FamilyEquations& eq = fam->equations;
   // Points per prime: the degree in L1 of Res_t (Sylvester's bound) + 1, and one check.
   const long full_points =
-      long(t_degree(eq.curve)) * eq.condition.degree() + long(t_degree(eq.condition)) * eq.curve.degree() + 2;
+      long(eq.curve.t_degree()) * eq.condition.degree() + long(eq.condition.t_degree()) * eq.curve.degree() + 2;
   LiftSearch<PrimeQ> search;
   search.image = [&](const SplitPrime& q, const PrimeQ* first, PrimeQ* out) {
     // Later primes need only the degree in L1 found on the first one (+1 point, +1 check).

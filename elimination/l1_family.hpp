@@ -34,6 +34,12 @@ struct L1Polynomial {
   int t_degree() const;
 };
 
+// f(t1, t, L1) modulo p in the embedding w -> root: [power of L1][power of t] -> a polynomial in
+// t1, every power of t up to t_degree present; and that image at L1 = c (one polynomial in t1 per
+// power of t). Shared by the family's Q and the joint limits' crossings.
+std::vector<std::vector<NmodPoly>> image_family(const L1Polynomial& f, ulong p, ulong root, int t_degree);
+std::vector<NmodPoly> at_L1(const std::vector<std::vector<NmodPoly>>& f, ulong c, ulong p);
+
 // A locus of the route (elimination/cusp_routes.hpp) with L1 symbolic: Res_t of the pair, as a
 // polynomial in (L1, t1) (first variable L1, second t1).
 struct L1Locus {

@@ -268,37 +268,6 @@ int t1_degree(const L1Polynomial& f) {
   return d;
 }
 
-// f(t1, t, L1) modulo p in one embedding: [power of L1][power of t] -> polynomial in t1, every
-// power of t up to t_degree present.
-std::vector<std::vector<NmodPoly>> image_family(const L1Polynomial& f, ulong p, ulong root, int t_degree) {
-  std::vector<std::vector<NmodPoly>> out;
-  for (const auto& part : f.by_power) {
-    auto im = image_mod(part, p, root);
-    while (int(im.size()) <= t_degree) im.emplace_back(p);
-    out.push_back(std::move(im));
-  }
-  return out;
-}
-
-// f at L1 = c modulo p: one polynomial in t1 per power of t.
-std::vector<NmodPoly> at_L1(const std::vector<std::vector<NmodPoly>>& f, ulong c, ulong p) {
-  const size_t T = f[0].size();
-  std::vector<NmodPoly> out;
-  for (size_t j = 0; j < T; ++j) out.emplace_back(p);
-  nmod_t mod;
-  nmod_init(&mod, p);
-  ulong ck = 1;
-  NmodPoly term(p);
-  for (size_t k = 0; k < f.size(); ++k) {
-    for (size_t j = 0; j < T; ++j) {
-      nmod_poly_scalar_mul_nmod(term.get(), f[k][j].get(), ck);
-      nmod_poly_add(out[j].get(), out[j].get(), term.get());
-    }
-    ck = nmod_mul(ck, c, mod);
-  }
-  return out;
-}
-
 // C = Res_t1(Q, R), R = Res_t(condition, P_b), modulo p in the embedding w -> root, with the
 // formal degrees (Q: its degree in t1; R: Sylvester's bound N in t1). R itself first, as a
 // polynomial in (L1, t1) modulo p: from its values at L1 = c where neither equation loses its
