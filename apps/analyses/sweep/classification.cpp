@@ -343,6 +343,12 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
     return out;
   }
   out.timings_ms.family = ms_since(t0);
+  if (opt.keep_polynomials) {
+    out.kept.has_family = true;
+    out.kept.d = family.equations.field.D();
+    out.kept.Q = family.Q;
+    out.kept.loci = family.equations.loci;
+  }
   out.family = family.stats;
   out.proof = family.proof;
   out.field = family.equations.field.describe();
@@ -410,6 +416,7 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
     if (p.kind == "discriminant") out.critical_polynomial_degree = d.degree;
   }
   out.timings_ms.polynomials = ms_since(t0);
+  if (opt.keep_polynomials) out.kept.critical = polys;
   for (const auto& p : polys)
     if (p.poly.is_zero()) {
       // E.g. a repeated factor of Q (a base similar to the platform): the completeness argument

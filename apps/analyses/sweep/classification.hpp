@@ -36,6 +36,8 @@ struct ClassificationOptions {
   // b is a critical value of kind limit:L2=b / limit:L3=b. None: every leg free (the output is
   // then exactly that of a run without limits).
   JointLimits limits;
+  // Keep Q(t1, L1), the loci and the critical polynomials in Classification::kept (design --export).
+  bool keep_polynomials = false;
   const std::atomic<bool>* stop = nullptr;  // a signal's flag
   double timeout_s = 0;                     // > 0: stop after this many seconds (what is left is undecided)
   std::function<void(const std::string& phase, int done, int total)> progress;
@@ -103,6 +105,16 @@ struct ClassTransition {
   bool certified = false;  // both sides
 };
 
+// The exact polynomials of a classification, kept on request (ClassificationOptions::keep_polynomials)
+// for `design --export` (apps/analyses/sweep/design_export): as far as the run formed them.
+struct KeptPolynomials {
+  bool has_family = false;         // Q and the loci formed
+  mpz_class d = 1;                 // the field K = Q(w), w^2 = d (1: Q)
+  ZwPoly2 Q;                       // (L1, t1)
+  std::vector<L1Locus> loci;       // (L1, t1)
+  std::vector<CriticalPolynomial> critical;  // in L1 over Z[w], in the order of Classification::polynomials
+};
+
 struct Classification {
   Route route = Route::Paper;
   std::string field;
@@ -140,6 +152,7 @@ struct Classification {
   bool from_is_critical = false, to_is_critical = false;
   std::string failure;                  // when the family route could not be completed: why
   std::vector<std::string> notes;
+  KeptPolynomials kept;                 // with keep_polynomials
   struct { double family = 0, polynomials = 0, roots = 0, counts = 0, total = 0; } timings_ms;
   int max_count() const;
 };

@@ -11,6 +11,8 @@
 #include "apps/edges/io/geometry_input.hpp"
 #include "apps/analyses/sweep/sweep.hpp"
 #include "apps/analyses/sweep/sweep_figures.hpp"
+#include "apps/analyses/sweep/design_export.hpp"
+#include "apps/edges/files/files.hpp"
 
 namespace cuspidal {
 
@@ -28,6 +30,12 @@ ClassificationOptions classification_options(const FlagSet& flags, const Classif
 int run_classification(const Geometry& g, ClassificationOptions opt, const ClassificationRun& run) {
   const std::string prefix = "cuspidal " + run.command + ": ";
   classification_range(opt, "--limits");  // bad input before any computation
+  ExportFormat export_as = ExportFormat::Json;
+  if (!run.export_path.empty()) {
+    export_as = export_format(run.export_path, "--export");
+    files::check_output(run.export_path, "--export");
+    opt.keep_polynomials = true;
+  }
   CuspOptions engine_options;
   engine_options.route = opt.route;
   ProgressBar bar(progress_mode(run.progress_flag, run.no_progress));
@@ -46,6 +54,9 @@ int run_classification(const Geometry& g, ClassificationOptions opt, const Class
                                           : engine_counter(g, engine_options));
   }
   bar.clear();
+  if (!run.export_path.empty())
+    files::write_output_file(run.export_path, "--export",
+                             export_text(design_export_document(c, g, run.command_line), export_as));
   // With limits, the designer's question (apps/analyses/mode_change): a change of assembly mode
   // around a cusp inside the limits, its certified example, or the certified fact that none is.
   std::optional<ModeChangeVerdict> verdict;

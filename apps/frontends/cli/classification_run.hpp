@@ -24,6 +24,8 @@ struct ClassificationRun {
   std::string spec;     // --geometry as given: the chart's title
   bool json = false;
   std::string plot_path;  // empty: no chart
+  std::string export_path;  // empty: no export (design --export: the exact polynomials)
+  std::string command_line; // for the export's header
   std::string progress_flag;
   bool no_progress = false;
 };

@@ -21,6 +21,8 @@ int run_design(const std::vector<std::string>& argv) {
   flags.text("--plot", run.plot_path, "the count chart on a warped axis (every window visible), a .svg or .png file");
   flags.text("--timeout", shared.timeout, "seconds before the run stops and reports what is undecided, 0: no limit", "0");
   flags.text("--limits", shared.limits, kLimitsHelp);
+  flags.text("--export", run.export_path,
+             "write Q(t1, L1), the loci and the critical polynomials exactly to FILE (.json, .py, .mpl or .m)");
   flags.boolean("--json", run.json, "write the result as JSON");
   flags.boolean("--at-events", shared.at_events, "also the count at each critical value (certified only at rational ones)");
   flags.boolean("--no-progress", run.no_progress, "no progress report (as --progress none)");
@@ -32,6 +34,8 @@ int run_design(const std::vector<std::string>& argv) {
   const ClassificationOptions opt = classification_options(flags, shared);
   if (flags.given("--plot")) check_figure_path(run.plot_path, "--plot");
   run.spec = spec;
+  run.command_line = "cuspidal design";
+  for (const auto& a : argv) run.command_line += " " + a;
   return run_classification(g, opt, run);
 }
 
