@@ -303,6 +303,8 @@ SliceCounter limits_counter(const Geometry& g, const CuspOptions& options, const
     c.certified = b.report.certified && b.limits.decided();
     c.reasons = b.report.uncertified_reasons;
     for (const auto& r : b.limits.reasons) c.reasons.push_back("joint limits: " + r);
+    c.count_unbounded = b.report.count();
+    c.unbounded_certified = b.report.certified;
     return c;
   };
 }
@@ -587,6 +589,8 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
         gap.count = c.count;
         gap.certified = c.certified;
         gap.reasons = c.reasons;
+        gap.count_unbounded = c.count_unbounded;
+        gap.unbounded_certified = c.unbounded_certified;
         if (c.certified) break;
       }
       gap.done = true;

@@ -65,6 +65,11 @@ struct Gap {
   bool certified = false;
   bool done = false;                // false when stopped before it was computed
   std::vector<std::string> reasons;
+  // With joint limits: the count at `sample` with every leg free (SliceCount::count_unbounded;
+  // -1 when unknown), constant on the gap too (its critical values include the unbounded run's).
+  // Only the chart draws it; the outputs do not carry it.
+  int count_unbounded = -1;
+  bool unbounded_certified = false;
 };
 
 // A run of gaps with the same certified count, joined across the critical values between them;

@@ -27,6 +27,10 @@ struct SliceCount {
   int count = 0;
   bool certified = false;
   std::vector<std::string> reasons;  // when not certified: why (the engine's reasons)
+  // A counter of the cusps inside joint limits also knows the slice's whole count (every leg
+  // free) at no extra cost: -1 when it does not say.
+  int count_unbounded = -1;
+  bool unbounded_certified = false;
 };
 using SliceCounter = std::function<SliceCount(const mpq_class& L1)>;
 

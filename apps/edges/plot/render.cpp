@@ -152,24 +152,32 @@ double vertical_labels_height(Canvas& c, const Figure& f, double font) {
   return h;
 }
 
-// Labels above the frame, at least `gap` apart; a crowd pushed off the right edge moves left.
+// Labels above the frame, at least `gap` apart, the marks of every VerticalMarks laid out as one
+// crowd (each label in its own set's colour); a crowd pushed off the right edge moves left.
 void draw_vertical_labels(Canvas& c, const Figure& f, const Frame& fr, double font, double width) {
   const double gap = 1.1 * font, top = fr.py0;
-  for (const auto& vm : f.vertical) {
-    auto at = vm.at;
-    std::sort(at.begin(), at.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    std::vector<double> xs, xl;
-    for (const auto& [x, label] : at) xs.push_back(fr.X(x));
-    xl = xs;
-    for (size_t i = 1; i < xl.size(); ++i) xl[i] = std::max(xl[i], xl[i - 1] + gap);
-    if (!xl.empty() && xl.back() > width - 0.7 * font) {
-      xl.back() = width - 0.7 * font;
-      for (size_t i = xl.size() - 1; i-- > 0;) xl[i] = std::min(xl[i], xl[i + 1] - gap);
-    }
-    for (size_t i = 0; i < at.size(); ++i) {
-      segment(c, xs[i], top, xl[i], top - 0.8 * font, {vm.color, 0.6});
-      c.text(xl[i], top - 1.1 * font, at[i].second, {font * 0.85}, vm.color, 0, 0.5, false);
-    }
+  struct Mark {
+    double x;
+    const std::string* label;
+    const Rgb* color;
+  };
+  std::vector<Mark> at;
+  for (const auto& vm : f.vertical)
+    for (const auto& [x, label] : vm.at) at.push_back({x, &label, &vm.color});
+  std::stable_sort(at.begin(), at.end(), [](const Mark& a, const Mark& b) {
+    return a.x < b.x || (a.x == b.x && *a.label < *b.label);
+  });
+  std::vector<double> xs, xl;
+  for (const auto& m : at) xs.push_back(fr.X(m.x));
+  xl = xs;
+  for (size_t i = 1; i < xl.size(); ++i) xl[i] = std::max(xl[i], xl[i - 1] + gap);
+  if (!xl.empty() && xl.back() > width - 0.7 * font) {
+    xl.back() = width - 0.7 * font;
+    for (size_t i = xl.size() - 1; i-- > 0;) xl[i] = std::min(xl[i], xl[i + 1] - gap);
+  }
+  for (size_t i = 0; i < at.size(); ++i) {
+    segment(c, xs[i], top, xl[i], top - 0.8 * font, {*at[i].color, 0.6});
+    c.text(xl[i], top - 1.1 * font, *at[i].label, {font * 0.85}, *at[i].color, 0, 0.5, false);
   }
 }
 
