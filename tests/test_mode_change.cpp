@@ -44,6 +44,10 @@ TEST_CASE("mode change within limits: a certified example around a cusp inside t
   bool encircled = false;
   for (const auto& ec : e.path.cusps_encircled) encircled = encircled || (ec.cusp == e.cusp && ec.winding != 0);
   CHECK(encircled);
+  // The command that redoes it names the design (a path without --geometry is refused).
+  json::Writer w;
+  write_mode_change_json(w, v);
+  CHECK(w.str().find("\"cuspidal path --geometry 15.91,0,10,17.04,16.54,20.84 --L ") != std::string::npos);
 }
 
 TEST_CASE("mode change within limits: nothing inside, and the certified fact without cusps", "[mode_change]") {

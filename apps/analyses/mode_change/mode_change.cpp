@@ -99,6 +99,7 @@ std::optional<ModeChangeExample> try_slice(const Geometry& g, const JointLimits&
             ex.to_mode = p.to_mode;
             ex.path = p;
             ex.limits_spec = limits.spec();
+            for (const auto& t : g.input().text) ex.geometry_spec += (ex.geometry_spec.empty() ? "" : ",") + t;
             return ex;
           }
         }
@@ -170,7 +171,7 @@ void write_mode_change_json(json::Writer& w, const ModeChangeVerdict& v) {
     for (const auto& x : e.path.vertices)
       w.begin_array().value(exact_string(x.L1)).value(exact_string(x.L2)).value(exact_string(x.L3)).end_array();
     w.end_array();
-    w.key("command").value("cuspidal path --L " + exact_string(e.L1) + "," + exact_string(e.L2) + "," +
+    w.key("command").value("cuspidal path --geometry " + e.geometry_spec + " --L " + exact_string(e.L1) + "," + exact_string(e.L2) + "," +
                            exact_string(e.L3) + " --from-mode " + std::to_string(e.from_mode) + " --to-mode " +
                            std::to_string(e.to_mode) + " --limits " + e.limits_spec);
     w.end_object();

@@ -29,6 +29,7 @@ struct ModeChangeExample {
   int from_mode = 0, to_mode = 0;
   ModePath path;                 // certified, within the limits, around the cusp
   std::string limits_spec;       // the --limits text of the run (for the command that redoes it)
+  std::string geometry_spec;     // the six numbers as given, a2,a3x,a3y,d1,d2,d3 (for that command too)
 };
 
 struct ModeChangeVerdict {
