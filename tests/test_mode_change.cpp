@@ -62,3 +62,34 @@ TEST_CASE("mode change within limits: nothing inside, and the certified fact wit
   CHECK(none.answer == ModeChangeAnswer::NoCuspInside);
   CHECK(none.statement.find("does not rule out every conceivable") != std::string::npos);
 }
+
+TEST_CASE("mode change within limits: a cusp seen through a thin wedge is found by the probe", "[mode_change]") {
+  // The stroke 14..28 on every leg at L1 = 14.98 holds one cusp, #2 (17.989, 26.446), whose
+  // three-mode wedge none of the 8 directions at radii 1 %, 3 % and 10 % of its mean leg falls
+  // in (docs/limits.md, "zein2006 with limits from the paper's figures"): the 36-direction probe
+  // finds the start, and the path around #2 stays inside the box.
+  const Geometry g = resolve_geometry("zein2006");
+  const JointLimits limits = parse_limits("14..28");
+  const mpq_class L1(1498, 100);
+  const ModeChangeVerdict v = mode_change_within_limits(g, limits, {L1}, false, "[14, 28]");
+  REQUIRE(v.answer == ModeChangeAnswer::Yes);
+  REQUIRE(v.example);
+  const ModeChangeExample& e = *v.example;
+  CHECK(e.cusp == 2);
+  CHECK(e.path.certified);
+  for (const auto& x : e.path.vertices)
+    for (const mpq_class* L : {&x.L1, &x.L2, &x.L3}) {
+      CHECK(*L >= 14);
+      CHECK(*L <= 28);
+    }
+  // The encircled cusp is the slice's #2, recomputed without limits, and inside the box.
+  const CuspReport r = compute_cusps(g, L1, "14.98", CuspOptions{});
+  REQUIRE(r.count() == 6);
+  const double L2c = arf_get_d(arb_midref(r.cusps[1].L2.get()), ARF_RND_NEAR),
+               L3c = arf_get_d(arb_midref(r.cusps[1].L3.get()), ARF_RND_NEAR);
+  CHECK(L2c > 14);
+  CHECK(L3c < 28);
+  bool encircled = false;
+  for (const auto& ec : e.path.cusps_encircled) encircled = encircled || (ec.cusp == 2 && ec.winding != 0);
+  CHECK(encircled);
+}

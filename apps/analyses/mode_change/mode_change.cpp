@@ -15,6 +15,14 @@ constexpr int kDirections = 8;
 constexpr double kRadii[] = {0.01, 0.03, 0.1};  // relative to the cusp's mean leg length
 constexpr int kSlicesTried = 4;
 constexpr int kPlansPerCusp = 24;
+// When those fail: the cusp's wedge (the side of its two fold branches where three assembly modes
+// meet at the cusp) can be thinner than the gaps between 8 directions (zein2006's cusp #2 at
+// L1 = 14.98 is seen from one direction in 36 at radius 0.1). Then 36 directions are probed by
+// direct kinematics, and the plans start from the points that have at least two poses near the
+// cusp's pose, from those poses: the modes a loop around the cusp joins.
+constexpr int kProbeDirections = 36;
+constexpr double kNearPose = 0.5;  // radians in theta1 and in alpha
+constexpr int kWedgePlansPerCusp = 12;
 
 double mid(const Arb& x) { return arf_get_d(arb_midref(x.get()), ARF_RND_NEAR); }
 
@@ -34,6 +42,19 @@ double room(const JointLimits& l, double L2, double L3) {
     if (l.leg[i]->hi) r = std::min(r, l.leg[i]->hi->get_d() - v[i]);
   }
   return r;
+}
+
+// An angle difference wrapped into [-pi, pi].
+double angle_gap(double a, double b) { return std::remainder(a - b, 2 * M_PI); }
+
+// The poses (1-based modes) of dk near the pose (theta1, alpha).
+std::vector<int> poses_near(const DkResult& dk, double theta1, double alpha) {
+  std::vector<int> out;
+  for (size_t i = 0; i < dk.poses.size(); ++i)
+    if (std::abs(angle_gap(mid(dk.poses[i].theta1), theta1)) < kNearPose &&
+        std::abs(angle_gap(mid(dk.poses[i].alpha), alpha)) < kNearPose)
+      out.push_back(int(i) + 1);
+  return out;
 }
 
 bool encircles_inside(const ModePath& p, const LimitsJudgement& j, int* cusp) {
@@ -67,47 +88,79 @@ std::optional<ModeChangeExample> try_slice(const Geometry& g, const JointLimits&
     const double L2c = mid(c.L2), L3c = mid(c.L3);
     const double free_room = -neg_room;
     int plans = 0;
+    // The plans from one joint point and one mode: an example when a path encircles a cusp inside.
+    const auto plan_from = [&](PathRequest req, const DkResult& dk, int from) -> std::optional<ModeChangeExample> {
+      ++plans;
+      req.from_mode = from;
+      const PathResult res = plan_paths(g, req, &dk);
+      for (const auto& p : res.paths) {
+        int cusp = 0;
+        if (!p.certified || !p.within_limits || !encircles_inside(p, b.limits, &cusp)) continue;
+        ModeChangeExample ex;
+        ex.L1 = L1;
+        ex.cusp = cusp;
+        ex.cusp_L2 = format_value(b.report.cusps[cusp - 1].L2, b.report.digits);
+        ex.cusp_L3 = format_value(b.report.cusps[cusp - 1].L3, b.report.digits);
+        ex.L2 = req.L2;
+        ex.L3 = req.L3;
+        ex.from_mode = from;
+        ex.to_mode = p.to_mode;
+        ex.path = p;
+        ex.limits_spec = limits.spec();
+        for (const auto& t : g.input().text) ex.geometry_spec += (ex.geometry_spec.empty() ? "" : ",") + t;
+        return ex;
+      }
+      return std::nullopt;
+    };
+    // The joint point at distance r in direction phi from the cusp, when inside the limits.
+    const auto point_at = [&](double r, double phi) -> std::optional<PathRequest> {
+      PathRequest req;
+      req.L1 = L1;
+      req.L1_text = exact_string(L1);
+      req.L2 = six_decimals(L2c + r * std::cos(phi));
+      req.L3 = six_decimals(L3c + r * std::sin(phi));
+      req.limits = limits;
+      if (!limits.contains(1, req.L2) || !limits.contains(2, req.L3) || !limits.contains(0, L1)) return std::nullopt;
+      return req;
+    };
     for (double rel : kRadii) {
       const double r = std::min(rel * 0.5 * (L2c + L3c), 0.5 * free_room);
       if (!(r > 1e-9)) break;
       for (int d = 0; d < kDirections && plans < kPlansPerCusp; ++d) {
-        const double phi = 2 * M_PI * (d + 0.5) / kDirections;
-        PathRequest req;
-        req.L1 = L1;
-        req.L1_text = exact_string(L1);
-        req.L2 = six_decimals(L2c + r * std::cos(phi));
-        req.L3 = six_decimals(L3c + r * std::sin(phi));
-        req.limits = limits;
-        if (!limits.contains(1, req.L2) || !limits.contains(2, req.L3) || !limits.contains(0, L1)) continue;
-        const DkResult dk = direct_kinematics(g, req.L1, req.L2, req.L3);
+        const auto req = point_at(r, 2 * M_PI * (d + 0.5) / kDirections);
+        if (!req) continue;
+        const DkResult dk = direct_kinematics(g, req->L1, req->L2, req->L3);
         if (!dk.certified || dk.on_singular_curve || dk.count < 2) continue;
-        for (int from = 1; from < dk.count && plans < kPlansPerCusp; ++from) {
-          ++plans;
-          req.from_mode = from;
-          const PathResult res = plan_paths(g, req, &dk);
-          for (const auto& p : res.paths) {
-            int cusp = 0;
-            if (!p.certified || !p.within_limits || !encircles_inside(p, b.limits, &cusp)) continue;
-            ModeChangeExample ex;
-            ex.L1 = L1;
-            ex.cusp = cusp;
-            ex.cusp_L2 = format_value(b.report.cusps[cusp - 1].L2, b.report.digits);
-            ex.cusp_L3 = format_value(b.report.cusps[cusp - 1].L3, b.report.digits);
-            ex.L2 = req.L2;
-            ex.L3 = req.L3;
-            ex.from_mode = from;
-            ex.to_mode = p.to_mode;
-            ex.path = p;
-            ex.limits_spec = limits.spec();
-            for (const auto& t : g.input().text) ex.geometry_spec += (ex.geometry_spec.empty() ? "" : ",") + t;
-            return ex;
+        for (int from = 1; from < dk.count && plans < kPlansPerCusp; ++from)
+          if (auto ex = plan_from(*req, dk, from)) return ex;
+      }
+    }
+    // The wedge probe (kProbeDirections above), when the cusp's pose is known.
+    int wedge_plans = 0;
+    if (!c.t1_infinite) {
+      const double theta1 = mid(c.theta1), alpha = mid(c.alpha);
+      for (double rel : kRadii) {
+        const double r = std::min(rel * 0.5 * (L2c + L3c), 0.5 * free_room);
+        if (!(r > 1e-9)) break;
+        for (int d = 0; d < kProbeDirections && wedge_plans < kWedgePlansPerCusp; ++d) {
+          const auto req = point_at(r, 2 * M_PI * (d + 0.5) / kProbeDirections);
+          if (!req) continue;
+          const DkResult dk = direct_kinematics(g, req->L1, req->L2, req->L3);
+          if (!dk.certified || dk.on_singular_curve || dk.count < 2) continue;
+          const std::vector<int> near = poses_near(dk, theta1, alpha);
+          if (near.size() < 2) continue;
+          for (int from : near) {
+            if (wedge_plans >= kWedgePlansPerCusp) break;
+            ++wedge_plans;
+            if (auto ex = plan_from(*req, dk, from)) return ex;
           }
         }
       }
     }
     tried->push_back(at + ", cusp " + std::to_string(k + 1) + " (L2 = " + format_value(c.L2, 8) + ", L3 = " +
                      format_value(c.L3, 8) + "): no certified path around a cusp inside the limits from " +
-                     std::to_string(plans) + " joint points near it");
+                     std::to_string(plans) + " starts near it (a joint point and a mode each; " +
+                     std::to_string(wedge_plans) + " of them where several poses are near the cusp's)");
   }
   return std::nullopt;
 }
