@@ -178,6 +178,20 @@ for e in err: print("path_contract: FAIL:", e)
 sys.exit(1 if err else 0)
 PY
 grep -q "joint limits: L2 in \[0, 35\]" "$tmp/lim.svg" || bad "the figure does not draw the joint limits"
+# With limits a third panel: the legs along the path, each labelled with its exact range (the
+# JSON's leg_ranges), and the bound L2 = 35 drawn across it.
+python3 - "$tmp/lim.json" "$tmp/lim.svg" <<'PY' || fail=1
+import json, sys
+d, svg = json.load(open(sys.argv[1])), open(sys.argv[2], encoding="utf-8").read()
+err = []
+if ">Legs along the path, mode 2 \u2192 3<" not in svg: err.append("no panel of the legs along the path")
+for leg, sub in (("L1", "\u2081"), ("L2", "\u2082"), ("L3", "\u2083")):
+    lo, hi = d["paths"][0]["leg_ranges"][leg]
+    if ">L%s in [%s, %s]<" % (sub, lo, hi) not in svg: err.append("no legend of %s in [%s, %s]" % (leg, lo, hi))
+if ">L\u2082 limits [0, 35]<" not in svg: err.append("the legs panel does not draw L2's bound")
+for e in err: print("path_contract: FAIL:", e)
+sys.exit(1 if err else 0)
+PY
 # The geometry file's "limits", and --limits overriding it.
 printf '{"a2": "15.91", "a3x": "0", "a3y": "10", "d1": "17.04", "d2": "16.54", "d3": "20.84", "limits": {"L2": ["0", "30"]}}' >"$tmp/g.json"
 "$BIN" path --geometry "$tmp/g.json" --L $Q --from-mode 2 --to-mode 3 | grep -q "limits: L2 in \[0, 30\]" ||

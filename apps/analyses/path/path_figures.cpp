@@ -99,6 +99,17 @@ plot::Figure joint_panel(const Geometry& g, const PathRequest& req, const PathRe
     for (const auto& c : p.cusps_encircled)
       x0 = std::min(x0, c.L2), x1 = std::max(x1, c.L2), y0 = std::min(y0, c.L3), y1 = std::max(y1, c.L3);
   }
+  // With limits, a finite bound near the paths is brought into the view, so that the box's side
+  // the paths run along is seen (a bound far away stays out: the paths would shrink to a dot).
+  const double near = 2 * std::max({x1 - x0, y1 - y0, 1.0});
+  for (int i = 1; i <= 2; ++i) {
+    if (!req.limits.restricts(i)) continue;
+    const LegRange& lr = *req.limits.leg[size_t(i)];
+    double& lo = i == 1 ? x0 : y0;
+    double& hi = i == 1 ? x1 : y1;
+    for (double b : {lr.lo.get_d(), lr.hi ? lr.hi->get_d() : -1.0})
+      if (b > 0 && b >= lo - near && b <= hi + near) lo = std::min(lo, b), hi = std::max(hi, b);
+  }
   const double span = std::max({x1 - x0, y1 - y0, 1.0});
   const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1), h = 0.5 * span * 1.3;
   f.view = {cx - h, cx + h, cy - h, cy + h};
@@ -169,6 +180,85 @@ plot::Figure joint_panel(const Geometry& g, const PathRequest& req, const PathRe
   j.radius = 4;
   j.points.push_back({req.L2.get_d(), req.L3.get_d()});
   f.markers.push_back(std::move(j));
+  return f;
+}
+
+// With limits: the three legs along the path shown (the first), against the distance travelled in
+// the joint space, with their bounds. Along a segment every leg is the affine interpolation of its
+// ends (docs/limits.md), so the polyline through the vertices is the legs' exact profile.
+plot::Figure legs_panel(const PathRequest& req, const PathResult& r) {
+  plot::Figure f;
+  f.width = 760, f.height = 760;
+  f.x = {"distance travelled in the joint space (L\u2081, L\u2082, L\u2083)", false};
+  f.y = {"leg length", false};
+  f.grid = true;
+  const ModePath* p = shown_path(r);
+  f.title = p ? "Legs along the path, mode " + std::to_string(req.from_mode) + " \u2192 " + std::to_string(p->to_mode)
+              : "Legs at the joint point (no path)";
+  f.subtitle = "dashed: the joint limits " + req.limits.describe() +
+               (p ? std::string(p->within_limits ? "; every leg within them" : "; a leg leaves them") : std::string());
+  const plot::Rgb colors[3] = {{0.45, 0.45, 0.45}, {0.1, 0.45, 0.85}, {0.85, 0.35, 0.05}};
+  const char* names[3] = {"L\u2081", "L\u2082", "L\u2083"};
+  std::vector<double> s_at{0};
+  if (p)
+    for (size_t k = 1; k < p->vertices.size(); ++k) {
+      const auto& a = p->vertices[k - 1];
+      const auto& b = p->vertices[k];
+      const double d1 = mpq_class(b.L1 - a.L1).get_d(), d2 = mpq_class(b.L2 - a.L2).get_d(),
+                   d3 = mpq_class(b.L3 - a.L3).get_d();
+      s_at.push_back(s_at.back() + std::sqrt(d1 * d1 + d2 * d2 + d3 * d3));
+    }
+  const double s_end = std::max(s_at.back(), 1.0);
+  double y0 = 1e300, y1 = -1e300;
+  for (int i = 0; i < 3; ++i) {
+    plot::Series leg;
+    leg.color = colors[i];
+    leg.width = 2;
+    plot::Polyline line;
+    const mpq_class& at_point = i == 0 ? req.L1 : i == 1 ? req.L2 : req.L3;
+    if (p) {
+      for (size_t k = 0; k < p->vertices.size(); ++k) {
+        const auto& v = p->vertices[k];
+        line.push_back({s_at[k], (i == 0 ? v.L1 : i == 1 ? v.L2 : v.L3).get_d()});
+      }
+      leg.legend = std::string(names[i]) + " in [" + exact_decimal_or_fraction(p->leg_min[size_t(i)]) + ", " +
+                   exact_decimal_or_fraction(p->leg_max[size_t(i)]) + "]";
+    } else {
+      line = {{0, at_point.get_d()}, {s_end, at_point.get_d()}};
+      leg.legend = std::string(names[i]) + " = " + exact_decimal_or_fraction(at_point);
+    }
+    for (const auto& [x, y] : line) y0 = std::min(y0, y), y1 = std::max(y1, y);
+    leg.lines.push_back(std::move(line));
+    f.series.push_back(std::move(leg));
+  }
+  // The bounds, one dashed series per distinct range (legs with the same stroke share it, grey).
+  std::vector<bool> drawn(3, false);
+  for (int i = 0; i < 3; ++i) {
+    if (!req.limits.restricts(i) || drawn[size_t(i)]) continue;
+    const LegRange& lr = *req.limits.leg[size_t(i)];
+    std::string legs = names[i];
+    int sharing = 1;
+    for (int j = i + 1; j < 3; ++j)
+      if (req.limits.restricts(j) && req.limits.leg[size_t(j)]->describe() == lr.describe() &&
+          req.limits.leg[size_t(j)]->lo == lr.lo && req.limits.leg[size_t(j)]->hi == lr.hi) {
+        drawn[size_t(j)] = true;
+        legs += std::string(", ") + names[j];
+        ++sharing;
+      }
+    plot::Series bound;
+    bound.legend = legs + " limits " + lr.describe();
+    bound.color = sharing > 1 ? plot::Rgb{0.3, 0.3, 0.3} : colors[i];
+    bound.width = 1.3;
+    bound.dashed = true;
+    for (double b : {lr.lo.get_d(), lr.hi ? lr.hi->get_d() : -1.0}) {
+      if (b <= 0) continue;  // a lower bound 0 restricts nothing
+      bound.lines.push_back({{0, b}, {s_end, b}});
+      y0 = std::min(y0, b), y1 = std::max(y1, b);
+    }
+    if (!bound.lines.empty()) f.series.push_back(std::move(bound));
+  }
+  const double pad = 0.08 * std::max(y1 - y0, 1.0);
+  f.view = {0, s_end, std::max(0.0, y0 - pad), y1 + pad};
   return f;
 }
 
@@ -423,9 +513,12 @@ void write_path_json(json::Writer& w, const Geometry& g, const PathRequest& req,
 
 bool write_path_figure(const Geometry& g, const PathRequest& req, const PathResult& r, const std::string& path,
                        std::string* error) {
-  const std::vector<plot::Figure> panels = {joint_panel(g, req, r), motion_panel(g, req, r)};
-  return plot::render_grid(panels, 2, "cuspidal path: non-singular assembly-mode changing motion", path,
-                           plot::format_of(path), error);
+  std::vector<plot::Figure> panels = {joint_panel(g, req, r), motion_panel(g, req, r)};
+  // With limits a third panel: the legs along the path with their bounds (L1's too, which the
+  // joint panel of one slice cannot show).
+  if (req.limits.any()) panels.insert(panels.begin() + 1, legs_panel(req, r));
+  return plot::render_grid(panels, int(panels.size()), "cuspidal path: non-singular assembly-mode changing motion",
+                           path, plot::format_of(path), error);
 }
 
 // The motion of the first path as an animated figure of the plot back end (apps/edges/plot: SVG with
