@@ -66,7 +66,7 @@ if(TARGET _cuspidal)
            COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/examples/fig2_singular_curves.py
                    ${CMAKE_CURRENT_BINARY_DIR}/python_fig2.png)
   set_tests_properties(python_module python_docs_example PROPERTIES ENVIRONMENT
-                       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg")
+                       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg;CUSPIDAL_BIN=$<TARGET_FILE:cuspidal>")
 endif()
 
 # An installed prefix used by a program outside the project (CMake package and pkg-config).
@@ -90,7 +90,7 @@ if(CUSPIDAL_SANITIZE)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_lib OUTPUT_STRIP_TRAILING_WHITESPACE)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan_lib OUTPUT_STRIP_TRAILING_WHITESPACE)
     set_tests_properties(python_module python_docs_example PROPERTIES ENVIRONMENT
-      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg;LD_PRELOAD=${asan_lib} ${ubsan_lib};ASAN_OPTIONS=detect_leaks=0;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg;CUSPIDAL_BIN=$<TARGET_FILE:cuspidal>;LD_PRELOAD=${asan_lib} ${ubsan_lib};ASAN_OPTIONS=detect_leaks=0;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
   endif()
   set_tests_properties(install_consumer PROPERTIES ENVIRONMENT
     "ASAN_OPTIONS=detect_leaks=1:verify_asan_link_order=0;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/lsan.supp")

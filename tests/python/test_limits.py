@@ -139,3 +139,78 @@ def test_limits_reach_curves_and_path():
     assert p["limits"]["L3_text"] == ["5", "30"]
     with pytest.raises(ValueError, match="--limits"):
         cuspidal.curves("zein2006", "14.98", limits="30..5")
+
+
+# design(limits=...): the in-process answer is the command line's JSON, and its counts are those
+# of the slices. 12,5,0,6,4,2 (a collinear base, a flat platform) has aligned cusps with legs
+# |s1 L1 + s2 d1 - a2|, so its bounds are crossed at rational L1 (3, 5.5, 6.5, 9 for L2 in
+# [0.5, 3]): a small, exact case (about 3 s per run).
+COLLINEAR_FLAT = "12,5,0,6,4,2"
+DESIGN_LIMITS = "L1=2..10,L2=0.5..3"
+
+
+def _cli():
+    """The cuspidal binary beside the module (CUSPIDAL_BIN under ctest; build/bin from build/python)."""
+    import os
+    import shutil
+    from pathlib import Path
+    candidates = [os.environ.get("CUSPIDAL_BIN"),
+                  str(Path(cuspidal.__file__).resolve().parents[2] / "bin" / "cuspidal"),
+                  shutil.which("cuspidal")]
+    for c in candidates:
+        if c and os.path.isfile(c) and os.access(c, os.X_OK):
+            return c
+    pytest.fail("no cuspidal binary to compare with (set CUSPIDAL_BIN)")
+
+
+def _as_printed(obj):
+    """The module's dict back in the command's JSON: a key with a *_text twin was the text."""
+    if isinstance(obj, list):
+        return [_as_printed(x) for x in obj]
+    if not isinstance(obj, dict):
+        return obj
+    out = {}
+    for key, value in obj.items():
+        if key.endswith("_text") and key[:-5] in obj:
+            continue
+        out[key] = _as_printed(obj[key + "_text"] if key + "_text" in obj else value)
+    return out
+
+
+def _without_run_details(d):
+    d = dict(d)
+    d.pop("timings_ms")
+    d.pop("threads")
+    return d
+
+
+def test_design_with_limits_is_the_command_lines_json_and_the_slices_counts():
+    import json
+    import subprocess
+    d = cuspidal.design(COLLINEAR_FLAT, limits={"L1": ["2", "10"], "L2": ["0.5", 3]}, threads=2)
+    cli = subprocess.run([_cli(), "design", "--geometry", COLLINEAR_FLAT, "--limits", DESIGN_LIMITS, "--json",
+                          "--threads", "2", "--no-progress"], capture_output=True, text=True, check=True)
+    printed = json.loads(cli.stdout)
+    assert _without_run_details(_as_printed(d)) == _without_run_details(printed)
+    assert d["limits"]["L2_text"] == ["0.5", "3"] and d["limits"]["L1_text"] == ["2", "10"]
+    assert d["certified"] is True and d["from_text"] == "2" and d["to_text"] == "10"
+    # Each interval's count within the limits is the slice's, at a rational L1 inside it (its
+    # middle, away from the critical values at its ends).
+    checked = 0
+    for iv in d["intervals"]:
+        lo, hi = Fraction(iv["L1_low_text"]), Fraction(iv["L1_high_text"])
+        at = lo if lo == hi else (lo + hi) / 2
+        s = cuspidal.cusps(COLLINEAR_FLAT, str(at), limits=DESIGN_LIMITS)
+        assert s["count_within_limits"] == iv["count"], (str(at), iv)
+        checked += 1
+    assert checked >= 5
+    assert [(w["L1_low_text"], w["L1_high_text"]) for w in d["cusps_within_limits"]] == [("3", "5.5"), ("6.5", "9")]
+
+
+@pytest.mark.parametrize("limits", ["30..5", {"L2": ["3", "1"]}, "L2=1..2,L2=1..3", "L1=5..5", "-1..2"])
+def test_design_bad_limits_raise_naming_limits_before_any_computation(limits):
+    import time
+    t0 = time.monotonic()
+    with pytest.raises(ValueError, match="--limits"):
+        cuspidal.design("zein2006", limits=limits)
+    assert time.monotonic() - t0 < 5  # refused at the edge, not after classifying zein2006 (about 10 s)
