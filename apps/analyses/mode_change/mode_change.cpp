@@ -224,9 +224,10 @@ void write_mode_change_json(json::Writer& w, const ModeChangeVerdict& v) {
     for (const auto& x : e.path.vertices)
       w.begin_array().value(exact_string(x.L1)).value(exact_string(x.L2)).value(exact_string(x.L3)).end_array();
     w.end_array();
-    w.key("command").value("cuspidal path --geometry " + e.geometry_spec + " --L " + exact_string(e.L1) + "," + exact_string(e.L2) + "," +
-                           exact_string(e.L3) + " --from-mode " + std::to_string(e.from_mode) + " --to-mode " +
-                           std::to_string(e.to_mode) + " --limits " + e.limits_spec);
+    w.key("command").value("cuspidal path --geometry " + e.geometry_spec + " --L " + exact_string(e.L1) + "," +
+                           exact_string(e.L2) + "," + exact_string(e.L3) + " --from-mode " +
+                           std::to_string(e.from_mode) + " --to-mode " + std::to_string(e.to_mode) + " --limits " +
+                           e.limits_spec);
     w.end_object();
   }
   w.key("tried").begin_array();
