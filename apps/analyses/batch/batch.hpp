@@ -38,6 +38,14 @@ struct Slice {
   mpq_class L1;
 };
 
+// The range of L1 of a design record (design_records.hpp): from (0 unless given) to `to` (none:
+// infinity), with the spellings given (empty: not given).
+struct DesignRange {
+  mpq_class from = 0;
+  std::optional<mpq_class> to;
+  std::string from_text, to_text;
+};
+
 struct Record {
   long line = 0;          // 1-based line number in the input file
   std::string id_json;    // the id as JSON text ("\"g1\"" or "17"); empty when unreadable
@@ -47,6 +55,9 @@ struct Record {
   // The record's "limits" (the JSON form of limits_from_json, or the --limits spelling as a
   // string; a CSV input's optional `limits` column): its results judge the cusps against them.
   std::optional<JointLimits> limits;
+  // "L1": "all": a design record (design_records.hpp): the classification over L1 of `design`
+  // instead of slices; its one Slice is {"all", 0}, the key of its one output line.
+  std::optional<DesignRange> design;
   bool ok() const { return error.empty(); }
 };
 
@@ -108,8 +119,10 @@ struct Key {
 struct OutputLine {
   Key key;
   Kind kind = Kind::Result;
-  long count = -1;
+  long count = -1;         // a design line: its max_count
   bool certified = false;
+  bool design = false;     // a design record's line (a classification stopped by the time limit
+                           // is Kind::Timeout: its record's timeout, retried by --retry-timeouts)
 };
 
 // nullopt when the text is not a complete, well-formed batch output line.
@@ -202,7 +215,7 @@ struct Options {
   std::string input, output;
   Format format = Format::Auto;
   int threads = 1;
-  double timeout_s = 0;  // 0: no limit
+  double timeout_s = 0;  // 0: no limit (a design record's classification stops itself then)
   bool resume = false;
   bool retry_timeouts = false;  // resume: compute the timeouts in the output again
   bool retry_errors = false;    // resume: compute the errors in the output again
@@ -218,14 +231,17 @@ struct Options {
 struct Stats {
   long records = 0;          // records (non-blank lines) of this shard
   long bad_records = 0;
-  long slices = 0;           // slices of this shard's good records
+  long slices = 0;           // slices of this shard's good records (a design record counts one)
+  long designs = 0;          // design records among them
   long already_done = 0;     // slices found in the output on resume
   long computed = 0;         // slices run by this invocation
   long dropped_torn_bytes = 0, dropped_invalid_lines = 0, dropped_duplicate_lines = 0;
   long stale_lines = 0;      // lines in the output that match no key of this run
   // The whole output at the end:
   long out_results = 0, out_certified = 0, out_errors = 0, out_timeouts = 0;
-  std::map<long, long> histogram;  // count -> number of results
+  std::map<long, long> histogram;  // count -> number of results (slices)
+  long out_designs = 0;            // design lines among the results and timeouts
+  std::map<long, long> design_histogram;  // max_count -> number of design results
   double seconds = 0;
   bool interrupted = false;
 };

@@ -7,6 +7,7 @@
 
 #include "apps/analyses/batch/batch.hpp"
 #include "apps/analyses/batch/csv_output.hpp"
+#include "apps/analyses/batch/design_records.hpp"
 #include "apps/edges/files/files.hpp"
 
 namespace cuspidal {
@@ -27,11 +28,6 @@ struct Entry {
 
 // A finished result beats an error, which beats a timeout (a rerun with a longer timeout).
 int rank(Kind k) { return k == Kind::Result ? 0 : k == Kind::Error ? 1 : 2; }
-
-std::string without_time(const std::string& line) {
-  const size_t p = line.rfind(",\"time_ms\":");
-  return p == std::string::npos ? line : line.substr(0, p);
-}
 
 }  // namespace
 
@@ -95,7 +91,7 @@ MergeStats merge_outputs(const std::vector<std::string>& inputs, const std::stri
       if (rank(e.kind) < rank(it->second.kind)) {
         it->second = std::move(e);
       } else if (e.kind == Kind::Result && it->second.kind == Kind::Result &&
-                 without_time(e.text) != without_time(it->second.text)) {
+                 without_timings(e.text) != without_timings(it->second.text)) {
         ++conflicts;
         warn(path + ":" + std::to_string(n) + ": a different result for line " + std::to_string(e.key.line) + " L1 " +
              e.key.L1 + " than an earlier file; the first is kept");
@@ -117,15 +113,16 @@ MergeStats merge_outputs(const std::vector<std::string>& inputs, const std::stri
   // One write: a regular file all or nothing (a temporary file in its folder, synced, renamed),
   // a device or a FIFO in place.
   const bool csv_out = is_csv_output(output);
-  // The count_within_limits column when some line has it (a record with joint limits).
-  bool limits_column = false;
+  // The count_within_limits column when some line has it (a record with joint limits), the
+  // design columns when some line is a design record's.
+  CsvColumns columns;
   if (csv_out)
-    for (const Entry* e : order) limits_column = limits_column || has_count_within_limits(e->text);
+    for (const Entry* e : order) columns = columns.with(columns_of_line(e->text));
   std::string text;
-  if (csv_out) text += std::string(limits_column ? kCsvOutputHeaderLimits : kCsvOutputHeader) + '\n';
+  if (csv_out) text += csv_output_header(columns) + '\n';
   long results = 0, errors = 0, timeouts = 0;
   for (const Entry* e : order) {
-    text += (csv_out ? csv_output_row(e->text, limits_column) : e->text) + '\n';
+    text += (csv_out ? csv_output_row(e->text, columns) : e->text) + '\n';
     (e->kind == Kind::Result ? results : e->kind == Kind::Error ? errors : timeouts)++;
   }
   write_output(target, text);

@@ -17,6 +17,7 @@
 #include "apps/edges/io/limits_input.hpp"
 #include "apps/analyses/engine/cusp_report.hpp"
 #include "apps/analyses/batch/batch.hpp"
+#include "apps/analyses/batch/design_records.hpp"
 
 namespace cuspidal {
 namespace batch {
@@ -234,6 +235,8 @@ std::vector<Slice> parse_L1_spec(const json::Value& v, const std::string& field)
       "expected an exact number (string or JSON number), a list of them or a range {\"from\", \"to\", \"slices\"}";
   auto add_value = [&](const json::Value& x, const std::string& f) {
     if (x.type != json::Value::String && x.type != json::Value::Number) throw InputError(f, kExpected);
+    if (x.type == json::Value::String && x.text == kDesignL1)
+      throw InputError(f, "\"all\" (a design record: every L1) is the whole value of L1, not a member of a list");
     push(x.text, parse_leg_length(x.text, f), f);
   };
   auto add_range = [&](const json::Value& o, const std::string& f) {
@@ -327,7 +330,9 @@ Record record_from_value(const json::Value& v, long line) {
     r.geometry = Geometry::from_strings(gi);
     const json::Value* L1 = v.find("L1");
     if (!L1) throw InputError("L1", "missing key");
-    r.slices = parse_L1_spec(*L1, "L1");
+    // "L1": "all": a design record (design_records.hpp), its range keys read below.
+    const bool design = L1->type == json::Value::String && L1->text == kDesignL1;
+    if (!design) r.slices = parse_L1_spec(*L1, "L1");
     // Joint limits: the JSON form ({"L2": ["5", "30"]} or one range ["5", "30"]) or the flag's
     // spelling as a string ("5..30", "L2=5..30"); an empty string (an empty CSV cell) is none.
     if (const json::Value* l = v.find("limits")) {
@@ -336,6 +341,10 @@ Record record_from_value(const json::Value& v, long line) {
       } else {
         r.limits = limits_from_json(*l, "limits");
       }
+    }
+    if (design) {
+      r.design = parse_design_range(v, r.limits);
+      r.slices = {Slice{kDesignL1, 0}};
     }
   } catch (const InputError& e) {
     r.error = sanitize(e.what());
@@ -346,6 +355,7 @@ Record record_from_value(const json::Value& v, long line) {
     r.geometry.reset();
     r.slices.clear();
     r.limits.reset();
+    r.design.reset();
   }
   return r;
 }
@@ -698,7 +708,23 @@ std::optional<OutputLine> parse_output_line(const std::string& text) {
   const json::Value* cusps = v.find("cusps");
   const json::Value* error = v.find("error");
   const json::Value* timeout = v.find("timeout");
-  if (count) {
+  const json::Value* design = v.find("design");
+  if (design) {  // a design record's line (design_records.hpp)
+    const json::Value* max_count = v.find("max_count");
+    const json::Value* stopped = v.find("stopped_by_time");
+    if (design->type != json::Value::Object || count || error || timeout || !o.key.has_L1 ||
+        o.key.L1 != kDesignL1 || o.key.id_json.empty())
+      return std::nullopt;
+    if (!certified || certified->type != json::Value::Bool || !stopped || stopped->type != json::Value::Bool ||
+        !max_count || max_count->type != json::Value::Number)
+      return std::nullopt;
+    const std::string& m = max_count->text;
+    if (m != "-1" && (!all_digits(m) || m.size() > 9)) return std::nullopt;
+    o.design = true;
+    o.count = std::stol(m);
+    o.certified = certified->boolean;
+    o.kind = stopped->boolean ? Kind::Timeout : Kind::Result;
+  } else if (count) {
     if (count->type != json::Value::Number || !all_digits(count->text) || count->text.size() > 9)
       return std::nullopt;
     if (!certified || certified->type != json::Value::Bool || !cusps || cusps->type != json::Value::Array)

@@ -30,6 +30,7 @@
 #include "algebra/stopwatch.hpp"
 #include "apps/analyses/batch/batch.hpp"
 #include "apps/analyses/batch/csv_output.hpp"
+#include "apps/analyses/batch/design_records.hpp"
 #include "apps/analyses/batch/lines_output.hpp"
 #include "apps/edges/files/files.hpp"
 
@@ -59,13 +60,12 @@ const char* run_input_name(RunInput which) {
 // the shared appended output of lines_output.hpp.
 class OutputFile {
  public:
-  // csv: each JSON line is written as its CSV row (csv_output.hpp), with the count_within_limits
-  // column when limits_column.
-  OutputFile(Fd fd, FsyncPolicy policy, bool regular, bool csv, bool limits_column)
-      : file_(std::move(fd), policy, regular), csv_(csv), limits_column_(limits_column) {}
+  // csv: each JSON line is written as its CSV row (csv_output.hpp), under the header of columns.
+  OutputFile(Fd fd, FsyncPolicy policy, bool regular, bool csv, CsvColumns columns)
+      : file_(std::move(fd), policy, regular), csv_(csv), columns_(columns) {}
   int fd() const { return file_.fd(); }
   void append(std::string line) {
-    if (csv_) line = csv_output_row(line, limits_column_);
+    if (csv_) line = csv_output_row(line, columns_);
     file_.append(std::move(line));
   }
   // A line as it is (the CSV header).
@@ -76,15 +76,16 @@ class OutputFile {
  private:
   LineAppender file_;
   bool csv_;
-  bool limits_column_;
+  CsvColumns columns_;
 };
 
 void tally(Stats& st, const OutputLine& o) {
+  if (o.design) ++st.out_designs;
   switch (o.kind) {
     case Kind::Result:
       ++st.out_results;
       if (o.certified) ++st.out_certified;
-      ++st.histogram[o.count];
+      ++(o.design ? st.design_histogram : st.histogram)[o.count];
       break;
     case Kind::Error: ++st.out_errors; break;
     case Kind::Timeout: ++st.out_timeouts; break;
@@ -125,21 +126,21 @@ struct Resumed {
 // The kept lines into a new file, synced, then renamed over the old one (atomic: a crash leaves
 // either the old file or the new one, never a mix). Returns the new file, locked before the
 // rename so that no other run can take it in between.
-Fd rewrite_output(const std::string& output, const std::vector<const ScannedLine*>& keep, bool limits_column) {
+Fd rewrite_output(const std::string& output, const std::vector<const ScannedLine*>& keep, const CsvColumns& columns) {
   const bool csv = is_csv_output(output);
   std::vector<std::string> lines;
-  if (csv) lines.push_back(limits_column ? kCsvOutputHeaderLimits : kCsvOutputHeader);
-  for (const ScannedLine* l : keep) lines.push_back(csv ? csv_output_row(l->text, limits_column) : l->text);
+  if (csv) lines.push_back(csv_output_header(columns));
+  for (const ScannedLine* l : keep) lines.push_back(csv ? csv_output_row(l->text, columns) : l->text);
   return rewrite_locked(output, lines);
 }
 
 // Reads the existing output and leaves in it only whole lines that are kept (not torn, not
 // invalid, not duplicates, not retried); may replace out.fd by a rewritten file. A CSV output
-// keeps a count_within_limits column it has (*limits_column set), and gets it, rewritten, when
-// *limits_column asks for it (some record of this run has limits).
-Resumed resume_output(const Options& opt, OpenedOutput& out, Stats& st, bool* limits_column) {
+// keeps the optional columns its header has (added to *columns), and gets those *columns asks
+// for (some record of this run has limits, or is a design record), rewritten.
+Resumed resume_output(const Options& opt, OpenedOutput& out, Stats& st, CsvColumns* columns) {
   ExistingOutput ex;
-  bool header_without_limits = false;
+  std::optional<CsvColumns> header;
   if (is_csv_output(opt.output)) {
     // A row at a time, the JSON line it carries (a row that is not one of ours goes through as
     // it is, and is counted invalid); the torn tail is the CSV file's own.
@@ -160,9 +161,10 @@ Resumed resume_output(const Options& opt, OpenedOutput& out, Stats& st, bool* li
           ++out.invalid_lines;
           continue;
         }
-        if (row == kCsvOutputHeaderLimits) *limits_column = true;
-        if (row == kCsvOutputHeader) header_without_limits = true;
-        if (is_csv_output_header(row)) continue;
+        if (const auto h = csv_output_header_columns(row)) {
+          if (!header) header = h;
+          continue;
+        }
         const auto json_line = json_line_of_csv_row(row);
         scan.add(json_line ? *json_line : row);
       }
@@ -189,8 +191,10 @@ Resumed resume_output(const Options& opt, OpenedOutput& out, Stats& st, bool* li
   st.dropped_torn_bytes = long(ex.total_bytes - ex.complete_bytes);
   st.dropped_invalid_lines = ex.invalid_lines;
   st.dropped_duplicate_lines = ex.duplicate_lines;
-  if (!ex.clean() || keep.size() < ex.lines.size() || (*limits_column && header_without_limits)) {
-    out.fd = rewrite_output(opt.output, keep, *limits_column);
+  const bool header_short = header && *header != header->with(*columns);
+  if (header) *columns = header->with(*columns);
+  if (!ex.clean() || keep.size() < ex.lines.size() || header_short) {
+    out.fd = rewrite_output(opt.output, keep, *columns);
   } else if (ex.torn_tail()) {
     if (::ftruncate(out.fd.get(), off_t(ex.complete_bytes)) != 0 || ::fsync(out.fd.get()) != 0)
       throw std::runtime_error("cannot truncate the torn last line of '" + opt.output + "': " + errno_text());
@@ -219,6 +223,7 @@ std::vector<Task> plan_work(const Input& input, const Options& opt, const Resume
       if (!resumed.done.count(k)) tasks.push_back(Task{&r, nullptr});
       continue;
     }
+    if (r.design) ++st.designs;
     for (const auto& s : r.slices) {
       ++st.slices;
       const Key k = slice_key(r, s);
@@ -328,12 +333,14 @@ std::string out_of_memory_text(const Options& opt) {
                                  : std::string("out of memory");
 }
 
-// One slice, computed in a worker: its answer line (never throws).
+// One slice (or a design record's classification), computed in a worker: its answer line
+// (never throws).
 std::string slice_answer(const Options& opt, const Task& task) {
   const Record& r = *task.rec;
   const Slice& s = *task.slice;
   const auto start = Clock::now();
   try {
+    if (r.design) return compute_design_line(r, opt.cusp, opt.timeout_s);
     if (r.limits) {
       // A slice whose L1 is outside L1's range is an error line naming L1; the batch goes on.
       require_within(*r.limits, 0, s.L1, s.L1_text, "L1");
@@ -455,6 +462,14 @@ class Pool {
 
   bool stopped() const { return opt_.stop && opt_.stop->load(); }
 
+  // Seconds a task may run before its worker is killed (0: no limit). A design record's
+  // classification has --timeout as its own time limit and stops itself; its worker is killed
+  // only when it has not answered some time after.
+  double kill_after_s(long task) const {
+    if (opt_.timeout_s <= 0) return 0;
+    return (*tasks_)[size_t(task)].rec->design ? opt_.timeout_s + design_kill_after_s(opt_.timeout_s) : opt_.timeout_s;
+  }
+
   int busy() const {
     int n = 0;
     for (const auto& w : workers_) n += w.task >= 0;
@@ -534,9 +549,9 @@ class Pool {
   // Waits for an answer of any busy worker, at most until the next timeout (or report) is due.
   void poll_workers() {
     int wait_ms = opt_.progress ? 200 : 1000;
-    if (opt_.timeout_s > 0)
-      for (const auto& w : workers_)
-        if (w.task >= 0) wait_ms = std::min(wait_ms, std::max(0, int(opt_.timeout_s * 1000 - ms_since(w.start)) + 1));
+    for (const auto& w : workers_)
+      if (w.task >= 0 && kill_after_s(w.task) > 0)
+        wait_ms = std::min(wait_ms, std::max(0, int(kill_after_s(w.task) * 1000 - ms_since(w.start)) + 1));
     std::vector<pollfd> fds;
     std::vector<size_t> of;
     for (size_t i = 0; i < workers_.size(); ++i)
@@ -580,6 +595,12 @@ class Pool {
         std::string line = w.buffer.substr(0, nl);
         w.buffer.erase(0, nl + 1);
         ++st_.computed;
+        // A line the resume could not read back (longer than a line may be: a design with
+        // thousands of critical values) would be computed again on every resume: an error instead.
+        if (line.size() > kMaxLineBytes)
+          line = error_line(task.rec->line, task.rec->id_json, &task.slice->L1_text,
+                            "the answer has " + std::to_string(line.size()) + " bytes, more than the limit of " +
+                                bytes_text(kMaxLineBytes) + " for a line");
         emit(parse_output_line(line) ? line
                                      : error_line(task.rec->line, task.rec->id_json, &task.slice->L1_text,
                                                   "worker process answered a malformed line"));
@@ -591,22 +612,23 @@ class Pool {
         ++i;
         continue;
       }
-      const bool timed_out = !w.eof && opt_.timeout_s > 0 && ms_since(w.start) >= opt_.timeout_s * 1000;
+      const double limit_s = kill_after_s(w.task);
+      const bool timed_out = !w.eof && limit_s > 0 && ms_since(w.start) >= limit_s * 1000;
       if (!w.eof && !timed_out) {
         ++i;
         continue;
       }
       const int status = w.wait(timed_out);
       ++st_.computed;
-      emit(failure(task, w, status, timed_out));
+      emit(failure(task, w, status, timed_out, limit_s));
       workers_.erase(workers_.begin() + long(i));
     }
   }
 
-  std::string failure(const Task& task, const Worker& w, int status, bool timed_out) const {
+  std::string failure(const Task& task, const Worker& w, int status, bool timed_out, double limit_s) const {
     const Record& r = *task.rec;
     const Slice& s = *task.slice;
-    if (timed_out) return timeout_line(r, s, opt_.timeout_s, ms_since(w.start));
+    if (timed_out) return timeout_line(r, s, limit_s, ms_since(w.start));
     if (WIFSIGNALED(status))
       return error_line(r.line, r.id_json, &s.L1_text, "worker process killed by " + signal_name(WTERMSIG(status)));
     return error_line(r.line, r.id_json, &s.L1_text,
@@ -647,20 +669,24 @@ Stats run(const Options& given) {
     return st;
   }
   OpenedOutput opened = open_output(opt);
-  // A CSV output has the count_within_limits column when some record has joint limits.
-  bool limits_column = false;
-  for (const auto& r : input.records) limits_column = limits_column || r.limits.has_value();
+  // A CSV output has the count_within_limits column when some slice record has joint limits,
+  // the design columns when some record is a design record.
+  CsvColumns columns;
+  for (const auto& r : input.records) {
+    columns.limits = columns.limits || (r.limits.has_value() && !r.design);
+    columns.design = columns.design || r.design.has_value();
+  }
   Resumed resumed;
-  if (opt.resume) resumed = resume_output(opt, opened, st, &limits_column);
+  if (opt.resume) resumed = resume_output(opt, opened, st, &columns);
   else if (opened.regular && ::ftruncate(opened.fd.get(), 0) != 0)
     throw RunInputError(RunInput::OutputFile, "cannot truncate '" + opt.output + "': " + errno_text());
   const bool csv = is_csv_output(opt.output);
-  OutputFile out(std::move(opened.fd), opt.fsync, opened.regular, csv, limits_column);
+  OutputFile out(std::move(opened.fd), opt.fsync, opened.regular, csv, columns);
   // A CSV output starts with its header (a resumed one has it already, or was rewritten with it).
   if (csv) {
     struct stat st_out;
     if (::fstat(out.fd(), &st_out) == 0 && st_out.st_size == 0)
-      out.append_raw(limits_column ? kCsvOutputHeaderLimits : kCsvOutputHeader);
+      out.append_raw(csv_output_header(columns));
   }
   const std::vector<Task> tasks = plan_work(input, opt, resumed, st);
   const auto t0 = Clock::now();

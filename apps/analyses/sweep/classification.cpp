@@ -743,8 +743,9 @@ void write_within(json::Writer& w, const Classification& c) {
 }  // namespace
 
 void write_classification_json(std::string* out, const Classification& c, const Geometry& g, const std::string& command,
-                               const ClassificationOptions& opt, const std::function<void(json::Writer&)>& extra) {
-  json::Writer w;
+                               const ClassificationOptions& opt, const std::function<void(json::Writer&)>& extra,
+                               bool pretty) {
+  json::Writer w(pretty);
   w.begin_object();
   w.key("command").value(command);
   w.key("geometry");
@@ -912,7 +913,7 @@ void write_classification_json(std::string* out, const Classification& c, const 
   if (extra) extra(w);
   w.end_object();
   *out += w.str();
-  *out += "\n";
+  if (pretty) *out += "\n";
 }
 
 std::vector<mpq_class> slices_with_cusps_inside(const Classification& c) {

@@ -181,9 +181,10 @@ SliceCounter limits_counter(const Geometry& g, const CuspOptions& options, const
 
 // JSON of `cuspidal design` (command = "design") and of `cuspidal sweep --method critical-values`.
 // `extra`, when given, writes further keys at the end of the object (the front end's additions).
+// pretty = false: the same object on one line (a batch design record's payload), no newline.
 void write_classification_json(std::string* out, const Classification& c, const Geometry& g, const std::string& command,
                                const ClassificationOptions& options,
-                               const std::function<void(json::Writer&)>& extra = {});
+                               const std::function<void(json::Writer&)>& extra = {}, bool pretty = true);
 // The slices (gap samples, widest gap first) where the count within the limits is certified and >= 1;
 // and whether the whole range is certified to have no cusp inside them.
 std::vector<mpq_class> slices_with_cusps_inside(const Classification& c);

@@ -33,7 +33,9 @@ void print_summary(const batch::Options& opt, const batch::Stats& s) {
   std::fprintf(e, "cuspidal batch: %s -> %s", opt.input.c_str(), opt.output.c_str());
   if (opt.shard.n > 1) std::fprintf(e, "  (shard %ld/%ld)", opt.shard.k, opt.shard.n);
   std::fprintf(e, "%s\n", s.interrupted ? "  INTERRUPTED (rerun with --resume to finish)" : "");
-  std::fprintf(e, "  records     %ld (%ld bad)\n", s.records, s.bad_records);
+  std::fprintf(e, "  records     %ld (%ld bad", s.records, s.bad_records);
+  if (s.designs) std::fprintf(e, ", %ld design records", s.designs);
+  std::fprintf(e, ")\n");
   std::fprintf(e, "  slices      %ld (%ld already in the output, %ld computed now)\n", s.slices, s.already_done,
                s.computed);
   std::fprintf(e, "  output      %ld results (%ld certified), %ld errors, %ld timeouts", s.out_results, s.out_certified,
@@ -43,6 +45,15 @@ void print_summary(const batch::Options& opt, const batch::Stats& s) {
   if (s.histogram.empty()) std::fprintf(e, "-");
   for (const auto& [c, n] : s.histogram) std::fprintf(e, "%ld cusps: %ld   ", c, n);
   std::fprintf(e, "\n");
+  // Design records: the maximum count over L1 of each (-1: no interval certified).
+  if (s.out_designs) {
+    std::fprintf(e, "  designs     %ld lines; max count ", s.out_designs);
+    if (s.design_histogram.empty()) std::fprintf(e, "-");
+    for (const auto& [c, n] : s.design_histogram)
+      if (c < 0) std::fprintf(e, "none certified: %ld   ", n);
+      else std::fprintf(e, "%ld: %ld   ", c, n);
+    std::fprintf(e, "\n");
+  }
   if (s.computed > 0 && s.seconds > 0)
     std::fprintf(e, "  throughput  %.2f slices/s (%ld slices in %.2f s, %d workers)\n", double(s.computed) / s.seconds,
                  s.computed, s.seconds, opt.threads);
@@ -64,7 +75,8 @@ int run_batch(const std::vector<std::string>& argv) {
   flags.text("--input", opt.input, "records, JSON Lines or CSV (docs/batch.md)")->required();
   flags.text("--output", opt.output, "output: one line per slice or bad record, JSON Lines (CSV when the name ends in .csv)")->required();
   flags.text("--threads", threads, "worker processes, 1 to 4096", std::to_string(batch::available_cpus()));
-  flags.text("--timeout", timeout, "seconds per slice before a timeout line, 0: no limit", "0");
+  flags.text("--timeout", timeout,
+             "seconds per slice before a timeout line (a design record: its time limit), 0: no limit", "0");
   flags.text("--shard", shard, "K/N: only the input lines k with (k - 1) mod N = K - 1", "1/1");
   flags.text("--format", format, "input format: auto, jsonl or csv", "auto");
   flags.text("--fsync", fsync, "sync the output: always, periodic (each second) or never", "periodic");

@@ -9,6 +9,7 @@
 #include "apps/edges/io/geometry_input.hpp"
 #include "apps/analyses/batch/batch.hpp"
 #include "apps/analyses/batch/csv_output.hpp"
+#include "apps/analyses/batch/design_records.hpp"
 
 namespace cuspidal {
 
@@ -75,11 +76,13 @@ constexpr int kMaxGeneratedRecords = 5000000;
 int run_generate(const std::vector<std::string>& argv) {
   FlagSet flags("generate");
   std::string count_text, seed_text, output, L1, format;
+  bool design = false;
   flags.text("--count", count_text, "number of geometries, 0 to 5000000 (about what one batch input holds)")->required();
   flags.text("--seed", seed_text, "seed, 0 to 2^64-1 (the same seed gives the same file)")->required();
   flags.text("--output", output, "output file (default: standard output)");
   flags.text("--L1", L1, "L1 of every record: a value, a list a,b or a range from..to:slices (default: random)");
   flags.text("--format", format, "auto (by the --output extension: .csv is CSV), jsonl or csv", "auto");
+  flags.boolean("--design", design, "design records: L1 \"all\", the classification over every L1 (not with --L1)");
   if (!flags.parse_args(argv)) return kExitOk;
   const int count = int_flag(flags, "--count", count_text, -1, 0, kMaxGeneratedRecords);
   const std::uint64_t seed = parse_seed(seed_text);
@@ -89,7 +92,13 @@ int run_generate(const std::vector<std::string>& argv) {
     format = batch::is_csv_output(output) ? "csv" : "jsonl";
   }
   std::string L1_json, L1_cell;
+  if (design && flags.given("--L1"))
+    throw InputError("--design", "asks for every L1 (\"L1\": \"all\"): give it without --L1");
   if (flags.given("--L1")) std::tie(L1_json, L1_cell) = parse_L1_flag(L1);
+  if (design) {
+    L1_json = json::quote(batch::kDesignL1);
+    L1_cell = batch::kDesignL1;
+  }
   // Checked before anything is generated; a regular file appears whole or not at all.
   std::unique_ptr<files::OutputWriter> file;
   if (flags.given("--output")) file = std::make_unique<files::OutputWriter>(files::check_output(output, "--output"));
