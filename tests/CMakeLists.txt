@@ -48,7 +48,7 @@ endforeach()
 # The cluster recipes of docs/batch.md (scripts/cluster/) run for real: a one-node Slurm started
 # by the test (root, packages slurmctld slurmd slurm-client munge) and GNU parallel (parallel).
 # Label `cluster`; status 77 (skipped) without the packages or, for Slurm, without root.
-foreach(name slurm_array parallel_shards)
+foreach(name slurm_array parallel_shards parallel_designs)
   add_test(NAME cluster_${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/${name}.sh
                                         $<TARGET_FILE:cuspidal> ${CMAKE_SOURCE_DIR})
   set_tests_properties(cluster_${name} PROPERTIES LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 300)
