@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "apps/analyses/batch/design_records.hpp"
 #include "apps/analyses/family/family.hpp"
 #include "apps/analyses/sweep/sweep.hpp"
 #include "apps/edges/io/geometry_input.hpp"
@@ -199,6 +200,57 @@ TEST_CASE("family: each row equals classify_over_L1 run alone on its member, and
       ++checked;
     }
     CHECK(checked >= 3);
+  }
+}
+
+// A family through a special member of the other kind: a3y through 0, where the base is collinear
+// (the test above crosses a base similar to the platform). Each row, the collinear one with its
+// uncertified gaps included, equals classify_over_L1 run alone on the member: the same intervals
+// and certificate, and the same design JSON as the row's payload (timings apart). Three designs
+// twice: 11 s of CPU (24 s on 2 threads under load 5).
+TEST_CASE("family: rows through a collinear base (a3y through 0) equal the design run alone", "[family]") {
+  Request req;
+  req.base_spec = "20,12.8,9,5,3,4";
+  req.base = resolve_geometry(req.base_spec);
+  req.vary = parse_vary("a3y=-1/2..1/2:3", "--vary");  // -0.5, 0 (collinear base), 0.5
+  req.threads = 2;
+  req.output = temp_path("collinear.jsonl");
+  const Result res = run(req);
+  const std::vector<std::string> lines = lines_of(req.output);
+  std::remove(req.output.c_str());
+  REQUIRE(res.rows.size() == 3);
+  REQUIRE(lines.size() == 3);
+  const char* a3y[] = {"-0.5", "0", "0.5"};
+  for (size_t k = 0; k < 3; ++k) {
+    const Row& row = res.rows[k];
+    CAPTURE(row.value_text);
+    CHECK(row.value_text == a3y[k]);
+    CHECK(row.special == (k == 1 ? std::vector<std::string>{"collinear-base"} : std::vector<std::string>{}));
+    const Geometry g = resolve_geometry(std::string("20,12.8,") + a3y[k] + ",5,3,4");
+    ClassificationOptions o;
+    o.threads = 2;
+    const Classification c = classify_over_L1(g, o, engine_counter(g, CuspOptions{}));
+    CHECK(row.certified == c.certified);
+    CHECK(row.uncertified_reason.empty() == c.certified);
+    CHECK(row.max_count == c.max_count());
+    REQUIRE(row.intervals.size() == c.intervals.size());
+    for (size_t i = 0; i < c.intervals.size(); ++i) {
+      CHECK(row.intervals[i].L1_low == sweep_number(c.intervals[i].lo));
+      CHECK(row.intervals[i].count == c.intervals[i].count);
+      CHECK(row.intervals[i].certified == c.intervals[i].certified);
+    }
+    // The payload is what `design --json` writes for the member (one line, timings apart; a row on
+    // one thread of its own, as design's default).
+    std::string line;
+    for (const auto& l : lines)
+      if (parse_row(l)->value == row.value) line = l;
+    const size_t at = line.find(",\"design\":");
+    REQUIRE(at != std::string::npos);
+    const std::string payload = line.substr(at + 10, line.rfind(",\"time_ms\":") - at - 10);
+    const ClassificationOptions alone;  // design's defaults: one thread, as each of the two rows side by side
+    std::string expected;
+    write_classification_json(&expected, c, g, "design", alone, {}, false);
+    CHECK(batch::without_timings(payload) == batch::without_timings(expected));
   }
 }
 
