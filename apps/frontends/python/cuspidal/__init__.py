@@ -463,7 +463,9 @@ def batch(records, threads=None, timeout=None, digits=None, route=None):
     """Many slices at once (``cuspidal batch``): a list with one dict per slice or bad record.
 
     Each record is a dict with ``geometry`` (or the six keys), ``L1`` (a value, a list, or a
-    range {"from": A, "to": B, "slices": n}), an optional ``id`` and optional ``limits`` (as for
+    range {"from": A, "to": B, "slices": n}, or "all": a design record, whose one dict carries the
+    classification over L1 of ``design`` under ``design``, beside ``max_count`` and ``certified``;
+    docs/batch.md), an optional ``id`` and optional ``limits`` (as for
     ``cusps``: its results then have ``count_within_limits`` and each cusp's ``within_limits``).
     A bad record gives a dict with ``error`` naming the field; the others are computed in worker
     processes.
