@@ -214,3 +214,27 @@ def test_design_bad_limits_raise_naming_limits_before_any_computation(limits):
     with pytest.raises(ValueError, match="--limits"):
         cuspidal.design("zein2006", limits=limits)
     assert time.monotonic() - t0 < 5  # refused at the edge, not after classifying zein2006 (about 10 s)
+
+
+def test_batch_design_records_are_design_and_keep_their_range():
+    """A design record ("L1": "all") in Python: its range and limits reach the batch (a bad "from" is
+    an error naming it), each interval's count is the slice engine's inside it, slices beside it."""
+    geometry = "12,5,0,6,4,2"
+    rows = cuspidal.batch([
+        {"id": "all", "geometry": geometry, "L1": "all", "from": 2, "to": "10", "limits": {"L2": ["0.5", "3"]}},
+        {"id": "inf", "geometry": geometry, "L1": "all", "from": Fraction(9, 2), "to": float("inf")},
+        {"id": "bad", "geometry": geometry, "L1": "all", "from": "x"},
+        {"id": "slice", "geometry": geometry, "L1": "4"},
+    ])
+    by = {r["id"]: r for r in rows}
+    one = by["all"]["design"]
+    assert one["from_text"] == "2" and one["to_text"] == "10" and one["limits"]["L2_text"] == ["0.5", "3"]
+    assert by["all"]["certified"] is True and by["all"]["max_count"] == max(i["count"] for i in one["intervals"])
+    # Each interval's count is the slice engine's within the limits at a point inside it.
+    for iv in one["intervals"]:
+        lo, hi = Fraction(iv["L1_low_text"]), Fraction(iv["L1_high_text"])
+        x = lo if lo == hi else (lo + hi) / 2
+        assert cuspidal.cusps(geometry, x, limits={"L2": ["0.5", "3"]})["count_within_limits"] == iv["count"]
+    assert Fraction(by["inf"]["design"]["from_text"]) == Fraction(9, 2) and by["inf"]["design"]["to"] == math.inf
+    assert "from" in by["bad"]["error"]
+    assert by["slice"]["count"] == cuspidal.cusps(geometry, "4")["count"]

@@ -451,6 +451,12 @@ def _record_text(record, line):
         rec["L1"] = L1
     else:
         rec["L1"] = _number_text(L1, "L1")
+    # A design record's range (L1 "all"): "to" may be infinite.
+    for key in ("from", "to"):
+        if record.get(key) is not None:
+            value = record[key]
+            infinite = isinstance(value, float) and math.isinf(value) and value > 0
+            rec[key] = "inf" if infinite else _number_text(value, key)
     if record.get("limits") is not None:
         try:
             rec["limits"] = _limits_json(record["limits"])
