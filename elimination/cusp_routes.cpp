@@ -41,6 +41,20 @@ const char* const kWhitneyL3LocusReason =
     "dL3^2/dtheta1 = dL3^2/dalpha = 0 (L3 stationary, e.g. L3 = 0): there a point with L3 = 0 is not a cusp (the leg "
     "is not differentiable, paper Sec. IV) and one with L3 > 0 is decided by the condition of the first row";
 
+std::string locus_in_words(const std::string& name) {
+  // A reason reads "<the vanishing pair>: <the poses in words>; <why Eq. 11 holds there>".
+  const auto words = [](const std::string& reason) {
+    const size_t colon = reason.find(": "), semicolon = reason.find(';');
+    if (colon == std::string::npos) return reason;
+    return reason.substr(colon + 2, semicolon == std::string::npos ? std::string::npos : semicolon - colon - 2);
+  };
+  for (const auto& p : paper_locus_pairs())
+    if (name == p.name) return words(p.reason);
+  if (name == kWhitneyLocusName) return "L2 stationary in the pose (e.g. L2 = 0)";
+  if (name == kWhitneyL3LocusName) return "L3 stationary in the pose (e.g. L3 = 0)";
+  return name;
+}
+
 RouteEquations paper_route(const ScaledSlice& s, const ConstraintSystem& sys, int threads) {
   RouteEquations r;
   r.route = Route::Paper;

@@ -57,6 +57,10 @@ extern const char* const kWhitneyLocusReason;
 extern const char* const kWhitneyL3LocusName;
 extern const char* const kWhitneyL3LocusReason;
 
+// A locus named by its key ("row1:k1=k5=0", "grad-L2=0") in words for user text, from its reason
+// ("A2, B2, B3, B1 aligned or L2 = 0"); the key itself when it is not a locus of either route.
+std::string locus_in_words(const std::string& name);
+
 // Res_t(f1, f2) as a locus (its norm too).
 Locus locus_from(const std::string& name, const std::string& reason, const ZwPoly2& f1, const ZwPoly2& f2,
                  const ScaledSlice& s);

@@ -1,4 +1,6 @@
 #include "apps/analyses/sweep/classification.hpp"
+
+#include "elimination/cusp_routes.hpp"
 #include "algebra/stopwatch.hpp"
 
 #include <flint/fmpz_poly.h>
@@ -687,7 +689,7 @@ std::string transition_kind(const ClassTransition& t, const CriticalValue& c) {
               (d > 0 ? (std::abs(d) == 1 ? "enters" : "enter") : (std::abs(d) == 1 ? "leaves" : "leave")) +
               " the joint range (" + k.substr(6) + ")";
     else if (k == "seam-theta1-pi") what += "a cusp crosses theta1 = pi";
-    else if (k.rfind("locus:", 0) == 0) what += "a cusp meets " + k.substr(6);
+    else if (k.rfind("locus:", 0) == 0) what += "a cusp reaches a pose with " + elimination::locus_in_words(k.substr(6));
     else if (k == "aligned-leg-zero") what += "an aligned (rank-0) cusp point has a leg of length 0";
     else what += k;
   }
@@ -996,8 +998,9 @@ void write_classification_text(std::string* out, const Classification& c, const 
   for (const auto& t : c.transitions) {
     const CriticalValue& cv = c.critical[t.critical];
     const auto side = [](int n, bool certified) { return certified ? std::to_string(n) : std::string("?"); };
-    s += "  " + side(t.count_below, t.below_certified) + " -> " + side(t.count_above, t.above_certified) + " in [" + number(cv.lo) +
-         ", " + number(cv.hi) + "]: " + transition_kind(t, cv) + "\n";
+    s += "  " + side(t.count_below, t.below_certified) + " -> " + side(t.count_above, t.above_certified) + 
+         (cv.exact() ? " at L1 = " + number(cv.lo) : " in [" + number(cv.lo) + ", " + number(cv.hi) + "]") + ": " +
+         transition_kind(t, cv) + "\n";
   }
   if (c.limits.any()) {
     s += "\ncusps within the limits:\n";
