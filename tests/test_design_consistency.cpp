@@ -13,29 +13,13 @@
 #include "apps/edges/io/geometry_input.hpp"
 #include "apps/analyses/sweep/classification.hpp"
 #include "kinematics/scaled_slice.hpp"
+#include "classification_probes.hpp"
 #include "special_catalogue.hpp"
 
 using namespace cuspidal;
 using namespace cuspidal_test;
 
 namespace {
-
-// The count the classification claims at L1 = x: the interval that holds x (its ends only when
-// included), unless x is one of that interval's undecided critical values. -1: nothing claimed.
-int claimed_count(const Classification& c, const mpq_class& x) {
-  for (const auto& iv : c.intervals) {
-    if (!iv.certified) continue;
-    const bool above_lo = iv.lo < x || (iv.lo == x && iv.lo_included);
-    const bool below_hi = !iv.hi || x < *iv.hi || (*iv.hi == x && iv.hi_included);
-    if (!above_lo || !below_hi) continue;
-    for (size_t k : iv.undecided) {
-      const CriticalValue& cv = c.critical[k];
-      if (cv.exact() && cv.lo == x) return -1;
-    }
-    return iv.count;
-  }
-  return -1;
-}
 
 struct Tally {
   long compared = 0, engine_uncertified = 0;
@@ -56,29 +40,6 @@ void compare_at(const Geometry& g, const Classification& c, const mpq_class& x, 
   CAPTURE(sweep_number(x));
   CHECK(r.count() == claimed);
   ++tally->compared;
-}
-
-// Points of an interval other than the classification's samples: the included ends, and the
-// thirds of its first and last gaps (one more point each for an unbounded gap).
-std::vector<mpq_class> probe_points(const Classification& c, const ClassInterval& iv) {
-  std::vector<mpq_class> pts;
-  if (iv.gaps.empty()) return {iv.lo};
-  if (iv.lo_included) pts.push_back(iv.lo);
-  if (iv.hi && iv.hi_included) pts.push_back(*iv.hi);
-  for (size_t k : {iv.gaps.front(), iv.gaps.back()}) {
-    const Gap& gap = c.gaps[k];
-    if (gap.hi) {
-      const mpq_class w = (*gap.hi - gap.lo) / 3;
-      pts.push_back(gap.lo + w);
-      pts.push_back(gap.lo + 2 * w);
-    } else {
-      pts.push_back(gap.lo + mpq_class(1, 3));
-      pts.push_back(gap.lo * 2 + 7);
-    }
-  }
-  std::sort(pts.begin(), pts.end());
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  return pts;
 }
 
 Tally check_consistency(const Geometry& g, const Classification& c) {

@@ -17,67 +17,28 @@
 #include "apps/edges/io/geometry_input.hpp"
 #include "apps/edges/io/json.hpp"
 #include "apps/edges/io/limits_input.hpp"
-#include "mpfr_real.hpp"
+#include "limits_filter.hpp"
 #include "roots/real_roots.hpp"
 #include "test_seed.hpp"
 
 using namespace cuspidal;
-using cuspidal_test::M;
 
 namespace {
-
-M mid(const Arb& x) {
-  M m;
-  arf_get_mpfr(m.v, arb_midref(x.get()), MPFR_RNDN);
-  return m;
-}
-
-// -1 / +1: x below / above b; a point this close to a bound cannot be told by this route.
-int side(const M& x, const mpq_class& b) {
-  const M d = x - cuspidal_test::of(b);
-  INFO("a cusp's leg is within 1e-30 of the bound " << b.get_str());
-  REQUIRE(cuspidal_test::pow10(-30) <= cuspidal_test::mabs(d));
-  return mpfr_sgn(d.v) < 0 ? -1 : 1;
-}
-
-bool inside(const M& x, const std::optional<LegRange>& r) {
-  if (!r) return true;
-  if (r->lo > 0 && side(x, r->lo) < 0) return false;
-  return !r->hi || side(x, *r->hi) < 0;
-}
 
 struct Legs {
   std::vector<double> L2, L3;  // to choose boxes (a double guides, never decides)
   int within = 0;
 };
 
-// The unbounded engine at L1 (30 digits), each cusp's L2 and L3 from its (theta1, alpha):
-// B1 = L1 (cos theta1, sin theta1), B2 = B1 + d1 (cos alpha, sin alpha), B3 = B1 + R(alpha) (p, q),
-// q > 0 (the paper's orientation); L2 = |B2 - A2|, L3 = |B3 - A3|.
+// The unbounded engine at L1 (30 digits), its cusps filtered by the test's own L2 and L3
+// (tests/limits_filter.hpp); every cusp's legs at least 1e-30 from every bound.
 Legs legs_at(const Geometry& g, const mpq_class& L1, const JointLimits& limits) {
-  CuspOptions o;
-  o.digits = 30;
-  const CuspReport r = compute_cusps(g, L1, exact_string(L1), o);
+  const cuspidal_test::FilteredCusps f = cuspidal_test::filtered_cusps(g, L1, limits, 30, -30);
   INFO("L1 = " << sweep_number(L1));
-  REQUIRE(r.certified);
-  cuspidal_test::MpfrBits bits(256);
-  const M L = cuspidal_test::of(L1), d1 = cuspidal_test::of(g.d1()), a2 = cuspidal_test::of(g.a2()),
-          a3x = cuspidal_test::of(g.a3x()), a3y = cuspidal_test::of(g.a3y());
-  const mpq_class pq = (g.d1() * g.d1() + g.d3() * g.d3() - g.d2() * g.d2()) / (2 * g.d1());
-  const M p = cuspidal_test::of(pq), q = cuspidal_test::msqrt(cuspidal_test::of(g.d3() * g.d3() - pq * pq));
-  Legs out;
-  for (const auto& c : r.cusps) {
-    const M th = mid(c.theta1), al = mid(c.alpha);
-    const M ca = cuspidal_test::mcos(al), sa = cuspidal_test::msin(al);
-    const M b1x = L * cuspidal_test::mcos(th), b1y = L * cuspidal_test::msin(th);
-    const M u2 = b1x + d1 * ca - a2, v2 = b1y + d1 * sa;
-    const M u3 = b1x + p * ca - q * sa - a3x, v3 = b1y + p * sa + q * ca - a3y;
-    const M L2 = cuspidal_test::msqrt(u2 * u2 + v2 * v2), L3 = cuspidal_test::msqrt(u3 * u3 + v3 * v3);
-    out.L2.push_back(L2.d());
-    out.L3.push_back(L3.d());
-    if (inside(L2, limits.leg[1]) && inside(L3, limits.leg[2])) ++out.within;
-  }
-  return out;
+  REQUIRE(f.certified);
+  INFO("a cusp's leg is within 1e-30 of a bound");
+  REQUIRE(f.near_bound == 0);
+  return Legs{f.L2, f.L3, f.within};
 }
 
 // Every gap is certified, and its count is the independent one just inside both ends of every
@@ -120,16 +81,11 @@ Classification classify(const Geometry& g, const mpq_class& from, const std::opt
   return classify_over_L1(g, opt, limits_counter(g, CuspOptions{}, limits));
 }
 
-// A bound just above the k-th smallest of the values (a short decimal 0.01 to 0.05 above it, below
-// the next one): the cusp it comes from crosses it as L1 moves, unless its leg stands still.
-std::string near(std::vector<double> v, size_t k) {
-  std::sort(v.begin(), v.end());
-  REQUIRE(k < v.size());
-  const mpq_class lo(v[k] + 0.01);
-  mpq_class hi(v[k] + 0.05);
-  if (k + 1 < v.size()) hi = std::min(hi, mpq_class(v[k + 1] - 1e-6));
-  REQUIRE(lo < hi);
-  return sweep_number(shortest_decimal_between(lo, hi));
+// A bound just above the k-th smallest of the values (tests/limits_filter.hpp).
+std::string near(const std::vector<double>& v, size_t k) {
+  const std::string b = cuspidal_test::bound_above(v, k);
+  REQUIRE(!b.empty());
+  return b;
 }
 
 bool same(const json::Value& x, const json::Value& y) {

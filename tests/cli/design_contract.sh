@@ -128,6 +128,35 @@ for iv in o["intervals"]:
     x = str(F(round(x * 10**9), 10**9))
     assert claimed(x) == within(x), (x, claimed(x), within(x))
 EOF2
+# design --limits and cusps --limits count the same at every rational L1 design counts on its own
+# (its rational critical values and the ends of L1's range), where the flat platform on a collinear
+# base has aligned cusps exactly on a bound (L2 = 2 at L1 = 4 and 8): one judgement, not two.
+box="L1=4..12,L2=2..30,L3=1..11"
+"$bin" design --geometry 12,5,0,6,4,2 --limits "$box" --json --no-progress >"$tmp/b.json" \
+  || { echo "FAIL: design --limits $box exited $?"; fail=1; }
+python3 - "$tmp/b.json" "$bin" "$box" <<'EOF2' || { echo "FAIL: design --limits against cusps --limits"; fail=1; }
+import json, subprocess, sys
+from fractions import Fraction as F
+o = json.load(open(sys.argv[1])); exe, box = sys.argv[2], sys.argv[3]
+points = {}
+for iv in o["intervals"]:
+    if iv["L1_low"] == iv["L1_high"] and iv["certified"]:
+        points[iv["L1_low"]] = iv["count"]
+    for c in iv["critical_values_inside"]:
+        if c["L1_low"] == c["L1_high"] and c["certified_at_event"]:
+            points[c["L1_low"]] = c["count_at_event"]
+bounds = [F(2), F(30), F(1), F(11)]
+on_bound = 0
+for x, count in sorted(points.items(), key=lambda p: F(p[0])):
+    r = json.loads(subprocess.run([exe, "cusps", "--geometry", "12,5,0,6,4,2", "--L1", x, "--limits", box, "--json"],
+                                  capture_output=True, text=True, check=True).stdout)
+    assert r["certified"], x
+    assert r["count_within_limits"] == count, (x, count, r["count_within_limits"])
+    if any(abs(F(c[k]) - b) < F(1, 10**12) for c in r["cusps"] for k in ("L2", "L3") for b in bounds):
+        on_bound += 1
+assert {"4", "8", "12"} <= set(points), sorted(points)
+assert on_bound >= 2, on_bound
+EOF2
 # --limits 0..inf: the counts and critical values of a run without limits.
 "$bin" sweep --geometry zein2006b --from 2 --to 3 --json --no-progress >"$tmp/n.json"
 "$bin" sweep --geometry zein2006b --from 2 --to 3 --limits 0..inf --json --no-progress >"$tmp/z.json"
