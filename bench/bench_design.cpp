@@ -34,8 +34,7 @@ Classification run(const Geometry& g, const mpq_class& from, const std::optional
   opt.to = to;
   opt.threads = threads;
   opt.limits = limits;
-  return classify_over_L1(g, opt, limits.any() ? limits_counter(g, CuspOptions{}, limits)
-                                               : engine_counter(g, CuspOptions{}));
+  return classify_over_L1(g, opt, counter_for(g, CuspOptions{}, limits));
 }
 
 void print(const char* name, const Classification& c) {

@@ -108,7 +108,7 @@ std::string compute_design_line(const Record& r, const CuspOptions& engine, doub
   CuspOptions e;
   e.route = engine.route;
   const Classification c =
-      classify_over_L1(g, o, o.limits.any() ? limits_counter(g, e, o.limits) : engine_counter(g, e));
+      classify_over_L1(g, o, counter_for(g, e, o.limits));
   return design_line(r, c, o, ms_since(start));
 }
 

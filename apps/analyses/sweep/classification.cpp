@@ -311,6 +311,10 @@ SliceCounter limits_counter(const Geometry& g, const CuspOptions& options, const
   };
 }
 
+SliceCounter counter_for(const Geometry& g, const CuspOptions& options, const JointLimits& limits) {
+  return limits.any() ? limits_counter(g, options, limits) : engine_counter(g, options);
+}
+
 Classification classify_over_L1(const Geometry& g, const ClassificationOptions& opt, const SliceCounter& counter) {
   const auto t_all = Clock::now();
   Classification out;

@@ -178,6 +178,10 @@ ClassificationRange classification_range(const ClassificationOptions& options, c
 // (apps/analyses/engine/cusp_limits: compute_cusps_within_limits); a cusp whose side is not
 // decided makes the count uncertified, with the reason.
 SliceCounter limits_counter(const Geometry& g, const CuspOptions& options, const JointLimits& limits);
+// The counter a classification with these limits must use: limits_counter with limits, the
+// engine's count of every cusp without. Every caller of classify_over_L1 picks it here, so that a
+// run with limits can never count the unbounded cusps.
+SliceCounter counter_for(const Geometry& g, const CuspOptions& options, const JointLimits& limits);
 
 // JSON of `cuspidal design` (command = "design") and of `cuspidal sweep --method critical-values`.
 // `extra`, when given, writes further keys at the end of the object (the front end's additions).

@@ -49,9 +49,7 @@ int run_classification(const Geometry& g, ClassificationOptions opt, const Class
   {
     InterruptGuard sigint({SIGINT, SIGTERM});
     opt.stop = sigint.stop_flag();
-    c = classify_over_L1(g, opt,
-                         opt.limits.any() ? limits_counter(g, engine_options, opt.limits)
-                                          : engine_counter(g, engine_options));
+    c = classify_over_L1(g, opt, counter_for(g, engine_options, opt.limits));
   }
   bar.clear();
   if (!run.export_path.empty())
