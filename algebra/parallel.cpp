@@ -5,6 +5,7 @@
 #include <flint/flint.h>
 #include <pthread.h>
 #include <sched.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -99,6 +100,17 @@ WorkerPool::WorkerPool(int threads) : outer_(this_thread_pool) {
     if (CPU_COUNT(&others) > 0) pthread_setaffinity_np(workers_.back().native_handle(), sizeof others, &others);
   }
   this_thread_pool = this;
+}
+
+int available_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) {
+    const int n = CPU_COUNT(&set);
+    if (n > 0) return n;
+  }
+  const long n = sysconf(_SC_NPROCESSORS_ONLN);
+  return n > 0 ? int(n) : 1;
 }
 
 WorkerPool::~WorkerPool() {

@@ -20,6 +20,10 @@ namespace cuspidal {
 // when they end.
 void parallel_for(int threads, size_t n, const std::function<void(size_t)>& item);
 
+// The CPUs this process may use (its affinity mask: taskset, cgroup cpusets, a Slurm allocation
+// that binds tasks), at least 1: every command's default thread count.
+int available_cpus();
+
 // Worker threads kept for the parallel steps of one computation, used by parallel_for on the
 // thread that made the pool, for the pool's lifetime. Why keep them: on the 2-vCPU machines
 // measured (docs/benchmarks.md), a CPU that has been idle takes 1 to 4 ms to run a new thread,

@@ -26,6 +26,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "algebra/parallel.hpp"
 #include "algebra/exact_number.hpp"
 #include "algebra/stopwatch.hpp"
 #include "apps/analyses/batch/batch.hpp"
@@ -641,16 +642,7 @@ class Pool {
 RunInputError::RunInputError(RunInput which, const std::string& problem)
     : InputError(run_input_name(which), problem), which_(which), problem_(problem) {}
 
-int available_cpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) == 0) {
-    const int n = CPU_COUNT(&set);
-    if (n > 0) return n;
-  }
-  const long n = sysconf(_SC_NPROCESSORS_ONLN);
-  return n > 0 ? int(n) : 1;
-}
+int available_cpus() { return cuspidal::available_cpus(); }
 
 Stats run(const Options& given) {
   Stats st;

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "apps/frontends/cli/commands.hpp"
+#include "algebra/parallel.hpp"
 #include "apps/edges/files/files.hpp"
 #include "apps/edges/io/geometry_input.hpp"
 #include "apps/edges/io/limits_input.hpp"
@@ -68,6 +69,8 @@ void FlagSet::throw_unknown() const {
     throw InputError(a.substr(0, a.find('=')), "unknown flag (see " + get_name() + " --help)");
   }
 }
+
+int default_threads() { return std::min(available_cpus(), kDefaultThreadsMax); }
 
 int int_flag(const FlagSet& flags, const std::string& flag, const std::string& v, int fallback, int lo, int hi) {
   if (!flags.given(flag)) return fallback;

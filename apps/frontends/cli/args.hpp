@@ -35,6 +35,12 @@ class FlagSet : public CLI::App {
   void throw_unknown() const;
 };
 
+// The default of --threads for the threads of one computation (cusps, design, sweep, family): the
+// CPUs this process may use, at most kDefaultThreadsMax (the parallel steps of one slice or one
+// classification gain little beyond it). batch's --threads counts worker processes: one per CPU.
+constexpr int kDefaultThreadsMax = 8;
+int default_threads();
+
 // A flag's integer in [lo, hi] (fallback when the flag is absent); InputError(flag) otherwise.
 int int_flag(const FlagSet& flags, const std::string& flag, const std::string& text, int fallback, int lo, int hi);
 

@@ -19,7 +19,7 @@ namespace cuspidal {
 ClassificationOptions classification_options(const FlagSet& flags, const ClassificationFlags& f) {
   ClassificationOptions opt;
   opt.digits = int_flag(flags, "--digits", f.digits, 12, 1, 1000);
-  opt.threads = int_flag(flags, "--threads", f.threads, 1, 1, 256);
+  opt.threads = int_flag(flags, "--threads", f.threads, default_threads(), 1, 256);
   opt.route = route_flag(f.route);
   opt.at_events = f.at_events;
   opt.timeout_s = timeout_flag(flags, "--timeout", f.timeout);

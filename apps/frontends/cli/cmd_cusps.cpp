@@ -36,7 +36,7 @@ int threads_asked(const std::vector<std::string>& argv, int fallback) {
 int run_cusps(const std::vector<std::string>& argv) {
   // The engine's threads start first of all: a CPU that was idle takes 1-4 ms to run a new
   // thread here, and that time then overlaps the parsing of the flags and the input.
-  WorkerPool workers(threads_asked(argv, 2));
+  WorkerPool workers(threads_asked(argv, default_threads()));
   FlagSet flags("cusps");
   std::string geometry, L1_text, digits, route, threads, timeout_text, progress_flag, export_path, limits_text;
   bool json = false, explain = false, no_progress = false;
@@ -45,7 +45,7 @@ int run_cusps(const std::vector<std::string>& argv) {
   flags.text("--digits", digits, "significant digits of the cusp coordinates, 1 to 1000", "15");
   flags.text("--route", route, "elimination route: auto, paper or whitney", "auto");
   flags.text("--limits", limits_text, kLimitsHelp);
-  flags.text("--threads", threads, "threads of the engine, 1 to 64", "2");
+  flags.text("--threads", threads, "threads of the engine, 1 to 64", std::to_string(default_threads()));
   flags.boolean("--json", json, "write the report as JSON");
   flags.boolean("--explain", explain, "explain the certification in the table");
   flags.text("--timeout", timeout_text, "seconds before the run stops and reports what is undecided, 0: no limit", "0");
@@ -62,7 +62,7 @@ int run_cusps(const std::vector<std::string>& argv) {
     files::check_output(export_path, "--export");
     opt.keep_polynomials = true;
   }
-  opt.threads = int_flag(flags, "--threads", threads, 2, 1, 64);
+  opt.threads = int_flag(flags, "--threads", threads, default_threads(), 1, 64);
   const Geometry g = resolve_geometry(geometry, "--geometry");
   const mpq_class L1 = parse_leg_length(L1_text, "--L1");
   // The joint limits (the flag's, else the geometry file's): a slice outside L1's range is refused.

@@ -16,7 +16,7 @@ int run_design(const std::vector<std::string>& argv) {
   run.command = "design";
   flags.text("--geometry", spec, "preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
   flags.text("--digits", shared.digits, "relative width 10^-digits of the critical values' intervals, 1 to 1000", "12");
-  flags.text("--threads", shared.threads, "threads, 1 to 256", "1");
+  flags.text("--threads", shared.threads, "threads, 1 to 256", std::to_string(default_threads()));
   flags.text("--route", shared.route, "elimination route: auto, paper or whitney", "auto");
   flags.text("--plot", run.plot_path, "the count chart on a warped axis (every window visible), a .svg or .png file");
   flags.text("--timeout", shared.timeout, "seconds before the run stops and reports what is undecided, 0: no limit", "0");

@@ -72,7 +72,7 @@ int run_sweep(const std::vector<std::string>& argv) {
   flags.text("--slices", slices_s, "slices of the grid over [from, to], 2 to 1000000", "100");
   flags.text("--step", step_s, "grid step over [from, to] instead of --slices");
   flags.text("--at", at_s, "extra slices L1,L1,... (also the slices of --grid)");
-  flags.text("--threads", threads_s, "threads, 1 to 256", "1");
+  flags.text("--threads", threads_s, "threads, 1 to 256", std::to_string(default_threads()));
   flags.text("--timeout", timeout_s,
              "seconds before the run stops and reports what is undecided, 0: no limit", "0");
   flags.text("--route", route_s, "elimination route: auto, paper or whitney", "auto");
@@ -179,7 +179,7 @@ int run_sweep(const std::vector<std::string>& argv) {
     }
 
   SweepOptions opt;
-  opt.threads = int_flag(flags, "--threads", threads_s, 1, 1, 256);
+  opt.threads = int_flag(flags, "--threads", threads_s, default_threads(), 1, 256);
   if (flags.given("--tolerance")) {
     opt.rel_tol = parse_exact_number(tol_s, "--tolerance");
     if (opt.rel_tol <= 0 || opt.rel_tol >= 1) throw InputError("--tolerance", "must be in (0, 1), got " + tol_s);
