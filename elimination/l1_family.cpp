@@ -44,45 +44,46 @@ int L1Polynomial::t_degree() const {
 }
 namespace {
 
-// ---- exact interpolation in L1 at the integers 1..M -------------------------------------
+// ---- exact interpolation in u at integer nodes -------------------------------------------
 
-// Newton's divided differences at x = 1..M, expanded to monomials. The values of an integer
-// polynomial at the integers give back its integer coefficients; anything else is a bug.
-std::vector<mpz_class> interpolate_at_integers(const std::vector<mpz_class>& values) {
+// Newton's divided differences at the integer nodes, expanded to monomials. The values of an
+// integer polynomial at the integers give back its integer coefficients; anything else is a bug.
+std::vector<mpz_class> interpolate_at_integers(const std::vector<long>& nodes, const std::vector<mpz_class>& values) {
   const size_t M = values.size();
   std::vector<mpq_class> d(values.begin(), values.end());
   for (size_t k = 1; k < M; ++k)
-    for (size_t i = M - 1; i >= k; --i) d[i] = (d[i] - d[i - 1]) / mpq_class(long(k));
-  // p(x) = d0 + d1 (x - 1) + d2 (x - 1)(x - 2) + ...: Horner from the top.
+    for (size_t i = M - 1; i >= k; --i) d[i] = (d[i] - d[i - 1]) / mpq_class(nodes[i] - nodes[i - k]);
+  // p(x) = d0 + d1 (x - x0) + d2 (x - x0)(x - x1) + ...: Horner from the top.
   std::vector<mpq_class> c(M, 0);
   for (size_t i = M; i-- > 0;) {
-    // c <- c * (x - (i + 1)) + d[i]
-    for (size_t k = M - 1; k > 0; --k) c[k] = c[k - 1] - c[k] * long(i + 1);
-    c[0] = -c[0] * long(i + 1) + d[i];
+    // c <- c * (x - x_i) + d[i]
+    for (size_t k = M - 1; k > 0; --k) c[k] = c[k - 1] - c[k] * nodes[i];
+    c[0] = -c[0] * nodes[i] + d[i];
   }
   std::vector<mpz_class> out(M);
   for (size_t k = 0; k < M; ++k) {
     c[k].canonicalize();
-    if (c[k].get_den() != 1) throw std::logic_error("l1 family: a non-integral coefficient in L1");
+    if (c[k].get_den() != 1) throw std::logic_error("slice family: a non-integral coefficient in the variable");
     out[k] = c[k].get_num();
   }
   while (!out.empty() && out.back() == 0) out.pop_back();
   return out;
 }
 
-// Interpolates integer polynomials p(t1, t) given at L1 = 1..M. False when the degree in L1
-// is not at most M - 3 (two points check the interpolant).
-bool interpolate_bivariate(const std::vector<IntPoly2>& at, std::vector<IntPoly2>* by_power, int* degree) {
+// Interpolates integer polynomials p(t1, t) given at the nodes. False when the degree in the
+// variable is not at most M - 3 (two points check the interpolant).
+bool interpolate_bivariate(const std::vector<long>& nodes, const std::vector<IntPoly2>& at,
+                           std::vector<IntPoly2>* by_power, int* degree) {
   int d1 = -1, d2 = -1;
   for (const auto& p : at) d1 = std::max(d1, p.deg1()), d2 = std::max(d2, p.deg2());
   const int M = int(at.size());
-  std::vector<std::vector<mpz_class>> coeffs;  // [(i, j)] -> coefficients in L1
+  std::vector<std::vector<mpz_class>> coeffs;  // [(i, j)] -> coefficients in u
   int deg = -1;
   for (int i = 0; i <= d1; ++i)
     for (int j = 0; j <= d2; ++j) {
       std::vector<mpz_class> v(M);
       for (int c = 0; c < M; ++c) v[c] = at[c].get(i, j);
-      coeffs.push_back(interpolate_at_integers(v));
+      coeffs.push_back(interpolate_at_integers(nodes, v));
       deg = std::max(deg, int(coeffs.back().size()) - 1);
     }
   if (deg > M - 3) return false;
@@ -95,12 +96,12 @@ bool interpolate_bivariate(const std::vector<IntPoly2>& at, std::vector<IntPoly2
   return true;
 }
 
-bool interpolate_family(const std::vector<ZwPoly2>& at, L1Polynomial* out) {
+bool interpolate_family(const std::vector<long>& nodes, const std::vector<ZwPoly2>& at, L1Polynomial* out) {
   std::vector<IntPoly2> a, b;
   for (const auto& p : at) a.push_back(p.a), b.push_back(p.b);
   std::vector<IntPoly2> pa, pb;
   int deg = -1;
-  if (!interpolate_bivariate(a, &pa, &deg) || !interpolate_bivariate(b, &pb, &deg)) return false;
+  if (!interpolate_bivariate(nodes, a, &pa, &deg) || !interpolate_bivariate(nodes, b, &pb, &deg)) return false;
   out->by_power.clear();
   for (int k = 0; k <= std::max(deg, 0); ++k) {
     ZwPoly2 z;
@@ -112,7 +113,7 @@ bool interpolate_family(const std::vector<ZwPoly2>& at, L1Polynomial* out) {
 }
 
 // Univariate polynomials in t1 given at L1 = 1..M -> one polynomial in (L1, t1).
-bool interpolate_locus(const std::vector<ZwPoly>& at, ZwPoly2* out) {
+bool interpolate_locus(const std::vector<long>& nodes, const std::vector<ZwPoly>& at, ZwPoly2* out) {
   std::vector<IntPoly2> a, b;
   for (const auto& p : at) {
     IntPoly2 pa(0, std::max<long>(p.a.degree(), 0)), pb(0, std::max<long>(p.b.degree(), 0));
@@ -122,7 +123,7 @@ bool interpolate_locus(const std::vector<ZwPoly>& at, ZwPoly2* out) {
   }
   std::vector<IntPoly2> pa, pb;
   int deg = -1;
-  if (!interpolate_bivariate(a, &pa, &deg) || !interpolate_bivariate(b, &pb, &deg)) return false;
+  if (!interpolate_bivariate(nodes, a, &pa, &deg) || !interpolate_bivariate(nodes, b, &pb, &deg)) return false;
   // by_power[k](0, j) -> coefficient (k, j) of (L1, t1).
   const int dj = std::max(pa[0].deg2(), pb[0].deg2());
   ZwPoly2 z{IntPoly2(std::max(deg, 0), dj), IntPoly2(std::max(deg, 0), dj)};
@@ -248,32 +249,92 @@ DegreeBounds degree_bounds(const ScaledSlice& s, Route route) {
 
 }  // namespace
 
-L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
-  // The bounds, and the shape every slice must share, from the slice L1 = 1.
-  const ScaledSlice first = ScaledSlice::make(g, mpq_class(1));
-  const DegreeBounds bounds = degree_bounds(first, route);
-  const SliceRoute shape = slice_route(first, route, Content::Keep);
+SliceFamily l1_slice_family(const Geometry& g) {
+  SliceFamily f;
+  f.variable = "L1";
+  f.integer_slice = [g](long c) { return ScaledSlice::make(g, mpq_class(c)); };
+  f.rational_slice = [g](const mpq_class& c) { return ScaledSlice::make(g, c); };
+  f.bounds = SliceFamily::Bounds::AlongL1;
+  f.skip_special_nodes = false;
+  return f;
+}
+
+L1FamilyEquations l1_family_equations(const Geometry& g, Route route) { return family_equations(l1_slice_family(g), route); }
+
+namespace {
+
+// The degrees in u of every equation of the family when every length is of degree <= 1 in u:
+// each is a homogeneous polynomial in the lengths (a2, a3x, a3y, d1, p, q, L1; the leg
+// coordinates X_i, Y_i are linear in them), of degree
+//  - paper: L1 L2 L3 Eq. 6 = a2 Y2 (Y3 X1 - X3 Y1) + (a3x Y3 - a3y X3)(Y1 X2 - X1 Y2): 4;
+//    Eq. 11 = sum u_m v_i v_j H_m,ij with u, v entries of adj(J) (2 x 2 minors of J, whose entries
+//    are derivatives in theta of the quadratic constraints: degree 2): 4 + 4 + 4 + 2 = 14;
+//    the k_i: 2;
+//  - Whitney: L2^2, L3^2 of degree 2, g = det dF: 4, h2 = grad g . (dL2^2): 6, the pairs: 2.
+DegreeBounds homogeneous_bounds(Route route) {
+  DegreeBounds b;
+  if (route == Route::Paper) {
+    b.curve = 4;
+    b.condition = 14;
+    b.pair_first.assign(elimination::paper_locus_pairs().size(), 2);
+    b.pair_second.assign(elimination::paper_locus_pairs().size(), 2);
+  } else {
+    b.curve = 4;
+    b.condition = 6;
+    b.pair_first = {2, 2};
+    b.pair_second = {2, 2};
+  }
+  b.line_entries = 0;  // no special lines in a parameter family (its special nodes are skipped)
+  return b;
+}
+
+// The t-degrees that make two slices the same construction (the loci's resultants in t are the
+// family's only where they agree).
+std::vector<int> shape_key(const SliceRoute& r) {
+  std::vector<int> k{r.raw_curve_t_degree};
+  for (const auto& p : r.pairs) k.push_back(p.f1.deg2()), k.push_back(p.f2.deg2());
+  return k;
+}
+
+int bound_from(const DegreeBounds& bounds, const SliceRoute& shape) {
   int max_bound = std::max({bounds.curve, bounds.condition, bounds.line_entries});
   for (size_t j = 0; j < shape.pairs.size(); ++j) {
-    // Sylvester: deg_L1 Res_t(f1, f2) <= deg_t f2 deg_L1 f1 + deg_t f1 deg_L1 f2.
+    // Sylvester: deg_u Res_t(f1, f2) <= deg_t f2 deg_u f1 + deg_t f1 deg_u f2.
     const int bound = shape.pairs[j].f2.deg2() * bounds.pair_first[j] + shape.pairs[j].f1.deg2() * bounds.pair_second[j];
     max_bound = std::max(max_bound, bound);
   }
+  return max_bound;
+}
+
+}  // namespace
+
+L1FamilyEquations family_equations(const SliceFamily& family, Route route) {
+  // The bounds, and the shape every slice must share, from the slice u = 1.
+  const ScaledSlice first = family.integer_slice(1);
+  const DegreeBounds bounds =
+      family.bounds == SliceFamily::Bounds::AlongL1 ? degree_bounds(first, route) : homogeneous_bounds(route);
+  SliceRoute shape = slice_route(first, route, Content::Keep);
+  int max_bound = bound_from(bounds, shape);
   const int M0 = std::max(12, max_bound + 3);
   for (int M = M0; M <= 4 * M0; M *= 2) {
     L1FamilyEquations fam;
     fam.route = route;
-    std::string inconsistent;  // the first slice that is not the same construction as L1 = 1
+    std::string inconsistent;  // the first slice that is not the same construction as u = 1
+    std::vector<long> nodes;
     std::vector<ZwPoly2> curve, condition;
     std::vector<std::vector<ZwPoly>> loci;
     std::vector<SliceRoute::Pair> names;
     std::vector<LineEquation> lines;
     std::vector<std::vector<ZwPoly>> line_a, line_c;
-    for (int c = 1; c <= M; ++c) {
-      const ScaledSlice s = ScaledSlice::make(g, mpq_class(c));
+    mpz_class lambda = first.lambda;
+    std::vector<int> key;
+    long skipped = 0;
+    for (long c = 1; long(nodes.size()) < M; ++c) {
+      if (skipped > 4L * M) throw FamilyUndecided("slice family in " + family.variable + ": too many special slices");
+      const ScaledSlice s = family.integer_slice(c);
       if (c == 1) {
         fam.field = s.field;
-        if (route == Route::Paper) {
+        if (route == Route::Paper && !family.skip_special_nodes) {
           std::vector<std::string> unhandled;
           lines = find_special_lines(s, &unhandled);
           if (!unhandled.empty()) throw FamilyUndecided("l1 family: " + unhandled.front());  // says what is not decided
@@ -281,22 +342,50 @@ L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
           line_c.resize(lines.size());
         }
       }
-      for (size_t l = 0; l < lines.size(); ++l) {
-        ZwPoly a, cc;
-        kernel_entries_on_line(s, lines[l], true, &a, &cc);
-        line_a[l].push_back(a);
-        line_c[l].push_back(cc);
-      }
-      if (s.field != fam.field) throw std::logic_error("l1 family: the field changes with L1");
+      if (s.field != fam.field) throw std::logic_error("slice family: the field changes with " + family.variable);
       SliceRoute r = slice_route(s, route, Content::Keep);
-      if (inconsistent.empty()) {
-        bool same = s.lambda == first.lambda && r.raw_curve_t_degree == shape.raw_curve_t_degree &&
-                    r.line_factor.a == shape.line_factor.a && r.line_factor.b == shape.line_factor.b;
-        for (size_t j = 0; j < r.pairs.size() && same; ++j)
-          same = r.pairs[j].f1.deg2() == shape.pairs[j].f1.deg2() && r.pairs[j].f2.deg2() == shape.pairs[j].f2.deg2();
-        if (!same) inconsistent = "the slice L1 = " + std::to_string(c) + " is not built like L1 = 1 (scale, special " +
-                                  "lines or a degree in t differ)";
+      if (family.skip_special_nodes) {
+        // A special member (special lines divided out of Eq. 6, a degree in t dropped) is not the
+        // family's construction there: left out. A larger shape than the reference's means the
+        // reference was the special one: start again from this node.
+        if (s.lambda != lambda) throw std::logic_error("slice family: the scale changes with " + family.variable);
+        const std::vector<int> k = shape_key(r);
+        if (!r.line_factor.a.is_zero() || !r.line_factor.b.is_zero()) {
+          ++skipped;
+          continue;
+        }
+        if (key.empty() || key < k) {
+          if (!key.empty()) {
+            skipped += long(nodes.size());
+            nodes.clear(), curve.clear(), condition.clear(), loci.clear();
+          }
+          key = k;
+          shape = r;
+          names = r.pairs;
+          max_bound = bound_from(bounds, shape);
+          if (max_bound + 3 > M) break;  // more nodes needed: the next, larger M
+        } else if (k != key) {
+          ++skipped;
+          continue;
+        }
+      } else {
+        for (size_t l = 0; l < lines.size(); ++l) {
+          ZwPoly a, cc;
+          kernel_entries_on_line(s, lines[l], true, &a, &cc);
+          line_a[l].push_back(a);
+          line_c[l].push_back(cc);
+        }
+        if (inconsistent.empty()) {
+          bool same = s.lambda == first.lambda && r.raw_curve_t_degree == shape.raw_curve_t_degree &&
+                      r.line_factor.a == shape.line_factor.a && r.line_factor.b == shape.line_factor.b;
+          for (size_t j = 0; j < r.pairs.size() && same; ++j)
+            same = r.pairs[j].f1.deg2() == shape.pairs[j].f1.deg2() && r.pairs[j].f2.deg2() == shape.pairs[j].f2.deg2();
+          if (!same) inconsistent = "the slice L1 = " + std::to_string(c) + " is not built like L1 = 1 (scale, special " +
+                                    "lines or a degree in t differ)";
+        }
+        if (c == 1) names = r.pairs;
       }
+      nodes.push_back(c);
       curve.push_back(r.curve);
       condition.push_back(r.condition);
       loci.resize(r.pairs.size());
@@ -304,9 +393,9 @@ L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
         ZwPoly2 f1 = r.pairs[j].f1, f2 = r.pairs[j].f2;
         loci[j].push_back(resultant_in_t(f1, f2, s.field));
       }
-      if (c == 1) names = r.pairs;
     }
-    if (!interpolate_family(curve, &fam.curve) || !interpolate_family(condition, &fam.condition)) continue;
+    if (long(nodes.size()) < M) continue;
+    if (!interpolate_family(nodes, curve, &fam.curve) || !interpolate_family(nodes, condition, &fam.condition)) continue;
     bool ok = true;
     L1Locus half;
     half.name = "half-angle";
@@ -320,13 +409,13 @@ L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
       L1Locus l;
       l.name = names[j].name;
       l.reason = names[j].reason;
-      ok = interpolate_locus(loci[j], &l.poly);
+      ok = interpolate_locus(nodes, loci[j], &l.poly);
       fam.loci.push_back(std::move(l));
     }
     for (size_t l = 0; l < lines.size() && ok; ++l) {
       L1Line line;
       line.equation = lines[l].equation;
-      ok = interpolate_locus(line_a[l], &line.a) && interpolate_locus(line_c[l], &line.c);
+      ok = interpolate_locus(nodes, line_a[l], &line.a) && interpolate_locus(nodes, line_c[l], &line.c);
       fam.lines.push_back(std::move(line));
     }
     if (!ok) continue;
@@ -336,8 +425,9 @@ L1FamilyEquations l1_family_equations(const Geometry& g, Route route) {
     fam.unproved_reason = inconsistent;
     return fam;
   }
-  throw FamilyUndecided("l1 family: the equations are not decided: their values at the integer slices are not those "
-                        "of polynomials in L1 of degree <= " + std::to_string(4 * M0 - 3));
+  throw FamilyUndecided((family.variable == "L1" ? std::string("l1 family") : "slice family in " + family.variable) +
+                        ": the equations are not decided: their values at the integer slices are not those of polynomials in " + family.variable + " of degree <= " +
+                        std::to_string(4 * M0 - 3));
 }
 
 std::vector<std::vector<NmodPoly>> image_family(const L1Polynomial& f, ulong p, ulong root, int t_degree) {
@@ -624,8 +714,8 @@ ZPoly primitive_quotient(const ZPoly& num, const ZPoly& den) {
 // Q(t1, c) is exactly the part of the slice resultant prime to the slice's loci: it divides
 // R_c over K, has no root in common with any locus, and what is left of R_c consists of locus
 // roots only (decided on norms over Z, exactly).
-std::string check_at(const Geometry& g, Route route, const ZwPoly2& Q, const mpq_class& c) {
-  const ScaledSlice s = ScaledSlice::make(g, c);
+std::string check_at(const SliceFamily& family, Route route, const ZwPoly2& Q, const mpq_class& c) {
+  const ScaledSlice s = family.rational_slice(c);
   SliceRoute r = slice_route(s, route, Content::Primitive);
   const ZwPoly R = resultant_in_t(r.curve, r.condition, s.field);
   const ZwPoly Qc = homogeneous_fiber(Q, c.get_num(), c.get_den());
@@ -662,11 +752,11 @@ std::string check_at(const Geometry& g, Route route, const ZwPoly2& Q, const mpq
 const mpq_class kCheckSlices[] = {mpq_class(37, 7), mpq_class(113, 9), mpq_class(7, 11)};
 
 // Every exact check of Q: "" when they pass, else why not; *passed: how many passed.
-std::string check_exactly(const Geometry& g, Route route, const ZwPoly2& Q, int* passed) {
+std::string check_exactly(const SliceFamily& g, Route route, const ZwPoly2& Q, int* passed) {
   *passed = 0;
   for (const auto& c : kCheckSlices) {
     const std::string why = check_at(g, route, Q, c);
-    if (!why.empty()) return why + " (L1 = " + c.get_str() + ")";
+    if (!why.empty()) return why + " (" + g.variable + " = " + c.get_str() + ")";
     ++*passed;
   }
   return "";
@@ -675,7 +765,7 @@ std::string check_exactly(const Geometry& g, Route route, const ZwPoly2& Q, int*
 // Q(t1, L1) and the content, from primes (elimination/modular: lift_until_accepted) until a
 // reconstruction unchanged by one more prime passes the exact checks. False when none does
 // within the search's primes; *why then says what was not decided.
-bool reconstruct_Q(const Geometry& g, Route route, int threads, const StepProgress& progress, CuspFamily* fam,
+bool reconstruct_Q(const SliceFamily& g, Route route, int threads, const StepProgress& progress, CuspFamily* fam,
                    std::string* why) {
   const L1FamilyEquations& eq = fam->equations;
   // Points per prime: the degree in L1 of Res_t (Sylvester's bound) + 1, and one check.
@@ -735,9 +825,13 @@ void keep_squarefree_part(CuspFamily* fam) {
 }  // namespace
 
 CuspFamily cusp_family(const Geometry& g, Route route, int threads, const StepProgress& progress) {
+  return cusp_family(l1_slice_family(g), route, threads, progress);
+}
+
+CuspFamily cusp_family(const SliceFamily& g, Route route, int threads, const StepProgress& progress) {
   CuspFamily fam;
   auto t0 = SteadyClock::now();
-  fam.equations = l1_family_equations(g, route);
+  fam.equations = family_equations(g, route);
   fam.stats.equations_ms = ms_since(t0);
   t0 = SteadyClock::now();
   std::string why;

@@ -21,6 +21,7 @@
 #include "algebra/zw_poly.hpp"
 #include "elimination/route.hpp"
 #include "kinematics/geometry.hpp"
+#include "kinematics/scaled_slice.hpp"
 
 namespace cuspidal {
 
@@ -79,8 +80,36 @@ struct FamilyUndecided : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A family of slices polynomial in one variable u (docs/families.md, "Columns"): u = L1 (the
+// classification over L1), or a design parameter at a fixed L1 (elimination/parameter_family.hpp).
+// Everything built from it (the equations in (t1, t, u), Q(t1, u), its proof, the critical
+// polynomials) is the same code whatever u is; "L1" in the names below is the historical u.
+struct SliceFamily {
+  std::string variable = "L1";
+  // The slice at an integer u = c, scaled to integers with one scale factor for every c, every
+  // length an integer polynomial of degree <= 1 in c: the equations' coefficients (their content
+  // kept) are then integer polynomials in c.
+  std::function<ScaledSlice(long c)> integer_slice;
+  // The member's own slice at a rational u (any scale: the exact checks of Q look at roots only).
+  std::function<ScaledSlice(const mpq_class& u)> rational_slice;
+  // Where the degree bounds in u come from: AlongL1, Taylor's formula in the direction of L1 (L1
+  // enters the leg coordinates only); Homogeneous, the degree of each equation in all the lengths
+  // together (every equation is a homogeneous polynomial in the lengths, each length of degree <= 1
+  // in u), which bounds its degree in any u that moves lengths linearly.
+  enum class Bounds { AlongL1, Homogeneous };
+  Bounds bounds = Bounds::AlongL1;
+  // Special slices (special lines, a degree drop in t) are not the same construction: the L1
+  // family says so (unproved); a parameter family skips such integer nodes (a special member sits
+  // at single values of a parameter) and interpolates at the others.
+  bool skip_special_nodes = false;
+};
+
+// L1 as the variable (the classification over L1): ScaledSlice::make(g, c).
+SliceFamily l1_slice_family(const Geometry& g);
+
 // Throws FamilyUndecided for a geometry the family route does not handle.
 L1FamilyEquations l1_family_equations(const Geometry& g, Route route);
+L1FamilyEquations family_equations(const SliceFamily& family, Route route);
 
 struct CuspFamilyStats {
   int primes = 0;          // primes used by the reconstruction
@@ -123,6 +152,7 @@ struct CuspFamily {
 // progress(phase, done, total), when given, is called as the work goes on (total 0: not known).
 using StepProgress = std::function<void(const std::string& phase, int done, int total)>;
 CuspFamily cusp_family(const Geometry& g, Route route, int threads = 1, const StepProgress& progress = {});
+CuspFamily cusp_family(const SliceFamily& slices, Route route, int threads = 1, const StepProgress& progress = {});
 
 // A polynomial in L1 whose real roots are candidate events, with its meaning.
 struct CriticalPolynomial {
