@@ -9,6 +9,7 @@
 #include <gmpxx.h>
 
 #include <array>
+#include <memory>
 #include <atomic>
 #include <functional>
 #include <optional>
@@ -126,6 +127,8 @@ struct Request {
   std::function<void(long done, long total)> progress;  // rows of this run, called under a lock
 };
 
+struct Column;  // apps/analyses/family/column.hpp
+
 struct Result {
   std::vector<Row> rows;         // the family's rows, by increasing value (this run's and the output's)
   long members = 0;
@@ -137,6 +140,9 @@ struct Result {
   long dropped_torn_bytes = 0, dropped_invalid_lines = 0, dropped_duplicate_lines = 0;
   bool interrupted = false;
   double seconds = 0;
+  // --at-L1 X: the column, exact in the parameter at L1 = X (classify_column); written under the
+  // key `column` of the summary, as a section of the text, and marked on the map.
+  std::shared_ptr<const Column> column;
 };
 
 // Runs the family; RunInputError for an output that cannot serve or a resumed output holding a

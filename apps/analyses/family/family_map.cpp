@@ -12,6 +12,7 @@
 
 #include "algebra/exact_number.hpp"
 #include "apps/analyses/family/family.hpp"
+#include "apps/analyses/family/column.hpp"
 #include "apps/edges/io/geometry_input.hpp"
 
 namespace cuspidal {
@@ -99,6 +100,9 @@ plot::Figure family_map(const Request& req, const Result& res) {
   for (const Row& r : res.rows)
     for (const auto& iv : r.intervals)
       if (iv.certified) present.insert(iv.count);
+  if (res.column)
+    for (const auto& iv : res.column->intervals)
+      if (iv.certified) present.insert(iv.count);
   std::map<int, size_t> wide_of;
   const size_t n_counts = present.size();
   size_t rank = 0;
@@ -166,6 +170,32 @@ plot::Figure family_map(const Request& req, const Result& res) {
   f.boxes.push_back(std::move(between));
   for (auto& b : narrow) f.boxes.push_back(std::move(b));
   f.boxes.push_back(std::move(narrow_uncertified));
+  // The exact column (--at-L1): a strip at L1 = X over the whole range of the parameter, every
+  // piece in its count's colour, drawn over the rows and the unclaimed area between them.
+  if (res.column && !res.column->intervals.empty()) {
+    const double X = res.column->L1.get_d(), w = width / 200;
+    plot::Boxes strip_uncertified;
+    strip_uncertified.fill = kUncertified;
+    strip_uncertified.min_px = 3;
+    std::map<int, plot::Boxes> strip;
+    for (const auto& iv : res.column->intervals) {
+      const plot::View box{X - w, X + w, iv.lo.get_d(), iv.hi.get_d()};
+      if (!iv.certified) {
+        strip_uncertified.at.push_back(box);
+        continue;
+      }
+      plot::Boxes& b = strip[iv.count];
+      b.fill = f.boxes[wide_of[iv.count]].fill;
+      b.min_px = 3;
+      b.at.push_back(box);
+    }
+    for (auto& [count, b] : strip) f.boxes.push_back(std::move(b));
+    f.boxes.push_back(std::move(strip_uncertified));
+    plot::VerticalMarks mark;
+    mark.color = {0, 0, 0};
+    mark.at.push_back({X, "exact column, L1 = " + exact_decimal_or_fraction(res.column->L1)});
+    f.vertical.push_back(std::move(mark));
+  }
   if (unbounded && !req.classification.to)
     f.labels.push_back({x0 + 0.86 * width, v.back() + 1.5 * half.back(), "rows continue to L1 = inf", 12, {0, 0, 0}, false, -1});
   return f;

@@ -4,6 +4,7 @@
 
 #include "algebra/exact_number.hpp"
 #include "apps/analyses/family/family.hpp"
+#include "apps/analyses/family/column.hpp"
 #include "apps/analyses/sweep/sweep.hpp"
 #include "apps/edges/io/geometry_input.hpp"
 #include "apps/edges/io/json.hpp"
@@ -403,6 +404,10 @@ void write_summary_json(std::string* out, const Request& req, const Result& res)
   w.key("retried_timeouts").value(res.retried_timeouts);
   w.end_object();
   w.key("threads").value(req.threads);
+  if (res.column) {
+    w.key("column");
+    write_column_json(w, *res.column);
+  }
   w.key("timings_ms").begin_object();
   w.key("total").number(res.seconds * 1000, 0);
   w.end_object();
@@ -482,7 +487,9 @@ void write_summary_text(std::string* out, const Request& req, const Result& res)
     for (const Row* r : s.errors) t += "\n  " + name + " = " + r->value_text + ": " + r->error;
     t += "\n";
   }
-  t += "between two rows nothing is claimed (docs/families.md)\n";
+  t += res.column ? "between two rows nothing is claimed but on the column below (docs/families.md)\n"
+                  : "between two rows nothing is claimed (docs/families.md)\n";
+  if (res.column) write_column_text(&t, *res.column);
 }
 
 }  // namespace family

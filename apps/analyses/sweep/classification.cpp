@@ -176,7 +176,7 @@ void build_within(Classification* out) {
 // (an undecided critical value between two such gaps is kept inside, listed as undecided); a
 // rational critical value whose certified count differs from a side is an interval [c, c] of
 // its own; transitions where the count of the gaps changes.
-void build_intervals(Classification* out) {
+void build_intervals_of(Classification* out) {
   out->certified = true;
   out->events_undecided = 0;
   for (const CriticalValue* cv : all_critical(*out)) {
@@ -314,6 +314,40 @@ SliceCounter limits_counter(const Geometry& g, const CuspOptions& options, const
 SliceCounter counter_for(const Geometry& g, const CuspOptions& options, const JointLimits& limits) {
   return limits.any() ? limits_counter(g, options, limits) : engine_counter(g, options);
 }
+
+std::vector<std::vector<int>> platform_labels(const PositiveRoots& roots, const std::vector<CriticalPolynomial>& polys,
+                                              const QuadraticField& K, int threads) {
+  const int thread_count = threads;
+  // Which labels of each root are this platform's: P_i(root) = 0, not only conj(P_i)(root) = 0.
+  // Over K != Q, P_i at the roots of each basis element it divides the norm of, split once.
+  std::map<std::pair<int, int>, size_t> pair_index;  // (basis element, label) -> its split
+  if (!K.is_rational())
+    for (const LabelledRoot& r : roots.roots)
+      for (int i : r.of) pair_index.emplace(std::make_pair(r.basis, i), pair_index.size());
+  std::vector<std::unique_ptr<PolynomialAtRoots>> splits(pair_index.size());
+  std::vector<std::pair<int, int>> pairs(pair_index.size());
+  for (const auto& [pair, k] : pair_index) pairs[k] = pair;
+  parallel_for(thread_count, pairs.size(), [&](size_t k) {
+    if (stop_requested()) return;
+    const auto [b, i] = pairs[k];
+    // The basis element divides the norm it was found in.
+    splits[k] = std::make_unique<PolynomialAtRoots>(KPolynomial(polys[size_t(i)].poly, K), roots.basis[size_t(b)],
+                                                    PolynomialAtRoots::DividesNorm{});
+  });
+  std::vector<std::vector<int>> labels(roots.roots.size());
+  parallel_for(thread_count, roots.roots.size(), [&](size_t k) {
+    if (stop_requested()) return;
+    const LabelledRoot& r = roots.roots[k];
+    for (int i : r.of) {
+      const PolynomialAtRoots* split = K.is_rational() ? nullptr : splits[pair_index.at({r.basis, i})].get();
+      if (K.is_rational() || (split && !mirror_only(*split, roots.basis[size_t(r.basis)], r.ball)))
+        labels[k].push_back(i);
+    }
+  });
+  return labels;
+}
+
+void build_intervals(Classification* c) { build_intervals_of(c); }
 
 Classification classify_over_L1(const Geometry& g, const ClassificationOptions& opt, const SliceCounter& counter) {
   const auto t_all = Clock::now();
@@ -468,33 +502,8 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
     out.timings_ms.total = ms_since(t_all);
     return out;
   }
-  // Which labels of each root are this platform's: P_i(root) = 0, not only conj(P_i)(root) = 0.
-  // Over K != Q, P_i at the roots of each basis element it divides the norm of, split once.
   const QuadraticField& K = family.equations.field;
-  std::map<std::pair<int, int>, size_t> pair_index;  // (basis element, label) -> its split
-  if (!K.is_rational())
-    for (const LabelledRoot& r : roots.roots)
-      for (int i : r.of) pair_index.emplace(std::make_pair(r.basis, i), pair_index.size());
-  std::vector<std::unique_ptr<PolynomialAtRoots>> splits(pair_index.size());
-  std::vector<std::pair<int, int>> pairs(pair_index.size());
-  for (const auto& [pair, k] : pair_index) pairs[k] = pair;
-  parallel_for(opt.threads, pairs.size(), [&](size_t k) {
-    if (stop_requested()) return;
-    const auto [b, i] = pairs[k];
-    // The basis element divides the norm it was found in.
-    splits[k] = std::make_unique<PolynomialAtRoots>(KPolynomial(polys[size_t(i)].poly, K), roots.basis[size_t(b)],
-                                                    PolynomialAtRoots::DividesNorm{});
-  });
-  std::vector<std::vector<int>> labels(roots.roots.size());
-  parallel_for(opt.threads, roots.roots.size(), [&](size_t k) {
-    if (stop_requested()) return;
-    const LabelledRoot& r = roots.roots[k];
-    for (int i : r.of) {
-      const PolynomialAtRoots* split = K.is_rational() ? nullptr : splits[pair_index.at({r.basis, i})].get();
-      if (K.is_rational() || (split && !mirror_only(*split, roots.basis[size_t(r.basis)], r.ball)))
-        labels[k].push_back(i);
-    }
-  });
+  const std::vector<std::vector<int>> labels = platform_labels(roots, polys, K, opt.threads);
   if (token.requested()) return stopped_before_counts(Stopped(token.why()), "telling the mirror platform's values apart");
   long mirror_dropped = 0;
   for (size_t k = 0; k < roots.roots.size(); ++k) {
@@ -643,7 +652,7 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
                              : std::string("not evaluated: the run was stopped by ") +
                                    (out.stopped_by_time ? "the time limit" : "a signal") + " first";
   }
-  build_intervals(&out);
+  build_intervals_of(&out);
   out.timings_ms.total = ms_since(t_all);
   return out;
 }

@@ -19,6 +19,7 @@
 #include "elimination/l1_family.hpp"
 #include "elimination/limit_crossings.hpp"
 #include "kinematics/joint_limits.hpp"
+#include "roots/real_roots.hpp"
 
 namespace cuspidal {
 
@@ -163,6 +164,16 @@ struct Classification {
 };
 
 Classification classify_over_L1(const Geometry& g, const ClassificationOptions& options, const SliceCounter& counter);
+
+// The pieces of the classification that do not need the variable to be L1 (a family's column,
+// apps/analyses/family/column.hpp, runs them with a design parameter in its place):
+//  - for each root of the critical polynomials' norms, the polynomials it is a root of for this
+//    platform (P_i(root) = 0, decided by a certified sign; empty: the mirror platform's only);
+//  - the intervals and transitions from the gaps and critical values (and the closed ends
+//    low_end / high_end) with their counts.
+std::vector<std::vector<int>> platform_labels(const PositiveRoots& roots, const std::vector<CriticalPolynomial>& polys,
+                                              const QuadraticField& K, int threads);
+void build_intervals(Classification* c);
 
 // The range of L1 a classification covers: (from, to) of the options, restricted to L1's joint
 // range [A, B] when there is one (low_end / high_end: the end is A or B, a closed end). Throws

@@ -2,14 +2,18 @@
 // `design` does (a row each, exact in L1, nothing claimed between rows), resumable rows, a
 // summary and a map (docs/families.md).
 #include <iostream>
+#include <memory>
+#include <optional>
 
 #include "apps/analyses/family/family.hpp"
+#include "apps/analyses/family/column.hpp"
 #include "apps/frontends/cli/args.hpp"
 #include "apps/frontends/cli/classification_run.hpp"
 #include "apps/frontends/cli/commands.hpp"
 #include "apps/frontends/cli/interrupt.hpp"
 #include "apps/frontends/cli/progress.hpp"
 #include "apps/edges/io/geometry_input.hpp"
+#include "kinematics/scaled_slice.hpp"
 
 namespace cuspidal {
 namespace {
@@ -46,7 +50,7 @@ void parse_L1_range(const std::string& text, ClassificationOptions* opt) {
 
 int run_family(const std::vector<std::string>& argv) {
   FlagSet flags("family");
-  std::string spec, vary, output, threads, timeout, digits, route, plot_path, L1 = "0..inf", progress_flag;
+  std::string spec, vary, output, threads, timeout, digits, route, plot_path, L1 = "0..inf", progress_flag, at_L1;
   bool json = false, resume = false, retry_timeouts = false, no_progress = false;
   flags.text("--geometry", spec, "the base design: preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
   flags.text("--vary", vary, "NAME=FROM..TO:N: N exact values of a2, a3x, a3y, d1, d2, d3 or scale (d1, d2, d3 times it)")
@@ -61,6 +65,7 @@ int run_family(const std::vector<std::string>& argv) {
   flags.text("--digits", digits, "relative width 10^-digits of the critical values' intervals, 1 to 1000", "12");
   flags.text("--route", route, "elimination route: auto, paper or whitney", "auto");
   flags.text("--plot", plot_path, "the map: x = L1, y = the parameter, colour = the count, a .svg or .png file");
+  flags.text("--at-L1", at_L1, "X: the column at L1 = X, exact in the parameter (a2, a3x, a3y or scale)");
   flags.boolean("--json", json, "write the summary as JSON");
   flags.boolean("--no-progress", no_progress, "no progress report (as --progress none)");
   flags.text("--progress", progress_flag, "auto (a bar on a terminal, else a line every 5 s), bar, lines or none",
@@ -85,6 +90,26 @@ int run_family(const std::vector<std::string>& argv) {
   if (retry_timeouts && !resume) throw InputError("--retry-timeouts", "only makes sense with --resume");
   req.retry_timeouts = retry_timeouts;
   if (flags.given("--plot")) check_figure_path(plot_path, "--plot");
+  // The column is checked before any row is computed: a parameter it cannot take is bad input.
+  std::optional<family::ColumnRequest> column;
+  if (flags.given("--at-L1")) {
+    family::ColumnRequest c(req.base);
+    c.parameter = req.vary.parameter;
+    std::string why_not;
+    if (!family::column_variable(c.parameter, &why_not)) throw InputError("--at-L1", "with --vary " + why_not);
+    c.L1 = parse_exact_number(at_L1, "--at-L1");
+    if (c.L1 <= 0) throw InputError("--at-L1", "X must be > 0, got " + at_L1);
+    check_length_ratio(req.base, c.L1, "--at-L1");
+    if (req.vary.members < 2) throw InputError("--vary", "a column needs a range FROM..TO with FROM < TO (N >= 2)");
+    if (c.parameter == family::Parameter::Scale && req.vary.from <= 0)
+      throw InputError("--vary", "a column over scale needs FROM > 0 (the platform scaled by s > 0)");
+    c.from = req.vary.from;
+    c.to = req.vary.to;
+    c.digits = req.classification.digits;
+    c.threads = req.threads;
+    c.route = req.classification.route;
+    column = c;
+  }
   ProgressBar bar(progress_mode(progress_flag, no_progress));
   bar.keep_alive();
   if (bar.enabled())
@@ -102,6 +127,12 @@ int run_family(const std::vector<std::string>& argv) {
     } catch (const batch::RunInputError& e) {
       throw InputError(flag_of(e.which()), e.problem());
     }
+  }
+  if (column && !res.interrupted) {
+    InterruptGuard guard({SIGINT, SIGTERM, SIGHUP});
+    column->stop = guard.stop_flag();
+    res.column = std::make_shared<family::Column>(family::classify_column(*column));
+    res.interrupted = res.interrupted || res.column->c.interrupted;
   }
   bar.clear();
   std::string out;
