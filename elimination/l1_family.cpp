@@ -330,7 +330,10 @@ L1FamilyEquations family_equations(const SliceFamily& family, Route route) {
     std::vector<int> key;
     long skipped = 0;
     for (long c = 1; long(nodes.size()) < M; ++c) {
-      if (skipped > 4L * M) throw FamilyUndecided("slice family in " + family.variable + ": too many special slices");
+      if (skipped > 4L * M)
+        throw FamilyUndecided("slice family in " + family.variable + ": " + std::to_string(skipped) +
+                              " integer slices are special (special lines divided out of Eq. 6, e.g. a base similar "
+                              "to the platform at every member, or a degree in t dropped): no family is built from them");
       const ScaledSlice s = family.integer_slice(c);
       if (c == 1) {
         fam.field = s.field;
