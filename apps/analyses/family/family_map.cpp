@@ -173,7 +173,7 @@ plot::Figure family_map(const Request& req, const Result& res) {
   // The exact column (--at-L1): a strip at L1 = X over the whole range of the parameter, every
   // piece in its count's colour, drawn over the rows and the unclaimed area between them.
   if (res.column && !res.column->intervals.empty()) {
-    const double X = res.column->L1.get_d(), w = width / 200;
+    const double X = res.column->L1.get_d(), w = width / 150;
     plot::Boxes strip_uncertified;
     strip_uncertified.fill = kUncertified;
     strip_uncertified.min_px = 3;
@@ -191,6 +191,14 @@ plot::Figure family_map(const Request& req, const Result& res) {
     }
     for (auto& [count, b] : strip) f.boxes.push_back(std::move(b));
     f.boxes.push_back(std::move(strip_uncertified));
+    // A black frame about the strip, so that it stands out from the rows it crosses.
+    plot::Series frame;
+    frame.legend = "exact column at L1 = " + exact_decimal_or_fraction(res.column->L1) + " (every value decided)";
+    frame.color = {0, 0, 0};
+    frame.width = 1.2;
+    const double y0 = res.column->from.get_d(), y1 = res.column->to.get_d();
+    frame.lines.push_back({{X - w, y0}, {X - w, y1}, {X + w, y1}, {X + w, y0}, {X - w, y0}});
+    f.series.push_back(std::move(frame));
     plot::VerticalMarks mark;
     mark.color = {0, 0, 0};
     mark.at.push_back({X, "exact column, L1 = " + exact_decimal_or_fraction(res.column->L1)});
