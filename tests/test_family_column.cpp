@@ -204,9 +204,22 @@ const family::ColumnInterval* interval_at(const family::Column& col, const mpq_c
 }
 
 // Every critical bracket's ends (and an exact value itself) counted by the engine: the column's
-// counts there. Returns how many engine counts were compared.
+// counts there; and every interval's samples. Returns how many engine counts were compared.
 int check_brackets(const family::Column& col, const Geometry& base, family::Parameter p) {
   int compared = 0;
+  for (const auto& iv : col.intervals) {
+    CHECK(iv.lo <= iv.hi);
+    for (const auto& x : iv.samples) {
+      CAPTURE(x.get_str());
+      CHECK(((iv.lo < x || (iv.lo == x && iv.lo_included)) && (x < iv.hi || (x == iv.hi && iv.hi_included))));
+      if (!iv.certified) continue;
+      const auto e = engine_count(base, p, x, col.L1);
+      REQUIRE(e);
+      CHECK(*e == iv.count);
+      ++compared;
+    }
+  }
+  for (size_t k = 0; k + 1 < col.intervals.size(); ++k) CHECK(col.intervals[k].hi <= col.intervals[k + 1].lo);
   for (const auto& cv : col.critical) {
     CAPTURE(cv.lo.get_str(), cv.hi.get_str(), cv.kinds.front());
     if (cv.lo == cv.hi) {
@@ -302,4 +315,32 @@ TEST_CASE("family column: d1, d2, d3 are refused with the reason, a2, a3x, a3y a
   }
   for (auto p : {family::Parameter::A2, family::Parameter::A3x, family::Parameter::A3y, family::Parameter::Scale})
     CHECK(family::column_variable(p, &why));
+}
+
+TEST_CASE("family column: a column over the platform's scale (u = 1/s, reported in s, increasing) agrees with the "
+          "slice engine on its members", "[family_column]") {
+  const Geometry base = cuspidal_test::geometry(kRationalField);
+  family::ColumnRequest req(base);
+  req.parameter = family::Parameter::Scale;
+  req.from = mpq_class(9, 10);
+  req.to = mpq_class(11, 10);
+  req.L1 = 7;
+  req.threads = 2;
+  const family::Column col = family::classify_column(req);
+  INFO(col.failure);
+  REQUIRE(col.c.proof.proved);
+  REQUIRE_FALSE(col.intervals.empty());
+  CHECK(col.intervals.front().lo == req.from);
+  CHECK(col.intervals.back().hi == req.to);
+  for (size_t k = 0; k + 1 < col.critical.size(); ++k) CHECK(col.critical[k].hi <= col.critical[k + 1].lo);
+  CHECK(check_brackets(col, base, req.parameter) > 0);
+  // Both ends: the engine on the members s = 9/10 and 11/10.
+  for (const mpq_class& s : {req.from, req.to}) {
+    const family::ColumnInterval* iv = interval_at(col, s);
+    REQUIRE(iv);
+    if (!iv->certified) continue;
+    const auto e = engine_count(base, req.parameter, s, req.L1);
+    REQUIRE(e);
+    CHECK(*e == iv->count);
+  }
 }
