@@ -357,7 +357,9 @@ L1FamilyEquations family_equations(const SliceFamily& family, Route route) {
           ++skipped;
           continue;
         }
-        if (key.empty() || key < k) {
+        bool dominates = !key.empty() && k != key;  // every degree at least the reference's, one larger
+        for (size_t i = 0; i < k.size() && dominates; ++i) dominates = i < key.size() && k[i] >= key[i];
+        if (key.empty() || dominates) {
           if (!key.empty()) {
             skipped += long(nodes.size());
             nodes.clear(), curve.clear(), condition.clear(), loci.clear();
