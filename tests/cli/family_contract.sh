@@ -158,5 +158,42 @@ import json,sys
 s=json.load(open(sys.argv[1])); assert s['rows'] == 5 and s['rows_missing'] == 0, s
 assert len(open(sys.argv[2]).read().splitlines()) == 5" "$tmp/i.json" "$out" || { echo "FAIL: resume after SIGINT"; fail=1; }
 
+# Joint limits: each row is `design --limits` alone on its member (timings, threads and the
+# mode-change search aside); rows_without_cusp_inside_limits are the certified rows whose every
+# interval counts 0 inside the box; a resume with other limits, bad limits and --limits with
+# --at-L1 exit 2 naming the flag.
+lim=(--geometry 12,5,0,6,4,2 --vary a2=11..13:3 --L1 2..10 --no-progress --json)
+"$bin" family "${lim[@]}" --limits L2=0.5..3 --output "$tmp/l.jsonl" > "$tmp/l.json" || { echo "FAIL: family --limits"; fail=1; }
+"$bin" family "${lim[@]}" --limits L2=100..200 > "$tmp/l0.json" || { echo "FAIL: family --limits (empty box)"; fail=1; }
+python3 - "$tmp" "$bin" <<'EOF3' || { echo "FAIL: family --limits rows"; fail=1; }
+import json, subprocess, sys
+tmp, bin_ = sys.argv[1], sys.argv[2]
+s = json.load(open(tmp + "/l.json"))
+assert s["limits"] == {"L2": ["0.5", "3"]}, s.get("limits")
+rows = [json.loads(l) for l in open(tmp + "/l.jsonl")]
+assert len(rows) == 3
+for r in rows:
+    g = ",".join(r["geometry"][k] for k in ("a2", "a3x", "a3y", "d1", "d2", "d3"))
+    alone = json.loads(subprocess.run([bin_, "sweep", "--geometry", g, "--from", "2", "--to", "10", "--limits", "L2=0.5..3",
+                                       "--json", "--threads", "2", "--no-progress"], capture_output=True, text=True, check=True).stdout)
+    row = r["design"]
+    for x in (row, alone):
+        for k in ("timings_ms", "threads", "mode_change_within_limits", "command"):
+            x.pop(k, None)
+    assert row == alone, "a row with limits differs from the classification run alone on " + g
+assert s["rows_without_cusp_inside_limits"] == [r["value"] for r in rows if r["certified"] and r["max_count"] == 0]
+e = json.load(open(tmp + "/l0.json"))
+assert e["certified"] and sorted(e["rows_without_cusp_inside_limits"]) == sorted(r["value"] for r in rows)
+EOF3
+refused_limits() {
+  local name=$1
+  shift
+  "$bin" "$@" > /dev/null 2> "$tmp/lerr.txt"; code=$?
+  [ $code -eq 2 ] && grep -q -- "$name" "$tmp/lerr.txt" || { echo "FAIL: $* exited $code: $(cat "$tmp/lerr.txt")"; fail=1; }
+}
+refused_limits --resume family "${lim[@]}" --limits L2=0.6..3 --output "$tmp/l.jsonl" --resume
+refused_limits --limits family "${lim[@]}" --limits L2=3..1
+refused_limits --limits family --geometry 12,5,0,6,4,2 --vary a3y=1..2:3 --limits L2=1..3 --at-L1 5 --no-progress
+
 [ $fail -eq 0 ] && echo "family_contract: all checks passed"
 exit $fail

@@ -238,3 +238,19 @@ def test_batch_design_records_are_design_and_keep_their_range():
     assert Fraction(by["inf"]["design"]["from_text"]) == Fraction(9, 2) and by["inf"]["design"]["to"] == math.inf
     assert "from" in by["bad"]["error"]
     assert by["slice"]["count"] == cuspidal.cusps(geometry, "4")["count"]
+
+
+def test_family_rows_with_limits_count_inside_the_box():
+    """family(limits=) rows: each row's design carries the limits, and its count in every interval is
+    the slice engine's inside the box at a point of it (a member recomputed by cusps(limits=))."""
+    rows = cuspidal.family("12,5,0,6,4,2", ("a2", 11, 13, 2), L1="2..10", limits={"L2": ["0.5", "3"]})
+    assert [r["value"] for r in rows] == ["11", "13"]
+    for r in rows:
+        assert r["design"]["limits"]["L2_text"] == ["0.5", "3"]
+        g = [r["geometry"][k] for k in ("a2", "a3x", "a3y", "d1", "d2", "d3")]
+        for iv in r["design"]["intervals"][:4]:
+            lo, hi = Fraction(iv["L1_low_text"]), Fraction(iv["L1_high_text"])
+            x = lo if lo == hi else (lo + hi) / 2
+            assert cuspidal.cusps(",".join(g), x, limits={"L2": ["0.5", "3"]})["count_within_limits"] == iv["count"]
+    with pytest.raises(ValueError, match="--limits"):
+        cuspidal.family("12,5,0,6,4,2", ("a2", 11, 13, 2), limits={"L2": ["3", "1"]})

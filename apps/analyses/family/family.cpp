@@ -185,11 +185,14 @@ Result run(const Request& req) {
       std::string why = geometry_mismatch(*r, written_geometry(members[i]));
       if (why.empty() && r->error.empty() && (r->L1_from != L1_from || r->L1_to != L1_to))
         why = "L1 in (" + r->L1_from + ", " + r->L1_to + ") there, (" + L1_from + ", " + L1_to + ") here";
+      if (why.empty() && r->error.empty() && r->limits != limits_key(req.classification.limits))
+        why = "joint limits " + (r->limits.empty() ? std::string("none") : r->limits) + " there, " +
+              (req.classification.limits.any() ? limits_key(req.classification.limits) : std::string("none")) + " here";
       if (!why.empty())
         throw batch::RunInputError(batch::RunInput::Resume,
                                    "the output '" + req.output + "' holds the row " + r->vary + " = " + r->value_text +
                                        " of another family (" + why +
-                                       "): resume with the same --geometry and --L1, or write a new output");
+                                       "): resume with the same --geometry, --L1 and --limits, or write a new output");
       rows[i] = *r;
       done[i] = true;
       ++res.already_done;
@@ -230,7 +233,7 @@ Result run(const Request& req) {
       ClassificationOptions o = req.classification;
       o.threads = inner;
       o.progress = nullptr;
-      const Classification c = classify_over_L1(*m.geometry, o, engine_counter(*m.geometry, engine_options));
+      const Classification c = classify_over_L1(*m.geometry, o, counter_for(*m.geometry, engine_options, o.limits));
       if (c.interrupted) return;  // stopped by a signal: no row, the resume computes it
       line = row_line(m, p, &c, o, ms_since(start));
     } catch (const std::bad_alloc&) {

@@ -89,11 +89,16 @@ struct Row {
   std::vector<RowInterval> intervals;
   std::vector<std::pair<std::string, std::string>> max_count_intervals;  // (L1_low, L1_high)
   std::string uncertified_reason;  // why not certified (empty when certified)
+  std::string limits;            // the joint limits the row counted within (limits_key; empty: none)
   // The counts of the intervals in order (-1 for one not certified): the row's sequence.
   std::vector<int> counts() const;
   // The key of the row in an output: parameter and exact value (row_key).
   std::string key() const;
 };
+
+// The joint limits as a row compares them on --resume: "L2=10..30,L3=5..inf" with the bounds as
+// written (empty: none).
+std::string limits_key(const JointLimits& limits);
 
 // "a3y=48/5": the parameter and the exact value, canonical (one key per value however spelled).
 std::string row_key(Parameter p, const mpq_class& value);

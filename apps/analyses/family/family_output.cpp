@@ -8,6 +8,7 @@
 #include "apps/analyses/sweep/sweep.hpp"
 #include "apps/edges/io/geometry_input.hpp"
 #include "apps/edges/io/json.hpp"
+#include "apps/edges/io/limits_input.hpp"
 
 namespace cuspidal {
 namespace family {
@@ -98,6 +99,15 @@ std::string counts_text(const std::vector<int>& counts) {
 }
 
 }  // namespace
+
+std::string limits_key(const JointLimits& limits) {
+  std::string s;
+  for (int i = 0; i < 3; ++i)
+    if (limits.leg[i])
+      s += (s.empty() ? "" : ",") + std::string(JointLimits::kLegs[i]) + "=" + limits.leg[i]->lo_text + ".." +
+           limits.leg[i]->hi_text;
+  return s;
+}
 
 std::string row_key(Parameter p, const mpq_class& value) { return std::string(parameter_name(p)) + "=" + exact_string(value); }
 
@@ -210,6 +220,15 @@ std::optional<Row> parse_row(const std::string& line) {
     r.L1_from = from->text;
     r.L1_to = to->text;
     r.stopped_by_time = stopped->boolean;
+    if (const json::Value* limits = member_of(*design, "limits", json::Value::Object))
+      for (const char* leg : JointLimits::kLegs)
+        if (const json::Value* range = member_of(*limits, leg, json::Value::Array)) {
+          if (range->array.size() != 2 || range->array[0].type != json::Value::String ||
+              range->array[1].type != json::Value::String)
+            return std::nullopt;
+          r.limits += (r.limits.empty() ? "" : ",") + std::string(leg) + "=" + range->array[0].text + ".." +
+                      range->array[1].text;
+        }
     for (const auto& iv : intervals->array) {
       RowInterval ri;
       const json::Value* lo = member_of(iv, "L1_low", json::Value::String);
@@ -255,6 +274,7 @@ struct Summary {
   };
   std::vector<Change> changes;
   std::vector<const Row*> not_certified, errors, special;
+  std::vector<const Row*> without_cusp;  // certified rows with no cusp (inside the limits) for any L1
   long certified = 0;
 };
 
@@ -269,6 +289,7 @@ Summary summarise(const Result& r) {
     if (!row.special.empty()) s.special.push_back(&row);
     if (row.certified) ++s.certified;
     else s.not_certified.push_back(&row);
+    if (row.certified && row.max_count == 0) s.without_cusp.push_back(&row);
     s.max_count = std::max(s.max_count, row.max_count);
     if (previous && previous->counts() != row.counts()) s.changes.push_back({previous, &row});
     previous = &row;
@@ -337,6 +358,15 @@ void write_summary_json(std::string* out, const Request& req, const Result& res)
     w.end_object();
   }
   w.end_array();
+  if (req.classification.limits.any()) {
+    w.key("limits");
+    write_limits(w, req.classification.limits);
+    // The designer's screening question: the members whose robot has no cusp inside its limits
+    // for any L1 of the range (certified rows only).
+    w.key("rows_without_cusp_inside_limits").begin_array();
+    for (const Row* r : s.without_cusp) w.value(r->value_text);
+    w.end_array();
+  }
   w.key("count_changes").begin_array();
   for (const auto& c : s.changes) {
     w.begin_object();
@@ -472,6 +502,12 @@ void write_summary_text(std::string* out, const Request& req, const Result& res)
     t += "\n";
   } else {
     t += "maximum count: none certified\n";
+  }
+  if (req.classification.limits.any()) {
+    t += "joint limits " + req.classification.limits.describe() + ": no cusp inside them for any L1 at";
+    if (s.without_cusp.empty()) t += " no row";
+    for (const Row* r : s.without_cusp) t += (r == s.without_cusp.front() ? " " : ", ") + name + " = " + r->value_text;
+    t += "\n";
   }
   t += "the sequence of counts changes at:";
   if (s.changes.empty()) t += " none";

@@ -50,7 +50,8 @@ void parse_L1_range(const std::string& text, ClassificationOptions* opt) {
 
 int run_family(const std::vector<std::string>& argv) {
   FlagSet flags("family");
-  std::string spec, vary, output, threads, timeout, digits, route, plot_path, L1 = "0..inf", progress_flag, at_L1;
+  std::string spec, vary, output, threads, timeout, digits, route, plot_path, L1 = "0..inf", progress_flag, at_L1,
+      limits;
   bool json = false, resume = false, retry_timeouts = false, no_progress = false;
   flags.text("--geometry", spec, "the base design: preset name, six numbers a2,a3x,a3y,d1,d2,d3 or a JSON file")->required();
   flags.text("--vary", vary, "NAME=FROM..TO:N: N exact values of a2, a3x, a3y, d1, d2, d3 or scale (d1, d2, d3 times it)")
@@ -58,7 +59,8 @@ int run_family(const std::vector<std::string>& argv) {
   flags.text("--output", output, "rows, one JSON line per member, written as each is done (JSON Lines)");
   flags.boolean("--resume", resume, "keep the rows already in --output and compute the others");
   flags.boolean("--retry-timeouts", retry_timeouts, "with --resume: compute again the rows stopped by --timeout");
-  flags.text("--threads", threads, "rows side by side, 1 to 256", "1");
+  flags.text("--threads", threads, "rows side by side, 1 to 256", std::to_string(default_threads()));
+  flags.text("--limits", limits, std::string(kLimitsHelp) + "; every row counts the cusps inside them (not with --at-L1)");
   flags.text("--timeout", timeout, "seconds each row may take before it stops and says what is undecided, 0: no limit",
              "0");
   flags.text("--L1", L1, "the range of L1 of every row, FROM..TO (TO may be inf)", "0..inf");
@@ -80,9 +82,12 @@ int run_family(const std::vector<std::string>& argv) {
   shared.threads = threads;
   shared.route = route;
   shared.timeout = timeout;
+  shared.limits = limits;
+  shared.spec = spec;
   req.classification = classification_options(flags, shared);
   req.threads = req.classification.threads;
   parse_L1_range(L1, &req.classification);
+  classification_range(req.classification, "--limits");  // L1's joint range must leave an interval
   if (flags.given("--output") && output.empty()) throw InputError("--output", "empty file name");
   req.output = output;
   req.resume = resume;
@@ -92,6 +97,9 @@ int run_family(const std::vector<std::string>& argv) {
   if (flags.given("--plot")) check_figure_path(plot_path, "--plot");
   // The column is checked before any row is computed: a parameter it cannot take is bad input.
   std::optional<family::ColumnRequest> column;
+  if (flags.given("--at-L1") && req.classification.limits.any())
+    throw InputError("--limits", "the column (--at-L1) counts every cusp: joint limits apply to the rows only, "
+                                 "run the column without --limits");
   if (flags.given("--at-L1")) {
     family::ColumnRequest c(req.base);
     c.parameter = req.vary.parameter;

@@ -391,7 +391,7 @@ def _vary_spec(vary):
 
 
 def family(geometry, vary, output=None, resume=False, retry_timeouts=False, threads=None, L1=None, digits=None,
-           route=None, timeout=None, plot=None):
+           route=None, timeout=None, plot=None, limits=None):
     """One number of a design over exact values, each member classified over L1 (``cuspidal family``,
     docs/families.md): the rows, one dict per member by increasing value.
 
@@ -400,7 +400,8 @@ def family(geometry, vary, output=None, resume=False, retry_timeouts=False, thre
     (an invalid member) or ``special``, ``certified``, ``max_count``, ``counts`` and ``design`` (what
     ``design()`` returns for that member). ``output`` keeps the rows in that JSON Lines file
     (``resume=True`` continues it); ``L1`` is a range "FROM..TO" (default "0..inf"); ``timeout``
-    is per row; ``plot`` writes the map.
+    is per row; ``plot`` writes the map; ``limits`` (as for ``cusps``) makes every row count the cusps
+    inside the joint limits (docs/limits.md).
     """
     with tempfile.TemporaryDirectory(prefix="cuspidal-") as tmp:
         dst = os.fspath(output) if output is not None else os.path.join(tmp, "rows.jsonl")
@@ -410,6 +411,7 @@ def family(geometry, vary, output=None, resume=False, retry_timeouts=False, thre
             argv += ["--plot", _text(plot, "plot")]
         if L1 is not None:
             argv += ["--L1", _text(L1, "L1")]
+        argv += list(_limits_args(limits))
         summary = json.loads(run(*argv, *_options(resume=resume, retry_timeouts=retry_timeouts, threads=threads,
                                                   digits=digits, route=route, timeout=timeout, no_progress=True)))
         wanted = {r["value"] for r in summary["row_summaries"]}
