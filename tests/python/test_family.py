@@ -40,3 +40,18 @@ def test_family_bad_tuple():
         cuspidal.family("zein2006", ("b7", 1, 2, 3))
     with pytest.raises(TypeError, match="vary"):
         cuspidal.family("zein2006", 3)
+
+
+def test_family_progress_is_called_as_rows_are_done_and_ends_at_the_total():
+    calls = []
+    rows = cuspidal.family([12, 6, 8, 6, 5, 5], ("a2", 11, 13, 5), threads=1, progress=lambda d, t: calls.append((d, t)))
+    assert len(rows) == 5
+    assert calls[-1] == (5, 5) and all(t == 5 for _, t in calls)
+    assert [d for d, _ in calls] == sorted(d for d, _ in calls)  # never goes back
+    with pytest.raises(TypeError, match="progress"):
+        cuspidal.family([12, 6, 8, 6, 5, 5], ("a2", 11, 13, 2), progress=5)
+
+    def fails(done, total):
+        raise RuntimeError("from the callback")
+    with pytest.raises(RuntimeError, match="from the callback"):
+        cuspidal.family([12, 6, 8, 6, 5, 5], ("a2", 11, 13, 2), progress=fails)

@@ -390,8 +390,27 @@ def _vary_spec(vary):
     return f"{name}={_number_text(start, 'vary')}..{_number_text(stop, 'vary')}:{_int_text(members, 'vary')}"
 
 
+def _watch_rows(path, total, progress, stop, failure):
+    """Calls progress(done, total) from a helper thread as rows reach the output file (each row is
+    one line, appended whole when done); keeps the callback's first exception in failure."""
+    last = -1
+    while not stop.wait(0.25):
+        try:
+            with open(path, encoding="utf-8") as f:
+                done = sum(1 for line in f if line.endswith("\n"))
+        except OSError:
+            continue
+        if done != last:
+            last = done
+            try:
+                progress(min(done, total), total)
+            except BaseException as exc:  # reported to the caller after the run
+                failure.append(exc)
+                return
+
+
 def family(geometry, vary, output=None, resume=False, retry_timeouts=False, threads=None, L1=None, digits=None,
-           route=None, timeout=None, plot=None, limits=None):
+           route=None, timeout=None, plot=None, limits=None, progress=None):
     """One number of a design over exact values, each member classified over L1 (``cuspidal family``,
     docs/families.md): the rows, one dict per member by increasing value.
 
@@ -401,7 +420,9 @@ def family(geometry, vary, output=None, resume=False, retry_timeouts=False, thre
     ``design()`` returns for that member). ``output`` keeps the rows in that JSON Lines file
     (``resume=True`` continues it); ``L1`` is a range "FROM..TO" (default "0..inf"); ``timeout``
     is per row; ``plot`` writes the map; ``limits`` (as for ``cusps``) makes every row count the cusps
-    inside the joint limits (docs/limits.md).
+    inside the joint limits (docs/limits.md). ``progress(done, total)``, when given, is called as rows
+    are done (from a helper thread while the family runs, a last time with the final count from the
+    calling thread); an exception it raises is raised after the run.
     """
     with tempfile.TemporaryDirectory(prefix="cuspidal-") as tmp:
         dst = os.fspath(output) if output is not None else os.path.join(tmp, "rows.jsonl")
@@ -412,8 +433,26 @@ def family(geometry, vary, output=None, resume=False, retry_timeouts=False, thre
         if L1 is not None:
             argv += ["--L1", _text(L1, "L1")]
         argv += list(_limits_args(limits))
-        summary = json.loads(run(*argv, *_options(resume=resume, retry_timeouts=retry_timeouts, threads=threads,
-                                                  digits=digits, route=route, timeout=timeout, no_progress=True)))
+        options = _options(resume=resume, retry_timeouts=retry_timeouts, threads=threads, digits=digits, route=route,
+                           timeout=timeout, no_progress=True)
+        if progress is None:
+            summary = json.loads(run(*argv, *options))
+        else:
+            if not callable(progress):
+                raise TypeError(f"progress: expected a callable progress(done, total), got {type(progress).__name__}")
+            import threading
+            total = int(_vary_spec(vary).rsplit(":", 1)[1]) if ":" in _vary_spec(vary) else 1
+            stop, failure = threading.Event(), []
+            watcher = threading.Thread(target=_watch_rows, args=(dst, total, progress, stop, failure), daemon=True)
+            watcher.start()
+            try:
+                summary = json.loads(run(*argv, *options))
+            finally:
+                stop.set()
+                watcher.join()
+            if failure:
+                raise failure[0]
+            progress(summary["rows"], summary["members"])
         wanted = {r["value"] for r in summary["row_summaries"]}
         name = summary["vary"]["name"]
         with open(dst, encoding="utf-8") as f:
