@@ -70,7 +70,7 @@ for l in lines:
     by_key[key] = l
 if len(lines) != 10: no(f"{len(lines)} lines, expected 10 (3 designs, 2 slices, 5 bad records)")
 def strip(d):
-    d = dict(d); d.pop("timings_ms", None); return d
+    d = dict(d); d.pop("timings_ms", None); d.pop("threads", None); return d  # run details
 def command(r):
     geometry = ",".join(r[k] for k in ("a2", "a3x", "a3y", "d1", "d2", "d3"))
     if "from" in r:

@@ -65,7 +65,7 @@ def run(args):
     return json.loads(subprocess.run([bin] + args + ["--json", "--no-progress"], check=True,
                                      capture_output=True, text=True).stdout)
 def strip(d):
-    d = dict(d); d.pop("timings_ms", None); return d
+    d = dict(d); d.pop("timings_ms", None); d.pop("threads", None); return d  # run details
 seen, bad = set(), 0
 for l in lines:
     r = recs[l["line"] - 1]
