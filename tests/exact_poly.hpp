@@ -3,6 +3,7 @@
 // Q are coefficient vectors (lowest first, no trailing zeros; the zero polynomial is empty);
 // over K = Q(w), w^2 = D, each coefficient is a pair a + w b.
 #pragma once
+#include <flint/fmpz_poly.h>
 #include <gmpxx.h>
 
 #include <stdexcept>
@@ -250,6 +251,36 @@ inline int kmultiplicity(const KPoly& y, KPoly x, const mpz_class& D) {
     ++m;
     x = std::move(q);
   }
+}
+
+// Divides out of n every factor it shares with m, as often as it goes; what is left.
+inline cuspidal::ZPoly strip_common(cuspidal::ZPoly n, const cuspidal::ZPoly& m) {
+  for (;;) {
+    cuspidal::ZPoly g;
+    fmpz_poly_gcd(g.get(), n.get(), m.get());
+    if (g.degree() <= 0) return n;
+    cuspidal::ZPoly q;
+    if (!n.divisible_by(g, &q)) throw std::logic_error("strip_common: a gcd that does not divide");
+    n = q;
+  }
+}
+
+// The norm of a polynomial over K given as a KPoly with rational coefficients, made integral and
+// primitive.
+inline cuspidal::ZPoly integral_norm(const KPoly& p, const mpz_class& D) {
+  const KPoly n = kmul(p, kconj(p), D);
+  mpz_class den = 1;
+  for (const auto& c : n) {
+    if (c.b != 0) throw std::logic_error("integral_norm: a norm with an irrational coefficient");
+    den = lcm(den, c.a.get_den());
+  }
+  cuspidal::ZPoly out;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const mpq_class v = n[i].a * mpq_class(den);
+    out.set_coeff(long(i), v.get_num());
+  }
+  fmpz_poly_primitive_part(out.get(), out.get());
+  return out;
 }
 
 }  // namespace exact_test

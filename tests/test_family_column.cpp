@@ -63,32 +63,6 @@ ZwPoly Q_at(const ZwPoly2& Q, const mpq_class& c) {
   return out;
 }
 
-ZPoly strip_common(ZPoly n, const ZPoly& m) {
-  for (;;) {
-    ZPoly g;
-    fmpz_poly_gcd(g.get(), n.get(), m.get());
-    if (g.degree() <= 0) return n;
-    ZPoly q;
-    REQUIRE(n.divisible_by(g, &q));
-    n = q;
-  }
-}
-
-ZPoly integral_norm(const KPoly& p, const mpz_class& D) {
-  const KPoly n = kmul(p, kconj(p), D);
-  mpz_class den = 1;
-  for (const auto& c : n) {
-    REQUIRE(c.b == 0);
-    den = lcm(den, c.a.get_den());
-  }
-  ZPoly out;
-  for (size_t i = 0; i < n.size(); ++i) {
-    const mpq_class v = n[i].a * mpq_class(den);
-    out.set_coeff(long(i), v.get_num());
-  }
-  fmpz_poly_primitive_part(out.get(), out.get());
-  return out;
-}
 
 // The member at a value of the parameter, from its six numbers.
 Geometry member(const std::array<std::string, 6>& base, DesignVariable v, const mpq_class& value) {

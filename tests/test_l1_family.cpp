@@ -131,34 +131,6 @@ ZPoly primitive_part(const ZPoly& f) {
   return p;
 }
 
-// Divides out of n every factor it shares with m, as often as it goes; what is left.
-ZPoly strip_common(ZPoly n, const ZPoly& m) {
-  for (;;) {
-    ZPoly g;
-    fmpz_poly_gcd(g.get(), n.get(), m.get());
-    if (g.degree() <= 0) return n;
-    ZPoly q;
-    REQUIRE(n.divisible_by(g, &q));
-    n = q;
-  }
-}
-
-// The norm of a polynomial over K given as a KPoly with rational coefficients, made integral.
-ZPoly integral_norm(const KPoly& p, const mpz_class& D) {
-  const KPoly n = kmul(p, kconj(p), D);
-  mpz_class den = 1;
-  for (const auto& c : n) {
-    REQUIRE(c.b == 0);
-    den = lcm(den, c.a.get_den());
-  }
-  ZPoly out;
-  for (size_t i = 0; i < n.size(); ++i) {
-    const mpq_class v = n[i].a * mpq_class(den);
-    out.set_coeff(long(i), v.get_num());
-  }
-  return primitive_part(out);
-}
-
 }  // namespace
 
 TEST_CASE("l1 family: the equations at an integer L1 are the slice's own, inside and beyond the interpolated slices",
