@@ -186,4 +186,22 @@ python3 -c "import json,sys; o=json.load(open(sys.argv[1])); assert o['limits'] 
   || { echo "FAIL: the geometry file's limits were not used"; fail=1; }
 "$bin" sweep --geometry "$tmp/g.json" --from 1 --to 4 --method sample >/dev/null 2>"$tmp/e"; rc=$?
 [ $rc -eq 2 ] && grep -q -- "--limits" "$tmp/e" || { echo "FAIL: sample with the file's limits: exit $rc"; fail=1; }
+# design --csv: one row per interval, the same ends, counts and certificates as the JSON (the
+# decimal column equal to the exact one as numbers); --json with --csv exits 2 naming --csv.
+"$bin" design --geometry 12,6,8,6,5,5 --csv --threads 2 > "$tmp/d.csv" || { echo "FAIL: design --csv"; fail=1; }
+"$bin" design --geometry 12,6,8,6,5,5 --json --threads 2 > "$tmp/d.json" || { echo "FAIL: design --json"; fail=1; }
+python3 - "$tmp/d.csv" "$tmp/d.json" <<'EOF2' || { echo "FAIL: design --csv against --json"; fail=1; }
+import csv, json, sys
+from fractions import Fraction
+rows = list(csv.DictReader(open(sys.argv[1])))
+ivs = json.load(open(sys.argv[2]))["intervals"]
+assert len(rows) == len(ivs) > 3, (len(rows), len(ivs))
+for r, iv in zip(rows, ivs):
+    assert r["L1_low_exact"] == iv["L1_low"] and r["L1_high_exact"] == iv["L1_high"], (r, iv)
+    assert abs(float(r["L1_low"]) - float(Fraction(iv["L1_low"]))) <= 1e-12 * max(1, float(Fraction(iv["L1_low"])))
+    assert r["L1_low_included"] == str(iv["L1_low_included"]).lower() and r["certified"] == str(iv["certified"]).lower()
+    assert (r["count"] == str(iv["count"])) if iv["certified"] else r["count"] == ""
+EOF2
+"$bin" design --geometry 12,6,8,6,5,5 --csv --json > /dev/null 2> "$tmp/e"; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--csv" "$tmp/e" || { echo "FAIL: --csv with --json: exit $rc"; fail=1; }
 exit $fail

@@ -55,7 +55,7 @@ EOF
 python3 - "$tmp/a.csv" <<'EOF' || { echo "FAIL: CSV contract"; fail=1; }
 import csv, sys
 rows = list(csv.reader(open(sys.argv[1])))
-assert rows[0] == ["L1", "count", "certified"], rows[0]
+assert rows[0] == ["L1", "count", "certified", "L1_exact"], rows[0]
 assert [r[0] for r in rows[1:]] == ["2", "2.4", "2.8"], rows
 assert [r[1] for r in rows[1:]] == ["2", "4", "4"] and all(r[2] == "true" for r in rows[1:]), rows
 EOF

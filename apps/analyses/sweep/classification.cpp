@@ -712,6 +712,7 @@ std::string transition_kind(const ClassTransition& t, const CriticalValue& c) {
 // With joint limits, a transition's category (JSON transition_kind): a cusp entering or leaving
 // the joint range (a limit:L2/L3 polynomial vanishes there), else cusps born or dying together
 // (the discriminant), else another event (a seam, a locus).
+
 std::string transition_category(const ClassTransition& t, const CriticalValue& c) {
   const int d = t.count_above - t.count_below;
   for (const auto& k : c.kinds)
@@ -944,6 +945,20 @@ std::vector<mpq_class> slices_with_cusps_inside(const Classification& c) {
 }
 
 bool certified_no_cusp_inside(const Classification& c) { return c.certified && c.failure.empty() && c.within.empty(); }
+
+void write_classification_csv(std::string* out, const Classification& c) {
+  std::string s =
+      "L1_low,L1_high,L1_low_exact,L1_high_exact,L1_low_included,L1_high_included,count,certified,"
+      "undecided_critical_values\n";
+  const auto decimal = [](const std::optional<mpq_class>& x) { return x ? csv_decimal(*x) : std::string("inf"); };
+  for (const auto& iv : c.intervals) {
+    s += decimal(iv.lo) + "," + decimal(iv.hi) + "," + number(iv.lo) + "," + upper_text(iv.hi) + "," +
+         (iv.lo_included ? "true" : "false") + "," +
+         (iv.hi_included ? "true" : "false") + "," + (iv.certified ? std::to_string(iv.count) : std::string()) + "," +
+         (iv.certified ? "true" : "false") + "," + std::to_string(iv.undecided.size()) + "\n";
+  }
+  *out = s;
+}
 
 void write_classification_text(std::string* out, const Classification& c, const Geometry& g) {
   (void)g;

@@ -205,5 +205,11 @@ void write_classification_json(std::string* out, const Classification& c, const 
 std::vector<mpq_class> slices_with_cusps_inside(const Classification& c);
 bool certified_no_cusp_inside(const Classification& c);
 void write_classification_text(std::string* out, const Classification& c, const Geometry& g);
+// `design --csv`: one row per interval of L1: L1_low,L1_high (decimals, 17 significant digits at
+// most, "inf" for an infinite end), L1_low_exact,L1_high_exact (the exact ends: a decimal or p/q),
+// L1_low_included,L1_high_included,count (empty when not certified),certified,
+// undecided_critical_values (inside it, whose own count is not decided). The transitions and the
+// reasons are in the JSON.
+void write_classification_csv(std::string* out, const Classification& c);
 
 }  // namespace cuspidal

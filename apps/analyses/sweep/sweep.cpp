@@ -763,6 +763,14 @@ std::vector<std::string> result_notes(const State& st, SampleStore& store, bool 
 
 std::string sweep_number(const mpq_class& x) { return exact_decimal_or_fraction(x); }
 
+std::string csv_decimal(const mpq_class& x) {
+  const std::string exact = sweep_number(x);
+  if (exact.find('/') == std::string::npos) return exact;
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x.get_d());
+  return buf;
+}
+
 SliceCounter engine_counter(const Geometry& g, const CuspOptions& options) {
   return [g, options](const mpq_class& L1) {
     const CuspReport r = compute_cusps(g, L1, exact_string(L1), options);

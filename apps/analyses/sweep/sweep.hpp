@@ -165,5 +165,8 @@ SweepResult sweep(const SweepRequest& request, const SliceCounter& counter, cons
 
 // Exact string of an L1 value: terminating decimal when possible, else p/q.
 std::string sweep_number(const mpq_class& x);
+// A CSV cell for a plotting tool: the exact decimal when x has one (sweep_number), else x rounded
+// to 17 significant digits (the exact text goes in a column of its own).
+std::string csv_decimal(const mpq_class& x);
 
 }  // namespace cuspidal

@@ -140,28 +140,31 @@ void write_sweep_json(std::string* out, const SweepResult& r, const SweepOutputI
 
 void write_sweep_csv(std::string* out, const SweepResult& r) {
   std::ostringstream o;
-  o << "L1,count,certified\n";
+  o << "L1,count,certified,L1_exact\n";
   for (const auto& s : r.slices)
-    if (s.done) o << sweep_number(s.L1) << "," << s.point.count << "," << (s.point.certified ? "true" : "false") << "\n";
+    if (s.done)
+      o << csv_decimal(s.L1) << "," << s.point.count << "," << (s.point.certified ? "true" : "false") << ","
+        << sweep_number(s.L1) << "\n";
   if (r.interrupted) o << "# interrupted: true\n";
   *out = o.str();
 }
 
 void write_sweep_transitions_csv(std::string* out, const SweepResult& r) {
   std::ostringstream o;
-  o << "L1_low,L1_high,count_below,count_above,certified,located,method\n";
+  o << "L1_low,L1_high,count_below,count_above,certified,located,method,L1_low_exact,L1_high_exact\n";
   for (const auto& t : r.transitions)
-    o << sweep_number(t.lo) << "," << sweep_number(t.hi) << "," << t.count_below << "," << t.count_above << ","
-      << (t.certified ? "true" : "false") << "," << (t.located ? "true" : "false") << "," << t.method << "\n";
+    o << csv_decimal(t.lo) << "," << csv_decimal(t.hi) << "," << t.count_below << "," << t.count_above << ","
+      << (t.certified ? "true" : "false") << "," << (t.located ? "true" : "false") << "," << t.method << ","
+      << sweep_number(t.lo) << "," << sweep_number(t.hi) << "\n";
   *out = o.str();
 }
 
 void write_sweep_intervals_csv(std::string* out, const SweepResult& r) {
   std::ostringstream o;
-  o << "L1_low,L1_high,count,certified,samples,method\n";
+  o << "L1_low,L1_high,count,certified,samples,method,L1_low_exact,L1_high_exact\n";
   for (const auto& iv : r.intervals)
-    o << sweep_number(iv.lo) << "," << sweep_number(iv.hi) << "," << iv.count << "," << (iv.certified ? "true" : "false")
-      << "," << iv.samples << "," << iv.method << "\n";
+    o << csv_decimal(iv.lo) << "," << csv_decimal(iv.hi) << "," << iv.count << "," << (iv.certified ? "true" : "false")
+      << "," << iv.samples << "," << iv.method << "," << sweep_number(iv.lo) << "," << sweep_number(iv.hi) << "\n";
   *out = o.str();
 }
 

@@ -70,8 +70,10 @@ int run_classification(const Geometry& g, ClassificationOptions opt, const Class
       w.key("mode_change_within_limits");
       write_mode_change_json(w, *verdict);
     });
+  else if (run.csv)
+    write_classification_csv(&out, c);
   else write_classification_text(&out, c, g);
-  if (!run.json && verdict) out += mode_change_text(*verdict);
+  if (!run.json && !run.csv && verdict) out += mode_change_text(*verdict);
   std::cout << out << std::flush;
   if (!run.plot_path.empty()) {
     std::string why;

@@ -23,6 +23,7 @@ struct ClassificationRun {
   std::string command;  // "design" or "sweep": the JSON's "command" and the messages' prefix
   std::string spec;     // --geometry as given: the chart's title
   bool json = false;
+  bool csv = false;  // the intervals as CSV (write_classification_csv) instead of the text
   std::string plot_path;  // empty: no chart
   std::string export_path;  // empty: no export (design --export: the exact polynomials)
   std::string command_line; // for the export's header

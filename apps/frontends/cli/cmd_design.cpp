@@ -24,11 +24,13 @@ int run_design(const std::vector<std::string>& argv) {
   flags.text("--export", run.export_path,
              "write Q(t1, L1), the loci and the critical polynomials exactly to FILE (.json, .py, .mpl or .m)");
   flags.boolean("--json", run.json, "write the result as JSON");
+  flags.boolean("--csv", run.csv, "write the intervals of L1 as CSV (decimal and exact ends, the count, certified)");
   flags.boolean("--at-events", shared.at_events, "also the count at each critical value (certified only at rational ones)");
   flags.boolean("--no-progress", run.no_progress, "no progress report (as --progress none)");
   flags.text("--progress", run.progress_flag, "auto (a bar on a terminal, else a line every 5 s), bar, lines or none",
              "auto");
   if (!flags.parse_args(argv)) return kExitOk;
+  if (run.json && run.csv) throw InputError("--csv", "give either --json or --csv, not both");
   const Geometry g = resolve_geometry(spec, "--geometry");
   shared.spec = spec;
   const ClassificationOptions opt = classification_options(flags, shared);

@@ -133,6 +133,7 @@ int run_sweep(const std::vector<std::string>& argv) {
     run.command = "sweep";
     run.spec = spec;
     run.json = json;
+    run.csv = csv;
     run.plot_path = plot_path;
     run.progress_flag = progress_flag;
     run.no_progress = no_progress;
