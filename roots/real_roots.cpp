@@ -49,24 +49,60 @@ long floor_log10(const mpq_class& x) {
   return e;
 }
 
-// Square-free parts of f, with its factor x (the root 0) removed.
-ZPoly squarefree_without_zero(const ZPoly& f) {
+// f without its factor x^k (the root 0); 0 when nothing of positive degree is left.
+ZPoly without_zero(const ZPoly& f) {
   ZPoly g = f;
   while (!g.is_zero() && g.degree() > 0 && g.coeff(0) == 0) {
     ZPoly q;
     fmpz_poly_shift_right(q.get(), g.get(), 1);
     g = q;
   }
-  if (g.degree() <= 0) return ZPoly();
+  return g.degree() <= 0 ? ZPoly() : g;
+}
+
+// The square-free decomposition of f without the root 0, as pairwise coprime square-free
+// polynomials (primitive, positive leading coefficients) whose product has the roots of f but 0.
+// One gcd does it when the repeated part is square-free, the case of the critical norms (a
+// discriminant's norm g = s1 s2^2): h = gcd(g, g') = s2 s3^2 s4^3 ... is then s2, and g / h^2 = s1;
+// FLINT's complete decomposition (Yun's, several more gcds of the same size) only otherwise.
+std::vector<ZPoly> squarefree_factors_without_zero(const ZPoly& f) {
+  ZPoly g = without_zero(f);
+  std::vector<ZPoly> out;
+  if (g.degree() <= 0) return out;
+  fmpz_poly_primitive_part(g.get(), g.get());
+  ZPoly h;
+  const ZPoly dg = g.derivative();
+  fmpz_poly_gcd(h.get(), g.get(), dg.get());
+  fmpz_poly_primitive_part(h.get(), h.get());
+  if (h.degree() <= 0) {
+    out.push_back(std::move(g));
+    return out;
+  }
+  ZPoly simple;
+  if (fmpz_poly_is_squarefree(h.get()) && fmpz_poly_divides(simple.get(), g.get(), (h * h).get())) {
+    fmpz_poly_primitive_part(simple.get(), simple.get());
+    if (simple.degree() > 0) out.push_back(std::move(simple));
+    out.push_back(std::move(h));
+    return out;
+  }
   FmpzPolyFactor fac;
   fmpz_poly_factor_squarefree(fac.get(), g.get());
-  ZPoly out;
-  out.set_coeff(0, 1);
   for (slong i = 0; i < fac.get()->num; ++i) {
     ZPoly p;
     fmpz_poly_set(p.get(), fac.get()->p + i);
-    out = out * p;
+    fmpz_poly_primitive_part(p.get(), p.get());
+    if (p.degree() > 0) out.push_back(std::move(p));
   }
+  return out;
+}
+
+// The square-free part of f, with its factor x (the root 0) removed.
+ZPoly squarefree_without_zero(const ZPoly& f) {
+  const std::vector<ZPoly> parts = squarefree_factors_without_zero(f);
+  if (parts.empty()) return ZPoly();
+  ZPoly out;
+  out.set_coeff(0, 1);
+  for (const ZPoly& p : parts) out = out * p;
   fmpz_poly_primitive_part(out.get(), out.get());
   return out;
 }
@@ -82,7 +118,9 @@ struct Element {
   std::set<int> of;
 };
 
-// Square-free, pairwise coprime polynomials with the same roots as the inputs.
+// Square-free, pairwise coprime polynomials with the same roots as the inputs: one element per
+// set S of inputs, the product of the irreducible factors that divide exactly the inputs in S
+// (each input's square-free part, refined by gcds against the elements so far, in input order).
 std::vector<Element> coprime_basis(const std::vector<ZPoly>& polys) {
   std::vector<Element> basis;
   for (size_t i = 0; i < polys.size(); ++i) {
@@ -107,6 +145,91 @@ std::vector<Element> coprime_basis(const std::vector<ZPoly>& polys) {
     basis = std::move(next);
   }
   return basis;
+}
+
+// The same basis as coprime_basis, each element also as a product of smaller pairwise coprime
+// square-free pieces, isolated one by one (the cost of Arb's complex root finder grows much
+// faster than the degree). The pieces come for free: the square-free decomposition of each
+// input is kept apart instead of multiplied (a discriminant's norm has squared factors), and
+// each piece is refined by gcds against the pieces so far. The elements are the products of the
+// pieces with the same set of inputs, in coprime_basis's order.
+struct PieceBasis {
+  std::vector<Element> elements;
+  std::vector<ZPoly> pieces;
+  std::vector<size_t> element_of;  // per piece
+};
+
+// decomposed[i]: the square-free decomposition of input i (squarefree_factors_without_zero).
+PieceBasis coprime_pieces(const std::vector<std::vector<ZPoly>>& decomposed) {
+  std::vector<Element> fine;
+  for (size_t i = 0; i < decomposed.size(); ++i) {
+    const size_t before = fine.size();  // the pieces of earlier inputs (later ones are coprime to f below)
+    for (ZPoly f : decomposed[i]) {
+      std::vector<Element> split;
+      for (size_t k = 0; k < before && f.degree() > 0; ++k) {
+        Element& b = fine[k];
+        if (b.f.degree() <= 0) continue;
+        ZPoly g;
+        fmpz_poly_gcd(g.get(), f.get(), b.f.get());
+        if (g.degree() <= 0) continue;
+        Element common{g, b.of};
+        common.of.insert(int(i));
+        b.f = exact_quotient(b.f, g);
+        f = exact_quotient(f, g);
+        split.push_back(std::move(common));
+      }
+      for (auto& c : split) fine.push_back(std::move(c));
+      if (f.degree() > 0) fine.push_back(Element{f, {int(i)}});
+    }
+  }
+  PieceBasis out;
+  std::vector<std::set<int>> sets;  // of the pieces left
+  for (auto& e : fine)
+    if (e.f.degree() > 0) {
+      sets.push_back(e.of);
+      out.pieces.push_back(std::move(e.f));
+    }
+  // coprime_basis's order of the sets: after input i, each element S of the list becomes S
+  // (factors not dividing input i) then S + {i} (those dividing it), each when it has factors,
+  // then {i} (input i's factors new to the basis). A set at stage i is a final set cut to [0, i].
+  auto cut = [](const std::set<int>& s, int i) {
+    std::set<int> c;
+    for (int j : s)
+      if (j <= i) c.insert(j);
+    return c;
+  };
+  std::vector<std::set<int>> order;
+  for (int i = 0; i < int(decomposed.size()); ++i) {
+    std::set<std::set<int>> present;
+    for (const auto& s : sets) {
+      std::set<int> c = cut(s, i);
+      if (!c.empty()) present.insert(std::move(c));
+    }
+    std::vector<std::set<int>> next;
+    for (const auto& s : order) {
+      if (present.count(s)) next.push_back(s);
+      std::set<int> with = s;
+      with.insert(i);
+      if (present.count(with)) next.push_back(with);
+    }
+    if (present.count({i})) next.push_back({i});
+    order = std::move(next);
+  }
+  // Each element: the product of its pieces (primitive with positive leading coefficients, as
+  // coprime_basis's gcds and exact quotients are, so the very same polynomial).
+  out.element_of.resize(out.pieces.size());
+  for (const auto& s : order) {
+    Element e;
+    e.of = s;
+    e.f.set_coeff(0, 1);
+    for (size_t p = 0; p < sets.size(); ++p)
+      if (sets[p] == s) {
+        e.f = e.f * out.pieces[p];
+        out.element_of[p] = out.elements.size();
+      }
+    out.elements.push_back(std::move(e));
+  }
+  return out;
 }
 
 struct Interval {
@@ -262,6 +385,51 @@ bool isolate_positive(const ZPoly& f, slong prec, std::vector<Interval>* out, in
   return true;
 }
 
+// An isolation at the start precision done ahead of the basis.
+struct Ahead {
+  ZPoly f;
+  std::vector<Interval> roots;
+  bool isolated = false;  // isolate_positive's answer: false, more precision needed
+};
+
+// The inputs' square-free decompositions, with the time of the largest one put to use: while one
+// thread decomposes the largest input (a discriminant's norm: one gcd of degree ~700 with
+// 12k-bit coefficients, most of the basis's time), another decomposes the others, forms their
+// coprime pieces alone, and isolates those at the start precision into *ahead, until the largest
+// is done. The pieces of the whole basis that are among them (the largest input shares little)
+// are then not isolated again. What is computed does not depend on the schedule: the same
+// polynomial at the same precision has the same isolation.
+std::vector<std::vector<ZPoly>> decompose_and_isolate_ahead(const std::vector<ZPoly>& polys, int threads,
+                                                            slong prec, std::vector<Ahead>* ahead) {
+  std::vector<std::vector<ZPoly>> decomposed(polys.size());
+  size_t largest = 0;
+  for (size_t i = 1; i < polys.size(); ++i)
+    if (polys[i].degree() > polys[largest].degree()) largest = i;
+  std::atomic<bool> largest_done{false};
+  parallel_for(std::min(threads, 2), polys.empty() ? 0 : 2, [&](size_t item) {
+    if (item == 0) {
+      decomposed[largest] = squarefree_factors_without_zero(polys[largest]);
+      largest_done = true;
+      return;
+    }
+    std::vector<std::vector<ZPoly>> others(polys.size());
+    for (size_t i = 0; i < polys.size(); ++i)
+      if (i != largest) others[i] = decomposed[i] = squarefree_factors_without_zero(polys[i]);
+    if (threads < 2) return;
+    std::vector<ZPoly> pieces = coprime_pieces(others).pieces;
+    std::sort(pieces.begin(), pieces.end(), [](const ZPoly& x, const ZPoly& y) { return x.degree() > y.degree(); });
+    for (ZPoly& f : pieces) {
+      if (largest_done) break;
+      stop_point();
+      Ahead a;
+      a.isolated = isolate_positive(f, prec, &a.roots, -1);
+      a.f = std::move(f);
+      ahead->push_back(std::move(a));
+    }
+  });
+  return decomposed;
+}
+
 }  // namespace
 
 mpq_class shortest_decimal_between(const mpq_class& lo, const mpq_class& hi) {
@@ -284,51 +452,81 @@ mpq_class shortest_decimal_above(const mpq_class& x) {
 }
 
 PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, int threads,
-                                  const std::function<void(int done, int total)>& progress) {
+                                  const std::function<void(int done, int total)>& progress, RootRoute route) {
   std::mutex progress_lock;
   std::atomic<int> isolated{0};
   PositiveRoots out;
-  const std::vector<Element> basis = coprime_basis(polys);
-  std::vector<slong> prec(basis.size(), precision::bits_for_digits(digits, 16));
-  std::vector<std::vector<Interval>> per(basis.size());
-  std::vector<char> redo(basis.size(), 1);  // char: written by worker threads
-  // Why an element could not be isolated (the precision cap), written by its own thread.
-  std::vector<std::string> undecided(basis.size());
+  // The units isolated one by one: the pieces of the basis elements, or the elements themselves.
+  PieceBasis pb;
+  const slong start_prec = precision::bits_for_digits(digits, 16);
+  // Isolations at the start precision done ahead, by polynomial (see decompose_and_isolate_ahead).
+  std::vector<Ahead> ahead;
+  if (route == RootRoute::Pieces) {
+    pb = coprime_pieces(decompose_and_isolate_ahead(polys, threads, start_prec, &ahead));
+  } else {
+    pb.elements = coprime_basis(polys);
+    for (size_t e = 0; e < pb.elements.size(); ++e) {
+      pb.pieces.push_back(pb.elements[e].f);
+      pb.element_of.push_back(e);
+    }
+  }
+  const std::vector<Element>& basis = pb.elements;
+  const std::vector<ZPoly>& unit = pb.pieces;
+  std::vector<slong> prec(unit.size(), start_prec);
+  std::vector<std::vector<Interval>> per(unit.size());
+  std::vector<char> redo(unit.size(), 1);  // char: written by worker threads
+  // Why a unit could not be isolated (the precision cap), written by its own thread.
+  std::vector<std::string> undecided(unit.size());
+  // Messages name the basis element's degree (whatever the route).
+  auto element_degree = [&](size_t u) { return std::to_string(basis[pb.element_of[u]].f.degree()); };
   auto finish = [&] {
     for (const auto& e : basis) {
       out.basis.push_back(e.f);
       out.basis_of.emplace_back(e.of.begin(), e.of.end());
     }
     for (slong p : prec) out.max_prec = std::max<long>(out.max_prec, p);
+    out.isolated = unit;
     return out;
   };
   for (int round = 0;; ++round) {
-    // The elements to (re)isolate, largest first, over the threads.
+    // The units to (re)isolate, largest first, over the threads.
     std::vector<size_t> todo;
-    for (size_t b = 0; b < basis.size(); ++b)
-      if (redo[b]) todo.push_back(b);
-    std::sort(todo.begin(), todo.end(),
-              [&](size_t x, size_t y) { return basis[x].f.degree() > basis[y].f.degree(); });
-    auto isolate_one = [&](size_t b) {
+    for (size_t u = 0; u < unit.size(); ++u)
+      if (redo[u]) todo.push_back(u);
+    std::sort(todo.begin(), todo.end(), [&](size_t x, size_t y) { return unit[x].degree() > unit[y].degree(); });
+    auto isolate_one = [&](size_t u) {
       for (;;) {
         stop_point();
-        per[b].clear();
-        if (isolate_positive(basis[b].f, prec[b], &per[b], int(b))) break;
-        if (precision::next(prec[b]) > precision::kMax) {
-          undecided[b] = "a positive root of a polynomial of degree " + std::to_string(basis[b].f.degree()) +
-                         " could not be told from 0 at " + std::to_string(prec[b]) + " bits (the precision cap)";
+        per[u].clear();
+        const Ahead* done = nullptr;
+        if (prec[u] == start_prec)
+          for (const Ahead& a : ahead)
+            if (a.f == unit[u]) done = &a;
+        if (done) {
+          // The same polynomial at the same precision: the same answer (isolation is deterministic).
+          for (Interval x : done->roots) {
+            x.basis = int(u);
+            per[u].push_back(std::move(x));
+          }
+          if (done->isolated) break;
+        } else if (isolate_positive(unit[u], prec[u], &per[u], int(u))) {
+          break;
+        }
+        if (precision::next(prec[u]) > precision::kMax) {
+          undecided[u] = "a positive root of a polynomial of degree " + element_degree(u) +
+                         " could not be told from 0 at " + std::to_string(prec[u]) + " bits (the precision cap)";
           return;
         }
-        prec[b] = precision::next(prec[b]);
+        prec[u] = precision::next(prec[u]);
       }
-      redo[b] = 0;
+      redo[u] = 0;
       if (progress) {
         std::lock_guard<std::mutex> hold(progress_lock);
-        progress(++isolated, int(basis.size()));
+        progress(++isolated, int(unit.size()));
       }
     };
     parallel_for(threads, todo.size(), [&](size_t k) { isolate_one(todo[k]); });
-    // The lowest-numbered element's reason, whatever the thread count.
+    // The lowest-numbered unit's reason, whatever the thread count.
     for (const std::string& why : undecided)
       if (!why.empty()) {
         out.why = why;
@@ -338,10 +536,10 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
     for (const auto& v : per) all.insert(all.end(), v.begin(), v.end());
     std::sort(all.begin(), all.end(), [](const Interval& x, const Interval& y) { return x.lo < y.lo; });
     bool overlap = false;
-    std::vector<size_t> met(basis.size());  // for an element to redo: the element it met
+    std::vector<size_t> met(unit.size());  // for a unit to redo: the unit it met
     for (size_t k = 1; k < all.size(); ++k)
       if (all[k].lo <= all[k - 1].hi) {
-        // Only roots of different elements can meet (one element's balls are disjoint).
+        // Only roots of different units can meet (one unit's balls are disjoint).
         for (const auto& [b, other] : {std::make_pair(all[k].basis, all[k - 1].basis),
                                        std::make_pair(all[k - 1].basis, all[k].basis)}) {
           if (all[k].lo == all[k].hi && all[k - 1].lo == all[k - 1].hi) continue;
@@ -375,26 +573,29 @@ PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, i
         }
       }
       for (const auto& x : all) {
+        // Disjoint from every other unit's real roots, the ball holds no other real root of its
+        // basis element either.
+        const size_t element = pb.element_of[size_t(x.basis)];
         LabelledRoot r;
         r.lo = x.lo;
         r.hi = x.hi;
-        r.basis = x.basis;
+        r.basis = int(element);
         arb_set(r.ball.get(), x.ball.get());
-        r.degree = x.lo == x.hi ? 1 : basis[size_t(x.basis)].f.degree();  // a rational root: L1 - r
-        r.of.assign(basis[size_t(x.basis)].of.begin(), basis[size_t(x.basis)].of.end());
+        r.degree = x.lo == x.hi ? 1 : basis[element].f.degree();  // a rational root: L1 - r
+        r.of.assign(basis[element].of.begin(), basis[element].of.end());
         out.roots.push_back(std::move(r));
       }
       break;
     }
-    for (size_t b = 0; b < basis.size(); ++b)
-      if (redo[b]) {
-        if (precision::next(prec[b]) > precision::kMax) {
-          out.why = "two positive roots, of polynomials of degrees " + std::to_string(basis[b].f.degree()) + " and " +
-                    std::to_string(basis[met[b]].f.degree()) + ", could not be separated at " +
-                    std::to_string(prec[b]) + " bits (the precision cap)";
+    for (size_t u = 0; u < unit.size(); ++u)
+      if (redo[u]) {
+        if (precision::next(prec[u]) > precision::kMax) {
+          out.why = "two positive roots, of polynomials of degrees " + element_degree(u) + " and " +
+                    element_degree(met[u]) + ", could not be separated at " + std::to_string(prec[u]) +
+                    " bits (the precision cap)";
           return finish();
         }
-        prec[b] = precision::next(prec[b]);
+        prec[u] = precision::next(prec[u]);
       }
   }
   return finish();

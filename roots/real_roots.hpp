@@ -32,6 +32,9 @@ struct PositiveRoots {
   std::vector<std::vector<int>> basis_of;  // per basis element: the inputs it divides
   std::vector<LabelledRoot> roots;         // increasing, pairwise disjoint (none when !ok())
   long max_prec = 0;                       // the highest precision the isolation needed
+  // The polynomials isolated one by one (the pieces of the basis elements, see RootRoute), for
+  // benchmarks and tests; not serialized.
+  std::vector<ZPoly> isolated;
   // Non-empty when the roots are undecided: the precision cap (roots/precision.hpp) was
   // reached before a root was told from 0 or two roots of different basis elements were told
   // apart. An answer, not an error: the caller reports it as uncertified with this reason.
@@ -39,12 +42,20 @@ struct PositiveRoots {
   bool ok() const { return why.empty(); }
 };
 
+// How the basis elements' roots are isolated: Pieces (the default) isolates each element as the
+// pairwise coprime pieces that the inputs' square-free decompositions and the basis's gcds give
+// for free (a discriminant's norm: its squared factors apart from its simple ones), Whole
+// isolates each element in one piece (the route before issue 28, kept to check the other).
+// Both give the same basis and the same roots, in the same order.
+enum class RootRoute { Pieces, Whole };
+
 // Relative width of each interval about 10^-digits (wider only to reach short decimals).
 // Undecided (why set, no roots) at the precision cap.
-// threads > 1 isolates basis elements in parallel (the result does not depend on it).
-// progress(done, total), when given, after each basis element is isolated (from any thread, serialised).
+// threads > 1 isolates pieces in parallel (the result does not depend on it).
+// progress(done, total), when given, after each piece is isolated (from any thread, serialised).
 PositiveRoots positive_real_roots(const std::vector<ZPoly>& polys, int digits, int threads = 1,
-                                  const std::function<void(int done, int total)>& progress = {});
+                                  const std::function<void(int done, int total)>& progress = {},
+                                  RootRoute route = RootRoute::Pieces);
 
 // A text form of PositiveRoots and back, exact (base-32 integers, Arb's own dump of the balls):
 // lets positive_real_roots run in a child process that a stop request can kill

@@ -418,3 +418,68 @@ TEST_CASE("real roots: shortest decimals lie strictly inside their interval and 
   }
   CHECK(shortest_decimal_above(mpq_class(3, 7)) > mpq_class(3, 7));
 }
+
+// Issue 28: the route by pieces (the inputs' square-free decompositions and the gcds between
+// them kept apart) against the route by whole basis elements, on seeded inputs that share
+// factors and carry repeated ones, so that the pieces are finer than the basis elements: the
+// same basis, in the same order, and the same intervals with the same labels; the pieces' answer
+// also passes every exact check of check_exactly (Sturm sequences over Q).
+TEST_CASE("real roots: the route by pieces and the route by whole basis elements agree (seeded products with "
+          "shared and repeated factors)",
+          "[real_roots][random]") {
+  const unsigned long seed = cuspidal_test::seed(2828);
+  INFO("seed " << seed);
+  std::mt19937_64 rng(seed);
+  long finer = 0;  // rounds where some basis element was isolated in more than one piece
+  for (int round = 0; round < 25; ++round) {
+    CAPTURE(round);
+    // A pool of factors: planted rational roots and small dense polynomials.
+    std::vector<ZPoly> pool;
+    for (int k = 0; k < 6; ++k) {
+      if (rng() % 3 == 0) {
+        pool.push_back(root_at(long(rng() % 41) - 10, 1 + long(rng() % 9)));
+        continue;
+      }
+      std::vector<long> c(3 + rng() % 6);
+      for (auto& v : c) v = long(rng() % 31) - 15;
+      if (c.back() == 0) c.back() = 1;
+      pool.push_back(zpoly(c));
+    }
+    std::vector<ZPoly> inputs;
+    for (int i = 0, n = 2 + int(rng() % 3); i < n; ++i) {
+      ZPoly f = zpoly({1});
+      for (const ZPoly& p : pool)
+        if (rng() % 2) f = f * power(p, 1 + int(rng() % 3));
+      if (rng() % 4 == 0) f = f * zpoly({0, 1});  // the root 0, ignored
+      inputs.push_back(f);
+    }
+    const PositiveRoots whole = positive_real_roots(inputs, 10, 1, {}, RootRoute::Whole);
+    const PositiveRoots pieces = positive_real_roots(inputs, 10, 2, {}, RootRoute::Pieces);
+    REQUIRE(whole.ok());
+    REQUIRE(pieces.ok());
+    check_exactly(inputs, pieces);
+    REQUIRE(pieces.basis.size() == whole.basis.size());
+    for (size_t b = 0; b < whole.basis.size(); ++b) {
+      CHECK(pieces.basis[b] == whole.basis[b]);
+      CHECK(pieces.basis_of[b] == whole.basis_of[b]);
+    }
+    REQUIRE(pieces.roots.size() == whole.roots.size());
+    for (size_t k = 0; k < whole.roots.size(); ++k) {
+      CAPTURE(k, whole.roots[k].lo.get_str(), whole.roots[k].hi.get_str());
+      CHECK(pieces.roots[k].lo == whole.roots[k].lo);
+      CHECK(pieces.roots[k].hi == whole.roots[k].hi);
+      CHECK(pieces.roots[k].of == whole.roots[k].of);
+      CHECK(pieces.roots[k].degree == whole.roots[k].degree);
+      CHECK(pieces.roots[k].basis == whole.roots[k].basis);
+    }
+    // The pieces split the basis elements: the same total degree, in more polynomials when an
+    // input has a repeated factor beside a simple one.
+    long total = 0, in_pieces = 0;
+    for (const auto& f : whole.basis) total += f.degree();
+    for (const ZPoly& f : pieces.isolated) in_pieces += f.degree();
+    CHECK(in_pieces == total);
+    CHECK(whole.isolated.size() == whole.basis.size());
+    finer += pieces.isolated.size() > whole.basis.size();
+  }
+  CHECK(finer >= 10);
+}
