@@ -39,29 +39,7 @@ namespace {
 
 const std::array<std::string, 6> kRationalField = {"11", "3", "9", "5", "3", "4"};
 
-mpz_class zpow(const mpz_class& x, long e) {
-  mpz_class r;
-  mpz_pow_ui(r.get_mpz_t(), x.get_mpz_t(), (unsigned long)e);
-  return r;
-}
 
-// Q(t1, n/d) * d^deg_u(Q): first variable u, second t1.
-ZwPoly Q_at(const ZwPoly2& Q, const mpq_class& c) {
-  const mpz_class n = c.get_num(), d = c.get_den();
-  const int D1 = Q.deg1();
-  ZwPoly out;
-  for (int j = 0; j <= Q.deg2(); ++j) {
-    mpz_class a = 0, b = 0;
-    for (int i = 0; i <= D1; ++i) {
-      const mpz_class w = zpow(n, i) * zpow(d, D1 - i);
-      a += Q.a.get(i, j) * w;
-      b += Q.b.get(i, j) * w;
-    }
-    out.a.set_coeff(j, a);
-    out.b.set_coeff(j, b);
-  }
-  return out;
-}
 
 
 // The member at a value of the parameter, from its six numbers.

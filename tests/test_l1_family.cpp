@@ -32,11 +32,6 @@ Geometry design(const std::array<std::string, 6>& v) { return cuspidal_test::geo
 const std::array<std::string, 6> kRationalField = {"11", "3", "9", "5", "3", "4"};
 const std::array<std::string, 6> kFlat = {"15", "4", "11", "6", "4", "2"};
 
-mpz_class zpow(const mpz_class& x, int e) {
-  mpz_class r = 1;
-  for (int i = 0; i < e; ++i) r *= x;
-  return r;
-}
 
 // sum_k c^k by_power[k]: the family at L1 = c, by the test's own sum.
 ZwPoly2 family_at(const L1Polynomial& f, const mpz_class& c) {
@@ -64,23 +59,6 @@ ZwPoly locus_at(const ZwPoly2& l, const mpz_class& c) {
   return out;
 }
 
-// Q(t1, n/d) * d^deg_L1(Q): first variable L1, second t1.
-ZwPoly Q_at(const ZwPoly2& Q, const mpq_class& c) {
-  const mpz_class n = c.get_num(), d = c.get_den();
-  const int D1 = Q.deg1();
-  ZwPoly out;
-  for (int j = 0; j <= Q.deg2(); ++j) {
-    mpz_class a = 0, b = 0;
-    for (int i = 0; i <= D1; ++i) {
-      const mpz_class w = zpow(n, i) * zpow(d, D1 - i);
-      a += Q.a.get(i, j) * w;
-      b += Q.b.get(i, j) * w;
-    }
-    out.a.set_coeff(j, a);
-    out.b.set_coeff(j, b);
-  }
-  return out;
-}
 
 ZwPoly2 constant(const mpz_class& a, const mpz_class& b) { return {IntPoly2::constant(a), IntPoly2::constant(b)}; }
 

@@ -306,15 +306,9 @@ Column classify_column(const ColumnRequest& req) {
         // Samples chosen in the parameter's own units (short decimals of it).
         mpq_class a = pf.value_at(gap.lo), b = pf.value_at(*gap.hi);
         if (b < a) std::swap(a, b);
-        for (const auto& x : sample_values(a, b)) {
-          const SliceCount c = count_at(pf.u_at(x));
-          gap.sample = pf.u_at(x);
-          gap.count = c.count;
-          gap.certified = c.certified;
-          gap.reasons = c.reasons;
-          if (c.certified) break;
-        }
-        gap.done = true;
+        std::vector<mpq_class> samples;
+        for (const auto& x : sample_values(a, b)) samples.push_back(pf.u_at(x));
+        count_gap(&gap, samples, count_at);
       } else {
         CriticalValue& c = job.index < out.critical.size()        ? out.critical[job.index]
                            : job.index == out.critical.size() ? *out.low_end

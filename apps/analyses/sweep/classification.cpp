@@ -311,6 +311,20 @@ SliceCounter limits_counter(const Geometry& g, const CuspOptions& options, const
   };
 }
 
+void count_gap(Gap* gap, const std::vector<mpq_class>& samples, const SliceCounter& count_at) {
+  for (const auto& x : samples) {
+    const SliceCount c = count_at(x);
+    gap->sample = x;
+    gap->count = c.count;
+    gap->certified = c.certified;
+    gap->reasons = c.reasons;
+    gap->count_unbounded = c.count_unbounded;
+    gap->unbounded_certified = c.unbounded_certified;
+    if (c.certified) break;
+  }
+  gap->done = true;
+}
+
 SliceCounter counter_for(const Geometry& g, const CuspOptions& options, const JointLimits& limits) {
   return limits.any() ? limits_counter(g, options, limits) : engine_counter(g, options);
 }
@@ -598,17 +612,7 @@ Classification classify_over_L1(const Geometry& g, const ClassificationOptions& 
                               number(window.lo) + ", " + number(window.hi) +
                               "], the lengths within a factor 10^12 of each other)");
       }
-      for (const auto& x : points) {
-        const SliceCount c = count_at(x);
-        gap.sample = x;
-        gap.count = c.count;
-        gap.certified = c.certified;
-        gap.reasons = c.reasons;
-        gap.count_unbounded = c.count_unbounded;
-        gap.unbounded_certified = c.unbounded_certified;
-        if (c.certified) break;
-      }
-      gap.done = true;
+      count_gap(&gap, points, count_at);
     } else {
       CriticalValue& c = job.index < out.critical.size()      ? out.critical[job.index]
                          : job.index == out.critical.size() ? *out.low_end

@@ -165,6 +165,11 @@ struct Classification {
 
 Classification classify_over_L1(const Geometry& g, const ClassificationOptions& options, const SliceCounter& counter);
 
+// A gap's count: the counter at its samples in turn, kept at the first it certifies (else the last
+// tried, uncertified with its reasons); the gap is then done. Shared by the classification over L1
+// and the family's columns (whose samples are values of their own variable).
+void count_gap(Gap* gap, const std::vector<mpq_class>& samples, const SliceCounter& count_at);
+
 // The pieces of the classification that do not need the variable to be L1 (a family's column,
 // apps/analyses/family/column.hpp, runs them with a design parameter in its place):
 //  - for each root of the critical polynomials' norms, the polynomials it is a root of for this
